@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because VTK's MPI target needs it (DESIGN.md, rendering notes).
+project(sfsreport VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SFS_BUILD_TESTS "Build the test suite" ON)
+option(SFS_BUILD_BENCH "Build the benchmarks" ON)
+
+include(cmake/Warnings.cmake)
+include(cmake/GitRevision.cmake)
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(app)
+
+if(SFS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

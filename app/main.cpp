@@ -1,0 +1,189 @@
+// sfsreport: the command line. It parses arguments and wires the stages together;
+// the work is done by the libraries. Exit codes: 0 success, 1 runtime failure,
+// 2 usage or configuration error (README).
+#include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <iostream>
+#include <omp.h>
+
+#include "app/stages.hpp"
+#include "core/atomic_file.hpp"
+#include "core/errors.hpp"
+#include "core/log.hpp"
+#include "core/preset.hpp"
+#include "core/provenance.hpp"
+#include "sim/preset_checks.hpp"
+
+namespace {
+
+using namespace sfs;
+
+struct PresetArgs {
+  std::string preset = "quick";
+  std::vector<std::string> overrides;
+};
+
+void add_preset_args(CLI::App* cmd, PresetArgs& a) {
+  cmd->add_option("-p,--preset", a.preset, "bundled preset name or preset file")
+      ->capture_default_str();
+  cmd->add_option("--set", a.overrides, "override a preset key: key.path=value (repeatable)");
+}
+
+/// The effective preset of a new run, or of an existing run folder plus overrides.
+Preset effective_preset(const PresetArgs& a) {
+  return sim::validated_preset(load_preset_json(a.preset, a.overrides));
+}
+
+Preset run_folder_preset(const RunFolder& run, const std::vector<std::string>& overrides) {
+  auto j = run.read_preset();
+  for (const auto& o : overrides) apply_override(j, o);
+  return sim::validated_preset(j);
+}
+
+void write_run_preset(const RunFolder& run, const Preset& p) {
+  run.create();
+  write_text_atomic(run.preset(), p.to_json().dump(2) + "\n");
+}
+
+void open_run_log(const RunFolder& run, const std::string& command) {
+  run.create();
+  log::open_file(run.log());
+  log::info("sfsreport " + version_string() + ": " + command + " in " + run.dir().string());
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"sfsreport: DEM split-bottom shear flows, coarse-grained stresses, the shear-free-sheet "
+               "analysis of Depken et al. (2007), figures and reports"};
+  app.require_subcommand(1);
+  bool quiet = false;
+  int threads = 0;
+  app.add_flag("-q,--quiet", quiet, "print nothing but errors (also when CI=true)");
+  app.add_option("-j,--threads", threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  app.set_version_flag("-V,--version", "sfsreport " + version_string());
+
+  app::StageOptions stage;
+  PresetArgs preset_args;
+  std::string out_dir = "runs/quick";
+  std::string run_dir;
+  std::vector<std::string> run_overrides;
+
+  auto* build = app.add_subcommand("build", "simulate -> analyze -> render -> report, skipping stages that are up to date");
+  add_preset_args(build, preset_args);
+  build->add_option("-o,--output", out_dir, "run folder")->capture_default_str();
+  build->add_flag("--force", stage.force, "re-run every stage");
+
+  auto* simulate = app.add_subcommand("simulate", "run the DEM engine and write fields.h5");
+  add_preset_args(simulate, preset_args);
+  simulate->add_option("-o,--output", out_dir, "run folder")->capture_default_str();
+  simulate->add_flag("--force", stage.force, "re-run even when up to date");
+  simulate->add_flag("--resume", stage.resume, "continue from the newest checkpoint");
+
+  auto add_run_stage = [&](const char* name, const char* help) {
+    auto* c = app.add_subcommand(name, help);
+    c->add_option("run_dir", run_dir, "run folder")->required();
+    c->add_option("--set", run_overrides, "override a preset key: key.path=value (repeatable)");
+    c->add_flag("--force", stage.force, "re-run even when up to date");
+    return c;
+  };
+  auto* analyze = add_run_stage("analyze", "fields.h5 -> analysis.h5 (SFS basis, ratios, fits, alpha)");
+  auto* render = add_run_stage("render", "fields.h5 + analysis.h5 -> figures/*.png, *.vti, *.vtp");
+  auto* report = add_run_stage("report", "-> report.json + index.html");
+  std::vector<std::string> compare;
+  report->add_option("--compare", compare, "two run folders to compare in one report")->expected(2);
+
+  auto* presets = app.add_subcommand("presets", "list, show or validate presets");
+  presets->require_subcommand(1);
+  presets->add_subcommand("list", "bundled presets");
+  auto* show = presets->add_subcommand("show", "the effective preset, every key");
+  std::string show_name;
+  std::vector<std::string> show_overrides;
+  show->add_option("preset", show_name, "name or file")->required();
+  show->add_option("--set", show_overrides, "override a preset key: key.path=value");
+  auto* validate = presets->add_subcommand("validate", "check preset files or names");
+  std::vector<std::string> validate_names;
+  validate->add_option("presets", validate_names, "names or files")->required();
+
+  auto* lammps = app.add_subcommand("lammps", "LAMMPS back end for paper-scale runs");
+  lammps->require_subcommand(1);
+  auto* lexport = lammps->add_subcommand("export", "write a LAMMPS input deck of a preset");
+  add_preset_args(lexport, preset_args);
+  lexport->add_option("-o,--output", out_dir, "deck folder")->capture_default_str();
+  auto* limport = lammps->add_subcommand("import", "LAMMPS dumps -> fields.h5");
+  limport->add_option("run_dir", run_dir, "run folder with the deck and dumps")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+
+  const char* ci = std::getenv("CI");
+  log::set_quiet(quiet || (ci && std::string(ci) == "true"));
+  if (threads > 0) omp_set_num_threads(threads);
+
+  if (build->parsed() || simulate->parsed()) {
+    const Preset p = effective_preset(preset_args);
+    RunFolder folder(out_dir);
+    open_run_log(folder, build->parsed() ? "build" : "simulate");
+    log::info("preset '" + p.name + "', seed " + std::to_string(p.seed));
+    write_run_preset(folder, p);
+    if (build->parsed())
+      app::run_build(folder, p, stage);
+    else
+      app::run_simulate(folder, p, stage);
+    return 0;
+  }
+  if (analyze->parsed() || render->parsed() || report->parsed()) {
+    RunFolder folder(run_dir);
+    const Preset p = run_folder_preset(folder, run_overrides);
+    const char* name = analyze->parsed() ? "analyze" : render->parsed() ? "render" : "report";
+    open_run_log(folder, name);
+    if (!run_overrides.empty()) write_run_preset(folder, p);
+    if (analyze->parsed()) app::run_analyze(folder, p, stage);
+    if (render->parsed()) app::run_render(folder, p, stage);
+    if (report->parsed()) {
+      if (!compare.empty()) throw NotImplementedError("report --compare (the reports issue)");
+      app::run_report(folder, p, stage);
+    }
+    return 0;
+  }
+  if (presets->parsed()) {
+    if (presets->got_subcommand("list")) {
+      for (const auto& n : bundled_presets()) {
+        const auto p = parse_preset(load_preset_json(n, {}));
+        std::cout << n << "\t" << p.description << "\n";
+      }
+    } else if (show->parsed()) {
+      std::cout << sim::validated_preset(load_preset_json(show_name, show_overrides)).to_json().dump(2)
+                << "\n";
+    } else if (validate->parsed()) {
+      for (const auto& n : validate_names) {
+        (void)sim::validated_preset(load_preset_json(n, {}));
+        if (!log::quiet()) std::cout << n << ": valid\n";
+      }
+    }
+    return 0;
+  }
+  if (lexport->parsed()) throw NotImplementedError("lammps export (the scale-out issue)");
+  if (limport->parsed()) throw NotImplementedError("lammps import (the scale-out issue)");
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const sfs::ConfigError& e) {
+    sfs::log::error(e.what());
+    return 2;
+  } catch (const sfs::NotImplementedError& e) {
+    sfs::log::error(e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    sfs::log::error(e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,72 @@
+#include "app/stages.hpp"
+
+#include <functional>
+
+#include "core/errors.hpp"
+#include "core/log.hpp"
+
+namespace sfs::app {
+
+namespace {
+
+using nlohmann::json;
+
+json part(const json& preset, std::initializer_list<const char*> keys) {
+  json out = json::object();
+  for (const auto* k : keys) out[k] = preset.at(k);
+  return out;
+}
+
+/// Runs body unless the stage is up to date; the stamp is cleared first so a stage
+/// that fails half-way is never taken as done.
+void staged(const RunFolder& run, const StageInputs& in, const StageOptions& o,
+            const std::function<void()>& body) {
+  if (!o.force && stage_up_to_date(run, in)) {
+    log::info(in.stage + ": up to date, skipped (use --force to re-run)");
+    return;
+  }
+  clear_stage(run, in.stage);
+  log::info(in.stage + ": running");
+  body();
+  record_stage(run, in);
+  log::info(in.stage + ": done");
+}
+
+}  // namespace
+
+void run_simulate(const RunFolder& run, const Preset& preset, const StageOptions& o) {
+  const auto j = preset.to_json();
+  StageInputs in{"simulate",
+                 part(j, {"seed", "geometry", "material", "integration", "preparation", "driving",
+                          "run", "sampling"}),
+                 {},
+                 {run.fields()}};
+  staged(run, in, o, [&] { throw NotImplementedError("simulate (the DEM engine issue)"); });
+}
+
+void run_analyze(const RunFolder& run, const Preset& preset, const StageOptions& o) {
+  StageInputs in{"analyze", part(preset.to_json(), {"analysis"}), {run.fields()}, {run.analysis()}};
+  staged(run, in, o, [&] { throw NotImplementedError("analyze (the SFS analysis issue)"); });
+}
+
+void run_render(const RunFolder& run, const Preset& preset, const StageOptions& o) {
+  StageInputs in{"render", part(preset.to_json(), {"render", "analysis"}),
+                 {run.fields(), run.analysis()}, {run.figures()}};
+  staged(run, in, o, [&] { throw NotImplementedError("render (the rendering issue)"); });
+}
+
+void run_report(const RunFolder& run, const Preset& preset, const StageOptions& o) {
+  StageInputs in{"report", preset.to_json(), {run.fields(), run.analysis()},
+                 {run.report_json(), run.index_html()}};
+  staged(run, in, o, [&] { throw NotImplementedError("report (the reports issue)"); });
+}
+
+void run_build(const RunFolder& run, const Preset& preset, const StageOptions& o) {
+  run_simulate(run, preset, o);
+  run_analyze(run, preset, o);
+  run_render(run, preset, o);
+  run_report(run, preset, o);
+  log::info("report: " + run.index_html().string());
+}
+
+}  // namespace sfs::app

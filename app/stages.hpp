@@ -1,0 +1,24 @@
+#pragma once
+// The pipeline's stages and what each depends on (DESIGN.md, data flow):
+// simulate -> fields.h5 -> analyze -> analysis.h5 -> render -> figures/ -> report.
+#include <string>
+
+#include "core/preset.hpp"
+#include "core/run_folder.hpp"
+
+namespace sfs::app {
+
+struct StageOptions {
+  bool force = false;   ///< run even when up to date
+  bool resume = false;  ///< simulate: continue from the newest checkpoint
+};
+
+void run_simulate(const RunFolder& run, const Preset& preset, const StageOptions& o);
+void run_analyze(const RunFolder& run, const Preset& preset, const StageOptions& o);
+void run_render(const RunFolder& run, const Preset& preset, const StageOptions& o);
+void run_report(const RunFolder& run, const Preset& preset, const StageOptions& o);
+
+/// All four in order, each skipped when up to date.
+void run_build(const RunFolder& run, const Preset& preset, const StageOptions& o);
+
+}  // namespace sfs::app

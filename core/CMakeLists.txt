@@ -1,0 +1,22 @@
+# sfs::core — what every stage shares: presets and their validation, the fields.h5
+# schema, atomic outputs, provenance, hashing and the log.
+configure_file(version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.hpp" @ONLY)
+
+add_library(sfs_core
+  atomic_file.cpp
+  fields.cpp
+  log.cpp
+  preset.cpp
+  provenance.cpp
+  run_folder.cpp
+  sha256.cpp
+  strict_json.cpp)
+add_library(sfs::core ALIAS sfs_core)
+target_include_directories(sfs_core
+  PUBLIC "${PROJECT_SOURCE_DIR}"
+  PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
+target_compile_definitions(sfs_core PRIVATE SFS_PRESETS_DIR="${PROJECT_SOURCE_DIR}/presets")
+target_include_directories(sfs_core SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(sfs_core
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE sfs::warnings ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES} OpenSSL::Crypto)

@@ -1,0 +1,56 @@
+#include "core/atomic_file.hpp"
+
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "core/errors.hpp"
+
+namespace sfs {
+
+namespace fs = std::filesystem;
+
+AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
+  // Hidden, unique per process: two concurrent writers never share a temporary.
+  temp_ = target_.parent_path() /
+          ("." + target_.filename().string() + ".tmp." + std::to_string(::getpid()));
+  if (!target_.parent_path().empty()) fs::create_directories(target_.parent_path());
+}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) {
+    std::error_code ec;
+    fs::remove_all(temp_, ec);
+  }
+}
+
+void AtomicFile::commit() {
+  std::error_code ec;
+  fs::rename(temp_, target_, ec);
+  if (ec)
+    throw RuntimeError("cannot move '" + temp_.string() + "' into place as '" + target_.string() +
+                       "': " + ec.message());
+  committed_ = true;
+}
+
+void write_text_atomic(const fs::path& path, std::string_view text) {
+  AtomicFile file(path);
+  {
+    std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
+    if (!out) throw RuntimeError("cannot write '" + file.temp_path().string() + "'");
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.flush();
+    if (!out) throw RuntimeError("error while writing '" + file.temp_path().string() + "'");
+  }
+  file.commit();
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw RuntimeError("cannot read '" + path.string() + "'");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace sfs

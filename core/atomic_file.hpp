@@ -1,0 +1,36 @@
+#pragma once
+// Outputs are written under a temporary name beside the target and renamed into
+// place only when complete, so a failed or interrupted stage never leaves a
+// half-written file where a good one was (rename is atomic within a filesystem).
+#include <filesystem>
+#include <string_view>
+
+namespace sfs {
+
+class AtomicFile {
+public:
+  explicit AtomicFile(std::filesystem::path target);
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  /// Removes the temporary file unless commit() ran.
+  ~AtomicFile();
+
+  /// Where the writer must write.
+  [[nodiscard]] const std::filesystem::path& temp_path() const { return temp_; }
+  [[nodiscard]] const std::filesystem::path& target() const { return target_; }
+  /// Renames the temporary file onto the target. Throws RuntimeError on failure.
+  void commit();
+
+private:
+  std::filesystem::path target_;
+  std::filesystem::path temp_;
+  bool committed_ = false;
+};
+
+/// Writes text to path atomically.
+void write_text_atomic(const std::filesystem::path& path, std::string_view text);
+
+/// Reads a whole file; throws RuntimeError naming the file when it cannot.
+[[nodiscard]] std::string read_text(const std::filesystem::path& path);
+
+}  // namespace sfs

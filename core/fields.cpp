@@ -1,0 +1,228 @@
+#include "core/fields.hpp"
+
+#include <H5Cpp.h>
+#include <algorithm>
+
+#include "core/atomic_file.hpp"
+#include "core/errors.hpp"
+#include "core/units.hpp"
+
+namespace sfs {
+
+const std::vector<FieldSpec>& field_specs() {
+  using namespace units;
+  static const std::vector<FieldSpec> specs = {
+      {"grain_samples", 1, dimensionless, true, "grain-samples whose centre fell in the cell (kernel weight)"},
+      {"contacts", 1, dimensionless, false, "contact-samples whose branch vector crossed the cell"},
+      {"packing_fraction", 1, dimensionless, true, "time-averaged solid volume fraction"},
+      {"velocity", 3, velocity, true, "mass-weighted mean velocity (x,y,z) or (r,phi,z)"},
+      {"omega", 1, angular_velocity, false, "angular velocity V_phi/r (cylindrical cell)"},
+      {"stress_contact", 6, stress, true, "contact stress, compression positive"},
+      {"stress_kinetic", 6, stress, true, "kinetic stress, mean flow removed"},
+      {"velocity_variance", 3, "(d/t0)^2", false, "time variance of the per-sample velocity"},
+      {"stress_variance", 6, "(m g/d^2)^2", false, "time variance of the per-sample total stress"},
+  };
+  return specs;
+}
+
+const FieldSpec& field_spec(std::string_view name) {
+  for (const auto& s : field_specs())
+    if (s.name == name) return s;
+  throw RuntimeError("fields.h5 schema has no field named '" + std::string(name) + "'");
+}
+
+CellArray& Fields::add(std::string_view name) {
+  const auto& spec = field_spec(name);
+  auto [it, inserted] =
+      arrays.insert_or_assign(std::string(name), CellArray(grid.nz(), grid.nx(), spec.ncomp));
+  return it->second;
+}
+
+const CellArray& Fields::at(std::string_view name) const {
+  auto it = arrays.find(name);
+  if (it == arrays.end()) throw RuntimeError("fields have no array '" + std::string(name) + "'");
+  return it->second;
+}
+
+CellArray& Fields::at(std::string_view name) {
+  auto it = arrays.find(name);
+  if (it == arrays.end()) throw RuntimeError("fields have no array '" + std::string(name) + "'");
+  return it->second;
+}
+
+namespace {
+
+constexpr const char* format_name = "sfsreport-fields";
+
+void put_string(H5::H5Object& obj, const std::string& name, const std::string& value) {
+  H5::StrType type(H5::PredType::C_S1, std::max<std::size_t>(value.size(), 1));
+  auto a = obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+  a.write(type, value.empty() ? std::string(" ") : value);
+}
+void put_double(H5::H5Object& obj, const std::string& name, double value) {
+  auto a = obj.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR));
+  a.write(H5::PredType::NATIVE_DOUBLE, &value);
+}
+void put_int(H5::H5Object& obj, const std::string& name, std::int64_t value) {
+  auto a = obj.createAttribute(name, H5::PredType::NATIVE_INT64, H5::DataSpace(H5S_SCALAR));
+  a.write(H5::PredType::NATIVE_INT64, &value);
+}
+std::string get_string(const H5::H5Object& obj, const std::string& name) {
+  auto a = obj.openAttribute(name);
+  std::string s;
+  a.read(a.getStrType(), s);
+  return s == " " ? std::string() : s;
+}
+double get_double(const H5::H5Object& obj, const std::string& name) {
+  double v = 0;
+  obj.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
+  return v;
+}
+std::int64_t get_int(const H5::H5Object& obj, const std::string& name) {
+  std::int64_t v = 0;
+  obj.openAttribute(name).read(H5::PredType::NATIVE_INT64, &v);
+  return v;
+}
+
+void write_vector(H5::Group& g, const std::string& name, const std::vector<double>& v,
+                  std::string_view units) {
+  hsize_t dims[1] = {v.size()};
+  auto ds = g.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, dims));
+  ds.write(v.data(), H5::PredType::NATIVE_DOUBLE);
+  put_string(ds, "units", std::string(units));
+}
+
+std::vector<double> read_vector(const H5::Group& g, const std::string& name) {
+  auto ds = g.openDataSet(name);
+  auto space = ds.getSpace();
+  if (space.getSimpleExtentNdims() != 1) throw RuntimeError("/grid/" + name + " is not 1-D");
+  hsize_t n = 0;
+  space.getSimpleExtentDims(&n);
+  std::vector<double> v(n);
+  ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+  return v;
+}
+
+}  // namespace
+
+void write_fields(const std::filesystem::path& path, const Fields& f) {
+  H5::Exception::dontPrint();
+  AtomicFile out(path);
+  try {
+    H5::H5File file(out.temp_path().string(), H5F_ACC_TRUNC);
+    put_string(file, "format", format_name);
+    put_int(file, "schema_version", fields_schema_version);
+    put_string(file, "geometry", to_string(f.grid.geometry));
+    put_double(file, "t_start", f.t_start);
+    put_double(file, "t_end", f.t_end);
+    put_int(file, "samples", f.samples);
+    put_string(file, "kernel", to_string(f.kernel));
+    put_double(file, "kernel_width", f.kernel_width);
+    put_string(file, "preset", f.preset.dump());
+    put_string(file, "provenance", f.provenance.dump());
+    put_string(file, "tensor_order", "xx,yy,zz,xy,xz,yz");
+    put_string(file, "stress_sign", "compression positive");
+
+    auto grid = file.createGroup("grid");
+    write_vector(grid, "x", f.grid.x, units::length);
+    write_vector(grid, "z", f.grid.z, units::length);
+    put_double(grid, "spacing", f.grid.spacing);
+    put_double(grid, "extent_y", f.grid.extent_y);
+    put_string(grid, "x_axis", f.grid.geometry == GeometryType::linear ? "x" : "r");
+
+    auto fields = file.createGroup("fields");
+    for (const auto& [name, a] : f.arrays) {
+      const auto& spec = field_spec(name);
+      if (a.nz() != f.grid.nz() || a.nx() != f.grid.nx() || a.ncomp() != spec.ncomp)
+        throw RuntimeError("field '" + name + "' has shape [" + std::to_string(a.nz()) + "][" +
+                           std::to_string(a.nx()) + "][" + std::to_string(a.ncomp()) +
+                           "], the grid needs [" + std::to_string(f.grid.nz()) + "][" +
+                           std::to_string(f.grid.nx()) + "][" + std::to_string(spec.ncomp) + "]");
+      hsize_t dims[3] = {a.nz(), a.nx(), a.ncomp()};
+      const int rank = spec.ncomp == 1 ? 2 : 3;
+      auto ds = fields.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(rank, dims));
+      ds.write(a.values().data(), H5::PredType::NATIVE_DOUBLE);
+      put_string(ds, "units", std::string(spec.units));
+      put_string(ds, "description", std::string(spec.description));
+    }
+    for (const auto& spec : field_specs())
+      if (spec.required && !f.has(spec.name))
+        throw RuntimeError("fields lack the required array '" + std::string(spec.name) + "'");
+    file.close();
+  } catch (const H5::Exception& e) {
+    throw RuntimeError("cannot write fields file '" + path.string() + "': " + e.getDetailMsg());
+  } catch (const RuntimeError& e) {
+    throw RuntimeError("cannot write fields file '" + path.string() + "': " + e.what());
+  }
+  out.commit();
+}
+
+Fields read_fields(const std::filesystem::path& path) {
+  H5::Exception::dontPrint();
+  const std::string name = path.string();
+  if (!std::filesystem::exists(path)) throw RuntimeError("fields file '" + name + "' does not exist");
+  htri_t is = H5Fis_hdf5(name.c_str());
+  if (is <= 0) throw RuntimeError("fields file '" + name + "' is not an HDF5 file (or is truncated)");
+  Fields f;
+  try {
+    H5::H5File file(name, H5F_ACC_RDONLY);
+    if (!file.attrExists("format") || get_string(file, "format") != format_name)
+      throw RuntimeError("it is not an sfsreport fields file (no format=\"sfsreport-fields\")");
+    const auto version = get_int(file, "schema_version");
+    if (version != fields_schema_version)
+      throw RuntimeError("its schema version is " + std::to_string(version) +
+                         "; this sfsreport reads version " + std::to_string(fields_schema_version));
+    const auto geometry = get_string(file, "geometry");
+    if (geometry != "linear" && geometry != "cylindrical")
+      throw RuntimeError("unknown geometry '" + geometry + "'");
+    f.grid.geometry = geometry == "linear" ? GeometryType::linear : GeometryType::cylindrical;
+    f.t_start = get_double(file, "t_start");
+    f.t_end = get_double(file, "t_end");
+    f.samples = get_int(file, "samples");
+    const auto kernel = get_string(file, "kernel");
+    f.kernel = kernel == "lucy" ? KernelType::lucy
+               : kernel == "gaussian" ? KernelType::gaussian
+                                      : KernelType::heaviside;
+    f.kernel_width = get_double(file, "kernel_width");
+    f.preset = nlohmann::json::parse(get_string(file, "preset"));
+    f.provenance = nlohmann::json::parse(get_string(file, "provenance"));
+
+    auto grid = file.openGroup("grid");
+    f.grid.x = read_vector(grid, "x");
+    f.grid.z = read_vector(grid, "z");
+    f.grid.spacing = get_double(grid, "spacing");
+    f.grid.extent_y = get_double(grid, "extent_y");
+
+    auto fields = file.openGroup("fields");
+    for (const auto& spec : field_specs()) {
+      const std::string n(spec.name);
+      if (!fields.nameExists(n)) {
+        if (spec.required) throw RuntimeError("it lacks the required dataset /fields/" + n);
+        continue;
+      }
+      auto ds = fields.openDataSet(n);
+      auto space = ds.getSpace();
+      const int rank = space.getSimpleExtentNdims();
+      hsize_t dims[3] = {0, 0, 1};
+      if (rank < 2 || rank > 3) throw RuntimeError("/fields/" + n + " has rank " + std::to_string(rank));
+      space.getSimpleExtentDims(dims);
+      if (dims[0] != f.grid.nz() || dims[1] != f.grid.nx() || dims[2] != spec.ncomp)
+        throw RuntimeError("/fields/" + n + " has shape [" + std::to_string(dims[0]) + "][" +
+                           std::to_string(dims[1]) + "][" + std::to_string(dims[2]) +
+                           "], the grid needs [" + std::to_string(f.grid.nz()) + "][" +
+                           std::to_string(f.grid.nx()) + "][" + std::to_string(spec.ncomp) + "]");
+      auto& a = f.add(n);
+      ds.read(a.values().data(), H5::PredType::NATIVE_DOUBLE);
+    }
+  } catch (const H5::Exception& e) {
+    throw RuntimeError("fields file '" + name + "' cannot be read: " + e.getDetailMsg());
+  } catch (const nlohmann::json::exception& e) {
+    throw RuntimeError("fields file '" + name + "' has a corrupt preset/provenance attribute: " +
+                       e.what());
+  } catch (const RuntimeError& e) {
+    throw RuntimeError("fields file '" + name + "': " + e.what());
+  }
+  return f;
+}
+
+}  // namespace sfs

@@ -1,0 +1,68 @@
+#include "core/log.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <unistd.h>
+
+#include "core/provenance.hpp"
+
+namespace sfs::log {
+
+namespace {
+std::mutex mutex;
+bool quiet_flag = false;
+std::ofstream file;
+
+void emit(const char* tag, const std::string& line, bool to_terminal) {
+  std::lock_guard lock(mutex);
+  if (file.is_open()) file << utc_now() << ' ' << tag << ' ' << line << '\n' << std::flush;
+  if (to_terminal) std::cerr << line << '\n';
+}
+}  // namespace
+
+void set_quiet(bool q) { quiet_flag = q; }
+bool quiet() { return quiet_flag; }
+
+void open_file(const std::filesystem::path& path) {
+  std::lock_guard lock(mutex);
+  if (file.is_open()) file.close();
+  file.open(path, std::ios::app);
+}
+
+void close_file() {
+  std::lock_guard lock(mutex);
+  if (file.is_open()) file.close();
+}
+
+void info(const std::string& line) { emit("INFO ", line, !quiet_flag); }
+void warn(const std::string& line) { emit("WARN ", "warning: " + line, !quiet_flag); }
+void error(const std::string& line) { emit("ERROR", "error: " + line, true); }
+
+Progress::Progress(std::string label, std::int64_t total)
+    : label_(std::move(label)),
+      total_(total),
+      enabled_(!quiet_flag && ::isatty(STDERR_FILENO)),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
+
+void Progress::update(std::int64_t done, const std::string& extra) {
+  if (!enabled_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_ < std::chrono::milliseconds(250) && done < total_) return;
+  last_ = now;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double frac = total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
+  const double eta = frac > 0 ? elapsed * (1.0 - frac) / frac : 0.0;
+  std::fprintf(stderr, "\r%s %5.1f%% %s  ETA %.0f s   ", label_.c_str(), 100.0 * frac,
+               extra.c_str(), eta);
+  std::fflush(stderr);
+}
+
+void Progress::finish() {
+  if (!enabled_) return;
+  std::fprintf(stderr, "\n");
+}
+
+}  // namespace sfs::log

@@ -1,0 +1,329 @@
+#include "core/preset.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "core/errors.hpp"
+#include "core/strict_json.hpp"
+
+#ifndef SFS_PRESETS_DIR
+#define SFS_PRESETS_DIR "presets"
+#endif
+
+namespace sfs {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string to_string(GeometryType g) { return g == GeometryType::linear ? "linear" : "cylindrical"; }
+
+std::string to_string(KernelType k) {
+  switch (k) {
+    case KernelType::heaviside: return "heaviside";
+    case KernelType::lucy: return "lucy";
+    case KernelType::gaussian: return "gaussian";
+  }
+  return "heaviside";
+}
+
+double Preset::grain_mass(double d_i) const {
+  return material.density * std::numbers::pi * d_i * d_i * d_i / 6.0;
+}
+
+json Preset::to_json() const {
+  const auto& g = geometry;
+  return json{
+      {"name", name},
+      {"description", description},
+      {"seed", seed},
+      {"geometry",
+       {{"type", to_string(g.type)},
+        {"grains", g.grains},
+        {"box_height", g.box_height},
+        {"wall_grain_diameter", g.wall_grain_diameter},
+        {"linear", {{"length_y", g.linear.length_y}, {"width_x", g.linear.width_x}}},
+        {"cylindrical",
+         {{"split_radius", g.cylindrical.split_radius},
+          {"outer_radius", g.cylindrical.outer_radius},
+          {"rotating", g.cylindrical.rotating}}}}},
+      {"material",
+       {{"diameter", material.diameter},
+        {"polydispersity", material.polydispersity},
+        {"density", material.density},
+        {"kn", material.kn},
+        {"kt_over_kn", material.kt_over_kn},
+        {"gamma_n", material.gamma_n},
+        {"gamma_t", material.gamma_t},
+        {"friction", material.friction}}},
+      {"integration",
+       {{"dt", integration.dt},
+        {"skin", integration.skin},
+        {"sort_every", integration.sort_every},
+        {"overlap_scale", integration.overlap_scale},
+        {"max_overlap", integration.max_overlap}}},
+      {"preparation",
+       {{"settle_ke", preparation.settle_ke},
+        {"max_settle_time", preparation.max_settle_time},
+        {"quench_after", preparation.quench_after},
+        {"quench_damping", preparation.quench_damping}}},
+      {"driving", {{"velocity", driving.velocity}, {"omega", driving.omega}}},
+      {"run",
+       {{"duration", run.duration},
+        {"thermo_every", run.thermo_every},
+        {"checkpoint_every", run.checkpoint_every}}},
+      {"sampling",
+       {{"t_start", sampling.t_start},
+        {"t_end", sampling.t_end},
+        {"every", sampling.every},
+        {"bin", sampling.bin},
+        {"kernel", to_string(sampling.kernel)},
+        {"kernel_width", sampling.kernel_width}}},
+      {"analysis",
+       {{"I_cut", analysis.I_cut},
+        {"smoothing", analysis.smoothing},
+        {"min_samples", analysis.min_samples},
+        {"wall_margin", analysis.wall_margin},
+        {"surface_margin", analysis.surface_margin},
+        {"pressure", analysis.pressure},
+        {"I_cut_scan", analysis.I_cut_scan},
+        {"tolerances",
+         {{"zero_ratio", analysis.tolerances.zero_ratio},
+          {"unit_ratio", analysis.tolerances.unit_ratio},
+          {"alpha_sigmas", analysis.tolerances.alpha_sigmas}}}}},
+      {"render",
+       {{"width", render.width}, {"height", render.height}, {"font_size", render.font_size}}},
+  };
+}
+
+namespace {
+
+void parse_geometry(StrictReader r, GeometryParams& g) {
+  const auto type = r.choice("type", "linear", {"linear", "cylindrical"});
+  g.type = type == "linear" ? GeometryType::linear : GeometryType::cylindrical;
+  g.grains = r.integer("grains", g.grains, Range::closed(1, 5.0e7));
+  g.box_height = r.number("box_height", g.box_height, Range::positive());
+  g.wall_grain_diameter =
+      r.number("wall_grain_diameter", g.wall_grain_diameter, Range::closed(0.2, 5.0));
+  {
+    auto l = r.object("linear");
+    g.linear.length_y = l.number("length_y", g.linear.length_y, Range::positive());
+    g.linear.width_x = l.number("width_x", g.linear.width_x, Range::positive());
+    l.finish();
+  }
+  {
+    auto c = r.object("cylindrical");
+    g.cylindrical.split_radius = c.number("split_radius", g.cylindrical.split_radius, Range::positive());
+    g.cylindrical.outer_radius = c.number("outer_radius", g.cylindrical.outer_radius, Range::positive());
+    g.cylindrical.rotating = c.choice("rotating", g.cylindrical.rotating, {"disc", "outer"});
+    if (!(g.cylindrical.outer_radius > g.cylindrical.split_radius))
+      throw ConfigError(config_message(c.key_path("outer_radius"),
+                                       std::to_string(g.cylindrical.outer_radius),
+                                       "must be larger than geometry.cylindrical.split_radius (" +
+                                           std::to_string(g.cylindrical.split_radius) + ")"));
+    c.finish();
+  }
+  r.finish();
+}
+
+void parse_material(StrictReader r, MaterialParams& m) {
+  m.diameter = r.number("diameter", m.diameter, Range::closed(1.0, 1.0));
+  m.polydispersity = r.number("polydispersity", m.polydispersity, Range::half_open(0.0, 0.5));
+  m.density = r.number("density", m.density, Range::positive());
+  m.kn = r.number("kn", m.kn, Range::positive());
+  m.kt_over_kn = r.number("kt_over_kn", m.kt_over_kn, Range::closed(0.0, 1.0));
+  m.gamma_n = r.number("gamma_n", m.gamma_n, Range::non_negative());
+  m.gamma_t = r.number("gamma_t", m.gamma_t, Range::non_negative());
+  m.friction = r.number("friction", m.friction, Range::non_negative());
+  r.finish();
+}
+
+void parse_integration(StrictReader r, IntegrationParams& p) {
+  p.dt = r.number("dt", p.dt, Range::positive());
+  p.skin = r.number("skin", p.skin, Range::open(0.0, 2.0));
+  p.sort_every = r.integer("sort_every", p.sort_every, Range::non_negative());
+  p.overlap_scale = r.number("overlap_scale", p.overlap_scale, Range::open(0.0, 0.1));
+  p.max_overlap = r.number("max_overlap", p.max_overlap, Range::open(0.0, 0.5));
+  r.finish();
+}
+
+void parse_preparation(StrictReader r, PreparationParams& p) {
+  p.settle_ke = r.number("settle_ke", p.settle_ke, Range::positive());
+  p.max_settle_time = r.number("max_settle_time", p.max_settle_time, Range::positive());
+  p.quench_after = r.number("quench_after", p.quench_after, Range::non_negative());
+  p.quench_damping = r.number("quench_damping", p.quench_damping, Range::non_negative());
+  r.finish();
+}
+
+void parse_driving(StrictReader r, DrivingParams& p) {
+  p.velocity = r.number("velocity", p.velocity, Range::any());
+  p.omega = r.number("omega", p.omega, Range::any());
+  r.finish();
+}
+
+void parse_run(StrictReader r, RunParams& p) {
+  p.duration = r.number("duration", p.duration, Range::positive());
+  p.thermo_every = r.integer("thermo_every", p.thermo_every, Range::at_least(1));
+  p.checkpoint_every = r.integer("checkpoint_every", p.checkpoint_every, Range::non_negative());
+  r.finish();
+}
+
+void parse_sampling(StrictReader r, SamplingParams& p) {
+  p.t_start = r.number("t_start", p.t_start, Range::non_negative());
+  p.t_end = r.number("t_end", p.t_end, Range::positive());
+  p.every = r.integer("every", p.every, Range::at_least(1));
+  p.bin = r.number("bin", p.bin, Range::closed(0.05, 20.0));
+  const auto k = r.choice("kernel", "heaviside", {"heaviside", "lucy", "gaussian"});
+  p.kernel = k == "heaviside" ? KernelType::heaviside
+             : k == "lucy"    ? KernelType::lucy
+                              : KernelType::gaussian;
+  p.kernel_width = r.number("kernel_width", p.kernel_width, Range::closed(0.05, 20.0));
+  r.finish();
+}
+
+void parse_analysis(StrictReader r, AnalysisParams& p) {
+  p.I_cut = r.number("I_cut", p.I_cut, Range::positive());
+  p.smoothing = r.number("smoothing", p.smoothing, Range::non_negative());
+  p.min_samples = r.integer("min_samples", p.min_samples, Range::non_negative());
+  p.wall_margin = r.number("wall_margin", p.wall_margin, Range::non_negative());
+  p.surface_margin = r.number("surface_margin", p.surface_margin, Range::non_negative());
+  p.pressure = r.choice("pressure", p.pressure, {"trace", "sigma33"});
+  p.I_cut_scan = r.number_list("I_cut_scan", p.I_cut_scan, Range::positive());
+  {
+    auto t = r.object("tolerances");
+    p.tolerances.zero_ratio = t.number("zero_ratio", p.tolerances.zero_ratio, Range::positive());
+    p.tolerances.unit_ratio = t.number("unit_ratio", p.tolerances.unit_ratio, Range::positive());
+    p.tolerances.alpha_sigmas = t.number("alpha_sigmas", p.tolerances.alpha_sigmas, Range::positive());
+    t.finish();
+  }
+  r.finish();
+}
+
+void parse_render(StrictReader r, RenderParams& p) {
+  p.width = r.integer("width", p.width, Range::closed(200, 8000));
+  p.height = r.integer("height", p.height, Range::closed(200, 8000));
+  p.font_size = r.integer("font_size", p.font_size, Range::closed(6, 200));
+  r.finish();
+}
+
+}  // namespace
+
+Preset parse_preset(const json& j) {
+  Preset p;
+  StrictReader r(j, "");
+  p.name = r.string("name", p.name);
+  p.description = r.string("description", p.description);
+  p.seed = static_cast<std::uint64_t>(r.integer("seed", 1, Range::closed(0, 9.0e15)));
+  parse_geometry(r.object("geometry"), p.geometry);
+  parse_material(r.object("material"), p.material);
+  parse_integration(r.object("integration"), p.integration);
+  parse_preparation(r.object("preparation"), p.preparation);
+  parse_driving(r.object("driving"), p.driving);
+  parse_run(r.object("run"), p.run);
+  parse_sampling(r.object("sampling"), p.sampling);
+  parse_analysis(r.object("analysis"), p.analysis);
+  parse_render(r.object("render"), p.render);
+  r.finish();
+
+  // Combinations that need no engine.
+  const auto& s = p.sampling;
+  if (!(s.t_end > s.t_start))
+    throw ConfigError(config_message("sampling.t_end", std::to_string(s.t_end),
+                                     "must be larger than sampling.t_start (" +
+                                         std::to_string(s.t_start) + ")"));
+  if (s.t_end > p.run.duration * (1.0 + 1e-12))
+    throw ConfigError(config_message("sampling.t_end", std::to_string(s.t_end),
+                                     "averaging window must lie inside the run: must be <= "
+                                     "run.duration (" + std::to_string(p.run.duration) + ")"));
+  const double sample_interval = static_cast<double>(s.every) * p.integration.dt;
+  if (sample_interval > s.t_end - s.t_start)
+    throw ConfigError(config_message("sampling.every", std::to_string(s.every),
+                                     "sampling interval every*dt = " + std::to_string(sample_interval) +
+                                         " exceeds the averaging window t_end - t_start = " +
+                                         std::to_string(s.t_end - s.t_start)));
+  if (p.geometry.type == GeometryType::linear) {
+    const double lmin = std::min(p.geometry.linear.length_y, p.geometry.linear.width_x);
+    if (s.bin > 0.5 * lmin)
+      throw ConfigError(config_message("sampling.bin", std::to_string(s.bin),
+                                       "must be at most half the smallest cell dimension (" +
+                                           std::to_string(0.5 * lmin) + ")"));
+  }
+  if (p.geometry.box_height <= 2.0 * p.geometry.wall_grain_diameter)
+    throw ConfigError(config_message("geometry.box_height", std::to_string(p.geometry.box_height),
+                                     "must exceed twice geometry.wall_grain_diameter"));
+  return p;
+}
+
+void apply_override(json& j, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("override '" + assignment + "' must have the form key.path=value");
+  const auto path = assignment.substr(0, eq);
+  const auto text = assignment.substr(eq + 1);
+  json value;
+  try {
+    value = json::parse(text);
+  } catch (const json::parse_error&) {
+    value = text;  // a bare word such as cylindrical
+  }
+  json* node = &j;
+  std::size_t start = 0;
+  while (true) {
+    const auto dot = path.find('.', start);
+    const auto key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (key.empty())
+      throw ConfigError("override '" + assignment + "' has an empty key in its path");
+    if (!node->is_object())
+      throw ConfigError("override '" + assignment + "': '" + path.substr(0, start - 1) +
+                        "' is not an object");
+    if (dot == std::string::npos) {
+      (*node)[key] = value;
+      return;
+    }
+    node = &(*node)[key];
+    if (node->is_null()) *node = json::object();
+    start = dot + 1;
+  }
+}
+
+std::string presets_dir() {
+  if (const char* env = std::getenv("SFS_PRESETS_DIR"); env && *env) return env;
+  return SFS_PRESETS_DIR;
+}
+
+std::vector<std::string> bundled_presets() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(presets_dir(), ec))
+    if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+json load_preset_json(const std::string& name_or_path, const std::vector<std::string>& overrides) {
+  fs::path path = name_or_path;
+  if (!fs::exists(path)) {
+    const fs::path bundled = fs::path(presets_dir()) / (name_or_path + ".json");
+    if (name_or_path.find('/') == std::string::npos && fs::exists(bundled)) {
+      path = bundled;
+    } else {
+      std::string known;
+      for (const auto& n : bundled_presets()) known += (known.empty() ? "" : ", ") + n;
+      throw ConfigError("preset '" + name_or_path + "' is neither a file nor a bundled preset (" +
+                        known + ")");
+    }
+  }
+  std::ifstream in(path);
+  if (!in) throw ConfigError("preset file '" + path.string() + "' cannot be read");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw ConfigError("preset file '" + path.string() + "' is not valid JSON: " + e.what());
+  }
+  for (const auto& o : overrides) apply_override(j, o);
+  return j;
+}
+
+}  // namespace sfs

@@ -1,0 +1,150 @@
+#pragma once
+// A run preset: the typed form of presets/*.json. Every field has the paper's value
+// as its default (Depken et al. 2007, Method section; DESIGN.md), so a preset file
+// only states its departures. The effective preset (to_json) is complete and is
+// written into every output file.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace sfs {
+
+enum class GeometryType { linear, cylindrical };
+enum class KernelType { heaviside, lucy, gaussian };
+
+[[nodiscard]] std::string to_string(GeometryType g);
+[[nodiscard]] std::string to_string(KernelType k);
+
+/// Grain material and contact law (Silbert et al. 2001 parameters, as in the paper).
+struct MaterialParams {
+  double diameter = 1.0;           ///< mean grain diameter [d]
+  double polydispersity = 0.0;     ///< diameters uniform in [d(1-p), d(1+p)]
+  double density = 6.0 / 3.14159265358979323846;  ///< grain material density [m/d^3]
+  double kn = 2.0e5;               ///< normal stiffness [m g/d]
+  double kt_over_kn = 2.0 / 7.0;   ///< tangential stiffness ratio
+  double gamma_n = 50.0;           ///< normal damping [sqrt(g/d)]
+  double gamma_t = 0.0;            ///< tangential damping [sqrt(g/d)]
+  double friction = 0.5;           ///< microscopic Coulomb coefficient mu_m
+};
+
+struct IntegrationParams {
+  double dt = 1.0e-4;             ///< time step [t0]
+  double skin = 0.3;              ///< Verlet-list skin [d]
+  std::int64_t sort_every = 1000; ///< steps between spatial sorts (0 = never)
+  double overlap_scale = 1.0e-3;  ///< overlap at which the collision time is evaluated [d]
+  double max_overlap = 0.05;      ///< abort when any overlap exceeds this [d]
+};
+
+struct LinearGeometry {
+  double length_y = 20.0;  ///< periodic length along the split (flow direction) [d]
+  double width_x = 80.0;   ///< distance between the side walls [d]
+};
+
+struct CylindricalGeometry {
+  double split_radius = 28.0;    ///< R_s, radius of the bottom disc [d]
+  double outer_radius = 37.0;    ///< radius of the container wall [d]
+  std::string rotating = "disc"; ///< "disc": disc turns, rest at rest; "outer": the converse
+};
+
+struct GeometryParams {
+  GeometryType type = GeometryType::linear;
+  std::int64_t grains = 90000;        ///< number of free grains
+  double box_height = 110.0;          ///< top of the pouring region [d]
+  double wall_grain_diameter = 1.0;   ///< diameter of the glued wall grains [d]
+  LinearGeometry linear;
+  CylindricalGeometry cylindrical;
+};
+
+struct PreparationParams {
+  double settle_ke = 1.0e-6;       ///< settled when kinetic energy per grain < this [m g d]
+  double max_settle_time = 400.0;  ///< give up settling after this [t0]
+  double quench_after = 20.0;      ///< start the damped quench after this [t0] (DESIGN.md notes)
+  double quench_damping = 1.0;     ///< viscous damping rate of the quench [1/t0]
+};
+
+struct DrivingParams {
+  double velocity = 0.05;  ///< linear cell: velocity difference between the plates [d/t0]
+  double omega = 0.015;    ///< cylindrical cell: angular velocity [rad/t0]
+};
+
+struct RunParams {
+  double duration = 9150.0;            ///< driven time after settling [t0]
+  std::int64_t thermo_every = 10000;   ///< steps between diagnostics lines
+  std::int64_t checkpoint_every = 0;   ///< steps between checkpoints (0 = none)
+};
+
+struct SamplingParams {
+  double t_start = 7150.0;        ///< averaging window start (driven time) [t0]
+  double t_end = 9150.0;          ///< averaging window end [t0]
+  std::int64_t every = 1000;      ///< steps between samples
+  double bin = 0.9;               ///< cross-section grid spacing [d]
+  KernelType kernel = KernelType::heaviside;
+  double kernel_width = 0.9;      ///< Lucy/Gaussian width [d] (unused by heaviside)
+};
+
+struct AnalysisTolerances {
+  double zero_ratio = 0.05;     ///< |sigma12/sigma33|, |sigma13/sigma33| below this
+  double unit_ratio = 0.05;     ///< |sigma22/sigma33 - 1| below this
+  double alpha_sigmas = 2.0;    ///< alpha and alpha_W agree within this many combined errors
+};
+
+struct AnalysisParams {
+  double I_cut = 4.0e-5;                 ///< fluidized zone: I > I_cut (paper)
+  double smoothing = 0.9;                ///< Gaussian smoothing of v before gradients [d]
+  std::int64_t min_samples = 10;         ///< cells with fewer grain samples are masked
+  double wall_margin = 2.0;              ///< cells closer than this to a wall are masked [d]
+  double surface_margin = 2.0;           ///< cells closer than this to the surface are masked [d]
+  std::string pressure = "trace";        ///< "trace": P = tr(sigma)/3; "sigma33"
+  std::vector<double> I_cut_scan = {1.0e-5, 2.0e-5, 4.0e-5, 8.0e-5, 1.6e-4};
+  AnalysisTolerances tolerances;
+};
+
+struct RenderParams {
+  std::int64_t width = 1600;   ///< figure width [px]
+  std::int64_t height = 1200;  ///< figure height [px]
+  std::int64_t font_size = 28; ///< base font size [px]
+};
+
+struct Preset {
+  std::string name = "unnamed";
+  std::string description;
+  std::uint64_t seed = 1;
+  GeometryParams geometry;
+  MaterialParams material;
+  IntegrationParams integration;
+  PreparationParams preparation;
+  DrivingParams driving;
+  RunParams run;
+  SamplingParams sampling;
+  AnalysisParams analysis;
+  RenderParams render;
+
+  /// The complete effective preset, every key written.
+  [[nodiscard]] nlohmann::json to_json() const;
+  /// Mass of a grain of diameter d_i with this material's density.
+  [[nodiscard]] double grain_mass(double d_i) const;
+};
+
+/// Parses and validates a preset JSON value: unknown keys, wrong types, out-of-range
+/// values and inconsistent combinations that need no physics engine are rejected with
+/// a ConfigError naming the key path, the value and the rule. Engine-level rules
+/// (time step against the collision time, fill capacity) live in sim::check_preset.
+[[nodiscard]] Preset parse_preset(const nlohmann::json& j);
+
+/// Applies `key.path=value` overrides (from --set) to raw preset JSON. The value is
+/// read as JSON when it parses (numbers, true/false, quoted strings, arrays), else
+/// as a plain string. Missing intermediate objects are created; the result is then
+/// validated by parse_preset like any file, so a misspelt key is still rejected.
+void apply_override(nlohmann::json& j, const std::string& assignment);
+
+/// Reads a preset file (or a bundled preset name) and applies overrides.
+[[nodiscard]] nlohmann::json load_preset_json(const std::string& name_or_path,
+                                              const std::vector<std::string>& overrides);
+
+/// Folder where bundled presets live (source tree presets/, or an install location).
+[[nodiscard]] std::string presets_dir();
+/// Names of the bundled presets, sorted.
+[[nodiscard]] std::vector<std::string> bundled_presets();
+
+}  // namespace sfs

@@ -1,0 +1,99 @@
+#include "core/run_folder.hpp"
+
+#include "core/atomic_file.hpp"
+#include "core/errors.hpp"
+#include "core/provenance.hpp"
+#include "core/sha256.hpp"
+
+#include <algorithm>
+
+namespace sfs {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+RunFolder::RunFolder(fs::path dir) : dir_(std::move(dir)) {}
+
+void RunFolder::create() const {
+  std::error_code ec;
+  fs::create_directories(figures(), ec);
+  if (ec) throw RuntimeError("cannot create run folder '" + dir_.string() + "': " + ec.message());
+}
+
+json RunFolder::read_preset() const {
+  if (!fs::exists(preset()))
+    throw RuntimeError("'" + dir_.string() + "' is not a run folder: it has no preset.json");
+  try {
+    return json::parse(read_text(preset()));
+  } catch (const json::parse_error& e) {
+    throw RuntimeError("run preset '" + preset().string() + "' is not valid JSON: " + e.what());
+  }
+}
+
+namespace {
+
+fs::path stamp_path(const RunFolder& run, const std::string& stage) {
+  return run.dir() / ".stamps" / (stage + ".json");
+}
+
+std::string input_key(const StageInputs& s) {
+  std::string text = version_string() + "\n" + s.stage + "\n" + s.preset_part.dump() + "\n";
+  for (const auto& f : s.files) {
+    text += f.filename().string() + " ";
+    text += fs::exists(f) ? sha256_file(f) : std::string("missing");
+    text += "\n";
+  }
+  return sha256_hex(text);
+}
+
+std::vector<fs::path> output_files(const fs::path& p) {
+  std::vector<fs::path> out;
+  if (fs::is_directory(p)) {
+    for (const auto& e : fs::recursive_directory_iterator(p))
+      if (e.is_regular_file()) out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+  } else {
+    out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace
+
+bool stage_up_to_date(const RunFolder& run, const StageInputs& s) {
+  const auto path = stamp_path(run, s.stage);
+  if (!fs::exists(path)) return false;
+  json stamp;
+  try {
+    stamp = json::parse(read_text(path));
+  } catch (const std::exception&) {
+    return false;
+  }
+  if (stamp.value("inputs", "") != input_key(s)) return false;
+  const auto& outs = stamp.value("outputs", json::object());
+  for (const auto& o : s.outputs) {
+    if (!fs::exists(o)) return false;
+    for (const auto& f : output_files(o)) {
+      const auto rel = fs::relative(f, run.dir()).string();
+      if (!outs.contains(rel) || outs[rel] != sha256_file(f)) return false;
+    }
+  }
+  return true;
+}
+
+void record_stage(const RunFolder& run, const StageInputs& s) {
+  json outs = json::object();
+  for (const auto& o : s.outputs)
+    if (fs::exists(o))
+      for (const auto& f : output_files(o)) outs[fs::relative(f, run.dir()).string()] = sha256_file(f);
+  const json stamp = {{"stage", s.stage}, {"inputs", input_key(s)}, {"outputs", outs},
+                      {"time", utc_now()}};
+  write_text_atomic(stamp_path(run, s.stage), stamp.dump(2) + "\n");
+}
+
+void clear_stage(const RunFolder& run, const std::string& stage) {
+  std::error_code ec;
+  fs::remove(stamp_path(run, stage), ec);
+}
+
+}  // namespace sfs

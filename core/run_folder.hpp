@@ -1,0 +1,57 @@
+#pragma once
+// A run folder (README, "Outputs"):
+//   DIR/preset.json  the effective preset
+//   DIR/fields.h5    coarse-grained fields (simulate, or lammps import)
+//   DIR/analysis.h5  SFS analysis (analyze)
+//   DIR/figures/     PNG figures and .vti/.vtp files (render)
+//   DIR/report.json, DIR/index.html (report)
+//   DIR/run.log      every log line of every stage
+//   DIR/.stamps/     one stamp per stage: the hash of its inputs and of its outputs
+// A stage is up to date when its stamp's input hash matches the current inputs (the
+// relevant preset part, the input files' contents, the tool version) and every
+// recorded output still exists with the recorded hash.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace sfs {
+
+class RunFolder {
+public:
+  explicit RunFolder(std::filesystem::path dir);
+  [[nodiscard]] const std::filesystem::path& dir() const { return dir_; }
+  [[nodiscard]] std::filesystem::path preset() const { return dir_ / "preset.json"; }
+  [[nodiscard]] std::filesystem::path fields() const { return dir_ / "fields.h5"; }
+  [[nodiscard]] std::filesystem::path analysis() const { return dir_ / "analysis.h5"; }
+  [[nodiscard]] std::filesystem::path figures() const { return dir_ / "figures"; }
+  [[nodiscard]] std::filesystem::path report_json() const { return dir_ / "report.json"; }
+  [[nodiscard]] std::filesystem::path index_html() const { return dir_ / "index.html"; }
+  [[nodiscard]] std::filesystem::path log() const { return dir_ / "run.log"; }
+  [[nodiscard]] std::filesystem::path checkpoints() const { return dir_ / "checkpoints"; }
+
+  /// Creates the folder (and figures/) if needed.
+  void create() const;
+  /// Reads DIR/preset.json; throws RuntimeError naming the file when missing or corrupt.
+  [[nodiscard]] nlohmann::json read_preset() const;
+
+private:
+  std::filesystem::path dir_;
+};
+
+/// What a stage reads and writes, for deciding whether it must run again.
+struct StageInputs {
+  std::string stage;                          ///< "simulate", "analyze", ...
+  nlohmann::json preset_part;                 ///< the preset keys the stage depends on
+  std::vector<std::filesystem::path> files;   ///< input files, hashed by content
+  std::vector<std::filesystem::path> outputs; ///< what it writes
+};
+
+/// True when the stage's stamp matches its inputs and outputs are intact.
+[[nodiscard]] bool stage_up_to_date(const RunFolder& run, const StageInputs& s);
+/// Records the stamp after a successful stage (atomic).
+void record_stage(const RunFolder& run, const StageInputs& s);
+/// Removes a stage's stamp (before it runs, so a crash leaves it out of date).
+void clear_stage(const RunFolder& run, const std::string& stage);
+
+}  // namespace sfs

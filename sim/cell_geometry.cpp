@@ -1,0 +1,35 @@
+#include "sim/cell_geometry.hpp"
+
+#include <cmath>
+
+namespace sfs::sim {
+
+double max_grain_diameter(const Preset& p) {
+  return p.material.diameter * (1.0 + p.material.polydispersity);
+}
+
+std::vector<Vec3> pour_sites(const Preset& p) {
+  const double s = 1.05 * max_grain_diameter(p);
+  const double dw = p.geometry.wall_grain_diameter;
+  const double z0 = 0.5 * dw + 0.5 * s;
+  const double z1 = p.geometry.box_height - 0.5 * s;
+  std::vector<Vec3> sites;
+  if (p.geometry.type == GeometryType::linear) {
+    const double half = 0.5 * p.geometry.linear.width_x - 0.5 * dw - 0.5 * s;
+    const auto ny = static_cast<int>(std::floor(p.geometry.linear.length_y / s));
+    const double sy = ny > 0 ? p.geometry.linear.length_y / ny : s;
+    for (double z = z0; z <= z1; z += s)
+      for (int iy = 0; iy < ny; ++iy)
+        for (double x = -half; x <= half + 1e-12; x += s)
+          sites.push_back({x, (iy + 0.5) * sy, z});
+  } else {
+    const double rmax = p.geometry.cylindrical.outer_radius - 0.5 * dw - 0.5 * s;
+    for (double z = z0; z <= z1; z += s)
+      for (double y = -rmax; y <= rmax + 1e-12; y += s)
+        for (double x = -rmax; x <= rmax + 1e-12; x += s)
+          if (x * x + y * y <= rmax * rmax) sites.push_back({x, y, z});
+  }
+  return sites;
+}
+
+}  // namespace sfs::sim

@@ -1,0 +1,21 @@
+#pragma once
+// Where things are in the two split-bottom cells (DESIGN.md "Geometries" and axes):
+// linear: x across the split (split at x = 0, side walls at x = +-W/2), y along the
+// split (periodic, [0, L)), z up; cylindrical: the container axis is the z axis,
+// the split at r = R_s, the outer wall at r = R_out. In both, wall-grain centres of
+// the rough bottom lie at z = 0, so free grains live above z = d_w / 2.
+#include <vector>
+
+#include "core/preset.hpp"
+#include "sim/hertz_mindlin.hpp"
+
+namespace sfs::sim {
+
+/// Largest free-grain diameter for the preset's polydispersity.
+[[nodiscard]] double max_grain_diameter(const Preset& p);
+
+/// Sites of the loose lattice grains are poured from: spacing 1.05 d_max, inside the
+/// walls, from the floor to geometry.box_height. Its size is the fill capacity.
+[[nodiscard]] std::vector<Vec3> pour_sites(const Preset& p);
+
+}  // namespace sfs::sim
