@@ -55,6 +55,7 @@ int run(int argc, char** argv) {
   CLI::App app{"sfsreport: DEM split-bottom shear flows, coarse-grained stresses, the shear-free-sheet "
                "analysis of Depken et al. (2007), figures and reports"};
   app.require_subcommand(1);
+  app.fallthrough();  // global options may follow the subcommand
   bool quiet = false;
   int threads = 0;
   app.add_flag("-q,--quiet", quiet, "print nothing but errors (also when CI=true)");

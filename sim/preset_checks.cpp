@@ -32,14 +32,6 @@ void check_preset(const Preset& p) {
             " t0 for material.kn = " + num(m.kn) + " at integration.overlap_scale = " +
             num(p.integration.overlap_scale) + ")"));
 
-  const auto capacity = static_cast<std::int64_t>(pour_sites(p).size());
-  if (p.geometry.grains > capacity)
-    throw ConfigError(config_message(
-        "geometry.grains", std::to_string(p.geometry.grains),
-        "the pouring region holds at most " + std::to_string(capacity) +
-            " grains (lattice spacing 1.05 d_max up to geometry.box_height = " +
-            num(p.geometry.box_height) + "): raise geometry.box_height or lower geometry.grains"));
-
   // Largest contact distance R_i + R_j (a wall grain may be the larger one) plus the skin.
   const double cutoff =
       std::max(max_grain_diameter(p), p.geometry.wall_grain_diameter) + p.integration.skin;
@@ -47,6 +39,14 @@ void check_preset(const Preset& p) {
     throw ConfigError(config_message("geometry.linear.length_y", num(p.geometry.linear.length_y),
                                      "the periodic length must be at least 3 neighbour cutoffs (" +
                                          num(3.0 * cutoff) + ")"));
+
+  const auto capacity = static_cast<std::int64_t>(pour_sites(p).size());
+  if (p.geometry.grains > capacity)
+    throw ConfigError(config_message(
+        "geometry.grains", std::to_string(p.geometry.grains),
+        "the pouring region holds at most " + std::to_string(capacity) +
+            " grains (lattice spacing 1.05 d_max up to geometry.box_height = " +
+            num(p.geometry.box_height) + "): raise geometry.box_height or lower geometry.grains"));
 }
 
 Preset validated_preset(const nlohmann::json& j) {

@@ -1,0 +1,210 @@
+// Every preset validation rule with a good and a bad case; overrides; CLI exit codes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+
+#include "core/errors.hpp"
+#include "core/preset.hpp"
+#include "sim/preset_checks.hpp"
+#include "test_util.hpp"
+
+using nlohmann::json;
+using sfs::ConfigError;
+
+namespace {
+
+json ci_json() { return sfs::load_preset_json(std::string(SFS_SOURCE_DIR) + "/presets/ci.json", {}); }
+
+/// Applies one override to the ci preset and validates it; returns the error text ("" if valid).
+std::string verdict(const std::string& assignment) {
+  auto j = ci_json();
+  try {
+    sfs::apply_override(j, assignment);
+    (void)sfs::sim::validated_preset(j);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Preset, BundledPresetsAreValid) {
+  const auto names = sfs::bundled_presets();
+  for (const auto* required : {"quick", "ci", "linear-paper", "cylindrical-paper"})
+    EXPECT_NE(std::find(names.begin(), names.end(), required), names.end()) << required;
+  for (const auto& n : names) EXPECT_NO_THROW((void)sfs::sim::validated_preset(sfs::load_preset_json(n, {}))) << n;
+}
+
+TEST(Preset, DefaultsAreThePapers) {
+  const sfs::Preset p = sfs::parse_preset(json::object());
+  EXPECT_DOUBLE_EQ(p.material.kn, 2.0e5);
+  EXPECT_DOUBLE_EQ(p.material.kt_over_kn, 2.0 / 7.0);
+  EXPECT_DOUBLE_EQ(p.material.gamma_n, 50.0);
+  EXPECT_DOUBLE_EQ(p.material.gamma_t, 0.0);
+  EXPECT_DOUBLE_EQ(p.material.friction, 0.5);
+  EXPECT_DOUBLE_EQ(p.integration.dt, 1.0e-4);
+  EXPECT_DOUBLE_EQ(p.sampling.bin, 0.9);
+  EXPECT_DOUBLE_EQ(p.analysis.I_cut, 4.0e-5);
+  EXPECT_NEAR(p.grain_mass(1.0), 1.0, 1e-15);
+}
+
+TEST(Preset, RoundTripThroughEffectiveJson) {
+  const auto p = sfs::sim::validated_preset(ci_json());
+  const auto j = p.to_json();
+  const auto q = sfs::parse_preset(j);
+  EXPECT_EQ(q.to_json(), j);
+}
+
+struct RuleCase {
+  const char* good;
+  const char* bad;
+  const char* key_in_message;
+  const char* rule_in_message;
+};
+
+class PresetRule : public ::testing::TestWithParam<RuleCase> {};
+
+TEST_P(PresetRule, GoodPassesBadIsRejectedWithKeyValueAndRule) {
+  const auto& c = GetParam();
+  EXPECT_EQ(verdict(c.good), "") << c.good;
+  const auto msg = verdict(c.bad);
+  ASSERT_NE(msg, "") << c.bad << " was accepted";
+  EXPECT_NE(msg.find(c.key_in_message), std::string::npos) << msg;
+  EXPECT_NE(msg.find(c.rule_in_message), std::string::npos) << msg;
+  const std::string value = std::string(c.bad).substr(std::string(c.bad).find('=') + 1);
+  if (std::string(c.rule_in_message) != "unknown key") {
+    EXPECT_NE(msg.find(value.substr(0, 3)), std::string::npos) << "value not named: " << msg;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Rules, PresetRule,
+    ::testing::Values(
+        // unknown keys, at every level
+        RuleCase{"name=x", "nmae=x", "nmae", "unknown key"},
+        RuleCase{"material.kn=3e4", "material.kN=3e4", "material.kN", "unknown key"},
+        RuleCase{"geometry.linear.width_x=14", "geometry.linear.width=14", "geometry.linear.width", "unknown key"},
+        // wrong types
+        RuleCase{"material.kn=3e4", "material.kn=\"stiff\"", "material.kn", "must be a number"},
+        RuleCase{"geometry.grains=400", "geometry.grains=400.5", "geometry.grains", "must be an integer"},
+        RuleCase{"seed=3", "seed=true", "seed", "must be an integer"},
+        RuleCase{"name=x", "name=3", "name", "must be a string"},
+        RuleCase{"material={\"kn\":3e4}", "material=[1]", "material", "must be a JSON object"},
+        RuleCase{"analysis.I_cut_scan=[1e-5,2e-5]", "analysis.I_cut_scan=[1e-5,-2]", "analysis.I_cut_scan", "non-empty array"},
+        // choices
+        RuleCase{"geometry.type=linear", "geometry.type=conical", "geometry.type", "must be one of"},
+        RuleCase{"sampling.kernel=lucy", "sampling.kernel=tophat", "sampling.kernel", "must be one of"},
+        RuleCase{"analysis.pressure=sigma33", "analysis.pressure=mean", "analysis.pressure", "must be one of"},
+        RuleCase{"geometry.cylindrical.rotating=outer", "geometry.cylindrical.rotating=lid", "geometry.cylindrical.rotating", "must be one of"},
+        // ranges
+        RuleCase{"material.kn=1e4", "material.kn=-1", "material.kn", "must be > 0"},
+        RuleCase{"material.gamma_n=0", "material.gamma_n=-0.1", "material.gamma_n", "must be >= 0"},
+        RuleCase{"material.gamma_t=10", "material.gamma_t=-1", "material.gamma_t", "must be >= 0"},
+        RuleCase{"material.friction=0", "material.friction=-0.5", "material.friction", "must be >= 0"},
+        RuleCase{"material.polydispersity=0.1", "material.polydispersity=0.7", "material.polydispersity", "must be in"},
+        RuleCase{"material.kt_over_kn=0.5", "material.kt_over_kn=1.5", "material.kt_over_kn", "must be in"},
+        RuleCase{"material.diameter=1", "material.diameter=2", "material.diameter", "must be in"},
+        RuleCase{"integration.skin=0.5", "integration.skin=0", "integration.skin", "must be in"},
+        RuleCase{"integration.max_overlap=0.1", "integration.max_overlap=0.9", "integration.max_overlap", "must be in"},
+        RuleCase{"geometry.grains=10", "geometry.grains=0", "geometry.grains", "must be in"},
+        RuleCase{"sampling.every=100", "sampling.every=0", "sampling.every", "must be >= 1"},
+        RuleCase{"sampling.bin=1.0", "sampling.bin=0", "sampling.bin", "must be in"},
+        RuleCase{"analysis.I_cut=1e-4", "analysis.I_cut=0", "analysis.I_cut", "must be > 0"},
+        RuleCase{"render.width=800", "render.width=10", "render.width", "must be in"},
+        RuleCase{"run.duration=6", "run.duration=-4", "run.duration", "must be > 0"},
+        // inconsistent combinations
+        RuleCase{"integration.dt=1e-3", "integration.dt=0.01", "integration.dt", "t_c/20"},
+        RuleCase{"geometry.grains=800", "geometry.grains=5000", "geometry.grains", "holds at most"},
+        RuleCase{"sampling.t_end=4", "sampling.t_end=6", "sampling.t_end", "inside the run"},
+        RuleCase{"sampling.t_start=3", "sampling.t_start=5", "sampling.t_end", "larger than sampling.t_start"},
+        RuleCase{"sampling.every=2000", "sampling.every=20000", "sampling.every", "exceeds the averaging window"},
+        RuleCase{"sampling.bin=2", "sampling.bin=4", "sampling.bin", "half the smallest cell"},
+        RuleCase{"geometry.linear.length_y=6", "geometry.linear.length_y=2", "geometry.linear.length_y", "3 neighbour cutoffs"},
+        RuleCase{"geometry.cylindrical.outer_radius=30", "geometry.cylindrical.outer_radius=20", "geometry.cylindrical.outer_radius", "larger than"},
+        RuleCase{"geometry.box_height=20", "geometry.box_height=1.5", "geometry.box_height", "twice"}),
+    [](const ::testing::TestParamInfo<RuleCase>& param_info) {
+      std::string n = std::to_string(param_info.index) + "_" + param_info.param.bad;
+      for (auto& ch : n)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      return n.substr(0, 60);
+    });
+
+TEST(Preset, OverrideCreatesNestedObjectsAndParsesJsonValues) {
+  json j = json::object();
+  sfs::apply_override(j, "geometry.linear.width_x=14");
+  sfs::apply_override(j, "geometry.type=cylindrical");
+  sfs::apply_override(j, "analysis.I_cut_scan=[1e-5, 3e-5]");
+  EXPECT_EQ(j["geometry"]["linear"]["width_x"], 14);
+  EXPECT_EQ(j["geometry"]["type"], "cylindrical");
+  EXPECT_EQ(j["analysis"]["I_cut_scan"].size(), 2u);
+  EXPECT_THROW(sfs::apply_override(j, "novalue"), ConfigError);
+  EXPECT_THROW(sfs::apply_override(j, "a..b=1"), ConfigError);
+  EXPECT_THROW(sfs::apply_override(j, "geometry.type.x=1"), ConfigError);
+}
+
+TEST(Preset, OverrideWinsOverFile) {
+  const auto p = sfs::parse_preset(sfs::load_preset_json("ci", {"material.kn=3e4", "seed=99"}));
+  EXPECT_DOUBLE_EQ(p.material.kn, 3e4);
+  EXPECT_EQ(p.seed, 99u);
+}
+
+TEST(Preset, MissingAndMalformedFilesAreNamed) {
+  sfs::test::TempDir dir;
+  try {
+    (void)sfs::load_preset_json("no-such-preset", {});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("no-such-preset"), std::string::npos);
+  }
+  const auto bad = dir / "bad.json";
+  std::ofstream(bad) << "{ \"name\": ";
+  try {
+    (void)sfs::load_preset_json(bad.string(), {});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("not valid JSON"), std::string::npos);
+  }
+}
+
+// --- command line exit codes -------------------------------------------------
+
+TEST(Cli, VersionNamesTheRevision) {
+  const auto r = sfs::test::run_sfsreport("--version");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("git "), std::string::npos) << r.output;
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(sfs::test::run_sfsreport("").exit_code, 2);
+  EXPECT_EQ(sfs::test::run_sfsreport("build --no-such-flag").exit_code, 2);
+  EXPECT_EQ(sfs::test::run_sfsreport("--threads 0 presets list").exit_code, 2);
+}
+
+TEST(Cli, ConfigErrorsExitTwoAndNameTheKey) {
+  const auto r = sfs::test::run_sfsreport("presets show ci --set material.kn=-3");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("material.kn"), std::string::npos) << r.output;
+  EXPECT_EQ(sfs::test::run_sfsreport("presets validate nothing-here").exit_code, 2);
+}
+
+TEST(Cli, PresetsListShowValidate) {
+  auto r = sfs::test::run_sfsreport("presets list");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("quick"), std::string::npos);
+  r = sfs::test::run_sfsreport("presets show ci --set seed=5");
+  EXPECT_EQ(r.exit_code, 0);
+  const auto j = json::parse(r.output);
+  EXPECT_EQ(j["seed"], 5);
+  EXPECT_TRUE(j["material"].contains("kt_over_kn"));  // every key written
+  EXPECT_EQ(sfs::test::run_sfsreport("presets validate ci quick").exit_code, 0);
+}
+
+TEST(Cli, RunStagesOnAFolderWithoutPresetFailAtRuntime) {
+  sfs::test::TempDir dir;
+  const auto r = sfs::test::run_sfsreport("analyze " + dir.path().string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("preset.json"), std::string::npos) << r.output;
+}

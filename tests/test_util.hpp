@@ -1,0 +1,51 @@
+#pragma once
+// Helpers shared by the tests: temporary folders and running the sfsreport binary.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <sys/wait.h>
+
+namespace sfs::test {
+
+/// A fresh folder under the system temp dir, removed when the object dies.
+class TempDir {
+public:
+  TempDir() {
+    std::random_device rd;
+    path_ = std::filesystem::temp_directory_path() /
+            ("sfs_test_" + std::to_string(rd()) + std::to_string(rd()));
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+  [[nodiscard]] std::filesystem::path operator/(const std::string& s) const { return path_ / s; }
+
+private:
+  std::filesystem::path path_;
+};
+
+struct CommandResult {
+  int exit_code;
+  std::string output;  ///< stdout and stderr together
+};
+
+/// Runs `sfsreport ARGS` (the binary of this build) and captures its output.
+inline CommandResult run_sfsreport(const std::string& args) {
+  const std::string cmd = std::string("SFS_PRESETS_DIR=") + SFS_SOURCE_DIR + "/presets " +
+                          SFS_BINARY + " " + args + " 2>&1";
+  CommandResult r{-1, {}};
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
+  const int status = ::pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+}  // namespace sfs::test
