@@ -1,6 +1,15 @@
 # sfs::sim — the DEM engine. Never includes VTK (DESIGN.md, data flow).
 add_library(sfs_sim
+  cell_builder.cpp
   cell_geometry.cpp
-  preset_checks.cpp)
+  lammps_io.cpp
+  neighbor_list.cpp
+  particles.cpp
+  preset_checks.cpp
+  simulation.cpp
+  system.cpp
+  walls.cpp)
 add_library(sfs::sim ALIAS sfs_sim)
 target_link_libraries(sfs_sim PUBLIC sfs::core OpenMP::OpenMP_CXX PRIVATE sfs::warnings)
+# Bits must match across thread counts and restarts: no contraction into FMA.
+target_compile_options(sfs_sim PUBLIC -ffp-contract=off)

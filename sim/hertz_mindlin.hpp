@@ -48,6 +48,7 @@ struct ContactOutput {
   Vec3 tor;
   double fn_mag;   ///< |F_n|, for diagnostics and the Coulomb test
   double overlap;  ///< delta
+  bool sliding;    ///< the Coulomb cap was active
 };
 
 class HertzMindlin {
@@ -111,6 +112,7 @@ public:
       s2 -= rsht * c.del.z;
     }
 
+    bool sliding = false;
     double fs1 = -polyhertz * (kt_ * s0 + c.meff * gt_ * vtr1);
     double fs2 = -polyhertz * (kt_ * s1 + c.meff * gt_ * vtr2);
     double fs3 = -polyhertz * (kt_ * s2 + c.meff * gt_ * vtr3);
@@ -118,6 +120,7 @@ public:
     const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2 + fs3 * fs3);
     const double fn = p_.mu * std::fabs(ccel * r);
     if (fs > fn) {
+      sliding = true;
       if (shrmag != 0.0) {
         // Rescale the spring so that it alone (plus damping) gives the capped force.
         const double ratio = fn / fs;
@@ -144,6 +147,7 @@ public:
                rinv * (c.del.x * fs2 - c.del.y * fs1)};
     out.fn_mag = std::fabs(ccel * r);
     out.overlap = radsum - r;
+    out.sliding = sliding;
     return out;
   }
 

@@ -1,0 +1,27 @@
+#pragma once
+// Builds the split-bottom cells of a preset (DESIGN.md "Geometries"): rough walls of
+// glued grains, the pouring lattice filled from the bottom, and the wall motions.
+//
+// Linear cell, wall parts: 1 bottom x<0, 2 bottom x>0, 3 side wall x = -W/2,
+// 4 side wall x = +W/2; driving moves 1 and 3 at -V/2, 2 and 4 at +V/2 along y.
+// Cylindrical cell: 1 bottom disc r < R_s, 2 bottom r > R_s, 3 outer wall; driving
+// turns 1 at Omega ("disc") or 2 and 3 at Omega ("outer") about the z axis.
+// Rough walls are triangular lattices of wall grains of diameter d_w (touching
+// neighbours, so no grain can pass), each grain jittered by +-0.1 d_w normal to the
+// wall so the surface is not crystalline.
+#include "core/preset.hpp"
+#include "sim/system.hpp"
+
+namespace sfs::sim {
+
+/// The engine configuration of a preset (law, time step, skin, domain bounds).
+[[nodiscard]] SystemConfig system_config(const Preset& p);
+
+/// Walls plus geometry.grains free grains on the pouring lattice (seeded by
+/// preset.seed), all walls at rest.
+[[nodiscard]] System build_cell(const Preset& p);
+
+/// Sets the wall motions of the driven state (walls at rest before this).
+void set_driving(System& s, const Preset& p);
+
+}  // namespace sfs::sim

@@ -1,0 +1,86 @@
+#include "sim/lammps_io.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <numbers>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/errors.hpp"
+
+namespace sfs::sim {
+
+namespace {
+std::string g17(double v) {
+  std::ostringstream s;
+  s << std::setprecision(17) << v;
+  return s.str();
+}
+}  // namespace
+
+std::string lammps_pair_style(const HertzMindlinParams& law) {
+  const double f = 1.0 / std::sqrt(law.d_ref / 4.0);
+  const bool damp_t = law.gamma_t > 0.0;
+  return "pair_style gran/hertz/history " + g17(f * law.kn) + " " + g17(f * law.kt) + " " +
+         g17(f * law.gamma_n) + " " + g17(f * law.gamma_t) + " " + g17(law.mu) + " " +
+         (damp_t ? "1" : "0");
+}
+
+std::string lammps_fix_move(const WallMotion& m) {
+  switch (m.kind) {
+    case WallMotion::Kind::fixed: return "linear 0 0 0";
+    case WallMotion::Kind::translate: return "linear " + g17(m.vx) + " " + g17(m.vy) + " " + g17(m.vz);
+    case WallMotion::Kind::rotate: {
+      if (m.omega == 0.0) return "linear 0 0 0";
+      const double period = 2.0 * std::numbers::pi / std::fabs(m.omega);
+      return "rotate " + g17(m.cx) + " " + g17(m.cy) + " 0 0 0 " + (m.omega > 0 ? "1" : "-1") + " " +
+             g17(period);
+    }
+  }
+  return "linear 0 0 0";
+}
+
+int lammps_atom_types(const System& s) {
+  int maxpart = 0;
+  for (auto k : s.particles().part) maxpart = std::max(maxpart, static_cast<int>(k));
+  return std::max(1 + maxpart, static_cast<int>(s.walls().size()));
+}
+
+void write_lammps_data(const System& s, const std::filesystem::path& path) {
+  const auto& p = s.particles();
+  const auto& d = s.domain();
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double c[3] = {p.x[i], p.y[i], p.z[i]};
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], c[a]), hi[a] = std::max(hi[a], c[a]);
+  }
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(lo[a] - 2.0, d.lo[a]);
+    hi[a] = std::min(hi[a] + 2.0, d.hi[a]);
+  }
+  if (d.periodic_y) lo[1] = 0.0, hi[1] = d.ly;
+  std::ostringstream o;
+  o << std::setprecision(17);
+  o << "LAMMPS data file written by sfsreport (atom_style sphere)\n\n"
+    << p.size() << " atoms\n"
+    << lammps_atom_types(s) << " atom types\n\n"
+    << lo[0] << " " << hi[0] << " xlo xhi\n"
+    << lo[1] << " " << hi[1] << " ylo yhi\n"
+    << lo[2] << " " << hi[2] << " zlo zhi\n\nAtoms # sphere\n\n";
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double dia = 2.0 * p.radius[i];
+    // density such that LAMMPS's mass 4/3 pi r^3 rho equals ours
+    const double rho = p.mass[i] / (4.0 * std::numbers::pi / 3.0 * p.radius[i] * p.radius[i] * p.radius[i]);
+    const double y = d.periodic_y ? d.remap_y(p.y[i]) : p.y[i];
+    o << p.id[i] + 1 << " " << 1 + static_cast<int>(p.part[i]) << " " << dia << " " << rho << " "
+      << p.x[i] << " " << y << " " << p.z[i] << "\n";
+  }
+  o << "\nVelocities\n\n";
+  for (std::size_t i = 0; i < p.size(); ++i)
+    o << p.id[i] + 1 << " " << p.vx[i] << " " << p.vy[i] << " " << p.vz[i] << " " << p.wx[i] << " "
+      << p.wy[i] << " " << p.wz[i] << "\n";
+  write_text_atomic(path, o.str());
+}
+
+}  // namespace sfs::sim

@@ -1,0 +1,31 @@
+#pragma once
+// The bridge to LAMMPS (DESIGN.md "Contact model" mapping): the pair_style line of our
+// contact law, and a data file of a System's state, so that LAMMPS runs the same
+// physics from the same state (cross-checks in tests/, scale-out in `lammps export`).
+//
+// Atom types: 1 = free grains, 1 + k = wall part k. Wall grains carry `fix freeze`
+// (infinite mass in the contact law) and `fix move`.
+#include <filesystem>
+#include <string>
+
+#include "core/preset.hpp"
+#include "sim/system.hpp"
+
+namespace sfs::sim {
+
+/// `pair_style gran/hertz/history ...` for our law. LAMMPS's Hertz factor is
+/// sqrt(delta R_eff), ours sqrt(delta R_eff / (d/4)): k_n, k_t, gamma_n, gamma_t scale by
+/// 1/sqrt(d/4) (= 2 for d = 1). gamma_t = 0 is passed with dampflag 0.
+[[nodiscard]] std::string lammps_pair_style(const HertzMindlinParams& law);
+
+/// The `fix move` arguments (after "move") of a wall motion, e.g. "linear 0 -0.25 0".
+[[nodiscard]] std::string lammps_fix_move(const WallMotion& m);
+
+/// Writes a LAMMPS data file (atom_style sphere) with positions, velocities and angular
+/// velocities of every grain; box bounds from the domain (periodic y when it is).
+void write_lammps_data(const System& s, const std::filesystem::path& path);
+
+/// Number of atom types write_lammps_data uses (1 + wall parts).
+[[nodiscard]] int lammps_atom_types(const System& s);
+
+}  // namespace sfs::sim

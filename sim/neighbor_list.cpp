@@ -1,0 +1,227 @@
+#include "sim/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <omp.h>
+
+namespace sfs::sim {
+
+namespace {
+
+struct CellGrid {
+  double lo[3], inv[3];
+  int n[3];
+  bool periodic_y;
+  std::vector<std::uint32_t> start, items;
+
+  [[nodiscard]] int coord(int axis, double v) const {
+    int c = static_cast<int>((v - lo[axis]) * inv[axis]);
+    return std::clamp(c, 0, n[axis] - 1);
+  }
+  [[nodiscard]] std::size_t index(int cx, int cy, int cz) const {
+    return (static_cast<std::size_t>(cz) * n[1] + cy) * n[0] + cx;
+  }
+};
+
+CellGrid bin_particles(const Particles& p, const Domain& d, double cutoff) {
+  CellGrid g{};
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double c[3] = {p.x[i], p.y[i], p.z[i]};
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], c[a]), hi[a] = std::max(hi[a], c[a]);
+  }
+  g.periodic_y = d.periodic_y;
+  if (d.periodic_y) lo[1] = 0.0, hi[1] = d.ly;
+  for (int a = 0; a < 3; ++a) {
+    const double len = std::max(hi[a] - lo[a], 1e-9);
+    g.n[a] = std::max(1, static_cast<int>(std::floor(len / cutoff)));
+    g.lo[a] = lo[a];
+    g.inv[a] = g.n[a] / (a == 1 && d.periodic_y ? d.ly : len * (1.0 + 1e-12));
+  }
+  const std::size_t ncell = static_cast<std::size_t>(g.n[0]) * g.n[1] * g.n[2];
+  std::vector<std::uint32_t> cell_of(n);
+  g.start.assign(ncell + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = g.index(g.coord(0, p.x[i]), g.coord(1, p.y[i]), g.coord(2, p.z[i]));
+    cell_of[i] = static_cast<std::uint32_t>(c);
+    ++g.start[c + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) g.start[c + 1] += g.start[c];
+  g.items.resize(n);
+  std::vector<std::uint32_t> fill(g.start.begin(), g.start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) g.items[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  return g;
+}
+
+}  // namespace
+
+void NeighborList::carry_history(const Particles& p, std::vector<double>& new_history) const {
+  // Old touching pairs keyed by (lower id, higher id), xi oriented for the lower id.
+  struct Entry {
+    std::int64_t a, b;
+    double xi[3];
+  };
+  std::vector<Entry> old;
+  for (std::size_t k = 0; k < owner_id_.size(); ++k) {
+    const double* h = &history[3 * k];
+    if (h[0] == 0.0 && h[1] == 0.0 && h[2] == 0.0) continue;
+    const bool owner_low = owner_id_[k] < partner_id_[k];
+    const double s = owner_low ? 1.0 : -1.0;
+    old.push_back({std::min(owner_id_[k], partner_id_[k]), std::max(owner_id_[k], partner_id_[k]),
+                   {s * h[0], s * h[1], s * h[2]}});
+  }
+  std::sort(old.begin(), old.end(),
+            [](const Entry& u, const Entry& v) { return u.a != v.a ? u.a < v.a : u.b < v.b; });
+  new_history.assign(3 * partner.size(), 0.0);
+  if (old.empty()) return;
+  const auto n = static_cast<std::int64_t>(offset.size()) - 1;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    for (auto k = offset[i]; k < offset[i + 1]; ++k) {
+      const auto I = p.id[i], J = p.id[partner[k]];
+      const Entry key{std::min(I, J), std::max(I, J), {0, 0, 0}};
+      auto it = std::lower_bound(old.begin(), old.end(), key, [](const Entry& u, const Entry& v) {
+        return u.a != v.a ? u.a < v.a : u.b < v.b;
+      });
+      if (it == old.end() || it->a != key.a || it->b != key.b) continue;
+      const double s = I < J ? 1.0 : -1.0;
+      for (int c = 0; c < 3; ++c) new_history[3 * k + c] = s * it->xi[c];
+    }
+  }
+}
+
+void NeighborList::build(const Particles& p, const Domain& d, double skin) {
+  skin_ = skin;
+  const std::size_t n = p.size();
+  double rmax = 0.0;
+  for (std::size_t i = 0; i < n; ++i) rmax = std::max(rmax, p.radius[i]);
+  const double cutoff = 2.0 * rmax + skin;
+  const CellGrid g = bin_particles(p, d, cutoff);
+
+  // Each thread lists the partners of a contiguous block of owners; blocks are then
+  // concatenated in owner order, so the list is identical for any thread count.
+  const int nthreads = omp_get_max_threads();
+  std::vector<std::vector<std::uint32_t>> part_partner(nthreads);
+  std::vector<std::uint32_t> count(n, 0);
+#pragma omp parallel num_threads(nthreads)
+  {
+    const int t = omp_get_thread_num();
+    const int nt = omp_get_num_threads();
+    const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+    auto& out = part_partner[t];
+    out.reserve((end - begin) * 12);
+    std::vector<std::uint32_t> mine;
+    for (std::size_t i = begin; i < end; ++i) {
+      mine.clear();
+      const int cx = g.coord(0, p.x[i]), cy = g.coord(1, p.y[i]), cz = g.coord(2, p.z[i]);
+      for (int oz = -1; oz <= 1; ++oz) {
+        const int z = cz + oz;
+        if (z < 0 || z >= g.n[2]) continue;
+        for (int oy = -1; oy <= 1; ++oy) {
+          int y = cy + oy;
+          if (g.periodic_y) {
+            // With fewer than 3 cells along y the wrapped offsets repeat a cell: skip repeats.
+            if (g.n[1] < 3 && ((g.n[1] == 1 && oy != 0) || (g.n[1] == 2 && oy == 1))) continue;
+            y = (y + g.n[1]) % g.n[1];
+          } else if (y < 0 || y >= g.n[1]) {
+            continue;
+          }
+          for (int ox = -1; ox <= 1; ++ox) {
+            const int x = cx + ox;
+            if (x < 0 || x >= g.n[0]) continue;
+            const auto c = g.index(x, y, z);
+            for (auto s = g.start[c]; s < g.start[c + 1]; ++s) {
+              const auto j = g.items[s];
+              if (j <= i) continue;
+              if (p.part[i] != 0 && p.part[j] != 0) continue;  // glued grains never interact
+              const double dx = p.x[i] - p.x[j];
+              const double dy = d.wrap_dy(p.y[i] - p.y[j]);
+              const double dz = p.z[i] - p.z[j];
+              const double rc = p.radius[i] + p.radius[j] + skin;
+              if (dx * dx + dy * dy + dz * dz < rc * rc) mine.push_back(j);
+            }
+          }
+        }
+      }
+      std::sort(mine.begin(), mine.end());
+      count[i] = static_cast<std::uint32_t>(mine.size());
+      out.insert(out.end(), mine.begin(), mine.end());
+    }
+  }
+  std::vector<std::uint32_t> new_offset(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) new_offset[i + 1] = new_offset[i] + count[i];
+  std::vector<std::uint32_t> new_partner;
+  new_partner.reserve(new_offset[n]);
+  for (auto& v : part_partner) new_partner.insert(new_partner.end(), v.begin(), v.end());
+
+  // Carry history from the old list (keyed by id), then adopt the new list.
+  offset.swap(new_offset);
+  partner.swap(new_partner);
+  std::vector<double> new_history;
+  carry_history(p, new_history);
+  history.swap(new_history);
+
+  // Reverse CSR, pairs in increasing index for each partner (fixed summation order).
+  rev_offset.assign(n + 1, 0);
+  for (auto j : partner) ++rev_offset[j + 1];
+  for (std::size_t j = 0; j < n; ++j) rev_offset[j + 1] += rev_offset[j];
+  rev_pair.resize(partner.size());
+  std::vector<std::uint32_t> fill(rev_offset.begin(), rev_offset.end() - 1);
+  for (std::uint32_t k = 0; k < partner.size(); ++k) rev_pair[fill[partner[k]]++] = k;
+
+  owner_id_.resize(partner.size());
+  partner_id_.resize(partner.size());
+  for (std::size_t i = 0; i < n; ++i)
+    for (auto k = offset[i]; k < offset[i + 1]; ++k) {
+      owner_id_[k] = p.id[i];
+      partner_id_[k] = p.id[partner[k]];
+    }
+  xb = p.x;
+  yb = p.y;
+  zb = p.z;
+  valid_ = true;
+  ++builds_;
+}
+
+bool NeighborList::needs_rebuild(const Particles& p, const Domain& d) const {
+  if (!valid_ || xb.size() != p.size()) return true;
+  const double limit = 0.25 * skin_ * skin_;
+  const auto n = static_cast<std::int64_t>(p.size());
+  int flag = 0;
+#pragma omp parallel for schedule(static) reduction(| : flag)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const double dx = p.x[i] - xb[i];
+    const double dy = d.wrap_dy(p.y[i] - yb[i]);
+    const double dz = p.z[i] - zb[i];
+    if (dx * dx + dy * dy + dz * dz > limit) flag = 1;
+  }
+  return flag != 0;
+}
+
+NeighborList::State NeighborList::state() const {
+  return {offset, partner, rev_offset, rev_pair, history, xb, yb, zb, skin_, builds_};
+}
+
+void NeighborList::restore(State s, const Particles& p) {
+  offset = std::move(s.offset);
+  partner = std::move(s.partner);
+  rev_offset = std::move(s.rev_offset);
+  rev_pair = std::move(s.rev_pair);
+  history = std::move(s.history);
+  xb = std::move(s.xb);
+  yb = std::move(s.yb);
+  zb = std::move(s.zb);
+  skin_ = s.skin;
+  builds_ = s.builds;
+  owner_id_.resize(partner.size());
+  partner_id_.resize(partner.size());
+  for (std::size_t i = 0; i + 1 < offset.size(); ++i)
+    for (auto k = offset[i]; k < offset[i + 1]; ++k) {
+      owner_id_[k] = p.id[i];
+      partner_id_[k] = p.id[partner[k]];
+    }
+  valid_ = true;
+}
+
+}  // namespace sfs::sim

@@ -1,0 +1,195 @@
+#include "sim/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "core/errors.hpp"
+#include "core/log.hpp"
+#include "sim/cell_builder.hpp"
+
+namespace sfs::sim {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+json SimulationSummary::to_json() const {
+  return {{"grains", grains},
+          {"wall_grains", wall_grains},
+          {"settle_steps", settle_steps},
+          {"settle_time", settle_time},
+          {"drive_steps", drive_steps},
+          {"drive_time", drive_time},
+          {"wall_seconds", wall_seconds},
+          {"grain_steps_per_second", grain_steps_per_second},
+          {"resumed", resumed},
+          {"thermo", thermo}};
+}
+
+namespace {
+
+json thermo_row(const System& s, const char* phase) {
+  const auto d = s.diagnostics();
+  json walls = json::object();
+  for (std::size_t k = 1; k < d.wall_force.size(); ++k)
+    walls[s.walls().empty() || k >= s.walls().size() ? std::to_string(k) : s.walls()[k].name] = {
+        d.wall_force[k].x, d.wall_force[k].y, d.wall_force[k].z};
+  return {{"phase", phase},
+          {"step", d.step},
+          {"time", d.time},
+          {"kinetic_energy_per_grain", d.kinetic_energy_per_grain},
+          {"max_overlap", d.max_overlap},
+          {"contacts", d.contacts},
+          {"coordination", d.coordination},
+          {"sliding", d.sliding},
+          {"wall_force", walls}};
+}
+
+std::string thermo_text(const json& r) {
+  std::ostringstream s;
+  s.precision(4);
+  s << r["phase"].get<std::string>() << " step " << r["step"] << "  t " << r["time"].get<double>()
+    << "  KE/grain " << r["kinetic_energy_per_grain"].get<double>() << "  max overlap "
+    << r["max_overlap"].get<double>() << "  contacts " << r["contacts"] << "  Z "
+    << r["coordination"].get<double>();
+  return s.str();
+}
+
+std::string rate_text(double grain_steps_per_s, double t) {
+  std::ostringstream s;
+  s.precision(3);
+  s << "t = " << t << " t0, " << grain_steps_per_s / 1e6 << " M grain-steps/s";
+  return s.str();
+}
+
+}  // namespace
+
+void settle(System& s, const Preset& p, SimulationSummary& summary) {
+  const double dt = p.integration.dt;
+  const auto max_steps = static_cast<std::int64_t>(std::ceil(p.preparation.max_settle_time / dt));
+  const auto quench_step = static_cast<std::int64_t>(std::llround(p.preparation.quench_after / dt));
+  const std::int64_t check_every = std::max<std::int64_t>(1, static_cast<std::int64_t>(0.1 / dt));
+  s.setup();
+  log::Progress progress("settle  ", max_steps);
+  const auto t0 = std::chrono::steady_clock::now();
+  const double nfree = static_cast<double>(s.free_grains());
+  double ke = s.kinetic_energy_per_grain();
+  while (true) {
+    if (s.steps() == quench_step) s.set_damping(p.preparation.quench_damping);
+    s.step();
+    if (s.steps() % p.run.thermo_every == 0) {
+      auto row = thermo_row(s, "settle");
+      log::info(thermo_text(row));
+      summary.thermo.push_back(std::move(row));
+    }
+    if (s.steps() % check_every == 0) {
+      ke = s.kinetic_energy_per_grain();
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      progress.update(s.steps(), rate_text(nfree * static_cast<double>(s.steps()) / el, s.time()) +
+                                     ", KE/grain " + std::to_string(ke));
+      if (ke < p.preparation.settle_ke && s.steps() >= quench_step) break;
+    }
+    if (s.steps() >= max_steps) {
+      progress.finish();
+      std::ostringstream m;
+      m << "the packing did not settle: kinetic energy per grain " << ke
+        << " is still above preparation.settle_ke = " << p.preparation.settle_ke << " after "
+        << p.preparation.max_settle_time
+        << " t0 (preparation.max_settle_time); raise it or the quench damping";
+      throw RuntimeError(m.str());
+    }
+  }
+  progress.finish();
+  s.set_damping(0.0);
+  summary.settle_steps = s.steps();
+  summary.settle_time = s.time();
+  auto row = thermo_row(s, "settled");
+  log::info(thermo_text(row));
+  summary.thermo.push_back(std::move(row));
+}
+
+SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
+  SimulationSummary summary;
+  const auto settled_path = o.checkpoint_dir / "settled.ckpt";
+  const auto drive_path = o.checkpoint_dir / "drive.ckpt";
+  fs::create_directories(o.checkpoint_dir);
+
+  System s(system_config(p));
+  bool driving_started = false;
+  if (o.resume && fs::exists(drive_path)) {
+    const auto meta = json::parse(s.load(drive_path));
+    set_driving(s, p);
+    if (o.restore_extra) o.restore_extra(meta.value("extra", std::string()));
+    summary.settle_steps = meta.value("settle_steps", std::int64_t{0});
+    summary.settle_time = meta.value("settle_time", 0.0);
+    summary.resumed = true;
+    driving_started = true;
+    log::info("resumed from " + drive_path.string() + " at step " + std::to_string(s.steps()));
+  } else if (o.resume && fs::exists(settled_path)) {
+    const auto meta = json::parse(s.load(settled_path));
+    summary.settle_steps = meta.value("settle_steps", std::int64_t{0});
+    summary.settle_time = meta.value("settle_time", 0.0);
+    summary.resumed = true;
+    log::info("resumed from the settled packing " + settled_path.string());
+  } else {
+    s = build_cell(p);
+    log::info("poured " + std::to_string(p.geometry.grains) + " grains and " +
+              std::to_string(s.particles().size() - s.free_grains()) + " wall grains");
+    settle(s, p, summary);
+    s.save(settled_path, json{{"phase", "settled"},
+                              {"settle_steps", summary.settle_steps},
+                              {"settle_time", summary.settle_time}}
+                             .dump());
+    log::info("settled packing saved to " + settled_path.string());
+  }
+  summary.grains = static_cast<std::int64_t>(s.free_grains());
+  summary.wall_grains = static_cast<std::int64_t>(s.particles().size()) - summary.grains;
+
+  if (!driving_started) {
+    s.reset_time();
+    set_driving(s, p);
+    s.setup();
+  }
+
+  const double dt = p.integration.dt;
+  const auto total = static_cast<std::int64_t>(std::llround(p.run.duration / dt));
+  const auto first_sample = static_cast<std::int64_t>(std::ceil(p.sampling.t_start / dt - 1e-9));
+  const auto last_sample = static_cast<std::int64_t>(std::floor(p.sampling.t_end / dt + 1e-9));
+  log::Progress progress("drive   ", total);
+  const auto start = std::chrono::steady_clock::now();
+  const std::int64_t start_step = s.steps();
+  const double nfree = static_cast<double>(s.free_grains());
+  while (s.steps() < total) {
+    s.step();
+    const auto n = s.steps();
+    if (o.sample && n >= first_sample && n <= last_sample && n % p.sampling.every == 0) o.sample(s);
+    if (n % p.run.thermo_every == 0) {
+      auto row = thermo_row(s, "drive");
+      log::info(thermo_text(row));
+      summary.thermo.push_back(std::move(row));
+    }
+    if (p.run.checkpoint_every > 0 && n % p.run.checkpoint_every == 0 && n < total) {
+      s.save(drive_path, json{{"phase", "drive"},
+                              {"settle_steps", summary.settle_steps},
+                              {"settle_time", summary.settle_time},
+                              {"extra", o.save_extra ? o.save_extra() : std::string()}}
+                             .dump());
+    }
+    if (n % 200 == 0) {
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      progress.update(n, rate_text(nfree * static_cast<double>(n - start_step) / el, s.time()));
+    }
+  }
+  progress.finish();
+  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.drive_steps = s.steps();
+  summary.drive_time = s.time();
+  summary.wall_seconds = el;
+  summary.grain_steps_per_second =
+      el > 0 ? nfree * static_cast<double>(s.steps() - start_step) / el : 0.0;
+  log::info("driven " + std::to_string(summary.drive_steps) + " steps: " +
+            rate_text(summary.grain_steps_per_second, s.time()));
+  return summary;
+}
+
+}  // namespace sfs::sim

@@ -1,0 +1,47 @@
+#pragma once
+// A preset's whole engine run: pour and settle (with a damped quench, DESIGN.md notes),
+// save the settled packing, then drive for run.duration with checkpoints, diagnostics
+// and a sampling hook for the coarse-graining sampler.
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+
+#include "core/preset.hpp"
+#include "sim/system.hpp"
+
+namespace sfs::sim {
+
+struct SimulationOptions {
+  std::filesystem::path checkpoint_dir;  ///< settled.ckpt and drive.ckpt live here
+  bool resume = false;                   ///< continue from drive.ckpt (or settled.ckpt)
+  /// Called after every step of the driven phase whose driven time lies in the
+  /// sampling window and whose step is a multiple of sampling.every.
+  std::function<void(const System&)> sample;
+  /// Checkpoint extra state (the sampler's accumulators): returned text is stored,
+  /// and handed back to restore_extra on resume.
+  std::function<std::string()> save_extra;
+  std::function<void(const std::string&)> restore_extra;
+};
+
+struct SimulationSummary {
+  std::int64_t grains = 0;
+  std::int64_t wall_grains = 0;
+  std::int64_t settle_steps = 0;
+  double settle_time = 0.0;
+  std::int64_t drive_steps = 0;
+  double drive_time = 0.0;
+  double wall_seconds = 0.0;
+  double grain_steps_per_second = 0.0;
+  bool resumed = false;
+  nlohmann::json thermo = nlohmann::json::array();  ///< one row per thermo line
+  [[nodiscard]] nlohmann::json to_json() const;
+};
+
+/// Settles a poured packing of the preset; throws RuntimeError if it does not settle
+/// within preparation.max_settle_time.
+void settle(System& s, const Preset& p, SimulationSummary& summary);
+
+/// Runs the preset (settling included, unless resuming) and returns its summary.
+SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o);
+
+}  // namespace sfs::sim

@@ -1,0 +1,316 @@
+#include "sim/system.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/errors.hpp"
+
+namespace sfs::sim {
+
+namespace {
+constexpr double inertia_factor = 0.4;  // solid sphere: I = 0.4 m R^2 (fix nve/sphere)
+
+std::string where(const Particles& p, std::size_t i) {
+  std::ostringstream s;
+  s.precision(6);
+  s << "grain id " << p.id[i] << " at (" << p.x[i] << ", " << p.y[i] << ", " << p.z[i] << ")";
+  return s.str();
+}
+}  // namespace
+
+System::System(SystemConfig c) : c_(std::move(c)), law_(c_.law), walls_(1) {}
+
+std::size_t System::free_grains() const {
+  return static_cast<std::size_t>(std::count(p_.part.begin(), p_.part.end(), std::uint8_t{0}));
+}
+
+void System::check_bounds() const {
+  const auto& d = c_.domain;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (p_.part[i] != 0) continue;
+    const double c[3] = {p_.x[i], p_.y[i], p_.z[i]};
+    for (int a = 0; a < 3; ++a) {
+      if (a == 1 && d.periodic_y) continue;
+      if (!(c[a] >= d.lo[a] && c[a] <= d.hi[a]))  // also catches NaN
+        throw RuntimeError(where(p_, i) + " left the domain at step " + std::to_string(step_) +
+                           " (t = " + std::to_string(time()) +
+                           " t0): the time step is too large or the preset is inconsistent");
+    }
+  }
+}
+
+void System::spatial_sort() {
+  // Order grains along a coarse cell grid (z slowest, then y, then x) so that neighbours
+  // are near in memory; ties keep id order, so the order is reproducible.
+  const std::size_t n = p_.size();
+  const double cs = 2.0;
+  double lo[3] = {1e300, 1e300, 1e300};
+  for (std::size_t i = 0; i < n; ++i)
+    lo[0] = std::min(lo[0], p_.x[i]), lo[1] = std::min(lo[1], p_.y[i]), lo[2] = std::min(lo[2], p_.z[i]);
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto ix = static_cast<std::uint64_t>((p_.x[i] - lo[0]) / cs);
+    const auto iy = static_cast<std::uint64_t>((p_.y[i] - lo[1]) / cs);
+    const auto iz = static_cast<std::uint64_t>((p_.z[i] - lo[2]) / cs);
+    key[i] = (iz << 42) | (iy << 21) | ix;
+  }
+  std::vector<std::size_t> perm(n);
+  std::iota(perm.begin(), perm.end(), 0);
+  std::sort(perm.begin(), perm.end(), [&](std::size_t a, std::size_t b) {
+    return key[a] != key[b] ? key[a] < key[b] : p_.id[a] < p_.id[b];
+  });
+  p_.permute(perm);
+  // History is kept by id; the build that follows re-attaches it to the new indices.
+  nl_.note_permutation();
+  last_sort_ = step_;
+}
+
+void System::rebuild() {
+  // Back into the periodic box at reneighbouring only, as LAMMPS does.
+  if (c_.domain.periodic_y)
+    for (std::size_t i = 0; i < p_.size(); ++i) p_.y[i] = c_.domain.remap_y(p_.y[i]);
+  check_bounds();
+  if (c_.sort_every > 0 && (step_ - last_sort_ >= c_.sort_every || !nl_.valid())) spatial_sort();
+  nl_.build(p_, c_.domain, c_.skin);
+}
+
+void System::setup() {
+  move_walls(p_, walls_, c_.domain, time());
+  last_sort_ = step_ - c_.sort_every;  // sort at the first build
+  rebuild();
+  stats_ = compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, false, scratch_);
+}
+
+void System::reset_time() {
+  step_ = 0;
+  last_sort_ = 0;
+  p_.x0 = p_.x;
+  p_.y0 = p_.y;
+  p_.z0 = p_.z;
+}
+
+void System::step() {
+  const auto n = static_cast<std::int64_t>(p_.size());
+  const double dt = c_.dt;
+  const double dtf = 0.5 * dt;
+  const double dtfrotate = dtf / inertia_factor;
+  Particles& p = p_;
+
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (p.part[i] != 0) continue;
+    const double dtfm = dtf / p.mass[i];
+    p.vx[i] += dtfm * p.fx[i];
+    p.vy[i] += dtfm * p.fy[i];
+    p.vz[i] += dtfm * p.fz[i];
+    p.x[i] += dt * p.vx[i];
+    p.y[i] += dt * p.vy[i];
+    p.z[i] += dt * p.vz[i];
+    const double dtirotate = dtfrotate / (p.radius[i] * p.radius[i] * p.mass[i]);
+    p.wx[i] += dtirotate * p.tx[i];
+    p.wy[i] += dtirotate * p.ty[i];
+    p.wz[i] += dtirotate * p.tz[i];
+  }
+  ++step_;
+  move_walls(p_, walls_, c_.domain, time());
+  if (nl_.needs_rebuild(p_, c_.domain)) rebuild();
+
+  stats_ = compute_forces(law_, p_, nl_, c_.domain, dt, c_.gravity, true, scratch_);
+  if (stats_.max_overlap > c_.max_overlap) {
+    std::ostringstream s;
+    s << "an overlap of " << stats_.max_overlap << " d exceeds integration.max_overlap = "
+      << c_.max_overlap << " at step " << step_ << " (t = " << time()
+      << " t0): the time step is too large for the contact stiffness, or grains were inserted "
+         "overlapping";
+    throw RuntimeError(s.str());
+  }
+
+  if (damping_ > 0.0) {
+    // Settling quench: viscous drag on translation and rotation (not in the paper's
+    // dynamics; used only before driving starts).
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+      if (p.part[i] != 0) continue;
+      const double c = damping_ * p.mass[i];
+      p.fx[i] -= c * p.vx[i], p.fy[i] -= c * p.vy[i], p.fz[i] -= c * p.vz[i];
+      const double ci = c * inertia_factor * p.radius[i] * p.radius[i];
+      p.tx[i] -= ci * p.wx[i], p.ty[i] -= ci * p.wy[i], p.tz[i] -= ci * p.wz[i];
+    }
+  }
+
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (p.part[i] != 0) continue;
+    const double dtfm = dtf / p.mass[i];
+    p.vx[i] += dtfm * p.fx[i];
+    p.vy[i] += dtfm * p.fy[i];
+    p.vz[i] += dtfm * p.fz[i];
+    const double dtirotate = dtfrotate / (p.radius[i] * p.radius[i] * p.mass[i]);
+    p.wx[i] += dtirotate * p.tx[i];
+    p.wy[i] += dtirotate * p.ty[i];
+    p.wz[i] += dtirotate * p.tz[i];
+  }
+}
+
+double System::kinetic_energy_per_grain() const {
+  double ke = 0.0;
+  std::size_t nfree = 0;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (p_.part[i] != 0) continue;
+    ++nfree;
+    const double m = p_.mass[i];
+    const double inertia = inertia_factor * m * p_.radius[i] * p_.radius[i];
+    ke += 0.5 * m * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]) +
+          0.5 * inertia * (p_.wx[i] * p_.wx[i] + p_.wy[i] * p_.wy[i] + p_.wz[i] * p_.wz[i]);
+  }
+  return nfree ? ke / static_cast<double>(nfree) : 0.0;
+}
+
+Diagnostics System::diagnostics() const {
+  Diagnostics d;
+  d.step = step_;
+  d.time = time();
+  d.kinetic_energy_per_grain = kinetic_energy_per_grain();
+  d.max_overlap = stats_.max_overlap;
+  d.contacts = stats_.contacts;
+  const auto nfree = free_grains();
+  // Each free-free contact counts for both grains, a free-wall contact for one.
+  d.coordination = nfree ? static_cast<double>(stats_.free_contacts + stats_.contacts) /
+                               static_cast<double>(nfree)
+                         : 0.0;
+  d.sliding = stats_.sliding;
+  d.wall_force.assign(walls_.size(), Vec3{});
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const auto k = p_.part[i];
+    if (k == 0) continue;
+    d.wall_force[k].x += p_.fx[i];
+    d.wall_force[k].y += p_.fy[i];
+    d.wall_force[k].z += p_.fz[i];
+  }
+  return d;
+}
+
+// --- checkpoints ---------------------------------------------------------------
+
+namespace {
+
+constexpr char magic[8] = {'S', 'F', 'S', 'C', 'K', 'P', 'T', '1'};
+
+class Writer {
+public:
+  explicit Writer(std::ostream& o) : o_(o) {}
+  template <class T>
+  void pod(const T& v) { o_.write(reinterpret_cast<const char*>(&v), sizeof(T)); }
+  template <class T>
+  void vec(const std::vector<T>& v) {
+    pod(static_cast<std::uint64_t>(v.size()));
+    o_.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
+  }
+  void str(const std::string& s) {
+    pod(static_cast<std::uint64_t>(s.size()));
+    o_.write(s.data(), static_cast<std::streamsize>(s.size()));
+  }
+
+private:
+  std::ostream& o_;
+};
+
+class Reader {
+public:
+  Reader(std::istream& i, std::string name) : i_(i), name_(std::move(name)) {}
+  template <class T>
+  void pod(T& v) {
+    i_.read(reinterpret_cast<char*>(&v), sizeof(T));
+    if (!i_) fail();
+  }
+  template <class T>
+  void vec(std::vector<T>& v) {
+    std::uint64_t n = 0;
+    pod(n);
+    if (n > (1ull << 34)) fail();
+    v.resize(n);
+    i_.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
+    if (!i_) fail();
+  }
+  void str(std::string& s) {
+    std::uint64_t n = 0;
+    pod(n);
+    if (n > (1ull << 30)) fail();
+    s.resize(n);
+    i_.read(s.data(), static_cast<std::streamsize>(n));
+    if (!i_) fail();
+  }
+  [[noreturn]] void fail() const {
+    throw RuntimeError("checkpoint '" + name_ + "' is truncated or corrupt");
+  }
+
+private:
+  std::istream& i_;
+  std::string name_;
+};
+
+template <class IO, class P>
+void particle_arrays(IO& io, P& p) {
+  for (auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy, &p.fz,
+                  &p.tx, &p.ty, &p.tz, &p.radius, &p.mass, &p.x0, &p.y0, &p.z0})
+    io.vec(*v);
+  io.vec(p.id);
+  io.vec(p.part);
+}
+
+}  // namespace
+
+void System::save(const std::filesystem::path& path, const std::string& metadata) const {
+  AtomicFile out(path);
+  {
+    std::ofstream o(out.temp_path(), std::ios::binary | std::ios::trunc);
+    if (!o) throw RuntimeError("cannot write checkpoint '" + out.temp_path().string() + "'");
+    o.write(magic, sizeof magic);
+    Writer w(o);
+    w.str(metadata);
+    w.pod(step_);
+    w.pod(last_sort_);
+    w.pod(damping_);
+    particle_arrays(w, const_cast<Particles&>(p_));
+    const auto s = nl_.state();
+    w.vec(s.offset), w.vec(s.partner), w.vec(s.rev_offset), w.vec(s.rev_pair);
+    w.vec(s.history), w.vec(s.xb), w.vec(s.yb), w.vec(s.zb);
+    w.pod(s.skin), w.pod(s.builds);
+    w.pod(stats_);
+    o.write(magic, sizeof magic);  // trailer: a cut file fails here
+    o.flush();
+    if (!o) throw RuntimeError("error while writing checkpoint '" + out.temp_path().string() + "'");
+  }
+  out.commit();
+}
+
+std::string System::load(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw RuntimeError("cannot read checkpoint '" + path.string() + "'");
+  char m[8];
+  in.read(m, sizeof m);
+  if (!in || !std::equal(m, m + 8, magic))
+    throw RuntimeError("'" + path.string() + "' is not an sfsreport checkpoint (version 1)");
+  Reader r(in, path.string());
+  std::string metadata;
+  r.str(metadata);
+  r.pod(step_);
+  r.pod(last_sort_);
+  r.pod(damping_);
+  particle_arrays(r, p_);
+  NeighborList::State s;
+  r.vec(s.offset), r.vec(s.partner), r.vec(s.rev_offset), r.vec(s.rev_pair);
+  r.vec(s.history), r.vec(s.xb), r.vec(s.yb), r.vec(s.zb);
+  r.pod(s.skin), r.pod(s.builds);
+  r.pod(stats_);
+  in.read(m, sizeof m);
+  if (!in || !std::equal(m, m + 8, magic)) r.fail();
+  nl_.restore(std::move(s), p_);
+  return metadata;
+}
+
+}  // namespace sfs::sim

@@ -1,0 +1,98 @@
+#pragma once
+// The DEM system: grains, walls, neighbour list, contact law and the velocity-Verlet
+// step of LAMMPS `fix nve/sphere` (half kick, drift, forces from half-step
+// velocities, half kick; moment of inertia 0.4 m R^2). The integrator knows nothing
+// of the contact law; the force loop knows nothing of the integrator.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sim/domain.hpp"
+#include "sim/force_loop.hpp"
+#include "sim/hertz_mindlin.hpp"
+#include "sim/neighbor_list.hpp"
+#include "sim/particles.hpp"
+#include "sim/walls.hpp"
+
+namespace sfs::sim {
+
+struct SystemConfig {
+  Domain domain;
+  HertzMindlinParams law;
+  double dt = 1.0e-4;
+  double skin = 0.3;
+  double gravity = 1.0;              ///< along -z [g]
+  std::int64_t sort_every = 1000;    ///< steps between spatial sorts (at a rebuild), 0 = never
+  double max_overlap = 0.05;         ///< abort above this [d]
+};
+
+/// What thermo lines and outputs report.
+struct Diagnostics {
+  std::int64_t step = 0;
+  double time = 0.0;
+  double kinetic_energy_per_grain = 0.0;  ///< translational + rotational, free grains [m g d]
+  double max_overlap = 0.0;
+  std::int64_t contacts = 0;
+  double coordination = 0.0;              ///< mean contacts per free grain
+  std::int64_t sliding = 0;
+  std::vector<Vec3> wall_force;           ///< force of the grains on each wall part [m g]
+};
+
+class System {
+public:
+  explicit System(SystemConfig c);
+
+  [[nodiscard]] Particles& particles() { return p_; }
+  [[nodiscard]] const Particles& particles() const { return p_; }
+  [[nodiscard]] const SystemConfig& config() const { return c_; }
+  [[nodiscard]] const Domain& domain() const { return c_.domain; }
+  [[nodiscard]] const HertzMindlin& law() const { return law_; }
+  [[nodiscard]] NeighborList& neighbors() { return nl_; }
+  [[nodiscard]] const NeighborList& neighbors() const { return nl_; }
+  /// Wall motions, indexed by wall part (entry 0 unused).
+  std::vector<WallMotion>& walls() { return walls_; }
+  [[nodiscard]] const std::vector<WallMotion>& walls() const { return walls_; }
+
+  /// Viscous damping rate of the settling quench (0 = off) [1/t0].
+  void set_damping(double rate) { damping_ = rate; }
+  [[nodiscard]] double damping() const { return damping_; }
+
+  /// Builds the list and computes forces without advancing history (LAMMPS setup).
+  void setup();
+  /// One velocity-Verlet step. Throws RuntimeError when a grain leaves the domain or
+  /// an overlap exceeds the bound.
+  void step();
+  /// Starts driven time at 0: wall reference positions become their current ones.
+  void reset_time();
+
+  [[nodiscard]] std::int64_t steps() const { return step_; }
+  [[nodiscard]] double time() const { return static_cast<double>(step_) * c_.dt; }
+  [[nodiscard]] const ForceStats& last_stats() const { return stats_; }
+  [[nodiscard]] Diagnostics diagnostics() const;
+  [[nodiscard]] double kinetic_energy_per_grain() const;
+  [[nodiscard]] std::size_t free_grains() const;
+
+  /// Binary checkpoint (atomic write) of everything a bit-identical continuation needs.
+  void save(const std::filesystem::path& path, const std::string& metadata) const;
+  /// Restores a checkpoint; returns its metadata text. Throws RuntimeError naming the file.
+  std::string load(const std::filesystem::path& path);
+
+private:
+  void rebuild();
+  void spatial_sort();
+  void check_bounds() const;
+
+  SystemConfig c_;
+  HertzMindlin law_;
+  Particles p_;
+  NeighborList nl_;
+  ForceScratch scratch_;
+  ForceStats stats_;
+  std::vector<WallMotion> walls_;
+  double damping_ = 0.0;
+  std::int64_t step_ = 0;
+  std::int64_t last_sort_ = 0;
+};
+
+}  // namespace sfs::sim

@@ -1,0 +1,116 @@
+// Against LAMMPS (Debian's lmp, gran/hertz/history + fix nve/sphere + fix freeze/move):
+// a dense, sheared split-bottom packing with wall grains and contacts at the Coulomb
+// cap, run for a few hundred steps in both engines from the same state.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/preset.hpp"
+#include "lammps_runner.hpp"
+#include "sim/cell_builder.hpp"
+#include "sim/preset_checks.hpp"
+#include "test_util.hpp"
+
+namespace {
+
+using sfs::sim::System;
+
+/// A ci-preset cell poured, quenched into a pile, then sheared for a while.
+System sheared_pile(const sfs::Preset& p) {
+  System s = sfs::sim::build_cell(p);
+  s.setup();
+  for (int n = 0; n < static_cast<int>(3.0 / p.integration.dt); ++n) s.step();  // fall
+  s.set_damping(2.0);
+  for (int n = 0; n < static_cast<int>(2.0 / p.integration.dt); ++n) s.step();  // quench
+  s.set_damping(0.0);
+  s.reset_time();
+  sfs::sim::set_driving(s, p);
+  s.setup();
+  for (int n = 0; n < static_cast<int>(1.0 / p.integration.dt); ++n) s.step();
+  return s;
+}
+
+/// A fresh System with the same grains and walls (history starts at zero, as in LAMMPS).
+System restart_from(const System& s, const sfs::Preset& p) {
+  System fresh(s.config());
+  fresh.particles() = s.particles();
+  fresh.reset_time();
+  sfs::sim::set_driving(fresh, p);
+  return fresh;
+}
+
+}  // namespace
+
+struct LammpsCase {
+  const char* name;
+  std::vector<std::string> overrides;
+};
+
+class Lammps : public ::testing::TestWithParam<LammpsCase> {};
+
+TEST_P(Lammps, ShearedPackingMatchesToRoundOff) {
+  if (!sfs::test::have_lammps()) GTEST_SKIP() << "lmp (Debian package lammps) not installed";
+  const auto p = sfs::sim::validated_preset(sfs::load_preset_json("ci", GetParam().overrides));
+  const System pile = sheared_pile(p);
+  System ours = restart_from(pile, p);
+  sfs::test::TempDir dir;
+  std::string err;
+  constexpr std::int64_t steps = 300;
+  const auto ref = sfs::test::run_lammps(ours, dir.path(), steps, &err);
+  ASSERT_FALSE(ref.empty()) << err;
+
+  ours.setup();
+  std::int64_t sliding = 0;
+  for (std::int64_t n = 0; n < steps; ++n) {
+    ours.step();
+    sliding = std::max(sliding, ours.last_stats().sliding);
+  }
+  EXPECT_GT(sliding, 0) << "no contact reached the Coulomb cap: the test would not cover it";
+  EXPECT_GT(ours.last_stats().contacts, static_cast<std::int64_t>(ours.free_grains()));
+
+  const auto& P = ours.particles();
+  double dx = 0, dv = 0, dw = 0, df = 0, dt = 0, fscale = 0, wscale = 0;
+  std::size_t matched = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    auto it = ref.find(P.id[i]);
+    ASSERT_NE(it, ref.end()) << "LAMMPS lost grain " << P.id[i];
+    const auto& a = it->second;
+    double ddy = P.y[i] - a.x[1];
+    ddy -= ours.domain().ly * std::round(ddy / ours.domain().ly);
+    dx = std::max({dx, std::fabs(P.x[i] - a.x[0]), std::fabs(ddy), std::fabs(P.z[i] - a.x[2])});
+    if (P.part[i] != 0) continue;  // fix freeze zeroes wall forces in LAMMPS's output
+    ++matched;
+    dv = std::max({dv, std::fabs(P.vx[i] - a.v[0]), std::fabs(P.vy[i] - a.v[1]), std::fabs(P.vz[i] - a.v[2])});
+    dw = std::max({dw, std::fabs(P.wx[i] - a.w[0]), std::fabs(P.wy[i] - a.w[1]), std::fabs(P.wz[i] - a.w[2])});
+    df = std::max({df, std::fabs(P.fx[i] - a.f[0]), std::fabs(P.fy[i] - a.f[1]), std::fabs(P.fz[i] - a.f[2])});
+    dt = std::max({dt, std::fabs(P.tx[i] - a.t[0]), std::fabs(P.ty[i] - a.t[1]), std::fabs(P.tz[i] - a.t[2])});
+    fscale = std::max({fscale, std::fabs(a.f[0]), std::fabs(a.f[1]), std::fabs(a.f[2])});
+    wscale = std::max({wscale, std::fabs(a.w[0]), std::fabs(a.w[1]), std::fabs(a.w[2])});
+  }
+  EXPECT_EQ(matched, ours.free_grains());
+  std::cout << "max |diff| after " << steps << " steps: x " << dx << "  v " << dv << "  omega " << dw
+            << "  f " << df << " (max |f| " << fscale << ")  torque " << dt << "\n";
+  // Tolerances: the two engines differ only in summation order and periodic-image
+  // arithmetic (one ulp per operation); through the contact network that grows to
+  // ~1e-15 in x, ~1e-13 in v and omega, ~1e-13 |f| in forces and torques after 300
+  // steps (measured). The bounds are 100x that: a wrong sign, factor or lever arm
+  // anywhere gives differences of order 1e-4 or more.
+  EXPECT_LT(dx, 1e-12);
+  EXPECT_LT(dv, 1e-10);
+  EXPECT_LT(dw, 1e-10);
+  EXPECT_LT(df, 1e-10 * fscale);
+  EXPECT_LT(dt, 1e-10 * fscale);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cells, Lammps,
+    ::testing::Values(
+        LammpsCase{"linear", {}},
+        LammpsCase{"cylindrical_polydisperse",
+                   {"geometry.type=cylindrical", "geometry.cylindrical.split_radius=4",
+                    "geometry.cylindrical.outer_radius=6.5", "geometry.grains=500",
+                    "geometry.box_height=14", "material.polydispersity=0.15", "driving.omega=0.1"}},
+        LammpsCase{"linear_tangential_damping", {"material.gamma_t=5", "material.kt_over_kn=0.4"}}),
+    [](const ::testing::TestParamInfo<LammpsCase>& param_info) { return std::string(param_info.param.name); });
