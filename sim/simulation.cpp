@@ -23,6 +23,7 @@ json SimulationSummary::to_json() const {
           {"wall_seconds", wall_seconds},
           {"grain_steps_per_second", grain_steps_per_second},
           {"resumed", resumed},
+          {"completed", completed},
           {"thermo", thermo}};
 }
 
@@ -159,7 +160,22 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const std::int64_t start_step = s.steps();
   const double nfree = static_cast<double>(s.free_grains());
+  auto drive_metadata = [&] {
+    return json{{"phase", "drive"},
+                {"settle_steps", summary.settle_steps},
+                {"settle_time", summary.settle_time},
+                {"extra", o.save_extra ? o.save_extra() : std::string()}}
+        .dump();
+  };
   while (s.steps() < total) {
+    if (o.stop_at_step >= 0 && s.steps() >= o.stop_at_step) {
+      s.save(drive_path, drive_metadata());
+      progress.finish();
+      log::info("stopped at step " + std::to_string(s.steps()) + "; resume with --resume");
+      summary.drive_steps = s.steps();
+      summary.drive_time = s.time();
+      return summary;
+    }
     s.step();
     const auto n = s.steps();
     if (o.sample && n >= first_sample && n <= last_sample && n % p.sampling.every == 0) o.sample(s);
@@ -169,11 +185,7 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
       summary.thermo.push_back(std::move(row));
     }
     if (p.run.checkpoint_every > 0 && n % p.run.checkpoint_every == 0 && n < total) {
-      s.save(drive_path, json{{"phase", "drive"},
-                              {"settle_steps", summary.settle_steps},
-                              {"settle_time", summary.settle_time},
-                              {"extra", o.save_extra ? o.save_extra() : std::string()}}
-                             .dump());
+      s.save(drive_path, drive_metadata());
     }
     if (n % 200 == 0) {
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -189,6 +201,8 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
       el > 0 ? nfree * static_cast<double>(s.steps() - start_step) / el : 0.0;
   log::info("driven " + std::to_string(summary.drive_steps) + " steps: " +
             rate_text(summary.grain_steps_per_second, s.time()));
+  s.save(o.checkpoint_dir / "final.ckpt", drive_metadata());
+  summary.completed = true;
   return summary;
 }
 

@@ -21,6 +21,8 @@ struct SimulationOptions {
   /// and handed back to restore_extra on resume.
   std::function<std::string()> save_extra;
   std::function<void(const std::string&)> restore_extra;
+  /// Stop after this driven step, writing drive.ckpt (emulates an interruption; < 0: off).
+  std::int64_t stop_at_step = -1;
 };
 
 struct SimulationSummary {
@@ -33,6 +35,7 @@ struct SimulationSummary {
   double wall_seconds = 0.0;
   double grain_steps_per_second = 0.0;
   bool resumed = false;
+  bool completed = false;  ///< false when stopped early by stop_at_step
   nlohmann::json thermo = nlohmann::json::array();  ///< one row per thermo line
   [[nodiscard]] nlohmann::json to_json() const;
 };
@@ -41,7 +44,8 @@ struct SimulationSummary {
 /// within preparation.max_settle_time.
 void settle(System& s, const Preset& p, SimulationSummary& summary);
 
-/// Runs the preset (settling included, unless resuming) and returns its summary.
+/// Runs the preset (settling included, unless resuming) and returns its summary. The
+/// final state is saved as final.ckpt beside the other checkpoints.
 SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o);
 
 }  // namespace sfs::sim

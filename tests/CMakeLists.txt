@@ -5,7 +5,9 @@ add_executable(sfs_tests
   test_fields.cpp
   test_atomic.cpp
   test_hertz.cpp
-  test_lammps.cpp)
+  test_lammps.cpp
+  test_collision.cpp
+  test_system.cpp)
 target_link_libraries(sfs_tests PRIVATE sfs::core sfs::sim GTest::gtest_main sfs::warnings)
 target_include_directories(sfs_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(sfs_tests PRIVATE ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES})

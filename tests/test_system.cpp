@@ -1,0 +1,172 @@
+// Whole-system checks of the engine: the weight of a settled pile rests on the walls,
+// threads and restarts do not change a single bit.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <omp.h>
+
+#include "core/preset.hpp"
+#include "sim/cell_builder.hpp"
+#include "sim/preset_checks.hpp"
+#include "sim/simulation.hpp"
+#include "test_util.hpp"
+
+namespace {
+
+using sfs::sim::System;
+
+sfs::Preset ci(std::vector<std::string> overrides = {}) {
+  return sfs::sim::validated_preset(sfs::load_preset_json("ci", overrides));
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+::testing::AssertionResult identical(const System& a, const System& b) {
+  const auto& p = a.particles();
+  const auto& q = b.particles();
+  if (p.id != q.id) return ::testing::AssertionFailure() << "grain order differs";
+  const std::vector<const std::vector<double>*> pa = {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz};
+  const std::vector<const std::vector<double>*> qa = {&q.x, &q.y, &q.z, &q.vx, &q.vy, &q.vz, &q.wx, &q.wy, &q.wz, &q.fx, &q.fy, &q.fz, &q.tx, &q.ty, &q.tz};
+  for (std::size_t k = 0; k < pa.size(); ++k)
+    if (!same_bits(*pa[k], *qa[k])) return ::testing::AssertionFailure() << "array " << k << " differs";
+  if (!same_bits(a.neighbors().history, b.neighbors().history))
+    return ::testing::AssertionFailure() << "tangential history differs";
+  return ::testing::AssertionSuccess();
+}
+
+/// Poured ci cell, run n steps with the given thread count.
+System run_with_threads(int threads, int steps) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  System s = sfs::sim::build_cell(ci({"integration.sort_every=300"}));
+  s.setup();
+  for (int n = 0; n < steps; ++n) s.step();
+  omp_set_num_threads(before);
+  return s;
+}
+
+}  // namespace
+
+TEST(System, SameBitsForOneAndTwoThreads) {
+  const System one = run_with_threads(1, 3000);
+  const System two = run_with_threads(2, 3000);
+  EXPECT_GT(one.neighbors().builds(), 2);  // rebuilds and sorts happened in between
+  EXPECT_TRUE(identical(one, two));
+}
+
+TEST(System, CheckpointRestartContinuesBitIdentically) {
+  const auto p = ci({"integration.sort_every=200"});
+  System a = sfs::sim::build_cell(p);
+  a.setup();
+  for (int n = 0; n < 2000; ++n) a.step();
+  sfs::test::TempDir dir;
+  a.save(dir / "state.ckpt", "{\"note\":\"test\"}");
+  for (int n = 0; n < 3000; ++n) a.step();
+
+  System b(sfs::sim::system_config(p));
+  EXPECT_EQ(b.load(dir / "state.ckpt"), "{\"note\":\"test\"}");
+  b.walls() = a.walls();
+  for (int n = 0; n < 3000; ++n) b.step();
+  EXPECT_EQ(a.steps(), b.steps());
+  EXPECT_TRUE(identical(a, b));
+}
+
+TEST(System, TruncatedCheckpointIsRejected) {
+  const auto p = ci();
+  System a = sfs::sim::build_cell(p);
+  a.setup();
+  sfs::test::TempDir dir;
+  a.save(dir / "c.ckpt", "{}");
+  std::filesystem::resize_file(dir / "c.ckpt", std::filesystem::file_size(dir / "c.ckpt") / 2);
+  System b(sfs::sim::system_config(p));
+  try {
+    (void)b.load(dir / "c.ckpt");
+    FAIL() << "a truncated checkpoint was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("c.ckpt"), std::string::npos) << e.what();
+  }
+}
+
+TEST(System, SettledPileRestsItsWeightOnTheWalls) {
+  const auto p = ci();
+  System s = sfs::sim::build_cell(p);
+  sfs::sim::SimulationSummary summary;
+  sfs::sim::settle(s, p, summary);
+  double weight = 0.0;
+  for (std::size_t i = 0; i < s.particles().size(); ++i)
+    if (s.particles().part[i] == 0) weight += s.particles().mass[i] * s.config().gravity;
+  // Average the wall load over 1 t0 (the pile still rings faintly after the quench).
+  const int steps = static_cast<int>(1.0 / p.integration.dt);
+  double load = 0.0;
+  for (int n = 0; n < steps; ++n) {
+    s.step();
+    const auto d = s.diagnostics();
+    for (const auto& f : d.wall_force) load -= f.z;
+  }
+  load /= steps;
+  EXPECT_NEAR(load / weight, 1.0, 1e-3) << "load " << load << " weight " << weight;
+}
+
+TEST(Simulation, ResumeAfterInterruptionEqualsUninterruptedRun) {
+  const auto p = ci({"run.duration=0.5", "sampling.t_start=0.1", "sampling.t_end=0.5",
+                     "preparation.max_settle_time=2", "preparation.quench_after=0",
+                     "preparation.settle_ke=1e3", "run.checkpoint_every=400"});
+  sfs::test::TempDir dir;
+  sfs::sim::SimulationOptions whole;
+  whole.checkpoint_dir = dir / "whole";
+  const auto a = sfs::sim::run_simulation(p, whole);
+  EXPECT_TRUE(a.completed);
+
+  sfs::sim::SimulationOptions cut;
+  cut.checkpoint_dir = dir / "cut";
+  cut.stop_at_step = 1000;
+  EXPECT_FALSE(sfs::sim::run_simulation(p, cut).completed);
+  cut.stop_at_step = -1;
+  cut.resume = true;
+  const auto b = sfs::sim::run_simulation(p, cut);
+  EXPECT_TRUE(b.completed);
+  EXPECT_TRUE(b.resumed);
+
+  System fa(sfs::sim::system_config(p)), fb(sfs::sim::system_config(p));
+  (void)fa.load(dir / "whole" / "final.ckpt");
+  (void)fb.load(dir / "cut" / "final.ckpt");
+  EXPECT_EQ(fa.steps(), fb.steps());
+  EXPECT_TRUE(identical(fa, fb));
+}
+
+TEST(System, GrainLeavingTheDomainAbortsWithItsId) {
+  const auto p = ci();
+  System s = sfs::sim::build_cell(p);
+  s.setup();
+  auto& P = s.particles();
+  std::size_t i = 0;
+  while (P.part[i] != 0) ++i;
+  P.vx[i] = 1e5;  // shot through the side wall within a step
+  try {
+    for (int n = 0; n < 10; ++n) s.step();
+    FAIL() << "no abort";
+  } catch (const std::exception& e) {
+    const std::string m = e.what();
+    EXPECT_TRUE(m.find("grain id " + std::to_string(P.id[i])) != std::string::npos ||
+                m.find("overlap") != std::string::npos)
+        << m;
+  }
+}
+
+TEST(System, ExcessiveOverlapAborts) {
+  const auto p = ci();
+  System s = sfs::sim::build_cell(p);
+  auto& P = s.particles();
+  std::size_t i = 0;
+  while (P.part[i] != 0) ++i;
+  P.z[i] = P.z[i + 1], P.x[i] = P.x[i + 1] + 0.8, P.y[i] = P.y[i + 1];  // 0.2 d overlap
+  s.setup();
+  try {
+    s.step();
+    FAIL() << "no abort";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("integration.max_overlap"), std::string::npos) << e.what();
+  }
+}
