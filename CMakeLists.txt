@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SFS_BUILD_TESTS "Build the test suite" ON)
 option(SFS_BUILD_BENCH "Build the benchmarks" ON)
+option(SFS_NATIVE "Vectorise for this machine's CPU (-march=native); off for portable binaries" ON)
 
 include(cmake/Warnings.cmake)
 include(cmake/GitRevision.cmake)
@@ -27,6 +28,9 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(app)
+if(SFS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 
 if(SFS_BUILD_TESTS)
   enable_testing()

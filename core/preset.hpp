@@ -59,7 +59,9 @@ struct GeometryParams {
 struct PreparationParams {
   double settle_ke = 1.0e-6;       ///< settled when kinetic energy per grain < this [m g d]
   double max_settle_time = 400.0;  ///< give up settling after this [t0]
-  double quench_after = 20.0;      ///< start the damped quench after this [t0] (DESIGN.md notes)
+  double quench_after = 0.0;       ///< start the damped quench after this [t0] (DESIGN.md notes);
+                                   ///< 0: grains settle under drag from the start, which also
+                                   ///< caps the impact speed of the pour at g/quench_damping
   double quench_damping = 1.0;     ///< viscous damping rate of the quench [1/t0]
 };
 

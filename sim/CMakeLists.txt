@@ -11,5 +11,10 @@ add_library(sfs_sim
   walls.cpp)
 add_library(sfs::sim ALIAS sfs_sim)
 target_link_libraries(sfs_sim PUBLIC sfs::core OpenMP::OpenMP_CXX PRIVATE sfs::warnings)
-# Bits must match across thread counts and restarts: no contraction into FMA.
-target_compile_options(sfs_sim PUBLIC -ffp-contract=off)
+# Bits must match across thread counts, restarts and LAMMPS: no contraction into FMA
+# (IEEE +, -, *, /, sqrt are then exact-rounded alike in scalar and vector code).
+# -fno-math-errno and -fno-trapping-math let sqrt and selects vectorise; they change no value.
+target_compile_options(sfs_sim PUBLIC -ffp-contract=off -fno-math-errno -fno-trapping-math)
+if(SFS_NATIVE)
+  target_compile_options(sfs_sim PUBLIC -march=native)
+endif()

@@ -11,8 +11,6 @@ namespace sfs::sim {
 
 namespace {
 
-constexpr double jitter_fraction = 0.1;
-
 HertzMindlinParams law_of(const Preset& p) {
   const auto& m = p.material;
   return {m.kn, m.kn * m.kt_over_kn, m.gamma_n, m.gamma_t, m.friction, m.diameter};
@@ -26,7 +24,7 @@ void add_linear_walls(System& s, const Preset& p, std::mt19937_64& rng) {
   const int ny = std::max(3, static_cast<int>(std::floor(L / dw)));
   const double sy = L / ny;                     // >= dw: spacing along the periodic direction
   const double h = std::sqrt(3.0) / 2.0 * sy;   // row spacing of the triangular lattice
-  std::uniform_real_distribution<double> jit(-jitter_fraction * dw, jitter_fraction * dw);
+  std::uniform_real_distribution<double> jit(-wall_jitter_fraction * dw, wall_jitter_fraction * dw);
   const double mwall = p.grain_mass(dw);
   // Bottom: rows along y at x = +-(k + 1/2) h, up to the side walls.
   for (int k = 0; (k + 0.5) * h <= 0.5 * W - 0.5 * dw; ++k) {
@@ -55,7 +53,7 @@ void add_cylindrical_walls(System& s, const Preset& p, std::mt19937_64& rng) {
   const double Rs = p.geometry.cylindrical.split_radius;
   const double Ro = p.geometry.cylindrical.outer_radius;
   const double h = std::sqrt(3.0) / 2.0 * dw;
-  std::uniform_real_distribution<double> jit(-jitter_fraction * dw, jitter_fraction * dw);
+  std::uniform_real_distribution<double> jit(-wall_jitter_fraction * dw, wall_jitter_fraction * dw);
   const double mwall = p.grain_mass(dw);
   const double rmax = Ro - 0.5 * dw;
   const int rows = static_cast<int>(std::ceil(rmax / h));

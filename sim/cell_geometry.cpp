@@ -10,7 +10,8 @@ double max_grain_diameter(const Preset& p) {
 
 std::vector<Vec3> pour_sites(const Preset& p) {
   const double s = 1.05 * max_grain_diameter(p);
-  const double dw = p.geometry.wall_grain_diameter;
+  // Clearance from a wall-grain centre plane: its radius plus its largest jitter.
+  const double dw = (1.0 + 2.0 * wall_jitter_fraction) * p.geometry.wall_grain_diameter;
   const double z0 = 0.5 * dw + 0.5 * s;
   const double z1 = p.geometry.box_height - 0.5 * s;
   std::vector<Vec3> sites;

@@ -11,11 +11,14 @@
 
 namespace sfs::sim {
 
+/// Rough-wall grains are jittered by up to this fraction of d_w normal to their wall.
+inline constexpr double wall_jitter_fraction = 0.1;
+
 /// Largest free-grain diameter for the preset's polydispersity.
 [[nodiscard]] double max_grain_diameter(const Preset& p);
 
-/// Sites of the loose lattice grains are poured from: spacing 1.05 d_max, inside the
-/// walls, from the floor to geometry.box_height. Its size is the fill capacity.
+/// Sites of the loose lattice grains are poured from: spacing 1.05 d_max, clear of the
+/// (jittered) walls, from the floor to geometry.box_height. Its size is the fill capacity.
 [[nodiscard]] std::vector<Vec3> pour_sites(const Preset& p);
 
 }  // namespace sfs::sim

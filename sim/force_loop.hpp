@@ -1,14 +1,17 @@
 #pragma once
 // The pair traversal, written once for any contact law (HOOMD-blue's PotentialPair
-// shape): a law is a small evaluator with `evaluate(ContactInput, xi, dt, update)`.
+// shape): a law provides `kernel<Update>(...)` on plain doubles, branch-free, so a loop
+// over a batch of contacts vectorises and gives the same bits as one at a time.
 //
-// Determinism (Chrono DEM-Engine's scheme): phase 1 walks owners in parallel and
-// writes each owner's own force sum plus one force record per pair; phase 2 walks
-// grains in parallel and adds the records of the pairs where the grain is the
-// partner, in the reverse list's fixed order. No atomics, no per-thread buffers: the
-// result is the same bits for any thread count.
+// Determinism (Chrono DEM-Engine's scheme): owners are processed in blocks; each block
+// gathers its touching pairs into a structure-of-arrays batch, runs the law over it,
+// sums each owner's forces in list order, and writes one record per pair into the slot
+// the partner will read. A second pass walks grains and sums their partner records in
+// the reverse list's fixed order. No atomics, no per-thread force buffers: the result is
+// the same bits for any thread count.
 #include <algorithm>
 #include <cstdint>
+#include <omp.h>
 #include <vector>
 
 #include "sim/domain.hpp"
@@ -18,9 +21,47 @@
 
 namespace sfs::sim {
 
+/// What the pair loop reads of a grain, packed: the partner j is a random access, and
+/// separate arrays would cost a cache miss each. The distance test, which rejects most
+/// listed pairs, reads only the 32-byte position record.
+struct alignas(32) PackedPosition {
+  double x, y, z, r;
+};
+struct alignas(64) PackedMotion {
+  double vx, vy, vz, m;
+  double wx, wy, wz;  ///< R w (the contact-velocity term), premultiplied
+  double wall;        ///< 1 for a glued wall grain, else 0
+};
+/// Per-pair result for the partner's gather: force on the owner and n x F_t.
+struct PairRecord {
+  double f[3];
+  double tor[3];
+};
+
+/// The touching pairs of a block of owners, as structure-of-arrays so that the law runs
+/// over them as one vectorised loop.
+struct ContactBatch {
+  std::vector<double> dx, dy, dz, rsq, dvx, dvy, dvz, wsx, wsy, wsz, ri, rj, meff, h0, h1, h2;
+  std::vector<double> fx, fy, fz, tx, ty, tz, overlap, capped;
+  std::vector<std::uint32_t> pair, owner;
+  void reserve(std::size_t n) {
+    if (pair.size() >= n) return;
+    for (auto* v : {&dx, &dy, &dz, &rsq, &dvx, &dvy, &dvz, &wsx, &wsy, &wsz, &ri, &rj, &meff, &h0,
+                    &h1, &h2, &fx, &fy, &fz, &tx, &ty, &tz, &overlap, &capped})
+      v->resize(n);
+    pair.resize(n);
+    owner.resize(n);
+  }
+};
+
 struct ForceScratch {
-  std::vector<double> pf;    ///< force on the owner, 3 per pair
-  std::vector<double> ptor;  ///< n x F_t, 3 per pair
+  std::vector<PackedPosition> pos;
+  std::vector<PackedMotion> mot;
+  std::vector<PairRecord> rec;        ///< in reverse-list order: the partner reads it in sequence
+  std::vector<std::uint8_t> touch;    ///< pair k touched at the last evaluation (forward order)
+  std::vector<std::uint8_t> touch_rev;  ///< the same, in reverse-list order
+  std::vector<ContactBatch> batch;    ///< one per thread
+  std::int64_t list_build = -1;       ///< the neighbour-list build `touch` belongs to
 };
 
 struct ForceStats {
@@ -30,6 +71,49 @@ struct ForceStats {
   std::int64_t sliding = 0;         ///< contacts at the Coulomb cap
 };
 
+/// Owners per batch: enough touching pairs (~2 per owner) to fill vector lanes, few
+/// enough that the batch stays in L1.
+inline constexpr std::int64_t owners_per_batch = 64;
+
+namespace detail {
+
+template <bool Update, class Law>
+void run_law(const Law& law, ContactBatch& B, std::size_t nb, double dt) {
+  // The law is copied so that its constants cannot alias the output arrays.
+  const Law lw = law;
+  double* __restrict dx = B.dx.data();
+  double* __restrict dy = B.dy.data();
+  double* __restrict dz = B.dz.data();
+  double* __restrict rsq = B.rsq.data();
+  double* __restrict vx = B.dvx.data();
+  double* __restrict vy = B.dvy.data();
+  double* __restrict vz = B.dvz.data();
+  double* __restrict wx = B.wsx.data();
+  double* __restrict wy = B.wsy.data();
+  double* __restrict wz = B.wsz.data();
+  double* __restrict ri = B.ri.data();
+  double* __restrict rj = B.rj.data();
+  double* __restrict m = B.meff.data();
+  double* __restrict h0 = B.h0.data();
+  double* __restrict h1 = B.h1.data();
+  double* __restrict h2 = B.h2.data();
+  double* __restrict fx = B.fx.data();
+  double* __restrict fy = B.fy.data();
+  double* __restrict fz = B.fz.data();
+  double* __restrict tx = B.tx.data();
+  double* __restrict ty = B.ty.data();
+  double* __restrict tz = B.tz.data();
+  double* __restrict ov = B.overlap.data();
+  double* __restrict cap = B.capped.data();
+#pragma omp simd
+  for (std::size_t b = 0; b < nb; ++b)
+    lw.template kernel<Update>(dx[b], dy[b], dz[b], rsq[b], vx[b], vy[b], vz[b], wx[b], wy[b],
+                               wz[b], ri[b], rj[b], m[b], dt, h0[b], h1[b], h2[b], fx[b], fy[b],
+                               fz[b], tx[b], ty[b], tz[b], ov[b], cap[b]);
+}
+
+}  // namespace detail
+
 /// Computes contact forces and torques into p.f*, p.t* (overwritten), plus gravity on
 /// free grains. Advances tangential history only when update_history is true.
 template <class Law>
@@ -37,25 +121,37 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
                           double dt, double gravity, bool update_history, ForceScratch& s) {
   const auto n = static_cast<std::int64_t>(p.size());
   const std::size_t np = nl.pairs();
-  s.pf.resize(3 * np);
-  s.ptor.resize(3 * np);
-  const double* x = p.x.data();
-  const double* y = p.y.data();
-  const double* z = p.z.data();
-  const double* vx = p.vx.data();
-  const double* vy = p.vy.data();
-  const double* vz = p.vz.data();
-  const double* wx = p.wx.data();
-  const double* wy = p.wy.data();
-  const double* wz = p.wz.data();
+  double* hist = nl.history.data();
+  if (s.list_build != nl.builds() || s.touch.size() != np) {
+    // A new list: a pair "was touching" exactly when it carries history.
+    s.touch.resize(np);
+    for (std::size_t k = 0; k < np; ++k)
+      s.touch[k] = hist[3 * k] != 0.0 || hist[3 * k + 1] != 0.0 || hist[3 * k + 2] != 0.0;
+    s.list_build = nl.builds();
+  }
+  s.rec.resize(np);
+  s.touch_rev.resize(np);
+  s.pos.resize(p.size());
+  s.mot.resize(p.size());
+  s.batch.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  PackedPosition* pos = s.pos.data();
+  PackedMotion* mot = s.mot.data();
   const double* rad = p.radius.data();
   const double* mass = p.mass.data();
   const std::uint8_t* part = p.part.data();
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const double r = rad[i];
+    pos[i] = {p.x[i], p.y[i], p.z[i], r};
+    mot[i] = {p.vx[i], p.vy[i], p.vz[i], mass[i], r * p.wx[i], r * p.wy[i], r * p.wz[i],
+              part[i] != 0 ? 1.0 : 0.0};
+  }
   const std::uint32_t* off = nl.offset.data();
   const std::uint32_t* jl = nl.partner.data();
-  double* hist = nl.history.data();
-  double* pf = s.pf.data();
-  double* pt = s.ptor.data();
+  const std::uint32_t* rpos = nl.rev_pos.data();
+  PairRecord* rec = s.rec.data();
+  std::uint8_t* touch = s.touch.data();
+  std::uint8_t* touch_rev = s.touch_rev.data();
   double* fx = p.fx.data();
   double* fy = p.fy.data();
   double* fz = p.fz.data();
@@ -65,65 +161,100 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
 
   std::int64_t contacts = 0, free_contacts = 0, sliding = 0;
   double max_overlap = 0.0;
+  const std::int64_t nblocks = (n + owners_per_batch - 1) / owners_per_batch;
 
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : contacts, free_contacts, sliding) \
-    reduction(max : max_overlap)
-  for (std::int64_t i = 0; i < n; ++i) {
-    const double xi = x[i], yi = y[i], zi = z[i];
-    const double vxi = vx[i], vyi = vy[i], vzi = vz[i];
-    const double ri = rad[i];
-    const double wxi = ri * wx[i], wyi = ri * wy[i], wzi = ri * wz[i];
-    const double mi = mass[i];
-    const bool wall_i = part[i] != 0;
-    double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;
-    for (auto k = off[i]; k < off[i + 1]; ++k) {
-      const auto j = jl[k];
-      const double dx = xi - x[j];
-      const double dy = dom.wrap_dy(yi - y[j]);
-      const double dz = zi - z[j];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      const double rj = rad[j];
-      const double radsum = ri + rj;
-      double* h = hist + 3 * k;
-      if (rsq >= radsum * radsum) {
-        h[0] = h[1] = h[2] = 0.0;  // separated: the pair forgets its history
-        pf[3 * k] = pf[3 * k + 1] = pf[3 * k + 2] = 0.0;
-        pt[3 * k] = pt[3 * k + 1] = pt[3 * k + 2] = 0.0;
-        continue;
+#pragma omp parallel reduction(+ : contacts, free_contacts, sliding) reduction(max : max_overlap)
+  {
+    ContactBatch& B = s.batch[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(dynamic, 4)
+    for (std::int64_t blk = 0; blk < nblocks; ++blk) {
+      const std::int64_t i0 = blk * owners_per_batch;
+      const std::int64_t i1 = std::min(n, i0 + owners_per_batch);
+      B.reserve(off[i1] - off[i0] + 1);
+      // 1. Distance test. Candidates are written for every pair and kept for touching
+      // ones (branch-free compaction: whether a listed pair touches is close to a coin
+      // flip for the branch predictor). A pair that just separated forgets its history.
+      std::size_t nb = 0;
+      for (std::int64_t i = i0; i < i1; ++i) {
+        const PackedPosition gi = pos[i];
+        for (auto k = off[i]; k < off[i + 1]; ++k) {
+          const PackedPosition& gj = pos[jl[k]];
+          const double dx = gi.x - gj.x;
+          const double dy = dom.wrap_dy(gi.y - gj.y);
+          const double dz = gi.z - gj.z;
+          const double rsq = dx * dx + dy * dy + dz * dz;
+          const double radsum = gi.r + gj.r;
+          const bool t = rsq < radsum * radsum;
+          if (touch[k] && !t) {  // rare: separations per step are few
+            double* h = hist + 3 * k;
+            h[0] = h[1] = h[2] = 0.0;
+          }
+          touch[k] = t;
+          touch_rev[rpos[k]] = t;
+          B.dx[nb] = dx, B.dy[nb] = dy, B.dz[nb] = dz, B.rsq[nb] = rsq;
+          B.pair[nb] = k;
+          B.owner[nb] = static_cast<std::uint32_t>(i);
+          nb += t;
+        }
       }
-      const double mj = mass[j];
-      // A glued wall grain is infinitely heavy: m_eff is the free grain's mass.
-      const double meff = wall_i ? mj : (part[j] != 0 ? mi : mi * mj / (mi + mj));
-      ContactInput c{{dx, dy, dz},
-                     rsq,
-                     {vxi - vx[j], vyi - vy[j], vzi - vz[j]},
-                     {wxi + rj * wx[j], wyi + rj * wy[j], wzi + rj * wz[j]},
-                     ri,
-                     rj,
-                     meff};
-      const ContactOutput o = law.evaluate(c, h, dt, update_history);
-      ++contacts;
-      if (!wall_i && part[j] == 0) ++free_contacts;
-      max_overlap = std::max(max_overlap, o.overlap);
-      if (o.sliding) ++sliding;
-      pf[3 * k] = o.f.x, pf[3 * k + 1] = o.f.y, pf[3 * k + 2] = o.f.z;
-      pt[3 * k] = o.tor.x, pt[3 * k + 1] = o.tor.y, pt[3 * k + 2] = o.tor.z;
-      sfx += o.f.x, sfy += o.f.y, sfz += o.f.z;
-      stx += o.tor.x, sty += o.tor.y, stz += o.tor.z;
+      // 2. Gather the rest of each contact's inputs.
+      for (std::size_t b = 0; b < nb; ++b) {
+        const auto k = B.pair[b];
+        const auto i = B.owner[b];
+        const auto j = jl[k];
+        const PackedMotion& mi = mot[i];
+        const PackedMotion& mj = mot[j];
+        const bool wall_i = mi.wall != 0.0, wall_j = mj.wall != 0.0;
+        free_contacts += !wall_i & !wall_j;
+        B.dvx[b] = mi.vx - mj.vx, B.dvy[b] = mi.vy - mj.vy, B.dvz[b] = mi.vz - mj.vz;
+        B.wsx[b] = mi.wx + mj.wx, B.wsy[b] = mi.wy + mj.wy, B.wsz[b] = mi.wz + mj.wz;
+        B.ri[b] = pos[i].r, B.rj[b] = pos[j].r;
+        // A glued wall grain is infinitely heavy: m_eff is the free grain's mass.
+        B.meff[b] = wall_i ? mj.m : (wall_j ? mi.m : mi.m * mj.m / (mi.m + mj.m));
+        const double* h = hist + 3 * k;
+        B.h0[b] = h[0], B.h1[b] = h[1], B.h2[b] = h[2];
+      }
+      // 3. The law over the batch, vectorised.
+      if (update_history)
+        detail::run_law<true>(law, B, nb, dt);
+      else
+        detail::run_law<false>(law, B, nb, dt);
+      // 4. History back, records for the partners, and each owner's own sum in list order.
+      std::int64_t cur = i0;
+      double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;
+      auto flush = [&](std::int64_t i) {
+        const double ri = pos[i].r;
+        fx[i] = sfx, fy[i] = sfy, fz[i] = sfz;
+        tx[i] = -ri * stx, ty[i] = -ri * sty, tz[i] = -ri * stz;
+        sfx = sfy = sfz = stx = sty = stz = 0;
+      };
+      for (std::size_t b = 0; b < nb; ++b) {
+        const auto k = B.pair[b];
+        const std::int64_t i = B.owner[b];
+        while (cur < i) flush(cur++);
+        double* h = hist + 3 * k;
+        h[0] = B.h0[b], h[1] = B.h1[b], h[2] = B.h2[b];
+        rec[rpos[k]] = {{B.fx[b], B.fy[b], B.fz[b]}, {B.tx[b], B.ty[b], B.tz[b]}};
+        sfx += B.fx[b], sfy += B.fy[b], sfz += B.fz[b];
+        stx += B.tx[b], sty += B.ty[b], stz += B.tz[b];
+        max_overlap = std::max(max_overlap, B.overlap[b]);
+        sliding += B.capped[b] != 0.0;
+      }
+      while (cur < i1) flush(cur++);
+      contacts += static_cast<std::int64_t>(nb);
     }
-    fx[i] = sfx, fy[i] = sfy, fz[i] = sfz;
-    tx[i] = -ri * stx, ty[i] = -ri * sty, tz[i] = -ri * stz;
   }
 
+  // 5. Each grain adds the records of the pairs where it is the partner, in sequence.
   const std::uint32_t* roff = nl.rev_offset.data();
-  const std::uint32_t* rp = nl.rev_pair.data();
 #pragma omp parallel for schedule(static)
   for (std::int64_t j = 0; j < n; ++j) {
     double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;
     for (auto q = roff[j]; q < roff[j + 1]; ++q) {
-      const auto k = rp[q];
-      sfx += pf[3 * k], sfy += pf[3 * k + 1], sfz += pf[3 * k + 2];
-      stx += pt[3 * k], sty += pt[3 * k + 1], stz += pt[3 * k + 2];
+      if (!touch_rev[q]) continue;
+      const PairRecord& r = rec[q];
+      sfx += r.f[0], sfy += r.f[1], sfz += r.f[2];
+      stx += r.tor[0], sty += r.tor[1], stz += r.tor[2];
     }
     const double rj = rad[j];
     fx[j] -= sfx, fy[j] -= sfy, fz[j] -= sfz;

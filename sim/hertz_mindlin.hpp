@@ -46,7 +46,6 @@ struct ContactInput {
 struct ContactOutput {
   Vec3 f;
   Vec3 tor;
-  double fn_mag;   ///< |F_n|, for diagnostics and the Coulomb test
   double overlap;  ///< delta
   bool sliding;    ///< the Coulomb cap was active
 };
@@ -59,7 +58,8 @@ public:
         kn_(p.kn / std::sqrt(p.d_ref / 4.0)),
         kt_(p.kt / std::sqrt(p.d_ref / 4.0)),
         gn_(p.gamma_n / std::sqrt(p.d_ref / 4.0)),
-        gt_(p.gamma_t / std::sqrt(p.d_ref / 4.0)) {}
+        gt_(p.gamma_t / std::sqrt(p.d_ref / 4.0)),
+        gt_over_kt_(kt_ > 0.0 ? gt_ / kt_ : 0.0) {}
 
   [[nodiscard]] const HertzMindlinParams& params() const { return p_; }
 
@@ -68,86 +68,114 @@ public:
     return std::sqrt(delta * r_eff / (d_ref / 4.0));
   }
 
-  /// Evaluates one touching pair. xi is the pair's tangential history (3 doubles,
-  /// oriented for i); it is advanced by v_t dt and projected/rescaled only when
-  /// update_history is true, so evaluating forces alone never changes a trajectory.
-  ContactOutput evaluate(const ContactInput& c, double* xi, double dt, bool update_history) const {
-    const double r = std::sqrt(c.rsq);
+  /// The law on plain doubles, branch-free so that a loop over a batch of contacts
+  /// vectorises (`#pragma omp simd`) and gives the same bits as one contact at a time.
+  /// Inputs as ContactInput; s0..s2 is the pair's history (advanced, kept in the tangent
+  /// plane and rescaled at the Coulomb cap only when update is true). Outputs: force on
+  /// i, tor = n x F_t, the overlap, and capped = 1 where the Coulomb cap was active.
+  /// `Update` is a template parameter: a select on a run-time flag would not vectorise.
+  template <bool Update>
+  [[gnu::always_inline]] inline void kernel(double dx, double dy, double dz, double rsq, double dvx,
+                                            double dvy, double dvz, double wsx, double wsy,
+                                            double wsz, double ri, double rj, double meff,
+                                            double dt, double& s0, double& s1,
+                                            double& s2, double& fx, double& fy, double& fz,
+                                            double& tx, double& ty, double& tz, double& overlap,
+                                            double& capped) const {
+    const double r = std::sqrt(rsq);
     const double rinv = 1.0 / r;
-    const double rsqinv = 1.0 / c.rsq;
-    const double radsum = c.ri + c.rj;
+    const double rsqinv = 1.0 / rsq;
+    const double radsum = ri + rj;
 
-    const double vnnr = c.dv.x * c.del.x + c.dv.y * c.del.y + c.dv.z * c.del.z;
-    const double vn1 = c.del.x * vnnr * rsqinv;
-    const double vn2 = c.del.y * vnnr * rsqinv;
-    const double vn3 = c.del.z * vnnr * rsqinv;
-    const double vt1 = c.dv.x - vn1;
-    const double vt2 = c.dv.y - vn2;
-    const double vt3 = c.dv.z - vn3;
-    const double wr1 = c.wsum.x * rinv;
-    const double wr2 = c.wsum.y * rinv;
-    const double wr3 = c.wsum.z * rinv;
+    const double vnnr = dvx * dx + dvy * dy + dvz * dz;
+    const double vn1 = dx * vnnr * rsqinv;
+    const double vn2 = dy * vnnr * rsqinv;
+    const double vn3 = dz * vnnr * rsqinv;
+    const double vt1 = dvx - vn1;
+    const double vt2 = dvy - vn2;
+    const double vt3 = dvz - vn3;
+    const double wr1 = wsx * rinv;
+    const double wr2 = wsy * rinv;
+    const double wr3 = wsz * rinv;
 
-    const double damp = c.meff * gn_ * vnnr * rsqinv;
+    const double damp = meff * gn_ * vnnr * rsqinv;
     double ccel = kn_ * (radsum - r) * rinv - damp;
-    const double polyhertz = std::sqrt((radsum - r) * c.ri * c.rj / radsum);
+    const double polyhertz = std::sqrt((radsum - r) * ri * rj / radsum);
     ccel *= polyhertz;
 
-    const double vtr1 = vt1 - (c.del.z * wr2 - c.del.y * wr3);
-    const double vtr2 = vt2 - (c.del.x * wr3 - c.del.z * wr1);
-    const double vtr3 = vt3 - (c.del.y * wr1 - c.del.x * wr2);
+    const double vtr1 = vt1 - (dz * wr2 - dy * wr3);
+    const double vtr2 = vt2 - (dx * wr3 - dz * wr1);
+    const double vtr3 = vt3 - (dy * wr1 - dx * wr2);
 
-    double s0 = xi[0], s1 = xi[1], s2 = xi[2];
-    if (update_history) {
-      s0 += vtr1 * dt;
-      s1 += vtr2 * dt;
-      s2 += vtr3 * dt;
-    }
-    const double shrmag = std::sqrt(s0 * s0 + s1 * s1 + s2 * s2);
-    // Keep the history in the tangent plane (the pair has rotated since it was stored).
-    const double rsht = (s0 * c.del.x + s1 * c.del.y + s2 * c.del.z) * rsqinv;
-    if (update_history) {
-      s0 -= rsht * c.del.x;
-      s1 -= rsht * c.del.y;
-      s2 -= rsht * c.del.z;
-    }
+    // History: advance by v_t dt, then project into the tangent plane (the pair has
+    // rotated since it was stored). Its length before the projection decides, as in
+    // LAMMPS, whether a capped spring can be rescaled. Every candidate value is computed
+    // and then selected, never computed under a condition, so the compiler may
+    // vectorise this body (a conditional FP operation counts as control flow).
+    const double a0 = Update ? s0 + vtr1 * dt : s0;
+    const double a1 = Update ? s1 + vtr2 * dt : s1;
+    const double a2 = Update ? s2 + vtr3 * dt : s2;
+    const double shear_sq = a0 * a0 + a1 * a1 + a2 * a2;
+    const double rsht = (a0 * dx + a1 * dy + a2 * dz) * rsqinv;
+    const double p0 = a0 - rsht * dx, p1 = a1 - rsht * dy, p2 = a2 - rsht * dz;
+    const double b0 = Update ? p0 : a0;
+    const double b1 = Update ? p1 : a1;
+    const double b2 = Update ? p2 : a2;
 
-    bool sliding = false;
-    double fs1 = -polyhertz * (kt_ * s0 + c.meff * gt_ * vtr1);
-    double fs2 = -polyhertz * (kt_ * s1 + c.meff * gt_ * vtr2);
-    double fs3 = -polyhertz * (kt_ * s2 + c.meff * gt_ * vtr3);
+    const double fs1 = -polyhertz * (kt_ * b0 + meff * gt_ * vtr1);
+    const double fs2 = -polyhertz * (kt_ * b1 + meff * gt_ * vtr2);
+    const double fs3 = -polyhertz * (kt_ * b2 + meff * gt_ * vtr3);
 
+    // Coulomb cap: |F_t| <= mu |F_n|, the spring rescaled to give the capped force.
     const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2 + fs3 * fs3);
     const double fn = p_.mu * std::fabs(ccel * r);
-    if (fs > fn) {
-      sliding = true;
-      if (shrmag != 0.0) {
-        // Rescale the spring so that it alone (plus damping) gives the capped force.
-        const double ratio = fn / fs;
-        const double damp_t = kt_ > 0 ? c.meff * gt_ / kt_ : 0.0;
-        s0 = ratio * (s0 + damp_t * vtr1) - damp_t * vtr1;
-        s1 = ratio * (s1 + damp_t * vtr2) - damp_t * vtr2;
-        s2 = ratio * (s2 + damp_t * vtr3) - damp_t * vtr3;
-        fs1 *= ratio;
-        fs2 *= ratio;
-        fs3 *= ratio;
-      } else {
-        fs1 = fs2 = fs3 = 0.0;
-      }
-    }
-    if (update_history) {
-      xi[0] = s0;
-      xi[1] = s1;
-      xi[2] = s2;
+    const bool cap = fs > fn;
+    const bool spring = shear_sq != 0.0;
+    const double ratio_any = fn / fs;  // inf or NaN where fs = 0: then never selected
+    const double ratio = cap ? ratio_any : 1.0;
+    const double dtm = meff * gt_over_kt_;
+    const double r0 = ratio * (b0 + dtm * vtr1) - dtm * vtr1;
+    const double r1 = ratio * (b1 + dtm * vtr2) - dtm * vtr2;
+    const double r2 = ratio * (b2 + dtm * vtr3) - dtm * vtr3;
+    const bool rescale = cap & spring;  // not &&: no short-circuit branch
+    const double c0 = rescale ? r0 : b0;
+    const double c1 = rescale ? r1 : b1;
+    const double c2 = rescale ? r2 : b2;
+    const double q1 = fs1 * ratio, q2 = fs2 * ratio, q3 = fs3 * ratio;
+    const double g1 = cap ? (spring ? q1 : 0.0) : fs1;
+    const double g2 = cap ? (spring ? q2 : 0.0) : fs2;
+    const double g3 = cap ? (spring ? q3 : 0.0) : fs3;
+    if constexpr (Update) {
+      s0 = c0;
+      s1 = c1;
+      s2 = c2;
     }
 
-    ContactOutput out;
-    out.f = {c.del.x * ccel + fs1, c.del.y * ccel + fs2, c.del.z * ccel + fs3};
-    out.tor = {rinv * (c.del.y * fs3 - c.del.z * fs2), rinv * (c.del.z * fs1 - c.del.x * fs3),
-               rinv * (c.del.x * fs2 - c.del.y * fs1)};
-    out.fn_mag = std::fabs(ccel * r);
-    out.overlap = radsum - r;
-    out.sliding = sliding;
+    fx = dx * ccel + g1;
+    fy = dy * ccel + g2;
+    fz = dz * ccel + g3;
+    tx = rinv * (dy * g3 - dz * g2);
+    ty = rinv * (dz * g1 - dx * g3);
+    tz = rinv * (dx * g2 - dy * g1);
+    overlap = radsum - r;
+    capped = cap ? 1.0 : 0.0;
+  }
+
+  /// Evaluates one touching pair. xi is the pair's tangential history (3 doubles,
+  /// oriented for i); it is advanced only when update_history is true, so evaluating
+  /// forces alone never changes a trajectory.
+  ContactOutput evaluate(const ContactInput& c, double* xi, double dt, bool update_history) const {
+    ContactOutput out{};
+    double capped = 0.0;
+    if (update_history)
+      kernel<true>(c.del.x, c.del.y, c.del.z, c.rsq, c.dv.x, c.dv.y, c.dv.z, c.wsum.x, c.wsum.y,
+                   c.wsum.z, c.ri, c.rj, c.meff, dt, xi[0], xi[1], xi[2], out.f.x, out.f.y, out.f.z,
+                   out.tor.x, out.tor.y, out.tor.z, out.overlap, capped);
+    else
+      kernel<false>(c.del.x, c.del.y, c.del.z, c.rsq, c.dv.x, c.dv.y, c.dv.z, c.wsum.x, c.wsum.y,
+                    c.wsum.z, c.ri, c.rj, c.meff, dt, xi[0], xi[1], xi[2], out.f.x, out.f.y,
+                    out.f.z, out.tor.x, out.tor.y, out.tor.z, out.overlap, capped);
+    out.sliding = capped != 0.0;
     return out;
   }
 
@@ -166,7 +194,7 @@ public:
 
 private:
   HertzMindlinParams p_;
-  double kn_, kt_, gn_, gt_;
+  double kn_, kt_, gn_, gt_, gt_over_kt_;
 };
 
 }  // namespace sfs::sim

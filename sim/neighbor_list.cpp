@@ -169,6 +169,8 @@ void NeighborList::build(const Particles& p, const Domain& d, double skin) {
   rev_pair.resize(partner.size());
   std::vector<std::uint32_t> fill(rev_offset.begin(), rev_offset.end() - 1);
   for (std::uint32_t k = 0; k < partner.size(); ++k) rev_pair[fill[partner[k]]++] = k;
+  rev_pos.resize(partner.size());
+  for (std::uint32_t q = 0; q < rev_pair.size(); ++q) rev_pos[rev_pair[q]] = q;
 
   owner_id_.resize(partner.size());
   partner_id_.resize(partner.size());
@@ -214,6 +216,8 @@ void NeighborList::restore(State s, const Particles& p) {
   zb = std::move(s.zb);
   skin_ = s.skin;
   builds_ = s.builds;
+  rev_pos.resize(rev_pair.size());
+  for (std::uint32_t q = 0; q < rev_pair.size(); ++q) rev_pos[rev_pair[q]] = q;
   owner_id_.resize(partner.size());
   partner_id_.resize(partner.size());
   for (std::size_t i = 0; i + 1 < offset.size(); ++i)

@@ -38,6 +38,7 @@ public:
   // Reverse CSR: pairs where grain j is the partner are rev_pair[rev_offset[j] .. rev_offset[j+1]).
   std::vector<std::uint32_t> rev_offset;
   std::vector<std::uint32_t> rev_pair;
+  std::vector<std::uint32_t> rev_pos;  ///< position of pair k in rev_pair (its inverse)
   // Positions at the last build, for the displacement check.
   std::vector<double> xb, yb, zb;
 

@@ -1,6 +1,7 @@
 #include "sim/system.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <numeric>
@@ -93,7 +94,18 @@ void System::reset_time() {
   p_.z0 = p_.z;
 }
 
+namespace {
+using clock = std::chrono::steady_clock;
+double since(clock::time_point& t) {
+  const auto now = clock::now();
+  const double s = std::chrono::duration<double>(now - t).count();
+  t = now;
+  return s;
+}
+}  // namespace
+
 void System::step() {
+  auto tick = clock::now();
   const auto n = static_cast<std::int64_t>(p_.size());
   const double dt = c_.dt;
   const double dtf = 0.5 * dt;
@@ -116,10 +128,19 @@ void System::step() {
     p.wz[i] += dtirotate * p.tz[i];
   }
   ++step_;
+  timers_.integrate += since(tick);
   move_walls(p_, walls_, c_.domain, time());
-  if (nl_.needs_rebuild(p_, c_.domain)) rebuild();
+  timers_.walls += since(tick);
+  const bool rebuild_now = nl_.needs_rebuild(p_, c_.domain);
+  timers_.neighbor_check += since(tick);
+  if (rebuild_now) {
+    rebuild();
+    ++timers_.rebuilds;
+    timers_.rebuild += since(tick);
+  }
 
   stats_ = compute_forces(law_, p_, nl_, c_.domain, dt, c_.gravity, true, scratch_);
+  timers_.forces += since(tick);
   if (stats_.max_overlap > c_.max_overlap) {
     std::ostringstream s;
     s << "an overlap of " << stats_.max_overlap << " d exceeds integration.max_overlap = "
@@ -154,6 +175,7 @@ void System::step() {
     p.wy[i] += dtirotate * p.ty[i];
     p.wz[i] += dtirotate * p.tz[i];
   }
+  timers_.integrate += since(tick);
 }
 
 double System::kinetic_energy_per_grain() const {

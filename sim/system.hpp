@@ -27,6 +27,12 @@ struct SystemConfig {
   double max_overlap = 0.05;         ///< abort above this [d]
 };
 
+/// Wall-clock seconds spent in each part of the step (for benchmarks and the log).
+struct StepTimers {
+  double integrate = 0, walls = 0, neighbor_check = 0, rebuild = 0, forces = 0;
+  std::int64_t rebuilds = 0;
+};
+
 /// What thermo lines and outputs report.
 struct Diagnostics {
   std::int64_t step = 0;
@@ -69,6 +75,7 @@ public:
   [[nodiscard]] std::int64_t steps() const { return step_; }
   [[nodiscard]] double time() const { return static_cast<double>(step_) * c_.dt; }
   [[nodiscard]] const ForceStats& last_stats() const { return stats_; }
+  [[nodiscard]] const StepTimers& timers() const { return timers_; }
   [[nodiscard]] Diagnostics diagnostics() const;
   [[nodiscard]] double kinetic_energy_per_grain() const;
   [[nodiscard]] std::size_t free_grains() const;
@@ -89,6 +96,7 @@ private:
   NeighborList nl_;
   ForceScratch scratch_;
   ForceStats stats_;
+  StepTimers timers_;
   std::vector<WallMotion> walls_;
   double damping_ = 0.0;
   std::int64_t step_ = 0;

@@ -15,4 +15,8 @@ target_compile_definitions(sfs_tests PRIVATE
   SFS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SFS_BINARY="$<TARGET_FILE:sfsreport>")
 add_dependencies(sfs_tests sfsreport)
-gtest_discover_tests(sfs_tests DISCOVERY_TIMEOUT 60)
+# ctest runs tests side by side (-j2 on 2 cores): one OpenMP thread each, and threads
+# that sleep instead of spinning, or two spinning teams starve each other. Tests that
+# need two threads ask for them explicitly.
+gtest_discover_tests(sfs_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")

@@ -78,8 +78,9 @@ TEST(Stamps, FailingStageLeavesEarlierOutputsByteIdentical) {
   // reason, fields.h5, preset.json and an earlier analysis.h5 must be untouched.
   sfs::test::TempDir dir;
   const auto d = dir.path();
-  auto r = sfs::test::run_sfsreport("build -q -p ci -o " + d.string());
-  ASSERT_NE(r.exit_code, 2) << r.output;
+  auto r = sfs::test::run_sfsreport("presets show ci");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  sfs::write_text_atomic(d / "preset.json", r.output);
   sfs::write_text_atomic(d / "fields.h5", "not really fields");
   sfs::write_text_atomic(d / "analysis.h5", "earlier analysis");
   const auto before_fields = sfs::sha256_file(d / "fields.h5");

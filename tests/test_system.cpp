@@ -111,7 +111,7 @@ TEST(System, SettledPileRestsItsWeightOnTheWalls) {
 
 TEST(Simulation, ResumeAfterInterruptionEqualsUninterruptedRun) {
   const auto p = ci({"run.duration=0.5", "sampling.t_start=0.1", "sampling.t_end=0.5",
-                     "preparation.max_settle_time=2", "preparation.quench_after=0",
+                     "preparation.max_settle_time=2",
                      "preparation.settle_ke=1e3", "run.checkpoint_every=400"});
   sfs::test::TempDir dir;
   sfs::sim::SimulationOptions whole;

@@ -1,0 +1,132 @@
+// Side-by-side speed of this engine and LAMMPS (Debian's lmp, gran/hertz/history) on the
+// same dense, sheared split-bottom packing with the paper's contact parameters and the
+// same skin and time step. Prints grain-steps per second for each and their ratios on
+// 1 thread/process and on 2. Usage: bench_vs_lammps [grains=10000] [steps=3000]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <omp.h>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+#include "core/preset.hpp"
+#include "sim/cell_builder.hpp"
+#include "sim/lammps_io.hpp"
+#include "sim/preset_checks.hpp"
+
+namespace fs = std::filesystem;
+using sfs::sim::System;
+
+namespace {
+
+/// A dense pile sheared for a while: prepared with soft contacts (fast), then switched to
+/// the paper's k_n = 2e5, gamma_n = 50, dt = 1e-4, relaxed under drag, and sheared at
+/// V = 0.5 for 0.5 t0.
+System prepare(std::int64_t grains) {
+  const double width = 40.0, length = 10.0;
+  const double layer = (width / 1.05) * (length / 1.05);
+  const double box = 4.0 + 1.05 * static_cast<double>(grains) / layer * 1.1;
+  std::vector<std::string> soft = {"geometry.grains=" + std::to_string(grains),
+                                   "geometry.box_height=" + std::to_string(box),
+                                   "geometry.linear.width_x=40", "geometry.linear.length_y=10",
+                                   "material.kn=2e4", "material.gamma_n=12.56", "integration.dt=2.5e-4",
+                                   "driving.velocity=0.5"};
+  const auto ps = sfs::sim::validated_preset(sfs::load_preset_json("quick", soft));
+  System s = sfs::sim::build_cell(ps);
+  s.setup();
+  s.set_damping(1.0);
+  for (int n = 0; n < 28000; ++n) s.step();  // settle under drag, 7 t0
+  s.set_damping(0.0);
+
+  auto paper = soft;
+  paper[4] = "material.kn=2e5", paper[5] = "material.gamma_n=50", paper[6] = "integration.dt=1e-4";
+  const auto pp = sfs::sim::validated_preset(sfs::load_preset_json("quick", paper));
+  System d(sfs::sim::system_config(pp));
+  d.particles() = s.particles();
+  d.setup();
+  d.set_damping(2.0);
+  for (int n = 0; n < 15000; ++n) d.step();  // relax the soft pile's overlaps, 1.5 t0
+  d.set_damping(0.0);
+  d.reset_time();
+  sfs::sim::set_driving(d, pp);
+  d.setup();
+  for (int n = 0; n < 5000; ++n) d.step();  // shear 0.5 t0
+  return d;
+}
+
+double our_rate(const System& base, int threads, std::int64_t steps) {
+  omp_set_num_threads(threads);
+  System s(base.config());
+  s.particles() = base.particles();
+  s.walls() = base.walls();
+  s.reset_time();
+  s.setup();
+  for (int n = 0; n < 200; ++n) s.step();  // warm caches and the thread pool
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::int64_t n = 0; n < steps; ++n) s.step();
+  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return static_cast<double>(s.free_grains()) * static_cast<double>(steps) / el;
+}
+
+double lammps_rate(const System& s, int procs, std::int64_t steps, const fs::path& dir) {
+  sfs::sim::write_lammps_data(s, dir / "data.lmp");
+  std::ofstream in(dir / "in.lmp");
+  in.precision(17);
+  in << "units lj\natom_style sphere\nboundary f p f\ncomm_modify vel yes\n";
+  if (procs > 1) in << "processors * 1 1\n";  // split along x (DESIGN.md notes)
+  in << "read_data data.lmp\n" << sfs::sim::lammps_pair_style(s.config().law) << "\npair_coeff * *\n"
+     << "neighbor " << s.config().skin << " bin\nneigh_modify delay 0 every 1 check yes\n"
+     << "group free type 1\ngroup walls subtract all free\n";
+  for (std::size_t k = 1; k < s.walls().size(); ++k)
+    in << "group w" << k << " type " << k + 1 << "\n";
+  in << "fix freeze walls freeze\n";
+  for (std::size_t k = 1; k < s.walls().size(); ++k)
+    in << "fix move" << k << " w" << k << " move " << sfs::sim::lammps_fix_move(s.walls()[k]) << "\n";
+  in << "fix integrate free nve/sphere\nfix gravity free gravity 1.0 vector 0 0 -1\n"
+     << "timestep " << s.config().dt << "\nthermo 1000\nrun 200\nrun " << steps << "\n";
+  in.close();
+  const std::string launcher =
+      procs > 1 ? "mpirun --allow-run-as-root --oversubscribe -np " + std::to_string(procs) + " lmp" : "lmp";
+  const std::string cmd = "cd '" + dir.string() + "' && OMP_NUM_THREADS=1 " + launcher +
+                          " -in in.lmp -log lammps.log -screen none";
+  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("lmp failed: see " + (dir / "lammps.log").string());
+  std::ifstream log(dir / "lammps.log");
+  std::string line, last;
+  const std::regex loop("Loop time of ([0-9.eE+-]+) on ([0-9]+) procs for ([0-9]+) steps");
+  double seconds = 0;
+  std::smatch m;
+  while (std::getline(log, line))
+    if (std::regex_search(line, m, loop)) seconds = std::stod(m[1]);
+  return static_cast<double>(s.free_grains()) * static_cast<double>(steps) / seconds;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::int64_t grains = argc > 1 ? std::atoll(argv[1]) : 10000;
+  const std::int64_t steps = argc > 2 ? std::atoll(argv[2]) : 3000;
+  const fs::path dir = fs::temp_directory_path() / ("sfs_bench_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::cerr << "preparing a sheared packing of " << grains << " grains...\n";
+  const System s = prepare(grains);
+  std::printf("system: %zu free grains, %zu wall grains, %lld contacts, dt %.1e, skin %.2f, k_n %.1e\n",
+              s.free_grains(), s.particles().size() - s.free_grains(),
+              static_cast<long long>(s.last_stats().contacts), s.config().dt, s.config().skin,
+              s.config().law.kn);
+  std::printf("%-28s %16s %16s %8s\n", "threads/processes", "sfsreport [M/s]", "LAMMPS [M/s]", "ratio");
+  double ours1 = 0;
+  for (int t : {1, 2}) {
+    const double ours = our_rate(s, t, steps);
+    const double ref = lammps_rate(s, t, steps, dir);
+    if (t == 1) ours1 = ours;
+    std::printf("%-28d %16.2f %16.2f %8.2f\n", t, ours / 1e6, ref / 1e6, ours / ref);
+    if (t == 2) std::printf("sfsreport speed-up 1 -> 2 threads: %.2f\n", ours / ours1);
+  }
+  fs::remove_all(dir);
+  return 0;
+}
