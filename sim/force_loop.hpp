@@ -120,14 +120,18 @@ template <class Law>
 ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const Domain& dom,
                           double dt, double gravity, bool update_history, ForceScratch& s) {
   const auto n = static_cast<std::int64_t>(p.size());
-  const std::size_t np = nl.pairs();
+  const auto& act = nl.active;
+  const std::size_t np = act.pair.size();
   double* hist = nl.history.data();
-  if (s.list_build != nl.builds() || s.touch.size() != np) {
-    // A new list: a pair "was touching" exactly when it carries history.
+  const std::uint32_t* lp = act.pair.data();
+  if (s.list_build != act.filters || s.touch.size() != np) {
+    // A new active list: a pair "was touching" exactly when it carries history.
     s.touch.resize(np);
-    for (std::size_t k = 0; k < np; ++k)
-      s.touch[k] = hist[3 * k] != 0.0 || hist[3 * k + 1] != 0.0 || hist[3 * k + 2] != 0.0;
-    s.list_build = nl.builds();
+    for (std::size_t a = 0; a < np; ++a) {
+      const double* h = hist + 3 * lp[a];
+      s.touch[a] = h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0;
+    }
+    s.list_build = act.filters;
   }
   s.rec.resize(np);
   s.touch_rev.resize(np);
@@ -146,9 +150,9 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
     mot[i] = {p.vx[i], p.vy[i], p.vz[i], mass[i], r * p.wx[i], r * p.wy[i], r * p.wz[i],
               part[i] != 0 ? 1.0 : 0.0};
   }
-  const std::uint32_t* off = nl.offset.data();
-  const std::uint32_t* jl = nl.partner.data();
-  const std::uint32_t* rpos = nl.rev_pos.data();
+  const std::uint32_t* off = act.offset.data();
+  const std::uint32_t* jl = act.partner.data();
+  const std::uint32_t* rpos = act.rev_pos.data();
   PairRecord* rec = s.rec.data();
   std::uint8_t* touch = s.touch.data();
   std::uint8_t* touch_rev = s.touch_rev.data();
@@ -186,7 +190,7 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
           const double radsum = gi.r + gj.r;
           const bool t = rsq < radsum * radsum;
           if (touch[k] && !t) {  // rare: separations per step are few
-            double* h = hist + 3 * k;
+            double* h = hist + 3 * lp[k];
             h[0] = h[1] = h[2] = 0.0;
           }
           touch[k] = t;
@@ -211,7 +215,7 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
         B.ri[b] = pos[i].r, B.rj[b] = pos[j].r;
         // A glued wall grain is infinitely heavy: m_eff is the free grain's mass.
         B.meff[b] = wall_i ? mj.m : (wall_j ? mi.m : mi.m * mj.m / (mi.m + mj.m));
-        const double* h = hist + 3 * k;
+        const double* h = hist + 3 * lp[k];
         B.h0[b] = h[0], B.h1[b] = h[1], B.h2[b] = h[2];
       }
       // 3. The law over the batch, vectorised.
@@ -232,7 +236,7 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
         const auto k = B.pair[b];
         const std::int64_t i = B.owner[b];
         while (cur < i) flush(cur++);
-        double* h = hist + 3 * k;
+        double* h = hist + 3 * lp[k];
         h[0] = B.h0[b], h[1] = B.h1[b], h[2] = B.h2[b];
         rec[rpos[k]] = {{B.fx[b], B.fy[b], B.fz[b]}, {B.tx[b], B.ty[b], B.tz[b]}};
         sfx += B.fx[b], sfy += B.fy[b], sfz += B.fz[b];
@@ -246,7 +250,7 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
   }
 
   // 5. Each grain adds the records of the pairs where it is the partner, in sequence.
-  const std::uint32_t* roff = nl.rev_offset.data();
+  const std::uint32_t* roff = act.rev_offset.data();
 #pragma omp parallel for schedule(static)
   for (std::int64_t j = 0; j < n; ++j) {
     double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;

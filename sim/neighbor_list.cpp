@@ -169,8 +169,6 @@ void NeighborList::build(const Particles& p, const Domain& d, double skin) {
   rev_pair.resize(partner.size());
   std::vector<std::uint32_t> fill(rev_offset.begin(), rev_offset.end() - 1);
   for (std::uint32_t k = 0; k < partner.size(); ++k) rev_pair[fill[partner[k]]++] = k;
-  rev_pos.resize(partner.size());
-  for (std::uint32_t q = 0; q < rev_pair.size(); ++q) rev_pos[rev_pair[q]] = q;
 
   owner_id_.resize(partner.size());
   partner_id_.resize(partner.size());
@@ -184,6 +182,61 @@ void NeighborList::build(const Particles& p, const Domain& d, double skin) {
   zb = p.z;
   valid_ = true;
   ++builds_;
+  refilter(p, d);
+}
+
+void NeighborList::refilter(const Particles& p, const Domain& d) {
+  const std::size_t n = p.size();
+  const double s_act = active_skin();
+  auto& a = active;
+  a.offset.assign(n + 1, 0);
+  a.partner.clear();
+  a.pair.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (auto k = offset[i]; k < offset[i + 1]; ++k) {
+      const auto j = partner[k];
+      const double dx = p.x[i] - p.x[j];
+      const double dy = d.wrap_dy(p.y[i] - p.y[j]);
+      const double dz = p.z[i] - p.z[j];
+      const double rc = p.radius[i] + p.radius[j] + s_act;
+      const double* h = &history[3 * k];
+      // A pair with history is kept even if it drifted apart: the force loop then
+      // sees it separate and clears the history, exactly as without the filter.
+      if (dx * dx + dy * dy + dz * dz < rc * rc || h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0) {
+        a.partner.push_back(j);
+        a.pair.push_back(k);
+      }
+    }
+    a.offset[i + 1] = static_cast<std::uint32_t>(a.partner.size());
+  }
+  // Reverse CSR of the active pairs, in increasing active index per partner.
+  a.rev_offset.assign(n + 1, 0);
+  for (auto j : a.partner) ++a.rev_offset[j + 1];
+  for (std::size_t j = 0; j < n; ++j) a.rev_offset[j + 1] += a.rev_offset[j];
+  a.rev_pos.resize(a.partner.size());
+  std::vector<std::uint32_t> fill(a.rev_offset.begin(), a.rev_offset.end() - 1);
+  for (std::uint32_t k = 0; k < a.partner.size(); ++k) a.rev_pos[k] = fill[a.partner[k]]++;
+  a.xf = p.x;
+  a.yf = p.y;
+  a.zf = p.z;
+  ++a.filters;
+}
+
+bool NeighborList::needs_refilter(const Particles& p, const Domain& d) const {
+  const auto& a = active;
+  if (a.xf.size() != p.size()) return true;
+  const double half = 0.5 * active_skin();
+  const double limit = half * half;
+  const auto n = static_cast<std::int64_t>(p.size());
+  int flag = 0;
+#pragma omp parallel for schedule(static) reduction(| : flag)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const double dx = p.x[i] - a.xf[i];
+    const double dy = d.wrap_dy(p.y[i] - a.yf[i]);
+    const double dz = p.z[i] - a.zf[i];
+    if (dx * dx + dy * dy + dz * dz > limit) flag = 1;
+  }
+  return flag != 0;
 }
 
 bool NeighborList::needs_rebuild(const Particles& p, const Domain& d) const {
@@ -202,7 +255,7 @@ bool NeighborList::needs_rebuild(const Particles& p, const Domain& d) const {
 }
 
 NeighborList::State NeighborList::state() const {
-  return {offset, partner, rev_offset, rev_pair, history, xb, yb, zb, skin_, builds_};
+  return {offset, partner, rev_offset, rev_pair, history, xb, yb, zb, skin_, builds_, active};
 }
 
 void NeighborList::restore(State s, const Particles& p) {
@@ -216,8 +269,6 @@ void NeighborList::restore(State s, const Particles& p) {
   zb = std::move(s.zb);
   skin_ = s.skin;
   builds_ = s.builds;
-  rev_pos.resize(rev_pair.size());
-  for (std::uint32_t q = 0; q < rev_pair.size(); ++q) rev_pos[rev_pair[q]] = q;
   owner_id_.resize(partner.size());
   partner_id_.resize(partner.size());
   for (std::size_t i = 0; i + 1 < offset.size(); ++i)

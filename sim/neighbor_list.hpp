@@ -7,6 +7,13 @@
 // A reverse CSR lists, for each grain, the pairs where it is the partner, so forces can
 // be gathered per grain in a fixed order: the same bits for any thread count.
 // History survives rebuilds and re-orderings: it is carried by grain id.
+//
+// Two levels (multi-level Verlet lists): the list proper holds pairs within
+// R_i + R_j + skin and is rebuilt from cells when a grain moved skin/2; the *active*
+// list, which the force loop walks, holds the subset within R_i + R_j + skin/12 and is
+// re-filtered from the list proper when a grain moved skin/24. In a dense slow flow
+// most listed pairs are not touching; the active list spares testing them every step.
+// Physics is unchanged: every pair that can touch before the next filter is active.
 #include <cstdint>
 #include <vector>
 
@@ -22,6 +29,11 @@ public:
   void build(const Particles& p, const Domain& d, double skin);
   /// True once any grain moved more than skin/2 since the last build.
   [[nodiscard]] bool needs_rebuild(const Particles& p, const Domain& d) const;
+  /// True once any grain moved more than the active skin/2 since the last filter.
+  [[nodiscard]] bool needs_refilter(const Particles& p, const Domain& d) const;
+  /// Re-filters the active list from the list proper (positions must be those of a
+  /// valid list: no rebuild needed).
+  void refilter(const Particles& p, const Domain& d);
   /// Called after particles were permuted by perm (new k = old perm[k]); the list is
   /// invalid until the next build, but history is kept by id.
   void note_permutation() { valid_ = false; }
@@ -38,9 +50,16 @@ public:
   // Reverse CSR: pairs where grain j is the partner are rev_pair[rev_offset[j] .. rev_offset[j+1]).
   std::vector<std::uint32_t> rev_offset;
   std::vector<std::uint32_t> rev_pair;
-  std::vector<std::uint32_t> rev_pos;  ///< position of pair k in rev_pair (its inverse)
   // Positions at the last build, for the displacement check.
   std::vector<double> xb, yb, zb;
+
+  /// The active list: CSR by owner like the list proper; pair a is list pair pair[a].
+  struct Active {
+    std::vector<std::uint32_t> offset, partner, pair;
+    std::vector<std::uint32_t> rev_offset, rev_pos;  ///< reverse CSR: slot of each active pair
+    std::vector<double> xf, yf, zf;                  ///< positions at the last filter
+    std::int64_t filters = 0;
+  } active;
 
   /// Raw state for checkpoints.
   struct State {
@@ -48,6 +67,7 @@ public:
     std::vector<double> history, xb, yb, zb;
     double skin;
     std::int64_t builds;
+    Active active;
   };
   [[nodiscard]] State state() const;
   void restore(State s, const Particles& p);
@@ -55,6 +75,7 @@ public:
 private:
   void carry_history(const Particles& p, std::vector<double>& new_history) const;
 
+  [[nodiscard]] double active_skin() const { return skin_ / 12.0; }
   double skin_ = 0.0;
   bool valid_ = false;
   std::int64_t builds_ = 0;

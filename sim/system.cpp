@@ -77,6 +77,20 @@ void System::rebuild() {
   check_bounds();
   if (c_.sort_every > 0 && (step_ - last_sort_ >= c_.sort_every || !nl_.valid())) spatial_sort();
   nl_.build(p_, c_.domain, c_.skin);
+  update_kicks();
+}
+
+void System::update_kicks() {
+  const std::size_t n = p_.size();
+  const double dtf = 0.5 * c_.dt;
+  const double dtfrotate = dtf / inertia_factor;
+  kick_.resize(n), rkick_.resize(n), drift_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool free = p_.part[i] == 0;
+    kick_[i] = free ? dtf / p_.mass[i] : 0.0;
+    rkick_[i] = free ? dtfrotate / (p_.radius[i] * p_.radius[i] * p_.mass[i]) : 0.0;
+    drift_[i] = free ? c_.dt : 0.0;
+  }
 }
 
 void System::setup() {
@@ -108,34 +122,39 @@ void System::step() {
   auto tick = clock::now();
   const auto n = static_cast<std::int64_t>(p_.size());
   const double dt = c_.dt;
-  const double dtf = 0.5 * dt;
-  const double dtfrotate = dtf / inertia_factor;
   Particles& p = p_;
+  if (kick_.size() != p.size()) update_kicks();
+  const double* kick = kick_.data();
+  const double* rkick = rkick_.data();
+  const double* drift = drift_.data();
 
-#pragma omp parallel for schedule(static)
+  // Half kick and drift. Wall grains have zero factors: their v and w stay, and their
+  // x is set by move_walls right after.
+#pragma omp parallel for simd schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
-    if (p.part[i] != 0) continue;
-    const double dtfm = dtf / p.mass[i];
-    p.vx[i] += dtfm * p.fx[i];
-    p.vy[i] += dtfm * p.fy[i];
-    p.vz[i] += dtfm * p.fz[i];
-    p.x[i] += dt * p.vx[i];
-    p.y[i] += dt * p.vy[i];
-    p.z[i] += dt * p.vz[i];
-    const double dtirotate = dtfrotate / (p.radius[i] * p.radius[i] * p.mass[i]);
-    p.wx[i] += dtirotate * p.tx[i];
-    p.wy[i] += dtirotate * p.ty[i];
-    p.wz[i] += dtirotate * p.tz[i];
+    p.vx[i] += kick[i] * p.fx[i];
+    p.vy[i] += kick[i] * p.fy[i];
+    p.vz[i] += kick[i] * p.fz[i];
+    p.x[i] += drift[i] * p.vx[i];
+    p.y[i] += drift[i] * p.vy[i];
+    p.z[i] += drift[i] * p.vz[i];
+    p.wx[i] += rkick[i] * p.tx[i];
+    p.wy[i] += rkick[i] * p.ty[i];
+    p.wz[i] += rkick[i] * p.tz[i];
   }
   ++step_;
   timers_.integrate += since(tick);
   move_walls(p_, walls_, c_.domain, time());
   timers_.walls += since(tick);
   const bool rebuild_now = nl_.needs_rebuild(p_, c_.domain);
+  const bool refilter_now = !rebuild_now && nl_.needs_refilter(p_, c_.domain);
   timers_.neighbor_check += since(tick);
   if (rebuild_now) {
     rebuild();
     ++timers_.rebuilds;
+    timers_.rebuild += since(tick);
+  } else if (refilter_now) {
+    nl_.refilter(p_, c_.domain);
     timers_.rebuild += since(tick);
   }
 
@@ -163,17 +182,14 @@ void System::step() {
     }
   }
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for simd schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
-    if (p.part[i] != 0) continue;
-    const double dtfm = dtf / p.mass[i];
-    p.vx[i] += dtfm * p.fx[i];
-    p.vy[i] += dtfm * p.fy[i];
-    p.vz[i] += dtfm * p.fz[i];
-    const double dtirotate = dtfrotate / (p.radius[i] * p.radius[i] * p.mass[i]);
-    p.wx[i] += dtirotate * p.tx[i];
-    p.wy[i] += dtirotate * p.ty[i];
-    p.wz[i] += dtirotate * p.tz[i];
+    p.vx[i] += kick[i] * p.fx[i];
+    p.vy[i] += kick[i] * p.fy[i];
+    p.vz[i] += kick[i] * p.fz[i];
+    p.wx[i] += rkick[i] * p.tx[i];
+    p.wy[i] += rkick[i] * p.ty[i];
+    p.wz[i] += rkick[i] * p.tz[i];
   }
   timers_.integrate += since(tick);
 }
@@ -220,7 +236,7 @@ Diagnostics System::diagnostics() const {
 
 namespace {
 
-constexpr char magic[8] = {'S', 'F', 'S', 'C', 'K', 'P', 'T', '1'};
+constexpr char magic[8] = {'S', 'F', 'S', 'C', 'K', 'P', 'T', '2'};
 
 class Writer {
 public:
@@ -302,6 +318,9 @@ void System::save(const std::filesystem::path& path, const std::string& metadata
     w.vec(s.offset), w.vec(s.partner), w.vec(s.rev_offset), w.vec(s.rev_pair);
     w.vec(s.history), w.vec(s.xb), w.vec(s.yb), w.vec(s.zb);
     w.pod(s.skin), w.pod(s.builds);
+    const auto& a = s.active;
+    w.vec(a.offset), w.vec(a.partner), w.vec(a.pair), w.vec(a.rev_offset), w.vec(a.rev_pos);
+    w.vec(a.xf), w.vec(a.yf), w.vec(a.zf), w.pod(a.filters);
     w.pod(stats_);
     o.write(magic, sizeof magic);  // trailer: a cut file fails here
     o.flush();
@@ -316,7 +335,7 @@ std::string System::load(const std::filesystem::path& path) {
   char m[8];
   in.read(m, sizeof m);
   if (!in || !std::equal(m, m + 8, magic))
-    throw RuntimeError("'" + path.string() + "' is not an sfsreport checkpoint (version 1)");
+    throw RuntimeError("'" + path.string() + "' is not an sfsreport checkpoint (version 2)");
   Reader r(in, path.string());
   std::string metadata;
   r.str(metadata);
@@ -328,10 +347,14 @@ std::string System::load(const std::filesystem::path& path) {
   r.vec(s.offset), r.vec(s.partner), r.vec(s.rev_offset), r.vec(s.rev_pair);
   r.vec(s.history), r.vec(s.xb), r.vec(s.yb), r.vec(s.zb);
   r.pod(s.skin), r.pod(s.builds);
+  auto& a = s.active;
+  r.vec(a.offset), r.vec(a.partner), r.vec(a.pair), r.vec(a.rev_offset), r.vec(a.rev_pos);
+  r.vec(a.xf), r.vec(a.yf), r.vec(a.zf), r.pod(a.filters);
   r.pod(stats_);
   in.read(m, sizeof m);
   if (!in || !std::equal(m, m + 8, magic)) r.fail();
   nl_.restore(std::move(s), p_);
+  update_kicks();
   return metadata;
 }
 

@@ -87,6 +87,7 @@ public:
 
 private:
   void rebuild();
+  void update_kicks();
   void spatial_sort();
   void check_bounds() const;
 
@@ -98,6 +99,9 @@ private:
   ForceStats stats_;
   StepTimers timers_;
   std::vector<WallMotion> walls_;
+  // Per-grain integration factors, 0 for wall grains (so the loops need no branch):
+  // dt/2m, dt/(2 I/(m R^2) m R^2) as LAMMPS computes them, and dt.
+  std::vector<double> kick_, rkick_, drift_;
   double damping_ = 0.0;
   std::int64_t step_ = 0;
   std::int64_t last_sort_ = 0;
