@@ -1,7 +1,9 @@
 // Side-by-side speed of this engine and LAMMPS (Debian's lmp, gran/hertz/history) on the
 // same dense, sheared split-bottom packing with the paper's contact parameters and the
 // same skin and time step. Prints grain-steps per second for each and their ratios on
-// 1 thread/process and on 2. Usage: bench_vs_lammps [grains=10000] [steps=3000]
+// 1 thread/process and on 2, best of three runs each, alternating the two engines.
+// Usage: bench_vs_lammps [grains=10000] [steps=3000]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -120,9 +122,14 @@ int main(int argc, char** argv) {
               s.config().law.kn);
   std::printf("%-28s %16s %16s %8s\n", "threads/processes", "sfsreport [M/s]", "LAMMPS [M/s]", "ratio");
   double ours1 = 0;
+  // Best of three: this machine shares its cores, and the best run is the least disturbed.
+  constexpr int repeats = 3;
   for (int t : {1, 2}) {
-    const double ours = our_rate(s, t, steps);
-    const double ref = lammps_rate(s, t, steps, dir);
+    double ours = 0, ref = 0;
+    for (int r = 0; r < repeats; ++r) {
+      ours = std::max(ours, our_rate(s, t, steps));
+      ref = std::max(ref, lammps_rate(s, t, steps, dir));
+    }
     if (t == 1) ours1 = ours;
     std::printf("%-28d %16.2f %16.2f %8.2f\n", t, ours / 1e6, ref / 1e6, ours / ref);
     if (t == 2) std::printf("sfsreport speed-up 1 -> 2 threads: %.2f\n", ours / ours1);

@@ -143,13 +143,6 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
   const double* rad = p.radius.data();
   const double* mass = p.mass.data();
   const std::uint8_t* part = p.part.data();
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
-    const double r = rad[i];
-    pos[i] = {p.x[i], p.y[i], p.z[i], r};
-    mot[i] = {p.vx[i], p.vy[i], p.vz[i], mass[i], r * p.wx[i], r * p.wy[i], r * p.wz[i],
-              part[i] != 0 ? 1.0 : 0.0};
-  }
   const std::uint32_t* off = act.offset.data();
   const std::uint32_t* jl = act.partner.data();
   const std::uint32_t* rpos = act.rev_pos.data();
@@ -167,103 +160,131 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
   double max_overlap = 0.0;
   const std::int64_t nblocks = (n + owners_per_batch - 1) / owners_per_batch;
 
-#pragma omp parallel reduction(+ : contacts, free_contacts, sliding) reduction(max : max_overlap)
-  {
-    ContactBatch& B = s.batch[static_cast<std::size_t>(omp_get_thread_num())];
-#pragma omp for schedule(dynamic, 4)
-    for (std::int64_t blk = 0; blk < nblocks; ++blk) {
-      const std::int64_t i0 = blk * owners_per_batch;
-      const std::int64_t i1 = std::min(n, i0 + owners_per_batch);
-      B.reserve(off[i1] - off[i0] + 1);
-      // 1. Distance test. Candidates are written for every pair and kept for touching
-      // ones (branch-free compaction: whether a listed pair touches is close to a coin
-      // flip for the branch predictor). A pair that just separated forgets its history.
-      std::size_t nb = 0;
-      for (std::int64_t i = i0; i < i1; ++i) {
-        const PackedPosition gi = pos[i];
-        for (auto k = off[i]; k < off[i + 1]; ++k) {
-          const PackedPosition& gj = pos[jl[k]];
-          const double dx = gi.x - gj.x;
-          const double dy = dom.wrap_dy(gi.y - gj.y);
-          const double dz = gi.z - gj.z;
-          const double rsq = dx * dx + dy * dy + dz * dz;
-          const double radsum = gi.r + gj.r;
-          const bool t = rsq < radsum * radsum;
-          if (touch[k] && !t) {  // rare: separations per step are few
-            double* h = hist + 3 * lp[k];
-            h[0] = h[1] = h[2] = 0.0;
-          }
-          touch[k] = t;
-          touch_rev[rpos[k]] = t;
-          B.dx[nb] = dx, B.dy[nb] = dy, B.dz[nb] = dz, B.rsq[nb] = rsq;
-          B.pair[nb] = k;
-          B.owner[nb] = static_cast<std::uint32_t>(i);
-          nb += t;
-        }
-      }
-      // 2. Gather the rest of each contact's inputs.
-      for (std::size_t b = 0; b < nb; ++b) {
-        const auto k = B.pair[b];
-        const auto i = B.owner[b];
-        const auto j = jl[k];
-        const PackedMotion& mi = mot[i];
-        const PackedMotion& mj = mot[j];
-        const bool wall_i = mi.wall != 0.0, wall_j = mj.wall != 0.0;
-        free_contacts += !wall_i & !wall_j;
-        B.dvx[b] = mi.vx - mj.vx, B.dvy[b] = mi.vy - mj.vy, B.dvz[b] = mi.vz - mj.vz;
-        B.wsx[b] = mi.wx + mj.wx, B.wsy[b] = mi.wy + mj.wy, B.wsz[b] = mi.wz + mj.wz;
-        B.ri[b] = pos[i].r, B.rj[b] = pos[j].r;
-        // A glued wall grain is infinitely heavy: m_eff is the free grain's mass.
-        B.meff[b] = wall_i ? mj.m : (wall_j ? mi.m : mi.m * mj.m / (mi.m + mj.m));
-        const double* h = hist + 3 * lp[k];
-        B.h0[b] = h[0], B.h1[b] = h[1], B.h2[b] = h[2];
-      }
-      // 3. The law over the batch, vectorised.
-      if (update_history)
-        detail::run_law<true>(law, B, nb, dt);
-      else
-        detail::run_law<false>(law, B, nb, dt);
-      // 4. History back, records for the partners, and each owner's own sum in list order.
-      std::int64_t cur = i0;
-      double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;
-      auto flush = [&](std::int64_t i) {
-        const double ri = pos[i].r;
-        fx[i] = sfx, fy[i] = sfy, fz[i] = sfz;
-        tx[i] = -ri * stx, ty[i] = -ri * sty, tz[i] = -ri * stz;
-        sfx = sfy = sfz = stx = sty = stz = 0;
-      };
-      for (std::size_t b = 0; b < nb; ++b) {
-        const auto k = B.pair[b];
-        const std::int64_t i = B.owner[b];
-        while (cur < i) flush(cur++);
-        double* h = hist + 3 * lp[k];
-        h[0] = B.h0[b], h[1] = B.h1[b], h[2] = B.h2[b];
-        rec[rpos[k]] = {{B.fx[b], B.fy[b], B.fz[b]}, {B.tx[b], B.ty[b], B.tz[b]}};
-        sfx += B.fx[b], sfy += B.fy[b], sfz += B.fz[b];
-        stx += B.tx[b], sty += B.ty[b], stz += B.tz[b];
-        max_overlap = std::max(max_overlap, B.overlap[b]);
-        sliding += B.capped[b] != 0.0;
-      }
-      while (cur < i1) flush(cur++);
-      contacts += static_cast<std::int64_t>(nb);
-    }
-  }
-
-  // 5. Each grain adds the records of the pairs where it is the partner, in sequence.
   const std::uint32_t* roff = act.rev_offset.data();
-#pragma omp parallel for schedule(static)
-  for (std::int64_t j = 0; j < n; ++j) {
-    double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;
-    for (auto q = roff[j]; q < roff[j + 1]; ++q) {
-      if (!touch_rev[q]) continue;
-      const PairRecord& r = rec[q];
-      sfx += r.f[0], sfy += r.f[1], sfz += r.f[2];
-      stx += r.tor[0], sty += r.tor[1], stz += r.tor[2];
+  // One parallel region for the three passes (a fork per pass costs more than the
+  // barrier between them). Static schedules give each thread one contiguous range of
+  // grains; the partner records a thread writes then mostly stay in its own range, so
+  // the two cores do not fight over cache lines.
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+      const double r = rad[i];
+      pos[i] = {p.x[i], p.y[i], p.z[i], r};
+      mot[i] = {p.vx[i], p.vy[i], p.vz[i], mass[i], r * p.wx[i], r * p.wy[i], r * p.wz[i],
+                part[i] != 0 ? 1.0 : 0.0};
     }
-    const double rj = rad[j];
-    fx[j] -= sfx, fy[j] -= sfy, fz[j] -= sfz;
-    tx[j] -= rj * stx, ty[j] -= rj * sty, tz[j] -= rj * stz;
-    if (part[j] == 0) fz[j] -= mass[j] * gravity;  // LAMMPS fix gravity: after the pair forces
+    ContactBatch& B = s.batch[static_cast<std::size_t>(omp_get_thread_num())];
+    // Blocks are split between threads by their number of pairs, not of grains: the
+    // pile's free surface and the walls make work per grain uneven.
+    const int nparts = omp_get_num_threads();
+#pragma omp for schedule(static, 1) reduction(+ : contacts, free_contacts, sliding) \
+    reduction(max : max_overlap)
+    for (int part_id = 0; part_id < nparts; ++part_id) {
+      auto first_block = [&](int t) {
+        const auto target = static_cast<std::uint64_t>(np) * static_cast<std::uint64_t>(t) /
+                            static_cast<std::uint64_t>(nparts);
+        std::int64_t lo = 0, hi = nblocks;  // first block whose first pair is >= target
+        while (lo < hi) {
+          const std::int64_t mid = (lo + hi) / 2;
+          if (off[mid * owners_per_batch] < target) lo = mid + 1; else hi = mid;
+        }
+        return t == 0 ? std::int64_t{0} : lo;
+      };
+      const std::int64_t blk_end = part_id + 1 == nparts ? nblocks : first_block(part_id + 1);
+      for (std::int64_t blk = first_block(part_id); blk < blk_end; ++blk) {
+        const std::int64_t i0 = blk * owners_per_batch;
+        const std::int64_t i1 = std::min(n, i0 + owners_per_batch);
+        B.reserve(off[i1] - off[i0] + 1);
+        // 1. Distance test. Candidates are written for every pair and kept for touching
+        // ones (branch-free compaction: whether a listed pair touches is close to a coin
+        // flip for the branch predictor). A pair that just separated forgets its history.
+        std::size_t nb = 0;
+        for (std::int64_t i = i0; i < i1; ++i) {
+          const PackedPosition gi = pos[i];
+          for (auto k = off[i]; k < off[i + 1]; ++k) {
+            const PackedPosition& gj = pos[jl[k]];
+            const double dx = gi.x - gj.x;
+            const double dy = dom.wrap_dy(gi.y - gj.y);
+            const double dz = gi.z - gj.z;
+            const double rsq = dx * dx + dy * dy + dz * dz;
+            const double radsum = gi.r + gj.r;
+            const bool t = rsq < radsum * radsum;
+            if (touch[k] && !t) {  // rare: separations per step are few
+              double* h = hist + 3 * lp[k];
+              h[0] = h[1] = h[2] = 0.0;
+            }
+            touch[k] = t;
+            touch_rev[rpos[k]] = t;
+            B.dx[nb] = dx, B.dy[nb] = dy, B.dz[nb] = dz, B.rsq[nb] = rsq;
+            B.pair[nb] = k;
+            B.owner[nb] = static_cast<std::uint32_t>(i);
+            nb += t;
+          }
+        }
+        // 2. Gather the rest of each contact's inputs.
+        for (std::size_t b = 0; b < nb; ++b) {
+          const auto k = B.pair[b];
+          const auto i = B.owner[b];
+          const auto j = jl[k];
+          const PackedMotion& mi = mot[i];
+          const PackedMotion& mj = mot[j];
+          const bool wall_i = mi.wall != 0.0, wall_j = mj.wall != 0.0;
+          free_contacts += !wall_i & !wall_j;
+          B.dvx[b] = mi.vx - mj.vx, B.dvy[b] = mi.vy - mj.vy, B.dvz[b] = mi.vz - mj.vz;
+          B.wsx[b] = mi.wx + mj.wx, B.wsy[b] = mi.wy + mj.wy, B.wsz[b] = mi.wz + mj.wz;
+          B.ri[b] = pos[i].r, B.rj[b] = pos[j].r;
+          // A glued wall grain is infinitely heavy: m_eff is the free grain's mass.
+          B.meff[b] = wall_i ? mj.m : (wall_j ? mi.m : mi.m * mj.m / (mi.m + mj.m));
+          const double* h = hist + 3 * lp[k];
+          B.h0[b] = h[0], B.h1[b] = h[1], B.h2[b] = h[2];
+        }
+        // 3. The law over the batch, vectorised.
+        if (update_history)
+          detail::run_law<true>(law, B, nb, dt);
+        else
+          detail::run_law<false>(law, B, nb, dt);
+        // 4. History back, records for the partners, and each owner's own sum in list order.
+        std::int64_t cur = i0;
+        double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;
+        auto flush = [&](std::int64_t i) {
+          const double ri = pos[i].r;
+          fx[i] = sfx, fy[i] = sfy, fz[i] = sfz;
+          tx[i] = -ri * stx, ty[i] = -ri * sty, tz[i] = -ri * stz;
+          sfx = sfy = sfz = stx = sty = stz = 0;
+        };
+        for (std::size_t b = 0; b < nb; ++b) {
+          const auto k = B.pair[b];
+          const std::int64_t i = B.owner[b];
+          while (cur < i) flush(cur++);
+          double* h = hist + 3 * lp[k];
+          h[0] = B.h0[b], h[1] = B.h1[b], h[2] = B.h2[b];
+          rec[rpos[k]] = {{B.fx[b], B.fy[b], B.fz[b]}, {B.tx[b], B.ty[b], B.tz[b]}};
+          sfx += B.fx[b], sfy += B.fy[b], sfz += B.fz[b];
+          stx += B.tx[b], sty += B.ty[b], stz += B.tz[b];
+          max_overlap = std::max(max_overlap, B.overlap[b]);
+          sliding += B.capped[b] != 0.0;
+        }
+        while (cur < i1) flush(cur++);
+        contacts += static_cast<std::int64_t>(nb);
+      }
+    }
+
+    // 5. Each grain adds the records of the pairs where it is the partner, in sequence.
+#pragma omp for schedule(static)
+    for (std::int64_t j = 0; j < n; ++j) {
+      double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;
+      for (auto q = roff[j]; q < roff[j + 1]; ++q) {
+        if (!touch_rev[q]) continue;
+        const PairRecord& r = rec[q];
+        sfx += r.f[0], sfy += r.f[1], sfz += r.f[2];
+        stx += r.tor[0], sty += r.tor[1], stz += r.tor[2];
+      }
+      const double rj = rad[j];
+      fx[j] -= sfx, fy[j] -= sfy, fz[j] -= sfz;
+      tx[j] -= rj * stx, ty[j] -= rj * sty, tz[j] -= rj * stz;
+      if (part[j] == 0) fz[j] -= mass[j] * gravity;  // LAMMPS fix gravity: after the pair forces
+    }
   }
   return {contacts, free_contacts, max_overlap, sliding};
 }
