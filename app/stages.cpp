@@ -3,10 +3,8 @@
 #include <functional>
 
 #include "core/errors.hpp"
-#include "core/atomic_file.hpp"
 #include "core/log.hpp"
-#include "core/provenance.hpp"
-#include "sim/simulation.hpp"
+#include "sim/simulate_stage.hpp"
 
 namespace sfs::app {
 
@@ -44,17 +42,7 @@ void run_simulate(const RunFolder& run, const Preset& preset, const StageOptions
                           "run", "sampling"}),
                  {},
                  {run.fields()}};
-  staged(run, in, o, [&] {
-    sim::SimulationOptions so;
-    so.checkpoint_dir = run.checkpoints();
-    so.resume = o.resume;
-    const auto summary = sim::run_simulation(preset, so);
-    write_text_atomic(run.dir() / "simulation.json",
-                      json{{"preset", preset.to_json()}, {"provenance", provenance()},
-                           {"summary", summary.to_json()}}
-                          .dump(2) + "\n");
-    throw NotImplementedError("fields.h5 from the driven run (the coarse-graining issue)");
-  });
+  staged(run, in, o, [&] { sim::simulate_to_fields(preset, run, {o.resume, -1}); });
 }
 
 void run_analyze(const RunFolder& run, const Preset& preset, const StageOptions& o) {

@@ -2,10 +2,15 @@
 add_library(sfs_sim
   cell_builder.cpp
   cell_geometry.cpp
+  cg_geometry.cpp
+  cg_kernel.cpp
+  coarse_grainer.cpp
   lammps_io.cpp
   neighbor_list.cpp
   particles.cpp
   preset_checks.cpp
+  sampler.cpp
+  simulate_stage.cpp
   simulation.cpp
   system.cpp
   walls.cpp)

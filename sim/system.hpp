@@ -80,6 +80,21 @@ public:
   [[nodiscard]] double kinetic_energy_per_grain() const;
   [[nodiscard]] std::size_t free_grains() const;
 
+  /// Calls f(i, j, force on i, x_i - x_j) for every pair that touched at the last force
+  /// evaluation (i the owner; x_i - x_j with the periodic image applied).
+  template <class F>
+  void for_each_contact(F&& f) const {
+    const auto& a = nl_.active;
+    for (std::size_t i = 0; i + 1 < a.offset.size(); ++i)
+      for (auto k = a.offset[i]; k < a.offset[i + 1]; ++k) {
+        if (k >= scratch_.touch.size() || !scratch_.touch[k]) continue;
+        const auto j = a.partner[k];
+        const PairRecord& r = scratch_.rec[a.rev_pos[k]];
+        const double del[3] = {p_.x[i] - p_.x[j], c_.domain.wrap_dy(p_.y[i] - p_.y[j]), p_.z[i] - p_.z[j]};
+        f(i, static_cast<std::size_t>(j), r.f, del);
+      }
+  }
+
   /// Binary checkpoint (atomic write) of everything a bit-identical continuation needs.
   void save(const std::filesystem::path& path, const std::string& metadata) const;
   /// Restores a checkpoint; returns its metadata text. Throws RuntimeError naming the file.

@@ -1,0 +1,31 @@
+#pragma once
+// Exact pieces of the Heaviside coarse-graining: how much of a sphere lies in a bin, and
+// how a straight branch divides among the bins it crosses. Bins are prisms over the
+// averaged direction: [x0,x1] x [z0,z1] x all y (linear cell), or annuli
+// [r0,r1] x [z0,z1] x all phi about the z axis (cylindrical cell).
+#include <vector>
+
+#include "sim/cg_kernel.hpp"
+
+namespace sfs::sim {
+
+/// Volume of the sphere (centre u = x or r = distance from the axis, height zc, radius R)
+/// inside one bin. Computed as the z-integral of the exact area of the sphere's
+/// horizontal section inside the bin's strip or annulus, split at every kink of that
+/// area and integrated with a smoothing substitution + 16-point Gauss-Legendre
+/// (relative error ~1e-12).
+[[nodiscard]] double sphere_volume_in_bin(GeometryType g, double u, double zc, double R, double u0,
+                                          double u1, double z0, double z1);
+
+/// A piece of a branch inside one bin: bin indices and the fraction of the branch's length.
+struct BranchPiece {
+  std::size_t iu, iz;
+  double fraction;
+};
+
+/// Splits the straight segment from b to a (3-D points) among the bins it crosses;
+/// pieces beyond the grid are given to the outermost bins. Fractions sum to one.
+void clip_branch(GeometryType g, const Axis& au, const Axis& az, const double a[3], const double b[3],
+                 std::vector<BranchPiece>& out);
+
+}  // namespace sfs::sim

@@ -1,0 +1,86 @@
+#pragma once
+// Time-averaged cross-section fields from configurations (DESIGN.md "Coarse-graining"):
+// the engine's sampler and `lammps import` feed it the same inputs, grains and contact
+// branches, so both give the same fields.h5.
+//
+// Conventions: stress is compression positive, sigma = (1/V) sum f_ij (x) r_ij with f_ij
+// the force on i and r_ij = x_i - x_j (symmetrised); a contact with a wall grain is
+// spread from the contact point to the free grain's centre only. Kinetic stress is the
+// momentum flux minus the mean flow, removed exactly from accumulated sums; in the
+// cylindrical cell the mean flow of a bin is (U_r, omega r, U_z) with omega the bin's
+// angular velocity, so a rigid rotation has no kinetic stress. Cylindrical cell: every
+// contribution is turned into the local (r, phi, z) basis: a grain's at its centre, a
+// contact's at its contact point (where the force acts; one rotation per contact keeps
+// its invariants, and a branch is short against the radius everywhere but on the axis).
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/fields.hpp"
+#include "core/preset.hpp"
+#include "sim/cg_geometry.hpp"
+#include "sim/cg_kernel.hpp"
+
+namespace sfs::sim {
+
+struct GrainPoint {
+  double x, y, z;
+  double vx, vy, vz;
+  double m, r;
+};
+
+/// A contact's stress contribution f (x) (a - b), spread along the segment from b to a;
+/// c is the contact point (used for the cylindrical basis).
+struct ContactSegment {
+  double a[3], b[3], c[3];
+  double f[3];
+};
+
+class CoarseGrainer {
+public:
+  CoarseGrainer(GeometryType g, Axis u, Axis z, double extent_y, KernelType k, double width);
+
+  /// The grid of a preset: bins of sampling.bin, symmetric about the split (linear) or
+  /// from the axis (cylindrical), from z = 0 up to top.
+  static CoarseGrainer for_preset(const Preset& p, double top);
+
+  /// Adds one time sample.
+  void add_sample(std::span<const GrainPoint> grains, std::span<const ContactSegment> contacts);
+  [[nodiscard]] std::int64_t samples() const { return samples_; }
+
+  /// The averaged fields (grid, arrays); the caller adds preset, window and provenance.
+  [[nodiscard]] Fields fields() const;
+
+  /// Accumulators as text (hex doubles), for checkpoints; restore rejects a mismatch.
+  [[nodiscard]] std::string save_state() const;
+  void restore_state(const std::string& s);
+
+  [[nodiscard]] double bin_volume(std::size_t iu, std::size_t iz) const;
+  [[nodiscard]] const Axis& axis_u() const { return u_; }
+  [[nodiscard]] const Axis& axis_z() const { return z_; }
+
+private:
+  struct Local {
+    double u;      ///< x or r
+    double e1[3];  ///< first basis vector (x or r-hat)
+    double e2[3];  ///< second (y or phi-hat)
+  };
+  [[nodiscard]] Local local_at(double x, double y) const;
+  void weights_at(double u, double z);  // fills wu_, wz_
+
+  GeometryType g_;
+  Axis u_, z_;
+  double extent_y_;
+  Kernel1D kernel_;
+  std::int64_t samples_ = 0;
+  std::size_t nbins_;
+  // Accumulators, nbins_ x k each (bin index iz * nu + iu).
+  std::vector<double> w_, m_, mv_, mvv_, mr_, mrr_, mvr_, vol_, contact_, ncontact_;
+  std::vector<double> vs_, vs2_, ss_, ss2_, vcount_;  // per-sample statistics
+  // Per-sample scratch.
+  std::vector<double> sm_, smv_, sc_, smvv_;
+  AxisWeights wu_, wz_;
+  std::vector<BranchPiece> pieces_;
+};
+
+}  // namespace sfs::sim

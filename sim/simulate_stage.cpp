@@ -1,0 +1,89 @@
+#include "sim/simulate_stage.hpp"
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/errors.hpp"
+#include "core/fields.hpp"
+#include "core/log.hpp"
+#include "core/provenance.hpp"
+#include "sim/sampler.hpp"
+#include "sim/simulation.hpp"
+
+namespace sfs::sim {
+
+using nlohmann::json;
+
+void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOptions& o) {
+  std::unique_ptr<CoarseGrainer> cg;
+  double top = 0.0;
+  std::vector<GrainPoint> grains;
+  std::vector<ContactSegment> contacts;
+  const auto started = utc_now();
+
+  SimulationOptions so;
+  so.checkpoint_dir = run.checkpoints();
+  so.resume = o.resume;
+  so.stop_at_step = o.stop_at_step;
+  so.sample = [&](const System& s) {
+    if (!cg) {
+      // The grid reaches one bin above the pile's top at the first sample.
+      top = pile_top(s) + p.sampling.bin;
+      cg = std::make_unique<CoarseGrainer>(CoarseGrainer::for_preset(p, top));
+    }
+    collect_sample(s, grains, contacts);
+    cg->add_sample(grains, contacts);
+  };
+  so.save_extra = [&]() -> std::string {
+    if (!cg) return "";
+    std::ostringstream t;
+    t.precision(17);
+    t << top << "\n" << cg->save_state();
+    return t.str();
+  };
+  so.restore_extra = [&](const std::string& text) {
+    if (text.empty()) return;
+    std::istringstream in(text);
+    in >> top;
+    std::string rest((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    cg = std::make_unique<CoarseGrainer>(CoarseGrainer::for_preset(p, top));
+    cg->restore_state(rest);
+  };
+
+  const auto summary = run_simulation(p, so);
+  if (!summary.completed) return;  // interrupted on purpose: checkpoints only
+  if (!cg || cg->samples() == 0)
+    throw RuntimeError("no sample fell in the averaging window [" + std::to_string(p.sampling.t_start) +
+                       ", " + std::to_string(p.sampling.t_end) + "] t0");
+
+  Fields f = cg->fields();
+  f.t_start = p.sampling.t_start;
+  f.t_end = p.sampling.t_end;
+  f.kernel_width = p.sampling.kernel_width;
+  f.preset = p.to_json();
+  auto prov = provenance();
+  prov["seed"] = p.seed;
+  prov["preset"] = p.name;
+  prov["engine"] = "sfsreport DEM (Hertz-Mindlin, velocity Verlet)";
+  prov["started"] = started;
+  prov["run"] = {{"grains", summary.grains},
+                 {"wall_grains", summary.wall_grains},
+                 {"settle_time", summary.settle_time},
+                 {"drive_steps", summary.drive_steps},
+                 {"drive_time", summary.drive_time},
+                 {"wall_seconds", summary.wall_seconds},
+                 {"grain_steps_per_second", summary.grain_steps_per_second},
+                 {"resumed", summary.resumed}};
+  f.provenance = prov;
+  write_text_atomic(run.dir() / "simulation.json",
+                    json{{"preset", p.to_json()}, {"provenance", prov}, {"summary", summary.to_json()}}.dump(2) +
+                        "\n");
+  write_fields(run.fields(), f);
+  log::info("fields: " + std::to_string(cg->samples()) + " samples on a " +
+            std::to_string(f.grid.nx()) + " x " + std::to_string(f.grid.nz()) + " grid -> " +
+            run.fields().string());
+}
+
+}  // namespace sfs::sim

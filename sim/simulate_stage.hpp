@@ -1,0 +1,19 @@
+#pragma once
+// The `simulate` stage: engine run with the coarse-graining sampler attached, writing
+// fields.h5 (DESIGN.md schema) and simulation.json (run statistics and diagnostics).
+#include <filesystem>
+
+#include "core/preset.hpp"
+#include "core/run_folder.hpp"
+
+namespace sfs::sim {
+
+struct SimulateOptions {
+  bool resume = false;
+  std::int64_t stop_at_step = -1;  ///< for tests: emulate an interruption
+};
+
+/// Runs the preset and writes run.fields() and DIR/simulation.json atomically.
+void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOptions& o);
+
+}  // namespace sfs::sim
