@@ -13,7 +13,7 @@ namespace sfs::sim {
 /// inside one bin. Computed as the z-integral of the exact area of the sphere's
 /// horizontal section inside the bin's strip or annulus, split at every kink of that
 /// area and integrated with a smoothing substitution + 16-point Gauss-Legendre
-/// (relative error ~1e-12).
+/// (relative error ~1e-10).
 [[nodiscard]] double sphere_volume_in_bin(GeometryType g, double u, double zc, double R, double u0,
                                           double u1, double z0, double z1);
 

@@ -204,7 +204,7 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
           const PackedPosition gi = pos[i];
           for (auto k = off[i]; k < off[i + 1]; ++k) {
             const PackedPosition& gj = pos[jl[k]];
-            const double dx = gi.x - gj.x;
+            const double dx = dom.wrap_dx(gi.x - gj.x);
             const double dy = dom.wrap_dy(gi.y - gj.y);
             const double dz = gi.z - gj.z;
             const double rsq = dx * dx + dy * dy + dz * dz;

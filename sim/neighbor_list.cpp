@@ -11,7 +11,7 @@ namespace {
 struct CellGrid {
   double lo[3], inv[3];
   int n[3];
-  bool periodic_y;
+  bool periodic_x, periodic_y;
   std::vector<std::uint32_t> start, items;
 
   [[nodiscard]] int coord(int axis, double v) const {
@@ -31,13 +31,16 @@ CellGrid bin_particles(const Particles& p, const Domain& d, double cutoff) {
     const double c[3] = {p.x[i], p.y[i], p.z[i]};
     for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], c[a]), hi[a] = std::max(hi[a], c[a]);
   }
+  g.periodic_x = d.periodic_x;
   g.periodic_y = d.periodic_y;
+  if (d.periodic_x) lo[0] = 0.0, hi[0] = d.lx;
   if (d.periodic_y) lo[1] = 0.0, hi[1] = d.ly;
   for (int a = 0; a < 3; ++a) {
     const double len = std::max(hi[a] - lo[a], 1e-9);
     g.n[a] = std::max(1, static_cast<int>(std::floor(len / cutoff)));
     g.lo[a] = lo[a];
-    g.inv[a] = g.n[a] / (a == 1 && d.periodic_y ? d.ly : len * (1.0 + 1e-12));
+    const bool periodic = (a == 0 && d.periodic_x) || (a == 1 && d.periodic_y);
+    g.inv[a] = g.n[a] / (periodic ? (a == 0 ? d.lx : d.ly) : len * (1.0 + 1e-12));
   }
   const std::size_t ncell = static_cast<std::size_t>(g.n[0]) * g.n[1] * g.n[2];
   std::vector<std::uint32_t> cell_of(n);
@@ -128,14 +131,19 @@ void NeighborList::build(const Particles& p, const Domain& d, double skin) {
             continue;
           }
           for (int ox = -1; ox <= 1; ++ox) {
-            const int x = cx + ox;
-            if (x < 0 || x >= g.n[0]) continue;
+            int x = cx + ox;
+            if (g.periodic_x) {
+              if (g.n[0] < 3 && ((g.n[0] == 1 && ox != 0) || (g.n[0] == 2 && ox == 1))) continue;
+              x = (x + g.n[0]) % g.n[0];
+            } else if (x < 0 || x >= g.n[0]) {
+              continue;
+            }
             const auto c = g.index(x, y, z);
             for (auto s = g.start[c]; s < g.start[c + 1]; ++s) {
               const auto j = g.items[s];
               if (j <= i) continue;
               if (p.part[i] != 0 && p.part[j] != 0) continue;  // glued grains never interact
-              const double dx = p.x[i] - p.x[j];
+              const double dx = d.wrap_dx(p.x[i] - p.x[j]);
               const double dy = d.wrap_dy(p.y[i] - p.y[j]);
               const double dz = p.z[i] - p.z[j];
               const double rc = p.radius[i] + p.radius[j] + skin;
@@ -195,7 +203,7 @@ void NeighborList::refilter(const Particles& p, const Domain& d) {
   for (std::size_t i = 0; i < n; ++i) {
     for (auto k = offset[i]; k < offset[i + 1]; ++k) {
       const auto j = partner[k];
-      const double dx = p.x[i] - p.x[j];
+      const double dx = d.wrap_dx(p.x[i] - p.x[j]);
       const double dy = d.wrap_dy(p.y[i] - p.y[j]);
       const double dz = p.z[i] - p.z[j];
       const double rc = p.radius[i] + p.radius[j] + s_act;
@@ -231,7 +239,7 @@ bool NeighborList::needs_refilter(const Particles& p, const Domain& d) const {
   int flag = 0;
 #pragma omp parallel for schedule(static) reduction(| : flag)
   for (std::int64_t i = 0; i < n; ++i) {
-    const double dx = p.x[i] - a.xf[i];
+    const double dx = d.wrap_dx(p.x[i] - a.xf[i]);
     const double dy = d.wrap_dy(p.y[i] - a.yf[i]);
     const double dz = p.z[i] - a.zf[i];
     if (dx * dx + dy * dy + dz * dz > limit) flag = 1;
@@ -246,7 +254,7 @@ bool NeighborList::needs_rebuild(const Particles& p, const Domain& d) const {
   int flag = 0;
 #pragma omp parallel for schedule(static) reduction(| : flag)
   for (std::int64_t i = 0; i < n; ++i) {
-    const double dx = p.x[i] - xb[i];
+    const double dx = d.wrap_dx(p.x[i] - xb[i]);
     const double dy = d.wrap_dy(p.y[i] - yb[i]);
     const double dz = p.z[i] - zb[i];
     if (dx * dx + dy * dy + dz * dz > limit) flag = 1;

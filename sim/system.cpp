@@ -35,7 +35,7 @@ void System::check_bounds() const {
     if (p_.part[i] != 0) continue;
     const double c[3] = {p_.x[i], p_.y[i], p_.z[i]};
     for (int a = 0; a < 3; ++a) {
-      if (a == 1 && d.periodic_y) continue;
+      if ((a == 0 && d.periodic_x) || (a == 1 && d.periodic_y)) continue;
       if (!(c[a] >= d.lo[a] && c[a] <= d.hi[a]))  // also catches NaN
         throw RuntimeError(where(p_, i) + " left the domain at step " + std::to_string(step_) +
                            " (t = " + std::to_string(time()) +
@@ -72,6 +72,8 @@ void System::spatial_sort() {
 
 void System::rebuild() {
   // Back into the periodic box at reneighbouring only, as LAMMPS does.
+  if (c_.domain.periodic_x)
+    for (std::size_t i = 0; i < p_.size(); ++i) p_.x[i] = c_.domain.remap_x(p_.x[i]);
   if (c_.domain.periodic_y)
     for (std::size_t i = 0; i < p_.size(); ++i) p_.y[i] = c_.domain.remap_y(p_.y[i]);
   check_bounds();

@@ -90,7 +90,7 @@ public:
         if (k >= scratch_.touch.size() || !scratch_.touch[k]) continue;
         const auto j = a.partner[k];
         const PairRecord& r = scratch_.rec[a.rev_pos[k]];
-        const double del[3] = {p_.x[i] - p_.x[j], c_.domain.wrap_dy(p_.y[i] - p_.y[j]), p_.z[i] - p_.z[j]};
+        const double del[3] = {c_.domain.wrap_dx(p_.x[i] - p_.x[j]), c_.domain.wrap_dy(p_.y[i] - p_.y[j]), p_.z[i] - p_.z[j]};
         f(i, static_cast<std::size_t>(j), r.f, del);
       }
   }

@@ -18,7 +18,7 @@ void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Doma
         p.wx[i] = p.wy[i] = p.wz[i] = 0.0;
         break;
       case WallMotion::Kind::translate:
-        p.x[i] = p.x0[i] + m.vx * t;
+        p.x[i] = d.remap_x(p.x0[i] + m.vx * t);
         p.y[i] = d.remap_y(p.y0[i] + m.vy * t);
         p.z[i] = p.z0[i] + m.vz * t;
         p.vx[i] = m.vx, p.vy[i] = m.vy, p.vz[i] = m.vz;

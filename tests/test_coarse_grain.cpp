@@ -1,0 +1,309 @@
+// Coarse-graining against exact identities: bin sums equal pair sums for every kernel,
+// hydrostatics of a settled layer, no kinetic stress in rigid motion, the cylindrical
+// local basis, and the packing fraction of a lattice.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "sim/cg_geometry.hpp"
+#include "sim/coarse_grainer.hpp"
+#include "sim/sampler.hpp"
+#include "sim/system.hpp"
+
+using namespace sfs::sim;
+using sfs::GeometryType;
+using sfs::KernelType;
+
+namespace {
+
+CoarseGrainer linear_grid(KernelType k, double width = 0.9) {
+  Axis u{-4.5, 0.9, 10}, z{0.0, 0.9, 8};
+  return {GeometryType::linear, u, z, 6.0, k, width};
+}
+
+CoarseGrainer cylinder_grid(KernelType k, double width = 0.9) {
+  Axis u{0.0, 0.9, 10}, z{0.0, 0.9, 8};
+  return {GeometryType::cylindrical, u, z, 2.0 * std::numbers::pi, k, width};
+}
+
+std::vector<ContactSegment> random_segments(int n, double radial_extent, bool cylinder, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> pos(-radial_extent, radial_extent), h(-0.5, 7.7), dir(-1, 1),
+      force(-3, 3);
+  std::vector<ContactSegment> out;
+  for (int k = 0; k < n; ++k) {
+    ContactSegment s{};
+    s.a[0] = pos(rng), s.a[1] = cylinder ? pos(rng) : 0.3 * pos(rng), s.a[2] = h(rng);
+    for (int c = 0; c < 3; ++c) s.b[c] = s.a[c] + 1.2 * dir(rng);  // crosses bin edges
+    for (int c = 0; c < 3; ++c) s.c[c] = 0.5 * (s.a[c] + s.b[c]), s.f[c] = force(rng);
+    out.push_back(s);
+  }
+  return out;
+}
+
+/// sum over bins of (value x bin volume x samples) for a 6-component array.
+std::array<double, 6> bin_total(const CoarseGrainer& cg, const sfs::Fields& f, const char* name) {
+  std::array<double, 6> t{};
+  const auto& a = f.at(name);
+  for (std::size_t iz = 0; iz < a.nz(); ++iz)
+    for (std::size_t iu = 0; iu < a.nx(); ++iu)
+      for (int q = 0; q < 6; ++q)
+        t[q] += a(iz, iu, q) * cg.bin_volume(iu, iz) * static_cast<double>(f.samples);
+  return t;
+}
+
+std::array<double, 6> pair_total(const std::vector<ContactSegment>& segs) {
+  std::array<double, 6> t{};
+  for (const auto& s : segs) {
+    const double d[3] = {s.a[0] - s.b[0], s.a[1] - s.b[1], s.a[2] - s.b[2]};
+    t[0] += s.f[0] * d[0], t[1] += s.f[1] * d[1], t[2] += s.f[2] * d[2];
+    t[3] += 0.5 * (s.f[0] * d[1] + s.f[1] * d[0]);
+    t[4] += 0.5 * (s.f[0] * d[2] + s.f[2] * d[0]);
+    t[5] += 0.5 * (s.f[1] * d[2] + s.f[2] * d[1]);
+  }
+  return t;
+}
+
+}  // namespace
+
+class Exactness : public ::testing::TestWithParam<KernelType> {};
+
+TEST_P(Exactness, BinSumsEqualPairSumsLinear) {
+  auto cg = linear_grid(GetParam());
+  const auto segs = random_segments(400, 5.0, false, 11);  // some reach beyond the grid
+  cg.add_sample({}, segs);
+  const auto f = cg.fields();
+  const auto bins = bin_total(cg, f, "stress_contact");
+  const auto pairs = pair_total(segs);
+  for (int q = 0; q < 6; ++q) EXPECT_NEAR(bins[q], pairs[q], 1e-11 * (1.0 + std::fabs(pairs[q]))) << q;
+  // Each branch is shared out completely.
+  double n = 0;
+  for (double v : f.at("contacts").values()) n += v;
+  EXPECT_NEAR(n, 400.0, 1e-10);
+}
+
+TEST_P(Exactness, BinSumsKeepInvariantsCylindrical) {
+  auto cg = cylinder_grid(GetParam());
+  const auto segs = random_segments(400, 6.0, true, 12);
+  cg.add_sample({}, segs);
+  const auto f = cg.fields();
+  const auto bins = bin_total(cg, f, "stress_contact");
+  const auto pairs = pair_total(segs);
+  // The local basis turns each contribution about z: trace and zz are unchanged.
+  EXPECT_NEAR(bins[0] + bins[1] + bins[2], pairs[0] + pairs[1] + pairs[2], 1e-10);
+  EXPECT_NEAR(bins[2], pairs[2], 1e-10);
+}
+
+INSTANTIATE_TEST_SUITE_P(Kernels, Exactness,
+                         ::testing::Values(KernelType::heaviside, KernelType::lucy, KernelType::gaussian));
+
+TEST(CoarseGrain, HeavisideSplitsABranchByLength) {
+  Axis u{0.0, 1.0, 4}, z{0.0, 1.0, 1};
+  std::vector<BranchPiece> pieces;
+  const double a[3] = {2.5, 0, 0.5}, b[3] = {0.25, 0, 0.5};
+  clip_branch(GeometryType::linear, u, z, a, b, pieces);
+  ASSERT_EQ(pieces.size(), 3u);
+  EXPECT_NEAR(pieces[0].fraction, 0.75 / 2.25, 1e-15);
+  EXPECT_NEAR(pieces[1].fraction, 1.0 / 2.25, 1e-15);
+  EXPECT_NEAR(pieces[2].fraction, 0.5 / 2.25, 1e-15);
+}
+
+TEST(CoarseGrain, RigidTranslationHasNoKineticStress) {
+  for (auto k : {KernelType::heaviside, KernelType::lucy}) {
+    auto cg = linear_grid(k);
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> x(-4, 4), z(0.5, 6.5);
+    for (int s = 0; s < 3; ++s) {
+      std::vector<GrainPoint> g;
+      for (int n = 0; n < 300; ++n) g.push_back({x(rng), 0.0, z(rng), 0.3, -1.7, 0.2, 1.0, 0.5});
+      cg.add_sample(g, {});
+    }
+    const auto f = cg.fields();
+    double kmax = 0;
+    for (double v : f.at("stress_kinetic").values()) kmax = std::max(kmax, std::fabs(v));
+    EXPECT_LT(kmax, 1e-13);
+    EXPECT_NEAR(f.at("velocity")(3, 4, 1), -1.7, 1e-13);
+  }
+}
+
+TEST(CoarseGrain, RigidRotationHasNoKineticStressInTheCylinder) {
+  auto cg = cylinder_grid(KernelType::heaviside);
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> xy(-8, 8), z(0.5, 6.5);
+  const double omega = 0.015;
+  std::vector<GrainPoint> g;
+  for (int n = 0; n < 2000; ++n) {
+    const double x = xy(rng), y = xy(rng);
+    g.push_back({x, y, z(rng), -omega * y, omega * x, 0.0, 1.0, 0.5});
+  }
+  cg.add_sample(g, {});
+  const auto f = cg.fields();
+  double kmax = 0, vmax = 0;
+  for (double v : f.at("stress_kinetic").values()) kmax = std::max(kmax, std::fabs(v));
+  for (double v : f.at("velocity").values()) vmax = std::max(vmax, std::fabs(v));
+  EXPECT_LT(kmax, 1e-14 * vmax * vmax + 1e-18);
+  for (std::size_t iz = 0; iz < 7; ++iz)
+    for (std::size_t iu = 1; iu < 8; ++iu)
+      if (f.at("grain_samples")(iz, iu) > 0) {
+        EXPECT_NEAR(f.at("omega")(iz, iu), omega, 1e-15);
+      }
+}
+
+TEST(CoarseGrain, CylindricalLocalBasis) {
+  // Radial compression only: in the local basis sigma_phiphi = sigma_rphi = 0 everywhere; a
+  // Cartesian average over the ring would give sigma_xx = sigma_yy = sigma_rr / 2 instead.
+  auto cg = cylinder_grid(KernelType::heaviside);
+  std::vector<ContactSegment> segs;
+  for (int k = 0; k < 360; ++k) {
+    const double a = 2 * std::numbers::pi * k / 360.0, c = std::cos(a), s = std::sin(a);
+    for (double r = 2.0; r < 8.0; r += 1.0) {
+      ContactSegment seg{};
+      seg.a[0] = (r + 0.5) * c, seg.a[1] = (r + 0.5) * s, seg.a[2] = 3.1;
+      seg.b[0] = (r - 0.5) * c, seg.b[1] = (r - 0.5) * s, seg.b[2] = 3.1;
+      for (int q = 0; q < 3; ++q) seg.c[q] = 0.5 * (seg.a[q] + seg.b[q]);
+      seg.f[0] = 2.0 * c, seg.f[1] = 2.0 * s, seg.f[2] = 0.0;  // repulsive, along the branch
+      segs.push_back(seg);
+    }
+  }
+  cg.add_sample({}, segs);
+  const auto f = cg.fields();
+  const auto& s = f.at("stress_contact");
+  for (std::size_t iu = 3; iu < 8; ++iu) {
+    EXPECT_GT(s(3, iu, 0), 0.0);
+    EXPECT_NEAR(s(3, iu, 1), 0.0, 1e-12 * s(3, iu, 0));  // phi phi
+    EXPECT_NEAR(s(3, iu, 3), 0.0, 1e-12 * s(3, iu, 0));  // r phi
+  }
+  // Isotropic: unit branches at uniform random places with isotropic random directions,
+  // each pushed apart along itself: sigma_rr = sigma_phiphi = sigma_zz up to sampling noise.
+  auto iso = cylinder_grid(KernelType::heaviside);
+  segs.clear();
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> xy(-9.0, 9.0), zz(0.9, 6.3), un(-1.0, 1.0);
+  while (segs.size() < 300000) {
+    const double x = xy(rng), y = xy(rng);
+    if (x * x + y * y > 81.0) continue;
+    double n[3] = {un(rng), un(rng), un(rng)};
+    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (len > 1.0 || len < 1e-3) continue;
+    ContactSegment seg{};
+    const double z = zz(rng);
+    for (int q = 0; q < 3; ++q) n[q] /= len;
+    seg.c[0] = x, seg.c[1] = y, seg.c[2] = z;
+    for (int q = 0; q < 3; ++q) seg.a[q] = seg.c[q] + 0.5 * n[q], seg.b[q] = seg.c[q] - 0.5 * n[q], seg.f[q] = n[q];
+    segs.push_back(seg);
+  }
+  iso.add_sample({}, segs);
+  const auto fi = iso.fields();
+  const auto& si = fi.at("stress_contact");
+  for (std::size_t iu = 3; iu < 9; ++iu)
+    for (std::size_t iz = 2; iz < 6; ++iz) {
+      const double p = si(iz, iu, 2);
+      EXPECT_GT(p, 0.0);
+      EXPECT_NEAR(si(iz, iu, 0), p, 0.06 * p) << "r " << iu;
+      EXPECT_NEAR(si(iz, iu, 1), p, 0.06 * p) << "phi " << iu;
+      EXPECT_NEAR(si(iz, iu, 3), 0.0, 0.04 * p);
+    }
+}
+
+TEST(CoarseGrain, PackingFractionOfASimpleCubicLattice) {
+  // Spheres of diameter 0.9 on a simple cubic lattice of spacing 0.9 = the bin size:
+  // every interior bin holds phi = pi/6 exactly.
+  auto cg = linear_grid(KernelType::heaviside);
+  std::vector<GrainPoint> g;
+  for (double x = -4.5 + 0.2; x < 4.5; x += 0.9)
+    for (double y = 0.1; y < 6.0 - 1e-9; y += 6.0 / 7.0)
+      for (double z = 0.3; z < 7.2; z += 0.9) g.push_back({x, y, z, 0, 0, 0, 1.0, 0.45});
+  cg.add_sample(g, {});
+  const auto f = cg.fields();
+  // Seven grains per 6 d of y, a 0.9 x 0.9 cross-section: phi = 7 (pi/6) 0.9^3 / (0.81 * 6).
+  const double expected = 7.0 * std::numbers::pi / 6.0 * 0.729 / (0.81 * 6.0);
+  for (std::size_t iz = 1; iz < 7; ++iz)
+    for (std::size_t iu = 1; iu < 9; ++iu)
+      EXPECT_NEAR(f.at("packing_fraction")(iz, iu), expected, 1e-10) << iz << " " << iu;
+  // And the grains' total volume is conserved over the whole grid, edges included.
+  double vol = 0;
+  for (std::size_t iz = 0; iz < 8; ++iz)
+    for (std::size_t iu = 0; iu < 10; ++iu) vol += f.at("packing_fraction")(iz, iu) * cg.bin_volume(iu, iz);
+  EXPECT_NEAR(vol, static_cast<double>(g.size()) * std::numbers::pi / 6.0 * 0.729, 1e-9);
+}
+
+TEST(CoarseGrain, SphereVolumeInAnnulusIsConserved) {
+  double total = 0;
+  for (int i = 0; i < 8; ++i)
+    for (int k = 0; k < 4; ++k)
+      total += sphere_volume_in_bin(GeometryType::cylindrical, 1.3, 1.1, 0.5, i * 0.4, (i + 1) * 0.4, k * 0.6,
+                                    (k + 1) * 0.6);
+  EXPECT_NEAR(total, 4.0 / 3.0 * std::numbers::pi * 0.125, 1e-9);
+}
+
+TEST(CoarseGrain, HydrostaticsOfASettledLayer) {
+  // A box periodic in x and y on a rough floor: sigma_zz(z) = int_z^H rho_s phi g dz'.
+  SystemConfig c;
+  c.law = {2.0e4, 2.0e4 * 2.0 / 7.0, 12.56, 0.0, 0.5, 1.0};
+  c.dt = 2.5e-4;
+  c.skin = 0.3;
+  c.domain.periodic_x = true, c.domain.lx = 8.0;
+  c.domain.periodic_y = true, c.domain.ly = 8.0;
+  c.domain.lo[2] = -2, c.domain.hi[2] = 40;
+  System s(c);
+  auto& P = s.particles();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> jit(-0.1, 0.1), u(-1, 1);
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j) P.add(i + 0.5, j + 0.5, jit(rng), 0.5, 1.0, 1);
+  s.walls().resize(2);
+  int n = 0;
+  for (int k = 0; k < 9; ++k)
+    for (int i = 0; i < 7; ++i)
+      for (int j = 0; j < 7; ++j, ++n) {
+        const auto id = P.add(i * 8.0 / 7 + 0.5 + 0.02 * u(rng), j * 8.0 / 7 + 0.5 + 0.02 * u(rng),
+                              1.15 + 1.1 * k, 0.5, 1.0, 0);
+        (void)id;
+      }
+  s.setup();
+  s.set_damping(1.0);
+  for (int t = 0; t < 80000; ++t) {
+    s.step();
+    if (t % 1000 == 0 && t > 20000 && s.kinetic_energy_per_grain() < 1e-6) break;
+  }
+  // A few surface grains may still roll (the law has no rolling resistance); the pile's
+  // accelerations are far below g all the same.
+  ASSERT_LT(s.kinetic_energy_per_grain(), 1e-4);
+  s.set_damping(0.0);
+
+  Axis ax{0.0, 1.0, 8}, az{0.0, 0.9, 20};
+  CoarseGrainer cg(GeometryType::linear, ax, az, 8.0, KernelType::heaviside, 0.9);
+  std::vector<GrainPoint> grains;
+  std::vector<ContactSegment> contacts;
+  for (int t = 0; t < 4000; ++t) {
+    s.step();
+    if (t % 200 == 0) {
+      collect_sample(s, grains, contacts);
+      cg.add_sample(grains, contacts);
+    }
+  }
+  const auto f = cg.fields();
+  const double rho_s = 6.0 / std::numbers::pi;
+  std::vector<double> phi(az.n, 0.0), szz(az.n, 0.0);
+  for (std::size_t iz = 0; iz < az.n; ++iz)
+    for (std::size_t ix = 0; ix < ax.n; ++ix) {
+      phi[iz] += f.at("packing_fraction")(iz, ix) / static_cast<double>(ax.n);
+      szz[iz] += (f.at("stress_contact")(iz, ix, 2) + f.at("stress_kinetic")(iz, ix, 2)) / static_cast<double>(ax.n);
+    }
+  // Weight above each bin's centre, integrated over the bins (midpoint for its own half).
+  std::size_t top = 0;
+  for (std::size_t iz = 0; iz < az.n; ++iz)
+    if (phi[iz] > 0.3) top = iz;
+  int checked = 0;
+  for (std::size_t iz = 2; iz + 2 <= top; ++iz) {
+    double w = 0.5 * phi[iz] * az.spacing;
+    for (std::size_t k = iz + 1; k < az.n; ++k) w += phi[k] * az.spacing;
+    w *= rho_s;
+    EXPECT_NEAR(szz[iz] / w, 1.0, 0.02) << "z = " << az.centre(iz);
+    std::cout << "z " << az.centre(iz) << "  sigma_zz " << szz[iz] << "  weight above " << w << "\n";
+    ++checked;
+  }
+  EXPECT_GE(checked, 3);
+}
