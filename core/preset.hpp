@@ -57,7 +57,9 @@ struct GeometryParams {
 };
 
 struct PreparationParams {
-  double settle_ke = 1.0e-6;       ///< settled when kinetic energy per grain < this [m g d]
+  double settle_ke = 1.0e-5;       ///< settled when kinetic energy per grain < this [m g d];
+                                   ///< a pile under drag still creeps at ~1e-5..1e-4, so lower
+                                   ///< values may never be reached
   double max_settle_time = 400.0;  ///< give up settling after this [t0]
   double quench_after = 0.0;       ///< start the damped quench after this [t0] (DESIGN.md notes);
                                    ///< 0: grains settle under drag from the start, which also

@@ -9,13 +9,15 @@ namespace sfs {
 
 namespace {
 std::string type_name(const nlohmann::json& v) { return v.type_name(); }
-std::string number_text(double v) {
+std::string number_text(double v) { return format_number(v); }
+}  // namespace
+
+std::string format_number(double v, int digits) {
   std::ostringstream s;
-  s.precision(12);
+  s.precision(digits);
   s << v;
   return s.str();
 }
-}  // namespace
 
 bool Range::contains(double v) const {
   if (!std::isfinite(v)) return false;

@@ -64,6 +64,9 @@ private:
   std::set<std::string, std::less<>> read_;
 };
 
+/// A number as preset messages print it (up to `digits` significant digits).
+[[nodiscard]] std::string format_number(double v, int digits = 12);
+
 /// The message format shared by every preset rule, so they all read the same:
 ///   preset key 'a.b': value 3 breaks rule: must be > 5
 [[nodiscard]] std::string config_message(std::string_view key_path, std::string_view value,

@@ -11,12 +11,7 @@
 namespace sfs::sim {
 
 namespace {
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
+std::string num(double v) { return format_number(v, 6); }
 }  // namespace
 
 void check_preset(const Preset& p) {

@@ -82,6 +82,23 @@ void System::rebuild() {
   update_kicks();
 }
 
+void System::half_kick() {
+  // v += dt/(2m) f, w += dt/(2 I) T (LAMMPS fix nve/sphere); zero factors for walls.
+  Particles& p = p_;
+  const auto n = static_cast<std::int64_t>(p.size());
+  const double* kick = kick_.data();
+  const double* rkick = rkick_.data();
+#pragma omp parallel for simd schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    p.vx[i] += kick[i] * p.fx[i];
+    p.vy[i] += kick[i] * p.fy[i];
+    p.vz[i] += kick[i] * p.fz[i];
+    p.wx[i] += rkick[i] * p.tx[i];
+    p.wy[i] += rkick[i] * p.ty[i];
+    p.wz[i] += rkick[i] * p.tz[i];
+  }
+}
+
 void System::update_kicks() {
   const std::size_t n = p_.size();
   const double dtf = 0.5 * c_.dt;
@@ -126,23 +143,16 @@ void System::step() {
   const double dt = c_.dt;
   Particles& p = p_;
   if (kick_.size() != p.size()) update_kicks();
-  const double* kick = kick_.data();
-  const double* rkick = rkick_.data();
   const double* drift = drift_.data();
 
   // Half kick and drift. Wall grains have zero factors: their v and w stay, and their
   // x is set by move_walls right after.
+  half_kick();
 #pragma omp parallel for simd schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
-    p.vx[i] += kick[i] * p.fx[i];
-    p.vy[i] += kick[i] * p.fy[i];
-    p.vz[i] += kick[i] * p.fz[i];
     p.x[i] += drift[i] * p.vx[i];
     p.y[i] += drift[i] * p.vy[i];
     p.z[i] += drift[i] * p.vz[i];
-    p.wx[i] += rkick[i] * p.tx[i];
-    p.wy[i] += rkick[i] * p.ty[i];
-    p.wz[i] += rkick[i] * p.tz[i];
   }
   ++step_;
   timers_.integrate += since(tick);
@@ -184,15 +194,7 @@ void System::step() {
     }
   }
 
-#pragma omp parallel for simd schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
-    p.vx[i] += kick[i] * p.fx[i];
-    p.vy[i] += kick[i] * p.fy[i];
-    p.vz[i] += kick[i] * p.fz[i];
-    p.wx[i] += rkick[i] * p.tx[i];
-    p.wy[i] += rkick[i] * p.ty[i];
-    p.wz[i] += rkick[i] * p.tz[i];
-  }
+  half_kick();
   timers_.integrate += since(tick);
 }
 

@@ -103,6 +103,7 @@ public:
 private:
   void rebuild();
   void update_kicks();
+  void half_kick();
   void spatial_sort();
   void check_bounds() const;
 

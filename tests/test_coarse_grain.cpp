@@ -3,11 +3,15 @@
 // local basis, and the packing fraction of a lattice.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
 
+#include "core/preset.hpp"
+#include "sim/cell_builder.hpp"
 #include "sim/cg_geometry.hpp"
+#include "sim/simulation.hpp"
 #include "sim/coarse_grainer.hpp"
 #include "sim/sampler.hpp"
 #include "sim/system.hpp"
@@ -306,4 +310,44 @@ TEST(CoarseGrain, HydrostaticsOfASettledLayer) {
     ++checked;
   }
   EXPECT_GE(checked, 3);
+}
+
+TEST(CoarseGrain, RealPileBinSumsAndNearSymmetryAtRest) {
+  // A settled ci pile (wall contacts, pairs across the periodic boundary): the bin sums
+  // equal the pair sums, and the raw contact tensor is symmetric up to the lever-arm
+  // convention of the law (torques act at R_i, not at R_i - delta/2, as in LAMMPS): its
+  // antisymmetric part is bounded by delta_max sum |f_t|, i.e. of order delta/d.
+  auto p = sfs::parse_preset(sfs::load_preset_json("ci", {}));
+  System s = build_cell(p);
+  SimulationSummary summary;
+  settle(s, p, summary);
+  std::vector<GrainPoint> grains;
+  std::vector<ContactSegment> contacts;
+  collect_sample(s, grains, contacts);
+  ASSERT_GT(contacts.size(), grains.size());
+  auto cg = CoarseGrainer::for_preset(p, pile_top(s) + 1.0);
+  cg.add_sample(grains, contacts);
+  const auto f = cg.fields();
+  const auto bins = bin_total(cg, f, "stress_contact");
+  const auto pairs = pair_total(contacts);
+  for (int q = 0; q < 6; ++q) EXPECT_NEAR(bins[q], pairs[q], 1e-10 * std::fabs(pairs[2])) << q;
+  double asym[3] = {0, 0, 0}, bound = 0, trace = 0;
+  for (const auto& c : contacts) {
+    const double d[3] = {c.a[0] - c.b[0], c.a[1] - c.b[1], c.a[2] - c.b[2]};
+    const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    const double fn = (c.f[0] * d[0] + c.f[1] * d[1] + c.f[2] * d[2]) / len;
+    const double ft[3] = {c.f[0] - fn * d[0] / len, c.f[1] - fn * d[1] / len, c.f[2] - fn * d[2] / len};
+    asym[0] += d[1] * c.f[2] - d[2] * c.f[1];
+    asym[1] += d[2] * c.f[0] - d[0] * c.f[2];
+    asym[2] += d[0] * c.f[1] - d[1] * c.f[0];
+    bound += s.last_stats().max_overlap * std::sqrt(ft[0] * ft[0] + ft[1] * ft[1] + ft[2] * ft[2]);
+    trace += c.f[0] * d[0] + c.f[1] * d[1] + c.f[2] * d[2];
+  }
+  // The residual torques of grains still creeping add to the bound.
+  double torque = 0;
+  const auto& P = s.particles();
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (P.part[i] == 0) torque += std::sqrt(P.tx[i] * P.tx[i] + P.ty[i] * P.ty[i] + P.tz[i] * P.tz[i]);
+  for (int c = 0; c < 3; ++c) EXPECT_LE(std::fabs(asym[c]), bound + torque) << c;
+  EXPECT_LT(bound + torque, 0.02 * trace);  // the bound itself is small: near-symmetric
 }
