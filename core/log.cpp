@@ -55,7 +55,8 @@ void Progress::update(std::int64_t done, const std::string& extra) {
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double frac = total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
   const double eta = frac > 0 ? elapsed * (1.0 - frac) / frac : 0.0;
-  std::fprintf(stderr, "\r%s %5.1f%% %s  ETA %.0f s   ", label_.c_str(), 100.0 * frac,
+  std::fprintf(stderr, "\r%s step %lld/%lld (%5.1f%%)  %s  ETA %.0f s   ", label_.c_str(),
+               static_cast<long long>(done), static_cast<long long>(total_), 100.0 * frac,
                extra.c_str(), eta);
   std::fflush(stderr);
 }

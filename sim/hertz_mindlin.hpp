@@ -83,9 +83,44 @@ public:
                                             double& tx, double& ty, double& tz, double& overlap,
                                             double& capped) const {
     const double r = std::sqrt(rsq);
+    const double radsum = ri + rj;
+    // Hertz factor sqrt(delta R_eff), R_eff = R_i R_j / (R_i + R_j), in LAMMPS's order.
+    const double polyhertz = std::sqrt((radsum - r) * ri * rj / radsum);
+    contact<Update>(dx, dy, dz, rsq, r, radsum - r, polyhertz, dvx, dvy, dvz, wsx, wsy, wsz, meff, dt,
+                    s0, s1, s2, fx, fy, fz, tx, ty, tz, capped);
+    overlap = radsum - r;
+  }
+
+  /// A grain against a flat wall (LAMMPS fix wall/gran hertz/history): the wall is an
+  /// infinitely large, infinitely heavy body, so R_eff = R_i and m_eff = m_i. (dx,dy,dz) is
+  /// the grain centre minus its foot point on the wall (length h < R_i); dv is the grain's
+  /// velocity minus the wall's, ws = R_i w_i.
+  template <bool Update>
+  [[gnu::always_inline]] inline void wall_kernel(double dx, double dy, double dz, double ri,
+                                                 double dvx, double dvy, double dvz, double wsx,
+                                                 double wsy, double wsz, double mi, double dt,
+                                                 double& s0, double& s1, double& s2, double& fx,
+                                                 double& fy, double& fz, double& tx, double& ty,
+                                                 double& tz, double& capped) const {
+    const double rsq = dx * dx + dy * dy + dz * dz;
+    const double r = std::sqrt(rsq);
+    const double polyhertz = std::sqrt((ri - r) * ri);
+    contact<Update>(dx, dy, dz, rsq, r, ri - r, polyhertz, dvx, dvy, dvz, wsx, wsy, wsz, mi, dt, s0,
+                    s1, s2, fx, fy, fz, tx, ty, tz, capped);
+  }
+
+  /// The law proper, once the contact's geometry is known: delta is the overlap and
+  /// polyhertz the Hertz factor in LAMMPS's form.
+  template <bool Update>
+  [[gnu::always_inline]] inline void contact(double dx, double dy, double dz, double rsq, double r,
+                                             double delta, double polyhertz, double dvx, double dvy,
+                                             double dvz, double wsx, double wsy, double wsz,
+                                             double meff, double dt, double& s0, double& s1,
+                                             double& s2, double& fx, double& fy, double& fz,
+                                             double& tx, double& ty, double& tz,
+                                             double& capped) const {
     const double rinv = 1.0 / r;
     const double rsqinv = 1.0 / rsq;
-    const double radsum = ri + rj;
 
     const double vnnr = dvx * dx + dvy * dy + dvz * dz;
     const double vn1 = dx * vnnr * rsqinv;
@@ -99,8 +134,7 @@ public:
     const double wr3 = wsz * rinv;
 
     const double damp = meff * gn_ * vnnr * rsqinv;
-    double ccel = kn_ * (radsum - r) * rinv - damp;
-    const double polyhertz = std::sqrt((radsum - r) * ri * rj / radsum);
+    double ccel = kn_ * delta * rinv - damp;
     ccel *= polyhertz;
 
     const double vtr1 = vt1 - (dz * wr2 - dy * wr3);
@@ -157,7 +191,6 @@ public:
     tx = rinv * (dy * g3 - dz * g2);
     ty = rinv * (dz * g1 - dx * g3);
     tz = rinv * (dx * g2 - dy * g1);
-    overlap = radsum - r;
     capped = cap ? 1.0 : 0.0;
   }
 

@@ -27,6 +27,19 @@ std::string lammps_pair_style(const HertzMindlinParams& law) {
          (damp_t ? "1" : "0");
 }
 
+std::string lammps_fix_wall(const HertzMindlinParams& law, const PlaneWall& w) {
+  std::string style = lammps_pair_style(law);
+  style = style.substr(std::string("pair_style gran/hertz/history ").size());
+  static const char* planes[3] = {"xplane", "yplane", "zplane"};
+  const std::string pos = g17(w.position);
+  std::string out = "wall/gran hertz/history " + style + " " + planes[w.axis] + " " +
+                    (w.side > 0 ? pos + " NULL" : "NULL " + pos);
+  static const char* dims[3] = {"x", "y", "z"};
+  for (int c = 0; c < 3; ++c)
+    if (w.velocity[c] != 0.0) out += std::string(" shear ") + dims[c] + " " + g17(w.velocity[c]);
+  return out;
+}
+
 std::string lammps_fix_move(const WallMotion& m) {
   switch (m.kind) {
     case WallMotion::Kind::fixed: return "linear 0 0 0";
@@ -59,6 +72,7 @@ void write_lammps_data(const System& s, const std::filesystem::path& path) {
     lo[a] = std::max(lo[a] - 2.0, d.lo[a]);
     hi[a] = std::min(hi[a] + 2.0, d.hi[a]);
   }
+  if (d.periodic_x) lo[0] = 0.0, hi[0] = d.lx;
   if (d.periodic_y) lo[1] = 0.0, hi[1] = d.ly;
   std::ostringstream o;
   o << std::setprecision(17);
@@ -72,9 +86,8 @@ void write_lammps_data(const System& s, const std::filesystem::path& path) {
     const double dia = 2.0 * p.radius[i];
     // density such that LAMMPS's mass 4/3 pi r^3 rho equals ours
     const double rho = p.mass[i] / (4.0 * std::numbers::pi / 3.0 * p.radius[i] * p.radius[i] * p.radius[i]);
-    const double y = d.periodic_y ? d.remap_y(p.y[i]) : p.y[i];
     o << p.id[i] + 1 << " " << 1 + static_cast<int>(p.part[i]) << " " << dia << " " << rho << " "
-      << p.x[i] << " " << y << " " << p.z[i] << "\n";
+      << d.remap_x(p.x[i]) << " " << d.remap_y(p.y[i]) << " " << p.z[i] << "\n";
   }
   o << "\nVelocities\n\n";
   for (std::size_t i = 0; i < p.size(); ++i)

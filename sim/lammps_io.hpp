@@ -18,6 +18,9 @@ namespace sfs::sim {
 /// 1/sqrt(d/4) (= 2 for d = 1). gamma_t = 0 is passed with dampflag 0.
 [[nodiscard]] std::string lammps_pair_style(const HertzMindlinParams& law);
 
+/// The `fix ... wall/gran ...` arguments (after the group) of a plane wall.
+[[nodiscard]] std::string lammps_fix_wall(const HertzMindlinParams& law, const PlaneWall& w);
+
 /// The `fix move` arguments (after "move") of a wall motion, e.g. "linear 0 -0.25 0".
 [[nodiscard]] std::string lammps_fix_move(const WallMotion& m);
 

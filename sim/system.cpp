@@ -117,6 +117,49 @@ void System::setup() {
   last_sort_ = step_ - c_.sort_every;  // sort at the first build
   rebuild();
   stats_ = compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, false, scratch_);
+  plane_forces(false);
+}
+
+void System::plane_forces(bool update_history) {
+  plane_reaction_.assign(planes_.size(), Vec3{});
+  if (planes_.empty()) return;
+  std::int64_t max_id = 0;
+  for (auto id : p_.id) max_id = std::max(max_id, id);
+  const std::size_t nplane = planes_.size();
+  plane_hist_.resize(3 * nplane * static_cast<std::size_t>(max_id + 1), 0.0);
+  // Serial and in grain order: few grains touch a plane, and the reaction sums stay
+  // the same bits for any thread count.
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (p_.part[i] != 0) continue;
+    const double pos[3] = {p_.x[i], p_.y[i], p_.z[i]};
+    for (std::size_t k = 0; k < nplane; ++k) {
+      const PlaneWall& w = planes_[k];
+      const double h = pos[w.axis] - w.position;  // signed distance, grain centre minus foot
+      double* xi = &plane_hist_[3 * (static_cast<std::size_t>(p_.id[i]) * nplane + k)];
+      if (!(w.side * h < p_.radius[i])) {
+        xi[0] = xi[1] = xi[2] = 0.0;
+        continue;
+      }
+      double d[3] = {0.0, 0.0, 0.0};
+      d[w.axis] = h;
+      const double r = p_.radius[i];
+      double f[3], t[3], capped;
+      const double dv[3] = {p_.vx[i] - w.velocity[0], p_.vy[i] - w.velocity[1], p_.vz[i] - w.velocity[2]};
+      const double ws[3] = {r * p_.wx[i], r * p_.wy[i], r * p_.wz[i]};
+      if (update_history)
+        law_.wall_kernel<true>(d[0], d[1], d[2], r, dv[0], dv[1], dv[2], ws[0], ws[1], ws[2], p_.mass[i],
+                               c_.dt, xi[0], xi[1], xi[2], f[0], f[1], f[2], t[0], t[1], t[2], capped);
+      else
+        law_.wall_kernel<false>(d[0], d[1], d[2], r, dv[0], dv[1], dv[2], ws[0], ws[1], ws[2], p_.mass[i],
+                                c_.dt, xi[0], xi[1], xi[2], f[0], f[1], f[2], t[0], t[1], t[2], capped);
+      p_.fx[i] += f[0], p_.fy[i] += f[1], p_.fz[i] += f[2];
+      p_.tx[i] -= r * t[0], p_.ty[i] -= r * t[1], p_.tz[i] -= r * t[2];
+      plane_reaction_[k].x -= f[0], plane_reaction_[k].y -= f[1], plane_reaction_[k].z -= f[2];
+      stats_.max_overlap = std::max(stats_.max_overlap, r - w.side * h);
+      ++stats_.contacts;
+      stats_.sliding += capped != 0.0;
+    }
+  }
 }
 
 void System::reset_time() {
@@ -171,6 +214,7 @@ void System::step() {
   }
 
   stats_ = compute_forces(law_, p_, nl_, c_.domain, dt, c_.gravity, true, scratch_);
+  plane_forces(true);
   timers_.forces += since(tick);
   if (stats_.max_overlap > c_.max_overlap) {
     std::ostringstream s;
@@ -225,6 +269,7 @@ Diagnostics System::diagnostics() const {
                                static_cast<double>(nfree)
                          : 0.0;
   d.sliding = stats_.sliding;
+  d.plane_force = plane_reaction_;
   d.wall_force.assign(walls_.size(), Vec3{});
   for (std::size_t i = 0; i < p_.size(); ++i) {
     const auto k = p_.part[i];
@@ -326,6 +371,7 @@ void System::save(const std::filesystem::path& path, const std::string& metadata
     w.vec(a.offset), w.vec(a.partner), w.vec(a.pair), w.vec(a.rev_offset), w.vec(a.rev_pos);
     w.vec(a.xf), w.vec(a.yf), w.vec(a.zf), w.pod(a.filters);
     w.pod(stats_);
+    w.vec(plane_hist_);
     o.write(magic, sizeof magic);  // trailer: a cut file fails here
     o.flush();
     if (!o) throw RuntimeError("error while writing checkpoint '" + out.temp_path().string() + "'");
@@ -355,6 +401,7 @@ std::string System::load(const std::filesystem::path& path) {
   r.vec(a.offset), r.vec(a.partner), r.vec(a.pair), r.vec(a.rev_offset), r.vec(a.rev_pos);
   r.vec(a.xf), r.vec(a.yf), r.vec(a.zf), r.pod(a.filters);
   r.pod(stats_);
+  r.vec(plane_hist_);
   in.read(m, sizeof m);
   if (!in || !std::equal(m, m + 8, magic)) r.fail();
   nl_.restore(std::move(s), p_);

@@ -13,6 +13,7 @@
 #include "sim/hertz_mindlin.hpp"
 #include "sim/neighbor_list.hpp"
 #include "sim/particles.hpp"
+#include "sim/plane_wall.hpp"
 #include "sim/walls.hpp"
 
 namespace sfs::sim {
@@ -43,6 +44,7 @@ struct Diagnostics {
   double coordination = 0.0;              ///< mean contacts per free grain
   std::int64_t sliding = 0;
   std::vector<Vec3> wall_force;           ///< force of the grains on each wall part [m g]
+  std::vector<Vec3> plane_force;          ///< force of the grains on each plane wall [m g]
 };
 
 class System {
@@ -59,6 +61,9 @@ public:
   /// Wall motions, indexed by wall part (entry 0 unused).
   std::vector<WallMotion>& walls() { return walls_; }
   [[nodiscard]] const std::vector<WallMotion>& walls() const { return walls_; }
+  /// Flat walls; add them before setup().
+  std::vector<PlaneWall>& planes() { return planes_; }
+  [[nodiscard]] const std::vector<PlaneWall>& planes() const { return planes_; }
 
   /// Viscous damping rate of the settling quench (0 = off) [1/t0].
   void set_damping(double rate) { damping_ = rate; }
@@ -104,6 +109,7 @@ private:
   void rebuild();
   void update_kicks();
   void half_kick();
+  void plane_forces(bool update_history);
   void spatial_sort();
   void check_bounds() const;
 
@@ -115,6 +121,9 @@ private:
   ForceStats stats_;
   StepTimers timers_;
   std::vector<WallMotion> walls_;
+  std::vector<PlaneWall> planes_;
+  std::vector<double> plane_hist_;    ///< 3 per (grain id, plane): tangential history
+  std::vector<Vec3> plane_reaction_;  ///< force of the grains on each plane, last step
   // Per-grain integration factors, 0 for wall grains (so the loops need no branch):
   // dt/2m, dt/(2 I/(m R^2) m R^2) as LAMMPS computes them, and dt.
   std::vector<double> kick_, rkick_, drift_;

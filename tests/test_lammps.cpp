@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -114,3 +115,64 @@ INSTANTIATE_TEST_SUITE_P(
                     "geometry.box_height=14", "material.polydispersity=0.15", "driving.omega=0.1"}},
         LammpsCase{"linear_tangential_damping", {"material.gamma_t=5", "material.kt_over_kn=0.4"}}),
     [](const ::testing::TestParamInfo<LammpsCase>& param_info) { return std::string(param_info.param.name); });
+
+TEST(LammpsPlaneWall, GrainsOnASlidingFlatFloorMatch) {
+  if (!sfs::test::have_lammps()) GTEST_SKIP() << "lmp (Debian package lammps) not installed";
+  // A box periodic in x and y on a flat floor that slides along x (LAMMPS fix wall/gran
+  // hertz/history zplane ... shear x V): grains poured, then both engines run 300 steps.
+  sfs::sim::SystemConfig c;
+  c.law = {2.0e4, 2.0e4 * 2.0 / 7.0, 12.56, 0.0, 0.5, 1.0};
+  c.dt = 2.5e-4;
+  c.skin = 0.3;
+  c.sort_every = 0;
+  c.domain.periodic_x = true, c.domain.lx = 6.0;
+  c.domain.periodic_y = true, c.domain.ly = 6.0;
+  c.domain.lo[2] = -1.0, c.domain.hi[2] = 30.0;
+  System pile(c);
+  auto& P = pile.particles();
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 4; ++k)
+    for (int i = 0; i < 5; ++i)
+      for (int j = 0; j < 5; ++j) {
+        const auto n = P.add(i * 1.2 + 0.6 + 0.05 * u(rng), j * 1.2 + 0.6 + 0.05 * u(rng), 0.7 + 1.15 * k,
+                             0.5 * (1.0 + 0.1 * u(rng)), 1.0, 0);
+        P.vx[n] = 0.2 * u(rng), P.vy[n] = 0.2 * u(rng);
+      }
+  sfs::sim::PlaneWall floor;
+  floor.name = "floor", floor.axis = 2, floor.position = 0.0, floor.side = 1, floor.velocity[0] = 0.3;
+  pile.planes().push_back(floor);
+  pile.setup();
+  for (int n = 0; n < 8000; ++n) pile.step();  // 2 t0: the grains land and are dragged along
+
+  System ours(c);
+  ours.particles() = pile.particles();
+  ours.planes() = pile.planes();
+  ours.reset_time();
+  sfs::test::TempDir dir;
+  std::string err;
+  const auto ref = sfs::test::run_lammps(ours, dir.path(), 300, &err);
+  ASSERT_FALSE(ref.empty()) << err;
+  ours.setup();
+  std::int64_t sliding = 0;
+  for (int n = 0; n < 300; ++n) {
+    ours.step();
+    sliding = std::max(sliding, ours.last_stats().sliding);
+  }
+  EXPECT_GT(sliding, 0);
+  const auto d = ours.diagnostics();
+  ASSERT_EQ(d.plane_force.size(), 1u);
+  EXPECT_LT(d.plane_force[0].z, -10.0);  // the floor carries the grains
+  double dv = 0, df = 0, fscale = 0;
+  for (std::size_t i = 0; i < ours.particles().size(); ++i) {
+    const auto& a = ref.at(ours.particles().id[i]);
+    const auto& Q = ours.particles();
+    dv = std::max({dv, std::fabs(Q.vx[i] - a.v[0]), std::fabs(Q.vy[i] - a.v[1]), std::fabs(Q.vz[i] - a.v[2]),
+                   std::fabs(Q.wx[i] - a.w[0]), std::fabs(Q.wy[i] - a.w[1]), std::fabs(Q.wz[i] - a.w[2])});
+    df = std::max({df, std::fabs(Q.fx[i] - a.f[0]), std::fabs(Q.fy[i] - a.f[1]), std::fabs(Q.fz[i] - a.f[2])});
+    fscale = std::max(fscale, std::fabs(a.f[2]));
+  }
+  std::cout << "plane wall: max |diff| v, omega " << dv << "  f " << df << " (max |f| " << fscale << ")\n";
+  EXPECT_LT(dv, 1e-10);
+  EXPECT_LT(df, 1e-10 * fscale);
+}
