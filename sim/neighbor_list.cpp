@@ -94,7 +94,7 @@ void NeighborList::carry_history(const Particles& p, std::vector<double>& new_hi
   }
 }
 
-void NeighborList::build(const Particles& p, const Domain& d, double skin) {
+void NeighborList::build(const Particles& p, const Domain& d, double skin, double dt) {
   skin_ = skin;
   const std::size_t n = p.size();
   double rmax = 0.0;
@@ -190,13 +190,18 @@ void NeighborList::build(const Particles& p, const Domain& d, double skin) {
   zb = p.z;
   valid_ = true;
   ++builds_;
-  refilter(p, d);
+  refilter(p, d, dt);
 }
 
-void NeighborList::refilter(const Particles& p, const Domain& d) {
+void NeighborList::refilter(const Particles& p, const Domain& d, double dt) {
   const std::size_t n = p.size();
-  const double s_act = active_skin();
+  double vmax2 = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    vmax2 = std::max(vmax2, p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+  constexpr double target_steps = 50.0;
+  const double s_act = std::clamp(2.0 * std::sqrt(vmax2) * dt * target_steps, skin_ / 100.0, skin_ / 4.0);
   auto& a = active;
+  a.skin = s_act;
   a.offset.assign(n + 1, 0);
   a.partner.clear();
   a.pair.clear();
@@ -233,7 +238,7 @@ void NeighborList::refilter(const Particles& p, const Domain& d) {
 bool NeighborList::needs_refilter(const Particles& p, const Domain& d) const {
   const auto& a = active;
   if (a.xf.size() != p.size()) return true;
-  const double half = 0.5 * active_skin();
+  const double half = 0.5 * a.skin;
   const double limit = half * half;
   const auto n = static_cast<std::int64_t>(p.size());
   int flag = 0;

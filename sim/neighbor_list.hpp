@@ -10,8 +10,10 @@
 //
 // Two levels (multi-level Verlet lists): the list proper holds pairs within
 // R_i + R_j + skin and is rebuilt from cells when a grain moved skin/2; the *active*
-// list, which the force loop walks, holds the subset within R_i + R_j + skin/12 and is
-// re-filtered from the list proper when a grain moved skin/24. In a dense slow flow
+// list, which the force loop walks, holds the subset within R_i + R_j + s_a and is
+// re-filtered from the list proper when a grain moved s_a/2. s_a is chosen at each
+// filter from the fastest grain, so that a filter lasts about 50 steps (within
+// [skin/100, skin/4]): in a dense slow flow it is far below the skin. In a dense slow flow
 // most listed pairs are not touching; the active list spares testing them every step.
 // Physics is unchanged: every pair that can touch before the next filter is active.
 #include <cstdint>
@@ -26,14 +28,14 @@ class NeighborList {
 public:
   /// Rebuilds the list for the current positions; history of pairs that are still
   /// listed is carried over, oriented for the new owner.
-  void build(const Particles& p, const Domain& d, double skin);
+  void build(const Particles& p, const Domain& d, double skin, double dt);
   /// True once any grain moved more than skin/2 since the last build.
   [[nodiscard]] bool needs_rebuild(const Particles& p, const Domain& d) const;
   /// True once any grain moved more than the active skin/2 since the last filter.
   [[nodiscard]] bool needs_refilter(const Particles& p, const Domain& d) const;
   /// Re-filters the active list from the list proper (positions must be those of a
   /// valid list: no rebuild needed).
-  void refilter(const Particles& p, const Domain& d);
+  void refilter(const Particles& p, const Domain& d, double dt);
   /// Called after particles were permuted by perm (new k = old perm[k]); the list is
   /// invalid until the next build, but history is kept by id.
   void note_permutation() { valid_ = false; }
@@ -58,6 +60,7 @@ public:
     std::vector<std::uint32_t> offset, partner, pair;
     std::vector<std::uint32_t> rev_offset, rev_pos;  ///< reverse CSR: slot of each active pair
     std::vector<double> xf, yf, zf;                  ///< positions at the last filter
+    double skin = 0.0;                               ///< s_a of the last filter
     std::int64_t filters = 0;
   } active;
 
@@ -75,7 +78,6 @@ public:
 private:
   void carry_history(const Particles& p, std::vector<double>& new_history) const;
 
-  [[nodiscard]] double active_skin() const { return skin_ / 12.0; }
   double skin_ = 0.0;
   bool valid_ = false;
   std::int64_t builds_ = 0;

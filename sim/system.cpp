@@ -78,7 +78,7 @@ void System::rebuild() {
     for (std::size_t i = 0; i < p_.size(); ++i) p_.y[i] = c_.domain.remap_y(p_.y[i]);
   check_bounds();
   if (c_.sort_every > 0 && (step_ - last_sort_ >= c_.sort_every || !nl_.valid())) spatial_sort();
-  nl_.build(p_, c_.domain, c_.skin);
+  nl_.build(p_, c_.domain, c_.skin, c_.dt);
   update_kicks();
 }
 
@@ -209,7 +209,7 @@ void System::step() {
     ++timers_.rebuilds;
     timers_.rebuild += since(tick);
   } else if (refilter_now) {
-    nl_.refilter(p_, c_.domain);
+    nl_.refilter(p_, c_.domain, c_.dt);
     timers_.rebuild += since(tick);
   }
 
@@ -369,7 +369,7 @@ void System::save(const std::filesystem::path& path, const std::string& metadata
     w.pod(s.skin), w.pod(s.builds);
     const auto& a = s.active;
     w.vec(a.offset), w.vec(a.partner), w.vec(a.pair), w.vec(a.rev_offset), w.vec(a.rev_pos);
-    w.vec(a.xf), w.vec(a.yf), w.vec(a.zf), w.pod(a.filters);
+    w.vec(a.xf), w.vec(a.yf), w.vec(a.zf), w.pod(a.skin), w.pod(a.filters);
     w.pod(stats_);
     w.vec(plane_hist_);
     o.write(magic, sizeof magic);  // trailer: a cut file fails here
@@ -399,7 +399,7 @@ std::string System::load(const std::filesystem::path& path) {
   r.pod(s.skin), r.pod(s.builds);
   auto& a = s.active;
   r.vec(a.offset), r.vec(a.partner), r.vec(a.pair), r.vec(a.rev_offset), r.vec(a.rev_pos);
-  r.vec(a.xf), r.vec(a.yf), r.vec(a.zf), r.pod(a.filters);
+  r.vec(a.xf), r.vec(a.yf), r.vec(a.zf), r.pod(a.skin), r.pod(a.filters);
   r.pod(stats_);
   r.vec(plane_hist_);
   in.read(m, sizeof m);
