@@ -27,6 +27,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(core)
 add_subdirectory(sim)
+add_subdirectory(analysis)
 add_subdirectory(app)
 if(SFS_BUILD_BENCH)
   add_subdirectory(bench)
