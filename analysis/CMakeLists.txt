@@ -1,5 +1,7 @@
 # sfs::analysis — strain rate, SFS basis, ratios and fits (DESIGN.md "Analysis").
 add_library(sfs_analysis
+  analyze.cpp
+  erf_fit.cpp
   fits.cpp
   grid_field.cpp
   sfs_basis.cpp)

@@ -4,6 +4,7 @@
 
 #include "core/errors.hpp"
 #include "core/log.hpp"
+#include "analysis/analyze.hpp"
 #include "sim/simulate_stage.hpp"
 
 namespace sfs::app {
@@ -46,8 +47,9 @@ void run_simulate(const RunFolder& run, const Preset& preset, const StageOptions
 }
 
 void run_analyze(const RunFolder& run, const Preset& preset, const StageOptions& o) {
-  StageInputs in{"analyze", part(preset.to_json(), {"analysis"}), {run.fields()}, {run.analysis()}};
-  staged(run, in, o, [&] { throw NotImplementedError("analyze (the SFS analysis issue)"); });
+  StageInputs in{"analyze", part(preset.to_json(), {"analysis", "driving", "geometry", "material"}),
+                 {run.fields()}, {run.analysis(), run.dir() / "analysis.json"}};
+  staged(run, in, o, [&] { analysis::analyze_stage(preset, run); });
 }
 
 void run_render(const RunFolder& run, const Preset& preset, const StageOptions& o) {

@@ -5,6 +5,7 @@ configure_file(version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/core/versio
 add_library(sfs_core
   atomic_file.cpp
   fields.cpp
+  h5_util.cpp
   log.cpp
   preset.cpp
   provenance.cpp
@@ -16,7 +17,8 @@ target_include_directories(sfs_core
   PUBLIC "${PROJECT_SOURCE_DIR}"
   PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_compile_definitions(sfs_core PRIVATE SFS_PRESETS_DIR="${PROJECT_SOURCE_DIR}/presets")
-target_include_directories(sfs_core SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_include_directories(sfs_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(sfs_core
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE sfs::warnings ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES} OpenSSL::Crypto)
+  PUBLIC ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES}
+  PRIVATE sfs::warnings OpenSSL::Crypto)

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "core/atomic_file.hpp"
+#include "core/h5_util.hpp"
 #include "core/errors.hpp"
 #include "core/units.hpp"
 
@@ -54,35 +55,12 @@ namespace {
 
 constexpr const char* format_name = "sfsreport-fields";
 
-void put_string(H5::H5Object& obj, const std::string& name, const std::string& value) {
-  H5::StrType type(H5::PredType::C_S1, std::max<std::size_t>(value.size(), 1));
-  auto a = obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
-  a.write(type, value.empty() ? std::string(" ") : value);
-}
-void put_double(H5::H5Object& obj, const std::string& name, double value) {
-  auto a = obj.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR));
-  a.write(H5::PredType::NATIVE_DOUBLE, &value);
-}
-void put_int(H5::H5Object& obj, const std::string& name, std::int64_t value) {
-  auto a = obj.createAttribute(name, H5::PredType::NATIVE_INT64, H5::DataSpace(H5S_SCALAR));
-  a.write(H5::PredType::NATIVE_INT64, &value);
-}
-std::string get_string(const H5::H5Object& obj, const std::string& name) {
-  auto a = obj.openAttribute(name);
-  std::string s;
-  a.read(a.getStrType(), s);
-  return s == " " ? std::string() : s;
-}
-double get_double(const H5::H5Object& obj, const std::string& name) {
-  double v = 0;
-  obj.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
-  return v;
-}
-std::int64_t get_int(const H5::H5Object& obj, const std::string& name) {
-  std::int64_t v = 0;
-  obj.openAttribute(name).read(H5::PredType::NATIVE_INT64, &v);
-  return v;
-}
+using h5::get_double;
+using h5::get_int;
+using h5::get_string;
+using h5::put_double;
+using h5::put_int;
+using h5::put_string;
 
 void write_vector(H5::Group& g, const std::string& name, const std::vector<double>& v,
                   std::string_view units) {

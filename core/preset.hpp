@@ -95,7 +95,9 @@ struct AnalysisTolerances {
 
 struct AnalysisParams {
   double I_cut = 4.0e-5;                 ///< fluidized zone: I > I_cut (paper)
-  double smoothing = 0.9;                ///< Gaussian smoothing of v before gradients [d]
+  double smoothing = 0.45;               ///< Gaussian smoothing of v before gradients [d];
+                                         ///< it broadens an erf profile to sqrt(W^2 + 2 s^2),
+                                         ///< shrinking |theta| by ~1/(1 + 2 s^2/W^2)
   std::int64_t min_samples = 10;         ///< cells with fewer grain samples are masked
   double wall_margin = 2.0;              ///< cells closer than this to a wall are masked [d]
   double surface_margin = 2.0;           ///< cells closer than this to the surface are masked [d]

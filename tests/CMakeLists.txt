@@ -9,7 +9,8 @@ add_executable(sfs_tests
   test_collision.cpp
   test_system.cpp
   test_coarse_grain.cpp
-  test_analysis.cpp)
+  test_analysis.cpp
+  test_analyze.cpp)
 target_link_libraries(sfs_tests PRIVATE sfs::core sfs::sim sfs::analysis GTest::gtest_main sfs::warnings)
 target_include_directories(sfs_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(sfs_tests PRIVATE ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES})
