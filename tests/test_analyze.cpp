@@ -155,8 +155,8 @@ TEST(Analyze, NoisyStressesKeepKappaWithinItsError) {
 }
 
 TEST(Analyze, RigidRotationInTheCylinderHasNoStrainRate) {
-  // omega = Omega everywhere (v_phi = Omega r): no cell shears, so none is analysed or in
-  // the zone; an implementation using d v_phi / dr would see gamma_dot = Omega everywhere.
+  // omega = Omega everywhere (v_phi = Omega r): no cell shears and none is in the zone; an
+  // implementation using d v_phi / dr would see gamma_dot = Omega everywhere.
   const Preset p = parse_preset(load_preset_json("cylindrical-paper", {"analysis.min_samples=1"}));
   Fields f;
   f.grid.geometry = GeometryType::cylindrical;
@@ -175,5 +175,8 @@ TEST(Analyze, RigidRotationInTheCylinderHasNoStrainRate) {
     }
   const auto r = analysis::analyze_fields(f, p);
   EXPECT_EQ(r.summary()["cells"]["zone"], 0);
-  EXPECT_EQ(r.summary()["cells"]["valid"], 0);
+  double gmax = 0;
+  for (double g : r.cells.gamma_dot)
+    if (!std::isnan(g)) gmax = std::max(gmax, g);
+  EXPECT_LT(gmax, 1e-12 * Omega);  // round-off of the smoothing, against Omega
 }
