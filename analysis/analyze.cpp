@@ -30,6 +30,8 @@ json fit_json(const PolyFit& f) {
 AnalysisResult analyze_fields(const Fields& f, const Preset& p) {
   AnalysisResult R;
   R.grid = f.grid;
+  R.settings = p.to_json()["analysis"];
+  R.settings["gradient_scheme"] = "Gaussian smoothing of the flow by `smoothing` [d], then second-order central differences (one-sided at mask edges)";
   const bool linear = f.grid.geometry == GeometryType::linear;
   const std::size_t nz = f.grid.nz(), nx = f.grid.nx();
   const double h = f.grid.spacing;
@@ -229,6 +231,7 @@ json AnalysisResult::summary() const {
     check_rows.push_back({{"name", c.name}, {"value", c.value}, {"tolerance", c.tolerance}, {"pass", c.pass}, {"rule", c.rule}});
   const auto& e = exponent;
   return {{"geometry", to_string(grid.geometry)},
+          {"settings", settings},
           {"cells", {{"valid", valid}, {"zone", zone}}},
           {"fits", fits},
           {"width_exponent",

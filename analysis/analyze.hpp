@@ -64,6 +64,7 @@ struct AnalysisResult {
   double colinearity_inside = 0, colinearity_outside = 0;  ///< rms angle [rad]
   std::vector<ScanRow> scan;
   std::vector<Check> checks;
+  nlohmann::json settings;  ///< the analysis settings used (smoothing, I_cut, margins, ...)
   [[nodiscard]] nlohmann::json summary() const;
 };
 
