@@ -24,10 +24,15 @@ find_package(CLI11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Rendering (sfs::render only): VTK 9.1 driven off-screen through OSMesa.
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2
+             RenderingFreeType IOImage FiltersSources InteractionStyle)
+find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(analysis)
+add_subdirectory(render)
 add_subdirectory(app)
 if(SFS_BUILD_BENCH)
   add_subdirectory(bench)

@@ -23,3 +23,12 @@ add_dependencies(sfs_tests sfsreport)
 # need two threads ask for them explicitly.
 gtest_discover_tests(sfs_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+
+# Rendering tests link VTK, so they get their own executable; it exports the GLX shim.
+add_executable(sfs_render_tests test_render.cpp $<TARGET_OBJECTS:sfs_glx_shim>)
+set_target_properties(sfs_render_tests PROPERTIES ENABLE_EXPORTS ON)
+# libOSMesa ahead of VTK's libGL, so direct GL calls bind to OSMesa.
+target_link_libraries(sfs_render_tests PRIVATE ${OSMESA_LIBRARY} sfs::render ${VTK_LIBRARIES} GTest::gtest_main sfs::warnings)
+vtk_module_autoinit(TARGETS sfs_render_tests MODULES ${VTK_LIBRARIES})
+gtest_discover_tests(sfs_render_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")

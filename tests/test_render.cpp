@@ -1,0 +1,59 @@
+// Off-screen rendering with no X server: DISPLAY unset, OSMesa context, VTK pipeline.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <vtkActor.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkSphereSource.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkPointData.h>
+#include <vtkWindowToImageFilter.h>
+
+#include "render/offscreen_window.hpp"
+
+namespace {
+
+std::vector<unsigned char> render_sphere(int w, int h) {
+  sfs::render::OffscreenWindow win(w, h);
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetThetaResolution(48), sphere->SetPhiResolution(48);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputConnection(sphere->GetOutputPort());
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(1.0, 0.0, 0.0);
+  actor->GetProperty()->SetAmbient(1.0), actor->GetProperty()->SetDiffuse(0.0);
+  vtkNew<vtkRenderer> ren;
+  ren->AddActor(actor);
+  ren->SetBackground(0.0, 0.0, 1.0);
+  win.window()->AddRenderer(ren);
+  win.window()->Render();
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(win.window());
+  grab->ShouldRerenderOff();
+  grab->SetInputBufferTypeToRGB();
+  grab->Update();
+  auto* px = vtkUnsignedCharArray::SafeDownCast(grab->GetOutput()->GetPointData()->GetScalars());
+  std::vector<unsigned char> out(px->GetPointer(0), px->GetPointer(0) + px->GetNumberOfValues());
+  return out;
+}
+
+}  // namespace
+
+TEST(Render, OffscreenWithoutDisplay) {
+  ::unsetenv("DISPLAY");
+  const int w = 160, h = 120;
+  const auto img = render_sphere(w, h);
+  ASSERT_EQ(img.size(), static_cast<std::size_t>(w * h * 3));
+  auto at = [&](int x, int y, int c) { return img[3 * (y * w + x) + c]; };
+  EXPECT_GT(at(w / 2, h / 2, 0), 200);  // the red sphere in the middle
+  EXPECT_LT(at(w / 2, h / 2, 2), 50);
+  EXPECT_LT(at(2, 2, 0), 50);           // blue background in the corner
+  EXPECT_GT(at(2, 2, 2), 200);
+  EXPECT_EQ(render_sphere(w, h), img);  // the same input gives the same bytes
+}
