@@ -26,6 +26,7 @@ gtest_discover_tests(sfs_tests DISCOVERY_TIMEOUT 60
 
 # Rendering tests link VTK, so they get their own executable; it exports the GLX shim.
 add_executable(sfs_render_tests test_render.cpp $<TARGET_OBJECTS:sfs_glx_shim>)
+target_compile_definitions(sfs_render_tests PRIVATE SFS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SFS_BINARY="$<TARGET_FILE:sfsreport>")
 set_target_properties(sfs_render_tests PROPERTIES ENABLE_EXPORTS ON)
 # libOSMesa ahead of VTK's libGL, so direct GL calls bind to OSMesa.
 target_link_libraries(sfs_render_tests PRIVATE ${OSMESA_LIBRARY} sfs::render ${VTK_LIBRARIES} GTest::gtest_main sfs::warnings)

@@ -14,7 +14,13 @@
 #include <vtkPointData.h>
 #include <vtkWindowToImageFilter.h>
 
+#include <vtkDoubleArray.h>
+#include <vtkXMLImageDataReader.h>
+
+#include "fields_fixture.hpp"
 #include "render/offscreen_window.hpp"
+#include "render/paraview_export.hpp"
+#include "test_util.hpp"
 
 namespace {
 
@@ -56,4 +62,32 @@ TEST(Render, OffscreenWithoutDisplay) {
   EXPECT_LT(at(2, 2, 0), 50);           // blue background in the corner
   EXPECT_GT(at(2, 2, 2), 200);
   EXPECT_EQ(render_sphere(w, h), img);  // the same input gives the same bytes
+}
+
+TEST(Render, CrossSectionVtiReadsBackWithVtksReader) {
+  auto f = sfs::test::synthetic_fields(7, 5);
+  sfs::test::TempDir dir;
+  std::vector<double> theta(35);
+  for (std::size_t i = 0; i < theta.size(); ++i) theta[i] = 0.01 * static_cast<double>(i);
+  sfs::render::write_cross_section_vti(dir / "fields.vti", f, {{"theta", theta}});
+  vtkNew<vtkXMLImageDataReader> r;
+  r->SetFileName((dir / "fields.vti").string().c_str());
+  r->Update();
+  auto* img = r->GetOutput();
+  int dims[3];
+  img->GetDimensions(dims);
+  EXPECT_EQ(dims[0], 7);
+  EXPECT_EQ(dims[2], 5);
+  auto* vel = vtkDoubleArray::SafeDownCast(img->GetPointData()->GetArray("velocity"));
+  ASSERT_NE(vel, nullptr);
+  EXPECT_EQ(vel->GetNumberOfComponents(), 3);
+  // Point (ix = 3, iz = 2), component y, against the written array.
+  EXPECT_EQ(vel->GetComponent(2 * 7 + 3, 1), f.at("velocity")(2, 3, 1));
+  auto* th = vtkDoubleArray::SafeDownCast(img->GetPointData()->GetArray("theta"));
+  ASSERT_NE(th, nullptr);
+  EXPECT_EQ(th->GetValue(17), 0.17);
+  double origin[3];
+  img->GetOrigin(origin);
+  EXPECT_EQ(origin[0], f.grid.x.front());
+  EXPECT_EQ(origin[2], f.grid.z.front());
 }

@@ -1,0 +1,48 @@
+#include "render/paraview_export.hpp"
+
+#include <vtkDoubleArray.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkXMLImageDataWriter.h>
+
+#include "core/atomic_file.hpp"
+#include "core/errors.hpp"
+#include "core/units.hpp"
+
+namespace sfs::render {
+
+void write_cross_section_vti(const std::filesystem::path& path, const Fields& f, const ExtraMaps& extra) {
+  const auto nx = static_cast<int>(f.grid.nx()), nz = static_cast<int>(f.grid.nz());
+  vtkNew<vtkImageData> img;
+  img->SetDimensions(nx, 1, nz);
+  img->SetOrigin(f.grid.x.front(), 0.0, f.grid.z.front());
+  img->SetSpacing(f.grid.spacing, 1.0, f.grid.spacing);
+  // VTK point order: x fastest, then y, then z -- the same as our [iz][ix] layout.
+  auto add = [&](const std::string& name, const std::vector<double>& v, int ncomp) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name.c_str());
+    a->SetNumberOfComponents(ncomp);
+    a->SetNumberOfTuples(static_cast<vtkIdType>(nx) * nz);
+    for (std::size_t i = 0; i < v.size(); ++i) a->SetValue(static_cast<vtkIdType>(i), v[i]);
+    if (ncomp == 6)
+      for (int q = 0; q < 6; ++q) a->SetComponentName(q, std::string(tensor_component_names[q]).c_str());
+    img->GetPointData()->AddArray(a);
+  };
+  for (const auto& [name, arr] : f.arrays) add(name, arr.values(), static_cast<int>(arr.ncomp()));
+  for (const auto& [name, v] : extra) {
+    if (v.size() != static_cast<std::size_t>(nx) * nz)
+      throw RuntimeError("map '" + name + "' has " + std::to_string(v.size()) + " values for a " +
+                         std::to_string(nz) + " x " + std::to_string(nx) + " grid");
+    add(name, v, 1);
+  }
+  AtomicFile out(path);
+  vtkNew<vtkXMLImageDataWriter> w;
+  w->SetFileName(out.temp_path().string().c_str());
+  w->SetInputData(img);
+  w->SetDataModeToBinary();
+  if (w->Write() != 1) throw RuntimeError("cannot write '" + path.string() + "'");
+  out.commit();
+}
+
+}  // namespace sfs::render
