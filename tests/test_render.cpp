@@ -15,11 +15,13 @@
 #include <vtkWindowToImageFilter.h>
 
 #include <vtkDoubleArray.h>
+#include <vtkPNGReader.h>
 #include <vtkXMLImageDataReader.h>
 
 #include "fields_fixture.hpp"
 #include "render/offscreen_window.hpp"
 #include "render/paraview_export.hpp"
+#include "render/ratio_chart.hpp"
 #include "test_util.hpp"
 
 namespace {
@@ -90,4 +92,35 @@ TEST(Render, CrossSectionVtiReadsBackWithVtksReader) {
   img->GetOrigin(origin);
   EXPECT_EQ(origin[0], f.grid.x.front());
   EXPECT_EQ(origin[2], f.grid.z.front());
+}
+
+TEST(Render, RatioChartShowsZonePointsAndFit) {
+  ::unsetenv("DISPLAY");
+  sfs::render::RatioPanel p;
+  for (int k = -40; k <= 40; ++k) {
+    const double th = 0.02 * k;
+    p.theta.push_back(th), p.ratio.push_back(0.35 - 0.3 * th * th), p.zone.push_back(std::abs(k) < 25);
+  }
+  p.a = 0.35, p.c = -0.3;
+  p.y_title = "σ23/σ33";
+  sfs::test::TempDir dir;
+  sfs::render::ChartStyle style;
+  style.width = 600, style.height = 450, style.font_size = 18;
+  sfs::render::render_ratio_chart(dir / "fig2.png", p, style);
+  vtkNew<vtkPNGReader> r;
+  r->SetFileName((dir / "fig2.png").string().c_str());
+  r->Update();
+  auto* px = vtkUnsignedCharArray::SafeDownCast(r->GetOutput()->GetPointData()->GetScalars());
+  ASSERT_NE(px, nullptr);
+  const int nc = px->GetNumberOfComponents();
+  int black = 0, red = 0, white = 0;
+  for (vtkIdType i = 0; i < px->GetNumberOfTuples(); ++i) {
+    const double R = px->GetComponent(i, 0), G = px->GetComponent(i, 1), B = px->GetComponent(i, nc > 2 ? 2 : 0);
+    if (R < 60 && G < 60 && B < 60) ++black;
+    if (R > 180 && G < 60 && B < 60) ++red;
+    if (R > 240 && G > 240 && B > 240) ++white;
+  }
+  EXPECT_GT(white, 600 * 450 / 2);  // mostly background
+  EXPECT_GT(black, 200);            // zone markers (and text)
+  EXPECT_GT(red, 50);               // markers outside the zone
 }
