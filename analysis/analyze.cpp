@@ -306,3 +306,59 @@ void analyze_stage(const Preset& p, const RunFolder& run) {
 }
 
 }  // namespace sfs::analysis
+
+namespace sfs::analysis {
+
+namespace {
+std::vector<double> read_doubles(const H5::Group& g, const std::string& name) {
+  auto ds = g.openDataSet(name);
+  const auto n = static_cast<std::size_t>(ds.getSpace().getSimpleExtentNpoints());
+  std::vector<double> v(n);
+  ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+  return v;
+}
+}  // namespace
+
+AnalysisFile read_analysis(const std::filesystem::path& path) {
+  H5::Exception::dontPrint();
+  const std::string name = path.string();
+  if (!std::filesystem::exists(path)) throw RuntimeError("analysis file '" + name + "' does not exist");
+  if (H5Fis_hdf5(name.c_str()) <= 0) throw RuntimeError("analysis file '" + name + "' is not an HDF5 file");
+  AnalysisFile a;
+  try {
+    H5::H5File file(name, H5F_ACC_RDONLY);
+    if (!file.attrExists("format") || h5::get_string(file, "format") != "sfsreport-analysis")
+      throw RuntimeError("analysis file '" + name + "' is not an sfsreport analysis file");
+    if (h5::get_int(file, "schema_version") != 1)
+      throw RuntimeError("analysis file '" + name + "' has another schema version than 1");
+    a.summary = json::parse(h5::get_string(file, "summary"));
+    a.provenance = json::parse(h5::get_string(file, "provenance"));
+    auto grid = file.openGroup("grid");
+    a.x = read_doubles(grid, "x"), a.z = read_doubles(grid, "z");
+    auto cells = file.openGroup("cells");
+    auto& c = a.cells;
+    c.nz = a.z.size(), c.nx = a.x.size();
+    c.theta = read_doubles(cells, "theta");
+    c.gamma_dot = read_doubles(cells, "gamma_dot");
+    c.pressure = read_doubles(cells, "pressure");
+    c.inertial = read_doubles(cells, "inertial_number");
+    c.sigma33 = read_doubles(cells, "sigma33");
+    c.colinearity = read_doubles(cells, "colinearity");
+    c.valid = read_doubles(cells, "valid");
+    c.zone = read_doubles(cells, "zone");
+    for (int q = 0; q < 5; ++q) c.ratio[q] = read_doubles(cells, std::string("ratio_") + ratio_names[q]);
+    auto width = file.openGroup("width");
+    a.width.z = read_doubles(width, "z");
+    a.width.width = read_doubles(width, "W");
+    a.width.width_err = read_doubles(width, "W_err");
+    a.width.centre = read_doubles(width, "centre");
+    a.width.centre_err = read_doubles(width, "centre_err");
+  } catch (const H5::Exception& e) {
+    throw RuntimeError("analysis file '" + name + "' cannot be read: " + e.getDetailMsg());
+  } catch (const json::exception& e) {
+    throw RuntimeError("analysis file '" + name + "' has a corrupt summary: " + e.what());
+  }
+  return a;
+}
+
+}  // namespace sfs::analysis

@@ -77,3 +77,17 @@ void write_analysis(const std::filesystem::path& path, const AnalysisResult& r, 
 void analyze_stage(const Preset& p, const RunFolder& run);
 
 }  // namespace sfs::analysis
+
+namespace sfs::analysis {
+
+/// What render and report read back from analysis.h5.
+struct AnalysisFile {
+  std::vector<double> x, z;
+  CellMaps cells;
+  WidthProfile width;  ///< z, W, errors, centres (law left empty: it is in summary)
+  nlohmann::json summary, provenance;
+};
+/// Reads analysis.h5; a missing, foreign or truncated file gives a RuntimeError naming it.
+[[nodiscard]] AnalysisFile read_analysis(const std::filesystem::path& path);
+
+}  // namespace sfs::analysis

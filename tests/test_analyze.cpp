@@ -11,6 +11,7 @@
 #include "analysis/analyze.hpp"
 #include "analysis/sfs_basis.hpp"
 #include "core/atomic_file.hpp"
+#include "core/errors.hpp"
 #include "core/fields.hpp"
 #include "core/units.hpp"
 #include "core/preset.hpp"
@@ -138,6 +139,14 @@ TEST(Analyze, StageWritesAnalysisFilesThatNameTheirChecks) {
   }
   const double alpha_w = j["summary"]["width_exponent"]["alpha_W"];
   EXPECT_NEAR(alpha_w, 0.4, 0.02);
+  // analysis.h5 reads back with the same maps and summary.
+  const auto back = analysis::read_analysis(run.analysis());
+  EXPECT_EQ(back.summary, j["summary"]);
+  EXPECT_EQ(back.cells.nx, 54u);
+  EXPECT_EQ(back.cells.theta.size(), back.cells.nx * back.cells.nz);
+  EXPECT_FALSE(back.width.z.empty());
+  write_text_atomic(run.dir() / "bad.h5", "not hdf5");
+  EXPECT_THROW((void)analysis::read_analysis(run.dir() / "bad.h5"), RuntimeError);
 }
 
 TEST(Analyze, NoisyStressesKeepKappaWithinItsError) {
