@@ -1,6 +1,7 @@
 // Off-screen rendering with no X server: DISPLAY unset, OSMesa context, VTK pipeline.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <vtkActor.h>
 #include <vtkGenericOpenGLRenderWindow.h>
@@ -19,6 +20,7 @@
 #include <vtkXMLImageDataReader.h>
 
 #include "fields_fixture.hpp"
+#include "render/map_figure.hpp"
 #include "render/offscreen_window.hpp"
 #include "render/paraview_export.hpp"
 #include "render/ratio_chart.hpp"
@@ -123,4 +125,68 @@ TEST(Render, RatioChartShowsZonePointsAndFit) {
   EXPECT_GT(white, 600 * 450 / 2);  // mostly background
   EXPECT_GT(black, 200);            // zone markers (and text)
   EXPECT_GT(red, 50);               // markers outside the zone
+}
+
+namespace {
+struct Png {
+  int w = 0, h = 0, nc = 0;
+  vtkSmartPointer<vtkUnsignedCharArray> px;
+  [[nodiscard]] double at(int x, int y, int c) const { return px->GetComponent(y * w + x, c); }
+};
+Png read_png(const std::filesystem::path& path) {
+  vtkNew<vtkPNGReader> r;
+  r->SetFileName(path.string().c_str());
+  r->Update();
+  int dims[3];
+  r->GetOutput()->GetDimensions(dims);
+  Png p;
+  p.w = dims[0], p.h = dims[1];
+  p.px = vtkUnsignedCharArray::SafeDownCast(r->GetOutput()->GetPointData()->GetScalars());
+  p.nc = p.px->GetNumberOfComponents();
+  return p;
+}
+}  // namespace
+
+TEST(Render, MapContourPixelsLieOnTheAnalyticContourAndColoursMatchTheMap) {
+  ::unsetenv("DISPLAY");
+  sfs::render::MapPanel p;
+  for (int i = 0; i < 40; ++i) p.x.push_back(-18 + 0.9 * i + 0.45);
+  for (int k = 0; k < 24; ++k) p.z.push_back(0.9 * k + 0.45);
+  for (int k = 0; k < 24; ++k)
+    for (int i = 0; i < 40; ++i) {
+      const double x = p.x[i], z = p.z[k];
+      p.values.push_back(k > 20 ? std::nan("") : std::exp(-x * x / 25.0) * (1 + z));
+      p.contour.push_back(x * x + (z - 10) * (z - 10));  // level 36: a circle of radius 6
+    }
+  p.contour_level = 36.0, p.log10 = true, p.title = "γ̇ [1/t0]";
+  sfs::render::ChartStyle style;
+  style.width = 900, style.height = 600, style.font_size = 24;
+  sfs::test::TempDir dir;
+  const auto area = sfs::render::render_map(dir / "map.png", p, style);
+  const auto img = read_png(dir / "map.png");
+  auto to_data = [&](int px, int py, double& x, double& z) {
+    x = area.xmin + (px - area.x0) / (area.x1 - area.x0) * (area.xmax - area.xmin);
+    z = area.zmin + (py - area.y0) / (area.y1 - area.y0) * (area.zmax - area.zmin);
+  };
+  int on = 0, off = 0;
+  for (int py = static_cast<int>(area.y0) + 3; py < static_cast<int>(area.y1) - 3; ++py)
+    for (int px = static_cast<int>(area.x0) + 3; px < static_cast<int>(area.x1) - 3; ++px) {
+      if (img.at(px, py, 0) > 40 || img.at(px, py, 1) > 40 || img.at(px, py, 2) > 40) continue;  // not black
+      double x, z;
+      to_data(px, py, x, z);
+      const double miss = std::fabs(std::hypot(x, z - 10.0) - 6.0);
+      (miss < 0.4 ? on : off) += 1;
+    }
+  EXPECT_GT(on, 150) << "dashed contour pixels";
+  EXPECT_EQ(off, 0) << "black pixels away from the contour";
+  // The colour at a cell far from the contour is the map's colour of its value.
+  const int i = 4, k = 5;
+  const int px = static_cast<int>(area.x0 + (p.x[i] - area.xmin) / (area.xmax - area.xmin) * (area.x1 - area.x0));
+  const int py = static_cast<int>(area.y0 + (p.z[k] - area.zmin) / (area.zmax - area.zmin) * (area.y1 - area.y0));
+  double rgb[3];
+  sfs::render::map_colour(p, p.values[k * 40 + i], rgb);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(img.at(px, py, c), 255.0 * rgb[c], 4.0) << c;
+  // A masked cell is grey.
+  const int pyg = static_cast<int>(area.y0 + (p.z[22] - area.zmin) / (area.zmax - area.zmin) * (area.y1 - area.y0));
+  EXPECT_NEAR(img.at(px, pyg, 0), 191.0, 4.0);
 }
