@@ -84,16 +84,21 @@ void map_colour(const MapPanel& p, double value, double rgb[3]) {
 }
 
 std::vector<double> contour_segments(const MapPanel& p) {
+  return level_segments(p.x, p.z, p.contour, p.contour_level);
+}
+
+std::vector<double> level_segments(const std::vector<double>& gx, const std::vector<double>& gz,
+                                   const std::vector<double>& field, double level) {
   std::vector<double> seg;
-  const std::size_t nx = p.x.size(), nz = p.z.size();
-  if (p.contour.size() != nx * nz) return seg;
-  auto f = [&](std::size_t iz, std::size_t ix) { return p.contour[iz * nx + ix] - p.contour_level; };
+  const std::size_t nx = gx.size(), nz = gz.size();
+  if (field.size() != nx * nz) return seg;
+  auto f = [&](std::size_t iz, std::size_t ix) { return field[iz * nx + ix] - level; };
   // Marching squares on the cells' centres; a square with a NaN corner is skipped.
   for (std::size_t iz = 0; iz + 1 < nz; ++iz)
     for (std::size_t ix = 0; ix + 1 < nx; ++ix) {
       const double c[4] = {f(iz, ix), f(iz, ix + 1), f(iz + 1, ix + 1), f(iz + 1, ix)};
-      const double px[4] = {p.x[ix], p.x[ix + 1], p.x[ix + 1], p.x[ix]};
-      const double pz[4] = {p.z[iz], p.z[iz], p.z[iz + 1], p.z[iz + 1]};
+      const double px[4] = {gx[ix], gx[ix + 1], gx[ix + 1], gx[ix]};
+      const double pz[4] = {gz[iz], gz[iz], gz[iz + 1], gz[iz + 1]};
       if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]) && std::isfinite(c[3]))) continue;
       std::vector<double> cross;
       for (int e = 0; e < 4; ++e) {
@@ -140,8 +145,8 @@ PlotArea render_map(const std::filesystem::path& png, const MapPanel& p, const C
 
   const double xmin = p.x.front() - 0.5 * h, xmax = p.x.back() + 0.5 * h;
   const double zmin = p.z.front() - 0.5 * h, zmax = p.z.back() + 0.5 * h;
-  const auto seg = contour_segments(p);
-  if (!seg.empty()) {
+  auto add_segments = [&](const std::vector<double>& seg, bool dashed, unsigned char grey, float width) {
+    if (seg.empty()) return;
     vtkNew<vtkTable> t;
     vtkNew<vtkDoubleArray> cx, cz;
     cx->SetName("x"), cz->SetName("z");
@@ -150,11 +155,13 @@ PlotArea render_map(const std::filesystem::path& png, const MapPanel& p, const C
     vtkNew<vtkPlotLine> line;
     line->SetInputData(t, 0, 1);
     line->SetPolyLine(false);  // pairs of points are separate segments
-    line->SetColor(0, 0, 0, 255);
-    line->SetWidth(2.5f);
-    line->GetPen()->SetLineType(vtkPen::DASH_LINE);
+    line->SetColor(grey, grey, grey, 255);
+    line->SetWidth(width);
+    if (dashed) line->GetPen()->SetLineType(vtkPen::DASH_LINE);
     chart->AddPlot(line);
-  }
+  };
+  for (double level : p.iso_levels) add_segments(level_segments(p.x, p.z, p.iso, level), false, 255, 1.5f);
+  add_segments(contour_segments(p), true, 0, 2.5f);
   chart->GetAxis(vtkAxis::BOTTOM)->SetTitle(p.x_title);
   chart->GetAxis(vtkAxis::LEFT)->SetTitle(p.z_title);
   for (int ax : {vtkAxis::BOTTOM, vtkAxis::LEFT}) {

@@ -20,6 +20,8 @@ struct MapPanel {
   std::string title, x_title = "x [d]", z_title = "z [d]";
   std::vector<double> contour;   ///< nz x nx field whose level set is dashed (empty: none)
   double contour_level = 0.0;
+  std::vector<double> iso;       ///< nz x nx field drawn as solid iso-lines (e.g. the sheets)
+  std::vector<double> iso_levels;
 };
 
 /// Colour range actually used (after log10), for tests and legends.
@@ -29,7 +31,11 @@ struct MapRange {
 [[nodiscard]] MapRange map_range(const MapPanel& p);
 /// The RGB (0..1) the map gives a value (after log10 when asked).
 void map_colour(const MapPanel& p, double value, double rgb[3]);
-/// The contour's segments in data coordinates, pairs of points (marching squares).
+/// Level-set segments of a field in data coordinates, pairs of points (marching squares;
+/// squares with a NaN corner are skipped).
+[[nodiscard]] std::vector<double> level_segments(const std::vector<double>& x, const std::vector<double>& z,
+                                                 const std::vector<double>& field, double level);
+/// The dashed contour's segments.
 [[nodiscard]] std::vector<double> contour_segments(const MapPanel& p);
 
 /// Renders the map to a PNG; also returns where the plot area landed (pixels), so tests

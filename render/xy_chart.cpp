@@ -1,0 +1,92 @@
+#include "render/xy_chart.hpp"
+
+#include <vtkAxis.h>
+#include <vtkChartLegend.h>
+#include <vtkChartXY.h>
+#include <vtkContextScene.h>
+#include <vtkContextView.h>
+#include <vtkDoubleArray.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkNew.h>
+#include <vtkPNGWriter.h>
+#include <vtkPlot.h>
+#include <vtkPlotPoints.h>
+#include <vtkRenderer.h>
+#include <vtkTable.h>
+#include <vtkTextProperty.h>
+#include <vtkWindowToImageFilter.h>
+
+#include "core/atomic_file.hpp"
+#include "core/errors.hpp"
+#include "render/offscreen_window.hpp"
+
+namespace sfs::render {
+
+namespace {
+void style_text(vtkTextProperty* t, const ChartStyle& s, int size) {
+  t->SetFontFamily(VTK_FONT_FILE);  // a TrueType file, so Greek letters render
+  t->SetFontFile(s.font_file.c_str());
+  t->SetFontSize(size);
+  t->SetColor(0, 0, 0);
+}
+}  // namespace
+
+void render_xy_chart(const std::filesystem::path& png, const XYChart& c, const ChartStyle& s) {
+  OffscreenWindow win(s.width, s.height);
+  vtkNew<vtkContextView> view;
+  view->SetRenderWindow(win.window());
+  view->GetRenderer()->SetBackground(1, 1, 1);
+  vtkNew<vtkChartXY> chart;
+  view->GetScene()->AddItem(chart);
+  bool any_label = false;
+  for (const auto& sr : c.series) {
+    if (sr.x.empty()) continue;
+    auto t = vtkSmartPointer<vtkTable>::New();
+    vtkNew<vtkDoubleArray> cx, cy;
+    cx->SetName("x"), cy->SetName(sr.label.empty() ? "y" : sr.label.c_str());
+    for (std::size_t i = 0; i < sr.x.size(); ++i) cx->InsertNextValue(sr.x[i]), cy->InsertNextValue(sr.y[i]);
+    t->AddColumn(cx), t->AddColumn(cy);
+    auto* plot = chart->AddPlot(sr.line ? vtkChart::LINE : vtkChart::POINTS);
+    plot->SetInputData(t, 0, 1);
+    plot->SetColor(sr.rgb[0], sr.rgb[1], sr.rgb[2], 255);
+    plot->SetLabel(sr.label);
+    plot->SetLegendVisibility(!sr.label.empty());
+    any_label = any_label || !sr.label.empty();
+    if (sr.line) {
+      plot->SetWidth(sr.size);
+    } else if (auto* pts = vtkPlotPoints::SafeDownCast(plot)) {
+      pts->SetMarkerStyle(vtkPlotPoints::CIRCLE);
+      pts->SetMarkerSize(sr.size);
+    }
+  }
+  chart->SetTitle(c.title);
+  style_text(chart->GetTitleProperties(), s, s.font_size);
+  chart->GetAxis(vtkAxis::BOTTOM)->SetTitle(c.x_title);
+  chart->GetAxis(vtkAxis::LEFT)->SetTitle(c.y_title);
+  chart->GetAxis(vtkAxis::BOTTOM)->SetLogScale(c.log_x);
+  chart->GetAxis(vtkAxis::LEFT)->SetLogScale(c.log_y);
+  for (int ax : {vtkAxis::BOTTOM, vtkAxis::LEFT}) {
+    style_text(chart->GetAxis(ax)->GetTitleProperties(), s, s.font_size);
+    style_text(chart->GetAxis(ax)->GetLabelProperties(), s, static_cast<int>(0.8 * s.font_size));
+  }
+  if (any_label) {
+    chart->SetShowLegend(true);
+    style_text(chart->GetLegend()->GetLabelProperties(), s, static_cast<int>(0.75 * s.font_size));
+  }
+  win.window()->Render();
+
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(win.window());
+  grab->ShouldRerenderOff();
+  grab->SetInputBufferTypeToRGB();
+  grab->Update();
+  AtomicFile out(png);
+  vtkNew<vtkPNGWriter> w;
+  w->SetFileName(out.temp_path().string().c_str());
+  w->SetInputConnection(grab->GetOutputPort());
+  w->Write();
+  if (!std::filesystem::exists(out.temp_path())) throw RuntimeError("cannot write '" + png.string() + "'");
+  out.commit();
+}
+
+}  // namespace sfs::render
