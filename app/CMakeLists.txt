@@ -1,7 +1,11 @@
 # The sfsreport executable: command line only; the stages live in the libraries.
 add_library(sfs_app_stages STATIC stages.cpp)
-target_link_libraries(sfs_app_stages PUBLIC sfs::core sfs::sim sfs::analysis PRIVATE sfs::warnings)
+target_link_libraries(sfs_app_stages PUBLIC sfs::core sfs::sim sfs::analysis sfs::render PRIVATE sfs::warnings)
 
-add_executable(sfsreport main.cpp)
-target_link_libraries(sfsreport PRIVATE sfs_app_stages sfs::sim sfs::core CLI11::CLI11
-                      OpenMP::OpenMP_CXX sfs::warnings)
+# The executable answers VTK's GLX lookups from OSMesa (render/glx_shim.cpp): it must
+# export them, and link libOSMesa ahead of libGL.
+add_executable(sfsreport main.cpp $<TARGET_OBJECTS:sfs_glx_shim>)
+set_target_properties(sfsreport PROPERTIES ENABLE_EXPORTS ON)
+target_link_libraries(sfsreport PRIVATE ${OSMESA_LIBRARY} sfs_app_stages sfs::sim sfs::core CLI11::CLI11
+                      OpenMP::OpenMP_CXX ${VTK_LIBRARIES} sfs::warnings)
+vtk_module_autoinit(TARGETS sfsreport MODULES ${VTK_LIBRARIES})

@@ -5,6 +5,7 @@
 #include "core/errors.hpp"
 #include "core/log.hpp"
 #include "analysis/analyze.hpp"
+#include "render/render_stage.hpp"
 #include "sim/simulate_stage.hpp"
 
 namespace sfs::app {
@@ -55,7 +56,7 @@ void run_analyze(const RunFolder& run, const Preset& preset, const StageOptions&
 void run_render(const RunFolder& run, const Preset& preset, const StageOptions& o) {
   StageInputs in{"render", part(preset.to_json(), {"render", "analysis"}),
                  {run.fields(), run.analysis()}, {run.figures()}};
-  staged(run, in, o, [&] { throw NotImplementedError("render (the rendering issue)"); });
+  staged(run, in, o, [&] { (void)render::render_stage(preset, run); });
 }
 
 void run_report(const RunFolder& run, const Preset& preset, const StageOptions& o) {

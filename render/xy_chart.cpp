@@ -16,6 +16,8 @@
 #include <vtkTextProperty.h>
 #include <vtkWindowToImageFilter.h>
 
+#include <cmath>
+
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "render/offscreen_window.hpp"
@@ -44,7 +46,13 @@ void render_xy_chart(const std::filesystem::path& png, const XYChart& c, const C
     auto t = vtkSmartPointer<vtkTable>::New();
     vtkNew<vtkDoubleArray> cx, cy;
     cx->SetName("x"), cy->SetName(sr.label.empty() ? "y" : sr.label.c_str());
-    for (std::size_t i = 0; i < sr.x.size(); ++i) cx->InsertNextValue(sr.x[i]), cy->InsertNextValue(sr.y[i]);
+    // Log axes are drawn as log10 of the data on linear axes: VTK 9.1's chart log scale
+    // leaves the plots empty off-screen.
+    for (std::size_t i = 0; i < sr.x.size(); ++i) {
+      const double x = c.log_x ? std::log10(sr.x[i]) : sr.x[i];
+      const double y = c.log_y ? std::log10(sr.y[i]) : sr.y[i];
+      if (std::isfinite(x) && std::isfinite(y)) cx->InsertNextValue(x), cy->InsertNextValue(y);
+    }
     t->AddColumn(cx), t->AddColumn(cy);
     auto* plot = chart->AddPlot(sr.line ? vtkChart::LINE : vtkChart::POINTS);
     plot->SetInputData(t, 0, 1);
@@ -61,10 +69,8 @@ void render_xy_chart(const std::filesystem::path& png, const XYChart& c, const C
   }
   chart->SetTitle(c.title);
   style_text(chart->GetTitleProperties(), s, s.font_size);
-  chart->GetAxis(vtkAxis::BOTTOM)->SetTitle(c.x_title);
-  chart->GetAxis(vtkAxis::LEFT)->SetTitle(c.y_title);
-  chart->GetAxis(vtkAxis::BOTTOM)->SetLogScale(c.log_x);
-  chart->GetAxis(vtkAxis::LEFT)->SetLogScale(c.log_y);
+  chart->GetAxis(vtkAxis::BOTTOM)->SetTitle(c.log_x ? "log10 " + c.x_title : c.x_title);
+  chart->GetAxis(vtkAxis::LEFT)->SetTitle(c.log_y ? "log10 " + c.y_title : c.y_title);
   for (int ax : {vtkAxis::BOTTOM, vtkAxis::LEFT}) {
     style_text(chart->GetAxis(ax)->GetTitleProperties(), s, s.font_size);
     style_text(chart->GetAxis(ax)->GetLabelProperties(), s, static_cast<int>(0.8 * s.font_size));

@@ -20,7 +20,7 @@ struct Series {
 
 struct XYChart {
   std::string title, x_title, y_title;
-  bool log_x = false, log_y = false;
+  bool log_x = false, log_y = false;  ///< plot log10 of the data (axis titles say so)
   std::vector<Series> series;
 };
 

@@ -29,7 +29,8 @@ add_executable(sfs_render_tests test_render.cpp $<TARGET_OBJECTS:sfs_glx_shim>)
 target_compile_definitions(sfs_render_tests PRIVATE SFS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SFS_BINARY="$<TARGET_FILE:sfsreport>")
 set_target_properties(sfs_render_tests PROPERTIES ENABLE_EXPORTS ON)
 # libOSMesa ahead of VTK's libGL, so direct GL calls bind to OSMesa.
-target_link_libraries(sfs_render_tests PRIVATE ${OSMESA_LIBRARY} sfs::render ${VTK_LIBRARIES} GTest::gtest_main sfs::warnings)
+target_link_libraries(sfs_render_tests PRIVATE ${OSMESA_LIBRARY} sfs::render sfs::analysis ${VTK_LIBRARIES} GTest::gtest_main sfs::warnings)
+add_dependencies(sfs_render_tests sfsreport)
 vtk_module_autoinit(TARGETS sfs_render_tests MODULES ${VTK_LIBRARIES})
 gtest_discover_tests(sfs_render_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")

@@ -23,6 +23,12 @@
 #include "render/map_figure.hpp"
 #include "render/offscreen_window.hpp"
 #include "render/paraview_export.hpp"
+#include "render/render_stage.hpp"
+#include "analysis/analyze.hpp"
+#include "core/preset.hpp"
+#include "core/run_folder.hpp"
+#include "core/sha256.hpp"
+#include <map>
 #include "render/ratio_chart.hpp"
 #include "test_util.hpp"
 
@@ -189,4 +195,32 @@ TEST(Render, MapContourPixelsLieOnTheAnalyticContourAndColoursMatchTheMap) {
   // A masked cell is grey.
   const int pyg = static_cast<int>(area.y0 + (p.z[22] - area.zmin) / (area.zmax - area.zmin) * (area.y1 - area.y0));
   EXPECT_NEAR(img.at(px, pyg, 0), 191.0, 4.0);
+}
+
+TEST(Render, StageWritesEveryFigureDeterministically) {
+  ::unsetenv("DISPLAY");
+  // A run folder made by the real simulate and analyze stages would take minutes; the
+  // analysis test's synthetic fields serve (written by analyze_stage).
+  sfs::test::TempDir dir;
+  const auto r = sfs::test::run_sfsreport("presets show ci");
+  ASSERT_EQ(r.exit_code, 0);
+  sfs::RunFolder run(dir.path());
+  run.create();
+  const auto p = sfs::parse_preset(nlohmann::json::parse(r.output));
+  sfs::write_fields(run.fields(), sfs::test::synthetic_fields(14, 11));
+  sfs::analysis::analyze_stage(p, run);
+  auto small = p;
+  small.render.width = 400, small.render.height = 300, small.render.font_size = 12;
+  const auto figs = sfs::render::render_stage(small, run);
+  EXPECT_GE(figs.size(), 17u);
+  std::map<std::string, std::string> first;
+  for (const auto& f : figs) {
+    ASSERT_TRUE(std::filesystem::exists(run.figures() / f.file)) << f.file;
+    EXPECT_FALSE(f.caption.empty());
+    first[f.file] = sfs::sha256_file(run.figures() / f.file);
+  }
+  EXPECT_TRUE(std::filesystem::exists(run.figures() / "cross_section.vti"));
+  EXPECT_TRUE(std::filesystem::exists(run.figures() / "manifest.json"));
+  (void)sfs::render::render_stage(small, run);
+  for (const auto& [file, hash] : first) EXPECT_EQ(sfs::sha256_file(run.figures() / file), hash) << file;
 }

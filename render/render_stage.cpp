@@ -1,0 +1,210 @@
+#include "render/render_stage.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "analysis/analyze.hpp"
+#include "core/atomic_file.hpp"
+#include "core/fields.hpp"
+#include "core/log.hpp"
+#include "render/map_figure.hpp"
+#include "render/paraview_export.hpp"
+#include "render/ratio_chart.hpp"
+#include "render/xy_chart.hpp"
+
+namespace sfs::render {
+
+namespace {
+
+constexpr const char* ratio_titles[5] = {"σ11/σ33", "σ12/σ33", "σ13/σ33", "σ22/σ33", "σ23/σ33 = μ_eff"};
+// Expected values of the SFS form (paper eq. 1): diverging maps centre there; NaN: none.
+constexpr double ratio_expected[5] = {NAN, 0.0, 0.0, 1.0, NAN};
+
+double nan_unless_valid(const analysis::CellMaps& c, std::size_t k, double v) {
+  return c.valid[k] == 1.0 ? v : std::nan("");
+}
+
+}  // namespace
+
+std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const Fields f = read_fields(run.fields());
+  const auto a = analysis::read_analysis(run.analysis());
+  const auto& C = a.cells;
+  const bool linear = f.grid.geometry == GeometryType::linear;
+  const auto dir = run.figures();
+  std::filesystem::create_directories(dir);
+  ChartStyle style;
+  style.width = static_cast<int>(p.render.width);
+  style.height = static_cast<int>(p.render.height);
+  style.font_size = static_cast<int>(p.render.font_size);
+  std::vector<FigureEntry> figs;
+  const std::string u_title = linear ? "x [d]" : "r [d]";
+  const double icut = p.analysis.I_cut;
+  const std::size_t n = C.nx * C.nz;
+
+  // The I = I_cut boundary, dashed on every map.
+  std::vector<double> log_i(n);
+  for (std::size_t k = 0; k < n; ++k) log_i[k] = nan_unless_valid(C, k, std::log10(C.inertial[k]));
+  auto map_panel = [&](const std::string& title, const std::vector<double>& values) {
+    MapPanel m;
+    m.x = a.x, m.z = a.z, m.title = title, m.x_title = u_title;
+    m.values.resize(n);
+    for (std::size_t k = 0; k < n; ++k) m.values[k] = nan_unless_valid(C, k, values[k]);
+    m.contour = log_i, m.contour_level = std::log10(icut);
+    return m;
+  };
+
+  // Fig. 2 / Fig. 4: the five ratios against theta.
+  const auto& fits = a.summary["fits"];
+  for (int r = 0; r < 5; ++r) {
+    RatioPanel panel;
+    for (std::size_t k = 0; k < n; ++k)
+      if (C.valid[k] == 1.0)
+        panel.theta.push_back(C.theta[k]), panel.ratio.push_back(C.ratio[r][k]), panel.zone.push_back(C.zone[k] == 1.0);
+    const auto& fit = fits[analysis::ratio_names[r]][linear ? "inside_even" : "inside"];
+    panel.a = fit["a"], panel.b = fit["b"], panel.c = fit["c"];
+    panel.y_title = ratio_titles[r];
+    const std::string file = std::string("ratio_") + analysis::ratio_names[r] + "_vs_theta.png";
+    render_ratio_chart(dir / file, panel, style);
+    figs.push_back({file, std::string(ratio_titles[r]) + " against θ (paper Fig. " + (linear ? "2" : "4") +
+                              "): cells with I > I_cut black, others red; the line is the " +
+                              (linear ? "even " : "") + "quadratic fit of the zone."});
+  }
+  // Fig. 3: maps of the ratios, sigma33, theta, gamma_dot and I.
+  for (int r = 0; r < 5; ++r) {
+    auto m = map_panel(ratio_titles[r], C.ratio[r]);
+    if (!std::isnan(ratio_expected[r])) m.diverging = true, m.centre = ratio_expected[r];
+    const std::string file = std::string("map_") + analysis::ratio_names[r] + ".png";
+    render_map(dir / file, m, style);
+    figs.push_back({file, std::string("Map of ") + ratio_titles[r] + "; dashed: I = I_cut."});
+  }
+  struct Extra { const char* file; const char* title; const std::vector<double>* v; bool log; bool div; const char* caption; };
+  const Extra extras[] = {
+      {"map_sigma33.png", "σ33 [m g/d²]", &C.sigma33, false, false, "Normal stress on the sheets σ33."},
+      {"map_theta.png", "θ [rad]", &C.theta, false, true, "Sheet angle θ from the vertical."},
+      {"map_gamma_dot.png", "γ̇ [1/t0]", &C.gamma_dot, true, false, "Strain rate γ̇ (log10)."},
+      {"map_inertial_number.png", "I", &C.inertial, true, false, "Inertial number I (log10)."},
+  };
+  for (const auto& e : extras) {
+    auto m = map_panel(e.title, *e.v);
+    m.log10 = e.log, m.diverging = e.div, m.centre = 0.0;
+    render_map(dir / e.file, m, style);
+    figs.push_back({e.file, std::string(e.caption) + " Dashed: I = I_cut."});
+  }
+  // Velocity (or omega) with iso-lines: the shear-free sheets.
+  {
+    MapPanel m;
+    m.x = a.x, m.z = a.z, m.x_title = u_title;
+    const auto& vel = f.at("velocity");
+    const auto& gs = f.at("grain_samples");
+    m.values.resize(n);
+    for (std::size_t iz = 0; iz < C.nz; ++iz)
+      for (std::size_t ix = 0; ix < C.nx; ++ix)
+        m.values[iz * C.nx + ix] = gs(iz, ix) > 0 ? (linear ? vel(iz, ix, 1) : f.at("omega")(iz, ix)) : std::nan("");
+    m.title = linear ? "v_y [d/t0]" : "ω [rad/t0]";
+    m.diverging = linear, m.centre = 0.0;
+    m.iso = m.values;
+    const double V = linear ? 0.5 * p.driving.velocity : p.driving.omega;
+    for (int k = 1; k < 10; ++k) m.iso_levels.push_back(linear ? V * (-1.0 + 0.2 * k) : V * 0.1 * k);
+    m.contour = log_i, m.contour_level = std::log10(icut);
+    render_map(dir / "map_velocity.png", m, style);
+    figs.push_back({"map_velocity.png", std::string(linear ? "Velocity along the split" : "Angular velocity") +
+                                            "; white iso-lines are the shear-free sheets; dashed: I = I_cut."});
+  }
+  // Packing fraction.
+  {
+    MapPanel m;
+    m.x = a.x, m.z = a.z, m.x_title = u_title, m.title = "φ";
+    m.values = f.at("packing_fraction").values();
+    for (std::size_t k = 0; k < n; ++k)
+      if (f.at("grain_samples").values()[k] <= 0) m.values[k] = std::nan("");
+    render_map(dir / "map_packing_fraction.png", m, style);
+    figs.push_back({"map_packing_fraction.png", "Packing fraction φ."});
+  }
+  // Velocity profiles at five heights with their erf fits.
+  {
+    XYChart c;
+    c.x_title = u_title;
+    c.y_title = linear ? "v_y [d/t0]" : "ω/Ω";
+    const auto& w = a.width;
+    const double V = linear ? p.driving.velocity : p.driving.omega;
+    const double A = linear ? 0.5 * V : (p.geometry.cylindrical.rotating == "disc" ? -0.5 : 0.5);
+    const double B = linear ? 0.0 : 0.5;
+    const std::array<std::array<unsigned char, 3>, 5> colours = {{{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {200, 160, 0}}};
+    for (int q = 0; q < 5 && !w.z.empty(); ++q) {
+      const std::size_t j = (w.z.size() - 1) * static_cast<std::size_t>(q) / 4;
+      std::size_t iz = 0;
+      while (iz + 1 < a.z.size() && a.z[iz] < w.z[j] - 1e-9) ++iz;
+      Series pts, line;
+      for (std::size_t ix = 0; ix < C.nx; ++ix) {
+        if (f.at("grain_samples")(iz, ix) <= 0) continue;
+        pts.x.push_back(a.x[ix]);
+        pts.y.push_back(linear ? f.at("velocity")(iz, ix, 1) : f.at("omega")(iz, ix) / V);
+      }
+      for (int k = 0; k <= 200; ++k) {
+        const double u = a.x.front() + (a.x.back() - a.x.front()) * k / 200.0;
+        line.x.push_back(u), line.y.push_back(A * std::erf((u - w.centre[j]) / w.width[j]) + B);
+      }
+      pts.rgb = line.rgb = colours[static_cast<std::size_t>(q)];
+      line.line = true, line.size = 2.5f;
+      char label[64];
+      std::snprintf(label, sizeof label, "z = %.1f d, W = %.2f d", w.z[j], w.width[j]);
+      line.label = label;
+      c.series.push_back(pts), c.series.push_back(line);
+    }
+    render_xy_chart(dir / "velocity_profiles.png", c, style);
+    figs.push_back({"velocity_profiles.png", "Flow profiles at five heights with their erf fits."});
+  }
+  // W(z) on log axes with the fitted exponent alpha_W, and the alpha the stresses predict.
+  {
+    const auto& w = a.width;
+    const auto& we = a.summary["width_exponent"];
+    XYChart c;
+    c.log_x = c.log_y = true;
+    c.x_title = "z [d]";
+    c.y_title = "W [d]";
+    char title[160];
+    std::snprintf(title, sizeof title, "α_W = %.3f ± %.3f (flow), α = %.3f ± %.3f (stresses)",
+                  we["alpha_W"].get<double>(), we["alpha_W_err"].get<double>(), we["alpha"].get<double>(),
+                  we["alpha_err"].get<double>());
+    c.title = title;
+    Series pts, law;
+    const double floor_top = 0.5 * p.geometry.wall_grain_diameter;
+    for (std::size_t j = 0; j < w.z.size(); ++j) pts.x.push_back(w.z[j] - floor_top), pts.y.push_back(w.width[j]);
+    const double aw = we["alpha_W"];
+    if (!pts.x.empty()) {
+      // Through the geometric mean of the points with slope alpha_W.
+      double lx = 0, ly = 0;
+      for (std::size_t j = 0; j < pts.x.size(); ++j) lx += std::log(pts.x[j]), ly += std::log(pts.y[j]);
+      lx /= static_cast<double>(pts.x.size()), ly /= static_cast<double>(pts.x.size());
+      const double z0 = pts.x.front(), z1 = pts.x.back();
+      for (int k = 0; k <= 50; ++k) {
+        const double z = z0 * std::pow(z1 / z0, k / 50.0);
+        law.x.push_back(z), law.y.push_back(std::exp(ly + aw * (std::log(z) - lx)));
+      }
+    }
+    law.line = true, law.rgb = {30, 90, 200}, law.size = 3.0f, law.label = "W ∝ z^α_W";
+    pts.label = "erf fits";
+    c.series = {pts, law};
+    render_xy_chart(dir / "width_vs_height.png", c, style);
+    figs.push_back({"width_vs_height.png", "Shear-zone width W(z) on log axes with the fitted exponent α_W, beside the α = 1/(1+κ) predicted by the curvature of μ_eff(θ)."});
+  }
+  // ParaView: every field and analysis map.
+  {
+    ExtraMaps maps = {{"theta", C.theta}, {"gamma_dot", C.gamma_dot}, {"pressure", C.pressure},
+                      {"inertial_number", C.inertial}, {"sigma33", C.sigma33}, {"colinearity", C.colinearity},
+                      {"zone", C.zone}, {"valid", C.valid}};
+    for (int r = 0; r < 5; ++r) maps[std::string("ratio_") + analysis::ratio_names[r]] = C.ratio[r];
+    write_cross_section_vti(dir / "cross_section.vti", f, maps);
+  }
+  nlohmann::json manifest = nlohmann::json::array();
+  for (const auto& e : figs) manifest.push_back({{"file", e.file}, {"caption", e.caption}});
+  write_text_atomic(dir / "manifest.json", manifest.dump(2) + "\n");
+  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  log::info("render: " + std::to_string(figs.size()) + " figures in " + std::to_string(el) + " s (OSMesa)");
+  return figs;
+}
+
+}  // namespace sfs::render

@@ -1,0 +1,20 @@
+#pragma once
+// The `render` stage: fields.h5 + analysis.h5 -> figures/*.png, figures/cross_section.vti
+// and figures/manifest.json (file, caption, for the report). Every figure is drawn
+// off-screen (no X server); the same inputs give the same bytes.
+#include <string>
+#include <vector>
+
+#include "core/preset.hpp"
+#include "core/run_folder.hpp"
+
+namespace sfs::render {
+
+struct FigureEntry {
+  std::string file;     ///< relative to figures/
+  std::string caption;
+};
+
+std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run);
+
+}  // namespace sfs::render
