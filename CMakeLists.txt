@@ -26,8 +26,8 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # Rendering (sfs::render only): VTK 9.1 driven off-screen through OSMesa.
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2
-             RenderingFreeType RenderingContextOpenGL2 ChartsCore ViewsContext2D IOImage IOXML
-             FiltersSources InteractionStyle)
+             RenderingFreeType RenderingContextOpenGL2 RenderingAnnotation ChartsCore ViewsContext2D IOImage
+             IOXML FiltersSources InteractionStyle)
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 
 add_subdirectory(core)

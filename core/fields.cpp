@@ -123,6 +123,16 @@ void write_fields(const std::filesystem::path& path, const Fields& f) {
       put_string(ds, "units", std::string(spec.units));
       put_string(ds, "description", std::string(spec.description));
     }
+    if (f.snapshot.size() > 0) {
+      auto snap = file.createGroup("snapshot");
+      const auto& sn = f.snapshot;
+      const std::vector<std::pair<const char*, const std::vector<double>*>> cols = {
+          {"x", &sn.x}, {"y", &sn.y}, {"z", &sn.z}, {"radius", &sn.radius}, {"vx", &sn.vx}, {"vy", &sn.vy}, {"vz", &sn.vz}};
+      for (const auto& [name, v] : cols) {
+        if (v->size() != sn.size()) throw RuntimeError(std::string("snapshot column '") + name + "' has the wrong length");
+        write_vector(snap, name, *v, name[0] == 'v' ? units::velocity : units::length);
+      }
+    }
     for (const auto& spec : field_specs())
       if (spec.required && !f.has(spec.name))
         throw RuntimeError("fields lack the required array '" + std::string(spec.name) + "'");
@@ -191,6 +201,13 @@ Fields read_fields(const std::filesystem::path& path) {
                            std::to_string(f.grid.nx()) + "][" + std::to_string(spec.ncomp) + "]");
       auto& a = f.add(n);
       ds.read(a.values().data(), H5::PredType::NATIVE_DOUBLE);
+    }
+    if (file.nameExists("snapshot")) {
+      auto snap = file.openGroup("snapshot");
+      auto& sn = f.snapshot;
+      sn.x = read_vector(snap, "x"), sn.y = read_vector(snap, "y"), sn.z = read_vector(snap, "z");
+      sn.radius = read_vector(snap, "radius");
+      sn.vx = read_vector(snap, "vx"), sn.vy = read_vector(snap, "vy"), sn.vz = read_vector(snap, "vz");
     }
   } catch (const H5::Exception& e) {
     throw RuntimeError("fields file '" + name + "' cannot be read: " + e.getDetailMsg());

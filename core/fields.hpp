@@ -9,6 +9,7 @@
 //   /grid/x           cell centres across the split, x (linear) or r (cylindrical) [d]
 //   /grid/z           cell centres along z [d]; attrs spacing, extent_y (symmetry depth)
 //   /fields/<name>    [nz][nx] or [nz][nx][ncomp] doubles, attrs units, description
+//   /snapshot/{x,y,z,radius,vx,vy,vz}  optional: free grains at the last sample
 // Tensors use the component order of units.hpp (xx, yy, zz, xy, xz, yz), in the
 // (x, y, z) basis for the linear cell and the local (r, phi, z) basis for the
 // cylindrical one; stress is compression positive.
@@ -72,6 +73,13 @@ struct FieldSpec {
 [[nodiscard]] const std::vector<FieldSpec>& field_specs();
 [[nodiscard]] const FieldSpec& field_spec(std::string_view name);
 
+/// Free grains at the last sample (optional /snapshot group): what the 3-D figure and the
+/// .vtp file show. Positions [d], radii [d], velocities [d/t0], in the lab frame.
+struct Snapshot {
+  std::vector<double> x, y, z, radius, vx, vy, vz;
+  [[nodiscard]] std::size_t size() const { return x.size(); }
+};
+
 struct Fields {
   CrossSectionGrid grid;
   double t_start = 0.0;        ///< averaging window [t0, driven time]
@@ -82,6 +90,7 @@ struct Fields {
   nlohmann::json preset;       ///< the effective preset
   nlohmann::json provenance;   ///< how it was made
   std::map<std::string, CellArray, std::less<>> arrays;
+  Snapshot snapshot;           ///< may be empty
 
   /// A new zeroed array of the schema's shape for this name.
   CellArray& add(std::string_view name);

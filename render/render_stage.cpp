@@ -11,6 +11,7 @@
 #include "render/map_figure.hpp"
 #include "render/paraview_export.hpp"
 #include "render/ratio_chart.hpp"
+#include "render/snapshot_figure.hpp"
 #include "render/xy_chart.hpp"
 
 namespace sfs::render {
@@ -198,6 +199,15 @@ std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run) {
                       {"zone", C.zone}, {"valid", C.valid}};
     for (int r = 0; r < 5; ++r) maps[std::string("ratio_") + analysis::ratio_names[r]] = C.ratio[r];
     write_cross_section_vti(dir / "cross_section.vti", f, maps);
+  }
+  // The grains at the last sample, in 3-D and for ParaView.
+  if (f.snapshot.size() > 0) {
+    const double v = linear ? 0.5 * std::fabs(p.driving.velocity)
+                            : std::fabs(p.driving.omega) * p.geometry.cylindrical.split_radius;
+    render_snapshot(dir / "snapshot.png", f.snapshot, !linear, v, style);
+    write_snapshot_vtp(dir / "snapshot.vtp", f.snapshot);
+    figs.push_back({"snapshot.png", std::string("The grains at the end of the averaging window, coloured by ") +
+                                        (linear ? "v_y" : "v_φ") + "."});
   }
   nlohmann::json manifest = nlohmann::json::array();
   for (const auto& e : figs) manifest.push_back({{"file", e.file}, {"caption", e.caption}});

@@ -59,6 +59,11 @@ void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOpt
                        ", " + std::to_string(p.sampling.t_end) + "] t0");
 
   Fields f = cg->fields();
+  for (const auto& g : grains) {  // the last sample's grains
+    auto& sn = f.snapshot;
+    sn.x.push_back(g.x), sn.y.push_back(g.y), sn.z.push_back(g.z), sn.radius.push_back(g.r);
+    sn.vx.push_back(g.vx), sn.vy.push_back(g.vy), sn.vz.push_back(g.vz);
+  }
   f.t_start = p.sampling.t_start;
   f.t_end = p.sampling.t_end;
   f.kernel_width = p.sampling.kernel_width;

@@ -54,6 +54,19 @@ TEST(Fields, OptionalArraysSurviveToo) {
   EXPECT_FALSE(g.has("stress_variance"));
 }
 
+TEST(Fields, SnapshotRoundTrips) {
+  sfs::test::TempDir dir;
+  auto f = sfs::test::synthetic_fields();
+  f.snapshot.x = {1, 2}, f.snapshot.y = {3, 4}, f.snapshot.z = {5, 6}, f.snapshot.radius = {0.5, 0.45};
+  f.snapshot.vx = {0.1, 0.2}, f.snapshot.vy = {-0.1, 0.3}, f.snapshot.vz = {0, 0};
+  sfs::write_fields(dir / "f.h5", f);
+  const auto g = sfs::read_fields(dir / "f.h5");
+  EXPECT_EQ(g.snapshot.x, f.snapshot.x);
+  EXPECT_EQ(g.snapshot.radius, f.snapshot.radius);
+  EXPECT_EQ(g.snapshot.vy, f.snapshot.vy);
+  EXPECT_EQ(sfs::read_fields(dir / "f.h5").snapshot.size(), 2u);
+}
+
 TEST(Fields, DatasetsCarryUnits) {
   sfs::test::TempDir dir;
   sfs::write_fields(dir / "f.h5", sfs::test::synthetic_fields());

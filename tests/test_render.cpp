@@ -18,12 +18,14 @@
 #include <vtkDoubleArray.h>
 #include <vtkPNGReader.h>
 #include <vtkXMLImageDataReader.h>
+#include <vtkXMLPolyDataReader.h>
 
 #include "fields_fixture.hpp"
 #include "render/map_figure.hpp"
 #include "render/offscreen_window.hpp"
 #include "render/paraview_export.hpp"
 #include "render/render_stage.hpp"
+#include "render/snapshot_figure.hpp"
 #include "analysis/analyze.hpp"
 #include "core/preset.hpp"
 #include "core/run_folder.hpp"
@@ -223,4 +225,35 @@ TEST(Render, StageWritesEveryFigureDeterministically) {
   EXPECT_TRUE(std::filesystem::exists(run.figures() / "manifest.json"));
   (void)sfs::render::render_stage(small, run);
   for (const auto& [file, hash] : first) EXPECT_EQ(sfs::sha256_file(run.figures() / file), hash) << file;
+}
+
+TEST(Render, SnapshotVtpReadsBackAndTheFigureShowsGrains) {
+  ::unsetenv("DISPLAY");
+  sfs::Snapshot s;
+  for (int i = 0; i < 5; ++i)
+    for (int k = 0; k < 4; ++k) {
+      s.x.push_back(i - 2.0), s.y.push_back(0.0), s.z.push_back(k + 0.5), s.radius.push_back(0.5);
+      s.vx.push_back(0.0), s.vy.push_back(0.1 * (i - 2)), s.vz.push_back(0.0);
+    }
+  sfs::test::TempDir dir;
+  sfs::render::write_snapshot_vtp(dir / "s.vtp", s);
+  vtkNew<vtkXMLPolyDataReader> r;
+  r->SetFileName((dir / "s.vtp").string().c_str());
+  r->Update();
+  ASSERT_EQ(r->GetOutput()->GetNumberOfPoints(), 20);
+  auto* vel = vtkDoubleArray::SafeDownCast(r->GetOutput()->GetPointData()->GetArray("velocity"));
+  ASSERT_NE(vel, nullptr);
+  EXPECT_EQ(vel->GetComponent(7, 1), s.vy[7]);
+  double p[3];
+  r->GetOutput()->GetPoint(7, p);
+  EXPECT_EQ(p[2], s.z[7]);
+  sfs::render::ChartStyle style;
+  style.width = 400, style.height = 300, style.font_size = 12;
+  sfs::render::render_snapshot(dir / "s.png", s, false, 0.2, style);
+  const auto img = read_png(dir / "s.png");
+  int coloured = 0;
+  for (int y = 0; y < img.h; ++y)
+    for (int x = 0; x < img.w; ++x)
+      if (std::fabs(img.at(x, y, 0) - img.at(x, y, 2)) > 60) ++coloured;  // red or blue grains
+  EXPECT_GT(coloured, 1000);
 }

@@ -1,0 +1,128 @@
+#include "render/snapshot_figure.hpp"
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkDoubleArray.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkGlyph3DMapper.h>
+#include <vtkNew.h>
+#include <vtkPNGWriter.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkSphereSource.h>
+#include <vtkTextProperty.h>
+#include <vtkWindowToImageFilter.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/atomic_file.hpp"
+#include "core/errors.hpp"
+#include "render/offscreen_window.hpp"
+
+namespace sfs::render {
+
+namespace {
+vtkSmartPointer<vtkPolyData> points(const Snapshot& s, bool cylindrical) {
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPoints> pts;
+  vtkNew<vtkDoubleArray> radius, velocity, flow;
+  radius->SetName("radius");
+  velocity->SetName("velocity"), velocity->SetNumberOfComponents(3);
+  flow->SetName(cylindrical ? "v_phi" : "v_y");
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    pts->InsertNextPoint(s.x[i], s.y[i], s.z[i]);
+    radius->InsertNextValue(s.radius[i]);
+    velocity->InsertNextTuple3(s.vx[i], s.vy[i], s.vz[i]);
+    const double r = std::hypot(s.x[i], s.y[i]);
+    flow->InsertNextValue(cylindrical ? (r > 0 ? (s.x[i] * s.vy[i] - s.y[i] * s.vx[i]) / r : 0.0) : s.vy[i]);
+  }
+  pd->SetPoints(pts);
+  pd->GetPointData()->AddArray(radius);
+  pd->GetPointData()->AddArray(velocity);
+  pd->GetPointData()->AddArray(flow);
+  return pd;
+}
+}  // namespace
+
+void write_snapshot_vtp(const std::filesystem::path& path, const Snapshot& s) {
+  AtomicFile out(path);
+  vtkNew<vtkXMLPolyDataWriter> w;
+  w->SetFileName(out.temp_path().string().c_str());
+  w->SetInputData(points(s, false));
+  w->SetDataModeToBinary();
+  if (w->Write() != 1) throw RuntimeError("cannot write '" + path.string() + "'");
+  out.commit();
+}
+
+void render_snapshot(const std::filesystem::path& png, const Snapshot& s, bool cylindrical, double v_scale,
+                     const ChartStyle& style) {
+  OffscreenWindow win(style.width, style.height);
+  auto pd = points(s, cylindrical);
+  pd->GetPointData()->SetActiveScalars(cylindrical ? "v_phi" : "v_y");
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetRadius(1.0), sphere->SetThetaResolution(12), sphere->SetPhiResolution(8);
+  vtkNew<vtkGlyph3DMapper> mapper;
+  mapper->SetInputData(pd);
+  mapper->SetSourceConnection(sphere->GetOutputPort());
+  mapper->SetScaleArray("radius");
+  mapper->SetScaleModeToScaleByMagnitude();
+  mapper->SetScalarModeToUsePointFieldData();
+  mapper->SelectColorArray(cylindrical ? "v_phi" : "v_y");
+  vtkNew<vtkColorTransferFunction> lut;
+  const double v = v_scale > 0 ? v_scale : 1.0;
+  lut->AddRGBPoint(-v, 0.230, 0.299, 0.754);
+  lut->AddRGBPoint(0.0, 0.865, 0.865, 0.865);
+  lut->AddRGBPoint(v, 0.706, 0.016, 0.150);
+  mapper->SetLookupTable(lut);
+  mapper->SetScalarRange(-v, v);
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(mapper);
+  vtkNew<vtkRenderer> ren;
+  ren->AddActor(actor);
+  ren->SetBackground(1, 1, 1);
+  vtkNew<vtkScalarBarActor> bar;
+  bar->SetLookupTable(lut);
+  bar->SetTitle(cylindrical ? "v_φ [d/t0]" : "v_y [d/t0]");
+  for (auto* t : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty()}) {
+    t->SetFontFamily(VTK_FONT_FILE);
+    t->SetFontFile(style.font_file.c_str());
+    t->SetColor(0, 0, 0);
+    t->SetFontSize(style.font_size);
+  }
+  bar->SetNumberOfLabels(5);
+  ren->AddActor2D(bar);
+  win.window()->AddRenderer(ren);
+  // Looking at the cell from the front and a little above, z up.
+  double b[6];
+  pd->GetBounds(b);
+  const double c[3] = {0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5])};
+  const double size = std::max({b[1] - b[0], b[3] - b[2], b[5] - b[4]});
+  auto* cam = ren->GetActiveCamera();
+  cam->SetFocalPoint(c);
+  cam->SetPosition(c[0] + 0.5 * size, c[1] - 1.6 * size, c[2] + 0.7 * size);
+  cam->SetViewUp(0, 0, 1);
+  ren->ResetCamera();
+  cam->Zoom(1.25);
+  ren->ResetCameraClippingRange();
+  win.window()->Render();
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(win.window());
+  grab->ShouldRerenderOff();
+  grab->SetInputBufferTypeToRGB();
+  grab->Update();
+  AtomicFile out(png);
+  vtkNew<vtkPNGWriter> w;
+  w->SetFileName(out.temp_path().string().c_str());
+  w->SetInputConnection(grab->GetOutputPort());
+  w->Write();
+  if (!std::filesystem::exists(out.temp_path())) throw RuntimeError("cannot write '" + png.string() + "'");
+  out.commit();
+}
+
+}  // namespace sfs::render
