@@ -239,6 +239,7 @@ json AnalysisResult::summary() const {
             {"alpha", e.alpha}, {"alpha_err", e.alpha_err},
             {"alpha_literal", e.alpha_literal}, {"alpha_literal_err", e.alpha_literal_err},
             {"alpha_W", width.law.exponent}, {"alpha_W_err", width.law.exponent_err},
+            {"alpha_W_prefactor", width.law.prefactor},
             {"alpha_W_fit_range", {width.law.z_min, width.law.z_max}}, {"alpha_W_points", width.law.n},
             {"paper", {{"d2mu_dtheta2", 2.5}, {"d2mu_dtheta2_err", 0.5}, {"alpha", 0.35}, {"alpha_err", 0.05}}}}},
           {"mu_eff_explained_by", {{"theta", r2_theta}, {"gamma_dot", r2_gamma_dot}, {"inertial_number", r2_inertial}}},

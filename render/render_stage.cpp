@@ -175,15 +175,13 @@ std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run) {
     const double floor_top = 0.5 * p.geometry.wall_grain_diameter;
     for (std::size_t j = 0; j < w.z.size(); ++j) pts.x.push_back(w.z[j] - floor_top), pts.y.push_back(w.width[j]);
     const double aw = we["alpha_W"];
-    if (!pts.x.empty()) {
-      // Through the geometric mean of the points with slope alpha_W.
-      double lx = 0, ly = 0;
-      for (std::size_t j = 0; j < pts.x.size(); ++j) lx += std::log(pts.x[j]), ly += std::log(pts.y[j]);
-      lx /= static_cast<double>(pts.x.size()), ly /= static_cast<double>(pts.x.size());
+    const double w0 = we.value("alpha_W_prefactor", 0.0);
+    if (!pts.x.empty() && w0 > 0.0) {
+      // The fitted law itself: W = W0 z^alpha_W over the fitted range.
       const double z0 = pts.x.front(), z1 = pts.x.back();
       for (int k = 0; k <= 50; ++k) {
         const double z = z0 * std::pow(z1 / z0, k / 50.0);
-        law.x.push_back(z), law.y.push_back(std::exp(ly + aw * (std::log(z) - lx)));
+        law.x.push_back(z), law.y.push_back(w0 * std::pow(z, aw));
       }
     }
     law.line = true, law.rgb = {30, 90, 200}, law.size = 3.0f, law.label = "W ∝ z^α_W";
