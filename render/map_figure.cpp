@@ -136,10 +136,12 @@ PlotArea render_map(const std::filesystem::path& png, const MapPanel& p, const C
   img->GetPointData()->SetScalars(a);
   chart->SetInputData(img);
   chart->SetTransferFunction(transfer(p));
-  chart->SetTitle(p.title);
+  // The quantity goes in the chart title (TrueType, so Greek renders); VTK 9.1's colour
+  // legend has no font setting for its own title, so it gets none.
+  chart->SetTitle(p.log10 ? "log10 " + p.title : p.title);
   style_text(chart->GetTitleProperties(), s, s.font_size);
   if (auto* legend = vtkColorLegend::SafeDownCast(chart->GetLegend())) {
-    legend->SetTitle(p.log10 ? ("log10 " + p.title).c_str() : p.title.c_str());
+    legend->SetTitle("");
     style_text(legend->GetLabelProperties(), s, static_cast<int>(0.7 * s.font_size));
   }
 

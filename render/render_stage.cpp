@@ -1,5 +1,6 @@
 #include "render/render_stage.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -41,6 +42,14 @@ std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run) {
   style.height = static_cast<int>(p.render.height);
   style.font_size = static_cast<int>(p.render.font_size);
   std::vector<FigureEntry> figs;
+  // Maps keep d in x and z alike: the plot's height follows the grid's aspect (margins for
+  // title, axes and colour bar are about 150 px across and 120 px down at this font size).
+  ChartStyle map_style = style;
+  if (!a.x.empty() && !a.z.empty()) {
+    const double aspect = (a.z.back() - a.z.front() + f.grid.spacing) / (a.x.back() - a.x.front() + f.grid.spacing);
+    const double plot_w = style.width - 5.5 * style.font_size;
+    map_style.height = std::clamp(static_cast<int>(plot_w * aspect + 4.5 * style.font_size), 200, 4 * style.width);
+  }
   const std::string u_title = linear ? "x [d]" : "r [d]";
   const double icut = p.analysis.I_cut;
   const std::size_t n = C.nx * C.nz;
@@ -78,7 +87,7 @@ std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run) {
     auto m = map_panel(ratio_titles[r], C.ratio[r]);
     if (!std::isnan(ratio_expected[r])) m.diverging = true, m.centre = ratio_expected[r];
     const std::string file = std::string("map_") + analysis::ratio_names[r] + ".png";
-    render_map(dir / file, m, style);
+    render_map(dir / file, m, map_style);
     figs.push_back({file, std::string("Map of ") + ratio_titles[r] + "; dashed: I = I_cut."});
   }
   struct Extra { const char* file; const char* title; const std::vector<double>* v; bool log; bool div; const char* caption; };
@@ -91,7 +100,7 @@ std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run) {
   for (const auto& e : extras) {
     auto m = map_panel(e.title, *e.v);
     m.log10 = e.log, m.diverging = e.div, m.centre = 0.0;
-    render_map(dir / e.file, m, style);
+    render_map(dir / e.file, m, map_style);
     figs.push_back({e.file, std::string(e.caption) + " Dashed: I = I_cut."});
   }
   // Velocity (or omega) with iso-lines: the shear-free sheets.
@@ -110,7 +119,7 @@ std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run) {
     const double V = linear ? 0.5 * p.driving.velocity : p.driving.omega;
     for (int k = 1; k < 10; ++k) m.iso_levels.push_back(linear ? V * (-1.0 + 0.2 * k) : V * 0.1 * k);
     m.contour = log_i, m.contour_level = std::log10(icut);
-    render_map(dir / "map_velocity.png", m, style);
+    render_map(dir / "map_velocity.png", m, map_style);
     figs.push_back({"map_velocity.png", std::string(linear ? "Velocity along the split" : "Angular velocity") +
                                             "; white iso-lines are the shear-free sheets; dashed: I = I_cut."});
   }
@@ -121,7 +130,7 @@ std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run) {
     m.values = f.at("packing_fraction").values();
     for (std::size_t k = 0; k < n; ++k)
       if (f.at("grain_samples").values()[k] <= 0) m.values[k] = std::nan("");
-    render_map(dir / "map_packing_fraction.png", m, style);
+    render_map(dir / "map_packing_fraction.png", m, map_style);
     figs.push_back({"map_packing_fraction.png", "Packing fraction φ."});
   }
   // Velocity profiles at five heights with their erf fits.
