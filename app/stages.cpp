@@ -1,10 +1,14 @@
 #include "app/stages.hpp"
 
+#include <cstdlib>
+#include <filesystem>
 #include <functional>
+#include <unistd.h>
 
 #include "core/errors.hpp"
 #include "core/log.hpp"
 #include "analysis/analyze.hpp"
+#include "render/offscreen_window.hpp"
 #include "render/render_stage.hpp"
 #include "sim/simulate_stage.hpp"
 
@@ -56,7 +60,29 @@ void run_analyze(const RunFolder& run, const Preset& preset, const StageOptions&
 void run_render(const RunFolder& run, const Preset& preset, const StageOptions& o) {
   StageInputs in{"render", part(preset.to_json(), {"render", "analysis"}),
                  {run.fields(), run.analysis()}, {run.figures()}};
-  staged(run, in, o, [&] { (void)render::render_stage(preset, run); });
+  staged(run, in, o, [&] {
+    if (render::OffscreenWindow::glx_backend() || render::OffscreenWindow::osmesa_available()) {
+      (void)render::render_stage(preset, run);
+      return;
+    }
+    // The fallback: no OSMesa context here, so run this stage again under Xvfb with VTK's
+    // own GLX window (the GLX shim then forwards to the real libGLX).
+    if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0)
+      throw RuntimeError("render: no OSMesa context can be made and xvfb-run (package xvfb) is missing");
+    log::info("render: OSMesa unavailable; falling back to Xvfb (xvfb-run, SFS_GL_BACKEND=glx)");
+    // A display number from our pid: xvfb-run -a reuses :99 at once after a server exits,
+    // and a client can then meet the old socket ("bad X server connection").
+    const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+    bool ok = false;
+    for (int attempt = 0; attempt < 2 && !ok; ++attempt) {
+      const std::string cmd = "xvfb-run -a -n " + std::to_string(100 + (::getpid() + 37 * attempt) % 800) +
+                              " -s '-screen 0 1280x1024x24' env SFS_GL_BACKEND=glx '" + self + "' -q render '" +
+                              run.dir().string() + "' --force";
+      ok = std::system(cmd.c_str()) == 0;
+      if (!ok) log::warn("render under Xvfb failed (" + cmd + ")" + (attempt == 0 ? "; trying another display" : ""));
+    }
+    if (!ok) throw RuntimeError("render: the Xvfb fallback failed twice (see the lines above)");
+  });
 }
 
 void run_report(const RunFolder& run, const Preset& preset, const StageOptions& o) {

@@ -7,16 +7,37 @@
 #include <vtkNew.h>
 #include <vtkSmartPointer.h>
 
+#include <cstdlib>
+#include <string>
 #include <vector>
+#include <vtkRenderWindow.h>
 
 #include "core/errors.hpp"
 
 namespace sfs::render {
 
+bool OffscreenWindow::glx_backend() {
+  const char* b = std::getenv("SFS_GL_BACKEND");
+  return b && std::string(b) == "glx";
+}
+
+bool OffscreenWindow::osmesa_available() {
+  const char* off = std::getenv("SFS_OSMESA_DISABLE");
+  if (off && std::string(off) == "1") return false;
+  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 2, 0};
+  OSMesaContext c = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (!c) return false;
+  OSMesaDestroyContext(c);
+  return true;
+}
+
 struct OffscreenWindow::Impl {
+  bool glx = false;
   OSMesaContext context = nullptr;
   std::vector<unsigned char> buffer;
   int width = 0, height = 0;
+  vtkSmartPointer<vtkRenderWindow> x_window;
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window;
   vtkNew<vtkCallbackCommand> make_current, is_current, frame;
 
@@ -29,6 +50,16 @@ struct OffscreenWindow::Impl {
 OffscreenWindow::OffscreenWindow(int width, int height) : impl_(std::make_unique<Impl>()) {
   auto& m = *impl_;
   m.width = width, m.height = height;
+  if (glx_backend()) {
+    if (!std::getenv("DISPLAY")) throw RuntimeError("SFS_GL_BACKEND=glx needs a DISPLAY (run under xvfb-run)");
+    m.glx = true;
+    m.x_window = vtkSmartPointer<vtkRenderWindow>::New();
+    m.x_window->SetOffScreenRendering(1);
+    m.x_window->SetSize(width, height);
+    return;
+  }
+  if (std::getenv("SFS_OSMESA_DISABLE") && std::string(std::getenv("SFS_OSMESA_DISABLE")) == "1")
+    throw RuntimeError("OSMesa disabled by SFS_OSMESA_DISABLE=1");
   const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 8,
                          OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
                          OSMESA_CONTEXT_MINOR_VERSION, 2, 0};
@@ -60,11 +91,17 @@ OffscreenWindow::OffscreenWindow(int width, int height) : impl_(std::make_unique
 
 OffscreenWindow::~OffscreenWindow() {
   auto& m = *impl_;
+  if (m.x_window) m.x_window->Finalize();
+  m.x_window = nullptr;
   if (m.window) m.window->Finalize();
   m.window = nullptr;
   if (m.context) OSMesaDestroyContext(m.context);
 }
 
-vtkGenericOpenGLRenderWindow* OffscreenWindow::window() const { return impl_->window; }
+std::string OffscreenWindow::backend() const { return impl_->glx ? "glx" : "osmesa"; }
+
+vtkRenderWindow* OffscreenWindow::window() const {
+  return impl_->glx ? impl_->x_window.Get() : static_cast<vtkRenderWindow*>(impl_->window.Get());
+}
 
 }  // namespace sfs::render

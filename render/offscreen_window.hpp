@@ -6,10 +6,14 @@
 // Debian's VTK 9.1 is built for GLX; its GLEW resolves GL through glXGetProcAddressARB
 // and asks for a current display. glx_shim.cpp, linked into every executable that
 // renders, answers those calls from OSMesa (see there).
+//
+// Backends: SFS_GL_BACKEND=glx uses VTK's own X window (off-screen) on the DISPLAY --
+// the Xvfb fallback, which the render stage picks by itself when no OSMesa context can be
+// made (it re-runs itself under xvfb-run); anything else is OSMesa.
 #include <memory>
 #include <string>
 
-class vtkGenericOpenGLRenderWindow;
+class vtkRenderWindow;
 
 namespace sfs::render {
 
@@ -20,9 +24,14 @@ public:
   OffscreenWindow(const OffscreenWindow&) = delete;
   OffscreenWindow& operator=(const OffscreenWindow&) = delete;
 
-  [[nodiscard]] vtkGenericOpenGLRenderWindow* window() const;
-  /// "osmesa" (the only backend so far), for the log.
-  [[nodiscard]] std::string backend() const { return "osmesa"; }
+  [[nodiscard]] vtkRenderWindow* window() const;
+  /// "osmesa" or "glx", for the log.
+  [[nodiscard]] std::string backend() const;
+
+  /// True when SFS_GL_BACKEND=glx.
+  [[nodiscard]] static bool glx_backend();
+  /// Whether an OSMesa context can be made here (SFS_OSMESA_DISABLE=1 says no, for tests).
+  [[nodiscard]] static bool osmesa_available();
 
 private:
   struct Impl;

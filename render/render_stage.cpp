@@ -10,6 +10,7 @@
 #include "core/fields.hpp"
 #include "core/log.hpp"
 #include "render/map_figure.hpp"
+#include "render/offscreen_window.hpp"
 #include "render/paraview_export.hpp"
 #include "render/ratio_chart.hpp"
 #include "render/snapshot_figure.hpp"
@@ -220,7 +221,8 @@ std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run) {
   for (const auto& e : figs) manifest.push_back({{"file", e.file}, {"caption", e.caption}});
   write_text_atomic(dir / "manifest.json", manifest.dump(2) + "\n");
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  log::info("render: " + std::to_string(figs.size()) + " figures in " + std::to_string(el) + " s (OSMesa)");
+  log::info("render: " + std::to_string(figs.size()) + " figures in " + std::to_string(el) + " s (" +
+            (OffscreenWindow::glx_backend() ? "GLX on Xvfb" : "OSMesa") + ")");
   return figs;
 }
 

@@ -6,7 +6,7 @@
 #include <vtkContextScene.h>
 #include <vtkContextView.h>
 #include <vtkDoubleArray.h>
-#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkRenderWindow.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
 #include <vtkPlot.h>

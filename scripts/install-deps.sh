@@ -12,6 +12,8 @@ packages=(
   libcli11-dev libkainjow-mustache-dev
   # rendering: VTK 9.1 (GLX build) driven off-screen through OSMesa
   libvtk9-dev libosmesa6-dev fonts-dejavu-core
+  # the rendering fallback where no OSMesa context can be made
+  xvfb xauth
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # cross-checks and scale-out: LAMMPS (GRANULAR package) with OpenMPI

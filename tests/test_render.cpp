@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <vtkActor.h>
-#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkRenderWindow.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPolyDataMapper.h>
@@ -31,10 +31,17 @@
 #include "core/run_folder.hpp"
 #include "core/sha256.hpp"
 #include <map>
+#include "core/atomic_file.hpp"
 #include "render/ratio_chart.hpp"
 #include "test_util.hpp"
 
 namespace {
+
+/// Every figure must come out with no X server: DISPLAY goes, except when the test runs
+/// the Xvfb backend on purpose (SFS_GL_BACKEND=glx under xvfb-run).
+void headless() {
+  if (!sfs::render::OffscreenWindow::glx_backend()) ::unsetenv("DISPLAY");
+}
 
 std::vector<unsigned char> render_sphere(int w, int h) {
   sfs::render::OffscreenWindow win(w, h);
@@ -64,7 +71,7 @@ std::vector<unsigned char> render_sphere(int w, int h) {
 }  // namespace
 
 TEST(Render, OffscreenWithoutDisplay) {
-  ::unsetenv("DISPLAY");
+  headless();
   const int w = 160, h = 120;
   const auto img = render_sphere(w, h);
   ASSERT_EQ(img.size(), static_cast<std::size_t>(w * h * 3));
@@ -105,7 +112,7 @@ TEST(Render, CrossSectionVtiReadsBackWithVtksReader) {
 }
 
 TEST(Render, RatioChartShowsZonePointsAndFit) {
-  ::unsetenv("DISPLAY");
+  headless();
   sfs::render::RatioPanel p;
   for (int k = -40; k <= 40; ++k) {
     const double th = 0.02 * k;
@@ -156,7 +163,7 @@ Png read_png(const std::filesystem::path& path) {
 }  // namespace
 
 TEST(Render, MapContourPixelsLieOnTheAnalyticContourAndColoursMatchTheMap) {
-  ::unsetenv("DISPLAY");
+  headless();
   sfs::render::MapPanel p;
   for (int i = 0; i < 40; ++i) p.x.push_back(-18 + 0.9 * i + 0.45);
   for (int k = 0; k < 24; ++k) p.z.push_back(0.9 * k + 0.45);
@@ -200,7 +207,7 @@ TEST(Render, MapContourPixelsLieOnTheAnalyticContourAndColoursMatchTheMap) {
 }
 
 TEST(Render, StageWritesEveryFigureDeterministically) {
-  ::unsetenv("DISPLAY");
+  headless();
   // A run folder made by the real simulate and analyze stages would take minutes; the
   // analysis test's synthetic fields serve (written by analyze_stage).
   sfs::test::TempDir dir;
@@ -228,7 +235,7 @@ TEST(Render, StageWritesEveryFigureDeterministically) {
 }
 
 TEST(Render, SnapshotVtpReadsBackAndTheFigureShowsGrains) {
-  ::unsetenv("DISPLAY");
+  headless();
   sfs::Snapshot s;
   for (int i = 0; i < 5; ++i)
     for (int k = 0; k < 4; ++k) {
@@ -256,4 +263,25 @@ TEST(Render, SnapshotVtpReadsBackAndTheFigureShowsGrains) {
     for (int x = 0; x < img.w; ++x)
       if (std::fabs(img.at(x, y, 0) - img.at(x, y, 2)) > 60) ++coloured;  // red or blue grains
   EXPECT_GT(coloured, 1000);
+}
+
+TEST(Render, FallsBackToXvfbWhenOsmesaIsUnavailable) {
+  if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run (package xvfb) not installed";
+  headless();
+  sfs::test::TempDir dir;
+  const auto shown = sfs::test::run_sfsreport("presets show ci");
+  ASSERT_EQ(shown.exit_code, 0);
+  sfs::RunFolder run(dir.path());
+  run.create();
+  auto j = nlohmann::json::parse(shown.output);
+  j["render"]["width"] = 400, j["render"]["height"] = 300, j["render"]["font_size"] = 12;
+  sfs::write_text_atomic(run.preset(), j.dump(2));
+  const auto p = sfs::parse_preset(j);
+  sfs::write_fields(run.fields(), sfs::test::synthetic_fields(14, 11));
+  sfs::analysis::analyze_stage(p, run);
+  const auto r = sfs::test::run_sfsreport("render " + dir.path().string(), "SFS_OSMESA_DISABLE=1");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("falling back to Xvfb"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(run.figures() / "map_velocity.png"));
+  EXPECT_NE(sfs::read_text(run.log()).find("GLX on Xvfb"), std::string::npos);
 }

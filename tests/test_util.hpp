@@ -35,9 +35,8 @@ struct CommandResult {
 };
 
 /// Runs `sfsreport ARGS` (the binary of this build) and captures its output.
-inline CommandResult run_sfsreport(const std::string& args) {
-  const std::string cmd = std::string("SFS_PRESETS_DIR=") + SFS_SOURCE_DIR + "/presets " +
-                          SFS_BINARY + " " + args + " 2>&1";
+inline CommandResult run_sfsreport(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + " SFS_PRESETS_DIR=" + SFS_SOURCE_DIR + "/presets " + SFS_BINARY + " " + args + " 2>&1";
   CommandResult r{-1, {}};
   FILE* pipe = ::popen(cmd.c_str(), "r");
   if (!pipe) return r;
