@@ -74,14 +74,15 @@ void run_render(const RunFolder& run, const Preset& preset, const StageOptions& 
     // and a client can then meet the old socket ("bad X server connection").
     const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
     bool ok = false;
-    for (int attempt = 0; attempt < 2 && !ok; ++attempt) {
+    // Up to three tries: under load a client was seen to reach a fresh Xvfb before it listened.
+    for (int attempt = 0; attempt < 3 && !ok; ++attempt) {
       const std::string cmd = "xvfb-run -a -n " + std::to_string(100 + (::getpid() + 37 * attempt) % 800) +
                               " -s '-screen 0 1280x1024x24' env SFS_GL_BACKEND=glx '" + self + "' -q render '" +
                               run.dir().string() + "' --force";
       ok = std::system(cmd.c_str()) == 0;
-      if (!ok) log::warn("render under Xvfb failed (" + cmd + ")" + (attempt == 0 ? "; trying another display" : ""));
+      if (!ok) log::warn("render under Xvfb failed (" + cmd + ")" + (attempt < 2 ? "; trying another display" : ""));
     }
-    if (!ok) throw RuntimeError("render: the Xvfb fallback failed twice (see the lines above)");
+    if (!ok) throw RuntimeError("render: the Xvfb fallback failed three times (see run.log)");
   });
 }
 

@@ -281,7 +281,9 @@ TEST(Render, FallsBackToXvfbWhenOsmesaIsUnavailable) {
   sfs::analysis::analyze_stage(p, run);
   const auto r = sfs::test::run_sfsreport("render " + dir.path().string(), "SFS_OSMESA_DISABLE=1");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("falling back to Xvfb"), std::string::npos) << r.output;
   EXPECT_TRUE(std::filesystem::exists(run.figures() / "map_velocity.png"));
-  EXPECT_NE(sfs::read_text(run.log()).find("GLX on Xvfb"), std::string::npos);
+  // run.log gets every line (the terminal is quiet under CI=true).
+  const auto log = sfs::read_text(run.log());
+  EXPECT_NE(log.find("falling back to Xvfb"), std::string::npos) << log;
+  EXPECT_NE(log.find("GLX on Xvfb"), std::string::npos) << log;
 }
