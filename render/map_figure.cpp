@@ -24,6 +24,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "render/figure_io.hpp"
 #include "render/offscreen_window.hpp"
 
 namespace sfs::render {
@@ -38,13 +39,6 @@ constexpr double diverging_map[5][3] = {{0.230, 0.299, 0.754}, {0.552, 0.690, 0.
                                         {0.958, 0.603, 0.482}, {0.706, 0.016, 0.150}};
 
 double transformed(const MapPanel& p, double v) { return p.log10 ? (v > 0 ? std::log10(v) : std::nan("")) : v; }
-
-void style_text(vtkTextProperty* t, const ChartStyle& s, int size) {
-  t->SetFontFamily(VTK_FONT_FILE);
-  t->SetFontFile(s.font_file.c_str());
-  t->SetFontSize(size);
-  t->SetColor(0, 0, 0);
-}
 
 vtkSmartPointer<vtkColorTransferFunction> transfer(const MapPanel& p) {
   const auto r = map_range(p);
@@ -175,18 +169,7 @@ PlotArea render_map(const std::filesystem::path& png, const MapPanel& p, const C
   chart->GetAxis(vtkAxis::LEFT)->SetRange(zmin, zmax);
   win.window()->Render();
 
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(win.window());
-  grab->ShouldRerenderOff();
-  grab->SetInputBufferTypeToRGB();
-  grab->Update();
-  AtomicFile out(png);
-  vtkNew<vtkPNGWriter> w;
-  w->SetFileName(out.temp_path().string().c_str());
-  w->SetInputConnection(grab->GetOutputPort());
-  w->Write();
-  if (!std::filesystem::exists(out.temp_path())) throw RuntimeError("cannot write '" + png.string() + "'");
-  out.commit();
+  save_png(win.window(), png);
 
   auto* bx = chart->GetAxis(vtkAxis::BOTTOM);
   auto* lz = chart->GetAxis(vtkAxis::LEFT);

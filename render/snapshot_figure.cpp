@@ -23,6 +23,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "render/figure_io.hpp"
 #include "render/offscreen_window.hpp"
 
 namespace sfs::render {
@@ -89,12 +90,7 @@ void render_snapshot(const std::filesystem::path& png, const Snapshot& s, bool c
   vtkNew<vtkScalarBarActor> bar;
   bar->SetLookupTable(lut);
   bar->SetTitle(cylindrical ? "v_φ [d/t0]" : "v_y [d/t0]");
-  for (auto* t : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty()}) {
-    t->SetFontFamily(VTK_FONT_FILE);
-    t->SetFontFile(style.font_file.c_str());
-    t->SetColor(0, 0, 0);
-    t->SetFontSize(style.font_size);
-  }
+  for (auto* t : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty()}) style_text(t, style, style.font_size);
   bar->SetNumberOfLabels(5);
   ren->AddActor2D(bar);
   win.window()->AddRenderer(ren);
@@ -111,18 +107,7 @@ void render_snapshot(const std::filesystem::path& png, const Snapshot& s, bool c
   cam->Zoom(1.25);
   ren->ResetCameraClippingRange();
   win.window()->Render();
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(win.window());
-  grab->ShouldRerenderOff();
-  grab->SetInputBufferTypeToRGB();
-  grab->Update();
-  AtomicFile out(png);
-  vtkNew<vtkPNGWriter> w;
-  w->SetFileName(out.temp_path().string().c_str());
-  w->SetInputConnection(grab->GetOutputPort());
-  w->Write();
-  if (!std::filesystem::exists(out.temp_path())) throw RuntimeError("cannot write '" + png.string() + "'");
-  out.commit();
+  save_png(win.window(), png);
 }
 
 }  // namespace sfs::render

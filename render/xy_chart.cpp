@@ -20,17 +20,12 @@
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "render/figure_io.hpp"
 #include "render/offscreen_window.hpp"
 
 namespace sfs::render {
 
 namespace {
-void style_text(vtkTextProperty* t, const ChartStyle& s, int size) {
-  t->SetFontFamily(VTK_FONT_FILE);  // a TrueType file, so Greek letters render
-  t->SetFontFile(s.font_file.c_str());
-  t->SetFontSize(size);
-  t->SetColor(0, 0, 0);
-}
 }  // namespace
 
 void render_xy_chart(const std::filesystem::path& png, const XYChart& c, const ChartStyle& s) {
@@ -81,18 +76,7 @@ void render_xy_chart(const std::filesystem::path& png, const XYChart& c, const C
   }
   win.window()->Render();
 
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(win.window());
-  grab->ShouldRerenderOff();
-  grab->SetInputBufferTypeToRGB();
-  grab->Update();
-  AtomicFile out(png);
-  vtkNew<vtkPNGWriter> w;
-  w->SetFileName(out.temp_path().string().c_str());
-  w->SetInputConnection(grab->GetOutputPort());
-  w->Write();
-  if (!std::filesystem::exists(out.temp_path())) throw RuntimeError("cannot write '" + png.string() + "'");
-  out.commit();
+  save_png(win.window(), png);
 }
 
 }  // namespace sfs::render
