@@ -123,10 +123,14 @@ void System::setup() {
 void System::plane_forces(bool update_history) {
   plane_reaction_.assign(planes_.size(), Vec3{});
   if (planes_.empty()) return;
-  std::int64_t max_id = 0;
-  for (auto id : p_.id) max_id = std::max(max_id, id);
   const std::size_t nplane = planes_.size();
-  plane_hist_.resize(3 * nplane * static_cast<std::size_t>(max_id + 1), 0.0);
+  // History is indexed by grain id; ids are the creation order, so they are dense and the
+  // slab is sized once (not rescanned every step).
+  if (plane_hist_.size() < 3 * nplane * p_.size()) {
+    std::int64_t max_id = 0;
+    for (auto id : p_.id) max_id = std::max(max_id, id);
+    plane_hist_.resize(3 * nplane * static_cast<std::size_t>(max_id + 1), 0.0);
+  }
   // Serial and in grain order: few grains touch a plane, and the reaction sums stay
   // the same bits for any thread count.
   for (std::size_t i = 0; i < p_.size(); ++i) {
