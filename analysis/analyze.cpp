@@ -11,6 +11,7 @@
 #include "core/errors.hpp"
 #include "core/h5_util.hpp"
 #include "core/log.hpp"
+#include "core/paper.hpp"
 #include "core/provenance.hpp"
 #include "core/units.hpp"
 
@@ -241,7 +242,8 @@ json AnalysisResult::summary() const {
             {"alpha_W", width.law.exponent}, {"alpha_W_err", width.law.exponent_err},
             {"alpha_W_prefactor", width.law.prefactor},
             {"alpha_W_fit_range", {width.law.z_min, width.law.z_max}}, {"alpha_W_points", width.law.n},
-            {"paper", {{"d2mu_dtheta2", 2.5}, {"d2mu_dtheta2_err", 0.5}, {"alpha", 0.35}, {"alpha_err", 0.05}}}}},
+            {"paper", {{"d2mu_dtheta2", paper::d2mu_dtheta2}, {"d2mu_dtheta2_err", paper::d2mu_dtheta2_err},
+                       {"alpha", paper::alpha}, {"alpha_err", paper::alpha_err}}}}},
           {"mu_eff_explained_by", {{"theta", r2_theta}, {"gamma_dot", r2_gamma_dot}, {"inertial_number", r2_inertial}}},
           {"colinearity_rms_rad", {{"inside", colinearity_inside}, {"outside", colinearity_outside}}},
           {"I_cut_scan", scan_rows},

@@ -89,9 +89,14 @@ int run(int argc, char** argv) {
   };
   auto* analyze = add_run_stage("analyze", "fields.h5 -> analysis.h5 (SFS basis, ratios, fits, alpha)");
   auto* render = add_run_stage("render", "fields.h5 + analysis.h5 -> figures/*.png, *.vti, *.vtp");
-  auto* report = add_run_stage("report", "-> report.json + index.html");
+  auto* report = app.add_subcommand("report", "-> report.json + index.html; or --compare RUN_A RUN_B");
+  report->add_option("run_dir", run_dir, "run folder");
+  report->add_option("--set", run_overrides, "override a preset key: key.path=value (repeatable)");
+  report->add_flag("--force", stage.force, "re-run even when up to date");
   std::vector<std::string> compare;
+  std::string compare_out = "runs/compare";
   report->add_option("--compare", compare, "two run folders to compare in one report")->expected(2);
+  report->add_option("-o,--output", compare_out, "folder of the comparison report (with --compare)")->capture_default_str();
 
   auto* presets = app.add_subcommand("presets", "list, show or validate presets");
   presets->require_subcommand(1);
@@ -136,6 +141,18 @@ int run(int argc, char** argv) {
       app::run_simulate(folder, p, stage);
     return 0;
   }
+  if (report->parsed() && !compare.empty()) {
+    if (!run_dir.empty()) throw ConfigError("report: give either a run folder or --compare RUN_A RUN_B, not both");
+    // The output folder (and its log) is made only once both inputs are there.
+    for (const auto& run : compare)
+      if (!std::filesystem::exists(std::filesystem::path(run) / "report.json"))
+        throw RuntimeError("report --compare: " + run + "/report.json is missing; run `sfsreport report " + run + "` first");
+    RunFolder out(compare_out);
+    open_run_log(out, "report --compare " + compare[0] + " " + compare[1]);
+    app::run_compare(compare[0], compare[1], compare_out);
+    return 0;
+  }
+  if (report->parsed() && run_dir.empty()) throw ConfigError("report: give a run folder, or --compare RUN_A RUN_B");
   if (analyze->parsed() || render->parsed() || report->parsed()) {
     RunFolder folder(run_dir);
     const Preset p = run_folder_preset(folder, run_overrides);
@@ -144,10 +161,7 @@ int run(int argc, char** argv) {
     if (!run_overrides.empty()) write_run_preset(folder, p);
     if (analyze->parsed()) app::run_analyze(folder, p, stage);
     if (render->parsed()) app::run_render(folder, p, stage);
-    if (report->parsed()) {
-      if (!compare.empty()) throw NotImplementedError("report --compare (the reports issue)");
-      app::run_report(folder, p, stage);
-    }
+    if (report->parsed()) app::run_report(folder, p, stage);
     return 0;
   }
   if (presets->parsed()) {

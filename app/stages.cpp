@@ -10,6 +10,8 @@
 #include "analysis/analyze.hpp"
 #include "render/offscreen_window.hpp"
 #include "render/render_stage.hpp"
+#include "report/compare_report.hpp"
+#include "report/run_report.hpp"
 #include "sim/simulate_stage.hpp"
 
 namespace sfs::app {
@@ -87,9 +89,13 @@ void run_render(const RunFolder& run, const Preset& preset, const StageOptions& 
 }
 
 void run_report(const RunFolder& run, const Preset& preset, const StageOptions& o) {
-  StageInputs in{"report", preset.to_json(), {run.fields(), run.analysis()},
+  StageInputs in{"report", preset.to_json(), {run.fields(), run.analysis(), run.figures() / "manifest.json"},
                  {run.report_json(), run.index_html()}};
-  staged(run, in, o, [&] { throw NotImplementedError("report (the reports issue)"); });
+  staged(run, in, o, [&] { report::report_stage(preset, run); });
+}
+
+void run_compare(const std::filesystem::path& a, const std::filesystem::path& b, const std::filesystem::path& out) {
+  report::compare_stage(a, b, out);
 }
 
 void run_build(const RunFolder& run, const Preset& preset, const StageOptions& o) {
@@ -97,7 +103,7 @@ void run_build(const RunFolder& run, const Preset& preset, const StageOptions& o
   run_analyze(run, preset, o);
   run_render(run, preset, o);
   run_report(run, preset, o);
-  log::info("report: " + run.index_html().string());
+  log::info("report: " + std::filesystem::absolute(run.index_html()).lexically_normal().string());
 }
 
 }  // namespace sfs::app

@@ -1,6 +1,7 @@
 #pragma once
 // The pipeline's stages and what each depends on (DESIGN.md, data flow):
 // simulate -> fields.h5 -> analyze -> analysis.h5 -> render -> figures/ -> report.
+#include <filesystem>
 #include <string>
 
 #include "core/preset.hpp"
@@ -17,6 +18,9 @@ void run_simulate(const RunFolder& run, const Preset& preset, const StageOptions
 void run_analyze(const RunFolder& run, const Preset& preset, const StageOptions& o);
 void run_render(const RunFolder& run, const Preset& preset, const StageOptions& o);
 void run_report(const RunFolder& run, const Preset& preset, const StageOptions& o);
+
+/// `report --compare`: two run folders' reports in one, written to `out`.
+void run_compare(const std::filesystem::path& a, const std::filesystem::path& b, const std::filesystem::path& out);
 
 /// All four in order, each skipped when up to date.
 void run_build(const RunFolder& run, const Preset& preset, const StageOptions& o);

@@ -4,11 +4,13 @@
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <vtkVersion.h>
 
 #include "analysis/analyze.hpp"
 #include "core/atomic_file.hpp"
 #include "core/fields.hpp"
 #include "core/log.hpp"
+#include "core/provenance.hpp"
 #include "render/map_figure.hpp"
 #include "render/offscreen_window.hpp"
 #include "render/paraview_export.hpp"
@@ -217,8 +219,17 @@ std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run) {
     figs.push_back({"snapshot.png", std::string("The grains at the end of the averaging window, coloured by ") +
                                         (linear ? "v_y" : "v_φ") + "."});
   }
-  nlohmann::json manifest = nlohmann::json::array();
-  for (const auto& e : figs) manifest.push_back({{"file", e.file}, {"caption", e.caption}});
+  // The manifest the report reads: every figure with its caption, the ParaView files,
+  // and how they were drawn (VTK version, GL back end).
+  nlohmann::json figures = nlohmann::json::array();
+  for (const auto& e : figs) figures.push_back({{"file", e.file}, {"caption", e.caption}});
+  nlohmann::json data_files = {"cross_section.vti"};
+  if (f.snapshot.size() > 0) data_files.push_back("snapshot.vtp");
+  auto prov = provenance();
+  prov["vtk_version"] = vtkVersion::GetVTKVersion();
+  prov["gl_backend"] = OffscreenWindow::glx_backend() ? "GLX on Xvfb" : "OSMesa";
+  const nlohmann::json manifest = {{"format", "sfsreport-figures"}, {"schema_version", 1},
+                                   {"figures", figures}, {"data_files", data_files}, {"provenance", prov}};
   write_text_atomic(dir / "manifest.json", manifest.dump(2) + "\n");
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   log::info("render: " + std::to_string(figs.size()) + " figures in " + std::to_string(el) + " s (" +

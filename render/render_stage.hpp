@@ -1,6 +1,6 @@
 #pragma once
 // The `render` stage: fields.h5 + analysis.h5 -> figures/*.png, figures/cross_section.vti
-// and figures/manifest.json (file, caption, for the report). Every figure is drawn
+// and figures/manifest.json (figures with captions, data files, VTK version; for the report). Every figure is drawn
 // off-screen (no X server); the same inputs give the same bytes.
 #include <string>
 #include <vector>

@@ -18,8 +18,11 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # cross-checks and scale-out: LAMMPS (GRANULAR package) with OpenMPI
   lammps openmpi-bin
-  # python used by a few test helpers (Debian's interpreter, not the PATH one)
-  python3-h5py python3-numpy
+  # python used by a few test helpers (Debian's interpreter, not the PATH one);
+  # python3-jsonschema validates report.json against report/schema/ independently of our code
+  python3-h5py python3-numpy python3-jsonschema
+  # the report test opens index.html in headless Chromium
+  chromium
 )
 
 missing=()

@@ -73,8 +73,10 @@ void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOpt
   prov["preset"] = p.name;
   prov["engine"] = "sfsreport DEM (Hertz-Mindlin, velocity Verlet)";
   prov["started"] = started;
+  prov["finished"] = utc_now();
   prov["run"] = {{"grains", summary.grains},
                  {"wall_grains", summary.wall_grains},
+                 {"settle_steps", summary.settle_steps},
                  {"settle_time", summary.settle_time},
                  {"drive_steps", summary.drive_steps},
                  {"drive_time", summary.drive_time},

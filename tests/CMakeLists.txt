@@ -41,3 +41,15 @@ gtest_discover_tests(sfs_render_tests DISCOVERY_TIMEOUT 60
 add_test(NAME render_tests_on_xvfb
   COMMAND sh -c "command -v xvfb-run >/dev/null || { echo 'xvfb-run missing: skipped'; exit 0; }; xvfb-run -a -n 950 -s '-screen 0 1280x1024x24' env SFS_GL_BACKEND=glx $<TARGET_FILE:sfs_render_tests> --gtest_filter=Render.Offscreen*:Render.Map*:Render.Ratio*")
 set_tests_properties(render_tests_on_xvfb PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" RUN_SERIAL ON)
+
+# Report tests: they render a small run folder, so they link VTK and export the GLX shim
+# like the rendering tests; they also drive headless Chromium and python3-jsonschema.
+add_executable(sfs_report_tests test_report.cpp $<TARGET_OBJECTS:sfs_glx_shim>)
+target_compile_definitions(sfs_report_tests PRIVATE SFS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SFS_BINARY="$<TARGET_FILE:sfsreport>")
+set_target_properties(sfs_report_tests PROPERTIES ENABLE_EXPORTS ON)
+target_link_libraries(sfs_report_tests PRIVATE ${OSMESA_LIBRARY} sfs::report sfs::render sfs::analysis ${VTK_LIBRARIES}
+                      GTest::gtest_main sfs::warnings)
+add_dependencies(sfs_report_tests sfsreport)
+vtk_module_autoinit(TARGETS sfs_report_tests MODULES ${VTK_LIBRARIES})
+gtest_discover_tests(sfs_report_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive" LABELS report)

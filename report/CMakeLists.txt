@@ -1,0 +1,22 @@
+# sfs::report — report.json, index.html from templates/ (kainjow-mustache), run comparison.
+set(SFS_TEMPLATE_FILES report.html.mustache compare.html.mustache style.css)
+set(_embedded "${CMAKE_CURRENT_BINARY_DIR}/generated/report/embedded_templates.cpp")
+set(_template_paths "")
+foreach(f IN LISTS SFS_TEMPLATE_FILES)
+  list(APPEND _template_paths "${PROJECT_SOURCE_DIR}/templates/${f}")
+endforeach()
+string(REPLACE ";" "," _files_arg "${SFS_TEMPLATE_FILES}")
+add_custom_command(OUTPUT "${_embedded}"
+  COMMAND ${CMAKE_COMMAND} "-DOUT=${_embedded}" "-DDIR=${PROJECT_SOURCE_DIR}/templates" "-DFILES=${_files_arg}"
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/embed_templates.cmake"
+  DEPENDS ${_template_paths} "${CMAKE_CURRENT_SOURCE_DIR}/embed_templates.cmake"
+  COMMENT "Embedding templates/ into the binary"
+  VERBATIM)
+
+find_path(KAINJOW_MUSTACHE_INCLUDE_DIR kainjow/mustache.hpp REQUIRED)
+
+add_library(sfs_report compare_report.cpp departures.cpp format.cpp html.cpp paper_comparison.cpp
+            report_view.cpp run_report.cpp "${_embedded}")
+add_library(sfs::report ALIAS sfs_report)
+target_include_directories(sfs_report SYSTEM PRIVATE "${KAINJOW_MUSTACHE_INCLUDE_DIR}")
+target_link_libraries(sfs_report PUBLIC sfs::core PRIVATE sfs::analysis sfs::warnings)

@@ -1,0 +1,223 @@
+#include "report/compare_report.hpp"
+
+#include <cmath>
+
+#include "core/atomic_file.hpp"
+#include "core/errors.hpp"
+#include "core/log.hpp"
+#include "core/provenance.hpp"
+#include "core/sha256.hpp"
+#include "report/format.hpp"
+#include "report/html.hpp"
+#include "report/run_report.hpp"
+
+namespace sfs::report {
+
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+json read_report(const fs::path& run) {
+  const fs::path path = run / "report.json";
+  if (!fs::exists(path))
+    throw RuntimeError("report --compare: " + path.string() + " is missing; run `sfsreport report " + run.string() + "` first");
+  json r;
+  try {
+    r = json::parse(read_text(path));
+  } catch (const json::exception& e) {
+    throw RuntimeError("report --compare: " + path.string() + " is not valid JSON: " + e.what());
+  }
+  if (!r.is_object() || r.value("format", "") != "sfsreport-report")
+    throw RuntimeError("report --compare: " + path.string() + " is not an sfsreport report");
+  if (r.value("schema_version", 0) != report_schema_version)
+    throw RuntimeError("report --compare: " + path.string() + " has schema version " + r.value("schema_version", json(0)).dump() +
+                       ", this sfsreport reads " + std::to_string(report_schema_version) + " (re-run `sfsreport report --force`)");
+  return r;
+}
+
+/// One compared quantity: B - A, the combined error, and the verdict.
+json difference(const std::string& quantity, const std::string& symbol, std::optional<double> a, std::optional<double> ea,
+                std::optional<double> b, std::optional<double> eb, double sigmas) {
+  json row = {{"quantity", quantity}, {"symbol", symbol},
+              {"a", a ? json_number(*a) : json(nullptr)}, {"a_err", ea ? json_number(*ea) : json(nullptr)},
+              {"b", b ? json_number(*b) : json(nullptr)}, {"b_err", eb ? json_number(*eb) : json(nullptr)},
+              {"difference", nullptr}, {"difference_err", nullptr}, {"deviation_sigmas", nullptr}, {"verdict", "not comparable"}};
+  if (!a || !b || !std::isfinite(*a) || !std::isfinite(*b)) return row;
+  row["difference"] = *b - *a;
+  const double e = std::hypot(ea.value_or(0.0), eb.value_or(0.0));
+  if (!(e > 0.0) || !std::isfinite(e)) return row;
+  const double z = std::fabs(*b - *a) / e;
+  row["difference_err"] = e, row["deviation_sigmas"] = z;
+  row["verdict"] = z <= sigmas ? "consistent" : "different";
+  return row;
+}
+
+void differing_keys(const json& a, const json& b, const std::string& prefix, json& out) {
+  if (a.is_object() && b.is_object()) {
+    json keys = json::object();
+    for (const auto& [k, v] : a.items()) keys[k] = true;
+    for (const auto& [k, v] : b.items()) keys[k] = true;
+    for (const auto& [k, v] : keys.items()) {
+      const std::string path = prefix.empty() ? k : prefix + "." + k;
+      differing_keys(a.value(k, json(nullptr)), b.value(k, json(nullptr)), path, out);
+    }
+    return;
+  }
+  if (a != b) out.push_back({{"key", prefix}, {"a", a.dump()}, {"b", b.dump()}});
+}
+
+json run_summary(const json& r, const fs::path& dir) {
+  return {{"folder", fs::absolute(dir).lexically_normal().string()},
+          {"preset_name", r.at("preset_name")},
+          {"description", r.at("description")},
+          {"geometry", r.at("geometry")},
+          {"git_revision", r.at("provenance").at("git_revision")},
+          {"report_finished", r.at("provenance").at("finished")},
+          {"report_sha256", sha256_file(dir / "report.json")}};
+}
+
+}  // namespace
+
+json build_comparison(const fs::path& run_a, const fs::path& run_b) {
+  const json A = read_report(run_a), B = read_report(run_b);
+  if (A.at("geometry") != B.at("geometry"))
+    throw RuntimeError("report --compare: " + run_a.string() + " is a " + A.at("geometry").get<std::string>() + " cell and " +
+                       run_b.string() + " a " + B.at("geometry").get<std::string>() + " one; compare runs of one geometry");
+  const double sigmas = A.at("preset").at("analysis").at("tolerances").at("alpha_sigmas");
+
+  json rows = json::array();
+  const auto& wa = A.at("width_exponent");
+  const auto& wb = B.at("width_exponent");
+  const auto we_row = [&](const char* q, const char* sym, const char* key, const char* err) {
+    rows.push_back(difference(q, sym, number_at(wa, key), number_at(wa, err), number_at(wb, key), number_at(wb, err), sigmas));
+  };
+  we_row("curvature of μ_eff, normalised", "κ", "kappa", "kappa_err");
+  we_row("width exponent from the stresses", "α", "alpha", "alpha_err");
+  we_row("width exponent from the flow", "α_W", "alpha_W", "alpha_W_err");
+  // The zone fits of every ratio (the even fit in the linear cell, as the analysis uses).
+  const std::string region = A.at("geometry") == "linear" ? "inside_even" : "inside";
+  for (const auto& fa : A.at("fits")) {
+    if (fa.at("region") != region) continue;
+    for (const auto& fb : B.at("fits")) {
+      if (fb.at("region") != region || fb.at("ratio") != fa.at("ratio")) continue;
+      for (const char* k : {"a", "b", "c"}) {
+        if (k == std::string("b") && fa.at("even").get<bool>()) continue;
+        const std::string err = std::string(k) + "_err";
+        rows.push_back(difference(fa.at("label").get<std::string>() + ": " + k, k, number_at(fa, k), number_at(fa, err),
+                                  number_at(fb, k), number_at(fb, err), sigmas));
+      }
+    }
+  }
+  json checks = json::array();
+  for (const auto& ca : A.at("checks"))
+    for (const auto& cb : B.at("checks"))
+      if (ca.at("name") == cb.at("name"))
+        checks.push_back({{"name", ca.at("name")}, {"a", ca.at("value")}, {"a_pass", ca.at("pass")},
+                          {"b", cb.at("value")}, {"b_pass", cb.at("pass")}, {"tolerance", ca.at("tolerance")}});
+
+  json preset_diff = json::array();
+  differing_keys(A.at("preset"), B.at("preset"), "", preset_diff);
+
+  int consistent = 0, compared = 0;
+  for (const auto& r : rows)
+    if (r.at("verdict") != "not comparable") ++compared, consistent += r.at("verdict") == "consistent";
+
+  json figures = json::array();
+  for (const auto& fa : A.at("figures"))
+    for (const auto& fb : B.at("figures"))
+      if (fa.at("path") == fb.at("path"))
+        figures.push_back({{"file", fs::path(fa.at("path").get<std::string>()).filename().string()},
+                           {"caption", fa.at("caption")},
+                           {"a", {{"path", "figures/a/" + fs::path(fa.at("path").get<std::string>()).filename().string()},
+                                  {"sha256", fa.at("sha256")}, {"width", fa.at("width")}, {"height", fa.at("height")}}},
+                           {"b", {{"path", "figures/b/" + fs::path(fb.at("path").get<std::string>()).filename().string()},
+                                  {"sha256", fb.at("sha256")}, {"width", fb.at("width")}, {"height", fb.at("height")}}}});
+
+  json prov = provenance();
+  return {{"format", "sfsreport-compare"},
+          {"schema_version", compare_schema_version},
+          {"title", "sfsreport comparison: " + A.at("preset_name").get<std::string>() + " vs " + B.at("preset_name").get<std::string>()},
+          {"runs", {{"a", run_summary(A, run_a)}, {"b", run_summary(B, run_b)}}},
+          {"tolerance_sigmas", sigmas},
+          {"preset_differences", preset_diff},
+          {"differences", rows},
+          {"summary", {{"compared", compared}, {"consistent", consistent}}},
+          {"checks", checks},
+          {"figures", figures},
+          {"provenance", prov}};
+}
+
+namespace {
+
+std::string text_of(const json& v, int digits = 3) {
+  if (v.is_number()) return format_number(v.get<double>(), digits);
+  if (v.is_boolean()) return v.get<bool>() ? "pass" : "fail";
+  if (v.is_null()) return "n/a";
+  return v.is_string() ? v.get<std::string>() : v.dump();
+}
+
+std::string value_err(const json& o, const char* v, const char* e) {
+  const auto x = number_at(o, v), dx = number_at(o, e);
+  if (!x) return "n/a";
+  return dx ? format_with_error(*x, *dx) : format_number(*x);
+}
+
+std::string render_comparison_html(const json& c) {
+  json rows = json::array();
+  for (const auto& r : c.at("differences")) {
+    const std::string v = r.at("verdict");
+    rows.push_back({{"quantity", r.at("quantity")}, {"a", value_err(r, "a", "a_err")}, {"b", value_err(r, "b", "b_err")},
+                    {"difference", value_err(r, "difference", "difference_err")},
+                    {"deviation", r.at("deviation_sigmas").is_null() ? "" : format_number(r.at("deviation_sigmas").get<double>(), 2) + " σ"},
+                    {"verdict", v}, {"verdict_class", v == "consistent" ? "pass" : v == "different" ? "fail" : "na"}});
+  }
+  json checks = json::array();
+  for (const auto& k : c.at("checks"))
+    checks.push_back({{"name", k.at("name")}, {"a", text_of(k.at("a")) + " (" + text_of(k.at("a_pass")) + ")"},
+                      {"b", text_of(k.at("b")) + " (" + text_of(k.at("b_pass")) + ")"}, {"tolerance", text_of(k.at("tolerance"))}});
+  json figures = json::array();
+  for (const auto& f : c.at("figures"))
+    figures.push_back({{"caption", f.at("caption")},
+                       {"a_path", f.at("a").at("path")}, {"a_width", f.at("a").at("width").dump()}, {"a_height", f.at("a").at("height").dump()},
+                       {"b_path", f.at("b").at("path")}, {"b_width", f.at("b").at("width").dump()}, {"b_height", f.at("b").at("height").dump()}});
+  const auto& s = c.at("summary");
+  const json view = {{"title", c.at("title")},
+                     {"version", c.at("provenance").at("version")},
+                     {"git_revision", c.at("provenance").at("git_revision")},
+                     {"finished", c.at("provenance").at("time")},
+                     {"a", c.at("runs").at("a")},
+                     {"b", c.at("runs").at("b")},
+                     {"sigmas", text_of(c.at("tolerance_sigmas"))},
+                     {"summary", s.at("consistent").dump() + " of " + s.at("compared").dump() + " compared quantities agree within " +
+                                     text_of(c.at("tolerance_sigmas")) + " combined errors"},
+                     {"has_preset_differences", !c.at("preset_differences").empty()},
+                     {"preset_differences", c.at("preset_differences")},
+                     {"rows", rows},
+                     {"checks", checks},
+                     {"figures", figures}};
+  return render_html("compare.html.mustache", view);
+}
+
+}  // namespace
+
+void compare_stage(const fs::path& run_a, const fs::path& run_b, const fs::path& out) {
+  const json c = build_comparison(run_a, run_b);
+  const std::string html = render_comparison_html(c);
+  // The figures are copied (atomically, each) before the pages that link them.
+  for (const auto& f : c.at("figures"))
+    for (const auto* side : {"a", "b"}) {
+      const fs::path src = (std::string(side) == "a" ? run_a : run_b) / "figures" / f.at("file").get<std::string>();
+      const fs::path dst = out / f.at(side).at("path").get<std::string>();
+      fs::create_directories(dst.parent_path());
+      write_text_atomic(dst, read_text(src));
+      if (sha256_file(dst) != f.at(side).at("sha256"))
+        throw RuntimeError("report --compare: " + src.string() + " changed since its report was made (re-run `sfsreport report --force`)");
+    }
+  write_text_atomic(out / "compare.json", c.dump(2) + "\n");
+  write_text_atomic(out / "index.html", html);
+  log::info("report --compare: " + c.at("summary").at("consistent").dump() + " of " + c.at("summary").at("compared").dump() +
+            " quantities consistent -> " + (out / "index.html").string());
+}
+
+}  // namespace sfs::report

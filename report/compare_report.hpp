@@ -1,0 +1,24 @@
+#pragma once
+// `sfsreport report --compare RUN_A RUN_B -o OUT`: two runs in one report (e.g. two
+// driving rates, the paper's rate-independence check). It reads each run's report.json
+// (made by `sfsreport report`), lists where their presets differ, and gives every fitted
+// quantity's difference B - A with its combined error and whether the two agree within
+// analysis.tolerances.alpha_sigmas of run A. OUT gets compare.json (schema:
+// report/schema/compare.schema.json), index.html, and copies of both runs' figures, so
+// the folder stands alone.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+namespace sfs::report {
+
+inline constexpr int compare_schema_version = 1;
+
+/// compare.json's content; a run without report.json, or with a report of another
+/// schema version, gives a RuntimeError naming the file.
+[[nodiscard]] nlohmann::json build_comparison(const std::filesystem::path& run_a, const std::filesystem::path& run_b);
+
+/// Writes OUT/compare.json, OUT/index.html and OUT/figures/{a,b}/; each file atomically.
+void compare_stage(const std::filesystem::path& run_a, const std::filesystem::path& run_b,
+                   const std::filesystem::path& out);
+
+}  // namespace sfs::report

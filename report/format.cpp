@@ -1,0 +1,50 @@
+#include "report/format.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace sfs::report {
+
+std::string format_number(double x, int digits) {
+  if (!std::isfinite(x)) return "n/a";
+  if (x == 0.0) return "0";
+  char buf[64];
+  const double a = std::fabs(x);
+  if (a >= 1e-3 && a < 1e6) {
+    // Fixed notation with `digits` significant digits, trailing zeros kept (they are
+    // significant), e.g. 0.0150, 1.53, 1530.
+    const int exponent = static_cast<int>(std::floor(std::log10(a)));
+    const int decimals = std::max(0, digits - 1 - exponent);
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, x);
+  } else {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+  }
+  return buf;
+}
+
+std::string format_with_error(double v, double e) {
+  if (!std::isfinite(v)) return "n/a";
+  if (!std::isfinite(e) || e <= 0.0) return format_number(v);
+  // Two significant digits of the error fix the decimal place of both.
+  const int exponent = static_cast<int>(std::floor(std::log10(e)));
+  char buf[96];
+  if (exponent >= -4 && exponent < 6) {
+    const int decimals = std::max(0, 1 - exponent);
+    std::snprintf(buf, sizeof buf, "%.*f ± %.*f", decimals, v, decimals, e);
+  } else {
+    std::snprintf(buf, sizeof buf, "%.3g ± %.2g", v, e);
+  }
+  return buf;
+}
+
+nlohmann::json json_number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+std::optional<double> number_at(const nlohmann::json& j, const std::string& key) {
+  if (!j.is_object()) return std::nullopt;
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_number()) return std::nullopt;
+  return it->get<double>();
+}
+
+}  // namespace sfs::report

@@ -1,0 +1,27 @@
+#pragma once
+// The `report` stage: one run folder's fields.h5, analysis.h5 and figures/manifest.json
+// -> report.json (schema: report/schema/report.schema.json) and index.html (from
+// templates/report.html.mustache). The HTML folder is self-contained: figures are
+// linked relatively, the style is inline, nothing is fetched from a network.
+#include <nlohmann/json.hpp>
+
+#include "core/preset.hpp"
+#include "core/run_folder.hpp"
+
+namespace sfs::report {
+
+/// report.json's schema version (report/schema/report.schema.json).
+inline constexpr int report_schema_version = 1;
+
+/// Builds report.json's content from the run folder. Missing or foreign inputs (no
+/// analysis.h5, no figures/manifest.json, a figure listed but absent) give a
+/// RuntimeError naming the file and the stage that makes it.
+[[nodiscard]] nlohmann::json build_report(const Preset& p, const RunFolder& run);
+
+/// index.html's text for a report built by build_report.
+[[nodiscard]] std::string render_report_html(const nlohmann::json& report);
+
+/// The stage: writes run.report_json() and run.index_html(), each atomically.
+void report_stage(const Preset& p, const RunFolder& run);
+
+}  // namespace sfs::report

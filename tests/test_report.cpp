@@ -1,0 +1,318 @@
+// The report stage end to end on a small synthetic run folder (tests/sfs_flow_fixture.hpp:
+// an erf flow with W ~ z^0.4 and SFS-form stresses with kappa = 1.6), analysed and
+// rendered by the real stages: report.json against its JSON Schema (validated by
+// Debian's python3-jsonschema, not by our code), completeness, escaping of hostile text,
+// headless Chromium loading index.html, and `report --compare`.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <set>
+
+#include "analysis/analyze.hpp"
+#include "browser_probe.hpp"
+#include "core/atomic_file.hpp"
+#include "core/errors.hpp"
+#include "core/fields.hpp"
+#include "core/run_folder.hpp"
+#include "core/sha256.hpp"
+#include "render/offscreen_window.hpp"
+#include "render/render_stage.hpp"
+#include "report/compare_report.hpp"
+#include "report/run_report.hpp"
+#include "sfs_flow_fixture.hpp"
+#include "test_util.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using sfs::test::TempDir;
+
+const std::string schema_dir = std::string(SFS_SOURCE_DIR) + "/report/schema/";
+
+bool jsonschema_available() { return std::system("/usr/bin/python3 -c 'import jsonschema' >/dev/null 2>&1") == 0; }
+
+/// Validates FILE against SCHEMA with the independent validator; returns its exit code.
+int validate(const std::string& schema, const fs::path& file) {
+  const std::string cmd = "/usr/bin/python3 " + std::string(SFS_SOURCE_DIR) + "/scripts/validate_json.py " + schema_dir +
+                          schema + " '" + file.string() + "' >/dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+sfs::Preset small_preset(double velocity = 0.5) {
+  auto p = sfs::test::sfs_flow_preset();
+  p.name = "synthetic";
+  p.description = "synthetic SFS flow for the report tests";
+  p.driving.velocity = velocity;
+  p.render.width = 400, p.render.height = 300, p.render.font_size = 12;
+  return p;
+}
+
+/// A run folder as simulate would leave it (fields.h5 with a run block in its
+/// provenance), then analysed, rendered and reported by the real stages.
+void make_run(const fs::path& dir, const sfs::Preset& p, const sfs::test::SfsFlow& flow) {
+  if (!sfs::render::OffscreenWindow::glx_backend()) ::unsetenv("DISPLAY");
+  sfs::RunFolder run(dir);
+  run.create();
+  sfs::write_text_atomic(run.preset(), p.to_json().dump(2));
+  auto f = sfs::test::sfs_flow_fields(flow, p);
+  f.t_start = p.sampling.t_start, f.t_end = p.sampling.t_end;
+  f.provenance = {{"tool", "sfsreport"}, {"engine", "synthetic fields (tests/sfs_flow_fixture.hpp)"}, {"seed", p.seed},
+                  {"started", "2026-01-01T00:00:00Z"},
+                  {"run", {{"grains", 1000}, {"wall_grains", 100}, {"settle_steps", 10}, {"settle_time", 1.0},
+                           {"drive_steps", 20}, {"drive_time", 2.0}, {"wall_seconds", 0.5},
+                           {"grain_steps_per_second", 60000.0}, {"resumed", false}}}};
+  sfs::write_fields(run.fields(), f);
+  sfs::analysis::analyze_stage(p, run);
+  (void)sfs::render::render_stage(p, run);
+  sfs::report::report_stage(p, run);
+}
+
+class Report : public ::testing::Test {
+protected:
+  static void SetUpTestSuite() {
+    dir_ = std::make_unique<TempDir>();
+    make_run(dir_->path(), small_preset(), sfs::test::SfsFlow{});
+  }
+  static void TearDownTestSuite() { dir_.reset(); }
+  static sfs::RunFolder run() { return sfs::RunFolder(dir_->path()); }
+  static json report() { return json::parse(sfs::read_text(run().report_json())); }
+  /// A private copy of the run folder, for tests that change it.
+  static void copy_to(const fs::path& to) { fs::copy(dir_->path(), to, fs::copy_options::recursive); }
+  static std::unique_ptr<TempDir> dir_;
+};
+std::unique_ptr<TempDir> Report::dir_;
+
+TEST_F(Report, JsonValidatesAgainstItsSchema) {
+  if (!jsonschema_available()) GTEST_SKIP() << "python3-jsonschema missing (scripts/install-deps.sh installs it)";
+  EXPECT_EQ(validate("report.schema.json", run().report_json()), 0);
+}
+
+TEST_F(Report, SchemaRejectsAReportWithAMissingOrMalformedField) {
+  if (!jsonschema_available()) GTEST_SKIP() << "python3-jsonschema missing (scripts/install-deps.sh installs it)";
+  TempDir tmp;
+  const auto write_mutated = [&](const std::function<void(json&)>& change) {
+    json r = report();
+    change(r);
+    const fs::path p = tmp / "report.json";
+    sfs::write_text_atomic(p, r.dump());
+    return validate("report.schema.json", p);
+  };
+  EXPECT_EQ(write_mutated([](json& r) { r.erase("figures"); }), 1);
+  EXPECT_EQ(write_mutated([](json& r) { r["figures"][0]["sha256"] = "not-a-hash"; }), 1);
+  EXPECT_EQ(write_mutated([](json& r) { r["checks"][0]["pass"] = "yes"; }), 1);
+  EXPECT_EQ(write_mutated([](json& r) { r["paper_comparison"][0]["verdict"] = "maybe"; }), 1);
+  EXPECT_EQ(write_mutated([](json& r) { r["schema_version"] = 2; }), 1);
+  EXPECT_EQ(write_mutated([](json& r) { r["unexpected"] = 1; }), 1);
+}
+
+TEST_F(Report, IsCompleteAndPointsOnlyAtFilesThatExist) {
+  const json r = report();
+  const json manifest = json::parse(sfs::read_text(run().figures() / "manifest.json"));
+  ASSERT_EQ(r.at("figures").size(), manifest.at("figures").size());
+  EXPECT_GE(r.at("figures").size(), 15u);
+  const std::string html = sfs::read_text(run().index_html());
+  for (const auto& f : r.at("figures")) {
+    const fs::path p = run().dir() / f.at("path").get<std::string>();
+    ASSERT_TRUE(fs::exists(p)) << p;
+    EXPECT_EQ(sfs::sha256_file(p), f.at("sha256")) << p;
+    EXPECT_EQ(f.at("width"), 400);
+    EXPECT_NE(html.find("src=\"" + f.at("path").get<std::string>() + "\""), std::string::npos) << f.at("path");
+  }
+  for (const auto& d : r.at("data_files")) EXPECT_TRUE(fs::exists(run().dir() / d.at("path").get<std::string>()));
+  ASSERT_GE(r.at("checks").size(), 6u);
+  for (const auto& c : r.at("checks")) {
+    EXPECT_TRUE(c.at("value").is_number()) << c.at("name");
+    EXPECT_TRUE(c.at("tolerance").is_number()) << c.at("name");
+    EXPECT_NE(html.find(c.at("name").get<std::string>()), std::string::npos) << c.at("name");
+  }
+  // The comparison with the paper comes before the figures; the departures before both.
+  const auto departures = html.find("Departures from the paper"), comparison = html.find("Comparison with the paper"),
+             figures = html.find("<h2>Figures</h2>"), fits = html.find("Fits of"), params = html.find("Run parameters"),
+             prov = html.find("<h2>Provenance</h2>");
+  ASSERT_NE(departures, std::string::npos);
+  EXPECT_LT(departures, comparison);
+  EXPECT_LT(comparison, figures);
+  EXPECT_LT(figures, fits);
+  EXPECT_LT(fits, params);
+  EXPECT_LT(params, prov);
+  // Self-contained: nothing on the page is fetched from elsewhere.
+  for (const char* remote : {"src=\"http", "href=\"http", "src=\"//", "href=\"//", "url(http", "@import"})
+    EXPECT_EQ(html.find(remote), std::string::npos) << remote;
+  // Provenance names the libraries and the seed.
+  const auto& prov_j = r.at("provenance");
+  EXPECT_EQ(prov_j.at("vtk_version").get<std::string>().substr(0, 3), "9.1");
+  EXPECT_FALSE(prov_j.at("hdf5_version").get<std::string>().empty());
+  EXPECT_EQ(prov_j.at("seeds").at("preset"), small_preset().seed);
+  EXPECT_EQ(r.at("run").at("steps"), 30);
+  EXPECT_EQ(r.at("run").at("grains"), 1000);
+}
+
+TEST_F(Report, CarriesTheSyntheticFlowsKnownExponents) {
+  // The fixture's flow has alpha_W = 0.4 and mu = mu0 (1 - kappa theta^2/2) with kappa = 1.6.
+  const json r = report();
+  const auto& we = r.at("width_exponent");
+  EXPECT_NEAR(we.at("alpha_W").get<double>(), 0.4, 0.03);
+  // kappa carries the O(h^2) bias of central differences on the 0.9 d grid (measured in
+  // tests/test_analyze.cpp, CurvatureConvergesWithTheGrid): within 20 %.
+  EXPECT_NEAR(we.at("kappa").get<double>(), 1.6, 0.32);
+  bool found = false;
+  for (const auto& row : r.at("paper_comparison"))
+    if (row.at("symbol") == "α_W (W ∝ z^α_W)") {
+      found = true;
+      EXPECT_EQ(row.at("ours"), we.at("alpha_W"));
+      EXPECT_EQ(row.at("verdict"), "agrees");  // 0.4 lies in the paper's 0.25-0.4
+    }
+  EXPECT_TRUE(found);
+  // The quick-derived preset is soft and fast: the report must say so.
+  std::set<std::string> keys;
+  for (const auto& d : r.at("departures")) keys.insert(d.at("key").get<std::string>());
+  for (const char* k : {"material.kn", "integration.dt", "driving.velocity", "geometry.linear.width_x"})
+    EXPECT_TRUE(keys.count(k)) << k;
+}
+
+TEST_F(Report, HostileTextFromThePresetAndTheManifestIsEscaped) {
+  TempDir tmp;
+  copy_to(tmp / "run");
+  sfs::RunFolder r(tmp / "run");
+  auto p = small_preset();
+  p.name = "<b>bold</b>";
+  p.description = "<script>document.title='owned'</script><img src=x onerror=\"console.error('xss')\"> & \"q\" 'a'";
+  // Text that comes from a file: a caption in the figure manifest.
+  json m = json::parse(sfs::read_text(r.figures() / "manifest.json"));
+  m["figures"][0]["caption"] = "</figcaption><script>console.error('caption')</script>";
+  sfs::write_text_atomic(r.figures() / "manifest.json", m.dump());
+  sfs::report::report_stage(p, r);
+  const std::string html = sfs::read_text(r.index_html());
+  EXPECT_EQ(html.find("<script>"), std::string::npos);
+  EXPECT_EQ(html.find("<img src=x"), std::string::npos);
+  EXPECT_EQ(html.find("<b>bold"), std::string::npos);
+  EXPECT_NE(html.find("&lt;script&gt;document.title="), std::string::npos);
+  EXPECT_NE(html.find("&lt;/figcaption&gt;&lt;script&gt;"), std::string::npos);
+  EXPECT_NE(html.find("&amp; &quot;q&quot; &apos;a&apos;"), std::string::npos);
+  if (!sfs::test::chromium_available()) GTEST_SKIP() << "chromium missing (scripts/install-deps.sh installs it)";
+  const auto probe = sfs::test::probe_page(r.index_html());
+  ASSERT_TRUE(probe.ran) << probe.log;
+  EXPECT_TRUE(probe.console.empty()) << probe.console.front();
+  EXPECT_TRUE(probe.broken.empty()) << probe.broken.front();
+}
+
+TEST_F(Report, AMissingFigureStopsTheReportAndLeavesTheOldOneIntact) {
+  TempDir tmp;
+  copy_to(tmp / "run");
+  sfs::RunFolder r(tmp / "run");
+  const std::string before_json = sfs::read_text(r.report_json()), before_html = sfs::read_text(r.index_html());
+  fs::remove(r.figures() / "ratio_s23_vs_theta.png");
+  try {
+    sfs::report::report_stage(small_preset(), r);
+    FAIL() << "no error for a missing figure";
+  } catch (const sfs::RuntimeError& e) {
+    EXPECT_NE(std::string(e.what()).find("ratio_s23_vs_theta.png"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(sfs::read_text(r.report_json()), before_json);
+  EXPECT_EQ(sfs::read_text(r.index_html()), before_html);
+  fs::remove(r.figures() / "manifest.json");
+  EXPECT_THROW(sfs::report::report_stage(small_preset(), r), sfs::RuntimeError);
+}
+
+TEST_F(Report, OpensInHeadlessChromiumWithEveryImageAndNoConsoleError) {
+  if (!sfs::test::chromium_available()) GTEST_SKIP() << "chromium missing (scripts/install-deps.sh installs it)";
+  const auto probe = sfs::test::probe_page(run().index_html());
+  ASSERT_TRUE(probe.ran) << probe.log;
+  EXPECT_EQ(probe.images, static_cast<int>(report().at("figures").size()));
+  EXPECT_TRUE(probe.broken.empty()) << probe.broken.front();
+  EXPECT_TRUE(probe.errors.empty()) << probe.errors.front();
+  EXPECT_TRUE(probe.console.empty()) << probe.console.front();
+}
+
+TEST_F(Report, ChromiumProbeCatchesAWrongFigureLink) {
+  if (!sfs::test::chromium_available()) GTEST_SKIP() << "chromium missing (scripts/install-deps.sh installs it)";
+  TempDir tmp;
+  copy_to(tmp / "run");
+  sfs::RunFolder r(tmp / "run");
+  fs::rename(r.figures() / "ratio_s11_vs_theta.png", r.figures() / "moved.png");
+  const auto probe = sfs::test::probe_page(r.index_html());
+  ASSERT_TRUE(probe.ran) << probe.log;
+  ASSERT_EQ(probe.broken.size(), 1u);
+  EXPECT_EQ(probe.broken[0], "figures/ratio_s11_vs_theta.png");
+  EXPECT_FALSE(probe.errors.empty());
+}
+
+TEST_F(Report, CommandLineMakesTheReportAndRejectsBadUse) {
+  TempDir tmp;
+  copy_to(tmp / "run");
+  fs::remove(tmp / "run" / "report.json");
+  auto res = sfs::test::run_sfsreport("report " + (tmp / "run").string() + " --force -q");
+  EXPECT_EQ(res.exit_code, 0) << res.output;
+  EXPECT_TRUE(fs::exists(tmp / "run" / "report.json"));
+  res = sfs::test::run_sfsreport("report -q");
+  EXPECT_EQ(res.exit_code, 2);
+  EXPECT_NE(res.output.find("give a run folder"), std::string::npos) << res.output;
+  res = sfs::test::run_sfsreport("report --compare " + (tmp / "run").string() + " " + (tmp / "nowhere").string() + " -o " +
+                                 (tmp / "cmp").string());
+  EXPECT_EQ(res.exit_code, 1);
+  EXPECT_NE(res.output.find("nowhere/report.json is missing"), std::string::npos) << res.output;
+  EXPECT_FALSE(fs::exists(tmp / "cmp"));
+}
+
+TEST(ReportCompare, TwoDrivingRatesSideBySideWithTheirDifferences) {
+  TempDir tmp;
+  // Run B: a different driving rate and a different width exponent in its flow.
+  sfs::test::SfsFlow fb;
+  fb.alpha = 0.3, fb.V = 0.25;
+  make_run(tmp / "a", small_preset(0.5), sfs::test::SfsFlow{});
+  make_run(tmp / "b", small_preset(0.25), fb);
+  sfs::report::compare_stage(tmp / "a", tmp / "b", tmp / "cmp");
+  const json c = json::parse(sfs::read_text(tmp / "cmp" / "compare.json"));
+  if (jsonschema_available()) {
+    EXPECT_EQ(validate("compare.schema.json", tmp / "cmp" / "compare.json"), 0);
+  }
+  bool velocity_listed = false;
+  for (const auto& d : c.at("preset_differences")) velocity_listed |= d.at("key") == "driving.velocity";
+  EXPECT_TRUE(velocity_listed);
+  const json ra = json::parse(sfs::read_text(tmp / "a" / "report.json"));
+  const json rb = json::parse(sfs::read_text(tmp / "b" / "report.json"));
+  bool alpha_w_seen = false;
+  for (const auto& d : c.at("differences")) {
+    if (d.at("symbol") != "α_W") continue;
+    alpha_w_seen = true;
+    const double a = ra.at("width_exponent").at("alpha_W"), b = rb.at("width_exponent").at("alpha_W");
+    const double ea = ra.at("width_exponent").at("alpha_W_err"), eb = rb.at("width_exponent").at("alpha_W_err");
+    EXPECT_DOUBLE_EQ(d.at("difference").get<double>(), b - a);
+    EXPECT_DOUBLE_EQ(d.at("difference_err").get<double>(), std::hypot(ea, eb));
+    EXPECT_NEAR(b - a, -0.1, 0.04);
+    EXPECT_EQ(d.at("verdict"), "different");
+  }
+  EXPECT_TRUE(alpha_w_seen);
+  EXPECT_GE(c.at("figures").size(), 15u);
+  for (const auto& f : c.at("figures")) {
+    for (const char* side : {"a", "b"}) {
+      EXPECT_TRUE(fs::exists(tmp / "cmp" / f.at(side).at("path").get<std::string>()));
+    }
+  }
+  if (!sfs::test::chromium_available()) GTEST_SKIP() << "chromium missing (scripts/install-deps.sh installs it)";
+  const auto probe = sfs::test::probe_page(tmp / "cmp" / "index.html");
+  ASSERT_TRUE(probe.ran) << probe.log;
+  EXPECT_EQ(probe.images, 2 * static_cast<int>(c.at("figures").size()));
+  EXPECT_TRUE(probe.broken.empty()) << probe.broken.front();
+  EXPECT_TRUE(probe.console.empty()) << probe.console.front();
+}
+
+TEST(ReportCompare, RefusesAFolderWithoutAReport) {
+  TempDir tmp;
+  fs::create_directories(tmp / "a");
+  try {
+    (void)sfs::report::build_comparison(tmp / "a", tmp / "a");
+    FAIL();
+  } catch (const sfs::RuntimeError& e) {
+    EXPECT_NE(std::string(e.what()).find("report.json is missing"), std::string::npos);
+  }
+}
+
+}  // namespace
