@@ -24,6 +24,7 @@ find_package(CLI11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(ZLIB REQUIRED)  # lammps import reads gzip dumps
 # Rendering (sfs::render only): VTK 9.1 driven off-screen through OSMesa.
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2
              RenderingFreeType RenderingContextOpenGL2 RenderingAnnotation ChartsCore ViewsContext2D IOImage

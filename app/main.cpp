@@ -12,6 +12,8 @@
 #include "core/log.hpp"
 #include "core/preset.hpp"
 #include "core/provenance.hpp"
+#include "sim/lammps_export.hpp"
+#include "sim/lammps_import.hpp"
 #include "sim/preset_checks.hpp"
 
 namespace {
@@ -115,6 +117,8 @@ int run(int argc, char** argv) {
   auto* lexport = lammps->add_subcommand("export", "write a LAMMPS input deck of a preset");
   add_preset_args(lexport, preset_args);
   lexport->add_option("-o,--output", out_dir, "deck folder")->capture_default_str();
+  std::string export_from;
+  lexport->add_option("--from", export_from, "run folder whose settled packing (checkpoints/settled.ckpt) the deck starts from");
   auto* limport = lammps->add_subcommand("import", "LAMMPS dumps -> fields.h5");
   limport->add_option("run_dir", run_dir, "run folder with the deck and dumps")->required();
 
@@ -181,8 +185,22 @@ int run(int argc, char** argv) {
     }
     return 0;
   }
-  if (lexport->parsed()) throw NotImplementedError("lammps export (the scale-out issue)");
-  if (limport->parsed()) throw NotImplementedError("lammps import (the scale-out issue)");
+  if (lexport->parsed()) {
+    const Preset p = effective_preset(preset_args);
+    RunFolder folder(out_dir);
+    open_run_log(folder, "lammps export");
+    write_run_preset(folder, p);
+    (void)sim::lammps_export(p, folder, export_from.empty() ? std::nullopt : std::optional<std::filesystem::path>(export_from));
+    log::info("run it: cd " + out_dir + " && mpirun -np N lmp -in deck.in; then: sfsreport lammps import " + out_dir);
+    return 0;
+  }
+  if (limport->parsed()) {
+    RunFolder folder(run_dir);
+    const Preset p = run_folder_preset(folder, {});
+    open_run_log(folder, "lammps import");
+    (void)sim::lammps_import(p, folder);
+    return 0;
+  }
   return 2;
 }
 

@@ -14,6 +14,8 @@ inline constexpr double gravity = 1.0;
 inline constexpr double t0 = 1.0;
 /// Grain material density of a sphere of unit diameter and unit mass: m / (pi d^3 / 6).
 inline constexpr double grain_density = 6.0 / std::numbers::pi;
+/// Moment of inertia of a solid sphere, I = 0.4 m R^2 (as LAMMPS fix nve/sphere).
+inline constexpr double sphere_inertia_factor = 0.4;
 
 // Unit strings written as attributes into every HDF5 dataset.
 inline constexpr std::string_view length = "d";

@@ -7,7 +7,7 @@ packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git
   # numerics and I/O
-  libeigen3-dev libhdf5-dev nlohmann-json3-dev libssl-dev
+  libeigen3-dev libhdf5-dev nlohmann-json3-dev libssl-dev zlib1g-dev
   # command line and templates
   libcli11-dev libkainjow-mustache-dev
   # rendering: VTK 9.1 (GLX build) driven off-screen through OSMesa

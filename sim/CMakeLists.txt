@@ -5,6 +5,10 @@ add_library(sfs_sim
   cg_geometry.cpp
   cg_kernel.cpp
   coarse_grainer.cpp
+  lammps_deck.cpp
+  lammps_dump.cpp
+  lammps_export.cpp
+  lammps_import.cpp
   lammps_io.cpp
   neighbor_list.cpp
   particles.cpp
@@ -15,7 +19,7 @@ add_library(sfs_sim
   system.cpp
   walls.cpp)
 add_library(sfs::sim ALIAS sfs_sim)
-target_link_libraries(sfs_sim PUBLIC sfs::core OpenMP::OpenMP_CXX PRIVATE sfs::warnings)
+target_link_libraries(sfs_sim PUBLIC sfs::core OpenMP::OpenMP_CXX PRIVATE ZLIB::ZLIB sfs::warnings)
 # Bits must match across thread counts, restarts and LAMMPS: no contraction into FMA
 # (IEEE +, -, *, /, sqrt are then exact-rounded alike in scalar and vector code).
 # -fno-math-errno and -fno-trapping-math let sqrt and selects vectorise; they change no value.

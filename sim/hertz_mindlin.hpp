@@ -62,6 +62,10 @@ public:
         gt_over_kt_(kt_ > 0.0 ? gt_ / kt_ : 0.0) {}
 
   [[nodiscard]] const HertzMindlinParams& params() const { return p_; }
+  /// k_t and gamma_t in LAMMPS's form (times 1/sqrt(d/4)): the history s of a pair gives
+  /// F_t = -polyhertz (kt_lammps s + m_eff gamma_t_lammps v_t) before the Coulomb cap.
+  [[nodiscard]] double kt_lammps() const { return kt_; }
+  [[nodiscard]] double gamma_t_lammps() const { return gt_; }
 
   /// The Hertz factor h of DESIGN.md.
   [[nodiscard]] static double hertz_factor(double delta, double r_eff, double d_ref = 1.0) {

@@ -9,6 +9,13 @@
 
 namespace sfs::sim {
 
+/// One contact's segment from its geometry: xi is i's centre, del = x_i - x_j (periodic
+/// image applied), f the force on i. A grain-grain contact spans the branch i -> j; a
+/// contact with a wall grain spans the free grain's centre -> the contact point (the
+/// middle of the overlap). `lammps import` builds its segments with this too.
+[[nodiscard]] ContactSegment contact_segment(const double xi[3], double ri, double rj, bool wall_i, bool wall_j,
+                                             const double f[3], const double del[3]);
+
 /// Free grains and contacts of the system's current state.
 void collect_sample(const System& s, std::vector<GrainPoint>& grains, std::vector<ContactSegment>& contacts);
 

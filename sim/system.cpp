@@ -1,5 +1,7 @@
 #include "sim/system.hpp"
 
+#include "core/units.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,7 +15,7 @@
 namespace sfs::sim {
 
 namespace {
-constexpr double inertia_factor = 0.4;  // solid sphere: I = 0.4 m R^2 (fix nve/sphere)
+constexpr double inertia_factor = units::sphere_inertia_factor;
 
 std::string where(const Particles& p, std::size_t i) {
   std::ostringstream s;

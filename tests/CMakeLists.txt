@@ -6,6 +6,7 @@ add_executable(sfs_tests
   test_atomic.cpp
   test_hertz.cpp
   test_lammps.cpp
+  test_lammps_scaleout.cpp
   test_collision.cpp
   test_system.cpp
   test_coarse_grain.cpp
@@ -53,3 +54,4 @@ add_dependencies(sfs_report_tests sfsreport)
 vtk_module_autoinit(TARGETS sfs_report_tests MODULES ${VTK_LIBRARIES})
 gtest_discover_tests(sfs_report_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive" LABELS report)
+# (ReportFromLammps runs the ci preset in lmp: ~10 s; it needs the sfsreport binary.)

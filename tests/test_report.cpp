@@ -316,3 +316,32 @@ TEST(ReportCompare, RefusesAFolderWithoutAReport) {
 }
 
 }  // namespace
+
+namespace {
+
+// The LAMMPS back end through the whole pipeline: the ci preset exported unsettled (the
+// deck pours, settles and drives it in lmp), imported, analysed, rendered and reported
+// by the same stages as an engine run, and the report validates.
+TEST(ReportFromLammps, CiPresetRunInLammpsGivesACompleteReport) {
+  if (std::system("command -v lmp >/dev/null 2>&1") != 0) GTEST_SKIP() << "lmp (Debian package lammps) not installed";
+  TempDir tmp;
+  const fs::path run = tmp / "lmp";
+  auto r = sfs::test::run_sfsreport("lammps export -q -p ci -o " + run.string() + " --set render.width=400 --set render.height=300 --set render.font_size=12");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(std::system(("cd '" + run.string() + "' && lmp -in deck.in -log log.lammps -screen none").c_str()), 0)
+      << "lmp failed; see " << (run / "log.lammps");
+  for (const char* stage : {"lammps import", "analyze", "render", "report"}) {
+    r = sfs::test::run_sfsreport(std::string(stage) + " -q " + run.string());
+    ASSERT_EQ(r.exit_code, 0) << stage << ": " << r.output;
+  }
+  const json rep = json::parse(sfs::read_text(run / "report.json"));
+  EXPECT_EQ(rep.at("run").at("engine").get<std::string>().rfind("LAMMPS", 0), 0u);
+  EXPECT_EQ(rep.at("run").at("grains"), 500);
+  EXPECT_TRUE(rep.at("run").at("settle_steps").is_number());  // from LAMMPS's fix halt
+  EXPECT_GT(rep.at("run").at("samples").get<int>(), 10);
+  if (jsonschema_available()) {
+    EXPECT_EQ(validate("report.schema.json", run / "report.json"), 0);
+  }
+}
+
+}  // namespace

@@ -1,0 +1,135 @@
+#include "sim/lammps_deck.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "core/provenance.hpp"
+#include "sim/lammps_io.hpp"
+
+namespace sfs::sim {
+
+namespace {
+
+std::string one_line(std::string s) {
+  for (auto& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  return s;
+}
+
+}  // namespace
+
+SamplingSteps sampling_steps(const Preset& p) {
+  const double dt = p.integration.dt;
+  SamplingSteps s;
+  s.first = static_cast<std::int64_t>(std::ceil(p.sampling.t_start / dt - 1e-9));
+  s.last = static_cast<std::int64_t>(std::floor(p.sampling.t_end / dt + 1e-9));
+  s.every = p.sampling.every;
+  s.total = static_cast<std::int64_t>(std::llround(p.run.duration / dt));
+  return s;
+}
+
+std::int64_t SamplingSteps::count() const {
+  const std::int64_t lo = std::max<std::int64_t>(first, 1);
+  if (last < lo) return 0;
+  const std::int64_t a = (lo + every - 1) / every, b = last / every;
+  return b >= a ? b - a + 1 : 0;
+}
+
+std::string lammps_deck(const Preset& p, const System& s, bool settled, const LammpsDeckFiles& files) {
+  std::ostringstream o;
+  o << std::setprecision(17);
+  const bool linear = p.geometry.type == GeometryType::linear;
+  const auto& d = s.domain();
+  const double dt = p.integration.dt;
+  const int types = lammps_atom_types(s);
+  const auto steps = sampling_steps(p);
+
+  o << "# LAMMPS input deck written by sfsreport " << version_string() << " on " << utc_now() << "\n"
+    << "# preset '" << one_line(p.name) << "': " << one_line(p.description) << "\n"
+    << "# seed " << p.seed << " (the poured packing in " << files.data << " was made with it)\n"
+    << "#\n"
+    << "# Run from this folder:   mpirun -np N lmp -in deck.in\n"
+    << "# then:                   sfsreport lammps import <this folder>\n"
+    << "# Contact law: DESIGN.md's Silbert/Hertz model as pair gran/hertz/history (k_n, k_t,\n"
+    << "# gamma_n, gamma_t scaled by 1/sqrt(d/4) for LAMMPS's sqrt(delta R_eff) Hertz factor).\n"
+    << "# Atom types: 1 = free grains, 2.. = wall parts (glued grains: fix freeze + fix move).\n\n";
+
+  o << "units           lj\natom_style      sphere\n"
+    << "boundary        " << (d.periodic_x ? "p" : "f") << " " << (d.periodic_y ? "p" : "f") << " f\n"
+    << "newton          off\ncomm_modify     vel yes\n";
+  if (linear) o << "processors      * 1 1   # a thin periodic cell: split it across x only\n";
+  o << "read_data       " << files.data << "\n\n";
+
+  o << lammps_pair_style(s.config().law) << "\npair_coeff      * *\n"
+    << "neighbor        " << p.integration.skin << " bin\n"
+    << "neigh_modify    delay 0 every 1 check yes\n"
+    << "group           free type 1\ngroup           walls subtract all free\n";
+  for (int k = 1; k < types; ++k) o << "group           w" << k << " type " << k + 1 << "\n";
+  if (types > 1) o << "neigh_modify    exclude group walls walls   # glued wall grains never interact\n"
+                   << "fix             freeze walls freeze\n";
+  o << "fix             integrate free nve/sphere\n"
+    << "fix             gravity free gravity " << s.config().gravity << " vector 0 0 -1\n"
+    << "timestep        " << dt << "\n"
+    << "compute         ke_t free ke\ncompute         ke_r free erotate/sphere\n"
+    << "variable        ke_per_grain equal (c_ke_t+c_ke_r)/count(free)\n"
+    << "thermo_style    custom step time v_ke_per_grain atoms\n"
+    << "thermo          " << p.run.thermo_every << "\n\n";
+
+  if (!settled) {
+    const auto& pr = p.preparation;
+    const auto max_steps = static_cast<std::int64_t>(std::ceil(pr.max_settle_time / dt));
+    const auto quench = static_cast<std::int64_t>(std::llround(pr.quench_after / dt));
+    const std::int64_t check = std::max<std::int64_t>(1, static_cast<std::int64_t>(0.1 / dt));
+    o << "# ---- settle: pour, then viscous drag until KE per grain < preparation.settle_ke\n"
+      << "# (sfsreport's drag also acts on rotation; LAMMPS 2021's fix viscous does not.)\n";
+    if (quench > 0) o << "run             " << quench << "\n";
+    if (pr.quench_damping > 0)
+      o << "fix             drag free viscous " << pr.quench_damping * p.grain_mass(p.material.diameter)
+        << "   # gamma = rate x grain mass\n";
+    o << "fix             settled free halt " << check << " v_ke_per_grain < " << pr.settle_ke << " error continue\n"
+      << "run             " << std::max<std::int64_t>(1, max_steps - quench) << "\n"
+      << "unfix           settled\n";
+    if (pr.quench_damping > 0) o << "unfix           drag\n";
+    o << "write_data      settled.data\n"
+      << "reset_timestep  0\n\n";
+  }
+
+  o << "# ---- drive: the walls move from driven time 0 (fix move counts from its definition)\n";
+  for (int k = 1; k < types; ++k)
+    if (k < static_cast<int>(s.walls().size()))
+      o << "fix             move" << k << " w" << k << " move " << lammps_fix_move(s.walls()[k]) << "   # "
+        << one_line(s.walls()[k].name) << "\n";
+  if (p.run.checkpoint_every > 0)
+    o << "restart         " << p.run.checkpoint_every << " restart.a.lmp restart.b.lmp   # resume: read_restart, then newton on off\n";
+
+  // Sampling: dumps at every sampling.every-th step of the window [first, last].
+  const std::int64_t lo = std::max<std::int64_t>(steps.first, 1);
+  const std::int64_t first_dump = ((lo + steps.every - 1) / steps.every) * steps.every;
+  const std::int64_t last_dump = (steps.last / steps.every) * steps.every;
+  o << "compute         " << lammps_contact_ids_compute << " all property/local patom1 patom2 cutoff radius\n"
+    << "compute         " << lammps_contact_force_compute << " all pair/local force p1 p2 p3 cutoff radius\n";
+  if (first_dump > last_dump || last_dump > steps.total) {
+    o << "run             " << steps.total << "   # no step of the window is sampled\n";
+    return o.str();
+  }
+  // One run from driven time 0 through the window: a LAMMPS `run` starts by recomputing
+  // forces with end-of-step velocities, which would shift a velocity-Verlet trajectory
+  // (damping) against the engine's; dump_modify delay skips the frames before the window.
+  o << "shell           mkdir dumps\n"
+    << "dump            atoms all custom " << steps.every << " " << files.atoms_dump
+    << " id type radius mass x y z vx vy vz fx fy fz omegax omegay omegaz tqx tqy tqz\n"
+    << "dump_modify     atoms sort id format float %.17g delay " << first_dump << "\n"
+    << "dump            contacts all local " << steps.every << " " << files.contacts_dump << " c_"
+    << lammps_contact_ids_compute << "[1] c_" << lammps_contact_ids_compute << "[2] c_" << lammps_contact_force_compute
+    << "[1] c_" << lammps_contact_force_compute << "[2] c_" << lammps_contact_force_compute << "[3] c_"
+    << lammps_contact_force_compute << "[4]\n"
+    << "dump_modify     contacts format float %.17g delay " << first_dump << "\n"
+    << "run             " << last_dump << "\n"
+    << "undump          atoms\nundump          contacts\n";
+  if (steps.total > last_dump) o << "run             " << steps.total - last_dump << "\n";
+  o << "write_data      final.data\n";
+  return o.str();
+}
+
+}  // namespace sfs::sim

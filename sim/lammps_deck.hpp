@@ -1,0 +1,48 @@
+#pragma once
+// `sfsreport lammps export`: a complete LAMMPS input deck of a preset, for
+// `mpirun -np N lmp -in deck.in` on a cluster, with the same contact model, walls,
+// driving and sampling as the embedded engine (DESIGN.md, "Scale beyond one machine").
+//
+// The deck reads a data file (lammps_io.hpp) holding either the poured, unsettled cell
+// (the deck then settles it as sfsreport does: viscous drag at preparation.quench_damping
+// after preparation.quench_after, until the kinetic energy per grain is below
+// preparation.settle_ke, and writes settled.data) or an already settled packing. It then
+// drives the walls and dumps, at every sampling.every-th step of the averaging window,
+// what `lammps import` needs:
+//   dumps/atoms.dump     id type radius mass x y z vx vy vz fx fy fz omega tq (per atom)
+//   dumps/contacts.dump  patom1 patom2 |F_n| F_t (compute property/local + pair/local:
+//                        the normal force magnitude and pair gran's tangential force,
+//                        p1..p3 of pair->single(), touching pairs only)
+// Tangential history cannot travel in a data file: a settled packing starts its drive in
+// LAMMPS with relaxed tangential springs.
+#include <string>
+
+#include "core/preset.hpp"
+#include "sim/system.hpp"
+
+namespace sfs::sim {
+
+struct LammpsDeckFiles {
+  std::string data = "packing.data";
+  std::string atoms_dump = "dumps/atoms.dump";
+  std::string contacts_dump = "dumps/contacts.dump";
+};
+
+/// The compute IDs whose columns the contacts dump holds (import reads them by name).
+inline constexpr const char* lammps_contact_ids_compute = "contact_ids";
+inline constexpr const char* lammps_contact_force_compute = "contact_force";
+
+/// The deck's text for preset p whose cell (walls, types, domain) is s; `settled`: the
+/// data file holds a settled packing, so the deck skips settling.
+[[nodiscard]] std::string lammps_deck(const Preset& p, const System& s, bool settled, const LammpsDeckFiles& files = {});
+
+/// First and last driven step sampled, and the stride: steps n with first <= n <= last
+/// and n % every == 0 (n >= 1) are sampled, by the engine and by `lammps import` alike.
+struct SamplingSteps {
+  std::int64_t first = 0, last = 0, every = 1, total = 0;
+  [[nodiscard]] bool sampled(std::int64_t n) const { return n >= 1 && n >= first && n <= last && n % every == 0; }
+  [[nodiscard]] std::int64_t count() const;
+};
+[[nodiscard]] SamplingSteps sampling_steps(const Preset& p);
+
+}  // namespace sfs::sim

@@ -1,0 +1,150 @@
+#include "sim/lammps_dump.hpp"
+
+#include <zlib.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+
+#include "core/errors.hpp"
+
+namespace sfs::sim {
+
+DumpReader::DumpReader(std::filesystem::path path, std::string rows_item)
+    : path_(std::move(path)), rows_item_(std::move(rows_item)), buf_(1 << 16) {
+  gz_ = gzopen(path_.c_str(), "rb");
+  if (!gz_) throw RuntimeError("cannot open LAMMPS dump " + path_.string());
+  gzbuffer(static_cast<gzFile>(gz_), 1 << 18);
+}
+
+DumpReader::~DumpReader() {
+  if (gz_) gzclose(static_cast<gzFile>(gz_));
+}
+
+std::string DumpReader::where() const {
+  return path_.string() + (step_ >= 0 ? ", step " + std::to_string(step_) : std::string()) + ", line " +
+         std::to_string(line_);
+}
+
+void DumpReader::fail(const std::string& what) const { throw RuntimeError("LAMMPS dump " + where() + ": " + what); }
+
+bool DumpReader::getline(std::string& line) {
+  line.clear();
+  while (true) {
+    if (!gzgets(static_cast<gzFile>(gz_), buf_.data(), static_cast<int>(buf_.size()))) {
+      int err = Z_OK;
+      const char* msg = gzerror(static_cast<gzFile>(gz_), &err);
+      if (err != Z_OK && err != Z_STREAM_END) fail(std::string("read error: ") + msg);
+      if (!line.empty()) break;  // last line without a newline
+      // A gzip stream cut short reads as a clean end; zlib knows it was not.
+      if (!gzeof(static_cast<gzFile>(gz_))) fail("read error");
+      return false;
+    }
+    line += buf_.data();
+    if (!line.empty() && line.back() == '\n') {
+      line.pop_back();
+      break;
+    }
+  }
+  ++line_;
+  return true;
+}
+
+bool DumpReader::next_frame(DumpFrame& f) {
+  if (rows_left_ > 0) fail(std::to_string(rows_left_) + " rows of the frame left unread");
+  std::string line;
+  // Skip blank lines between frames; the end of the file may only come here.
+  do {
+    if (!getline(line)) {
+      int err = Z_OK;
+      gzerror(static_cast<gzFile>(gz_), &err);
+      if (err == Z_BUF_ERROR) fail("the gzip stream is truncated");
+      return false;
+    }
+  } while (line.find_first_not_of(" \t\r") == std::string::npos);
+  const auto expect = [&](const std::string& head) {
+    if (line.rfind(head, 0) != 0) fail("expected '" + head + "', found '" + line.substr(0, 60) + "'");
+  };
+  const auto next = [&](const char* what) {
+    if (!getline(line)) fail(std::string("the file ends inside a frame header (") + what + ")");
+  };
+  const auto integer = [&](const std::string& s) -> std::int64_t {
+    char* end = nullptr;
+    errno = 0;
+    const long long v = std::strtoll(s.c_str(), &end, 10);
+    if (errno || end == s.c_str()) fail("not an integer: '" + s.substr(0, 40) + "'");
+    return v;
+  };
+  expect("ITEM: TIMESTEP");
+  next("timestep");
+  frame_ = DumpFrame{};
+  frame_.step = integer(line);
+  step_ = frame_.step;
+  next("count");
+  expect("ITEM: NUMBER OF");
+  next("count");
+  frame_.rows = integer(line);
+  if (frame_.rows < 0) fail("negative row count");
+  next("box");
+  expect("ITEM: BOX BOUNDS");
+  for (auto& axis : frame_.box) {
+    next("box bounds");
+    char* end = nullptr;
+    axis[0] = std::strtod(line.c_str(), &end);
+    axis[1] = std::strtod(end, nullptr);
+  }
+  next("columns");
+  expect("ITEM: " + rows_item_);
+  std::size_t pos = std::string("ITEM: ").size() + rows_item_.size();
+  while (pos < line.size()) {
+    const auto b = line.find_first_not_of(' ', pos);
+    if (b == std::string::npos) break;
+    const auto e = line.find(' ', b);
+    frame_.columns.push_back(line.substr(b, e == std::string::npos ? std::string::npos : e - b));
+    pos = e == std::string::npos ? line.size() : e;
+  }
+  if (frame_.columns.empty()) fail("no columns named");
+  rows_left_ = frame_.rows;
+  f = frame_;
+  return true;
+}
+
+std::size_t DumpReader::column(const std::string& name) const {
+  for (std::size_t k = 0; k < frame_.columns.size(); ++k)
+    if (frame_.columns[k] == name) return k;
+  fail("no column '" + name + "' (this dump was not written by an sfsreport deck?)");
+}
+
+void DumpReader::read_row(std::vector<double>& values) {
+  if (rows_left_ <= 0) fail("read past the frame's rows");
+  std::string line;
+  if (!getline(line))
+    fail("truncated: the file ends with " + std::to_string(rows_left_) + " of " + std::to_string(frame_.rows) +
+         " rows of the frame missing");
+  if (line.rfind("ITEM:", 0) == 0) fail("the frame has fewer rows than its header's " + std::to_string(frame_.rows));
+  values.resize(frame_.columns.size());
+  const char* p = line.c_str();
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    char* end = nullptr;
+    values[k] = std::strtod(p, &end);
+    if (end == p) fail("row has " + std::to_string(k) + " of " + std::to_string(values.size()) + " numbers: '" +
+                       line.substr(0, 60) + "'");
+    p = end;
+  }
+  while (*p == ' ' || *p == '\t' || *p == '\r') ++p;
+  if (*p != '\0') fail("row has more than " + std::to_string(values.size()) + " columns: '" + line.substr(0, 60) + "'");
+  --rows_left_;
+}
+
+void DumpReader::skip_rows() {
+  std::string line;
+  while (rows_left_ > 0) {
+    if (!getline(line))
+      fail("truncated: the file ends with " + std::to_string(rows_left_) + " of " + std::to_string(frame_.rows) +
+           " rows of the frame missing");
+    if (line.rfind("ITEM:", 0) == 0) fail("frame has fewer rows than its header says");
+    --rows_left_;
+  }
+}
+
+}  // namespace sfs::sim

@@ -1,0 +1,55 @@
+#pragma once
+// Streaming reader of LAMMPS text dumps (dump custom / dump local), plain or gzip
+// (zlib reads both), one frame at a time, so memory is bounded by one frame however
+// long the dump is. Every error names the file, the step and the line.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace sfs::sim {
+
+struct DumpFrame {
+  std::int64_t step = 0;
+  std::int64_t rows = 0;          ///< atoms or entries in the frame
+  double box[3][2] = {};          ///< lo, hi per axis
+  std::vector<std::string> columns;
+};
+
+class DumpReader {
+public:
+  /// rows_item: "ATOMS" (dump custom) or "ENTRIES" (dump local).
+  DumpReader(std::filesystem::path path, std::string rows_item);
+  ~DumpReader();
+  DumpReader(const DumpReader&) = delete;
+  DumpReader& operator=(const DumpReader&) = delete;
+
+  /// Reads the next frame's header; false at a clean end of file. A header cut short
+  /// or malformed is a RuntimeError naming the file and line.
+  bool next_frame(DumpFrame& f);
+  /// Column index of `name` in the current frame; RuntimeError naming the file, step
+  /// and the missing column.
+  [[nodiscard]] std::size_t column(const std::string& name) const;
+  /// Reads the next row of the current frame into values (one per column). A row cut
+  /// short, a non-number, or the end of file inside a frame is a RuntimeError.
+  void read_row(std::vector<double>& values);
+  /// Skips the rest of the current frame's rows.
+  void skip_rows();
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+  /// "FILE, step N, line L": where the reader is, for messages.
+  [[nodiscard]] std::string where() const;
+
+private:
+  bool getline(std::string& line);
+  [[noreturn]] void fail(const std::string& what) const;
+
+  std::filesystem::path path_;
+  std::string rows_item_;
+  void* gz_ = nullptr;  // gzFile
+  std::int64_t line_ = 0, rows_left_ = 0, step_ = -1;
+  DumpFrame frame_;
+  std::vector<char> buf_;
+};
+
+}  // namespace sfs::sim

@@ -1,0 +1,48 @@
+#include "sim/lammps_export.hpp"
+
+#include "core/atomic_file.hpp"
+#include "core/errors.hpp"
+#include "core/log.hpp"
+#include "sim/cell_builder.hpp"
+#include "sim/lammps_deck.hpp"
+#include "sim/lammps_io.hpp"
+
+namespace sfs::sim {
+
+namespace fs = std::filesystem;
+
+ExportResult lammps_export(const Preset& p, const RunFolder& out, const std::optional<fs::path>& from) {
+  ExportResult r;
+  fs::path ckpt = out.checkpoints() / "settled.ckpt";
+  if (from) {
+    ckpt = *from / "checkpoints" / "settled.ckpt";
+    if (!fs::exists(ckpt))
+      throw RuntimeError("lammps export: " + ckpt.string() + " is missing; run `sfsreport simulate` into " + from->string() +
+                         " first, or export without --from to let LAMMPS settle the packing");
+  }
+  out.create();
+  System s(system_config(p));
+  if (fs::exists(ckpt)) {
+    (void)s.load(ckpt);
+    if (s.free_grains() != static_cast<std::size_t>(p.geometry.grains))
+      throw RuntimeError("lammps export: " + ckpt.string() + " holds " + std::to_string(s.free_grains()) +
+                         " grains, the preset " + std::to_string(p.geometry.grains) + " (a packing of another preset?)");
+    // As the engine starts its drive: time zero, walls given their motion.
+    s.reset_time();
+    set_driving(s, p);
+    s.setup();  // the walls take their driven velocities, which LAMMPS's first force call sees
+    write_lammps_data(s, out.dir() / "packing.data");
+    r.settled = true, r.settled_source = ckpt;
+  } else {
+    s = build_cell(p);
+    write_lammps_data(s, out.dir() / "packing.data");  // walls at rest while LAMMPS settles
+    set_driving(s, p);
+  }
+  write_text_atomic(out.dir() / "deck.in", lammps_deck(p, s, r.settled));
+  log::info("lammps export: deck.in and packing.data (" +
+            (r.settled ? "the settled packing of " + ckpt.string() : std::string("the poured cell; the deck settles it")) +
+            ") in " + out.dir().string());
+  return r;
+}
+
+}  // namespace sfs::sim

@@ -1,0 +1,21 @@
+#pragma once
+// `sfsreport lammps export -p PRESET -o DIR [--from RUN]`: DIR gets preset.json (so it
+// is a run folder that `lammps import`, analyze, render and report work on), deck.in
+// (lammps_deck.hpp) and packing.data: the settled packing of RUN (or of DIR itself) when
+// its checkpoints/settled.ckpt exists, else the poured cell, which the deck settles.
+#include <filesystem>
+#include <optional>
+
+#include "core/preset.hpp"
+#include "core/run_folder.hpp"
+
+namespace sfs::sim {
+
+struct ExportResult {
+  bool settled = false;                  ///< packing.data holds a settled packing
+  std::filesystem::path settled_source;  ///< the checkpoint it came from
+};
+
+ExportResult lammps_export(const Preset& p, const RunFolder& out, const std::optional<std::filesystem::path>& from);
+
+}  // namespace sfs::sim

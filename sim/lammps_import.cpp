@@ -1,0 +1,279 @@
+#include "sim/lammps_import.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <filesystem>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "core/errors.hpp"
+#include "core/fields.hpp"
+#include "core/log.hpp"
+#include "core/provenance.hpp"
+#include "core/units.hpp"
+#include "sim/cell_builder.hpp"
+#include "sim/coarse_grainer.hpp"
+#include "sim/hertz_mindlin.hpp"
+#include "sim/lammps_deck.hpp"
+#include "sim/lammps_dump.hpp"
+#include "sim/sampler.hpp"
+
+namespace sfs::sim {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path find_dump(const RunFolder& run, const std::string& name) {
+  for (const auto* ext : {"", ".gz"}) {
+    const fs::path p = run.dir() / "dumps" / (name + ext);
+    if (fs::exists(p)) return p;
+  }
+  throw RuntimeError("lammps import: no " + (run.dir() / "dumps" / name).string() + "[.gz]; run the deck first (" +
+                     "cd " + run.dir().string() + " && mpirun -np N lmp -in deck.in)");
+}
+
+/// One frame's atoms, indexed by LAMMPS id (1-based, as written by lammps_io).
+struct Atoms {
+  std::vector<std::int64_t> index;  // id -> row, -1 when absent
+  std::vector<double> x, y, z, r, m;
+  std::vector<double> vx, vy, vz, wx, wy, wz;  // end of step, as dumped
+  std::vector<double> hx, hy, hz, hwx, hwy, hwz;  // half step: what the step's forces saw
+  std::vector<char> wall;
+};
+
+void read_atoms(DumpReader& in, const DumpFrame& f, double dt, Atoms& a) {
+  const char* names[] = {"id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz",
+                         "fx", "fy", "fz", "omegax", "omegay", "omegaz", "tqx", "tqy", "tqz"};
+  std::size_t col[19];
+  for (int k = 0; k < 19; ++k) col[k] = in.column(names[k]);
+  const auto n = static_cast<std::size_t>(f.rows);
+  for (auto* v : {&a.x, &a.y, &a.z, &a.r, &a.m, &a.vx, &a.vy, &a.vz, &a.wx, &a.wy, &a.wz, &a.hx, &a.hy, &a.hz, &a.hwx,
+                 &a.hwy, &a.hwz})
+    v->resize(n);
+  a.wall.resize(n);
+  std::fill(a.index.begin(), a.index.end(), -1);
+  std::vector<double> v;
+  const double dtf = 0.5 * dt;
+  for (std::size_t i = 0; i < n; ++i) {
+    in.read_row(v);
+    const auto id = static_cast<std::int64_t>(v[col[0]]);
+    if (id < 1) throw RuntimeError("LAMMPS dump " + in.where() + ": atom id " + std::to_string(id) + " < 1");
+    if (static_cast<std::size_t>(id) >= a.index.size()) a.index.resize(static_cast<std::size_t>(id) + 1, -1);
+    if (a.index[static_cast<std::size_t>(id)] >= 0)
+      throw RuntimeError("LAMMPS dump " + in.where() + ": atom id " + std::to_string(id) + " appears twice");
+    a.index[static_cast<std::size_t>(id)] = static_cast<std::int64_t>(i);
+    const double m = v[col[3]], r = v[col[2]];
+    if (!(m > 0.0) || !(r > 0.0)) throw RuntimeError("LAMMPS dump " + in.where() + ": atom " + std::to_string(id) + " has no mass or radius");
+    a.wall[i] = static_cast<int>(v[col[1]]) != 1;
+    a.r[i] = r, a.m[i] = m;
+    a.x[i] = v[col[4]], a.y[i] = v[col[5]], a.z[i] = v[col[6]];
+    a.vx[i] = v[col[7]], a.vy[i] = v[col[8]], a.vz[i] = v[col[9]];
+    a.wx[i] = v[col[13]], a.wy[i] = v[col[14]], a.wz[i] = v[col[15]];
+    // Undo fix nve/sphere's final half kick (frozen wall grains have f = tau = 0).
+    const double dtfm = dtf / m;
+    const double dtirotate = dtf / units::sphere_inertia_factor / (r * r * m);
+    a.hx[i] = a.vx[i] - dtfm * v[col[10]];
+    a.hy[i] = a.vy[i] - dtfm * v[col[11]];
+    a.hz[i] = a.vz[i] - dtfm * v[col[12]];
+    a.hwx[i] = a.wx[i] - dtirotate * v[col[16]];
+    a.hwy[i] = a.wy[i] - dtirotate * v[col[17]];
+    a.hwz[i] = a.wz[i] - dtirotate * v[col[18]];
+  }
+}
+
+/// What LAMMPS's log says of the run (log.lammps beside the deck, when there): its
+/// version, the steps and seconds of each `run`, and the step at which settling halted.
+nlohmann::json read_lammps_log(const fs::path& path) {
+  nlohmann::json out = nlohmann::json::object();
+  std::ifstream in(path);
+  if (!in) return out;
+  double seconds = 0.0;
+  std::int64_t steps = 0, procs = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("LAMMPS (", 0) == 0 && !out.contains("lammps_version")) out["lammps_version"] = line.substr(8, line.find(')') - 8);
+    double t = 0;
+    long long np = 0, ns = 0, na = 0;
+    if (std::sscanf(line.c_str(), "Loop time of %lf on %lld procs for %lld steps with %lld atoms", &t, &np, &ns, &na) == 4)
+      seconds += t, steps += ns, procs = np;
+    long long halt = 0;
+    if (line.rfind("Fix halt condition", 0) == 0 && std::sscanf(line.c_str() + line.find("on step"), "on step %lld", &halt) == 1)
+      out["settle_steps"] = halt;
+  }
+  if (steps > 0) out["wall_seconds"] = seconds, out["steps"] = steps, out["processes"] = procs;
+  return out;
+}
+
+}  // namespace
+
+ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
+  const fs::path atoms_path = find_dump(run, "atoms.dump"), contacts_path = find_dump(run, "contacts.dump");
+  DumpReader atoms_in(atoms_path, "ATOMS"), contacts_in(contacts_path, "ENTRIES");
+  const auto steps = sampling_steps(p);
+  const double dt = p.integration.dt;
+  const SystemConfig cfg = system_config(p);
+  const HertzMindlin law(cfg.law);
+  const Domain& dom = cfg.domain;
+  const double kt = law.kt_lammps(), gt = law.gamma_t_lammps(), mu = cfg.law.mu;
+
+  ImportSummary sum;
+  std::unique_ptr<CoarseGrainer> cg;
+  Atoms a;
+  std::vector<GrainPoint> grains;
+  std::vector<ContactSegment> segs;
+  std::vector<double> row;
+  DumpFrame fa, fc;
+  std::int64_t last_step = -1, grains_seen = 0, walls_seen = 0;
+  log::Progress progress("import  ", steps.count());
+  while (atoms_in.next_frame(fa)) {
+    if (!contacts_in.next_frame(fc))
+      throw RuntimeError("lammps import: " + contacts_path.string() + " ends before step " + std::to_string(fa.step) +
+                         " of " + atoms_path.string() + " (truncated run?)");
+    if (fc.step != fa.step)
+      throw RuntimeError("lammps import: inconsistent dumps: " + atoms_path.string() + " has step " + std::to_string(fa.step) +
+                         " where " + contacts_path.string() + " has step " + std::to_string(fc.step));
+    if (fa.step <= last_step)
+      throw RuntimeError("lammps import: " + atoms_path.string() + ": step " + std::to_string(fa.step) + " follows step " +
+                         std::to_string(last_step) + " (two runs in one dump?)");
+    last_step = fa.step;
+    ++sum.frames_read;
+    if (!steps.sampled(fa.step)) {
+      atoms_in.skip_rows();
+      contacts_in.skip_rows();
+      continue;
+    }
+    read_atoms(atoms_in, fa, dt, a);
+    // Grains carry their end-of-step velocities, as the engine's sampler.
+    grains.clear();
+    double top = 0.0;
+    const std::size_t n = a.x.size();
+    grains_seen = walls_seen = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (a.wall[i]) {
+        ++walls_seen;
+        continue;
+      }
+      ++grains_seen;
+      top = std::max(top, a.z[i] + a.r[i]);
+      grains.push_back({a.x[i], a.y[i], a.z[i], a.vx[i], a.vy[i], a.vz[i], a.m[i], a.r[i]});
+    }
+    // Contacts.
+    const std::size_t ci = contacts_in.column(std::string("c_") + lammps_contact_ids_compute + "[1]");
+    const std::size_t cj = contacts_in.column(std::string("c_") + lammps_contact_ids_compute + "[2]");
+    const std::size_t cf = contacts_in.column(std::string("c_") + lammps_contact_force_compute + "[1]");
+    const std::size_t c1 = contacts_in.column(std::string("c_") + lammps_contact_force_compute + "[2]");
+    const std::size_t c2 = contacts_in.column(std::string("c_") + lammps_contact_force_compute + "[3]");
+    const std::size_t c3 = contacts_in.column(std::string("c_") + lammps_contact_force_compute + "[4]");
+    segs.clear();
+    for (std::int64_t k = 0; k < fc.rows; ++k) {
+      contacts_in.read_row(row);
+      const auto lookup = [&](double id) -> std::size_t {
+        const auto t = static_cast<std::int64_t>(id);
+        if (t < 1 || static_cast<std::size_t>(t) >= a.index.size() || a.index[static_cast<std::size_t>(t)] < 0)
+          throw RuntimeError("lammps import: inconsistent dumps: " + contacts_in.where() + " names atom " +
+                             std::to_string(t) + ", absent from " + atoms_path.string() + " at that step");
+        return static_cast<std::size_t>(a.index[static_cast<std::size_t>(t)]);
+      };
+      const std::size_t i = lookup(row[ci]), j = lookup(row[cj]);
+      if (a.wall[i] && a.wall[j]) continue;  // glued wall grains: no contact in the engine (a deck without the exclude)
+      double dx = a.x[i] - a.x[j], dy = a.y[i] - a.y[j], dz = a.z[i] - a.z[j];
+      if (dom.periodic_x) dx -= dom.lx * std::round(dx / dom.lx);
+      if (dom.periodic_y) dy -= dom.ly * std::round(dy / dom.ly);
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      const double r = std::sqrt(rsq), radsum = a.r[i] + a.r[j];
+      if (r >= radsum) continue;  // "cutoff radius" lists touching pairs; a last-ulp case
+      const double meff = a.wall[i] ? a.m[j] : a.wall[j] ? a.m[i] : a.m[i] * a.m[j] / (a.m[i] + a.m[j]);
+      const double polyhertz = std::sqrt((radsum - r) * a.r[i] * a.r[j] / radsum);
+      // single()'s tangential force used end-of-step velocities; recover the history s
+      // from F_t = -polyhertz (kt s + meff gt vtr_end).
+      const double rinv = 1.0 / r, rsqinv = 1.0 / rsq;
+      double vtr_end[3] = {0, 0, 0};
+      if (gt > 0.0) {  // only the gamma_t term needs them (the paper's gamma_t = 0 skips this)
+        const double dvx = a.vx[i] - a.vx[j], dvy = a.vy[i] - a.vy[j], dvz = a.vz[i] - a.vz[j];
+        const double vnnr = dvx * dx + dvy * dy + dvz * dz;
+        const double vt[3] = {dvx - dx * vnnr * rsqinv, dvy - dy * vnnr * rsqinv, dvz - dz * vnnr * rsqinv};
+        const double wr[3] = {(a.r[i] * a.wx[i] + a.r[j] * a.wx[j]) * rinv, (a.r[i] * a.wy[i] + a.r[j] * a.wy[j]) * rinv,
+                              (a.r[i] * a.wz[i] + a.r[j] * a.wz[j]) * rinv};
+        vtr_end[0] = vt[0] - (dz * wr[1] - dy * wr[2]);
+        vtr_end[1] = vt[1] - (dx * wr[2] - dz * wr[0]);
+        vtr_end[2] = vt[2] - (dy * wr[0] - dx * wr[1]);
+      }
+      const double fs[3] = {row[c1], row[c2], row[c3]};
+      double s[3];
+      for (int q = 0; q < 3; ++q) s[q] = -(fs[q] / polyhertz + meff * gt * vtr_end[q]) / kt;
+      // Where single() capped the tangential force at mu |F_n(end of step)|, take the
+      // history at the cap of the step's own normal force (known once it is evaluated).
+      const double fs_mag = std::sqrt(fs[0] * fs[0] + fs[1] * fs[1] + fs[2] * fs[2]);
+      const double fn_single = mu * std::fabs(row[cf]);
+      const bool capped_single = fs_mag > 0.0 && fs_mag >= fn_single * (1.0 - 1e-12);
+      double f[3], t[3], overlap, capped;
+      const double dv[3] = {a.hx[i] - a.hx[j], a.hy[i] - a.hy[j], a.hz[i] - a.hz[j]};
+      const double ws[3] = {a.r[i] * a.hwx[i] + a.r[j] * a.hwx[j], a.r[i] * a.hwy[i] + a.r[j] * a.hwy[j],
+                            a.r[i] * a.hwz[i] + a.r[j] * a.hwz[j]};
+      if (capped_single) {
+        ++sum.capped_in_single;
+        // Normal force alone first (zero history), to size the capped spring.
+        double z0 = 0, z1 = 0, z2 = 0;
+        law.kernel<false>(dx, dy, dz, rsq, dv[0], dv[1], dv[2], ws[0], ws[1], ws[2], a.r[i], a.r[j], meff, dt, z0, z1, z2,
+                          f[0], f[1], f[2], t[0], t[1], t[2], overlap, capped);
+        const double fn = mu * std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+        const double smag = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+        for (double& q : s) q *= fn / (polyhertz * kt) / smag;
+      }
+      law.kernel<false>(dx, dy, dz, rsq, dv[0], dv[1], dv[2], ws[0], ws[1], ws[2], a.r[i], a.r[j], meff, dt, s[0], s[1],
+                        s[2], f[0], f[1], f[2], t[0], t[1], t[2], overlap, capped);
+      const double del[3] = {dx, dy, dz}, xi[3] = {a.x[i], a.y[i], a.z[i]};
+      segs.push_back(contact_segment(xi, a.r[i], a.r[j], a.wall[i] != 0, a.wall[j] != 0, f, del));
+    }
+    if (!cg) cg = std::make_unique<CoarseGrainer>(CoarseGrainer::for_preset(p, top + p.sampling.bin));
+    cg->add_sample(grains, segs);
+    sum.contacts += static_cast<std::int64_t>(segs.size());
+    ++sum.frames_sampled;
+    progress.update(sum.frames_sampled, "step " + std::to_string(fa.step));
+  }
+  progress.finish();
+  if (sum.frames_sampled != steps.count())
+    throw RuntimeError("lammps import: " + atoms_path.string() + " holds " + std::to_string(sum.frames_sampled) + " of the " +
+                       std::to_string(steps.count()) + " sampled steps of the window (its last step is " +
+                       std::to_string(last_step) + "; truncated run, or a deck of another preset?)");
+  if (DumpFrame extra; contacts_in.next_frame(extra))
+    throw RuntimeError("lammps import: inconsistent dumps: " + contacts_path.string() + " has step " +
+                       std::to_string(extra.step) + " beyond the last of " + atoms_path.string());
+
+  Fields f = cg->fields();
+  f.t_start = p.sampling.t_start, f.t_end = p.sampling.t_end, f.kernel_width = p.sampling.kernel_width;
+  f.preset = p.to_json();
+  auto prov = provenance();
+  prov["seed"] = p.seed;
+  prov["preset"] = p.name;
+  prov["engine"] = "LAMMPS (gran/hertz/history), dumps imported by sfsreport";
+  prov["dumps"] = {atoms_path.filename().string(), contacts_path.filename().string()};
+  nlohmann::json run_block = {{"grains", grains_seen}, {"wall_grains", walls_seen}, {"drive_steps", steps.total},
+                              {"drive_time", static_cast<double>(steps.total) * dt}, {"resumed", false}};
+  const auto lmp_log = read_lammps_log(run.dir() / "log.lammps");
+  if (lmp_log.contains("lammps_version")) prov["lammps_version"] = lmp_log.at("lammps_version");
+  if (lmp_log.contains("settle_steps")) {
+    const std::int64_t s_steps = lmp_log.at("settle_steps");
+    run_block["settle_steps"] = s_steps, run_block["settle_time"] = static_cast<double>(s_steps) * dt;
+  }
+  if (lmp_log.contains("wall_seconds")) {
+    const double secs = lmp_log.at("wall_seconds");
+    const std::int64_t all_steps = lmp_log.at("steps");
+    run_block["wall_seconds"] = secs;
+    run_block["processes"] = lmp_log.at("processes");
+    if (secs > 0) run_block["grain_steps_per_second"] = static_cast<double>(grains_seen) * static_cast<double>(all_steps) / secs;
+  }
+  prov["run"] = run_block;
+  prov["import"] = {{"frames_read", sum.frames_read}, {"frames_sampled", sum.frames_sampled},
+                    {"contacts", sum.contacts}, {"capped_in_single", sum.capped_in_single}};
+  f.provenance = prov;
+  write_fields(run.fields(), f);
+  log::info("lammps import: " + std::to_string(sum.frames_sampled) + " frames, " + std::to_string(sum.contacts) +
+            " contacts (" + std::to_string(sum.capped_in_single) + " at the Coulomb cap in LAMMPS's dump) -> " +
+            run.fields().string());
+  return sum;
+}
+
+}  // namespace sfs::sim

@@ -1,0 +1,225 @@
+// The LAMMPS back end end to end (Debian's lmp): `lammps export` of the ci preset from
+// a packing settled by the engine, the deck run by lmp, `lammps import` of its dumps,
+// compared with the engine's own fields of the same preset and packing. Both drives
+// start with relaxed tangential springs (a data file cannot carry them), so the two runs
+// are the same trajectory and the fields must agree to round-off.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <unistd.h>
+
+#include "core/atomic_file.hpp"
+#include "core/errors.hpp"
+#include "core/fields.hpp"
+#include "core/preset.hpp"
+#include "core/run_folder.hpp"
+#include "lammps_runner.hpp"
+#include "sim/cell_builder.hpp"
+#include "sim/coarse_grainer.hpp"
+#include "sim/lammps_deck.hpp"
+#include "sim/lammps_import.hpp"
+#include "sim/preset_checks.hpp"
+#include "sim/sampler.hpp"
+#include "test_util.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using sfs::test::TempDir;
+
+// 400 driven steps, a sample every 40.
+const std::string short_drive =
+    "--set run.duration=0.1 --set sampling.t_start=0 --set sampling.t_end=0.1 --set sampling.every=40 "
+    "--set run.thermo_every=200";
+
+sfs::Preset short_preset() {
+  return sfs::sim::validated_preset(sfs::load_preset_json(
+      "ci", {"run.duration=0.1", "sampling.t_start=0", "sampling.t_end=0.1", "sampling.every=40", "run.thermo_every=200"}));
+}
+
+/// The engine's fields of the drive from the settled packing, its tangential springs relaxed.
+sfs::Fields engine_fields(const sfs::Preset& p, const fs::path& settled) {
+  sfs::sim::System loaded(sfs::sim::system_config(p));
+  (void)loaded.load(settled);
+  sfs::sim::System s(loaded.config());
+  s.particles() = loaded.particles();
+  s.reset_time();
+  sfs::sim::set_driving(s, p);
+  s.setup();
+  const auto steps = sfs::sim::sampling_steps(p);
+  std::unique_ptr<sfs::sim::CoarseGrainer> cg;
+  std::vector<sfs::sim::GrainPoint> grains;
+  std::vector<sfs::sim::ContactSegment> contacts;
+  while (s.steps() < steps.total) {
+    s.step();
+    if (!steps.sampled(s.steps())) continue;
+    if (!cg) cg = std::make_unique<sfs::sim::CoarseGrainer>(sfs::sim::CoarseGrainer::for_preset(p, sfs::sim::pile_top(s) + p.sampling.bin));
+    sfs::sim::collect_sample(s, grains, contacts);
+    cg->add_sample(grains, contacts);
+  }
+  return cg->fields();
+}
+
+class LammpsScaleOut : public ::testing::Test {
+protected:
+  static void SetUpTestSuite() {
+    if (!sfs::test::have_lammps()) return;
+    dir_ = std::make_unique<TempDir>();
+    const auto& d = dir_->path();
+    auto r = sfs::test::run_sfsreport("simulate -q -p ci -o " + (d / "eng").string() + " " + short_drive);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    r = sfs::test::run_sfsreport("lammps export -q -p ci -o " + (d / "lmp").string() + " " + short_drive + " --from " +
+                                 (d / "eng").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const std::string cmd = "cd '" + (d / "lmp").string() + "' && lmp -in deck.in -log log.lammps -screen none";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << "lmp failed; see " << (d / "lmp" / "log.lammps");
+  }
+  static void TearDownTestSuite() { dir_.reset(); }
+  void SetUp() override {
+    if (!sfs::test::have_lammps()) GTEST_SKIP() << "lmp (Debian package lammps) not installed";
+  }
+  static fs::path lmp() { return dir_->path() / "lmp"; }
+  static fs::path eng() { return dir_->path() / "eng"; }
+  /// A copy of the deck folder with its dumps, for tests that spoil them.
+  static fs::path copy(const std::string& name) {
+    const fs::path to = dir_->path() / name;
+    fs::remove_all(to);
+    fs::copy(lmp(), to, fs::copy_options::recursive);
+    fs::remove(to / "fields.h5");
+    return to;
+  }
+  static std::unique_ptr<TempDir> dir_;
+};
+std::unique_ptr<TempDir> LammpsScaleOut::dir_;
+
+TEST_F(LammpsScaleOut, ImportedFieldsMatchTheEngineToRoundOff) {
+  const auto r = sfs::test::run_sfsreport("lammps import -q " + lmp().string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const sfs::Fields ours = engine_fields(short_preset(), eng() / "checkpoints" / "settled.ckpt");
+  const sfs::Fields theirs = sfs::read_fields(lmp() / "fields.h5");
+  EXPECT_EQ(theirs.samples, ours.samples);
+  EXPECT_EQ(theirs.samples, 10);
+  ASSERT_EQ(theirs.grid.x, ours.grid.x);
+  ASSERT_EQ(theirs.grid.z, ours.grid.z);
+  for (const char* name : {"grain_samples", "packing_fraction", "velocity", "stress_contact", "stress_kinetic"}) {
+    const auto& a = ours.arrays.at(name).values();
+    const auto& b = theirs.arrays.at(name).values();
+    ASSERT_EQ(a.size(), b.size()) << name;
+    double diff = 0.0, scale = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) diff = std::max(diff, std::fabs(a[k] - b[k])), scale = std::max(scale, std::fabs(a[k]));
+    std::cout << name << ": max |LAMMPS - engine| " << diff << " (max |value| " << scale << ")\n";
+    // Round-off: the two engines differ in summation order (1 ulp per operation), grown
+    // through 400 steps of contact dynamics and summed over bins (see the output above
+    // for the level reached). A wrong force, branch or half kick gives 1e-5 or more.
+    EXPECT_LE(diff, 1e-9 * scale) << name;
+  }
+}
+
+TEST_F(LammpsScaleOut, GzipDumpsGiveTheSameFields) {
+  const fs::path plain = copy("plain"), gz = copy("gz");
+  ASSERT_EQ(std::system(("gzip '" + (gz / "dumps" / "atoms.dump").string() + "' '" + (gz / "dumps" / "contacts.dump").string() + "'").c_str()), 0);
+  ASSERT_TRUE(fs::exists(gz / "dumps" / "atoms.dump.gz"));
+  const sfs::Preset p = short_preset();
+  (void)sfs::sim::lammps_import(p, sfs::RunFolder(plain));
+  (void)sfs::sim::lammps_import(p, sfs::RunFolder(gz));
+  const auto a = sfs::read_fields(plain / "fields.h5"), b = sfs::read_fields(gz / "fields.h5");
+  for (const auto& [name, arr] : a.arrays) EXPECT_EQ(arr.values(), b.arrays.at(name).values()) << name;
+}
+
+TEST_F(LammpsScaleOut, MalformedDumpsAreRejectedNamingTheFileAndStep) {
+  const sfs::Preset p = short_preset();
+  const auto expect_error = [&](const fs::path& folder, const std::vector<std::string>& parts) {
+    try {
+      (void)sfs::sim::lammps_import(p, sfs::RunFolder(folder));
+      ADD_FAILURE() << "no error for " << folder;
+    } catch (const sfs::RuntimeError& e) {
+      for (const auto& s : parts) EXPECT_NE(std::string(e.what()).find(s), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(folder / "fields.h5"));
+  };
+  const auto text = sfs::read_text(lmp() / "dumps" / "atoms.dump");
+  // Truncated in the middle of the frame of step 200.
+  {
+    const fs::path d = copy("truncated");
+    const auto at = text.find("ITEM: TIMESTEP\n200\n");
+    ASSERT_NE(at, std::string::npos);
+    sfs::write_text_atomic(d / "dumps" / "atoms.dump", text.substr(0, at + 2000));
+    expect_error(d, {"atoms.dump", "step 200", "truncated"});
+  }
+  // A gzip stream cut short.
+  {
+    const fs::path d = copy("truncated_gz");
+    ASSERT_EQ(std::system(("gzip '" + (d / "dumps" / "atoms.dump").string() + "'").c_str()), 0);
+    const auto gz = sfs::read_text(d / "dumps" / "atoms.dump.gz");
+    sfs::write_text_atomic(d / "dumps" / "atoms.dump.gz", gz.substr(0, gz.size() / 2));
+    expect_error(d, {"atoms.dump.gz"});
+  }
+  // The contacts dump lacks a frame the atoms dump has.
+  {
+    const fs::path d = copy("inconsistent");
+    const auto c = sfs::read_text(lmp() / "dumps" / "contacts.dump");
+    const auto a = c.find("ITEM: TIMESTEP\n120\n"), b = c.find("ITEM: TIMESTEP\n160\n");
+    ASSERT_NE(b, std::string::npos);
+    sfs::write_text_atomic(d / "dumps" / "contacts.dump", c.substr(0, a) + c.substr(b));
+    expect_error(d, {"inconsistent dumps", "step 120", "step 160"});
+  }
+  // A dump of something else: a column missing.
+  {
+    const fs::path d = copy("foreign");
+    std::string t = text;
+    for (std::size_t pos = 0; (pos = t.find(" tqx tqy tqz", pos)) != std::string::npos;) t.replace(pos, 12, "");
+    sfs::write_text_atomic(d / "dumps" / "atoms.dump", t);
+    expect_error(d, {"atoms.dump", "step 40", "no column 'tqx'"});
+  }
+  // No dumps at all: the message says how to make them.
+  {
+    const fs::path d = copy("empty");
+    fs::remove_all(d / "dumps");
+    expect_error(d, {"lmp -in deck.in"});
+  }
+}
+
+TEST_F(LammpsScaleOut, TheDeckRunsUnchangedOnTwoMpiRanks) {
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun (package openmpi-bin) not installed";
+  const fs::path serial = copy("serial"), mpi = copy("mpi");
+  fs::remove_all(mpi / "dumps");
+  const std::string root = ::geteuid() == 0 ? "--allow-run-as-root " : "";
+  const std::string cmd = "cd '" + mpi.string() + "' && mpirun " + root + "--oversubscribe -np 2 lmp -in deck.in -log log.lammps -screen none >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "mpirun failed; see " << (mpi / "log.lammps");
+  EXPECT_NE(sfs::read_text(mpi / "log.lammps").find("on 2 procs"), std::string::npos);
+  const sfs::Preset p = short_preset();
+  (void)sfs::sim::lammps_import(p, sfs::RunFolder(serial));
+  (void)sfs::sim::lammps_import(p, sfs::RunFolder(mpi));
+  const auto a = sfs::read_fields(serial / "fields.h5"), b = sfs::read_fields(mpi / "fields.h5");
+  for (const char* name : {"packing_fraction", "velocity", "stress_contact", "stress_kinetic"}) {
+    const auto& x = a.arrays.at(name).values();
+    const auto& y = b.arrays.at(name).values();
+    double diff = 0.0, scale = 0.0;
+    for (std::size_t k = 0; k < x.size(); ++k) diff = std::max(diff, std::fabs(x[k] - y[k])), scale = std::max(scale, std::fabs(x[k]));
+    EXPECT_LE(diff, 1e-9 * scale) << name;  // two ranks sum in another order: round-off only
+  }
+}
+
+TEST(LammpsExport, DeckOfAnUnsettledPresetSettlesAndNamesEveryDump) {
+  TempDir dir;
+  const auto r = sfs::test::run_sfsreport("lammps export -q -p linear-paper -o " + dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto deck = sfs::read_text(dir / "deck.in");
+  for (const char* s : {"fix             settled free halt", "write_data      settled.data", "reset_timestep  0",
+                        "pair_style gran/hertz/history 400000 114285.71428571428 100 0 0.5 0", "boundary        f p f",
+                        "dump            atoms all custom 1000 dumps/atoms.dump", "property/local patom1 patom2",
+                        "timestep        0.0001", "processors      * 1 1"})
+    EXPECT_NE(deck.find(s), std::string::npos) << s;
+  EXPECT_TRUE(fs::exists(dir / "packing.data"));
+  EXPECT_TRUE(fs::exists(dir / "preset.json"));
+  // --from a folder without a settled packing is refused, naming it.
+  const auto bad = sfs::test::run_sfsreport("lammps export -q -p ci -o " + (dir / "x").string() + " --from " + (dir / "nowhere").string());
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.output.find("nowhere/checkpoints/settled.ckpt is missing"), std::string::npos) << bad.output;
+}
+
+}  // namespace
