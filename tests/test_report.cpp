@@ -189,6 +189,9 @@ TEST_F(Report, HostileTextFromThePresetAndTheManifestIsEscaped) {
   m["figures"][0]["caption"] = "</figcaption><script>console.error('caption')</script>";
   sfs::write_text_atomic(r.figures() / "manifest.json", m.dump());
   sfs::report::report_stage(p, r);
+  if (jsonschema_available()) {
+    EXPECT_EQ(validate("report.schema.json", r.report_json()), 0);
+  }
   const std::string html = sfs::read_text(r.index_html());
   EXPECT_EQ(html.find("<script>"), std::string::npos);
   EXPECT_EQ(html.find("<img src=x"), std::string::npos);
@@ -251,6 +254,9 @@ TEST_F(Report, CommandLineMakesTheReportAndRejectsBadUse) {
   auto res = sfs::test::run_sfsreport("report " + (tmp / "run").string() + " --force -q");
   EXPECT_EQ(res.exit_code, 0) << res.output;
   EXPECT_TRUE(fs::exists(tmp / "run" / "report.json"));
+  if (jsonschema_available()) {
+    EXPECT_EQ(validate("report.schema.json", tmp / "run" / "report.json"), 0);
+  }
   res = sfs::test::run_sfsreport("report -q");
   EXPECT_EQ(res.exit_code, 2);
   EXPECT_NE(res.output.find("give a run folder"), std::string::npos) << res.output;
