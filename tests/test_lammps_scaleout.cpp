@@ -32,13 +32,23 @@ namespace fs = std::filesystem;
 using sfs::test::TempDir;
 
 // 400 driven steps, a sample every 40.
-const std::string short_drive =
-    "--set run.duration=0.1 --set sampling.t_start=0 --set sampling.t_end=0.1 --set sampling.every=40 "
-    "--set run.thermo_every=200";
+const std::vector<std::string> short_drive = {"run.duration=0.1", "sampling.t_start=0", "sampling.t_end=0.1",
+                                              "sampling.every=40", "run.thermo_every=200"};
+// A small cylindrical cell (the LAMMPS cross-check's): disc of radius 4 d turning at 0.1 rad/t0.
+const std::vector<std::string> small_cylinder = {"geometry.type=cylindrical", "geometry.cylindrical.split_radius=4",
+                                                 "geometry.cylindrical.outer_radius=6.5", "geometry.grains=500",
+                                                 "geometry.box_height=14", "material.polydispersity=0.15",
+                                                 "driving.omega=0.1"};
 
-sfs::Preset short_preset() {
-  return sfs::sim::validated_preset(sfs::load_preset_json(
-      "ci", {"run.duration=0.1", "sampling.t_start=0", "sampling.t_end=0.1", "sampling.every=40", "run.thermo_every=200"}));
+std::string set_args(const std::vector<std::string>& overrides) {
+  std::string out;
+  for (const auto& o : overrides) out += " --set " + o;
+  return out;
+}
+
+sfs::Preset short_preset(std::vector<std::string> extra = {}) {
+  extra.insert(extra.end(), short_drive.begin(), short_drive.end());
+  return sfs::sim::validated_preset(sfs::load_preset_json("ci", extra));
 }
 
 /// The engine's fields of the drive from the settled packing, its tangential springs relaxed.
@@ -64,19 +74,49 @@ sfs::Fields engine_fields(const sfs::Preset& p, const fs::path& settled) {
   return cg->fields();
 }
 
+/// Settles the preset in the engine (DIR/eng), exports a deck from that packing (DIR/lmp)
+/// and runs it in lmp; empty on success, else what failed.
+std::string engine_then_lammps(const fs::path& d, const std::vector<std::string>& extra) {
+  std::vector<std::string> all = extra;
+  all.insert(all.end(), short_drive.begin(), short_drive.end());
+  auto r = sfs::test::run_sfsreport("simulate -q -p ci -o " + (d / "eng").string() + set_args(all));
+  if (r.exit_code != 0) return "simulate: " + r.output;
+  r = sfs::test::run_sfsreport("lammps export -q -p ci -o " + (d / "lmp").string() + set_args(all) + " --from " + (d / "eng").string());
+  if (r.exit_code != 0) return "export: " + r.output;
+  const std::string cmd = "cd '" + (d / "lmp").string() + "' && lmp -in deck.in -log log.lammps -screen none";
+  if (std::system(cmd.c_str()) != 0) return "lmp failed; see " + (d / "lmp" / "log.lammps").string();
+  return "";
+}
+
+/// Every required field of `theirs` equals `ours` to round-off (printing the level reached).
+void expect_round_off(const sfs::Fields& ours, const sfs::Fields& theirs) {
+  EXPECT_EQ(theirs.samples, ours.samples);
+  ASSERT_EQ(theirs.grid.x, ours.grid.x);
+  ASSERT_EQ(theirs.grid.z, ours.grid.z);
+  for (const char* name : {"grain_samples", "packing_fraction", "velocity", "stress_contact", "stress_kinetic"}) {
+    const auto& a = ours.arrays.at(name).values();
+    const auto& b = theirs.arrays.at(name).values();
+    ASSERT_EQ(a.size(), b.size()) << name;
+    double diff = 0.0, scale = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) diff = std::max(diff, std::fabs(a[k] - b[k])), scale = std::max(scale, std::fabs(a[k]));
+    std::cout << name << ": max |LAMMPS - engine| " << diff << " (max |value| " << scale << ")\n";
+    // Round-off: the two engines differ in summation order (1 ulp per operation), grown
+    // through 400 steps of contact dynamics and summed over bins (see the output above
+    // for the level reached: ~1e-14 relative). A wrong force, branch or half kick gives
+    // 1e-6 relative or more (measured on the linear cell: importing LAMMPS's end-of-step
+    // forces as they are gives |d sigma| 4e-5 on |sigma| 10; walls at rest in the data
+    // file, 7e-5).
+    EXPECT_LE(diff, 1e-9 * scale) << name;
+  }
+}
+
 class LammpsScaleOut : public ::testing::Test {
 protected:
   static void SetUpTestSuite() {
     if (!sfs::test::have_lammps()) return;
     dir_ = std::make_unique<TempDir>();
-    const auto& d = dir_->path();
-    auto r = sfs::test::run_sfsreport("simulate -q -p ci -o " + (d / "eng").string() + " " + short_drive);
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    r = sfs::test::run_sfsreport("lammps export -q -p ci -o " + (d / "lmp").string() + " " + short_drive + " --from " +
-                                 (d / "eng").string());
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    const std::string cmd = "cd '" + (d / "lmp").string() + "' && lmp -in deck.in -log log.lammps -screen none";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << "lmp failed; see " << (d / "lmp" / "log.lammps");
+    const auto failed = engine_then_lammps(dir_->path(), {});
+    ASSERT_TRUE(failed.empty()) << failed;
   }
   static void TearDownTestSuite() { dir_.reset(); }
   void SetUp() override {
@@ -101,22 +141,19 @@ TEST_F(LammpsScaleOut, ImportedFieldsMatchTheEngineToRoundOff) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const sfs::Fields ours = engine_fields(short_preset(), eng() / "checkpoints" / "settled.ckpt");
   const sfs::Fields theirs = sfs::read_fields(lmp() / "fields.h5");
-  EXPECT_EQ(theirs.samples, ours.samples);
   EXPECT_EQ(theirs.samples, 10);
-  ASSERT_EQ(theirs.grid.x, ours.grid.x);
-  ASSERT_EQ(theirs.grid.z, ours.grid.z);
-  for (const char* name : {"grain_samples", "packing_fraction", "velocity", "stress_contact", "stress_kinetic"}) {
-    const auto& a = ours.arrays.at(name).values();
-    const auto& b = theirs.arrays.at(name).values();
-    ASSERT_EQ(a.size(), b.size()) << name;
-    double diff = 0.0, scale = 0.0;
-    for (std::size_t k = 0; k < a.size(); ++k) diff = std::max(diff, std::fabs(a[k] - b[k])), scale = std::max(scale, std::fabs(a[k]));
-    std::cout << name << ": max |LAMMPS - engine| " << diff << " (max |value| " << scale << ")\n";
-    // Round-off: the two engines differ in summation order (1 ulp per operation), grown
-    // through 400 steps of contact dynamics and summed over bins (see the output above
-    // for the level reached). A wrong force, branch or half kick gives 1e-5 or more.
-    EXPECT_LE(diff, 1e-9 * scale) << name;
-  }
+  expect_round_off(ours, theirs);
+}
+
+TEST(LammpsScaleOutCylinder, ImportedFieldsMatchTheEngineToRoundOff) {
+  if (!sfs::test::have_lammps()) GTEST_SKIP() << "lmp (Debian package lammps) not installed";
+  TempDir dir;
+  const auto failed = engine_then_lammps(dir.path(), small_cylinder);
+  ASSERT_TRUE(failed.empty()) << failed;
+  const auto r = sfs::test::run_sfsreport("lammps import -q " + (dir / "lmp").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_round_off(engine_fields(short_preset(small_cylinder), dir / "eng" / "checkpoints" / "settled.ckpt"),
+                   sfs::read_fields(dir / "lmp" / "fields.h5"));
 }
 
 TEST_F(LammpsScaleOut, GzipDumpsGiveTheSameFields) {
