@@ -303,7 +303,11 @@ std::vector<std::string> bundled_presets() {
 
 json load_preset_json(const std::string& name_or_path, const std::vector<std::string>& overrides) {
   fs::path path = name_or_path;
-  if (!fs::exists(path)) {
+  // A file wins over a bundled name; a folder never is a preset (a run folder called
+  // "quick" in the working directory must not shadow the bundled preset).
+  if (!fs::is_regular_file(path)) {
+    if (fs::is_directory(path) && name_or_path.find('/') != std::string::npos)
+      throw ConfigError("preset '" + name_or_path + "' is a folder, not a preset file");
     const fs::path bundled = fs::path(presets_dir()) / (name_or_path + ".json");
     if (name_or_path.find('/') == std::string::npos && fs::exists(bundled)) {
       path = bundled;

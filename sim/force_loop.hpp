@@ -58,6 +58,11 @@ struct ForceScratch {
   std::vector<PackedPosition> pos;
   std::vector<PackedMotion> mot;
   std::vector<PairRecord> rec;        ///< in reverse-list order: the partner reads it in sequence
+  /// One thread: the partners' sums, accumulated as the owners go (and cleared when
+  /// read), and each touching pair's result in active order (for for_each_contact).
+  std::vector<PairRecord> partner_sum;
+  std::vector<PairRecord> pair_result;
+  bool serial = false;                ///< the last evaluation took the one-thread path
   std::vector<std::uint8_t> touch;    ///< pair k touched at the last evaluation (forward order)
   std::vector<std::uint8_t> touch_rev;  ///< the same, in reverse-list order
   std::vector<ContactBatch> batch;    ///< one per thread
@@ -133,8 +138,18 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
     }
     s.list_build = act.filters;
   }
-  s.rec.resize(np);
-  s.touch_rev.resize(np);
+  // One thread walks the owners in order, so a partner's contributions arrive in the
+  // reverse list's order: they are summed on the fly, in the same order and so to the
+  // same bits as the records of the threaded path, with no records and no second pass.
+  const bool serial = omp_get_max_threads() == 1;
+  s.serial = serial;
+  if (serial) {
+    s.partner_sum.resize(p.size());  // zero between evaluations: each grain clears its own
+    s.pair_result.resize(np);
+  } else {
+    s.rec.resize(np);
+    s.touch_rev.resize(np);
+  }
   s.pos.resize(p.size());
   s.mot.resize(p.size());
   s.batch.resize(static_cast<std::size_t>(omp_get_max_threads()));
@@ -147,6 +162,8 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
   const std::uint32_t* jl = act.partner.data();
   const std::uint32_t* rpos = act.rev_pos.data();
   PairRecord* rec = s.rec.data();
+  PairRecord* psum = s.partner_sum.data();
+  PairRecord* pres = s.pair_result.data();
   std::uint8_t* touch = s.touch.data();
   std::uint8_t* touch_rev = s.touch_rev.data();
   double* fx = p.fx.data();
@@ -215,7 +232,7 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
               h[0] = h[1] = h[2] = 0.0;
             }
             touch[k] = t;
-            touch_rev[rpos[k]] = t;
+            if (!serial) touch_rev[rpos[k]] = t;
             B.dx[nb] = dx, B.dy[nb] = dy, B.dz[nb] = dz, B.rsq[nb] = rsq;
             B.pair[nb] = k;
             B.owner[nb] = static_cast<std::uint32_t>(i);
@@ -252,6 +269,15 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
           fx[i] = sfx, fy[i] = sfy, fz[i] = sfz;
           tx[i] = -ri * stx, ty[i] = -ri * sty, tz[i] = -ri * stz;
           sfx = sfy = sfz = stx = sty = stz = 0;
+          if (serial) {
+            // Every pair where i is the partner has an owner below i: its sum is complete.
+            // The same operations, in the same order, as pass 5 of the threaded path.
+            PairRecord& q = psum[i];
+            fx[i] -= q.f[0], fy[i] -= q.f[1], fz[i] -= q.f[2];
+            tx[i] -= ri * q.tor[0], ty[i] -= ri * q.tor[1], tz[i] -= ri * q.tor[2];
+            if (part[i] == 0) fz[i] -= mass[i] * gravity;
+            q = PairRecord{};
+          }
         };
         for (std::size_t b = 0; b < nb; ++b) {
           const auto k = B.pair[b];
@@ -259,7 +285,14 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
           while (cur < i) flush(cur++);
           double* h = hist + 3 * lp[k];
           h[0] = B.h0[b], h[1] = B.h1[b], h[2] = B.h2[b];
-          rec[rpos[k]] = {{B.fx[b], B.fy[b], B.fz[b]}, {B.tx[b], B.ty[b], B.tz[b]}};
+          if (serial) {
+            PairRecord& q = psum[jl[k]];
+            q.f[0] += B.fx[b], q.f[1] += B.fy[b], q.f[2] += B.fz[b];
+            q.tor[0] += B.tx[b], q.tor[1] += B.ty[b], q.tor[2] += B.tz[b];
+            pres[k] = {{B.fx[b], B.fy[b], B.fz[b]}, {B.tx[b], B.ty[b], B.tz[b]}};
+          } else {
+            rec[rpos[k]] = {{B.fx[b], B.fy[b], B.fz[b]}, {B.tx[b], B.ty[b], B.tz[b]}};
+          }
           sfx += B.fx[b], sfy += B.fy[b], sfz += B.fz[b];
           stx += B.tx[b], sty += B.ty[b], stz += B.tz[b];
           max_overlap = std::max(max_overlap, B.overlap[b]);
@@ -270,9 +303,10 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
       }
     }
 
-    // 5. Each grain adds the records of the pairs where it is the partner, in sequence.
+    // 5. Each grain adds the records of the pairs where it is the partner, in sequence
+    // (done on the fly by the one-thread path).
 #pragma omp for schedule(static)
-    for (std::int64_t j = 0; j < n; ++j) {
+    for (std::int64_t j = 0; j < (serial ? 0 : n); ++j) {
       double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;
       for (auto q = roff[j]; q < roff[j + 1]; ++q) {
         if (!touch_rev[q]) continue;

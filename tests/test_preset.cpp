@@ -208,3 +208,13 @@ TEST(Cli, RunStagesOnAFolderWithoutPresetFailAtRuntime) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("preset.json"), std::string::npos) << r.output;
 }
+
+TEST(Preset, AFolderNamedLikeABundledPresetDoesNotShadowIt) {
+  sfs::test::TempDir dir;
+  std::filesystem::create_directories(dir / "quick");
+  const auto cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir.path());
+  EXPECT_EQ(sfs::load_preset_json("quick", {}).at("name"), "quick");
+  EXPECT_THROW((void)sfs::load_preset_json("./quick", {}), sfs::ConfigError);
+  std::filesystem::current_path(cwd);
+}
