@@ -112,6 +112,8 @@ double lammps_rate(const System& s, int procs, std::int64_t steps, const fs::pat
 int main(int argc, char** argv) {
   const std::int64_t grains = argc > 1 ? std::atoll(argv[1]) : 10000;
   const std::int64_t steps = argc > 2 ? std::atoll(argv[2]) : 3000;
+  // "ours": this engine only, one thread (for profiling: `perf record -D <ms>` past the preparation).
+  const bool ours_only = argc > 3 && std::string(argv[3]) == "ours";
   const fs::path dir = fs::temp_directory_path() / ("sfs_bench_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::cerr << "preparing a sheared packing of " << grains << " grains...\n";
@@ -124,6 +126,12 @@ int main(int argc, char** argv) {
   double ours1 = 0;
   // Best of three: this machine shares its cores, and the best run is the least disturbed.
   constexpr int repeats = 3;
+  if (ours_only) {
+    std::fprintf(stderr, "prepared; running this engine alone\n");
+    std::printf("1 thread: %.2f M grain-steps/s\n", our_rate(s, 1, steps) / 1e6);
+    fs::remove_all(dir);
+    return 0;
+  }
   for (int t : {1, 2}) {
     double ours = 0, ref = 0;
     for (int r = 0; r < repeats; ++r) {

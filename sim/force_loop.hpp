@@ -3,12 +3,13 @@
 // shape): a law provides `kernel<Update>(...)` on plain doubles, branch-free, so a loop
 // over a batch of contacts vectorises and gives the same bits as one at a time.
 //
-// Determinism (Chrono DEM-Engine's scheme): owners are processed in blocks; each block
-// gathers its touching pairs into a structure-of-arrays batch, runs the law over it,
-// sums each owner's forces in list order, and writes one record per pair into the slot
-// the partner will read. A second pass walks grains and sums their partner records in
-// the reverse list's fixed order. No atomics, no per-thread force buffers: the result is
-// the same bits for any thread count.
+// Determinism: owners are processed in blocks, each thread one contiguous range of
+// them; each block gathers its touching pairs into a structure-of-arrays batch, runs the
+// law over it and sums each owner's forces in list order. The reaction on a partner in
+// the thread's own range is summed on the fly (the owners come in order); a partner in a
+// later thread's range gets a record in the slot it will read, and a second pass sums
+// those in the reverse list's fixed order. No atomics: the result is the same bits for
+// a given thread count (and agrees with other thread counts to round-off).
 #include <algorithm>
 #include <cstdint>
 #include <omp.h>
@@ -57,12 +58,11 @@ struct ContactBatch {
 struct ForceScratch {
   std::vector<PackedPosition> pos;
   std::vector<PackedMotion> mot;
-  std::vector<PairRecord> rec;        ///< in reverse-list order: the partner reads it in sequence
-  /// One thread: the partners' sums, accumulated as the owners go (and cleared when
-  /// read), and each touching pair's result in active order (for for_each_contact).
+  std::vector<PairRecord> rec;        ///< cross-range pairs, in reverse-list order: the partner reads it in sequence
+  /// The partners' sums within a thread's range, accumulated as the owners go (and
+  /// cleared when read), and each touching pair's result in active order (for_each_contact).
   std::vector<PairRecord> partner_sum;
   std::vector<PairRecord> pair_result;
-  bool serial = false;                ///< the last evaluation took the one-thread path
   std::vector<std::uint8_t> touch;    ///< pair k touched at the last evaluation (forward order)
   std::vector<std::uint8_t> touch_rev;  ///< the same, in reverse-list order
   std::vector<ContactBatch> batch;    ///< one per thread
@@ -138,15 +138,14 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
     }
     s.list_build = act.filters;
   }
-  // One thread walks the owners in order, so a partner's contributions arrive in the
-  // reverse list's order: they are summed on the fly, in the same order and so to the
-  // same bits as the records of the threaded path, with no records and no second pass.
+  // Each thread walks a contiguous range of owners in order, so the contributions to a
+  // partner inside its own range arrive in a fixed order and are summed on the fly. Only
+  // pairs whose partner lies in a later thread's range leave a record, summed by the
+  // partner afterwards in the reverse list's order. One thread: no records at all.
   const bool serial = omp_get_max_threads() == 1;
-  s.serial = serial;
-  if (serial) {
-    s.partner_sum.resize(p.size());  // zero between evaluations: each grain clears its own
-    s.pair_result.resize(np);
-  } else {
+  s.partner_sum.resize(p.size());  // zero between evaluations: each grain clears its own
+  s.pair_result.resize(np);
+  if (!serial) {
     s.rec.resize(np);
     s.touch_rev.resize(np);
   }
@@ -178,6 +177,7 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
   const std::int64_t nblocks = (n + owners_per_batch - 1) / owners_per_batch;
 
   const std::uint32_t* roff = act.rev_offset.data();
+  const std::uint32_t* rown = act.rev_owner.data();
   // One parallel region for the three passes (a fork per pass costs more than the
   // barrier between them). Static schedules give each thread one contiguous range of
   // grains; the partner records a thread writes then mostly stay in its own range, so
@@ -195,21 +195,26 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
     // Blocks are split between threads by their number of pairs, not of grains: the
     // pile's free surface and the walls make work per grain uneven.
     const int nparts = omp_get_num_threads();
+    // First block of thread t's range (t = nparts: the end).
+    auto range_begin = [&](int t) -> std::int64_t {
+      if (t == 0) return 0;
+      if (t >= nparts) return nblocks;
+      const auto target = static_cast<std::uint64_t>(np) * static_cast<std::uint64_t>(t) /
+                          static_cast<std::uint64_t>(nparts);
+      std::int64_t lo = 0, hi = nblocks;  // first block whose first pair is >= target
+      while (lo < hi) {
+        const std::int64_t mid = (lo + hi) / 2;
+        if (off[mid * owners_per_batch] < target) lo = mid + 1; else hi = mid;
+      }
+      return lo;
+    };
 #pragma omp for schedule(static, 1) reduction(+ : contacts, free_contacts, sliding) \
     reduction(max : max_overlap)
     for (int part_id = 0; part_id < nparts; ++part_id) {
-      auto first_block = [&](int t) {
-        const auto target = static_cast<std::uint64_t>(np) * static_cast<std::uint64_t>(t) /
-                            static_cast<std::uint64_t>(nparts);
-        std::int64_t lo = 0, hi = nblocks;  // first block whose first pair is >= target
-        while (lo < hi) {
-          const std::int64_t mid = (lo + hi) / 2;
-          if (off[mid * owners_per_batch] < target) lo = mid + 1; else hi = mid;
-        }
-        return t == 0 ? std::int64_t{0} : lo;
-      };
-      const std::int64_t blk_end = part_id + 1 == nparts ? nblocks : first_block(part_id + 1);
-      for (std::int64_t blk = first_block(part_id); blk < blk_end; ++blk) {
+      const std::int64_t blk_end = range_begin(part_id + 1);
+      // Partners at or beyond this index belong to a later thread's range.
+      const auto range_end = static_cast<std::uint32_t>(std::min(n, blk_end * owners_per_batch));
+      for (std::int64_t blk = range_begin(part_id); blk < blk_end; ++blk) {
         const std::int64_t i0 = blk * owners_per_batch;
         const std::int64_t i1 = std::min(n, i0 + owners_per_batch);
         B.reserve(off[i1] - off[i0] + 1);
@@ -232,7 +237,7 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
               h[0] = h[1] = h[2] = 0.0;
             }
             touch[k] = t;
-            if (!serial) touch_rev[rpos[k]] = t;
+            if (!serial && jl[k] >= range_end) touch_rev[rpos[k]] = t;  // rare: the ranges' border
             B.dx[nb] = dx, B.dy[nb] = dy, B.dz[nb] = dz, B.rsq[nb] = rsq;
             B.pair[nb] = k;
             B.owner[nb] = static_cast<std::uint32_t>(i);
@@ -269,15 +274,13 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
           fx[i] = sfx, fy[i] = sfy, fz[i] = sfz;
           tx[i] = -ri * stx, ty[i] = -ri * sty, tz[i] = -ri * stz;
           sfx = sfy = sfz = stx = sty = stz = 0;
-          if (serial) {
-            // Every pair where i is the partner has an owner below i: its sum is complete.
-            // The same operations, in the same order, as pass 5 of the threaded path.
-            PairRecord& q = psum[i];
-            fx[i] -= q.f[0], fy[i] -= q.f[1], fz[i] -= q.f[2];
-            tx[i] -= ri * q.tor[0], ty[i] -= ri * q.tor[1], tz[i] -= ri * q.tor[2];
-            if (part[i] == 0) fz[i] -= mass[i] * gravity;
-            q = PairRecord{};
-          }
+          // Every pair where i is the partner has an owner below i: within this thread's
+          // range their sum is complete now.
+          PairRecord& q = psum[i];
+          fx[i] -= q.f[0], fy[i] -= q.f[1], fz[i] -= q.f[2];
+          tx[i] -= ri * q.tor[0], ty[i] -= ri * q.tor[1], tz[i] -= ri * q.tor[2];
+          q = PairRecord{};
+          if (serial && part[i] == 0) fz[i] -= mass[i] * gravity;  // LAMMPS fix gravity: after the pair forces
         };
         for (std::size_t b = 0; b < nb; ++b) {
           const auto k = B.pair[b];
@@ -285,13 +288,14 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
           while (cur < i) flush(cur++);
           double* h = hist + 3 * lp[k];
           h[0] = B.h0[b], h[1] = B.h1[b], h[2] = B.h2[b];
-          if (serial) {
+          const PairRecord res{{B.fx[b], B.fy[b], B.fz[b]}, {B.tx[b], B.ty[b], B.tz[b]}};
+          pres[k] = res;
+          if (jl[k] < range_end) {
             PairRecord& q = psum[jl[k]];
-            q.f[0] += B.fx[b], q.f[1] += B.fy[b], q.f[2] += B.fz[b];
-            q.tor[0] += B.tx[b], q.tor[1] += B.ty[b], q.tor[2] += B.tz[b];
-            pres[k] = {{B.fx[b], B.fy[b], B.fz[b]}, {B.tx[b], B.ty[b], B.tz[b]}};
+            q.f[0] += res.f[0], q.f[1] += res.f[1], q.f[2] += res.f[2];
+            q.tor[0] += res.tor[0], q.tor[1] += res.tor[1], q.tor[2] += res.tor[2];
           } else {
-            rec[rpos[k]] = {{B.fx[b], B.fy[b], B.fz[b]}, {B.tx[b], B.ty[b], B.tz[b]}};
+            rec[rpos[k]] = res;
           }
           sfx += B.fx[b], sfy += B.fy[b], sfz += B.fz[b];
           stx += B.tx[b], sty += B.ty[b], stz += B.tz[b];
@@ -303,21 +307,28 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
       }
     }
 
-    // 5. Each grain adds the records of the pairs where it is the partner, in sequence
-    // (done on the fly by the one-thread path).
-#pragma omp for schedule(static)
-    for (std::int64_t j = 0; j < (serial ? 0 : n); ++j) {
-      double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;
-      for (auto q = roff[j]; q < roff[j + 1]; ++q) {
-        if (!touch_rev[q]) continue;
-        const PairRecord& r = rec[q];
-        sfx += r.f[0], sfy += r.f[1], sfz += r.f[2];
-        stx += r.tor[0], sty += r.tor[1], stz += r.tor[2];
+    // 5. Each grain adds the records of the pairs where it is the partner and the owner
+    // is in an earlier thread's range, in the reverse list's order: a prefix of its
+    // reverse list, since that is sorted by owner. (None with one thread.)
+    if (!serial) {
+#pragma omp for schedule(static, 1)
+      for (int part_id = 0; part_id < nparts; ++part_id) {
+        const auto j0 = static_cast<std::uint32_t>(std::min(n, range_begin(part_id) * owners_per_batch));
+        const auto j1 = static_cast<std::uint32_t>(std::min(n, range_begin(part_id + 1) * owners_per_batch));
+        for (std::uint32_t j = j0; j < j1; ++j) {
+          double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;
+          for (auto q = roff[j]; q < roff[j + 1] && rown[q] < j0; ++q) {
+            if (!touch_rev[q]) continue;
+            const PairRecord& r = rec[q];
+            sfx += r.f[0], sfy += r.f[1], sfz += r.f[2];
+            stx += r.tor[0], sty += r.tor[1], stz += r.tor[2];
+          }
+          const double rj = rad[j];
+          fx[j] -= sfx, fy[j] -= sfy, fz[j] -= sfz;
+          tx[j] -= rj * stx, ty[j] -= rj * sty, tz[j] -= rj * stz;
+          if (part[j] == 0) fz[j] -= mass[j] * gravity;  // LAMMPS fix gravity: after the pair forces
+        }
       }
-      const double rj = rad[j];
-      fx[j] -= sfx, fy[j] -= sfy, fz[j] -= sfz;
-      tx[j] -= rj * stx, ty[j] -= rj * sty, tz[j] -= rj * stz;
-      if (part[j] == 0) fz[j] -= mass[j] * gravity;  // LAMMPS fix gravity: after the pair forces
     }
   }
   return {contacts, free_contacts, max_overlap, sliding};

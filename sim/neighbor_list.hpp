@@ -5,7 +5,7 @@
 // Pairs are stored by owner (the grain of lower memory index), partners sorted, as a
 // flat CSR slab with the tangential history parallel to it (LAMMPS fix neigh/history).
 // A reverse CSR lists, for each grain, the pairs where it is the partner, so forces can
-// be gathered per grain in a fixed order: the same bits for any thread count.
+// be gathered per grain in a fixed order (force_loop.hpp).
 // History survives rebuilds and re-orderings: it is carried by grain id.
 //
 // Two levels (multi-level Verlet lists): the list proper holds pairs within
@@ -59,6 +59,7 @@ public:
   struct Active {
     std::vector<std::uint32_t> offset, partner, pair;
     std::vector<std::uint32_t> rev_offset, rev_pos;  ///< reverse CSR: slot of each active pair
+    std::vector<std::uint32_t> rev_owner;            ///< the owner of the pair in each reverse slot
     std::vector<double> xf, yf, zf;                  ///< positions at the last filter
     double skin = 0.0;                               ///< s_a of the last filter
     std::int64_t filters = 0;
@@ -77,6 +78,7 @@ public:
 
 private:
   void carry_history(const Particles& p, std::vector<double>& new_history) const;
+  void index_reverse_owners();
 
   double skin_ = 0.0;
   bool valid_ = false;

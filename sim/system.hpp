@@ -94,7 +94,7 @@ public:
       for (auto k = a.offset[i]; k < a.offset[i + 1]; ++k) {
         if (k >= scratch_.touch.size() || !scratch_.touch[k]) continue;
         const auto j = a.partner[k];
-        const PairRecord& r = scratch_.serial ? scratch_.pair_result[k] : scratch_.rec[a.rev_pos[k]];
+        const PairRecord& r = scratch_.pair_result[k];
         const double del[3] = {c_.domain.wrap_dx(p_.x[i] - p_.x[j]), c_.domain.wrap_dy(p_.y[i] - p_.y[j]), p_.z[i] - p_.z[j]};
         f(i, static_cast<std::size_t>(j), r.f, del);
       }

@@ -1,8 +1,12 @@
 // Whole-system checks of the engine: the weight of a settled pile rests on the walls,
-// threads and restarts do not change a single bit.
+// a given thread count and restarts do not change a single bit, and thread counts agree
+// to round-off.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <iostream>
 #include <omp.h>
 
 #include "core/preset.hpp"
@@ -49,14 +53,52 @@ System run_with_threads(int threads, int steps) {
 
 }  // namespace
 
-TEST(System, SameBitsForOneAndTwoThreads) {
-  const System one = run_with_threads(1, 3000);
-  const System two = run_with_threads(2, 3000);
-  EXPECT_GT(one.neighbors().builds(), 2);  // rebuilds and sorts happened in between
-  EXPECT_TRUE(identical(one, two));
+TEST(System, TwoThreadsGiveTheSameBitsEveryRun) {
+  const System a = run_with_threads(2, 3000);
+  const System b = run_with_threads(2, 3000);
+  EXPECT_GT(a.neighbors().builds(), 2);  // rebuilds and sorts happened in between
+  EXPECT_TRUE(identical(a, b));
 }
 
-TEST(System, CheckpointRestartContinuesBitIdentically) {
+TEST(System, OneAndTwoThreadsAgreeToRoundOff) {
+  // Two threads sum the reactions on grains at their ranges' border in another order
+  // (force_loop.hpp): one ulp per sum, which the contact dynamics amplifies over time;
+  // after 200 steps it is still far below any physical difference.
+  // From a pile in contact (12000 steps poured), saved and continued both ways.
+  const auto pr = ci({"integration.sort_every=300"});
+  const System pile = run_with_threads(1, 12000);
+  sfs::test::TempDir dir;
+  pile.save(dir / "pile.ckpt", "{}");
+  const auto continue_with = [&](int threads) {
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    System s(sfs::sim::system_config(pr));
+    (void)s.load(dir / "pile.ckpt");
+    s.walls() = pile.walls();
+    for (int n = 0; n < 200; ++n) s.step();
+    omp_set_num_threads(before);
+    return s;
+  };
+  const System one = continue_with(1);
+  const System two = continue_with(2);
+  EXPECT_GT(one.last_stats().contacts, 300);
+  const auto& p = one.particles();
+  const auto& q = two.particles();
+  ASSERT_EQ(p.id, q.id);
+  double dx = 0, df = 0, fscale = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    dx = std::max({dx, std::fabs(p.x[i] - q.x[i]), std::fabs(p.y[i] - q.y[i]), std::fabs(p.z[i] - q.z[i])});
+    df = std::max({df, std::fabs(p.fx[i] - q.fx[i]), std::fabs(p.fy[i] - q.fy[i]), std::fabs(p.fz[i] - q.fz[i])});
+    fscale = std::max({fscale, std::fabs(p.fx[i]), std::fabs(p.fy[i]), std::fabs(p.fz[i])});
+  }
+  std::cout << "1 vs 2 threads after 200 steps: max |dx| " << dx << ", max |df| " << df << " (max |f| " << fscale << ")\n";
+  EXPECT_LT(dx, 1e-12);
+  EXPECT_LT(df, 1e-9 * fscale);
+}
+
+void restart_continues_bit_identically(int threads) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
   const auto p = ci({"integration.sort_every=200"});
   System a = sfs::sim::build_cell(p);
   a.setup();
@@ -71,7 +113,14 @@ TEST(System, CheckpointRestartContinuesBitIdentically) {
   for (int n = 0; n < 3000; ++n) b.step();
   EXPECT_EQ(a.steps(), b.steps());
   EXPECT_TRUE(identical(a, b));
+  omp_set_num_threads(before);
 }
+
+TEST(System, CheckpointRestartContinuesBitIdentically) { restart_continues_bit_identically(1); }
+
+// With two threads the summation order follows the active list's thread ranges: the
+// checkpoint carries that list, so a restart keeps the order too.
+TEST(System, CheckpointRestartOnTwoThreadsContinuesBitIdentically) { restart_continues_bit_identically(2); }
 
 TEST(System, TruncatedCheckpointIsRejected) {
   const auto p = ci();
