@@ -61,7 +61,7 @@ System prepare(std::int64_t grains) {
   return d;
 }
 
-double our_rate(const System& base, int threads, std::int64_t steps) {
+double our_rate(const System& base, int threads, std::int64_t steps, bool show_timers = false) {
   omp_set_num_threads(threads);
   System s(base.config());
   s.particles() = base.particles();
@@ -72,6 +72,11 @@ double our_rate(const System& base, int threads, std::int64_t steps) {
   const auto t0 = std::chrono::steady_clock::now();
   for (std::int64_t n = 0; n < steps; ++n) s.step();
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (show_timers) {
+    const auto& t = s.timers();
+    std::printf("%d thread(s), %.2f s: forces %.2f, integrate %.2f, walls %.2f, neighbour checks %.2f, rebuilds/filters %.2f s (%lld rebuilds)\n",
+                threads, el, t.forces, t.integrate, t.walls, t.neighbor_check, t.rebuild, static_cast<long long>(t.rebuilds));
+  }
   return static_cast<double>(s.free_grains()) * static_cast<double>(steps) / el;
 }
 
@@ -112,7 +117,8 @@ double lammps_rate(const System& s, int procs, std::int64_t steps, const fs::pat
 int main(int argc, char** argv) {
   const std::int64_t grains = argc > 1 ? std::atoll(argv[1]) : 10000;
   const std::int64_t steps = argc > 2 ? std::atoll(argv[2]) : 3000;
-  // "ours": this engine only, one thread (for profiling: `perf record -D <ms>` past the preparation).
+  // "ours": this engine only, on 1 and 2 threads, with its timers (for profiling:
+  // `perf record -D <ms>` past the preparation, OMP_NUM_THREADS=1).
   const bool ours_only = argc > 3 && std::string(argv[3]) == "ours";
   const fs::path dir = fs::temp_directory_path() / ("sfs_bench_" + std::to_string(::getpid()));
   fs::create_directories(dir);
@@ -128,7 +134,8 @@ int main(int argc, char** argv) {
   constexpr int repeats = 3;
   if (ours_only) {
     std::fprintf(stderr, "prepared; running this engine alone\n");
-    std::printf("1 thread: %.2f M grain-steps/s\n", our_rate(s, 1, steps) / 1e6);
+    for (int t = 1; t <= std::min(2, omp_get_num_procs()); ++t)
+      std::printf("%d thread(s): %.2f M grain-steps/s\n", t, our_rate(s, t, steps, true) / 1e6);
     fs::remove_all(dir);
     return 0;
   }

@@ -172,6 +172,10 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
   double* ty = p.ty.data();
   double* tz = p.tz.data();
 
+  // The periodic images as plain local values: read through `dom` inside the pair loop,
+  // they would be reloaded after every store into the batch (the compiler cannot rule out
+  // that a double store changes them).
+  const MinimumImage wrap(dom);
   std::int64_t contacts = 0, free_contacts = 0, sliding = 0;
   double max_overlap = 0.0;
   const std::int64_t nblocks = (n + owners_per_batch - 1) / owners_per_batch;
@@ -226,8 +230,8 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
           const PackedPosition gi = pos[i];
           for (auto k = off[i]; k < off[i + 1]; ++k) {
             const PackedPosition& gj = pos[jl[k]];
-            const double dx = dom.wrap_dx(gi.x - gj.x);
-            const double dy = dom.wrap_dy(gi.y - gj.y);
+            const double dx = wrap.dx(gi.x - gj.x);
+            const double dy = wrap.dy(gi.y - gj.y);
             const double dz = gi.z - gj.z;
             const double rsq = dx * dx + dy * dy + dz * dz;
             const double radsum = gi.r + gj.r;

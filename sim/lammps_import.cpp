@@ -219,6 +219,9 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
         law.kernel<false>(dx, dy, dz, rsq, dv[0], dv[1], dv[2], ws[0], ws[1], ws[2], a.r[i], a.r[j], meff, dt, z0, z1, z2,
                           f[0], f[1], f[2], t[0], t[1], t[2], overlap, capped);
         const double fn = mu * std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+        // Exact when the step's cap is the lower one (the step's force was capped too);
+        // otherwise the step's |F_t| lies between the two caps and is taken at its own.
+        if (fn > fn_single) ++sum.ambiguous;
         const double smag = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
         for (double& q : s) q *= fn / (polyhertz * kt) / smag;
       }
@@ -267,11 +270,13 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   }
   prov["run"] = run_block;
   prov["import"] = {{"frames_read", sum.frames_read}, {"frames_sampled", sum.frames_sampled},
-                    {"contacts", sum.contacts}, {"capped_in_single", sum.capped_in_single}};
+                    {"contacts", sum.contacts}, {"capped_in_single", sum.capped_in_single},
+                    {"ambiguous_at_cap", sum.ambiguous}};
   f.provenance = prov;
   write_fields(run.fields(), f);
   log::info("lammps import: " + std::to_string(sum.frames_sampled) + " frames, " + std::to_string(sum.contacts) +
-            " contacts (" + std::to_string(sum.capped_in_single) + " at the Coulomb cap in LAMMPS's dump) -> " +
+            " contacts (" + std::to_string(sum.capped_in_single) + " at the Coulomb cap in LAMMPS's dump, " +
+            std::to_string(sum.ambiguous) + " of them within the damping lag of the cap) -> " +
             run.fields().string());
   return sum;
 }

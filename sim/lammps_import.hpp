@@ -10,9 +10,12 @@
 // used the half-step ones (velocity Verlet). The import undoes the last half kick
 // (v - dt/2 f/m, omega - dt/2 tau/I, as fix nve/sphere did it), recovers each pair's
 // tangential history from single()'s tangential force, and evaluates our contact law
-// (hertz_mindlin.hpp) with them: the force LAMMPS applied, to round-off. (Where single()
-// itself hit the Coulomb cap the history's length is taken at the cap, which is exact
-// when the step's force was capped too; the import counts these contacts.)
+// (hertz_mindlin.hpp) with them: the force LAMMPS applied, to round-off. One case is
+// not exact: where single() hit the Coulomb cap, the history's length is lost, and it is
+// taken at the cap of the step's own normal force. That is exact when the step's cap is
+// the lower of the two; where it is the higher (`ambiguous`: a sliding contact whose
+// damping lag raised its cap), the tangential force may be off by up to that lag, ~1e-5
+// of the contact's force. The import counts both kinds.
 #include "core/preset.hpp"
 #include "core/run_folder.hpp"
 
@@ -20,7 +23,7 @@ namespace sfs::sim {
 
 struct ImportSummary {
   std::int64_t frames_read = 0, frames_sampled = 0;
-  std::int64_t contacts = 0, capped_in_single = 0;
+  std::int64_t contacts = 0, capped_in_single = 0, ambiguous = 0;
 };
 
 /// Reads the dumps in run.dir()/dumps and writes run.fields(). Truncated, foreign or

@@ -145,6 +145,8 @@ TEST_F(LammpsScaleOut, ImportedFieldsMatchTheEngineToRoundOff) {
   expect_round_off(ours, theirs);
 }
 
+
+
 TEST(LammpsScaleOutCylinder, ImportedFieldsMatchTheEngineToRoundOff) {
   if (!sfs::test::have_lammps()) GTEST_SKIP() << "lmp (Debian package lammps) not installed";
   TempDir dir;
