@@ -38,6 +38,10 @@ ExportResult lammps_export(const Preset& p, const RunFolder& out, const std::opt
     write_lammps_data(s, out.dir() / "packing.data");  // walls at rest while LAMMPS settles
     set_driving(s, p);
   }
+  // Grains on a flat wall (fix wall/gran) would be missing from the contact dump that
+  // import reads; no preset builds one, and the export refuses rather than lose them.
+  if (!s.planes().empty())
+    throw RuntimeError("lammps export: this cell has flat walls, whose contacts the LAMMPS dumps do not carry");
   write_text_atomic(out.dir() / "deck.in", lammps_deck(p, s, r.settled));
   log::info("lammps export: deck.in and packing.data (" +
             (r.settled ? "the settled packing of " + ckpt.string() : std::string("the poured cell; the deck settles it")) +
