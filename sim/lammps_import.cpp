@@ -275,8 +275,8 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   f.provenance = prov;
   write_fields(run.fields(), f);
   log::info("lammps import: " + std::to_string(sum.frames_sampled) + " frames, " + std::to_string(sum.contacts) +
-            " contacts (" + std::to_string(sum.capped_in_single) + " at the Coulomb cap in LAMMPS's dump, " +
-            std::to_string(sum.ambiguous) + " of them within the damping lag of the cap) -> " +
+            " contacts (" + std::to_string(sum.capped_in_single) + " at the Coulomb cap in LAMMPS's dump; for " +
+            std::to_string(sum.ambiguous) + " of them the step's own cap was higher, exact where the step slid too) -> " +
             run.fields().string());
   return sum;
 }
