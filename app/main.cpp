@@ -2,6 +2,7 @@
 // the work is done by the libraries. Exit codes: 0 success, 1 runtime failure,
 // 2 usage or configuration error (README).
 #include <CLI/CLI.hpp>
+#include <cctype>
 #include <cstdlib>
 #include <iostream>
 #include <omp.h>
@@ -116,7 +117,8 @@ int run(int argc, char** argv) {
   lammps->require_subcommand(1);
   auto* lexport = lammps->add_subcommand("export", "write a LAMMPS input deck of a preset");
   add_preset_args(lexport, preset_args);
-  lexport->add_option("-o,--output", out_dir, "deck folder")->capture_default_str();
+  std::string export_dir;
+  lexport->add_option("-o,--output", export_dir, "deck folder (default: runs/PRESET-lammps)");
   std::string export_from;
   lexport->add_option("--from", export_from, "run folder whose settled packing (checkpoints/settled.ckpt) the deck starts from");
   auto* limport = lammps->add_subcommand("import", "LAMMPS dumps -> fields.h5");
@@ -187,11 +189,17 @@ int run(int argc, char** argv) {
   }
   if (lexport->parsed()) {
     const Preset p = effective_preset(preset_args);
-    RunFolder folder(out_dir);
+    if (export_dir.empty()) {
+      std::string safe = p.name;  // a preset's name is free text: keep it to one plain folder name
+      for (auto& c : safe)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+      export_dir = "runs/" + safe + "-lammps";
+    }
+    RunFolder folder(export_dir);
     open_run_log(folder, "lammps export");
     write_run_preset(folder, p);
     (void)sim::lammps_export(p, folder, export_from.empty() ? std::nullopt : std::optional<std::filesystem::path>(export_from));
-    log::info("run it: cd " + out_dir + " && mpirun -np N lmp -in deck.in; then: sfsreport lammps import " + out_dir);
+    log::info("run it: cd " + export_dir + " && mpirun -np N lmp -in deck.in; then: sfsreport lammps import " + export_dir);
     return 0;
   }
   if (limport->parsed()) {
