@@ -278,6 +278,8 @@ TEST(ReportCompare, TwoDrivingRatesSideBySideWithTheirDifferences) {
   const json c = json::parse(sfs::read_text(tmp / "cmp" / "compare.json"));
   if (jsonschema_available()) {
     EXPECT_EQ(validate("compare.schema.json", tmp / "cmp" / "compare.json"), 0);
+    EXPECT_EQ(validate("report.schema.json", tmp / "a" / "report.json"), 0);
+    EXPECT_EQ(validate("report.schema.json", tmp / "b" / "report.json"), 0);
   }
   bool velocity_listed = false;
   for (const auto& d : c.at("preset_differences")) velocity_listed |= d.at("key") == "driving.velocity";
