@@ -67,6 +67,7 @@ double our_rate(const System& base, int threads, std::int64_t steps, bool show_t
   s.particles() = base.particles();
   s.walls() = base.walls();
   s.reset_time();
+  s.keep_contact_forces(false);  // as a drive between samples (sim/simulation.cpp)
   s.setup();
   for (int n = 0; n < 200; ++n) s.step();  // warm caches and the thread pool
   const auto t0 = std::chrono::steady_clock::now();
@@ -84,18 +85,10 @@ double lammps_rate(const System& s, int procs, std::int64_t steps, const fs::pat
   sfs::sim::write_lammps_data(s, dir / "data.lmp");
   std::ofstream in(dir / "in.lmp");
   in.precision(17);
-  in << "units lj\natom_style sphere\nboundary f p f\ncomm_modify vel yes\n";
-  if (procs > 1) in << "processors * 1 1\n";  // split along x (DESIGN.md notes)
-  in << "read_data data.lmp\n" << sfs::sim::lammps_pair_style(s.config().law) << "\npair_coeff * *\n"
-     << "neighbor " << s.config().skin << " bin\nneigh_modify delay 0 every 1 check yes\n"
-     << "group free type 1\ngroup walls subtract all free\n";
-  for (std::size_t k = 1; k < s.walls().size(); ++k)
-    in << "group w" << k << " type " << k + 1 << "\n";
-  in << "fix freeze walls freeze\n";
-  for (std::size_t k = 1; k < s.walls().size(); ++k)
-    in << "fix move" << k << " w" << k << " move " << sfs::sim::lammps_fix_move(s.walls()[k]) << "\n";
-  in << "fix integrate free nve/sphere\nfix gravity free gravity 1.0 vector 0 0 -1\n"
-     << "timestep " << s.config().dt << "\nthermo 1000\nrun 200\nrun " << steps << "\n";
+  // The cell as the test cross-checks and the export run it (sim/lammps_io.hpp); two
+  // processes split the thin cell along x (DESIGN.md notes).
+  in << sfs::sim::lammps_cell_commands(s, "data.lmp", procs > 1 ? "processors * 1 1\n" : "")
+     << sfs::sim::lammps_move_commands(s) << "thermo 1000\nrun 200\nrun " << steps << "\n";
   in.close();
   const std::string launcher =
       procs > 1 ? "mpirun --allow-run-as-root --oversubscribe -np " + std::to_string(procs) + " lmp" : "lmp";

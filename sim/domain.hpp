@@ -43,25 +43,4 @@ struct Domain {
   }
 };
 
-/// Domain::wrap_dx / wrap_dy on a local copy of the periodic lengths, for hot loops
-/// (the same arithmetic, so the same bits).
-struct MinimumImage {
-  explicit MinimumImage(const Domain& d)
-      : px(d.periodic_x), py(d.periodic_y), lx(d.lx), ly(d.ly), hx(0.5 * d.lx), hy(0.5 * d.ly) {}
-  [[nodiscard]] double dx(double v) const {
-    if (!px) return v;
-    if (v > hx) return v - lx;
-    if (v < -hx) return v + lx;
-    return v;
-  }
-  [[nodiscard]] double dy(double v) const {
-    if (!py) return v;
-    if (v > hy) return v - ly;
-    if (v < -hy) return v + ly;
-    return v;
-  }
-  bool px, py;
-  double lx, ly, hx, hy;
-};
-
 }  // namespace sfs::sim

@@ -63,6 +63,8 @@ struct ForceScratch {
   /// cleared when read), and each touching pair's result in active order (for_each_contact).
   std::vector<PairRecord> partner_sum;
   std::vector<PairRecord> pair_result;
+  bool keep_pair_results = true;       ///< write pair_result (only the sampler reads it)
+  bool pair_results_valid = false;     ///< the last evaluation wrote it
   std::vector<std::uint8_t> touch;    ///< pair k touched at the last evaluation (forward order)
   std::vector<std::uint8_t> touch_rev;  ///< the same, in reverse-list order
   std::vector<ContactBatch> batch;    ///< one per thread
@@ -144,7 +146,9 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
   // partner afterwards in the reverse list's order. One thread: no records at all.
   const bool serial = omp_get_max_threads() == 1;
   s.partner_sum.resize(p.size());  // zero between evaluations: each grain clears its own
-  s.pair_result.resize(np);
+  const bool keep = s.keep_pair_results;
+  if (keep) s.pair_result.resize(np);
+  s.pair_results_valid = keep;
   if (!serial) {
     s.rec.resize(np);
     s.touch_rev.resize(np);
@@ -172,10 +176,6 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
   double* ty = p.ty.data();
   double* tz = p.tz.data();
 
-  // The periodic images as plain local values: read through `dom` inside the pair loop,
-  // they would be reloaded after every store into the batch (the compiler cannot rule out
-  // that a double store changes them).
-  const MinimumImage wrap(dom);
   std::int64_t contacts = 0, free_contacts = 0, sliding = 0;
   double max_overlap = 0.0;
   const std::int64_t nblocks = (n + owners_per_batch - 1) / owners_per_batch;
@@ -230,8 +230,8 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
           const PackedPosition gi = pos[i];
           for (auto k = off[i]; k < off[i + 1]; ++k) {
             const PackedPosition& gj = pos[jl[k]];
-            const double dx = wrap.dx(gi.x - gj.x);
-            const double dy = wrap.dy(gi.y - gj.y);
+            const double dx = dom.wrap_dx(gi.x - gj.x);
+            const double dy = dom.wrap_dy(gi.y - gj.y);
             const double dz = gi.z - gj.z;
             const double rsq = dx * dx + dy * dy + dz * dz;
             const double radsum = gi.r + gj.r;
@@ -260,8 +260,7 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
           B.dvx[b] = mi.vx - mj.vx, B.dvy[b] = mi.vy - mj.vy, B.dvz[b] = mi.vz - mj.vz;
           B.wsx[b] = mi.wx + mj.wx, B.wsy[b] = mi.wy + mj.wy, B.wsz[b] = mi.wz + mj.wz;
           B.ri[b] = pos[i].r, B.rj[b] = pos[j].r;
-          // A glued wall grain is infinitely heavy: m_eff is the free grain's mass.
-          B.meff[b] = wall_i ? mj.m : (wall_j ? mi.m : mi.m * mj.m / (mi.m + mj.m));
+          B.meff[b] = Law::effective_mass(mi.m, mj.m, wall_i, wall_j);
           const double* h = hist + 3 * lp[k];
           B.h0[b] = h[0], B.h1[b] = h[1], B.h2[b] = h[2];
         }
@@ -293,7 +292,7 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
           double* h = hist + 3 * lp[k];
           h[0] = B.h0[b], h[1] = B.h1[b], h[2] = B.h2[b];
           const PairRecord res{{B.fx[b], B.fy[b], B.fz[b]}, {B.tx[b], B.ty[b], B.tz[b]}};
-          pres[k] = res;
+          if (keep) pres[k] = res;
           if (jl[k] < range_end) {
             PairRecord& q = psum[jl[k]];
             q.f[0] += res.f[0], q.f[1] += res.f[1], q.f[2] += res.f[2];

@@ -62,10 +62,27 @@ public:
         gt_over_kt_(kt_ > 0.0 ? gt_ / kt_ : 0.0) {}
 
   [[nodiscard]] const HertzMindlinParams& params() const { return p_; }
-  /// k_t and gamma_t in LAMMPS's form (times 1/sqrt(d/4)): the history s of a pair gives
-  /// F_t = -polyhertz (kt_lammps s + m_eff gamma_t_lammps v_t) before the Coulomb cap.
-  [[nodiscard]] double kt_lammps() const { return kt_; }
-  [[nodiscard]] double gamma_t_lammps() const { return gt_; }
+
+  /// m_eff of a pair; a glued wall grain is infinitely heavy, so against one it is the
+  /// free grain's mass (LAMMPS: the frozen partner's mass drops out).
+  [[nodiscard]] static double effective_mass(double mi, double mj, bool wall_i, bool wall_j) {
+    return wall_i ? mj : (wall_j ? mi : mi * mj / (mi + mj));
+  }
+
+  /// The history s for which the law's tangential force, before the Coulomb cap, is fs:
+  /// the inverse of F_t = -h (k_t s + m_eff gamma_t v_t) for the pair's geometry and
+  /// velocities (`lammps import` recovers LAMMPS's stored springs with it).
+  void history_from_tangential(double dx, double dy, double dz, double rsq, double dvx, double dvy, double dvz,
+                               double wsx, double wsy, double wsz, double ri, double rj, double meff,
+                               const double fs[3], double s[3]) const {
+    const double r = std::sqrt(rsq);
+    const double radsum = ri + rj;
+    const double polyhertz = std::sqrt((radsum - r) * ri * rj / radsum);
+    double vnnr, vtr1, vtr2, vtr3;
+    tangential_velocity(dx, dy, dz, 1.0 / rsq, 1.0 / r, dvx, dvy, dvz, wsx, wsy, wsz, vnnr, vtr1, vtr2, vtr3);
+    const double vtr[3] = {vtr1, vtr2, vtr3};
+    for (int q = 0; q < 3; ++q) s[q] = -(fs[q] / polyhertz + meff * gt_ * vtr[q]) / kt_;
+  }
 
   /// The Hertz factor h of DESIGN.md.
   [[nodiscard]] static double hertz_factor(double delta, double r_eff, double d_ref = 1.0) {
@@ -126,24 +143,12 @@ public:
     const double rinv = 1.0 / r;
     const double rsqinv = 1.0 / rsq;
 
-    const double vnnr = dvx * dx + dvy * dy + dvz * dz;
-    const double vn1 = dx * vnnr * rsqinv;
-    const double vn2 = dy * vnnr * rsqinv;
-    const double vn3 = dz * vnnr * rsqinv;
-    const double vt1 = dvx - vn1;
-    const double vt2 = dvy - vn2;
-    const double vt3 = dvz - vn3;
-    const double wr1 = wsx * rinv;
-    const double wr2 = wsy * rinv;
-    const double wr3 = wsz * rinv;
+    double vnnr, vtr1, vtr2, vtr3;
+    tangential_velocity(dx, dy, dz, rsqinv, rinv, dvx, dvy, dvz, wsx, wsy, wsz, vnnr, vtr1, vtr2, vtr3);
 
     const double damp = meff * gn_ * vnnr * rsqinv;
     double ccel = kn_ * delta * rinv - damp;
     ccel *= polyhertz;
-
-    const double vtr1 = vt1 - (dz * wr2 - dy * wr3);
-    const double vtr2 = vt2 - (dx * wr3 - dz * wr1);
-    const double vtr3 = vt3 - (dy * wr1 - dx * wr2);
 
     // History: advance by v_t dt, then project into the tangent plane (the pair has
     // rotated since it was stored). Its length before the projection decides, as in
@@ -196,6 +201,24 @@ public:
     ty = rinv * (dz * g1 - dx * g3);
     tz = rinv * (dx * g2 - dy * g1);
     capped = cap ? 1.0 : 0.0;
+  }
+
+  /// v_n = (v_i - v_j).n times r (vnnr) and the contact-point tangential velocity
+  /// v_t - (R_i w_i + R_j w_j) x n, in LAMMPS's order of operations.
+  [[gnu::always_inline]] static inline void tangential_velocity(double dx, double dy, double dz, double rsqinv,
+                                                                double rinv, double dvx, double dvy, double dvz,
+                                                                double wsx, double wsy, double wsz, double& vnnr,
+                                                                double& vtr1, double& vtr2, double& vtr3) {
+    vnnr = dvx * dx + dvy * dy + dvz * dz;
+    const double vt1 = dvx - dx * vnnr * rsqinv;
+    const double vt2 = dvy - dy * vnnr * rsqinv;
+    const double vt3 = dvz - dz * vnnr * rsqinv;
+    const double wr1 = wsx * rinv;
+    const double wr2 = wsy * rinv;
+    const double wr3 = wsz * rinv;
+    vtr1 = vt1 - (dz * wr2 - dy * wr3);
+    vtr2 = vt2 - (dx * wr3 - dz * wr1);
+    vtr3 = vt3 - (dy * wr1 - dx * wr2);
   }
 
   /// Evaluates one touching pair. xi is the pair's tangential history (3 doubles,

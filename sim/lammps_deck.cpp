@@ -19,30 +19,11 @@ std::string one_line(std::string s) {
 
 }  // namespace
 
-SamplingSteps sampling_steps(const Preset& p) {
-  const double dt = p.integration.dt;
-  SamplingSteps s;
-  s.first = static_cast<std::int64_t>(std::ceil(p.sampling.t_start / dt - 1e-9));
-  s.last = static_cast<std::int64_t>(std::floor(p.sampling.t_end / dt + 1e-9));
-  s.every = p.sampling.every;
-  s.total = static_cast<std::int64_t>(std::llround(p.run.duration / dt));
-  return s;
-}
-
-std::int64_t SamplingSteps::count() const {
-  const std::int64_t lo = std::max<std::int64_t>(first, 1);
-  if (last < lo) return 0;
-  const std::int64_t a = (lo + every - 1) / every, b = last / every;
-  return b >= a ? b - a + 1 : 0;
-}
-
 std::string lammps_deck(const Preset& p, const System& s, bool settled, const LammpsDeckFiles& files) {
   std::ostringstream o;
   o << std::setprecision(17);
   const bool linear = p.geometry.type == GeometryType::linear;
-  const auto& d = s.domain();
   const double dt = p.integration.dt;
-  const int types = lammps_atom_types(s);
   const auto steps = sampling_steps(p);
 
   o << "# LAMMPS input deck written by sfsreport " << version_string() << " on " << utc_now() << "\n"
@@ -55,23 +36,10 @@ std::string lammps_deck(const Preset& p, const System& s, bool settled, const La
     << "# gamma_n, gamma_t scaled by 1/sqrt(d/4) for LAMMPS's sqrt(delta R_eff) Hertz factor).\n"
     << "# Atom types: 1 = free grains, 2.. = wall parts (glued grains: fix freeze + fix move).\n\n";
 
-  o << "units           lj\natom_style      sphere\n"
-    << "boundary        " << (d.periodic_x ? "p" : "f") << " " << (d.periodic_y ? "p" : "f") << " f\n"
-    << "newton          off\ncomm_modify     vel yes\n";
-  if (linear) o << "processors      * 1 1   # a thin periodic cell: split it across x only\n";
-  o << "read_data       " << files.data << "\n\n";
-
-  o << lammps_pair_style(s.config().law) << "\npair_coeff      * *\n"
-    << "neighbor        " << p.integration.skin << " bin\n"
-    << "neigh_modify    delay 0 every 1 check yes\n"
-    << "group           free type 1\ngroup           walls subtract all free\n";
-  for (int k = 1; k < types; ++k) o << "group           w" << k << " type " << k + 1 << "\n";
-  if (types > 1) o << "neigh_modify    exclude group walls walls   # glued wall grains never interact\n"
-                   << "fix             freeze walls freeze\n";
-  o << "fix             integrate free nve/sphere\n"
-    << "fix             gravity free gravity " << s.config().gravity << " vector 0 0 -1\n"
-    << "timestep        " << dt << "\n"
-    << "compute         ke_t free ke\ncompute         ke_r free erotate/sphere\n"
+  o << lammps_cell_commands(s, files.data,
+                            std::string("newton          off\n") +
+                                (linear ? "processors      * 1 1   # a thin periodic cell: split it across x only\n" : ""));
+  o << "compute         ke_t free ke\ncompute         ke_r free erotate/sphere\n"
     << "variable        ke_per_grain equal (c_ke_t+c_ke_r)/count(free)\n"
     << "thermo_style    custom step time v_ke_per_grain atoms\n"
     << "thermo          " << p.run.thermo_every << "\n\n";
@@ -96,10 +64,7 @@ std::string lammps_deck(const Preset& p, const System& s, bool settled, const La
   }
 
   o << "# ---- drive: the walls move from driven time 0 (fix move counts from its definition)\n";
-  for (int k = 1; k < types; ++k)
-    if (k < static_cast<int>(s.walls().size()))
-      o << "fix             move" << k << " w" << k << " move " << lammps_fix_move(s.walls()[k]) << "   # "
-        << one_line(s.walls()[k].name) << "\n";
+  o << lammps_move_commands(s);
   if (p.run.checkpoint_every > 0)
     o << "restart         " << p.run.checkpoint_every << " restart.a.lmp restart.b.lmp   # resume: read_restart, then newton on off\n";
 

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "core/preset.hpp"
+#include "sim/simulation.hpp"
 #include "sim/system.hpp"
 
 namespace sfs::sim {
@@ -36,13 +37,5 @@ inline constexpr const char* lammps_contact_force_compute = "contact_force";
 /// data file holds a settled packing, so the deck skips settling.
 [[nodiscard]] std::string lammps_deck(const Preset& p, const System& s, bool settled, const LammpsDeckFiles& files = {});
 
-/// First and last driven step sampled, and the stride: steps n with first <= n <= last
-/// and n % every == 0 (n >= 1) are sampled, by the engine and by `lammps import` alike.
-struct SamplingSteps {
-  std::int64_t first = 0, last = 0, every = 1, total = 0;
-  [[nodiscard]] bool sampled(std::int64_t n) const { return n >= 1 && n >= first && n <= last && n % every == 0; }
-  [[nodiscard]] std::int64_t count() const;
-};
-[[nodiscard]] SamplingSteps sampling_steps(const Preset& p);
 
 }  // namespace sfs::sim

@@ -12,13 +12,13 @@
 #include "core/fields.hpp"
 #include "core/log.hpp"
 #include "core/provenance.hpp"
-#include "core/units.hpp"
 #include "sim/cell_builder.hpp"
 #include "sim/coarse_grainer.hpp"
 #include "sim/hertz_mindlin.hpp"
 #include "sim/lammps_deck.hpp"
 #include "sim/lammps_dump.hpp"
 #include "sim/sampler.hpp"
+#include "sim/system.hpp"
 
 namespace sfs::sim {
 
@@ -56,7 +56,6 @@ void read_atoms(DumpReader& in, const DumpFrame& f, double dt, Atoms& a) {
   a.wall.resize(n);
   std::fill(a.index.begin(), a.index.end(), -1);
   std::vector<double> v;
-  const double dtf = 0.5 * dt;
   for (std::size_t i = 0; i < n; ++i) {
     in.read_row(v);
     const auto id = static_cast<std::int64_t>(v[col[0]]);
@@ -73,8 +72,8 @@ void read_atoms(DumpReader& in, const DumpFrame& f, double dt, Atoms& a) {
     a.vx[i] = v[col[7]], a.vy[i] = v[col[8]], a.vz[i] = v[col[9]];
     a.wx[i] = v[col[13]], a.wy[i] = v[col[14]], a.wz[i] = v[col[15]];
     // Undo fix nve/sphere's final half kick (frozen wall grains have f = tau = 0).
-    const double dtfm = dtf / m;
-    const double dtirotate = dtf / units::sphere_inertia_factor / (r * r * m);
+    const double dtfm = nve_sphere_kick(dt, m);
+    const double dtirotate = nve_sphere_spin_kick(dt, m, r);
     a.hx[i] = a.vx[i] - dtfm * v[col[10]];
     a.hy[i] = a.vy[i] - dtfm * v[col[11]];
     a.hz[i] = a.vz[i] - dtfm * v[col[12]];
@@ -116,7 +115,7 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   const SystemConfig cfg = system_config(p);
   const HertzMindlin law(cfg.law);
   const Domain& dom = cfg.domain;
-  const double kt = law.kt_lammps(), gt = law.gamma_t_lammps(), mu = cfg.law.mu;
+  const double mu = cfg.law.mu;
 
   ImportSummary sum;
   std::unique_ptr<CoarseGrainer> cg;
@@ -178,52 +177,33 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
       };
       const std::size_t i = lookup(row[ci]), j = lookup(row[cj]);
       if (a.wall[i] && a.wall[j]) continue;  // glued wall grains: no contact in the engine (a deck without the exclude)
-      double dx = a.x[i] - a.x[j], dy = a.y[i] - a.y[j], dz = a.z[i] - a.z[j];
-      if (dom.periodic_x) dx -= dom.lx * std::round(dx / dom.lx);
-      if (dom.periodic_y) dy -= dom.ly * std::round(dy / dom.ly);
+      const double dx = dom.wrap_dx(a.x[i] - a.x[j]), dy = dom.wrap_dy(a.y[i] - a.y[j]), dz = a.z[i] - a.z[j];
       const double rsq = dx * dx + dy * dy + dz * dz;
-      const double r = std::sqrt(rsq), radsum = a.r[i] + a.r[j];
-      if (r >= radsum) continue;  // "cutoff radius" lists touching pairs; a last-ulp case
-      const double meff = a.wall[i] ? a.m[j] : a.wall[j] ? a.m[i] : a.m[i] * a.m[j] / (a.m[i] + a.m[j]);
-      const double polyhertz = std::sqrt((radsum - r) * a.r[i] * a.r[j] / radsum);
-      // single()'s tangential force used end-of-step velocities; recover the history s
-      // from F_t = -polyhertz (kt s + meff gt vtr_end).
-      const double rinv = 1.0 / r, rsqinv = 1.0 / rsq;
-      double vtr_end[3] = {0, 0, 0};
-      if (gt > 0.0) {  // only the gamma_t term needs them (the paper's gamma_t = 0 skips this)
-        const double dvx = a.vx[i] - a.vx[j], dvy = a.vy[i] - a.vy[j], dvz = a.vz[i] - a.vz[j];
-        const double vnnr = dvx * dx + dvy * dy + dvz * dz;
-        const double vt[3] = {dvx - dx * vnnr * rsqinv, dvy - dy * vnnr * rsqinv, dvz - dz * vnnr * rsqinv};
-        const double wr[3] = {(a.r[i] * a.wx[i] + a.r[j] * a.wx[j]) * rinv, (a.r[i] * a.wy[i] + a.r[j] * a.wy[j]) * rinv,
-                              (a.r[i] * a.wz[i] + a.r[j] * a.wz[j]) * rinv};
-        vtr_end[0] = vt[0] - (dz * wr[1] - dy * wr[2]);
-        vtr_end[1] = vt[1] - (dx * wr[2] - dz * wr[0]);
-        vtr_end[2] = vt[2] - (dy * wr[0] - dx * wr[1]);
-      }
+      if (std::sqrt(rsq) >= a.r[i] + a.r[j]) continue;  // "cutoff radius" lists touching pairs; a last-ulp case
+      const double meff = HertzMindlin::effective_mass(a.m[i], a.m[j], a.wall[i] != 0, a.wall[j] != 0);
+      // single()'s tangential force used end-of-step velocities: the history it implies.
       const double fs[3] = {row[c1], row[c2], row[c3]};
       double s[3];
-      for (int q = 0; q < 3; ++q) s[q] = -(fs[q] / polyhertz + meff * gt * vtr_end[q]) / kt;
-      // Where single() capped the tangential force at mu |F_n(end of step)|, take the
-      // history at the cap of the step's own normal force (known once it is evaluated).
-      const double fs_mag = std::sqrt(fs[0] * fs[0] + fs[1] * fs[1] + fs[2] * fs[2]);
-      const double fn_single = mu * std::fabs(row[cf]);
-      const bool capped_single = fs_mag > 0.0 && fs_mag >= fn_single * (1.0 - 1e-12);
+      law.history_from_tangential(dx, dy, dz, rsq, a.vx[i] - a.vx[j], a.vy[i] - a.vy[j], a.vz[i] - a.vz[j],
+                                  a.r[i] * a.wx[i] + a.r[j] * a.wx[j], a.r[i] * a.wy[i] + a.r[j] * a.wy[j],
+                                  a.r[i] * a.wz[i] + a.r[j] * a.wz[j], a.r[i], a.r[j], meff, fs, s);
+      // The step's force: the law on the half-step velocities with that history.
       double f[3], t[3], overlap, capped;
       const double dv[3] = {a.hx[i] - a.hx[j], a.hy[i] - a.hy[j], a.hz[i] - a.hz[j]};
       const double ws[3] = {a.r[i] * a.hwx[i] + a.r[j] * a.hwx[j], a.r[i] * a.hwy[i] + a.r[j] * a.hwy[j],
                             a.r[i] * a.hwz[i] + a.r[j] * a.hwz[j]};
-      if (capped_single) {
+      const double fs_mag = std::sqrt(fs[0] * fs[0] + fs[1] * fs[1] + fs[2] * fs[2]);
+      const double fn_single = mu * std::fabs(row[cf]);
+      if (fs_mag > 0.0 && fs_mag >= fn_single * (1.0 - 1e-12)) {
+        // single() capped F_t at mu |F_n(end of step)|, so the history above is sized to
+        // that cap: size it to the step's own cap instead (exact when the step slid too).
         ++sum.capped_in_single;
-        // Normal force alone first (zero history), to size the capped spring.
-        double z0 = 0, z1 = 0, z2 = 0;
+        double z0 = 0, z1 = 0, z2 = 0;  // the normal force alone (no history)
         law.kernel<false>(dx, dy, dz, rsq, dv[0], dv[1], dv[2], ws[0], ws[1], ws[2], a.r[i], a.r[j], meff, dt, z0, z1, z2,
                           f[0], f[1], f[2], t[0], t[1], t[2], overlap, capped);
         const double fn = mu * std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
-        // Exact when the step's cap is the lower one (the step's force was capped too);
-        // otherwise the step's |F_t| lies between the two caps and is taken at its own.
-        if (fn > fn_single) ++sum.ambiguous;
-        const double smag = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
-        for (double& q : s) q *= fn / (polyhertz * kt) / smag;
+        if (fn > fn_single) ++sum.ambiguous;  // the step's cap is the higher: |F_t| lay between the two
+        for (double& q : s) q *= fn / fs_mag;
       }
       law.kernel<false>(dx, dy, dz, rsq, dv[0], dv[1], dv[2], ws[0], ws[1], ws[2], a.r[i], a.r[j], meff, dt, s[0], s[1],
                         s[2], f[0], f[1], f[2], t[0], t[1], t[2], overlap, capped);

@@ -54,6 +54,41 @@ std::string lammps_fix_move(const WallMotion& m) {
   return "linear 0 0 0";
 }
 
+std::string lammps_cell_commands(const System& s, const std::string& data_file, const std::string& before_read) {
+  std::ostringstream o;
+  o << std::setprecision(17);
+  const auto& d = s.domain();
+  o << "units           lj\natom_style      sphere\n"
+    << "boundary        " << (d.periodic_x ? "p" : "f") << " " << (d.periodic_y ? "p" : "f") << " f\n"
+    << "comm_modify     vel yes\n"
+    << before_read << "read_data       " << data_file << "\n"
+    << lammps_pair_style(s.config().law) << "\npair_coeff      * *\n"
+    << "neighbor        " << s.config().skin << " bin\n"
+    << "neigh_modify    delay 0 every 1 check yes\n"
+    << "group           free type 1\ngroup           walls subtract all free\n";
+  const int types = lammps_atom_types(s);
+  for (int k = 1; k < types; ++k) o << "group           w" << k << " type " << k + 1 << "\n";
+  if (types > 1)
+    o << "neigh_modify    exclude group walls walls   # glued wall grains never interact\n"
+      << "fix             freeze walls freeze\n";
+  for (std::size_t k = 0; k < s.planes().size(); ++k)
+    o << "fix             plane" << k << " free " << lammps_fix_wall(s.config().law, s.planes()[k]) << "\n";
+  o << "fix             integrate free nve/sphere\n"
+    << "fix             gravity free gravity " << s.config().gravity << " vector 0 0 -1\n"
+    << "timestep        " << s.config().dt << "\n";
+  return o.str();
+}
+
+std::string lammps_move_commands(const System& s) {
+  std::ostringstream o;
+  const int types = lammps_atom_types(s);
+  for (int k = 1; k < types; ++k)
+    if (k < static_cast<int>(s.walls().size()))
+      o << "fix             move" << k << " w" << k << " move " << lammps_fix_move(s.walls()[k]) << "   # "
+        << s.walls()[k].name << "\n";
+  return o.str();
+}
+
 int lammps_atom_types(const System& s) {
   int maxpart = 0;
   for (auto k : s.particles().part) maxpart = std::max(maxpart, static_cast<int>(k));

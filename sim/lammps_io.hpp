@@ -28,6 +28,16 @@ namespace sfs::sim {
 /// velocities of every grain; box bounds from the domain (periodic y when it is).
 void write_lammps_data(const System& s, const std::filesystem::path& path);
 
+/// The input lines that set up a System's cell in LAMMPS, from `units` to `timestep`:
+/// box and boundaries, the data file, the pair style, neighbours, the groups (free, walls,
+/// w1..), frozen wall grains, flat walls, nve/sphere and gravity. `before_read` goes just
+/// before read_data (e.g. `newton`, `processors`, which must precede the box).
+/// Walls are not moved here: lammps_move_commands gives their fix move lines.
+[[nodiscard]] std::string lammps_cell_commands(const System& s, const std::string& data_file,
+                                               const std::string& before_read = "");
+/// `fix move` lines for every moving wall part (motion from driven time 0 at definition).
+[[nodiscard]] std::string lammps_move_commands(const System& s);
+
 /// Number of atom types write_lammps_data uses (1 + wall parts).
 [[nodiscard]] int lammps_atom_types(const System& s);
 

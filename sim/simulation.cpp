@@ -65,6 +65,23 @@ std::string rate_text(double grain_steps_per_s, double t) {
 
 }  // namespace
 
+SamplingSteps sampling_steps(const Preset& p) {
+  const double dt = p.integration.dt;
+  SamplingSteps s;
+  s.first = static_cast<std::int64_t>(std::ceil(p.sampling.t_start / dt - 1e-9));
+  s.last = static_cast<std::int64_t>(std::floor(p.sampling.t_end / dt + 1e-9));
+  s.every = p.sampling.every;
+  s.total = static_cast<std::int64_t>(std::llround(p.run.duration / dt));
+  return s;
+}
+
+std::int64_t SamplingSteps::count() const {
+  const std::int64_t lo = std::max<std::int64_t>(first, 1);
+  if (last < lo) return 0;
+  const std::int64_t a = (lo + every - 1) / every, b = last / every;
+  return b >= a ? b - a + 1 : 0;
+}
+
 void settle(System& s, const Preset& p, SimulationSummary& summary) {
   const double dt = p.integration.dt;
   const auto max_steps = static_cast<std::int64_t>(std::ceil(p.preparation.max_settle_time / dt));
@@ -77,6 +94,9 @@ void settle(System& s, const Preset& p, SimulationSummary& summary) {
   double ke = s.kinetic_energy_per_grain();
   while (true) {
     if (s.steps() == quench_step) s.set_damping(p.preparation.quench_damping);
+    // Settling may end only at a kinetic-energy check: those steps keep their contact
+    // forces, so the settled state can be sampled at once.
+    s.keep_contact_forces((s.steps() + 1) % check_every == 0);
     s.step();
     if (s.steps() % p.run.thermo_every == 0) {
       auto row = thermo_row(s, "settle");
@@ -101,6 +121,7 @@ void settle(System& s, const Preset& p, SimulationSummary& summary) {
     }
   }
   progress.finish();
+  s.keep_contact_forces(true);
   s.set_damping(0.0);
   summary.settle_steps = s.steps();
   summary.settle_time = s.time();
@@ -152,10 +173,8 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
     s.setup();
   }
 
-  const double dt = p.integration.dt;
-  const auto total = static_cast<std::int64_t>(std::llround(p.run.duration / dt));
-  const auto first_sample = static_cast<std::int64_t>(std::ceil(p.sampling.t_start / dt - 1e-9));
-  const auto last_sample = static_cast<std::int64_t>(std::floor(p.sampling.t_end / dt + 1e-9));
+  const SamplingSteps sampled = sampling_steps(p);
+  const std::int64_t total = sampled.total;
   log::Progress progress("drive   ", total);
   const auto start = std::chrono::steady_clock::now();
   const std::int64_t start_step = s.steps();
@@ -176,9 +195,11 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
       summary.drive_time = s.time();
       return summary;
     }
+    // Contact forces are kept only for the steps the sampler reads.
+    s.keep_contact_forces(o.sample && sampled.sampled(s.steps() + 1));
     s.step();
     const auto n = s.steps();
-    if (o.sample && n >= first_sample && n <= last_sample && n % p.sampling.every == 0) o.sample(s);
+    if (o.sample && sampled.sampled(n)) o.sample(s);
     if (n % p.run.thermo_every == 0) {
       auto row = thermo_row(s, "drive");
       log::info(thermo_text(row));

@@ -40,6 +40,15 @@ struct SimulationSummary {
   [[nodiscard]] nlohmann::json to_json() const;
 };
 
+/// First and last driven step sampled, and the stride: steps n with first <= n <= last
+/// and n % every == 0 (n >= 1) are sampled, by the engine, the LAMMPS deck and `lammps import` alike.
+struct SamplingSteps {
+  std::int64_t first = 0, last = 0, every = 1, total = 0;
+  [[nodiscard]] bool sampled(std::int64_t n) const { return n >= 1 && n >= first && n <= last && n % every == 0; }
+  [[nodiscard]] std::int64_t count() const;
+};
+[[nodiscard]] SamplingSteps sampling_steps(const Preset& p);
+
 /// Settles a poured packing of the preset; throws RuntimeError if it does not settle
 /// within preparation.max_settle_time.
 void settle(System& s, const Preset& p, SimulationSummary& summary);

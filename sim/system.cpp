@@ -103,13 +103,11 @@ void System::half_kick() {
 
 void System::update_kicks() {
   const std::size_t n = p_.size();
-  const double dtf = 0.5 * c_.dt;
-  const double dtfrotate = dtf / inertia_factor;
   kick_.resize(n), rkick_.resize(n), drift_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const bool free = p_.part[i] == 0;
-    kick_[i] = free ? dtf / p_.mass[i] : 0.0;
-    rkick_[i] = free ? dtfrotate / (p_.radius[i] * p_.radius[i] * p_.mass[i]) : 0.0;
+    kick_[i] = free ? nve_sphere_kick(c_.dt, p_.mass[i]) : 0.0;
+    rkick_[i] = free ? nve_sphere_spin_kick(c_.dt, p_.mass[i], p_.radius[i]) : 0.0;
     drift_[i] = free ? c_.dt : 0.0;
   }
 }

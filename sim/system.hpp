@@ -5,9 +5,11 @@
 // of the contact law; the force loop knows nothing of the integrator.
 #include <cstdint>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "core/units.hpp"
 #include "sim/domain.hpp"
 #include "sim/force_loop.hpp"
 #include "sim/hertz_mindlin.hpp"
@@ -17,6 +19,12 @@
 #include "sim/walls.hpp"
 
 namespace sfs::sim {
+
+/// fix nve/sphere's half kicks of a free grain: v += kick * f and w += spin_kick * torque.
+[[nodiscard]] inline double nve_sphere_kick(double dt, double mass) { return 0.5 * dt / mass; }
+[[nodiscard]] inline double nve_sphere_spin_kick(double dt, double mass, double radius) {
+  return 0.5 * dt / units::sphere_inertia_factor / (radius * radius * mass);
+}
 
 struct SystemConfig {
   Domain domain;
@@ -85,10 +93,17 @@ public:
   [[nodiscard]] double kinetic_energy_per_grain() const;
   [[nodiscard]] std::size_t free_grains() const;
 
+  /// Whether force evaluations keep each contact's force for for_each_contact (default on).
+  /// A run turns it off except before the steps it samples: it costs a store per contact.
+  void keep_contact_forces(bool on) { scratch_.keep_pair_results = on; }
+
   /// Calls f(i, j, force on i, x_i - x_j) for every pair that touched at the last force
-  /// evaluation (i the owner; x_i - x_j with the periodic image applied).
+  /// evaluation (i the owner; x_i - x_j with the periodic image applied). The evaluation
+  /// must have kept its contact forces (keep_contact_forces): std::logic_error otherwise.
   template <class F>
   void for_each_contact(F&& f) const {
+    if (!scratch_.pair_results_valid)
+      throw std::logic_error("for_each_contact: the last step did not keep its contact forces (keep_contact_forces)");
     const auto& a = nl_.active;
     for (std::size_t i = 0; i + 1 < a.offset.size(); ++i)
       for (auto k = a.offset[i]; k < a.offset[i + 1]; ++k) {

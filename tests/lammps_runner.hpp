@@ -27,23 +27,8 @@ inline std::map<std::int64_t, LammpsAtom> run_lammps(const sim::System& s, const
   sim::write_lammps_data(s, dir / "data.lmp");
   std::ostringstream in;
   in.precision(17);
-  in << "units lj\natom_style sphere\nboundary " << (s.domain().periodic_x ? "p " : "f ")
-     << (s.domain().periodic_y ? "p" : "f") << " f\n"
-     << "comm_modify vel yes\nread_data data.lmp\n"
-     << sim::lammps_pair_style(s.config().law) << "\npair_coeff * *\n"
-     << "neighbor " << s.config().skin << " bin\nneigh_modify delay 0 every 1 check yes\n"
-     << "group free type 1\ngroup walls subtract all free\n";
-  const int types = sim::lammps_atom_types(s);
-  for (int k = 1; k < types; ++k) in << "group w" << k << " type " << k + 1 << "\n";
-  if (types > 1) in << "fix freeze walls freeze\n";
-  for (std::size_t k = 0; k < s.planes().size(); ++k)
-    in << "fix plane" << k << " free " << sim::lammps_fix_wall(s.config().law, s.planes()[k]) << "\n";
-  for (int k = 1; k < types; ++k)
-    if (k < static_cast<int>(s.walls().size()))
-      in << "fix move" << k << " w" << k << " move " << sim::lammps_fix_move(s.walls()[k]) << "\n";
-  in << "fix integrate free nve/sphere\n"
-     << "fix gravity free gravity " << s.config().gravity << " vector 0 0 -1\n"
-     << "timestep " << s.config().dt << "\nthermo 100\nrun " << steps << "\n"
+  in << sim::lammps_cell_commands(s, "data.lmp") << sim::lammps_move_commands(s);
+  in << "thermo 100\nrun " << steps << "\n"
      << "write_dump all custom final.dump id x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz "
         "modify sort id format float %.17g\n";
   std::ofstream(dir / "in.lmp") << in.str();

@@ -118,8 +118,10 @@ void restart_continues_bit_identically(int threads) {
 
 TEST(System, CheckpointRestartContinuesBitIdentically) { restart_continues_bit_identically(1); }
 
-// With two threads the summation order follows the active list's thread ranges: the
-// checkpoint carries that list, so a restart keeps the order too.
+// With two threads the summation order follows the thread ranges, which follow the active
+// list; the checkpoint carries that list. (Removing its restore did not make this test
+// fail here: refiltering at the restart gave the same ranges. It checks the two-thread
+// continuation as a whole.)
 TEST(System, CheckpointRestartOnTwoThreadsContinuesBitIdentically) { restart_continues_bit_identically(2); }
 
 TEST(System, TruncatedCheckpointIsRejected) {
