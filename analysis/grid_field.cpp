@@ -10,31 +10,27 @@ GridField smooth(const GridField& f, double sigma) {
   std::vector<double> w(2 * reach + 1);
   for (int k = -reach; k <= reach; ++k) w[k + reach] = std::exp(-0.5 * k * k / (sigma * sigma));
   // Separable: along x, then along z, each normalised by the valid weights it used.
+  const auto pass = [&](const GridField& in, GridField& out, bool along_x) {
+    const long n = static_cast<long>(along_x ? f.nx : f.nz);
+    for (std::size_t iz = 0; iz < f.nz; ++iz)
+      for (std::size_t ix = 0; ix < f.nx; ++ix) {
+        if (!f.ok(iz, ix)) continue;
+        double s = 0, ws = 0;
+        for (int k = -reach; k <= reach; ++k) {
+          const long j = static_cast<long>(along_x ? ix : iz) + k;
+          if (j < 0 || j >= n) continue;
+          const std::size_t jz = along_x ? iz : static_cast<std::size_t>(j);
+          const std::size_t jx = along_x ? static_cast<std::size_t>(j) : ix;
+          if (!f.ok(jz, jx)) continue;
+          s += w[k + reach] * in(jz, jx);
+          ws += w[k + reach];
+        }
+        out(iz, ix) = s / ws;
+      }
+  };
   GridField tmp = f, out = f;
-  for (std::size_t iz = 0; iz < f.nz; ++iz)
-    for (std::size_t ix = 0; ix < f.nx; ++ix) {
-      if (!f.ok(iz, ix)) continue;
-      double s = 0, ws = 0;
-      for (int k = -reach; k <= reach; ++k) {
-        const long j = static_cast<long>(ix) + k;
-        if (j < 0 || j >= static_cast<long>(f.nx) || !f.ok(iz, static_cast<std::size_t>(j))) continue;
-        s += w[k + reach] * f(iz, static_cast<std::size_t>(j));
-        ws += w[k + reach];
-      }
-      tmp(iz, ix) = s / ws;
-    }
-  for (std::size_t iz = 0; iz < f.nz; ++iz)
-    for (std::size_t ix = 0; ix < f.nx; ++ix) {
-      if (!f.ok(iz, ix)) continue;
-      double s = 0, ws = 0;
-      for (int k = -reach; k <= reach; ++k) {
-        const long j = static_cast<long>(iz) + k;
-        if (j < 0 || j >= static_cast<long>(f.nz) || !f.ok(static_cast<std::size_t>(j), ix)) continue;
-        s += w[k + reach] * tmp(static_cast<std::size_t>(j), ix);
-        ws += w[k + reach];
-      }
-      out(iz, ix) = s / ws;
-    }
+  pass(f, tmp, true);
+  pass(tmp, out, false);
   return out;
 }
 

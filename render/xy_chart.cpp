@@ -25,9 +25,6 @@
 
 namespace sfs::render {
 
-namespace {
-}  // namespace
-
 void render_xy_chart(const std::filesystem::path& png, const XYChart& c, const ChartStyle& s) {
   OffscreenWindow win(s.width, s.height);
   vtkNew<vtkContextView> view;

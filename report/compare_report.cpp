@@ -150,32 +150,22 @@ json build_comparison(const fs::path& run_a, const fs::path& run_b) {
 
 namespace {
 
-std::string text_of(const json& v, int digits = 3) {
-  if (v.is_number()) return format_number(v.get<double>(), digits);
-  if (v.is_boolean()) return v.get<bool>() ? "pass" : "fail";
-  if (v.is_null()) return "n/a";
-  return v.is_string() ? v.get<std::string>() : v.dump();
-}
-
-std::string value_err(const json& o, const char* v, const char* e) {
-  const auto x = number_at(o, v), dx = number_at(o, e);
-  if (!x) return "n/a";
-  return dx ? format_with_error(*x, *dx) : format_number(*x);
-}
 
 std::string render_comparison_html(const json& c) {
   json rows = json::array();
   for (const auto& r : c.at("differences")) {
     const std::string v = r.at("verdict");
-    rows.push_back({{"quantity", r.at("quantity")}, {"a", value_err(r, "a", "a_err")}, {"b", value_err(r, "b", "b_err")},
-                    {"difference", value_err(r, "difference", "difference_err")},
+    rows.push_back({{"quantity", r.at("quantity")}, {"a", format_value_error(r, "a", "a_err")}, {"b", format_value_error(r, "b", "b_err")},
+                    {"difference", format_value_error(r, "difference", "difference_err")},
                     {"deviation", r.at("deviation_sigmas").is_null() ? "" : format_number(r.at("deviation_sigmas").get<double>(), 2) + " σ"},
                     {"verdict", v}, {"verdict_class", v == "consistent" ? "pass" : v == "different" ? "fail" : "na"}});
   }
   json checks = json::array();
-  for (const auto& k : c.at("checks"))
-    checks.push_back({{"name", k.at("name")}, {"a", text_of(k.at("a")) + " (" + text_of(k.at("a_pass")) + ")"},
-                      {"b", text_of(k.at("b")) + " (" + text_of(k.at("b_pass")) + ")"}, {"tolerance", text_of(k.at("tolerance"))}});
+  for (const auto& k : c.at("checks")) {
+    const auto verdict = [&](const char* side) { return k.at(side).get<bool>() ? " (pass)" : " (fail)"; };
+    checks.push_back({{"name", k.at("name")}, {"a", format_json_value(k.at("a")) + verdict("a_pass")},
+                      {"b", format_json_value(k.at("b")) + verdict("b_pass")}, {"tolerance", format_json_value(k.at("tolerance"))}});
+  }
   json figures = json::array();
   for (const auto& f : c.at("figures"))
     figures.push_back({{"caption", f.at("caption")},
@@ -188,9 +178,9 @@ std::string render_comparison_html(const json& c) {
                      {"finished", c.at("provenance").at("time")},
                      {"a", c.at("runs").at("a")},
                      {"b", c.at("runs").at("b")},
-                     {"sigmas", text_of(c.at("tolerance_sigmas"))},
+                     {"sigmas", format_json_value(c.at("tolerance_sigmas"))},
                      {"summary", s.at("consistent").dump() + " of " + s.at("compared").dump() + " compared quantities agree within " +
-                                     text_of(c.at("tolerance_sigmas")) + " combined errors"},
+                                     format_json_value(c.at("tolerance_sigmas")) + " combined errors"},
                      {"has_preset_differences", !c.at("preset_differences").empty()},
                      {"preset_differences", c.at("preset_differences")},
                      {"rows", rows},

@@ -15,6 +15,12 @@ namespace sfs::report {
 [[nodiscard]] std::string format_with_error(double v, double e);
 /// A JSON number, or null when x is NaN or infinite.
 [[nodiscard]] nlohmann::json json_number(double x);
+/// A JSON value as report text: numbers by format_number, null as "n/a", strings as
+/// they are, anything else as JSON.
+[[nodiscard]] std::string format_json_value(const nlohmann::json& v, int digits = 3);
+/// obj[value] +- obj[error] (format_with_error), the value alone when there is no error,
+/// "n/a" when there is no value.
+[[nodiscard]] std::string format_value_error(const nlohmann::json& obj, const char* value, const char* error);
 /// The number at j[key] when it is one, else nullopt (null, missing, or not a number).
 [[nodiscard]] std::optional<double> number_at(const nlohmann::json& j, const std::string& key);
 

@@ -13,18 +13,6 @@ namespace {
 
 using nlohmann::json;
 
-std::string text_of(const json& v, int digits = 3) {
-  if (v.is_number()) return format_number(v.get<double>(), digits);
-  if (v.is_null()) return "n/a";
-  if (v.is_string()) return v.get<std::string>();
-  return v.dump();
-}
-
-std::string value_err(const json& obj, const char* v, const char* e) {
-  const auto x = number_at(obj, v), dx = number_at(obj, e);
-  if (!x) return "n/a";
-  return dx ? format_with_error(*x, *dx) : format_number(*x);
-}
 
 json comparison_view(const json& rows) {
   json out = json::array();
@@ -32,7 +20,7 @@ json comparison_view(const json& rows) {
     const std::string verdict = r.at("verdict");
     out.push_back({{"quantity", r.at("quantity")},
                    {"symbol", r.at("symbol")},
-                   {"ours", value_err(r, "ours", "ours_err")},
+                   {"ours", format_value_error(r, "ours", "ours_err")},
                    {"paper", r.at("paper")},
                    {"deviation", r.at("deviation_sigmas").is_null() ? "" : format_number(r.at("deviation_sigmas").get<double>(), 2) + " σ"},
                    {"verdict", verdict},
@@ -46,7 +34,7 @@ json checks_view(const json& checks) {
   json out = json::array();
   for (const auto& c : checks) {
     const bool pass = c.at("pass");
-    out.push_back({{"name", c.at("name")}, {"value", text_of(c.at("value"))}, {"tolerance", text_of(c.at("tolerance"))},
+    out.push_back({{"name", c.at("name")}, {"value", format_json_value(c.at("value"))}, {"tolerance", format_json_value(c.at("tolerance"))},
                    {"result", pass ? "pass" : "fail"}, {"result_class", pass ? "pass" : "fail"}, {"rule", c.at("rule")}});
   }
   return out;
@@ -59,8 +47,8 @@ json fits_view(const json& fits) {
   for (const auto& f : fits) {
     if (!f.at("ok").get<bool>() && f.at("n").get<int>() == 0) continue;  // no points: nothing to show
     out.push_back({{"label", f.at("label")}, {"region", regions.at(f.at("region"))},
-                   {"a", value_err(f, "a", "a_err")}, {"b", f.at("even").get<bool>() ? "0" : value_err(f, "b", "b_err")},
-                   {"c", value_err(f, "c", "c_err")}, {"r2", text_of(f.at("r2"), 2)}, {"n", f.at("n").dump()}});
+                   {"a", format_value_error(f, "a", "a_err")}, {"b", f.at("even").get<bool>() ? "0" : format_value_error(f, "b", "b_err")},
+                   {"c", format_value_error(f, "c", "c_err")}, {"r2", format_json_value(f.at("r2"), 2)}, {"n", f.at("n").dump()}});
   }
   return out;
 }
@@ -93,7 +81,7 @@ std::string render_report_html(const json& r) {
 
   json scan = json::array();
   for (const auto& s : zone.at("I_cut_scan"))
-    scan.push_back({{"I_cut", text_of(s.at("I_cut"))}, {"cells", s.at("cells").dump()}, {"kappa", value_err(s, "kappa", "kappa_err")}});
+    scan.push_back({{"I_cut", format_json_value(s.at("I_cut"))}, {"cells", s.at("cells").dump()}, {"kappa", format_value_error(s, "kappa", "kappa_err")}});
 
   const auto steps = run.at("steps"), gsps = run.at("grain_steps_per_second");
   json notes = json::array();
@@ -121,47 +109,47 @@ std::string render_report_html(const json& r) {
       {"data_files", data_files},
       {"figure_hashes", figure_hashes},
       {"fits", fits_view(r.at("fits"))},
-      {"exponents", rows({{"κ = −2c/a", value_err(we, "kappa", "kappa_err")},
-                          {"2c", text_of(we.at("two_c"))},
-                          {"α = 1/(1 + κ)", value_err(we, "alpha", "alpha_err")},
-                          {"α literal = 1/(1 + |2c|)", value_err(we, "alpha_literal", "alpha_literal_err")},
-                          {"α_W (W ∝ z^α_W)", value_err(we, "alpha_W", "alpha_W_err")},
+      {"exponents", rows({{"κ = −2c/a", format_value_error(we, "kappa", "kappa_err")},
+                          {"2c", format_json_value(we.at("two_c"))},
+                          {"α = 1/(1 + κ)", format_value_error(we, "alpha", "alpha_err")},
+                          {"α literal = 1/(1 + |2c|)", format_value_error(we, "alpha_literal", "alpha_literal_err")},
+                          {"α_W (W ∝ z^α_W)", format_value_error(we, "alpha_W", "alpha_W_err")},
                           {"α_W fit: heights above the floor",
-                           text_of(we.at("alpha_W_fit_range").at(0)) + " – " + text_of(we.at("alpha_W_fit_range").at(1)) +
-                               " d, " + text_of(we.at("alpha_W_points")) + " points"},
-                          {"W at mid-height (z = " + text_of(sz.value("z_mid", json(nullptr))) + " d)",
-                           value_err(sz, "width_mid", "width_mid_err") + " d (10–90 % over " +
-                               text_of(sz.value("span_10_90", json(nullptr))) + " d)"}})},
-      {"zone_rows", rows({{"I_cut", text_of(zone.at("I_cut"))},
+                           format_json_value(we.at("alpha_W_fit_range").at(0)) + " – " + format_json_value(we.at("alpha_W_fit_range").at(1)) +
+                               " d, " + format_json_value(we.at("alpha_W_points")) + " points"},
+                          {"W at mid-height (z = " + format_json_value(sz.value("z_mid", json(nullptr))) + " d)",
+                           format_value_error(sz, "width_mid", "width_mid_err") + " d (10–90 % over " +
+                               format_json_value(sz.value("span_10_90", json(nullptr))) + " d)"}})},
+      {"zone_rows", rows({{"I_cut", format_json_value(zone.at("I_cut"))},
                           {"cells analysed", zone.at("cells_valid").dump()},
                           {"cells in the zone", zone.at("cells_zone").dump()},
                           {"stress–strain-rate misalignment, rms (zone / outside)",
-                           text_of(zone.at("colinearity_rms_deg").at("inside"), 2) + "° / " +
-                               text_of(zone.at("colinearity_rms_deg").at("outside"), 2) + "°"},
-                          {"μ_eff explained by θ (R²)", text_of(zone.at("mu_eff_explained_by").at("theta"), 2)},
-                          {"μ_eff explained by log γ̇ (R²)", text_of(zone.at("mu_eff_explained_by").at("gamma_dot"), 2)},
-                          {"μ_eff explained by log I (R²)", text_of(zone.at("mu_eff_explained_by").at("inertial_number"), 2)}})},
+                           format_json_value(zone.at("colinearity_rms_deg").at("inside"), 2) + "° / " +
+                               format_json_value(zone.at("colinearity_rms_deg").at("outside"), 2) + "°"},
+                          {"μ_eff explained by θ (R²)", format_json_value(zone.at("mu_eff_explained_by").at("theta"), 2)},
+                          {"μ_eff explained by log γ̇ (R²)", format_json_value(zone.at("mu_eff_explained_by").at("gamma_dot"), 2)},
+                          {"μ_eff explained by log I (R²)", format_json_value(zone.at("mu_eff_explained_by").at("inertial_number"), 2)}})},
       {"scan", scan},
-      {"run_rows", rows({{"engine", text_of(run.at("engine"))},
-                         {"grains (free / wall)", text_of(run.at("grains"), 6) + " / " + text_of(run.at("wall_grains"), 6)},
-                         {"time step", text_of(run.at("dt")) + " t0"},
-                         {"steps (settle + drive)", text_of(run.at("settle_steps"), 7) + " + " + text_of(run.at("drive_steps"), 7) +
-                                                        " = " + text_of(steps, 7)},
-                         {"simulated time (settle + drive)", text_of(run.at("settle_time"), 4) + " + " +
-                                                                 text_of(run.at("drive_time"), 4) + " t0"},
-                         {"averaging window", text_of(run.at("window").at(0)) + " – " + text_of(run.at("window").at(1)) +
+      {"run_rows", rows({{"engine", format_json_value(run.at("engine"))},
+                         {"grains (free / wall)", format_json_value(run.at("grains"), 6) + " / " + format_json_value(run.at("wall_grains"), 6)},
+                         {"time step", format_json_value(run.at("dt")) + " t0"},
+                         {"steps (settle + drive)", format_json_value(run.at("settle_steps"), 7) + " + " + format_json_value(run.at("drive_steps"), 7) +
+                                                        " = " + format_json_value(steps, 7)},
+                         {"simulated time (settle + drive)", format_json_value(run.at("settle_time"), 4) + " + " +
+                                                                 format_json_value(run.at("drive_time"), 4) + " t0"},
+                         {"averaging window", format_json_value(run.at("window").at(0)) + " – " + format_json_value(run.at("window").at(1)) +
                                                   " t0, " + run.at("samples").dump() + " samples"},
-                         {"wall time", text_of(run.at("wall_seconds")) + " s"},
+                         {"wall time", format_json_value(run.at("wall_seconds")) + " s"},
                          {"speed", gsps.is_number() ? format_number(gsps.get<double>() / 1e6, 3) + " M grain-steps/s" : "n/a"}})},
       {"preset_rows", flatten_for_table(r.at("preset"))},
-      {"provenance_rows", rows({{"tool", text_of(prov.at("tool")) + " " + text_of(prov.at("version"))},
-                                {"git revision", text_of(prov.at("git_revision"))},
-                                {"compiler", text_of(prov.at("compiler")) + " (" + text_of(prov.at("build_type")) + ")"},
-                                {"VTK", text_of(prov.at("vtk_version")) + " (" + text_of(prov.at("gl_backend")) + ")"},
-                                {"HDF5", text_of(prov.at("hdf5_version"))},
-                                {"host", text_of(prov.at("host"))},
-                                {"simulation started", text_of(prov.at("started"))},
-                                {"report finished", text_of(prov.at("finished"))},
+      {"provenance_rows", rows({{"tool", format_json_value(prov.at("tool")) + " " + format_json_value(prov.at("version"))},
+                                {"git revision", format_json_value(prov.at("git_revision"))},
+                                {"compiler", format_json_value(prov.at("compiler")) + " (" + format_json_value(prov.at("build_type")) + ")"},
+                                {"VTK", format_json_value(prov.at("vtk_version")) + " (" + format_json_value(prov.at("gl_backend")) + ")"},
+                                {"HDF5", format_json_value(prov.at("hdf5_version"))},
+                                {"host", format_json_value(prov.at("host"))},
+                                {"simulation started", format_json_value(prov.at("started"))},
+                                {"report finished", format_json_value(prov.at("finished"))},
                                 {"seed", prov.at("seeds").at("preset").dump()}})},
   };
   return render_html("report.html.mustache", view);
