@@ -15,6 +15,7 @@
 #include <omp.h>
 #include <vector>
 
+#include "sim/distance_test.hpp"
 #include "sim/domain.hpp"
 #include "sim/hertz_mindlin.hpp"
 #include "sim/neighbor_list.hpp"
@@ -22,12 +23,8 @@
 
 namespace sfs::sim {
 
-/// What the pair loop reads of a grain, packed: the partner j is a random access, and
-/// separate arrays would cost a cache miss each. The distance test, which rejects most
-/// listed pairs, reads only the 32-byte position record.
-struct alignas(32) PackedPosition {
-  double x, y, z, r;
-};
+/// What the pair loop reads of a touching pair's grains besides their positions
+/// (PackedPosition, all the distance test reads), packed for the same reason.
 struct alignas(64) PackedMotion {
   double vx, vy, vz, m;
   double wx, wy, wz;  ///< R w (the contact-velocity term), premultiplied
@@ -163,6 +160,7 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
   const std::uint8_t* part = p.part.data();
   const std::uint32_t* off = act.offset.data();
   const std::uint32_t* jl = act.partner.data();
+  const std::uint32_t* aown = act.owner.data();
   const std::uint32_t* rpos = act.rev_pos.data();
   PairRecord* rec = s.rec.data();
   PairRecord* psum = s.partner_sum.data();
@@ -221,33 +219,12 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
       for (std::int64_t blk = range_begin(part_id); blk < blk_end; ++blk) {
         const std::int64_t i0 = blk * owners_per_batch;
         const std::int64_t i1 = std::min(n, i0 + owners_per_batch);
-        B.reserve(off[i1] - off[i0] + 1);
-        // 1. Distance test. Candidates are written for every pair and kept for touching
-        // ones (branch-free compaction: whether a listed pair touches is close to a coin
-        // flip for the branch predictor). A pair that just separated forgets its history.
-        std::size_t nb = 0;
-        for (std::int64_t i = i0; i < i1; ++i) {
-          const PackedPosition gi = pos[i];
-          for (auto k = off[i]; k < off[i + 1]; ++k) {
-            const PackedPosition& gj = pos[jl[k]];
-            const double dx = dom.wrap_dx(gi.x - gj.x);
-            const double dy = dom.wrap_dy(gi.y - gj.y);
-            const double dz = gi.z - gj.z;
-            const double rsq = dx * dx + dy * dy + dz * dz;
-            const double radsum = gi.r + gj.r;
-            const bool t = rsq < radsum * radsum;
-            if (touch[k] && !t) {  // rare: separations per step are few
-              double* h = hist + 3 * lp[k];
-              h[0] = h[1] = h[2] = 0.0;
-            }
-            touch[k] = t;
-            if (!serial && jl[k] >= range_end) touch_rev[rpos[k]] = t;  // rare: the ranges' border
-            B.dx[nb] = dx, B.dy[nb] = dy, B.dz[nb] = dz, B.rsq[nb] = rsq;
-            B.pair[nb] = k;
-            B.owner[nb] = static_cast<std::uint32_t>(i);
-            nb += t;
-          }
-        }
+        B.reserve(off[i1] - off[i0] + 8);
+        // 1. Distance test (sim/distance_test.hpp).
+        DistanceTestIo io{pos, aown, jl, lp, rpos, range_end, touch, touch_rev, hist,
+                          B.dx.data(), B.dy.data(), B.dz.data(), B.rsq.data(), B.ri.data(),
+                          B.rj.data(), B.pair.data(), B.owner.data()};
+        const std::size_t nb = test_distances(io, dom, off[i0], off[i1]);
         // 2. Gather the rest of each contact's inputs.
         for (std::size_t b = 0; b < nb; ++b) {
           const auto k = B.pair[b];
@@ -259,7 +236,6 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
           free_contacts += !wall_i & !wall_j;
           B.dvx[b] = mi.vx - mj.vx, B.dvy[b] = mi.vy - mj.vy, B.dvz[b] = mi.vz - mj.vz;
           B.wsx[b] = mi.wx + mj.wx, B.wsy[b] = mi.wy + mj.wy, B.wsz[b] = mi.wz + mj.wz;
-          B.ri[b] = pos[i].r, B.rj[b] = pos[j].r;
           B.meff[b] = Law::effective_mass(mi.m, mj.m, wall_i, wall_j);
           const double* h = hist + 3 * lp[k];
           B.h0[b] = h[0], B.h1[b] = h[1], B.h2[b] = h[2];

@@ -229,18 +229,22 @@ void NeighborList::refilter(const Particles& p, const Domain& d, double dt) {
   a.rev_pos.resize(a.partner.size());
   std::vector<std::uint32_t> fill(a.rev_offset.begin(), a.rev_offset.end() - 1);
   for (std::uint32_t k = 0; k < a.partner.size(); ++k) a.rev_pos[k] = fill[a.partner[k]]++;
-  index_reverse_owners();
+  index_owners();
   a.xf = p.x;
   a.yf = p.y;
   a.zf = p.z;
   ++a.filters;
 }
 
-void NeighborList::index_reverse_owners() {
+void NeighborList::index_owners() {
   auto& a = active;
+  a.owner.resize(a.partner.size());
   a.rev_owner.resize(a.partner.size());
   for (std::size_t i = 0; i + 1 < a.offset.size(); ++i)
-    for (auto k = a.offset[i]; k < a.offset[i + 1]; ++k) a.rev_owner[a.rev_pos[k]] = static_cast<std::uint32_t>(i);
+    for (auto k = a.offset[i]; k < a.offset[i + 1]; ++k) {
+      a.owner[k] = static_cast<std::uint32_t>(i);
+      a.rev_owner[a.rev_pos[k]] = static_cast<std::uint32_t>(i);
+    }
 }
 
 bool NeighborList::needs_refilter(const Particles& p, const Domain& d) const {
@@ -293,7 +297,7 @@ void NeighborList::restore(State s, const Particles& p) {
   // The active list as it was: the force loop's thread ranges follow it, so a restart
   // continues with the same summation order.
   active = std::move(s.active);
-  index_reverse_owners();
+  index_owners();
   owner_id_.resize(partner.size());
   partner_id_.resize(partner.size());
   for (std::size_t i = 0; i + 1 < offset.size(); ++i)

@@ -59,6 +59,7 @@ public:
   struct Active {
     std::vector<std::uint32_t> offset, partner, pair;
     std::vector<std::uint32_t> rev_offset, rev_pos;  ///< reverse CSR: slot of each active pair
+    std::vector<std::uint32_t> owner;                ///< the owner of each active pair (a flat loop's i)
     std::vector<std::uint32_t> rev_owner;            ///< the owner of the pair in each reverse slot
     std::vector<double> xf, yf, zf;                  ///< positions at the last filter
     double skin = 0.0;                               ///< s_a of the last filter
@@ -78,7 +79,7 @@ public:
 
 private:
   void carry_history(const Particles& p, std::vector<double>& new_history) const;
-  void index_reverse_owners();
+  void index_owners();
 
   double skin_ = 0.0;
   bool valid_ = false;

@@ -1,0 +1,146 @@
+#pragma once
+// Step 1 of the force loop: which listed pairs touch. Most of a step's listed pairs are
+// tested here and about a third are rejected, so this loop is the force loop's largest
+// single cost; with AVX-512 it runs eight pairs at a time (gathers for the two grains'
+// position records, compress for the branch-free compaction of touching pairs).
+//
+// Both paths perform the same IEEE operations in the same order (the library is built
+// without FMA contraction), so they give the same bits: a binary built without AVX-512
+// runs the same physics.
+#include <cstdint>
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
+#include <immintrin.h>
+#define SFS_AVX512_DISTANCE_TEST 1
+#endif
+
+#include "sim/domain.hpp"
+
+namespace sfs::sim {
+
+/// What the pair loop reads of a grain's position, packed: the partner is a random access,
+/// and separate arrays would cost a cache miss each.
+struct alignas(32) PackedPosition {
+  double x, y, z, r;
+};
+
+/// The pairs of a block and where the test's results go.
+struct DistanceTestIo {
+  // In: the active pairs, flat (owner and partner of each), and the list pair each maps to.
+  const PackedPosition* pos;
+  const std::uint32_t* owner;
+  const std::uint32_t* partner;
+  const std::uint32_t* list_pair;
+  const std::uint32_t* rev_pos;  ///< reverse-list slot of each active pair
+  std::uint32_t range_end;       ///< partners at or beyond this index belong to a later thread
+  // In/out: touching at the last evaluation (becomes: touching now), the same per reverse
+  // slot for pairs crossing into a later range, and history (cleared where a pair separated).
+  std::uint8_t* touch;
+  std::uint8_t* touch_rev;
+  double* history;
+  // Out, compacted to the touching pairs: separation, squared distance, radii, pair, owner.
+  // Each array needs room for 8 entries past the pairs tested (vector stores).
+  double *dx, *dy, *dz, *rsq, *ri, *rj;
+  std::uint32_t *pair, *own;
+};
+
+namespace detail {
+
+inline void forget_history(DistanceTestIo& io, std::uint32_t k) {
+  double* h = io.history + 3 * io.list_pair[k];
+  h[0] = h[1] = h[2] = 0.0;
+}
+
+}  // namespace detail
+
+/// Tests active pairs [k0, k1); returns how many touch (written compacted from index 0).
+/// A pair that just separated forgets its tangential history.
+inline std::size_t test_distances(DistanceTestIo& io, const Domain& dom, std::uint32_t k0,
+                                  std::uint32_t k1) {
+  std::size_t nb = 0;
+#ifdef SFS_AVX512_DISTANCE_TEST
+  // Minimum image as Domain::wrap_*: subtract (add) the period where the separation
+  // exceeds (falls below) half of it; an open axis never wraps.
+  const double inf = __builtin_inf();
+  const __m512d hx = _mm512_set1_pd(dom.periodic_x ? 0.5 * dom.lx : inf);
+  const __m512d hy = _mm512_set1_pd(dom.periodic_y ? 0.5 * dom.ly : inf);
+  const __m512d nhx = _mm512_set1_pd(dom.periodic_x ? -0.5 * dom.lx : -inf);
+  const __m512d nhy = _mm512_set1_pd(dom.periodic_y ? -0.5 * dom.ly : -inf);
+  const __m512d lx = _mm512_set1_pd(dom.lx), ly = _mm512_set1_pd(dom.ly);
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m256i range_end = _mm256_set1_epi32(static_cast<int>(io.range_end));
+  const __m128i one = _mm_set1_epi8(1);
+  const double* base = &io.pos[0].x;
+  for (std::uint32_t k = k0; k < k1; k += 8) {
+    const std::uint32_t left = k1 - k;
+    const __mmask8 live = left >= 8 ? __mmask8(0xFF) : __mmask8((1u << left) - 1u);
+    const __m512d none = _mm512_setzero_pd();
+    auto gather = [&](__m256i idx, int field) {
+      return _mm512_mask_i32gather_pd(none, live, idx, base + field, 8);
+    };
+    const __m256i vi = _mm256_maskz_loadu_epi32(live, io.owner + k);
+    const __m256i vj = _mm256_maskz_loadu_epi32(live, io.partner + k);
+    const __m256i gi = _mm256_slli_epi32(vi, 2), gj = _mm256_slli_epi32(vj, 2);
+    const __m512d xi = gather(gi, 0), xj = gather(gj, 0);
+    const __m512d yi = gather(gi, 1), yj = gather(gj, 1);
+    const __m512d zi = gather(gi, 2), zj = gather(gj, 2);
+    const __m512d ri = gather(gi, 3), rj = gather(gj, 3);
+    __m512d dx = _mm512_sub_pd(xi, xj);
+    dx = _mm512_mask_add_pd(_mm512_mask_sub_pd(dx, _mm512_cmp_pd_mask(dx, hx, _CMP_GT_OQ), dx, lx),
+                            _mm512_cmp_pd_mask(dx, nhx, _CMP_LT_OQ), dx, lx);
+    __m512d dy = _mm512_sub_pd(yi, yj);
+    dy = _mm512_mask_add_pd(_mm512_mask_sub_pd(dy, _mm512_cmp_pd_mask(dy, hy, _CMP_GT_OQ), dy, ly),
+                            _mm512_cmp_pd_mask(dy, nhy, _CMP_LT_OQ), dy, ly);
+    const __m512d dz = _mm512_sub_pd(zi, zj);
+    const __m512d rsq = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+                                      _mm512_mul_pd(dz, dz));
+    const __m512d rs = _mm512_add_pd(ri, rj);
+    const __mmask8 t = _mm512_mask_cmp_pd_mask(live, rsq, _mm512_mul_pd(rs, rs), _CMP_LT_OQ);
+
+    const __m128i was = _mm_maskz_loadu_epi8(live, io.touch + k);
+    const auto separated = static_cast<unsigned>(_mm_test_epi8_mask(was, was) & ~t);
+    for (unsigned m = separated; m != 0; m &= m - 1)  // rare: separations per step are few
+      detail::forget_history(io, k + static_cast<std::uint32_t>(__builtin_ctz(m)));
+    _mm_mask_storeu_epi8(io.touch + k, live, _mm_maskz_mov_epi8(t, one));
+    const auto cross = static_cast<unsigned>(_mm256_mask_cmpge_epu32_mask(live, vj, range_end));
+    for (unsigned m = cross; m != 0; m &= m - 1) {  // rare: the ranges' border
+      const auto l = static_cast<unsigned>(__builtin_ctz(m));
+      io.touch_rev[io.rev_pos[k + l]] = (t >> l) & 1u;
+    }
+
+    _mm512_storeu_pd(io.dx + nb, _mm512_maskz_compress_pd(t, dx));
+    _mm512_storeu_pd(io.dy + nb, _mm512_maskz_compress_pd(t, dy));
+    _mm512_storeu_pd(io.dz + nb, _mm512_maskz_compress_pd(t, dz));
+    _mm512_storeu_pd(io.rsq + nb, _mm512_maskz_compress_pd(t, rsq));
+    _mm512_storeu_pd(io.ri + nb, _mm512_maskz_compress_pd(t, ri));
+    _mm512_storeu_pd(io.rj + nb, _mm512_maskz_compress_pd(t, rj));
+    const __m256i vk = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lanes);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(io.pair + nb), _mm256_maskz_compress_epi32(t, vk));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(io.own + nb), _mm256_maskz_compress_epi32(t, vi));
+    nb += static_cast<std::size_t>(__builtin_popcount(t));
+  }
+#else
+  for (std::uint32_t k = k0; k < k1; ++k) {
+    const PackedPosition gi = io.pos[io.owner[k]];
+    const PackedPosition& gj = io.pos[io.partner[k]];
+    const double dx = dom.wrap_dx(gi.x - gj.x);
+    const double dy = dom.wrap_dy(gi.y - gj.y);
+    const double dz = gi.z - gj.z;
+    const double rsq = dx * dx + dy * dy + dz * dz;
+    const double radsum = gi.r + gj.r;
+    // Candidates are written for every pair and kept for touching ones (branch-free
+    // compaction: whether a listed pair touches is close to a coin flip for the branch
+    // predictor).
+    const bool t = rsq < radsum * radsum;
+    if (io.touch[k] && !t) detail::forget_history(io, k);  // rare: separations per step are few
+    io.touch[k] = t;
+    if (io.partner[k] >= io.range_end) io.touch_rev[io.rev_pos[k]] = t;  // rare: the ranges' border
+    io.dx[nb] = dx, io.dy[nb] = dy, io.dz[nb] = dz, io.rsq[nb] = rsq;
+    io.ri[nb] = gi.r, io.rj[nb] = gj.r;
+    io.pair[nb] = k, io.own[nb] = io.owner[k];
+    nb += t;
+  }
+#endif
+  return nb;
+}
+
+}  // namespace sfs::sim
