@@ -75,8 +75,10 @@ double our_rate(const System& base, int threads, std::int64_t steps, bool show_t
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (show_timers) {
     const auto& t = s.timers();
-    std::printf("%d thread(s), %.2f s: forces %.2f, integrate %.2f, walls %.2f, neighbour checks %.2f, rebuilds/filters %.2f s (%lld rebuilds)\n",
-                threads, el, t.forces, t.integrate, t.walls, t.neighbor_check, t.rebuild, static_cast<long long>(t.rebuilds));
+    std::printf("%d thread(s), %.2f s: forces %.2f, integrate %.2f, walls %.2f, neighbour checks %.2f, "
+                "rebuilds %.2f (%lld), filters %.2f s (%lld)\n",
+                threads, el, t.forces, t.integrate, t.walls, t.neighbor_check, t.rebuild,
+                static_cast<long long>(t.rebuilds), t.filter, static_cast<long long>(t.filters));
   }
   return static_cast<double>(s.free_grains()) * static_cast<double>(steps) / el;
 }

@@ -161,6 +161,7 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
   const std::uint32_t* off = act.offset.data();
   const std::uint32_t* jl = act.partner.data();
   const std::uint32_t* aown = act.owner.data();
+  const std::uint32_t* work = act.work.data();
   const std::uint32_t* rpos = act.rev_pos.data();
   PairRecord* rec = s.rec.data();
   PairRecord* psum = s.partner_sum.data();
@@ -194,19 +195,20 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
                 part[i] != 0 ? 1.0 : 0.0};
     }
     ContactBatch& B = s.batch[static_cast<std::size_t>(omp_get_thread_num())];
-    // Blocks are split between threads by their number of pairs, not of grains: the
-    // pile's free surface and the walls make work per grain uneven.
+    // Blocks are split between threads by their expected work (listed and touching pairs,
+    // NeighborList::Active::work), not by grains: the pile's free surface and the walls
+    // make work per grain uneven.
     const int nparts = omp_get_num_threads();
     // First block of thread t's range (t = nparts: the end).
     auto range_begin = [&](int t) -> std::int64_t {
       if (t == 0) return 0;
       if (t >= nparts) return nblocks;
-      const auto target = static_cast<std::uint64_t>(np) * static_cast<std::uint64_t>(t) /
+      const auto target = static_cast<std::uint64_t>(work[n]) * static_cast<std::uint64_t>(t) /
                           static_cast<std::uint64_t>(nparts);
-      std::int64_t lo = 0, hi = nblocks;  // first block whose first pair is >= target
+      std::int64_t lo = 0, hi = nblocks;  // first block whose work before it is >= target
       while (lo < hi) {
         const std::int64_t mid = (lo + hi) / 2;
-        if (off[mid * owners_per_batch] < target) lo = mid + 1; else hi = mid;
+        if (work[mid * owners_per_batch] < target) lo = mid + 1; else hi = mid;
       }
       return lo;
     };

@@ -203,6 +203,8 @@ void NeighborList::refilter(const Particles& p, const Domain& d, double dt) {
   auto& a = active;
   a.skin = s_act;
   a.offset.assign(n + 1, 0);
+  a.work.assign(n + 1, 0);
+  std::uint32_t work = 0;
   a.partner.clear();
   a.pair.clear();
   for (std::size_t i = 0; i < n; ++i) {
@@ -218,9 +220,11 @@ void NeighborList::refilter(const Particles& p, const Domain& d, double dt) {
       if (dx * dx + dy * dy + dz * dz < rc * rc || h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0) {
         a.partner.push_back(j);
         a.pair.push_back(k);
+        work += 1 + (h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0 ? contact_work_weight : 0);
       }
     }
     a.offset[i + 1] = static_cast<std::uint32_t>(a.partner.size());
+    a.work[i + 1] = work;
   }
   // Reverse CSR of the active pairs, in increasing active index per partner.
   a.rev_offset.assign(n + 1, 0);

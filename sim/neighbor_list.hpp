@@ -55,11 +55,20 @@ public:
   // Positions at the last build, for the displacement check.
   std::vector<double> xb, yb, zb;
 
+  /// Weight of a touching pair against a listed one in Active::work: measured on the
+  /// benchmark's packing, where a touching pair's gather, law and sums cost about three
+  /// times the distance test every listed pair gets.
+  static constexpr std::uint32_t contact_work_weight = 3;
+
   /// The active list: CSR by owner like the list proper; pair a is list pair pair[a].
   struct Active {
     std::vector<std::uint32_t> offset, partner, pair;
     std::vector<std::uint32_t> rev_offset, rev_pos;  ///< reverse CSR: slot of each active pair
     std::vector<std::uint32_t> owner;                ///< the owner of each active pair (a flat loop's i)
+    /// Expected force-loop work before each owner (CSR-like, n + 1 entries): listed pairs
+    /// plus contact_work_weight per pair carrying history (touching). Thread ranges split
+    /// it evenly; it is fixed at the filter and checkpointed, so ranges replay on restart.
+    std::vector<std::uint32_t> work;
     std::vector<std::uint32_t> rev_owner;            ///< the owner of the pair in each reverse slot
     std::vector<double> xf, yf, zf;                  ///< positions at the last filter
     double skin = 0.0;                               ///< s_a of the last filter

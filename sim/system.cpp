@@ -214,7 +214,8 @@ void System::step() {
     timers_.rebuild += since(tick);
   } else if (refilter_now) {
     nl_.refilter(p_, c_.domain, c_.dt);
-    timers_.rebuild += since(tick);
+    ++timers_.filters;
+    timers_.filter += since(tick);
   }
 
   stats_ = compute_forces(law_, p_, nl_, c_.domain, dt, c_.gravity, true, scratch_);
@@ -289,7 +290,7 @@ Diagnostics System::diagnostics() const {
 
 namespace {
 
-constexpr char magic[8] = {'S', 'F', 'S', 'C', 'K', 'P', 'T', '2'};
+constexpr char magic[8] = {'S', 'F', 'S', 'C', 'K', 'P', 'T', '3'};
 
 class Writer {
 public:
@@ -373,7 +374,7 @@ void System::save(const std::filesystem::path& path, const std::string& metadata
     w.pod(s.skin), w.pod(s.builds);
     const auto& a = s.active;
     w.vec(a.offset), w.vec(a.partner), w.vec(a.pair), w.vec(a.rev_offset), w.vec(a.rev_pos);
-    w.vec(a.xf), w.vec(a.yf), w.vec(a.zf), w.pod(a.skin), w.pod(a.filters);
+    w.vec(a.xf), w.vec(a.yf), w.vec(a.zf), w.pod(a.skin), w.pod(a.filters), w.vec(a.work);
     w.pod(stats_);
     w.vec(plane_hist_);
     o.write(magic, sizeof magic);  // trailer: a cut file fails here
@@ -389,7 +390,7 @@ std::string System::load(const std::filesystem::path& path) {
   char m[8];
   in.read(m, sizeof m);
   if (!in || !std::equal(m, m + 8, magic))
-    throw RuntimeError("'" + path.string() + "' is not an sfsreport checkpoint (version 2)");
+    throw RuntimeError("'" + path.string() + "' is not an sfsreport checkpoint (version 3)");
   Reader r(in, path.string());
   std::string metadata;
   r.str(metadata);
@@ -403,7 +404,7 @@ std::string System::load(const std::filesystem::path& path) {
   r.pod(s.skin), r.pod(s.builds);
   auto& a = s.active;
   r.vec(a.offset), r.vec(a.partner), r.vec(a.pair), r.vec(a.rev_offset), r.vec(a.rev_pos);
-  r.vec(a.xf), r.vec(a.yf), r.vec(a.zf), r.pod(a.skin), r.pod(a.filters);
+  r.vec(a.xf), r.vec(a.yf), r.vec(a.zf), r.pod(a.skin), r.pod(a.filters), r.vec(a.work);
   r.pod(stats_);
   r.vec(plane_hist_);
   in.read(m, sizeof m);

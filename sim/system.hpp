@@ -38,8 +38,8 @@ struct SystemConfig {
 
 /// Wall-clock seconds spent in each part of the step (for benchmarks and the log).
 struct StepTimers {
-  double integrate = 0, walls = 0, neighbor_check = 0, rebuild = 0, forces = 0;
-  std::int64_t rebuilds = 0;
+  double integrate = 0, walls = 0, neighbor_check = 0, rebuild = 0, filter = 0, forces = 0;
+  std::int64_t rebuilds = 0, filters = 0;
 };
 
 /// What thermo lines and outputs report.
