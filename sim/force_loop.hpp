@@ -20,6 +20,7 @@
 #include "sim/hertz_mindlin.hpp"
 #include "sim/neighbor_list.hpp"
 #include "sim/particles.hpp"
+#include "sim/thread_ranges.hpp"
 
 namespace sfs::sim {
 
@@ -65,6 +66,7 @@ struct ForceScratch {
   std::vector<std::uint8_t> touch;    ///< pair k touched at the last evaluation (forward order)
   std::vector<std::uint8_t> touch_rev;  ///< the same, in reverse-list order
   std::vector<ContactBatch> batch;    ///< one per thread
+  std::vector<std::uint32_t> cross_end;  ///< per thread: one past the last partner given a record
   std::int64_t list_build = -1;       ///< the neighbour-list build `touch` belongs to
 };
 
@@ -74,10 +76,6 @@ struct ForceStats {
   double max_overlap = 0.0;         ///< largest overlap [d]
   std::int64_t sliding = 0;         ///< contacts at the Coulomb cap
 };
-
-/// Owners per batch: enough touching pairs (~2 per owner) to fill vector lanes, few
-/// enough that the batch stays in L1.
-inline constexpr std::int64_t owners_per_batch = 64;
 
 namespace detail {
 
@@ -153,6 +151,7 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
   s.pos.resize(p.size());
   s.mot.resize(p.size());
   s.batch.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  s.cross_end.resize(s.batch.size());
   PackedPosition* pos = s.pos.data();
   PackedMotion* mot = s.mot.data();
   const double* rad = p.radius.data();
@@ -161,7 +160,6 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
   const std::uint32_t* off = act.offset.data();
   const std::uint32_t* jl = act.partner.data();
   const std::uint32_t* aown = act.owner.data();
-  const std::uint32_t* work = act.work.data();
   const std::uint32_t* rpos = act.rev_pos.data();
   PairRecord* rec = s.rec.data();
   PairRecord* psum = s.partner_sum.data();
@@ -177,48 +175,35 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
 
   std::int64_t contacts = 0, free_contacts = 0, sliding = 0;
   double max_overlap = 0.0;
-  const std::int64_t nblocks = (n + owners_per_batch - 1) / owners_per_batch;
+  // Thread ranges: whole batches of owners split by expected work (sim/thread_ranges.hpp).
+  const GrainSplit split = grain_split(act.work, n);
 
   const std::uint32_t* roff = act.rev_offset.data();
   const std::uint32_t* rown = act.rev_owner.data();
   // One parallel region for the three passes (a fork per pass costs more than the
-  // barrier between them). Static schedules give each thread one contiguous range of
-  // grains; the partner records a thread writes then mostly stay in its own range, so
-  // the two cores do not fight over cache lines.
+  // barrier between them). Each thread works on its own contiguous range of grains
+  // throughout, the range the integrator gives it too; the partner records it writes
+  // then mostly stay in its own range, so the cores do not fight over cache lines.
 #pragma omp parallel
   {
-#pragma omp for schedule(static)
-    for (std::int64_t i = 0; i < n; ++i) {
+    const int nparts = omp_get_num_threads();
+    const GrainRange own = split.mine();
+    for (std::int64_t i = own.begin; i < own.end; ++i) {
       const double r = rad[i];
       pos[i] = {p.x[i], p.y[i], p.z[i], r};
       mot[i] = {p.vx[i], p.vy[i], p.vz[i], mass[i], r * p.wx[i], r * p.wy[i], r * p.wz[i],
                 part[i] != 0 ? 1.0 : 0.0};
     }
     ContactBatch& B = s.batch[static_cast<std::size_t>(omp_get_thread_num())];
-    // Blocks are split between threads by their expected work (listed and touching pairs,
-    // NeighborList::Active::work), not by grains: the pile's free surface and the walls
-    // make work per grain uneven.
-    const int nparts = omp_get_num_threads();
-    // First block of thread t's range (t = nparts: the end).
-    auto range_begin = [&](int t) -> std::int64_t {
-      if (t == 0) return 0;
-      if (t >= nparts) return nblocks;
-      const auto target = static_cast<std::uint64_t>(work[n]) * static_cast<std::uint64_t>(t) /
-                          static_cast<std::uint64_t>(nparts);
-      std::int64_t lo = 0, hi = nblocks;  // first block whose work before it is >= target
-      while (lo < hi) {
-        const std::int64_t mid = (lo + hi) / 2;
-        if (work[mid * owners_per_batch] < target) lo = mid + 1; else hi = mid;
-      }
-      return lo;
-    };
+#pragma omp barrier
 #pragma omp for schedule(static, 1) reduction(+ : contacts, free_contacts, sliding) \
     reduction(max : max_overlap)
     for (int part_id = 0; part_id < nparts; ++part_id) {
-      const std::int64_t blk_end = range_begin(part_id + 1);
+      const std::int64_t blk_end = split.first_batch(part_id + 1, nparts);
       // Partners at or beyond this index belong to a later thread's range.
       const auto range_end = static_cast<std::uint32_t>(std::min(n, blk_end * owners_per_batch));
-      for (std::int64_t blk = range_begin(part_id); blk < blk_end; ++blk) {
+      std::uint32_t cross_end = 0;  // one past the last partner given a record
+      for (std::int64_t blk = split.first_batch(part_id, nparts); blk < blk_end; ++blk) {
         const std::int64_t i0 = blk * owners_per_batch;
         const std::int64_t i1 = std::min(n, i0 + owners_per_batch);
         B.reserve(off[i1] - off[i0] + 8);
@@ -261,7 +246,9 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
           fx[i] -= q.f[0], fy[i] -= q.f[1], fz[i] -= q.f[2];
           tx[i] -= ri * q.tor[0], ty[i] -= ri * q.tor[1], tz[i] -= ri * q.tor[2];
           q = PairRecord{};
-          if (serial && part[i] == 0) fz[i] -= mass[i] * gravity;  // LAMMPS fix gravity: after the pair forces
+          // LAMMPS fix gravity: after the pair forces (records from an earlier thread's
+          // range, pass 5, come after it: the same force to round-off).
+          if (part[i] == 0) fz[i] -= mass[i] * gravity;
         };
         for (std::size_t b = 0; b < nb; ++b) {
           const auto k = B.pair[b];
@@ -277,6 +264,7 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
             q.tor[0] += res.tor[0], q.tor[1] += res.tor[1], q.tor[2] += res.tor[2];
           } else {
             rec[rpos[k]] = res;
+            cross_end = std::max(cross_end, jl[k] + 1);
           }
           sfx += B.fx[b], sfy += B.fy[b], sfz += B.fz[b];
           stx += B.tx[b], sty += B.ty[b], stz += B.tz[b];
@@ -286,6 +274,7 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
         while (cur < i1) flush(cur++);
         contacts += static_cast<std::int64_t>(nb);
       }
+      s.cross_end[static_cast<std::size_t>(part_id)] = cross_end;
     }
 
     // 5. Each grain adds the records of the pairs where it is the partner and the owner
@@ -294,8 +283,12 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
     if (!serial) {
 #pragma omp for schedule(static, 1)
       for (int part_id = 0; part_id < nparts; ++part_id) {
-        const auto j0 = static_cast<std::uint32_t>(std::min(n, range_begin(part_id) * owners_per_batch));
-        const auto j1 = static_cast<std::uint32_t>(std::min(n, range_begin(part_id + 1) * owners_per_batch));
+        const GrainRange mine = split.part(part_id, nparts);
+        // Only grains up to the last partner an earlier range gave a record have any.
+        std::uint32_t reached = 0;
+        for (int t = 0; t < part_id; ++t) reached = std::max(reached, s.cross_end[static_cast<std::size_t>(t)]);
+        const auto j0 = static_cast<std::uint32_t>(mine.begin);
+        const auto j1 = std::min(static_cast<std::uint32_t>(mine.end), reached);
         for (std::uint32_t j = j0; j < j1; ++j) {
           double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;
           for (auto q = roff[j]; q < roff[j + 1] && rown[q] < j0; ++q) {
@@ -307,7 +300,6 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
           const double rj = rad[j];
           fx[j] -= sfx, fy[j] -= sfy, fz[j] -= sfz;
           tx[j] -= rj * stx, ty[j] -= rj * sty, tz[j] -= rj * stz;
-          if (part[j] == 0) fz[j] -= mass[j] * gravity;  // LAMMPS fix gravity: after the pair forces
         }
       }
     }

@@ -224,8 +224,10 @@ void NeighborList::refilter(const Particles& p, const Domain& d, double dt) {
       }
     }
     a.offset[i + 1] = static_cast<std::uint32_t>(a.partner.size());
+    work += owner_work_weight;
     a.work[i + 1] = work;
   }
+  weigh_borders(omp_get_max_threads());
   // Reverse CSR of the active pairs, in increasing active index per partner.
   a.rev_offset.assign(n + 1, 0);
   for (auto j : a.partner) ++a.rev_offset[j + 1];
@@ -240,6 +242,28 @@ void NeighborList::refilter(const Particles& p, const Domain& d, double dt) {
   ++a.filters;
 }
 
+void NeighborList::weigh_borders(int nparts) {
+  // A pair whose partner lies in the next thread's range costs its owner's thread more
+  // than others: the partner's records were last written by the other core. Such pairs
+  // (at the split by the work so far) weigh extra, and the split is taken again.
+  if (nparts < 2) return;
+  auto& a = active;
+  const auto n = static_cast<std::int64_t>(a.offset.size()) - 1;
+  const GrainSplit split = grain_split(a.work, n);
+  std::vector<std::uint32_t> extra(static_cast<std::size_t>(n), 0);
+  for (int t = 0; t + 1 < nparts; ++t) {
+    const GrainRange r = split.part(t, nparts);
+    for (std::int64_t i = r.begin; i < r.end; ++i)
+      for (auto k = a.offset[i]; k < a.offset[i + 1]; ++k)
+        extra[static_cast<std::size_t>(i)] += a.partner[k] >= r.end ? border_work_weight : 0;
+  }
+  std::uint32_t added = 0;
+  for (std::int64_t i = 0; i < n; ++i) {
+    added += extra[static_cast<std::size_t>(i)];
+    a.work[static_cast<std::size_t>(i) + 1] += added;
+  }
+}
+
 void NeighborList::index_owners() {
   auto& a = active;
   a.owner.resize(a.partner.size());
@@ -251,15 +275,14 @@ void NeighborList::index_owners() {
     }
 }
 
-bool NeighborList::needs_refilter(const Particles& p, const Domain& d) const {
+bool NeighborList::needs_refilter(const Particles& p, const Domain& d, const GrainSplit& split) const {
   const auto& a = active;
   if (a.xf.size() != p.size()) return true;
   const double half = 0.5 * a.skin;
   const double limit = half * half;
-  const auto n = static_cast<std::int64_t>(p.size());
   int flag = 0;
-#pragma omp parallel for schedule(static) reduction(| : flag)
-  for (std::int64_t i = 0; i < n; ++i) {
+#pragma omp parallel reduction(| : flag)
+  for (std::int64_t i = split.mine().begin, end = split.mine().end; i < end; ++i) {
     const double dx = d.wrap_dx(p.x[i] - a.xf[i]);
     const double dy = d.wrap_dy(p.y[i] - a.yf[i]);
     const double dz = p.z[i] - a.zf[i];
@@ -268,13 +291,12 @@ bool NeighborList::needs_refilter(const Particles& p, const Domain& d) const {
   return flag != 0;
 }
 
-bool NeighborList::needs_rebuild(const Particles& p, const Domain& d) const {
+bool NeighborList::needs_rebuild(const Particles& p, const Domain& d, const GrainSplit& split) const {
   if (!valid_ || xb.size() != p.size()) return true;
   const double limit = 0.25 * skin_ * skin_;
-  const auto n = static_cast<std::int64_t>(p.size());
   int flag = 0;
-#pragma omp parallel for schedule(static) reduction(| : flag)
-  for (std::int64_t i = 0; i < n; ++i) {
+#pragma omp parallel reduction(| : flag)
+  for (std::int64_t i = split.mine().begin, end = split.mine().end; i < end; ++i) {
     const double dx = d.wrap_dx(p.x[i] - xb[i]);
     const double dy = d.wrap_dy(p.y[i] - yb[i]);
     const double dz = p.z[i] - zb[i];

@@ -21,6 +21,7 @@
 
 #include "sim/domain.hpp"
 #include "sim/particles.hpp"
+#include "sim/thread_ranges.hpp"
 
 namespace sfs::sim {
 
@@ -30,9 +31,9 @@ public:
   /// listed is carried over, oriented for the new owner.
   void build(const Particles& p, const Domain& d, double skin, double dt);
   /// True once any grain moved more than skin/2 since the last build.
-  [[nodiscard]] bool needs_rebuild(const Particles& p, const Domain& d) const;
+  [[nodiscard]] bool needs_rebuild(const Particles& p, const Domain& d, const GrainSplit& split) const;
   /// True once any grain moved more than the active skin/2 since the last filter.
-  [[nodiscard]] bool needs_refilter(const Particles& p, const Domain& d) const;
+  [[nodiscard]] bool needs_refilter(const Particles& p, const Domain& d, const GrainSplit& split) const;
   /// Re-filters the active list from the list proper (positions must be those of a
   /// valid list: no rebuild needed).
   void refilter(const Particles& p, const Domain& d, double dt);
@@ -55,18 +56,22 @@ public:
   // Positions at the last build, for the displacement check.
   std::vector<double> xb, yb, zb;
 
-  /// Weight of a touching pair against a listed one in Active::work: measured on the
-  /// benchmark's packing, where a touching pair's gather, law and sums cost about three
-  /// times the distance test every listed pair gets.
+  /// Weights in Active::work, in units of one listed pair's distance test: a touching
+  /// pair's gather, law and sums cost about three, a grain's own share of a step (packing,
+  /// its sums, kicks and drift) about two (measured on the benchmark's packing).
   static constexpr std::uint32_t contact_work_weight = 3;
+  static constexpr std::uint32_t owner_work_weight = 2;
+  /// Extra weight of a pair whose partner lies in the next thread's range.
+  static constexpr std::uint32_t border_work_weight = 24;
 
   /// The active list: CSR by owner like the list proper; pair a is list pair pair[a].
   struct Active {
     std::vector<std::uint32_t> offset, partner, pair;
     std::vector<std::uint32_t> rev_offset, rev_pos;  ///< reverse CSR: slot of each active pair
     std::vector<std::uint32_t> owner;                ///< the owner of each active pair (a flat loop's i)
-    /// Expected force-loop work before each owner (CSR-like, n + 1 entries): listed pairs
-    /// plus contact_work_weight per pair carrying history (touching). Thread ranges split
+    /// Expected work of a step before each owner (CSR-like, n + 1 entries): listed pairs,
+    /// contact_work_weight per pair carrying history (touching), owner_work_weight per
+    /// grain. Thread ranges (sim/thread_ranges.hpp) split
     /// it evenly; it is fixed at the filter and checkpointed, so ranges replay on restart.
     std::vector<std::uint32_t> work;
     std::vector<std::uint32_t> rev_owner;            ///< the owner of the pair in each reverse slot
@@ -89,6 +94,7 @@ public:
 private:
   void carry_history(const Particles& p, std::vector<double>& new_history) const;
   void index_owners();
+  void weigh_borders(int nparts);
 
   double skin_ = 0.0;
   bool valid_ = false;

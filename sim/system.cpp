@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "sim/thread_ranges.hpp"
 
 namespace sfs::sim {
 
@@ -90,14 +91,19 @@ void System::half_kick() {
   const auto n = static_cast<std::int64_t>(p.size());
   const double* kick = kick_.data();
   const double* rkick = rkick_.data();
-#pragma omp parallel for simd schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
-    p.vx[i] += kick[i] * p.fx[i];
-    p.vy[i] += kick[i] * p.fy[i];
-    p.vz[i] += kick[i] * p.fz[i];
-    p.wx[i] += rkick[i] * p.tx[i];
-    p.wy[i] += rkick[i] * p.ty[i];
-    p.wz[i] += rkick[i] * p.tz[i];
+  const GrainSplit split = grain_split(nl_.active.work, n);
+#pragma omp parallel
+  {
+    const GrainRange r = split.mine();
+#pragma omp simd
+    for (std::int64_t i = r.begin; i < r.end; ++i) {
+      p.vx[i] += kick[i] * p.fx[i];
+      p.vy[i] += kick[i] * p.fy[i];
+      p.vz[i] += kick[i] * p.fz[i];
+      p.wx[i] += rkick[i] * p.tx[i];
+      p.wy[i] += rkick[i] * p.ty[i];
+      p.wz[i] += rkick[i] * p.tz[i];
+    }
   }
 }
 
@@ -113,7 +119,7 @@ void System::update_kicks() {
 }
 
 void System::setup() {
-  move_walls(p_, walls_, c_.domain, time());
+  move_walls(p_, walls_, c_.domain, time(), grain_split(nl_.active.work, static_cast<std::int64_t>(p_.size())));
   last_sort_ = step_ - c_.sort_every;  // sort at the first build
   rebuild();
   stats_ = compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, false, scratch_);
@@ -195,18 +201,24 @@ void System::step() {
   // Half kick and drift. Wall grains have zero factors: their v and w stay, and their
   // x is set by move_walls right after.
   half_kick();
-#pragma omp parallel for simd schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
-    p.x[i] += drift[i] * p.vx[i];
-    p.y[i] += drift[i] * p.vy[i];
-    p.z[i] += drift[i] * p.vz[i];
+  // The force loop's thread ranges (sim/thread_ranges.hpp) for every per-grain loop.
+  const GrainSplit split = grain_split(nl_.active.work, n);
+#pragma omp parallel
+  {
+    const GrainRange r = split.mine();
+#pragma omp simd
+    for (std::int64_t i = r.begin; i < r.end; ++i) {
+      p.x[i] += drift[i] * p.vx[i];
+      p.y[i] += drift[i] * p.vy[i];
+      p.z[i] += drift[i] * p.vz[i];
+    }
   }
   ++step_;
   timers_.integrate += since(tick);
-  move_walls(p_, walls_, c_.domain, time());
+  move_walls(p_, walls_, c_.domain, time(), split);
   timers_.walls += since(tick);
-  const bool rebuild_now = nl_.needs_rebuild(p_, c_.domain);
-  const bool refilter_now = !rebuild_now && nl_.needs_refilter(p_, c_.domain);
+  const bool rebuild_now = nl_.needs_rebuild(p_, c_.domain, split);
+  const bool refilter_now = !rebuild_now && nl_.needs_refilter(p_, c_.domain, split);
   timers_.neighbor_check += since(tick);
   if (rebuild_now) {
     rebuild();

@@ -4,10 +4,10 @@
 
 namespace sfs::sim {
 
-void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Domain& d, double t) {
-  const auto n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
+void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Domain& d, double t,
+                const GrainSplit& split) {
+#pragma omp parallel
+  for (std::int64_t i = split.mine().begin, end = split.mine().end; i < end; ++i) {
     const auto k = p.part[i];
     if (k == 0) continue;
     const WallMotion& m = motions[k];

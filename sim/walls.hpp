@@ -8,6 +8,7 @@
 
 #include "sim/domain.hpp"
 #include "sim/particles.hpp"
+#include "sim/thread_ranges.hpp"
 
 namespace sfs::sim {
 
@@ -20,7 +21,9 @@ struct WallMotion {
   double cx = 0, cy = 0;
 };
 
-/// Sets position, velocity and angular velocity of every wall grain for driven time t.
-void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Domain& d, double t);
+/// Sets position, velocity and angular velocity of every wall grain for driven time t;
+/// each thread moves the wall grains of its part of the split.
+void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Domain& d, double t,
+                const GrainSplit& split);
 
 }  // namespace sfs::sim
