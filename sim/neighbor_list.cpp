@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <omp.h>
 
 namespace sfs::sim {
@@ -196,7 +197,9 @@ void NeighborList::build(const Particles& p, const Domain& d, double skin, doubl
 void NeighborList::refilter(const Particles& p, const Domain& d, double dt) {
   const std::size_t n = p.size();
   double vmax2 = 0.0;
-  for (std::size_t i = 0; i < n; ++i)
+  const auto ni = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static) reduction(max : vmax2)
+  for (std::int64_t i = 0; i < ni; ++i)
     vmax2 = std::max(vmax2, p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
   constexpr double target_steps = 50.0;
   const double s_act = std::clamp(2.0 * std::sqrt(vmax2) * dt * target_steps, skin_ / 100.0, skin_ / 4.0);
@@ -275,34 +278,36 @@ void NeighborList::index_owners() {
     }
 }
 
-bool NeighborList::needs_refilter(const Particles& p, const Domain& d, const GrainSplit& split) const {
+NeighborList::Update NeighborList::update_needed(const Particles& p, const Domain& d,
+                                                 const GrainSplit& split) const {
+  if (!valid_ || xb.size() != p.size()) return Update::rebuild;
   const auto& a = active;
-  if (a.xf.size() != p.size()) return true;
-  const double half = 0.5 * a.skin;
-  const double limit = half * half;
-  int flag = 0;
-#pragma omp parallel reduction(| : flag)
-  for (std::int64_t i = split.mine().begin, end = split.mine().end; i < end; ++i) {
-    const double dx = d.wrap_dx(p.x[i] - a.xf[i]);
-    const double dy = d.wrap_dy(p.y[i] - a.yf[i]);
-    const double dz = p.z[i] - a.zf[i];
-    if (dx * dx + dy * dy + dz * dz > limit) flag = 1;
+  if (a.xf.size() != p.size()) return Update::refilter;
+  const double rebuild_limit = 0.25 * skin_ * skin_;
+  const double refilter_limit = 0.25 * a.skin * a.skin;
+  // Domain::wrap_* written branch-free (an open axis never wraps), so the pass vectorises.
+  const double inf = std::numeric_limits<double>::infinity();
+  const double hx = d.periodic_x ? 0.5 * d.lx : inf, hy = d.periodic_y ? 0.5 * d.ly : inf;
+  const auto wrap = [](double v, double h, double l) { return v > h ? v - l : (v < -h ? v + l : v); };
+  const double *x = p.x.data(), *y = p.y.data(), *z = p.z.data();
+  const double *x_b = xb.data(), *y_b = yb.data(), *z_b = zb.data();
+  const double *x_f = a.xf.data(), *y_f = a.yf.data(), *z_f = a.zf.data();
+  double moved_build = 0.0, moved_filter = 0.0;  // largest squared displacements
+#pragma omp parallel reduction(max : moved_build, moved_filter)
+  {
+    const GrainRange r = split.mine();
+#pragma omp simd reduction(max : moved_build, moved_filter)
+    for (std::int64_t i = r.begin; i < r.end; ++i) {
+      const double bx = wrap(x[i] - x_b[i], hx, d.lx), by = wrap(y[i] - y_b[i], hy, d.ly);
+      const double bz = z[i] - z_b[i];
+      const double fx = wrap(x[i] - x_f[i], hx, d.lx), fy = wrap(y[i] - y_f[i], hy, d.ly);
+      const double fz = z[i] - z_f[i];
+      moved_build = std::max(moved_build, bx * bx + by * by + bz * bz);
+      moved_filter = std::max(moved_filter, fx * fx + fy * fy + fz * fz);
+    }
   }
-  return flag != 0;
-}
-
-bool NeighborList::needs_rebuild(const Particles& p, const Domain& d, const GrainSplit& split) const {
-  if (!valid_ || xb.size() != p.size()) return true;
-  const double limit = 0.25 * skin_ * skin_;
-  int flag = 0;
-#pragma omp parallel reduction(| : flag)
-  for (std::int64_t i = split.mine().begin, end = split.mine().end; i < end; ++i) {
-    const double dx = d.wrap_dx(p.x[i] - xb[i]);
-    const double dy = d.wrap_dy(p.y[i] - yb[i]);
-    const double dz = p.z[i] - zb[i];
-    if (dx * dx + dy * dy + dz * dz > limit) flag = 1;
-  }
-  return flag != 0;
+  const bool rebuild = moved_build > rebuild_limit, refilter = moved_filter > refilter_limit;
+  return rebuild ? Update::rebuild : refilter ? Update::refilter : Update::none;
 }
 
 NeighborList::State NeighborList::state() const {

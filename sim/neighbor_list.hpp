@@ -30,10 +30,12 @@ public:
   /// Rebuilds the list for the current positions; history of pairs that are still
   /// listed is carried over, oriented for the new owner.
   void build(const Particles& p, const Domain& d, double skin, double dt);
-  /// True once any grain moved more than skin/2 since the last build.
-  [[nodiscard]] bool needs_rebuild(const Particles& p, const Domain& d, const GrainSplit& split) const;
-  /// True once any grain moved more than the active skin/2 since the last filter.
-  [[nodiscard]] bool needs_refilter(const Particles& p, const Domain& d, const GrainSplit& split) const;
+  enum class Update { none, refilter, rebuild };
+  /// What the list needs after the grains moved, in one pass over them (each thread its
+  /// part of the split): a rebuild once any grain moved more than skin/2 since the last
+  /// build, else a re-filter once any moved more than the active skin/2 since the last
+  /// filter.
+  [[nodiscard]] Update update_needed(const Particles& p, const Domain& d, const GrainSplit& split) const;
   /// Re-filters the active list from the list proper (positions must be those of a
   /// valid list: no rebuild needed).
   void refilter(const Particles& p, const Domain& d, double dt);

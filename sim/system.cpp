@@ -85,6 +85,18 @@ void System::rebuild() {
   update_kicks();
 }
 
+namespace {
+/// v += dt/(2m) f, w += dt/(2 I) T for grain i, given its two kick factors.
+inline void kick_grain(Particles& p, double kick, double rkick, std::int64_t i) {
+  p.vx[i] += kick * p.fx[i];
+  p.vy[i] += kick * p.fy[i];
+  p.vz[i] += kick * p.fz[i];
+  p.wx[i] += rkick * p.tx[i];
+  p.wy[i] += rkick * p.ty[i];
+  p.wz[i] += rkick * p.tz[i];
+}
+}  // namespace
+
 void System::half_kick() {
   // v += dt/(2m) f, w += dt/(2 I) T (LAMMPS fix nve/sphere); zero factors for walls.
   Particles& p = p_;
@@ -97,12 +109,7 @@ void System::half_kick() {
     const GrainRange r = split.mine();
 #pragma omp simd
     for (std::int64_t i = r.begin; i < r.end; ++i) {
-      p.vx[i] += kick[i] * p.fx[i];
-      p.vy[i] += kick[i] * p.fy[i];
-      p.vz[i] += kick[i] * p.fz[i];
-      p.wx[i] += rkick[i] * p.tx[i];
-      p.wy[i] += rkick[i] * p.ty[i];
-      p.wz[i] += rkick[i] * p.tz[i];
+      kick_grain(p, kick[i], rkick[i], i);
     }
   }
 }
@@ -198,16 +205,18 @@ void System::step() {
   if (kick_.size() != p.size()) update_kicks();
   const double* drift = drift_.data();
 
-  // Half kick and drift. Wall grains have zero factors: their v and w stay, and their
-  // x is set by move_walls right after.
-  half_kick();
-  // The force loop's thread ranges (sim/thread_ranges.hpp) for every per-grain loop.
+  // Half kick and drift, one pass per thread over its grains (sim/thread_ranges.hpp).
+  // Wall grains have zero factors: their v and w stay, and their x is set by move_walls
+  // right after.
   const GrainSplit split = grain_split(nl_.active.work, n);
+  const double* kick = kick_.data();
+  const double* rkick = rkick_.data();
 #pragma omp parallel
   {
     const GrainRange r = split.mine();
 #pragma omp simd
     for (std::int64_t i = r.begin; i < r.end; ++i) {
+      kick_grain(p, kick[i], rkick[i], i);
       p.x[i] += drift[i] * p.vx[i];
       p.y[i] += drift[i] * p.vy[i];
       p.z[i] += drift[i] * p.vz[i];
@@ -217,8 +226,9 @@ void System::step() {
   timers_.integrate += since(tick);
   move_walls(p_, walls_, c_.domain, time(), split);
   timers_.walls += since(tick);
-  const bool rebuild_now = nl_.needs_rebuild(p_, c_.domain, split);
-  const bool refilter_now = !rebuild_now && nl_.needs_refilter(p_, c_.domain, split);
+  const auto update = nl_.update_needed(p_, c_.domain, split);
+  const bool rebuild_now = update == NeighborList::Update::rebuild;
+  const bool refilter_now = update == NeighborList::Update::refilter;
   timers_.neighbor_check += since(tick);
   if (rebuild_now) {
     rebuild();
