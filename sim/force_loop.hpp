@@ -77,6 +77,9 @@ struct ForceStats {
   std::int64_t sliding = 0;         ///< contacts at the Coulomb cap
 };
 
+/// Batches before a thread range's end at which the partners beyond it are prefetched.
+inline constexpr std::int64_t border_prefetch_batches = 8;
+
 namespace detail {
 
 template <bool Update, class Law>
@@ -203,9 +206,20 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
       // Partners at or beyond this index belong to a later thread's range.
       const auto range_end = static_cast<std::uint32_t>(std::min(n, blk_end * owners_per_batch));
       std::uint32_t cross_end = 0;  // one past the last partner given a record
+      // The partners beyond the range (as far as the last evaluation reached) were just
+      // packed by the next thread, in its core's cache: a few batches before the border
+      // their records are requested, so that they arrive while this thread still works.
+      const std::uint32_t reach_before = std::min(s.cross_end[static_cast<std::size_t>(part_id)],
+                                                  static_cast<std::uint32_t>(n));
+      const std::int64_t prefetch_at = blk_end - border_prefetch_batches;
       for (std::int64_t blk = split.first_batch(part_id, nparts); blk < blk_end; ++blk) {
         const std::int64_t i0 = blk * owners_per_batch;
         const std::int64_t i1 = std::min(n, i0 + owners_per_batch);
+        if (blk == prefetch_at)
+          for (std::uint32_t j = range_end; j < reach_before; ++j) {
+            __builtin_prefetch(pos + j);
+            __builtin_prefetch(mot + j);
+          }
         B.reserve(off[i1] - off[i0] + 8);
         // 1. Distance test (sim/distance_test.hpp).
         DistanceTestIo io{pos, aown, jl, lp, rpos, range_end, touch, touch_rev, hist,

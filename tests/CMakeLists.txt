@@ -8,6 +8,7 @@ add_executable(sfs_tests
   test_lammps.cpp
   test_lammps_scaleout.cpp
   test_collision.cpp
+  test_pair_kernels.cpp
   test_system.cpp
   test_coarse_grain.cpp
   test_analysis.cpp
@@ -24,6 +25,14 @@ add_dependencies(sfs_tests sfsreport)
 # need two threads ask for them explicitly.
 gtest_discover_tests(sfs_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+
+# The same kernel tests built without AVX-512: the portable (scalar) distance test must
+# give the same results as the vectorised one. A separate program, since the two builds
+# of the inline kernels must not meet in one binary.
+add_executable(sfs_scalar_kernel_tests test_pair_kernels.cpp)
+target_link_libraries(sfs_scalar_kernel_tests PRIVATE sfs::sim GTest::gtest_main sfs::warnings)
+target_compile_options(sfs_scalar_kernel_tests PRIVATE -mno-avx512f)
+gtest_discover_tests(sfs_scalar_kernel_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "Scalar.")
 
 # Rendering tests link VTK, so they get their own executable; it exports the GLX shim.
 add_executable(sfs_render_tests test_render.cpp $<TARGET_OBJECTS:sfs_glx_shim>)

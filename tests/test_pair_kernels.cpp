@@ -1,0 +1,161 @@
+// The force loop's building blocks against plain references written here: the distance
+// test (vectorised where AVX-512 is available) and the split of grains into thread ranges.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "sim/distance_test.hpp"
+#include "sim/domain.hpp"
+#include "sim/thread_ranges.hpp"
+
+namespace {
+
+using sfs::sim::DistanceTestIo;
+using sfs::sim::Domain;
+using sfs::sim::GrainRange;
+using sfs::sim::GrainSplit;
+using sfs::sim::PackedPosition;
+
+// Grains close together in a box periodic along x and y (so that wraps happen and about
+// half of the pairs touch), every pair of a small set listed.
+struct PairSet {
+  Domain dom;
+  std::vector<PackedPosition> pos;
+  std::vector<std::uint32_t> owner, partner, list_pair, rev_pos;
+  std::vector<std::uint8_t> touch, touch_rev;
+  std::vector<double> history;
+
+  explicit PairSet(unsigned seed) {
+    dom.periodic_x = dom.periodic_y = true;
+    dom.lx = 3.0;
+    dom.ly = 2.5;
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int i = 0; i < 12; ++i)
+      pos.push_back({dom.lx * u(rng), dom.ly * u(rng), 1.5 * u(rng), 0.4 + 0.2 * u(rng)});
+    for (std::uint32_t i = 0; i < pos.size(); ++i)
+      for (std::uint32_t j = i + 1; j < pos.size(); ++j) {
+        owner.push_back(i);
+        partner.push_back(j);
+      }
+    const auto np = owner.size();
+    for (std::uint32_t k = 0; k < np; ++k) {
+      list_pair.push_back(static_cast<std::uint32_t>(np - 1 - k));  // any permutation
+      rev_pos.push_back(static_cast<std::uint32_t>((k * 7) % np));  // a bijection (np = 66, gcd 1)
+      touch.push_back(static_cast<std::uint8_t>(u(rng) < 0.5));
+    }
+    touch_rev.assign(np, 2);  // 2: never written
+    history.assign(3 * np, 0.0);
+    for (std::uint32_t k = 0; k < np; ++k)
+      if (touch[k]) history[3 * list_pair[k] + 0] = 1.0 + k, history[3 * list_pair[k] + 2] = -1.0;
+  }
+};
+
+double wrapped_rsq(const PairSet& s, std::uint32_t k) {
+  const PackedPosition& a = s.pos[s.owner[k]];
+  const PackedPosition& b = s.pos[s.partner[k]];
+  const double dx = s.dom.wrap_dx(a.x - b.x), dy = s.dom.wrap_dy(a.y - b.y), dz = a.z - b.z;
+  return dx * dx + dy * dy + dz * dz;
+}
+
+TEST(DistanceTest, MatchesAPlainLoopOnEveryRangeLength) {
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const PairSet ref(seed);
+    const auto np = static_cast<std::uint32_t>(ref.owner.size());
+    const std::uint32_t range_end = 8;  // partners from grain 8 on "belong to the next thread"
+    // Ranges of every length from 0 to 17 (vector bodies and tails), at several starts.
+    for (std::uint32_t k0 : {0u, 3u, 40u})
+      for (std::uint32_t len = 0; len <= 17 && k0 + len <= np; ++len) {
+        PairSet s = ref;
+        std::vector<double> dx(len + 8), dy(len + 8), dz(len + 8), rsq(len + 8), ri(len + 8), rj(len + 8);
+        std::vector<std::uint32_t> pair(len + 8), own(len + 8);
+        DistanceTestIo io{s.pos.data(), s.owner.data(), s.partner.data(), s.list_pair.data(),
+                          s.rev_pos.data(), range_end, s.touch.data(), s.touch_rev.data(),
+                          s.history.data(), dx.data(), dy.data(), dz.data(), rsq.data(), ri.data(),
+                          rj.data(), pair.data(), own.data()};
+        const std::size_t nb = sfs::sim::test_distances(io, s.dom, k0, k0 + len);
+
+        std::size_t expect = 0;
+        for (std::uint32_t k = k0; k < k0 + len; ++k) {
+          const PackedPosition& a = ref.pos[ref.owner[k]];
+          const PackedPosition& b = ref.pos[ref.partner[k]];
+          const bool t = wrapped_rsq(ref, k) < (a.r + b.r) * (a.r + b.r);
+          EXPECT_EQ(s.touch[k], t ? 1 : 0) << "pair " << k;
+          const double* h = &s.history[3 * ref.list_pair[k]];
+          if (ref.touch[k] && !t) {
+            EXPECT_EQ(h[0], 0.0) << "separated pair " << k << " keeps history";
+          }
+          if (t && ref.touch[k]) {
+            EXPECT_EQ(h[0], 1.0 + k) << "touching pair " << k << " lost history";
+          }
+          EXPECT_EQ(s.touch_rev[ref.rev_pos[k]], ref.partner[k] >= range_end ? (t ? 1 : 0) : 2)
+              << "pair " << k;
+          if (!t) continue;
+          ASSERT_LT(expect, nb);
+          EXPECT_EQ(pair[expect], k);
+          EXPECT_EQ(own[expect], ref.owner[k]);
+          EXPECT_EQ(rsq[expect], wrapped_rsq(ref, k));  // the same bits
+          EXPECT_EQ(dx[expect], ref.dom.wrap_dx(a.x - b.x));
+          EXPECT_EQ(dy[expect], ref.dom.wrap_dy(a.y - b.y));
+          EXPECT_EQ(dz[expect], a.z - b.z);
+          EXPECT_EQ(ri[expect], a.r);
+          EXPECT_EQ(rj[expect], b.r);
+          ++expect;
+        }
+        EXPECT_EQ(nb, expect) << "k0 " << k0 << " len " << len;
+        // Pairs outside the range are left alone.
+        for (std::uint32_t k = 0; k < np; ++k)
+          if (k < k0 || k >= k0 + len) {
+            EXPECT_EQ(s.touch[k], ref.touch[k]);
+          }
+      }
+  }
+}
+
+TEST(DistanceTest, OpenAxesNeverWrap) {
+  PairSet s(7);
+  s.dom.periodic_x = s.dom.periodic_y = false;
+  // Far apart along x: would be neighbours across a period of 3, but the axis is open.
+  s.pos[0] = {0.1, 0.0, 0.0, 0.5};
+  s.pos[1] = {2.9, 0.0, 0.0, 0.5};
+  std::vector<double> buf(16);
+  std::vector<std::uint32_t> ibuf(16);
+  DistanceTestIo io{s.pos.data(), s.owner.data(), s.partner.data(), s.list_pair.data(),
+                    s.rev_pos.data(), 100, s.touch.data(), s.touch_rev.data(), s.history.data(),
+                    buf.data(), buf.data(), buf.data(), buf.data(), buf.data(), buf.data(),
+                    ibuf.data(), ibuf.data()};
+  EXPECT_EQ(sfs::sim::test_distances(io, s.dom, 0, 1), 0u);  // pair 0 is (0, 1)
+  s.dom.periodic_x = true;
+  EXPECT_EQ(sfs::sim::test_distances(io, s.dom, 0, 1), 1u);
+}
+
+TEST(GrainSplit, RangesTileTheGrainsInWholeBatchesAndBalanceWork) {
+  const std::int64_t n = 1000;
+  // Work rising steeply with the grain index: an even split by grains would be unbalanced.
+  std::vector<std::uint32_t> work(n + 1, 0);
+  for (std::int64_t i = 0; i < n; ++i) work[i + 1] = work[i] + static_cast<std::uint32_t>(1 + i / 10);
+  const GrainSplit split = sfs::sim::grain_split(work, n);
+  for (int parts : {1, 2, 3, 5}) {
+    std::int64_t next = 0;
+    double largest = 0;
+    for (int t = 0; t < parts; ++t) {
+      const GrainRange r = split.part(t, parts);
+      EXPECT_EQ(r.begin, next);
+      EXPECT_EQ(r.begin % sfs::sim::owners_per_batch, 0);
+      next = r.end;
+      largest = std::max(largest, static_cast<double>(work[r.end] - work[r.begin]));
+    }
+    EXPECT_EQ(next, n);
+    // Within one batch's work of the ideal (the last batch is the heaviest).
+    const double batch_work = work[n] - work[n - sfs::sim::owners_per_batch];
+    EXPECT_LE(largest, work[n] / static_cast<double>(parts) + batch_work) << parts << " parts";
+  }
+  // No work prefix (or one of another length): whole batches split evenly.
+  const GrainSplit even = sfs::sim::grain_split(std::vector<std::uint32_t>(5), n);
+  EXPECT_EQ(even.part(0, 2).end, 8 * sfs::sim::owners_per_batch);
+  EXPECT_EQ(even.part(1, 2).end, n);
+}
+
+}  // namespace
