@@ -124,9 +124,10 @@ int main(int argc, char** argv) {
               static_cast<long long>(s.last_stats().contacts), s.config().dt, s.config().skin,
               s.config().law.kn);
   std::printf("%-28s %16s %16s %8s\n", "threads/processes", "sfsreport [M/s]", "LAMMPS [M/s]", "ratio");
-  double ours1 = 0;
-  // Best of three: this machine shares its cores, and the best run is the least disturbed.
-  constexpr int repeats = 3;
+  // Best of five, all four runs of a round back to back (this engine and LAMMPS, on 1 and
+  // on 2): this machine shares its cores, the best run is the least disturbed, and a
+  // disturbed stretch then hits both sides of a ratio alike.
+  constexpr int repeats = 5;
   if (ours_only) {
     std::fprintf(stderr, "prepared; running this engine alone\n");
     for (int t = 1; t <= std::min(2, omp_get_num_procs()); ++t)
@@ -134,16 +135,16 @@ int main(int argc, char** argv) {
     fs::remove_all(dir);
     return 0;
   }
-  for (int t : {1, 2}) {
-    double ours = 0, ref = 0;
-    for (int r = 0; r < repeats; ++r) {
-      ours = std::max(ours, our_rate(s, t, steps));
-      ref = std::max(ref, lammps_rate(s, t, steps, dir));
+  double ours[3] = {0, 0, 0}, ref[3] = {0, 0, 0};
+  for (int r = 0; r < repeats; ++r)
+    for (int t : {1, 2}) {
+      ours[t] = std::max(ours[t], our_rate(s, t, steps));
+      ref[t] = std::max(ref[t], lammps_rate(s, t, steps, dir));
     }
-    if (t == 1) ours1 = ours;
-    std::printf("%-28d %16.2f %16.2f %8.2f\n", t, ours / 1e6, ref / 1e6, ours / ref);
-    if (t == 2) std::printf("sfsreport speed-up 1 -> 2 threads: %.2f\n", ours / ours1);
-  }
+  for (int t : {1, 2})
+    std::printf("%-28d %16.2f %16.2f %8.2f\n", t, ours[t] / 1e6, ref[t] / 1e6, ours[t] / ref[t]);
+  std::printf("speed-up 1 -> 2 threads/processes: sfsreport %.2f, LAMMPS %.2f\n", ours[2] / ours[1],
+              ref[2] / ref[1]);
   fs::remove_all(dir);
   return 0;
 }
