@@ -58,14 +58,11 @@ inline std::size_t test_distances(DistanceTestIo& io, const Domain& dom, std::ui
                                   std::uint32_t k1) {
   std::size_t nb = 0;
 #ifdef SFS_AVX512_DISTANCE_TEST
-  // Minimum image as Domain::wrap_*: subtract (add) the period where the separation
-  // exceeds (falls below) half of it; an open axis never wraps.
-  const double inf = __builtin_inf();
-  const __m512d hx = _mm512_set1_pd(dom.periodic_x ? 0.5 * dom.lx : inf);
-  const __m512d hy = _mm512_set1_pd(dom.periodic_y ? 0.5 * dom.ly : inf);
-  const __m512d nhx = _mm512_set1_pd(dom.periodic_x ? -0.5 * dom.lx : -inf);
-  const __m512d nhy = _mm512_set1_pd(dom.periodic_y ? -0.5 * dom.ly : -inf);
-  const __m512d lx = _mm512_set1_pd(dom.lx), ly = _mm512_set1_pd(dom.ly);
+  // Domain::MinimumImage, eight lanes at a time.
+  const Domain::MinimumImage ix = dom.image_x(), iy = dom.image_y();
+  const __m512d hx = _mm512_set1_pd(ix.half), nhx = _mm512_set1_pd(-ix.half);
+  const __m512d hy = _mm512_set1_pd(iy.half), nhy = _mm512_set1_pd(-iy.half);
+  const __m512d lx = _mm512_set1_pd(ix.period), ly = _mm512_set1_pd(iy.period);
   const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const __m256i range_end = _mm256_set1_epi32(static_cast<int>(io.range_end));
   const __m128i one = _mm_set1_epi8(1);

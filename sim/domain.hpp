@@ -3,10 +3,24 @@
 // optionally along x, open elsewhere. Grains that leave the bounds abort the run.
 // Periodic boxes span [0, L) along their axis.
 #include <cmath>
+#include <limits>
 
 namespace sfs::sim {
 
 struct Domain {
+  /// The minimum image along one axis, as LAMMPS's: one period subtracted (added) where
+  /// a separation exceeds (falls below) half of it; an open axis has an infinite half
+  /// period and never wraps. A value with selects, not branches: hot loops take it once
+  /// (image_x(), image_y()) and vectorise (sim/distance_test.hpp does the same in AVX-512).
+  struct MinimumImage {
+    double half, period;
+    [[nodiscard]] double operator()(double v) const {
+      return v > half ? v - period : (v < -half ? v + period : v);
+    }
+  };
+  [[nodiscard]] MinimumImage image_x() const { return image(periodic_x, lx); }
+  [[nodiscard]] MinimumImage image_y() const { return image(periodic_y, ly); }
+
   bool periodic_x = false;
   double lx = 0.0;  ///< periodic length along x [d]
   bool periodic_y = false;
@@ -16,30 +30,25 @@ struct Domain {
   double hi[3] = {1e30, 1e30, 1e30};
 
   /// Minimum image of an x separation (|dx| <= lx/2 after this).
-  [[nodiscard]] double wrap_dx(double dx) const {
-    if (!periodic_x) return dx;
-    if (dx > 0.5 * lx) return dx - lx;
-    if (dx < -0.5 * lx) return dx + lx;
-    return dx;
-  }
+  [[nodiscard]] double wrap_dx(double dx) const { return image_x()(dx); }
   [[nodiscard]] double remap_x(double x) const {
     if (!periodic_x) return x;
     if (x >= lx || x < 0.0) return x - lx * std::floor(x / lx);
     return x;
   }
   /// Minimum image of a y separation (|dy| <= ly/2 after this).
-  [[nodiscard]] double wrap_dy(double dy) const {
-    if (!periodic_y) return dy;
-    if (dy > 0.5 * ly) return dy - ly;
-    if (dy < -0.5 * ly) return dy + ly;
-    return dy;
-  }
+  [[nodiscard]] double wrap_dy(double dy) const { return image_y()(dy); }
   /// Puts a y coordinate back into [0, ly).
   [[nodiscard]] double remap_y(double y) const {
     if (!periodic_y) return y;
     if (y >= ly) return y - ly * std::floor(y / ly);
     if (y < 0.0) return y - ly * std::floor(y / ly);
     return y;
+  }
+
+private:
+  static MinimumImage image(bool periodic, double period) {
+    return {periodic ? 0.5 * period : std::numeric_limits<double>::infinity(), period};
   }
 };
 

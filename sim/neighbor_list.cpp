@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <omp.h>
 
 namespace sfs::sim {
@@ -218,12 +217,13 @@ void NeighborList::refilter(const Particles& p, const Domain& d, double dt) {
       const double dz = p.z[i] - p.z[j];
       const double rc = p.radius[i] + p.radius[j] + s_act;
       const double* h = &history[3 * k];
+      const bool touching = h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0;  // carries history
       // A pair with history is kept even if it drifted apart: the force loop then
       // sees it separate and clears the history, exactly as without the filter.
-      if (dx * dx + dy * dy + dz * dz < rc * rc || h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0) {
+      if (dx * dx + dy * dy + dz * dz < rc * rc || touching) {
         a.partner.push_back(j);
         a.pair.push_back(k);
-        work += 1 + (h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0 ? contact_work_weight : 0);
+        work += 1 + (touching ? contact_work_weight : 0);
       }
     }
     a.offset[i + 1] = static_cast<std::uint32_t>(a.partner.size());
@@ -285,10 +285,9 @@ NeighborList::Update NeighborList::update_needed(const Particles& p, const Domai
   if (a.xf.size() != p.size()) return Update::refilter;
   const double rebuild_limit = 0.25 * skin_ * skin_;
   const double refilter_limit = 0.25 * a.skin * a.skin;
-  // Domain::wrap_* written branch-free (an open axis never wraps), so the pass vectorises.
-  const double inf = std::numeric_limits<double>::infinity();
-  const double hx = d.periodic_x ? 0.5 * d.lx : inf, hy = d.periodic_y ? 0.5 * d.ly : inf;
-  const auto wrap = [](double v, double h, double l) { return v > h ? v - l : (v < -h ? v + l : v); };
+  // Raw pointers and the minimum images as values: through the references GCC either
+  // used gathers or did not vectorise the pass at all.
+  const Domain::MinimumImage wx = d.image_x(), wy = d.image_y();
   const double *x = p.x.data(), *y = p.y.data(), *z = p.z.data();
   const double *x_b = xb.data(), *y_b = yb.data(), *z_b = zb.data();
   const double *x_f = a.xf.data(), *y_f = a.yf.data(), *z_f = a.zf.data();
@@ -298,9 +297,9 @@ NeighborList::Update NeighborList::update_needed(const Particles& p, const Domai
     const GrainRange r = split.mine();
 #pragma omp simd reduction(max : moved_build, moved_filter)
     for (std::int64_t i = r.begin; i < r.end; ++i) {
-      const double bx = wrap(x[i] - x_b[i], hx, d.lx), by = wrap(y[i] - y_b[i], hy, d.ly);
+      const double bx = wx(x[i] - x_b[i]), by = wy(y[i] - y_b[i]);
       const double bz = z[i] - z_b[i];
-      const double fx = wrap(x[i] - x_f[i], hx, d.lx), fy = wrap(y[i] - y_f[i], hy, d.ly);
+      const double fx = wx(x[i] - x_f[i]), fy = wy(y[i] - y_f[i]);
       const double fz = z[i] - z_f[i];
       moved_build = std::max(moved_build, bx * bx + by * by + bz * bz);
       moved_filter = std::max(moved_filter, fx * fx + fy * fy + fz * fz);

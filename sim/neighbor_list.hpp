@@ -73,8 +73,9 @@ public:
     std::vector<std::uint32_t> owner;                ///< the owner of each active pair (a flat loop's i)
     /// Expected work of a step before each owner (CSR-like, n + 1 entries): listed pairs,
     /// contact_work_weight per pair carrying history (touching), owner_work_weight per
-    /// grain. Thread ranges (sim/thread_ranges.hpp) split
-    /// it evenly; it is fixed at the filter and checkpointed, so ranges replay on restart.
+    /// grain, border_work_weight per pair crossing into the next thread's range (for
+    /// omp_get_max_threads() at the filter). Thread ranges (sim/thread_ranges.hpp) split it
+    /// evenly; it is fixed at the filter and checkpointed, so ranges replay on restart.
     std::vector<std::uint32_t> work;
     std::vector<std::uint32_t> rev_owner;            ///< the owner of the pair in each reverse slot
     std::vector<double> xf, yf, zf;                  ///< positions at the last filter

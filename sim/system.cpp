@@ -98,7 +98,7 @@ inline void kick_grain(Particles& p, double kick, double rkick, std::int64_t i) 
 }  // namespace
 
 void System::half_kick() {
-  // v += dt/(2m) f, w += dt/(2 I) T (LAMMPS fix nve/sphere); zero factors for walls.
+  // Both half kicks of fix nve/sphere (kick_grain); wall grains have zero factors.
   Particles& p = p_;
   const auto n = static_cast<std::int64_t>(p.size());
   const double* kick = kick_.data();
