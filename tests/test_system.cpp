@@ -105,11 +105,13 @@ void restart_continues_bit_identically(int threads) {
   for (int n = 0; n < 2000; ++n) a.step();
   sfs::test::TempDir dir;
   a.save(dir / "state.ckpt", "{\"note\":\"test\"}");
-  for (int n = 0; n < 3000; ++n) a.step();
-
   System b(sfs::sim::system_config(p));
   EXPECT_EQ(b.load(dir / "state.ckpt"), "{\"note\":\"test\"}");
   b.walls() = a.walls();
+  // The thread ranges (and so the summation order) replay: the work they split is restored.
+  EXPECT_EQ(a.neighbors().active.work, b.neighbors().active.work);
+  for (int n = 0; n < 3000; ++n) a.step();
+
   for (int n = 0; n < 3000; ++n) b.step();
   EXPECT_EQ(a.steps(), b.steps());
   EXPECT_TRUE(identical(a, b));
@@ -118,10 +120,10 @@ void restart_continues_bit_identically(int threads) {
 
 TEST(System, CheckpointRestartContinuesBitIdentically) { restart_continues_bit_identically(1); }
 
-// With two threads the summation order follows the thread ranges, which follow the active
-// list; the checkpoint carries that list. (Removing its restore did not make this test
-// fail here: refiltering at the restart gave the same ranges. It checks the two-thread
-// continuation as a whole.)
+// With two threads the summation order follows the thread ranges, which split the work
+// recorded with the active list; the checkpoint carries both. (The trajectories alone did
+// not catch a lost restore here: on this small cell an even split fell on the same batch
+// border. The direct comparison of the restored work does.)
 TEST(System, CheckpointRestartOnTwoThreadsContinuesBitIdentically) { restart_continues_bit_identically(2); }
 
 TEST(System, TruncatedCheckpointIsRejected) {
