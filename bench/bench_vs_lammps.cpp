@@ -2,7 +2,7 @@
 // same dense, sheared split-bottom packing with the paper's contact parameters and the
 // same skin and time step. Prints grain-steps per second for each and their ratios on
 // 1 thread/process and on 2, best of three runs each, alternating the two engines.
-// Usage: bench_vs_lammps [grains=10000] [steps=3000]
+// Usage: bench_vs_lammps [grains=10000] [steps=3000] [ours [threads]]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -112,9 +112,10 @@ double lammps_rate(const System& s, int procs, std::int64_t steps, const fs::pat
 int main(int argc, char** argv) {
   const std::int64_t grains = argc > 1 ? std::atoll(argv[1]) : 10000;
   const std::int64_t steps = argc > 2 ? std::atoll(argv[2]) : 3000;
-  // "ours": this engine only, on 1 and 2 threads, with its timers (for profiling:
-  // `perf record -D <ms>` past the preparation, OMP_NUM_THREADS=1).
+  // "ours": this engine only, on 1 and 2 threads (or only on the thread count given after
+  // it), with its timers (for profiling: `perf record -D <ms>` past the preparation).
   const bool ours_only = argc > 3 && std::string(argv[3]) == "ours";
+  const int only_threads = argc > 4 ? std::atoi(argv[4]) : 0;
   const fs::path dir = fs::temp_directory_path() / ("sfs_bench_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::cerr << "preparing a sheared packing of " << grains << " grains...\n";
@@ -131,7 +132,8 @@ int main(int argc, char** argv) {
   if (ours_only) {
     std::fprintf(stderr, "prepared; running this engine alone\n");
     for (int t = 1; t <= std::min(2, omp_get_num_procs()); ++t)
-      std::printf("%d thread(s): %.2f M grain-steps/s\n", t, our_rate(s, t, steps, true) / 1e6);
+      if (only_threads == 0 || t == only_threads)
+        std::printf("%d thread(s): %.2f M grain-steps/s\n", t, our_rate(s, t, steps, true) / 1e6);
     fs::remove_all(dir);
     return 0;
   }
