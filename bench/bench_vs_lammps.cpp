@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -29,35 +30,61 @@ namespace {
 /// A dense pile sheared for a while: prepared with soft contacts (fast), then switched to
 /// the paper's k_n = 2e5, gamma_n = 50, dt = 1e-4, relaxed under drag, and sheared at
 /// V = 0.5 for 0.5 t0.
-System prepare(std::int64_t grains) {
+std::vector<std::string> soft_overrides(std::int64_t grains) {
   const double width = 40.0, length = 10.0;
   const double layer = (width / 1.05) * (length / 1.05);
   const double box = 4.0 + 1.05 * static_cast<double>(grains) / layer * 1.1;
-  std::vector<std::string> soft = {"geometry.grains=" + std::to_string(grains),
+  return {"geometry.grains=" + std::to_string(grains),
                                    "geometry.box_height=" + std::to_string(box),
                                    "geometry.linear.width_x=40", "geometry.linear.length_y=10",
                                    "material.kn=2e4", "material.gamma_n=12.56", "integration.dt=2.5e-4",
                                    "driving.velocity=0.5"};
+}
+
+std::vector<std::string> paper_overrides(std::int64_t grains) {
+  auto paper = soft_overrides(grains);
+  paper[4] = "material.kn=2e5", paper[5] = "material.gamma_n=50", paper[6] = "integration.dt=1e-4";
+  return paper;
+}
+
+System prepare(std::int64_t grains) {
+  const auto soft = soft_overrides(grains);
   const auto ps = sfs::sim::validated_preset(sfs::load_preset_json("quick", soft));
   System s = sfs::sim::build_cell(ps);
   s.setup();
   s.set_damping(1.0);
-  for (int n = 0; n < 28000; ++n) s.step();  // settle under drag, 7 t0
+  s.run(28000);  // settle under drag, 7 t0
   s.set_damping(0.0);
 
-  auto paper = soft;
-  paper[4] = "material.kn=2e5", paper[5] = "material.gamma_n=50", paper[6] = "integration.dt=1e-4";
-  const auto pp = sfs::sim::validated_preset(sfs::load_preset_json("quick", paper));
+  const auto pp = sfs::sim::validated_preset(sfs::load_preset_json("quick", paper_overrides(grains)));
   System d(sfs::sim::system_config(pp));
   d.particles() = s.particles();
   d.setup();
   d.set_damping(2.0);
-  for (int n = 0; n < 15000; ++n) d.step();  // relax the soft pile's overlaps, 1.5 t0
+  d.run(15000);  // relax the soft pile's overlaps, 1.5 t0
   d.set_damping(0.0);
   d.reset_time();
   sfs::sim::set_driving(d, pp);
   d.setup();
-  for (int n = 0; n < 5000; ++n) d.step();  // shear 0.5 t0
+  d.run(5000);  // shear 0.5 t0
+  return d;
+}
+
+/// The prepared packing, from the checkpoint SFS_BENCH_STATE names when it exists
+/// (written there otherwise): repeated A/B runs then skip the preparation.
+System load_or_prepare(std::int64_t grains) {
+  const char* cache = std::getenv("SFS_BENCH_STATE");
+  const std::string tag = "bench_vs_lammps packing of " + std::to_string(grains) + " grains";
+  if (cache != nullptr && fs::exists(cache)) {
+    const auto pp = sfs::sim::validated_preset(sfs::load_preset_json("quick", paper_overrides(grains)));
+    System d(sfs::sim::system_config(pp));
+    sfs::sim::set_driving(d, pp);
+    if (d.load(cache) != tag)
+      throw std::runtime_error(std::string("SFS_BENCH_STATE '") + cache + "' is not a " + tag);
+    return d;
+  }
+  System d = prepare(grains);
+  if (cache != nullptr) d.save(cache, tag);
   return d;
 }
 
@@ -69,16 +96,26 @@ double our_rate(const System& base, int threads, std::int64_t steps, bool show_t
   s.reset_time();
   s.keep_contact_forces(false);  // as a drive between samples (sim/simulation.cpp)
   s.setup();
-  for (int n = 0; n < 200; ++n) s.step();  // warm caches and the thread pool
+  s.run(200);  // warm caches and the thread pool
   const auto t0 = std::chrono::steady_clock::now();
-  for (std::int64_t n = 0; n < steps; ++n) s.step();
+  s.run(steps);
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (show_timers) {
+    // A digest of the final state: an A/B comparison of two builds shows whether a change
+    // kept the bits (for this thread count).
+    std::uint64_t digest = 1469598103934665603ull;
+    for (const auto* v : {&s.particles().x, &s.particles().vx, &s.particles().wz})
+      for (double d : *v) {
+        std::uint64_t b;
+        std::memcpy(&b, &d, sizeof b);
+        digest = (digest ^ b) * 1099511628211ull;
+      }
+    std::printf("%d thread(s): state digest %016llx\n", threads, static_cast<unsigned long long>(digest));
     const auto& t = s.timers();
-    std::printf("%d thread(s), %.2f s: forces %.2f, integrate %.2f, walls %.2f, neighbour checks %.2f, "
-                "rebuilds %.2f (%lld), filters %.2f s (%lld)\n",
-                threads, el, t.forces, t.integrate, t.walls, t.neighbor_check, t.rebuild,
-                static_cast<long long>(t.rebuilds), t.filter, static_cast<long long>(t.filters));
+    std::printf("%d thread(s), %.2f s: first half (kick, drift, walls, check, packing) %.2f, "
+                "forces and second half kick %.2f, rebuilds %.2f (%lld), filters %.2f s (%lld)\n",
+                threads, el, t.first_half, t.forces, t.rebuild, static_cast<long long>(t.rebuilds),
+                t.filter, static_cast<long long>(t.filters));
   }
   return static_cast<double>(s.free_grains()) * static_cast<double>(steps) / el;
 }
@@ -119,7 +156,7 @@ int main(int argc, char** argv) {
   const fs::path dir = fs::temp_directory_path() / ("sfs_bench_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::cerr << "preparing a sheared packing of " << grains << " grains...\n";
-  const System s = prepare(grains);
+  const System s = load_or_prepare(grains);
   std::printf("system: %zu free grains, %zu wall grains, %lld contacts, dt %.1e, skin %.2f, k_n %.1e\n",
               s.free_grains(), s.particles().size() - s.free_grains(),
               static_cast<long long>(s.last_stats().contacts), s.config().dt, s.config().skin,

@@ -278,35 +278,46 @@ void NeighborList::index_owners() {
     }
 }
 
-NeighborList::Update NeighborList::update_needed(const Particles& p, const Domain& d,
-                                                 const GrainSplit& split) const {
-  if (!valid_ || xb.size() != p.size()) return Update::rebuild;
-  const auto& a = active;
-  if (a.xf.size() != p.size()) return Update::refilter;
-  const double rebuild_limit = 0.25 * skin_ * skin_;
-  const double refilter_limit = 0.25 * a.skin * a.skin;
+NeighborList::Moved NeighborList::moved(const Particles& p, const Domain& d, GrainRange r) const {
+  // Until a list and a filter exist for these grains there is nothing to measure:
+  // update_for asks for them.
+  if (xb.size() != p.size() || active.xf.size() != p.size()) return {};
   // Raw pointers and the minimum images as values: through the references GCC either
   // used gathers or did not vectorise the pass at all.
   const Domain::MinimumImage wx = d.image_x(), wy = d.image_y();
   const double *x = p.x.data(), *y = p.y.data(), *z = p.z.data();
   const double *x_b = xb.data(), *y_b = yb.data(), *z_b = zb.data();
-  const double *x_f = a.xf.data(), *y_f = a.yf.data(), *z_f = a.zf.data();
-  double moved_build = 0.0, moved_filter = 0.0;  // largest squared displacements
-#pragma omp parallel reduction(max : moved_build, moved_filter)
-  {
-    const GrainRange r = split.mine();
+  const double *x_f = active.xf.data(), *y_f = active.yf.data(), *z_f = active.zf.data();
+  double moved_build = 0.0, moved_filter = 0.0;
 #pragma omp simd reduction(max : moved_build, moved_filter)
-    for (std::int64_t i = r.begin; i < r.end; ++i) {
-      const double bx = wx(x[i] - x_b[i]), by = wy(y[i] - y_b[i]);
-      const double bz = z[i] - z_b[i];
-      const double fx = wx(x[i] - x_f[i]), fy = wy(y[i] - y_f[i]);
-      const double fz = z[i] - z_f[i];
-      moved_build = std::max(moved_build, bx * bx + by * by + bz * bz);
-      moved_filter = std::max(moved_filter, fx * fx + fy * fy + fz * fz);
-    }
+  for (std::int64_t i = r.begin; i < r.end; ++i) {
+    const double bx = wx(x[i] - x_b[i]), by = wy(y[i] - y_b[i]);
+    const double bz = z[i] - z_b[i];
+    const double fx = wx(x[i] - x_f[i]), fy = wy(y[i] - y_f[i]);
+    const double fz = z[i] - z_f[i];
+    moved_build = std::max(moved_build, bx * bx + by * by + bz * bz);
+    moved_filter = std::max(moved_filter, fx * fx + fy * fy + fz * fz);
   }
-  const bool rebuild = moved_build > rebuild_limit, refilter = moved_filter > refilter_limit;
-  return rebuild ? Update::rebuild : refilter ? Update::refilter : Update::none;
+  return {moved_build, moved_filter};
+}
+
+NeighborList::Update NeighborList::update_for(const Particles& p, Moved m) const {
+  if (!valid_ || xb.size() != p.size()) return Update::rebuild;
+  if (active.xf.size() != p.size()) return Update::refilter;
+  if (m.build > 0.25 * skin_ * skin_) return Update::rebuild;
+  if (m.filter > 0.25 * active.skin * active.skin) return Update::refilter;
+  return Update::none;
+}
+
+NeighborList::Update NeighborList::update_needed(const Particles& p, const Domain& d,
+                                                 const GrainSplit& split) const {
+  double build = 0.0, filter = 0.0;
+#pragma omp parallel reduction(max : build, filter)
+  {
+    const Moved m = moved(p, d, split.mine());
+    build = m.build, filter = m.filter;
+  }
+  return update_for(p, {build, filter});
 }
 
 NeighborList::State NeighborList::state() const {

@@ -31,10 +31,18 @@ public:
   /// listed is carried over, oriented for the new owner.
   void build(const Particles& p, const Domain& d, double skin, double dt);
   enum class Update { none, refilter, rebuild };
-  /// What the list needs after the grains moved, in one pass over them (each thread its
-  /// part of the split): a rebuild once any grain moved more than skin/2 since the last
-  /// build, else a re-filter once any moved more than the active skin/2 since the last
-  /// filter.
+  /// Largest squared displacements since the last build and since the last filter.
+  struct Moved {
+    double build = 0.0, filter = 0.0;
+  };
+  /// The largest displacements among grains r, in one vectorised pass (a thread's part of
+  /// a step; the step takes the maximum over its threads).
+  [[nodiscard]] Moved moved(const Particles& p, const Domain& d, GrainRange r) const;
+  /// What the list needs after the grains moved by m (the maximum over all grains): a
+  /// rebuild once any grain moved more than skin/2 since the last build, else a re-filter
+  /// once any moved more than the active skin/2 since the last filter.
+  [[nodiscard]] Update update_for(const Particles& p, Moved m) const;
+  /// Both at once, each thread checking its part of the split.
   [[nodiscard]] Update update_needed(const Particles& p, const Domain& d, const GrainSplit& split) const;
   /// Re-filters the active list from the list proper (positions must be those of a
   /// valid list: no rebuild needed).

@@ -1,6 +1,9 @@
 #include "sim/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <initializer_list>
+#include <limits>
 #include <cmath>
 #include <sstream>
 
@@ -63,6 +66,25 @@ std::string rate_text(double grain_steps_per_s, double t) {
   return s.str();
 }
 
+/// Drive steps between progress updates.
+constexpr std::int64_t progress_every = 200;
+
+std::int64_t next_multiple(std::int64_t n, std::int64_t every) {
+  return every > 0 ? (n / every + 1) * every : std::numeric_limits<std::int64_t>::max();
+}
+
+/// The first step after n at which a loop must look at the state: the end (total), a stop
+/// or switch step (stop_at, if after n), the next sampled step, or a multiple of any of
+/// `every` (0: never). At least n + 1.
+std::int64_t next_event_step(std::int64_t n, std::int64_t total, std::int64_t stop_at,
+                             const SamplingSteps* sampled, std::initializer_list<std::int64_t> every) {
+  std::int64_t next = total;
+  if (stop_at > n) next = std::min(next, stop_at);
+  if (sampled != nullptr) next = std::min(next, sampled->next_after(n));
+  for (const auto e : every) next = std::min(next, next_multiple(n, e));
+  return std::max(next, n + 1);
+}
+
 }  // namespace
 
 SamplingSteps sampling_steps(const Preset& p) {
@@ -82,6 +104,12 @@ std::int64_t SamplingSteps::count() const {
   return b >= a ? b - a + 1 : 0;
 }
 
+std::int64_t SamplingSteps::next_after(std::int64_t n) const {
+  const std::int64_t lo = std::max({n + 1, first, std::int64_t{1}});
+  const std::int64_t k = (lo + every - 1) / every * every;
+  return k <= last ? k : std::numeric_limits<std::int64_t>::max();
+}
+
 void settle(System& s, const Preset& p, SimulationSummary& summary) {
   const double dt = p.integration.dt;
   const auto max_steps = static_cast<std::int64_t>(std::ceil(p.preparation.max_settle_time / dt));
@@ -94,9 +122,16 @@ void settle(System& s, const Preset& p, SimulationSummary& summary) {
   double ke = s.kinetic_energy_per_grain();
   while (true) {
     if (s.steps() == quench_step) s.set_damping(p.preparation.quench_damping);
+    // Straight through to the step before the next check, thermo line or the quench.
+    const std::int64_t next = next_event_step(s.steps(), max_steps, quench_step, nullptr,
+                                              {check_every, p.run.thermo_every});
+    if (next - s.steps() > 1) {
+      s.keep_contact_forces(false);
+      s.run(next - s.steps() - 1);
+    }
     // Settling may end only at a kinetic-energy check: those steps keep their contact
     // forces, so the settled state can be sampled at once.
-    s.keep_contact_forces((s.steps() + 1) % check_every == 0);
+    s.keep_contact_forces(next % check_every == 0);
     s.step();
     if (s.steps() % p.run.thermo_every == 0) {
       auto row = thermo_row(s, "settle");
@@ -195,7 +230,15 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
       summary.drive_time = s.time();
       return summary;
     }
+    // Straight through to the step before the next one anything happens at (a sample,
+    // thermo, checkpoint, progress, stop): System::run needs no barrier between steps.
     // Contact forces are kept only for the steps the sampler reads.
+    const std::int64_t next = next_event_step(s.steps(), total, o.stop_at_step, o.sample ? &sampled : nullptr,
+                                              {p.run.thermo_every, p.run.checkpoint_every, progress_every});
+    if (next - s.steps() > 1) {
+      s.keep_contact_forces(false);
+      s.run(next - s.steps() - 1);
+    }
     s.keep_contact_forces(o.sample && sampled.sampled(s.steps() + 1));
     s.step();
     const auto n = s.steps();
@@ -208,7 +251,7 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
     if (p.run.checkpoint_every > 0 && n % p.run.checkpoint_every == 0 && n < total) {
       s.save(drive_path, drive_metadata());
     }
-    if (n % 200 == 0) {
+    if (n % progress_every == 0) {
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       progress.update(n, rate_text(nfree * static_cast<double>(n - start_step) / el, s.time()));
     }

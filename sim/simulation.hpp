@@ -46,6 +46,8 @@ struct SamplingSteps {
   std::int64_t first = 0, last = 0, every = 1, total = 0;
   [[nodiscard]] bool sampled(std::int64_t n) const { return n >= 1 && n >= first && n <= last && n % every == 0; }
   [[nodiscard]] std::int64_t count() const;
+  /// The first sampled step after n (the largest int64 when none is left).
+  [[nodiscard]] std::int64_t next_after(std::int64_t n) const;
 };
 [[nodiscard]] SamplingSteps sampling_steps(const Preset& p);
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <numeric>
+#include <omp.h>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
@@ -97,21 +98,23 @@ inline void kick_grain(Particles& p, double kick, double rkick, std::int64_t i) 
 }
 }  // namespace
 
-void System::half_kick() {
-  // Both half kicks of fix nve/sphere (kick_grain); wall grains have zero factors.
+void System::complete_step(GrainRange r) {
+  // The second half kick of grains whose forces are final, after the settling quench's
+  // drag (not in the paper's dynamics; used only before driving starts).
   Particles& p = p_;
-  const auto n = static_cast<std::int64_t>(p.size());
+  if (damping_ > 0.0)
+    for (std::int64_t i = r.begin; i < r.end; ++i) {
+      if (p.part[i] != 0) continue;
+      const double c = damping_ * p.mass[i];
+      p.fx[i] -= c * p.vx[i], p.fy[i] -= c * p.vy[i], p.fz[i] -= c * p.vz[i];
+      const double ci = c * inertia_factor * p.radius[i] * p.radius[i];
+      p.tx[i] -= ci * p.wx[i], p.ty[i] -= ci * p.wy[i], p.tz[i] -= ci * p.wz[i];
+    }
+  // Wall grains have zero factors.
   const double* kick = kick_.data();
   const double* rkick = rkick_.data();
-  const GrainSplit split = grain_split(nl_.active.work, n);
-#pragma omp parallel
-  {
-    const GrainRange r = split.mine();
 #pragma omp simd
-    for (std::int64_t i = r.begin; i < r.end; ++i) {
-      kick_grain(p, kick[i], rkick[i], i);
-    }
-  }
+  for (std::int64_t i = r.begin; i < r.end; ++i) kick_grain(p, kick[i], rkick[i], i);
 }
 
 void System::update_kicks() {
@@ -197,76 +200,100 @@ double since(clock::time_point& t) {
 }
 }  // namespace
 
-void System::step() {
-  auto tick = clock::now();
-  const auto n = static_cast<std::int64_t>(p_.size());
-  const double dt = c_.dt;
+NeighborList::Moved System::first_half(GrainRange r) {
+  // Half kick and drift; wall grains have zero factors (their v and w stay), and their x
+  // is set by move_walls right after, for the step's end time.
   Particles& p = p_;
-  if (kick_.size() != p.size()) update_kicks();
-  const double* drift = drift_.data();
-
-  // Half kick and drift, one pass per thread over its grains (sim/thread_ranges.hpp).
-  // Wall grains have zero factors: their v and w stay, and their x is set by move_walls
-  // right after.
-  const GrainSplit split = grain_split(nl_.active.work, n);
   const double* kick = kick_.data();
   const double* rkick = rkick_.data();
-#pragma omp parallel
-  {
-    const GrainRange r = split.mine();
+  const double* drift = drift_.data();
 #pragma omp simd
-    for (std::int64_t i = r.begin; i < r.end; ++i) {
-      kick_grain(p, kick[i], rkick[i], i);
-      p.x[i] += drift[i] * p.vx[i];
-      p.y[i] += drift[i] * p.vy[i];
-      p.z[i] += drift[i] * p.vz[i];
+  for (std::int64_t i = r.begin; i < r.end; ++i) {
+    kick_grain(p, kick[i], rkick[i], i);
+    p.x[i] += drift[i] * p.vx[i];
+    p.y[i] += drift[i] * p.vy[i];
+    p.z[i] += drift[i] * p.vz[i];
+  }
+  move_walls(p, walls_, c_.domain, static_cast<double>(step_ + 1) * c_.dt, r);
+  const NeighborList::Moved m = nl_.moved(p, c_.domain, r);
+  pack_grains(p, r, scratch_);
+  return m;
+}
+
+void System::step() { run(1); }
+
+void System::run(std::int64_t steps) {
+  if (steps <= 0) return;
+  auto tick = clock::now();
+  const auto n = static_cast<std::int64_t>(p_.size());
+  if (kick_.size() != p_.size()) update_kicks();
+  size_packing(p_, scratch_);
+  // Each thread's largest displacements of the step about to start (its first half).
+  std::vector<NeighborList::Moved> moved(static_cast<std::size_t>(omp_get_max_threads()));
+  const auto note_moved = [&moved](const NeighborList::Moved& m) {
+    auto& slot = moved[static_cast<std::size_t>(omp_get_thread_num())];
+    slot.build = std::max(slot.build, m.build), slot.filter = std::max(slot.filter, m.filter);
+  };
+  const auto total_moved = [&moved] {
+    NeighborList::Moved all;
+    for (auto& m : moved) {
+      all.build = std::max(all.build, m.build), all.filter = std::max(all.filter, m.filter);
+      m = {};
+    }
+    return all;
+  };
+  {
+    // The first half of the first step: one pass per thread over its grains
+    // (sim/thread_ranges.hpp).
+    const GrainSplit split = grain_split(nl_.active.work, n);
+#pragma omp parallel
+    note_moved(first_half(split.mine()));
+    timers_.first_half += since(tick);
+  }
+
+  for (std::int64_t left = steps; left > 0; --left) {
+    ++step_;
+    const auto update = nl_.update_for(p_, total_moved());
+    if (update == NeighborList::Update::rebuild) {
+      rebuild();  // may re-order the grains and wraps them into the box: packed again below
+      ++timers_.rebuilds;
+      timers_.rebuild += since(tick);
+    } else if (update == NeighborList::Update::refilter) {
+      nl_.refilter(p_, c_.domain, c_.dt);
+      ++timers_.filters;
+      timers_.filter += since(tick);
+    }
+
+    // Forces; then, on each thread as soon as its grains' forces are final, their second
+    // half kick and (unless this is the last step) the first half of the next step, in the
+    // force loop's region: a thread that finishes its forces early goes on with its
+    // grains instead of waiting at a barrier. Plane walls add their forces serially in
+    // between, so with planes the rest takes a region of its own.
+    const bool packed = update != NeighborList::Update::rebuild;
+    const bool next = left > 1;
+    const auto complete = [&](GrainRange r) {
+      complete_step(r);
+      if (next) note_moved(first_half(r));
+    };
+    if (planes_.empty()) {
+      stats_ = compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, true, scratch_, packed, complete);
+    } else {
+      stats_ = compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, true, scratch_, packed);
+      plane_forces(true);
+      const GrainSplit split = grain_split(nl_.active.work, n);
+#pragma omp parallel
+      complete(split.mine());
+    }
+    timers_.forces += since(tick);
+    if (stats_.max_overlap > c_.max_overlap) {
+      std::ostringstream s;
+      s << "an overlap of " << stats_.max_overlap << " d exceeds integration.max_overlap = "
+        << c_.max_overlap << " at step " << step_ << " (t = " << time()
+        << " t0): the time step is too large for the contact stiffness, or grains were inserted "
+           "overlapping";
+      throw RuntimeError(s.str());
     }
   }
-  ++step_;
-  timers_.integrate += since(tick);
-  move_walls(p_, walls_, c_.domain, time(), split);
-  timers_.walls += since(tick);
-  const auto update = nl_.update_needed(p_, c_.domain, split);
-  const bool rebuild_now = update == NeighborList::Update::rebuild;
-  const bool refilter_now = update == NeighborList::Update::refilter;
-  timers_.neighbor_check += since(tick);
-  if (rebuild_now) {
-    rebuild();
-    ++timers_.rebuilds;
-    timers_.rebuild += since(tick);
-  } else if (refilter_now) {
-    nl_.refilter(p_, c_.domain, c_.dt);
-    ++timers_.filters;
-    timers_.filter += since(tick);
-  }
-
-  stats_ = compute_forces(law_, p_, nl_, c_.domain, dt, c_.gravity, true, scratch_);
-  plane_forces(true);
-  timers_.forces += since(tick);
-  if (stats_.max_overlap > c_.max_overlap) {
-    std::ostringstream s;
-    s << "an overlap of " << stats_.max_overlap << " d exceeds integration.max_overlap = "
-      << c_.max_overlap << " at step " << step_ << " (t = " << time()
-      << " t0): the time step is too large for the contact stiffness, or grains were inserted "
-         "overlapping";
-    throw RuntimeError(s.str());
-  }
-
-  if (damping_ > 0.0) {
-    // Settling quench: viscous drag on translation and rotation (not in the paper's
-    // dynamics; used only before driving starts).
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < n; ++i) {
-      if (p.part[i] != 0) continue;
-      const double c = damping_ * p.mass[i];
-      p.fx[i] -= c * p.vx[i], p.fy[i] -= c * p.vy[i], p.fz[i] -= c * p.vz[i];
-      const double ci = c * inertia_factor * p.radius[i] * p.radius[i];
-      p.tx[i] -= ci * p.wx[i], p.ty[i] -= ci * p.wy[i], p.tz[i] -= ci * p.wz[i];
-    }
-  }
-
-  half_kick();
-  timers_.integrate += since(tick);
 }
 
 double System::kinetic_energy_per_grain() const {
@@ -433,6 +460,11 @@ std::string System::load(const std::filesystem::path& path) {
   if (!in || !std::equal(m, m + 8, magic)) r.fail();
   nl_.restore(std::move(s), p_);
   update_kicks();
+  // The force loop's caches describe the list it last ran on, keyed by filter count, which
+  // the restored list may repeat: start them afresh.
+  const bool keep = scratch_.keep_pair_results;
+  scratch_ = ForceScratch{};
+  scratch_.keep_pair_results = keep;
   return metadata;
 }
 

@@ -36,9 +36,12 @@ struct SystemConfig {
   double max_overlap = 0.05;         ///< abort above this [d]
 };
 
-/// Wall-clock seconds spent in each part of the step (for benchmarks and the log).
+/// Wall-clock seconds spent in each part of the step (for benchmarks and the log):
+/// first_half = half kick, drift, wall motion, displacement check and packing of the
+/// first step of a run (System::run); forces = the force loop's region, with the second
+/// half kick and the next step's first half it does grain range by grain range.
 struct StepTimers {
-  double integrate = 0, walls = 0, neighbor_check = 0, rebuild = 0, filter = 0, forces = 0;
+  double first_half = 0, rebuild = 0, filter = 0, forces = 0;
   std::int64_t rebuilds = 0, filters = 0;
 };
 
@@ -82,6 +85,11 @@ public:
   /// One velocity-Verlet step. Throws RuntimeError when a grain leaves the domain or
   /// an overlap exceeds the bound.
   void step();
+  /// `steps` steps, the same bits as as many calls of step(), but each step's second half
+  /// kick and the next step's first half run in the force loop's parallel region, grain
+  /// range by grain range (no barrier between the steps). Use it between the steps where
+  /// anything reads the state. After a throw the state is not that of a step's end.
+  void run(std::int64_t steps);
   /// Starts driven time at 0: wall reference positions become their current ones.
   void reset_time();
 
@@ -123,7 +131,11 @@ public:
 private:
   void rebuild();
   void update_kicks();
-  void half_kick();
+  /// Drag of the settling quench and the second half kick, for grains r.
+  void complete_step(GrainRange r);
+  /// Half kick, drift, wall motion and packing for the step after step_, for grains r;
+  /// returns their largest displacements since the last build and filter.
+  NeighborList::Moved first_half(GrainRange r);
   void plane_forces(bool update_history);
   void spatial_sort();
   void check_bounds() const;

@@ -5,42 +5,44 @@
 namespace sfs::sim {
 
 void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Domain& d, double t,
-                const GrainSplit& split) {
-#pragma omp parallel
-  {
-    const GrainRange r = split.mine();
-    for (std::int64_t i = r.begin; i < r.end; ++i) {
-      const auto k = p.part[i];
-      if (k == 0) continue;
-      const WallMotion& m = motions[k];
-      switch (m.kind) {
-        case WallMotion::Kind::fixed:
-          p.x[i] = p.x0[i], p.y[i] = p.y0[i], p.z[i] = p.z0[i];
-          p.vx[i] = p.vy[i] = p.vz[i] = 0.0;
-          p.wx[i] = p.wy[i] = p.wz[i] = 0.0;
-          break;
-        case WallMotion::Kind::translate:
-          p.x[i] = d.remap_x(p.x0[i] + m.vx * t);
-          p.y[i] = d.remap_y(p.y0[i] + m.vy * t);
-          p.z[i] = p.z0[i] + m.vz * t;
-          p.vx[i] = m.vx, p.vy[i] = m.vy, p.vz[i] = m.vz;
-          p.wx[i] = p.wy[i] = p.wz[i] = 0.0;
-          break;
-        case WallMotion::Kind::rotate: {
-          // Rigid rotation about the vertical axis: the grains also spin at omega (as
-          // LAMMPS fix move rotate sets omega), so the contact velocity is that of the body.
-          const double a = m.omega * t;
-          const double c = std::cos(a), s = std::sin(a);
-          const double rx = p.x0[i] - m.cx, ry = p.y0[i] - m.cy;
-          const double qx = c * rx - s * ry, qy = s * rx + c * ry;
-          p.x[i] = m.cx + qx, p.y[i] = m.cy + qy, p.z[i] = p.z0[i];
-          p.vx[i] = -m.omega * qy, p.vy[i] = m.omega * qx, p.vz[i] = 0.0;
-          p.wx[i] = 0.0, p.wy[i] = 0.0, p.wz[i] = m.omega;
-          break;
-        }
+                GrainRange r) {
+  for (std::int64_t i = r.begin; i < r.end; ++i) {
+    const auto k = p.part[i];
+    if (k == 0) continue;
+    const WallMotion& m = motions[k];
+    switch (m.kind) {
+      case WallMotion::Kind::fixed:
+        p.x[i] = p.x0[i], p.y[i] = p.y0[i], p.z[i] = p.z0[i];
+        p.vx[i] = p.vy[i] = p.vz[i] = 0.0;
+        p.wx[i] = p.wy[i] = p.wz[i] = 0.0;
+        break;
+      case WallMotion::Kind::translate:
+        p.x[i] = d.remap_x(p.x0[i] + m.vx * t);
+        p.y[i] = d.remap_y(p.y0[i] + m.vy * t);
+        p.z[i] = p.z0[i] + m.vz * t;
+        p.vx[i] = m.vx, p.vy[i] = m.vy, p.vz[i] = m.vz;
+        p.wx[i] = p.wy[i] = p.wz[i] = 0.0;
+        break;
+      case WallMotion::Kind::rotate: {
+        // Rigid rotation about the vertical axis: the grains also spin at omega (as
+        // LAMMPS fix move rotate sets omega), so the contact velocity is that of the body.
+        const double a = m.omega * t;
+        const double c = std::cos(a), s = std::sin(a);
+        const double rx = p.x0[i] - m.cx, ry = p.y0[i] - m.cy;
+        const double qx = c * rx - s * ry, qy = s * rx + c * ry;
+        p.x[i] = m.cx + qx, p.y[i] = m.cy + qy, p.z[i] = p.z0[i];
+        p.vx[i] = -m.omega * qy, p.vy[i] = m.omega * qx, p.vz[i] = 0.0;
+        p.wx[i] = 0.0, p.wy[i] = 0.0, p.wz[i] = m.omega;
+        break;
       }
     }
   }
+}
+
+void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Domain& d, double t,
+                const GrainSplit& split) {
+#pragma omp parallel
+  move_walls(p, motions, d, t, split.mine());
 }
 
 }  // namespace sfs::sim

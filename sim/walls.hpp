@@ -25,5 +25,8 @@ struct WallMotion {
 /// each thread moves the wall grains of its part of the split.
 void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Domain& d, double t,
                 const GrainSplit& split);
+/// The same for the wall grains among grains r only (inside a thread's part of a step).
+void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Domain& d, double t,
+                GrainRange r);
 
 }  // namespace sfs::sim

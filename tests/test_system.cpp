@@ -96,6 +96,39 @@ TEST(System, OneAndTwoThreadsAgreeToRoundOff) {
   EXPECT_LT(df, 1e-9 * fscale);
 }
 
+void run_equals_single_steps(int threads) {
+  // System::run does each step's second half kick and the next step's first half in the
+  // force loop's region, thread range by thread range; the bits must be those of step().
+  // From a pile in contact, with the settling drag on (also applied there) and enough
+  // steps for re-filters and a rebuild with a sort in between.
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  const auto p = ci({"integration.sort_every=200"});
+  System a = sfs::sim::build_cell(p);
+  a.setup();
+  a.run(1500);
+  sfs::test::TempDir dir;
+  a.save(dir / "state.ckpt", "{}");
+  System b(sfs::sim::system_config(p));
+  (void)b.load(dir / "state.ckpt");
+  b.walls() = a.walls();
+  const auto builds = a.neighbors().builds(), filters = a.neighbors().active.filters;
+  a.set_damping(0.5), b.set_damping(0.5);
+  for (int n = 0; n < 700; ++n) a.step();
+  b.run(700);
+  a.set_damping(0.0), b.set_damping(0.0);
+  for (int n = 0; n < 800; ++n) a.step();
+  b.run(300), b.run(1), b.run(499);
+  EXPECT_GT(a.neighbors().builds(), builds);
+  EXPECT_GT(a.neighbors().active.filters, filters + 2);
+  EXPECT_EQ(a.steps(), b.steps());
+  EXPECT_TRUE(identical(a, b));
+  omp_set_num_threads(before);
+}
+
+TEST(System, RunOfManyStepsGivesTheBitsOfSingleSteps) { run_equals_single_steps(1); }
+TEST(System, RunOfManyStepsOnTwoThreadsGivesTheBitsOfSingleSteps) { run_equals_single_steps(2); }
+
 void restart_continues_bit_identically(int threads) {
   const int before = omp_get_max_threads();
   omp_set_num_threads(threads);
