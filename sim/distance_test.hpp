@@ -23,6 +23,13 @@ struct alignas(32) PackedPosition {
   double x, y, z, r;
 };
 
+/// A touching pair's result as its partner reads it: the force on the owner and n x F_t.
+/// Kept per reverse-list slot; zero for a pair that does not touch.
+struct PairRecord {
+  double f[3];
+  double tor[3];
+};
+
 /// The pairs of a block and where the test's results go.
 struct DistanceTestIo {
   // In: the active pairs, flat (owner and partner of each), and the list pair each maps to.
@@ -31,12 +38,11 @@ struct DistanceTestIo {
   const std::uint32_t* partner;
   const std::uint32_t* list_pair;
   const std::uint32_t* rev_pos;  ///< reverse-list slot of each active pair
-  std::uint32_t range_end;       ///< partners at or beyond this index belong to a later thread
-  // In/out: touching at the last evaluation (becomes: touching now), the same per reverse
-  // slot for pairs crossing into a later range, and history (cleared where a pair separated).
+  // In/out: touching at the last evaluation (becomes: touching now); history and the
+  // partner's record, both cleared where a pair separated.
   std::uint8_t* touch;
-  std::uint8_t* touch_rev;
   double* history;
+  PairRecord* record;
   // Out, compacted to the touching pairs: separation, squared distance, radii, pair, owner.
   // Each array needs room for 8 entries past the pairs tested (vector stores).
   double *dx, *dy, *dz, *rsq, *ri, *rj;
@@ -45,15 +51,16 @@ struct DistanceTestIo {
 
 namespace detail {
 
-inline void forget_history(DistanceTestIo& io, std::uint32_t k) {
+inline void separate(DistanceTestIo& io, std::uint32_t k) {
   double* h = io.history + 3 * io.list_pair[k];
   h[0] = h[1] = h[2] = 0.0;
+  io.record[io.rev_pos[k]] = PairRecord{};
 }
 
 }  // namespace detail
 
 /// Tests active pairs [k0, k1); returns how many touch (written compacted from index 0).
-/// A pair that just separated forgets its tangential history.
+/// A pair that just separated forgets its tangential history, and its record reads zero.
 inline std::size_t test_distances(DistanceTestIo& io, const Domain& dom, std::uint32_t k0,
                                   std::uint32_t k1) {
   std::size_t nb = 0;
@@ -64,7 +71,6 @@ inline std::size_t test_distances(DistanceTestIo& io, const Domain& dom, std::ui
   const __m512d hy = _mm512_set1_pd(iy.half), nhy = _mm512_set1_pd(-iy.half);
   const __m512d lx = _mm512_set1_pd(ix.period), ly = _mm512_set1_pd(iy.period);
   const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  const __m256i range_end = _mm256_set1_epi32(static_cast<int>(io.range_end));
   const __m128i one = _mm_set1_epi8(1);
   const double* base = &io.pos[0].x;
   for (std::uint32_t k = k0; k < k1; k += 8) {
@@ -96,13 +102,8 @@ inline std::size_t test_distances(DistanceTestIo& io, const Domain& dom, std::ui
     const __m128i was = _mm_maskz_loadu_epi8(live, io.touch + k);
     const auto separated = static_cast<unsigned>(_mm_test_epi8_mask(was, was) & ~t);
     for (unsigned m = separated; m != 0; m &= m - 1)  // rare: separations per step are few
-      detail::forget_history(io, k + static_cast<std::uint32_t>(__builtin_ctz(m)));
+      detail::separate(io, k + static_cast<std::uint32_t>(__builtin_ctz(m)));
     _mm_mask_storeu_epi8(io.touch + k, live, _mm_maskz_mov_epi8(t, one));
-    const auto cross = static_cast<unsigned>(_mm256_mask_cmpge_epu32_mask(live, vj, range_end));
-    for (unsigned m = cross; m != 0; m &= m - 1) {  // rare: the ranges' border
-      const auto l = static_cast<unsigned>(__builtin_ctz(m));
-      io.touch_rev[io.rev_pos[k + l]] = (t >> l) & 1u;
-    }
 
     _mm512_storeu_pd(io.dx + nb, _mm512_maskz_compress_pd(t, dx));
     _mm512_storeu_pd(io.dy + nb, _mm512_maskz_compress_pd(t, dy));
@@ -128,9 +129,8 @@ inline std::size_t test_distances(DistanceTestIo& io, const Domain& dom, std::ui
     // compaction: whether a listed pair touches is close to a coin flip for the branch
     // predictor).
     const bool t = rsq < radsum * radsum;
-    if (io.touch[k] && !t) detail::forget_history(io, k);  // rare: separations per step are few
+    if (io.touch[k] && !t) detail::separate(io, k);  // rare: separations per step are few
     io.touch[k] = t;
-    if (io.partner[k] >= io.range_end) io.touch_rev[io.rev_pos[k]] = t;  // rare: the ranges' border
     io.dx[nb] = dx, io.dy[nb] = dy, io.dz[nb] = dz, io.rsq[nb] = rsq;
     io.ri[nb] = gi.r, io.rj[nb] = gj.r;
     io.pair[nb] = k, io.own[nb] = io.owner[k];

@@ -5,21 +5,25 @@
 //
 // Determinism: owners are processed in blocks, each thread one contiguous range of
 // them; each block gathers its touching pairs into a structure-of-arrays batch, runs the
-// law over it and sums each owner's forces in list order. The reaction on a partner in
-// the thread's own range is summed on the fly (the owners come in order); a partner in a
-// later thread's range gets a record in the slot it will read, and a second pass sums
-// those in the reverse list's fixed order. No atomic sums: the result is the same bits
-// for a given thread count (and agrees with other thread counts to round-off).
+// law over it and sums each owner's forces in list order. A grain's partner side (the
+// reactions of the pairs where it is the partner) is summed in owner order, which is the
+// reverse list's order: on the fly as the owners go where they all lie in the grain's own
+// range, else from records the owners leave in the reverse list's slots (zero where a
+// pair does not touch), once the earlier ranges are done. Both give the same sum, term by
+// term. No atomic sums, and no sum depends on where the thread ranges lie: the result is
+// the same bits for any split and any thread count, so the ranges are free to follow the
+// threads' speeds (thread_ranges.hpp: RangeBalance).
 //
-// A grain's force is complete once its own range is done, unless an earlier range reaches
-// it (then after that range's records are in). A caller's per-grain completion (the
+// A grain's force is final once its own range is done, unless an earlier range lists it
+// as a partner (then once that range is done too). A caller's per-grain completion (the
 // integrator's half kick) runs as soon as that holds, in the same parallel region: a
-// thread waits only for the earlier ranges' records, and only where it needs them.
+// thread waits only for the earlier ranges, and only for the grains they reach.
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <memory>
 #include <omp.h>
+#include <thread>
 #include <vector>
 
 #include "sim/distance_test.hpp"
@@ -38,12 +42,6 @@ struct alignas(64) PackedMotion {
   double wx, wy, wz;  ///< R w (the contact-velocity term), premultiplied
   double wall;        ///< 1 for a glued wall grain, else 0
 };
-/// Per-pair result for the partner's gather: force on the owner and n x F_t.
-struct PairRecord {
-  double f[3];
-  double tor[3];
-};
-
 /// The touching pairs of a block of owners, as structure-of-arrays so that the law runs
 /// over them as one vectorised loop.
 struct ContactBatch {
@@ -78,8 +76,14 @@ public:
     if (n > n_) flags_ = std::make_unique<Flag[]>(n), n_ = n;
   }
   void publish(int t, std::int64_t e) { flags_[t].v.store(e, std::memory_order_release); }
+  /// Spins, then yields: with more threads than free cores the range awaited may need
+  /// this thread's core.
   void wait(int t, std::int64_t e) const {
-    while (flags_[t].v.load(std::memory_order_acquire) != e) {
+    for (int spins = 0; flags_[t].v.load(std::memory_order_acquire) != e; ++spins) {
+      if (spins > 4000) {
+        std::this_thread::yield();
+        continue;
+      }
 #if defined(__x86_64__) || defined(__i386__)
       __builtin_ia32_pause();
 #endif
@@ -97,26 +101,28 @@ private:
 struct ForceScratch {
   std::vector<PackedPosition> pos;
   std::vector<PackedMotion> mot;
-  std::vector<PairRecord> rec;        ///< cross-range pairs, in reverse-list order: the partner reads it in sequence
-  /// The partners' sums within a thread's range, accumulated as the owners go (and
-  /// cleared when read), and each touching pair's result in active order (for_each_contact).
+  /// Each active pair's result in its reverse-list slot, for a partner an earlier range
+  /// reaches (zero where a pair does not touch): that grain reads its partners' side in
+  /// sequence once the earlier ranges are done.
+  std::vector<PairRecord> rec;
+  /// The partners' side of a grain that no earlier range reaches, summed as its owners
+  /// go (all in the same range, in order) and cleared when read.
   std::vector<PairRecord> partner_sum;
-  std::vector<PairRecord> pair_result;
+  std::vector<PairRecord> pair_result;  ///< each touching pair's result in active order (for_each_contact)
   bool keep_pair_results = true;       ///< write pair_result (only the sampler reads it)
   bool pair_results_valid = false;     ///< the last evaluation wrote it
   std::vector<std::uint8_t> touch;    ///< pair k touched at the last evaluation (forward order)
-  std::vector<std::uint8_t> touch_rev;  ///< the same, in reverse-list order
   std::vector<ContactBatch> batch;    ///< one per thread
-  std::vector<std::uint32_t> cross_end;  ///< per thread: one past the last partner given a record
   std::int64_t list_build = -1;       ///< the neighbour-list build `touch` belongs to
-  /// Per thread: one past the furthest partner any earlier range lists (fixed per filter
-  /// and thread count): grains from there on need no records.
+  /// One past the furthest partner of the owners before grain i (n + 1 entries, per
+  /// list): a range starting at i reads no grain from there on of another range, and its
+  /// grains from there on have no owner in an earlier range.
   std::vector<std::uint32_t> reach;
-  std::int64_t reach_filter = -1;
-  int reach_parts = 0;
+  RangeBalance balance;
   RangeDoneFlags done;
   std::int64_t evaluations = 0;
   std::vector<ForceStats> thread_stats;
+  std::vector<double> busy;  ///< per thread: seconds worked in the last evaluation
 };
 
 /// Packs grains r for the pair loop (s.pos and s.mot sized for p by size_packing).
@@ -183,23 +189,6 @@ struct NoCompletion {
   void operator()(GrainRange) const {}
 };
 
-namespace detail {
-
-/// Per thread t of nparts: one past the furthest partner listed by any owner before t's
-/// range (at least the range's begin).
-inline void compute_reach(const NeighborList::Active& act, const GrainSplit& split, int nparts,
-                          std::vector<std::uint32_t>& reach) {
-  reach.assign(static_cast<std::size_t>(nparts), 0);
-  std::uint32_t far = 0;
-  for (int t = 1; t < nparts; ++t) {
-    const GrainRange r = split.part(t - 1, nparts);
-    for (auto k = act.offset[r.begin]; k < act.offset[r.end]; ++k) far = std::max(far, act.partner[k] + 1);
-    reach[static_cast<std::size_t>(t)] = far;
-  }
-}
-
-}  // namespace detail
-
 /// Computes contact forces and torques into p.f*, p.t* (overwritten), plus gravity on
 /// free grains. Advances tangential history only when update_history is true.
 /// packed: s.pos and s.mot already hold the grains' current state (pack_grains).
@@ -215,42 +204,41 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
   const std::size_t np = act.pair.size();
   double* hist = nl.history.data();
   const std::uint32_t* lp = act.pair.data();
-  if (s.list_build != act.filters || s.touch.size() != np) {
-    // A new active list: a pair "was touching" exactly when it carries history.
+  if (s.list_build != act.filters || s.touch.size() != np || s.reach.size() != p.size() + 1) {
+    // A new active list: a pair "was touching" exactly when it carries history, and no
+    // record has been written yet.
     s.touch.resize(np);
     for (std::size_t a = 0; a < np; ++a) {
       const double* h = hist + 3 * lp[a];
       s.touch[a] = h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0;
     }
+    // Grown with room to spare, never shrunk: a fresh allocation at every filter costs
+    // page faults (most of a filter's time on a virtual machine).
+    if (s.rec.size() < np) s.rec.resize(np + np / 4);
+    std::fill(s.rec.begin(), s.rec.begin() + static_cast<std::ptrdiff_t>(np), PairRecord{});
+    s.reach.resize(p.size() + 1);
+    s.reach[0] = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      std::uint32_t far = s.reach[i];
+      for (auto k = act.offset[i]; k < act.offset[i + 1]; ++k) far = std::max(far, act.partner[k] + 1);
+      s.reach[i + 1] = far;
+    }
     s.list_build = act.filters;
   }
-  // Each thread walks a contiguous range of owners in order, so the contributions to a
-  // partner inside its own range arrive in a fixed order and are summed on the fly. Only
-  // pairs whose partner lies in a later thread's range leave a record, summed by the
-  // partner afterwards in the reverse list's order. One thread: no records at all.
   const int threads = omp_get_max_threads();
   const bool serial = threads == 1;
-  s.partner_sum.resize(p.size());  // zero between evaluations: each grain clears its own
   const bool keep = s.keep_pair_results;
+  s.partner_sum.resize(p.size());  // zero between evaluations: each grain clears its own
   if (keep) s.pair_result.resize(np);
   s.pair_results_valid = keep;
-  if (!serial) {
-    s.rec.resize(np);
-    s.touch_rev.resize(np);
-  }
   if (!packed) size_packing(p, s);
   s.batch.resize(static_cast<std::size_t>(threads));
-  s.cross_end.resize(s.batch.size());
   s.thread_stats.assign(s.batch.size(), ForceStats{});
+  s.busy.assign(s.batch.size(), 0.0);
   s.done.resize(s.batch.size());
   const std::int64_t epoch = ++s.evaluations;
-  // Thread ranges: whole batches of owners split by expected work (sim/thread_ranges.hpp).
-  const GrainSplit split = grain_split(act.work, n);
-  if (s.reach_filter != act.filters || s.reach_parts != threads || s.reach.size() != s.batch.size()) {
-    detail::compute_reach(act, split, threads, s.reach);
-    s.reach_filter = act.filters;
-    s.reach_parts = threads;
-  }
+  // Thread ranges: whole batches of owners, by expected work, then by measured speed.
+  const GrainSplit split = s.balance.split(act.work, n, threads);
   PackedPosition* pos = s.pos.data();
   PackedMotion* mot = s.mot.data();
   const double* mass = p.mass.data();
@@ -259,56 +247,76 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
   const std::uint32_t* jl = act.partner.data();
   const std::uint32_t* aown = act.owner.data();
   const std::uint32_t* rpos = act.rev_pos.data();
+  const std::uint32_t* roff = act.rev_offset.data();
+  const std::uint32_t* reach = s.reach.data();
   PairRecord* rec = s.rec.data();
   PairRecord* psum = s.partner_sum.data();
   PairRecord* pres = s.pair_result.data();
   std::uint8_t* touch = s.touch.data();
-  std::uint8_t* touch_rev = s.touch_rev.data();
   double* fx = p.fx.data();
   double* fy = p.fy.data();
   double* fz = p.fz.data();
   double* tx = p.tx.data();
   double* ty = p.ty.data();
   double* tz = p.tz.data();
-  const std::uint32_t* roff = act.rev_offset.data();
-  const std::uint32_t* rown = act.rev_owner.data();
+
+  // Grain j's partner side q, once all its owners are done, then gravity (LAMMPS fix
+  // gravity: after the pair forces).
+  const auto add_partner_side = [&](std::int64_t j, const PairRecord& q) {
+    const double rj = pos[j].r;
+    fx[j] -= q.f[0], fy[j] -= q.f[1], fz[j] -= q.f[2];
+    tx[j] -= rj * q.tor[0], ty[j] -= rj * q.tor[1], tz[j] -= rj * q.tor[2];
+    if (part[j] == 0) fz[j] -= mass[j] * gravity;
+  };
+  // The same sum from the records, in the reverse list's order.
+  const auto recorded_side = [&](std::int64_t j) {
+    PairRecord q{};
+    for (auto slot = roff[j]; slot < roff[j + 1]; ++slot) {
+      const PairRecord& r = rec[slot];
+      q.f[0] += r.f[0], q.f[1] += r.f[1], q.f[2] += r.f[2];
+      q.tor[0] += r.tor[0], q.tor[1] += r.tor[1], q.tor[2] += r.tor[2];
+    }
+    return q;
+  };
 
   // One parallel region. Each thread works on its own contiguous range of grains
-  // throughout, the range the integrator gives it too; the partner records it writes
-  // then mostly stay in its own range, so the cores do not fight over cache lines.
+  // throughout, the range the integrator gives it too, so the cores share only the
+  // grains at the ranges' borders.
 #pragma omp parallel num_threads(threads)
   {
     const int part_id = omp_get_thread_num();
     const int nparts = omp_get_num_threads();
+    double clock = serial ? 0.0 : omp_get_wtime();
     const GrainRange own = split.part(part_id, nparts);
     if (!packed) {
       pack_grains(p, own, s);
 #pragma omp barrier
+      if (!serial) clock = omp_get_wtime();
     }
     ContactBatch& B = s.batch[static_cast<std::size_t>(part_id)];
     ForceStats st;
     std::int64_t free_contacts = 0;
+    // Grains of this range from `border` on have no owner in an earlier range: their
+    // partner side is summed on the fly. The others' comes from records.
+    const auto border = std::clamp<std::int64_t>(reach[own.begin], own.begin, own.end);
+    const auto on_the_fly_begin = static_cast<std::uint32_t>(border);
+    const auto on_the_fly_end = static_cast<std::uint32_t>(own.end);
+    // The partners beyond the range were just packed by the next thread, in its core's
+    // cache: a few batches before the end their records are requested, so that they
+    // arrive while this thread still works.
     const std::int64_t blk_end = split.first_batch(part_id + 1, nparts);
-    // Partners at or beyond this index belong to a later thread's range.
-    const auto range_end = static_cast<std::uint32_t>(std::min(n, blk_end * owners_per_batch));
-    std::uint32_t cross_end = 0;  // one past the last partner given a record
-    // The partners beyond the range (as far as the last evaluation reached) were just
-    // packed by the next thread, in its core's cache: a few batches before the border
-    // their records are requested, so that they arrive while this thread still works.
-    const std::uint32_t reach_before = std::min(s.cross_end[static_cast<std::size_t>(part_id)],
-                                                static_cast<std::uint32_t>(n));
     const std::int64_t prefetch_at = blk_end - border_prefetch_batches;
     for (std::int64_t blk = split.first_batch(part_id, nparts); blk < blk_end; ++blk) {
       const std::int64_t i0 = blk * owners_per_batch;
       const std::int64_t i1 = std::min(n, i0 + owners_per_batch);
       if (blk == prefetch_at)
-        for (std::uint32_t j = range_end; j < reach_before; ++j) {
+        for (std::int64_t j = own.end; j < reach[own.end]; ++j) {
           __builtin_prefetch(pos + j);
           __builtin_prefetch(mot + j);
         }
       B.reserve(off[i1] - off[i0] + 8);
       // 1. Distance test (sim/distance_test.hpp).
-      DistanceTestIo io{pos, aown, jl, lp, rpos, range_end, touch, touch_rev, hist,
+      DistanceTestIo io{pos, aown, jl, lp, rpos, touch, hist, rec,
                         B.dx.data(), B.dy.data(), B.dz.data(), B.rsq.data(), B.ri.data(),
                         B.rj.data(), B.pair.data(), B.owner.data()};
       const std::size_t nb = test_distances(io, dom, off[i0], off[i1]);
@@ -332,7 +340,8 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
         detail::run_law<true>(law, B, nb, dt);
       else
         detail::run_law<false>(law, B, nb, dt);
-      // 4. History back, records for the partners, and each owner's own sum in list order.
+      // 4. History back, records for the partners, and each owner's own sum in list order;
+      // a grain's partner side as soon as its owners are done (all below it).
       std::int64_t cur = i0;
       double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;
       auto flush = [&](std::int64_t i) {
@@ -340,15 +349,11 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
         fx[i] = sfx, fy[i] = sfy, fz[i] = sfz;
         tx[i] = -ri * stx, ty[i] = -ri * sty, tz[i] = -ri * stz;
         sfx = sfy = sfz = stx = sty = stz = 0;
-        // Every pair where i is the partner has an owner below i: within this thread's
-        // range their sum is complete now.
-        PairRecord& q = psum[i];
-        fx[i] -= q.f[0], fy[i] -= q.f[1], fz[i] -= q.f[2];
-        tx[i] -= ri * q.tor[0], ty[i] -= ri * q.tor[1], tz[i] -= ri * q.tor[2];
-        q = PairRecord{};
-        // LAMMPS fix gravity: after the pair forces (records from an earlier thread's
-        // range, pass 5, come after it: the same force to round-off).
-        if (part[i] == 0) fz[i] -= mass[i] * gravity;
+        if (i >= border) {
+          PairRecord& q = psum[i];
+          add_partner_side(i, q);
+          q = PairRecord{};
+        }
       };
       for (std::size_t b = 0; b < nb; ++b) {
         const auto k = B.pair[b];
@@ -358,13 +363,13 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
         h[0] = B.h0[b], h[1] = B.h1[b], h[2] = B.h2[b];
         const PairRecord res{{B.fx[b], B.fy[b], B.fz[b]}, {B.tx[b], B.ty[b], B.tz[b]}};
         if (keep) pres[k] = res;
-        if (jl[k] < range_end) {
-          PairRecord& q = psum[jl[k]];
+        const auto j = jl[k];
+        if (j >= on_the_fly_begin && j < on_the_fly_end) {
+          PairRecord& q = psum[j];
           q.f[0] += res.f[0], q.f[1] += res.f[1], q.f[2] += res.f[2];
           q.tor[0] += res.tor[0], q.tor[1] += res.tor[1], q.tor[2] += res.tor[2];
         } else {
           rec[rpos[k]] = res;
-          cross_end = std::max(cross_end, jl[k] + 1);
         }
         sfx += B.fx[b], sfy += B.fy[b], sfz += B.fz[b];
         stx += B.tx[b], sty += B.ty[b], stz += B.tz[b];
@@ -376,39 +381,21 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
     }
     st.free_contacts = free_contacts;
     s.thread_stats[static_cast<std::size_t>(part_id)] = st;
-    s.cross_end[static_cast<std::size_t>(part_id)] = cross_end;
-    // This range's records for later ranges are written.
+    // This range's records are written.
     if (!serial) s.done.publish(part_id, epoch);
 
-    // Grains no earlier range reaches are final now; the others after step 5.
-    const auto border = std::clamp<std::int64_t>(s.reach[static_cast<std::size_t>(part_id)], own.begin, own.end);
+    // Grains no earlier range reaches are final now; the others once those ranges are done.
     complete(GrainRange{border, own.end});
     if (border > own.begin) {
-      // 5. Each grain adds the records of the pairs where it is the partner and the owner
-      // is in an earlier thread's range, in the reverse list's order: a prefix of its
-      // reverse list, since that is sorted by owner. (None with one thread.)
-      std::uint32_t reached = 0;  // one past the last partner an earlier range gave a record
-      for (int t = 0; t < part_id; ++t) {
-        s.done.wait(t, epoch);
-        reached = std::max(reached, s.cross_end[static_cast<std::size_t>(t)]);
-      }
-      const auto j0 = static_cast<std::uint32_t>(own.begin);
-      const auto j1 = std::min(static_cast<std::uint32_t>(own.end), reached);
-      for (std::uint32_t j = j0; j < j1; ++j) {
-        double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;
-        for (auto q = roff[j]; q < roff[j + 1] && rown[q] < j0; ++q) {
-          if (!touch_rev[q]) continue;
-          const PairRecord& r = rec[q];
-          sfx += r.f[0], sfy += r.f[1], sfz += r.f[2];
-          stx += r.tor[0], sty += r.tor[1], stz += r.tor[2];
-        }
-        const double rj = pos[j].r;
-        fx[j] -= sfx, fy[j] -= sfy, fz[j] -= sfz;
-        tx[j] -= rj * stx, ty[j] -= rj * sty, tz[j] -= rj * stz;
-      }
+      const double waiting = omp_get_wtime();
+      for (int t = 0; t < part_id; ++t) s.done.wait(t, epoch);
+      clock += omp_get_wtime() - waiting;  // waiting is not work
+      for (std::int64_t j = own.begin; j < border; ++j) add_partner_side(j, recorded_side(j));
       complete(GrainRange{own.begin, border});
     }
+    if (!serial) s.busy[static_cast<std::size_t>(part_id)] = omp_get_wtime() - clock;
   }
+  s.balance.report(s.busy);
   ForceStats total;
   for (const ForceStats& t : s.thread_stats) {
     total.contacts += t.contacts;

@@ -1,8 +1,10 @@
 // The force loop's building blocks against plain references written here: the distance
-// test (vectorised where AVX-512 is available) and the split of grains into thread ranges.
+// test (vectorised where AVX-512 is available), the split of grains into thread ranges and
+// its adaptation to the threads' speeds.
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <random>
 #include <vector>
 
@@ -17,6 +19,7 @@ using sfs::sim::Domain;
 using sfs::sim::GrainRange;
 using sfs::sim::GrainSplit;
 using sfs::sim::PackedPosition;
+using sfs::sim::PairRecord;
 
 // Grains close together in a box periodic along x and y (so that wraps happen and about
 // half of the pairs touch), every pair of a small set listed.
@@ -24,8 +27,9 @@ struct PairSet {
   Domain dom;
   std::vector<PackedPosition> pos;
   std::vector<std::uint32_t> owner, partner, list_pair, rev_pos;
-  std::vector<std::uint8_t> touch, touch_rev;
+  std::vector<std::uint8_t> touch;
   std::vector<double> history;
+  std::vector<PairRecord> record;  ///< by reverse slot
 
   explicit PairSet(unsigned seed) {
     dom.periodic_x = dom.periodic_y = true;
@@ -46,8 +50,8 @@ struct PairSet {
       rev_pos.push_back(static_cast<std::uint32_t>((k * 7) % np));  // a bijection (np = 66, gcd 1)
       touch.push_back(static_cast<std::uint8_t>(u(rng) < 0.5));
     }
-    touch_rev.assign(np, 2);  // 2: never written
     history.assign(3 * np, 0.0);
+    record.assign(np, PairRecord{{7.0, 0, 0}, {0, 0, -7.0}});  // what the last evaluation left
     for (std::uint32_t k = 0; k < np; ++k)
       if (touch[k]) history[3 * list_pair[k] + 0] = 1.0 + k, history[3 * list_pair[k] + 2] = -1.0;
   }
@@ -64,7 +68,6 @@ TEST(DistanceTest, MatchesAPlainLoopOnEveryRangeLength) {
   for (unsigned seed = 1; seed <= 3; ++seed) {
     const PairSet ref(seed);
     const auto np = static_cast<std::uint32_t>(ref.owner.size());
-    const std::uint32_t range_end = 8;  // partners from grain 8 on "belong to the next thread"
     // Ranges of every length from 0 to 17 (vector bodies and tails), at several starts.
     for (std::uint32_t k0 : {0u, 3u, 40u})
       for (std::uint32_t len = 0; len <= 17 && k0 + len <= np; ++len) {
@@ -72,9 +75,9 @@ TEST(DistanceTest, MatchesAPlainLoopOnEveryRangeLength) {
         std::vector<double> dx(len + 8), dy(len + 8), dz(len + 8), rsq(len + 8), ri(len + 8), rj(len + 8);
         std::vector<std::uint32_t> pair(len + 8), own(len + 8);
         DistanceTestIo io{s.pos.data(), s.owner.data(), s.partner.data(), s.list_pair.data(),
-                          s.rev_pos.data(), range_end, s.touch.data(), s.touch_rev.data(),
-                          s.history.data(), dx.data(), dy.data(), dz.data(), rsq.data(), ri.data(),
-                          rj.data(), pair.data(), own.data()};
+                          s.rev_pos.data(), s.touch.data(), s.history.data(), s.record.data(),
+                          dx.data(), dy.data(), dz.data(), rsq.data(), ri.data(), rj.data(),
+                          pair.data(), own.data()};
         const std::size_t nb = sfs::sim::test_distances(io, s.dom, k0, k0 + len);
 
         std::size_t expect = 0;
@@ -90,8 +93,11 @@ TEST(DistanceTest, MatchesAPlainLoopOnEveryRangeLength) {
           if (t && ref.touch[k]) {
             EXPECT_EQ(h[0], 1.0 + k) << "touching pair " << k << " lost history";
           }
-          EXPECT_EQ(s.touch_rev[ref.rev_pos[k]], ref.partner[k] >= range_end ? (t ? 1 : 0) : 2)
-              << "pair " << k;
+          // The partner reads a separated pair's record as zero; other records stay.
+          const PairRecord& r = s.record[ref.rev_pos[k]];
+          const bool separated = ref.touch[k] && !t;
+          EXPECT_EQ(r.f[0], separated ? 0.0 : 7.0) << "pair " << k;
+          EXPECT_EQ(r.tor[2], separated ? 0.0 : -7.0) << "pair " << k;
           if (!t) continue;
           ASSERT_LT(expect, nb);
           EXPECT_EQ(pair[expect], k);
@@ -109,6 +115,7 @@ TEST(DistanceTest, MatchesAPlainLoopOnEveryRangeLength) {
         for (std::uint32_t k = 0; k < np; ++k)
           if (k < k0 || k >= k0 + len) {
             EXPECT_EQ(s.touch[k], ref.touch[k]);
+            EXPECT_EQ(s.record[ref.rev_pos[k]].f[0], 7.0);
           }
       }
   }
@@ -123,7 +130,7 @@ TEST(DistanceTest, OpenAxesNeverWrap) {
   std::vector<double> buf(16);
   std::vector<std::uint32_t> ibuf(16);
   DistanceTestIo io{s.pos.data(), s.owner.data(), s.partner.data(), s.list_pair.data(),
-                    s.rev_pos.data(), 100, s.touch.data(), s.touch_rev.data(), s.history.data(),
+                    s.rev_pos.data(), s.touch.data(), s.history.data(), s.record.data(),
                     buf.data(), buf.data(), buf.data(), buf.data(), buf.data(), buf.data(),
                     ibuf.data(), ibuf.data()};
   EXPECT_EQ(sfs::sim::test_distances(io, s.dom, 0, 1), 0u);  // pair 0 is (0, 1)
@@ -156,6 +163,35 @@ TEST(GrainSplit, RangesTileTheGrainsInWholeBatchesAndBalanceWork) {
   const GrainSplit even = sfs::sim::grain_split(std::vector<std::uint32_t>(5), n);
   EXPECT_EQ(even.part(0, 2).end, 8 * sfs::sim::owners_per_batch);
   EXPECT_EQ(even.part(1, 2).end, n);
+}
+
+TEST(RangeBalance, BordersFollowTheMeasuredSpeedsOneBatchAStep) {
+  const std::int64_t n = 64 * 40;  // 40 batches of uniform work
+  std::vector<std::uint32_t> work(n + 1);
+  for (std::int64_t i = 0; i <= n; ++i) work[i] = static_cast<std::uint32_t>(i);
+  sfs::sim::RangeBalance balance;
+  GrainSplit split = balance.split(work, n, 2);
+  EXPECT_EQ(split.first_batch(1, 2), 20);  // starts from the work split
+  // Thread 0 runs at half the speed of thread 1: its share should go to a third.
+  std::int64_t last = 20;
+  for (int step = 0; step < 40; ++step) {
+    const double w0 = static_cast<double>(split.part(0, 2).end), w1 = static_cast<double>(n) - w0;
+    balance.report({w0 / 1.0, w1 / 2.0});
+    split = balance.split(work, n, 2);
+    const std::int64_t b = split.first_batch(1, 2);
+    EXPECT_LE(std::abs(b - last), 1) << "step " << step;
+    EXPECT_EQ(split.part(0, 2).end, split.part(1, 2).begin);
+    EXPECT_EQ(split.part(1, 2).end, n);
+    last = b;
+  }
+  EXPECT_NEAR(static_cast<double>(last), 40.0 / 3.0, 1.0);
+  // A new grain count starts over from the work split.
+  std::vector<std::uint32_t> other(n / 2 + 1);
+  for (std::size_t i = 0; i < other.size(); ++i) other[i] = static_cast<std::uint32_t>(i);
+  EXPECT_EQ(balance.split(other, n / 2, 2).first_batch(1, 2), 10);
+  // Without adaptation: the work split.
+  balance.adapt = false;
+  EXPECT_EQ(balance.split(work, n, 2).first_batch(1, 2), 20);
 }
 
 }  // namespace

@@ -1,6 +1,5 @@
 // Whole-system checks of the engine: the weight of a settled pile rests on the walls,
-// a given thread count and restarts do not change a single bit, and thread counts agree
-// to round-off.
+// neither the thread count nor restarts change a single bit.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -60,11 +59,11 @@ TEST(System, TwoThreadsGiveTheSameBitsEveryRun) {
   EXPECT_TRUE(identical(a, b));
 }
 
-TEST(System, OneAndTwoThreadsAgreeToRoundOff) {
-  // Two threads sum the reactions on grains at their ranges' border in another order
-  // (force_loop.hpp): one ulp per sum, which the contact dynamics amplifies over time;
-  // after 200 steps it is still far below any physical difference.
-  // From a pile in contact (12000 steps poured), saved and continued both ways.
+TEST(System, OneTwoAndThreeThreadsGiveTheSameBits) {
+  // No sum depends on the thread ranges (force_loop.hpp), which follow the threads'
+  // measured speeds: any thread count gives the same bits. Three threads on this
+  // machine's two cores also exercise a range that waits for one and is waited for.
+  // From a pile in contact, saved and continued through re-filters and a rebuild.
   const auto pr = ci({"integration.sort_every=300"});
   const System pile = run_with_threads(1, 12000);
   sfs::test::TempDir dir;
@@ -75,25 +74,15 @@ TEST(System, OneAndTwoThreadsAgreeToRoundOff) {
     System s(sfs::sim::system_config(pr));
     (void)s.load(dir / "pile.ckpt");
     s.walls() = pile.walls();
-    for (int n = 0; n < 200; ++n) s.step();
+    s.run(600);
     omp_set_num_threads(before);
     return s;
   };
   const System one = continue_with(1);
-  const System two = continue_with(2);
   EXPECT_GT(one.last_stats().contacts, 300);
-  const auto& p = one.particles();
-  const auto& q = two.particles();
-  ASSERT_EQ(p.id, q.id);
-  double dx = 0, df = 0, fscale = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    dx = std::max({dx, std::fabs(p.x[i] - q.x[i]), std::fabs(p.y[i] - q.y[i]), std::fabs(p.z[i] - q.z[i])});
-    df = std::max({df, std::fabs(p.fx[i] - q.fx[i]), std::fabs(p.fy[i] - q.fy[i]), std::fabs(p.fz[i] - q.fz[i])});
-    fscale = std::max({fscale, std::fabs(p.fx[i]), std::fabs(p.fy[i]), std::fabs(p.fz[i])});
-  }
-  std::cout << "1 vs 2 threads after 200 steps: max |dx| " << dx << ", max |df| " << df << " (max |f| " << fscale << ")\n";
-  EXPECT_LT(dx, 1e-12);
-  EXPECT_LT(df, 1e-9 * fscale);
+  EXPECT_GT(one.neighbors().builds(), pile.neighbors().builds());
+  EXPECT_TRUE(identical(one, continue_with(2)));
+  EXPECT_TRUE(identical(one, continue_with(3)));
 }
 
 void run_equals_single_steps(int threads) {
@@ -141,7 +130,7 @@ void restart_continues_bit_identically(int threads) {
   System b(sfs::sim::system_config(p));
   EXPECT_EQ(b.load(dir / "state.ckpt"), "{\"note\":\"test\"}");
   b.walls() = a.walls();
-  // The thread ranges (and so the summation order) replay: the work they split is restored.
+  // The thread ranges start from the same split: the work they split is restored.
   EXPECT_EQ(a.neighbors().active.work, b.neighbors().active.work);
   for (int n = 0; n < 3000; ++n) a.step();
 
@@ -153,10 +142,8 @@ void restart_continues_bit_identically(int threads) {
 
 TEST(System, CheckpointRestartContinuesBitIdentically) { restart_continues_bit_identically(1); }
 
-// With two threads the summation order follows the thread ranges, which split the work
-// recorded with the active list; the checkpoint carries both. (The trajectories alone did
-// not catch a lost restore here: on this small cell an even split fell on the same batch
-// border. The direct comparison of the restored work does.)
+// The thread ranges start from the work recorded with the active list, which the
+// checkpoint carries (the results do not depend on it, the speed does).
 TEST(System, CheckpointRestartOnTwoThreadsContinuesBitIdentically) { restart_continues_bit_identically(2); }
 
 TEST(System, TruncatedCheckpointIsRejected) {
