@@ -204,12 +204,16 @@ void NeighborList::refilter(const Particles& p, const Domain& d, double dt) {
   const double s_act = std::clamp(2.0 * std::sqrt(vmax2) * dt * target_steps, skin_ / 100.0, skin_ / 4.0);
   auto& a = active;
   a.skin = s_act;
-  a.offset.assign(n + 1, 0);
-  a.work.assign(n + 1, 0);
-  std::uint32_t work = 0;
-  a.partner.clear();
-  a.pair.clear();
-  for (std::size_t i = 0; i < n; ++i) {
+  // Two passes over the owners, both parallel with the same static split, so that the
+  // list comes out the same for any thread count: which pairs stay (and each owner's count
+  // and work), then, after the prefix sums, where they go.
+  a.offset.resize(n + 1);
+  a.work.resize(n + 1);
+  keep_.resize(partner.size());
+  a.offset[0] = a.work[0] = 0;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < ni; ++i) {
+    std::uint32_t kept = 0, work = owner_work_weight;
     for (auto k = offset[i]; k < offset[i + 1]; ++k) {
       const auto j = partner[k];
       const double dx = d.wrap_dx(p.x[i] - p.x[j]);
@@ -220,15 +224,29 @@ void NeighborList::refilter(const Particles& p, const Domain& d, double dt) {
       const bool touching = h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0;  // carries history
       // A pair with history is kept even if it drifted apart: the force loop then
       // sees it separate and clears the history, exactly as without the filter.
-      if (dx * dx + dy * dy + dz * dz < rc * rc || touching) {
-        a.partner.push_back(j);
-        a.pair.push_back(k);
-        work += 1 + (touching ? contact_work_weight : 0);
-      }
+      const bool keep = dx * dx + dy * dy + dz * dz < rc * rc || touching;
+      keep_[k] = keep;
+      kept += keep;
+      work += keep ? 1 + (touching ? contact_work_weight : 0) : 0;
     }
-    a.offset[i + 1] = static_cast<std::uint32_t>(a.partner.size());
-    work += owner_work_weight;
+    a.offset[i + 1] = kept;
     a.work[i + 1] = work;
+  }
+  for (std::size_t i = 0; i < n; ++i) a.offset[i + 1] += a.offset[i], a.work[i + 1] += a.work[i];
+  const std::uint32_t np = a.offset[n];
+  a.partner.resize(np);
+  a.pair.resize(np);
+  a.owner.resize(np);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < ni; ++i) {
+    auto at = a.offset[i];
+    for (auto k = offset[i]; k < offset[i + 1]; ++k)
+      if (keep_[k]) {
+        a.partner[at] = partner[k];
+        a.pair[at] = k;
+        a.owner[at] = static_cast<std::uint32_t>(i);
+        ++at;
+      }
   }
   weigh_borders(omp_get_max_threads());
   // Reverse CSR of the active pairs, in increasing active index per partner.
@@ -236,9 +254,13 @@ void NeighborList::refilter(const Particles& p, const Domain& d, double dt) {
   for (auto j : a.partner) ++a.rev_offset[j + 1];
   for (std::size_t j = 0; j < n; ++j) a.rev_offset[j + 1] += a.rev_offset[j];
   a.rev_pos.resize(a.partner.size());
-  std::vector<std::uint32_t> fill(a.rev_offset.begin(), a.rev_offset.end() - 1);
-  for (std::uint32_t k = 0; k < a.partner.size(); ++k) a.rev_pos[k] = fill[a.partner[k]]++;
-  index_owners();
+  a.rev_owner.resize(a.partner.size());
+  fill_.assign(a.rev_offset.begin(), a.rev_offset.end() - 1);
+  for (std::uint32_t k = 0; k < a.partner.size(); ++k) {
+    const auto slot = fill_[a.partner[k]]++;
+    a.rev_pos[k] = slot;
+    a.rev_owner[slot] = a.owner[k];
+  }
   a.xf = p.x;
   a.yf = p.y;
   a.zf = p.z;

@@ -112,6 +112,10 @@ private:
   std::int64_t builds_ = 0;
   // History of the last list keyed by grain id: ids of owners, partners, xi.
   std::vector<std::int64_t> owner_id_, partner_id_;
+  // Scratch of refilter, kept so that a filter does not fault in fresh pages: which listed
+  // pairs stay, and the reverse list's fill pointers.
+  std::vector<std::uint8_t> keep_;
+  std::vector<std::uint32_t> fill_;
 };
 
 }  // namespace sfs::sim

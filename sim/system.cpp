@@ -50,9 +50,11 @@ void System::check_bounds() const {
 
 void System::spatial_sort() {
   // Order grains along a coarse cell grid (z slowest, then y, then x) so that neighbours
-  // are near in memory; ties keep id order, so the order is reproducible.
+  // are near in memory; ties keep id order, so the order is reproducible. Layers one
+  // diameter thick along z: a thread range ends within a layer, so the grains another
+  // range's owners reach (and wait for, force_loop.hpp) are about two layers, not four.
   const std::size_t n = p_.size();
-  const double cs = 2.0;
+  const double cs = 2.0, cs_z = 1.0;
   double lo[3] = {1e300, 1e300, 1e300};
   for (std::size_t i = 0; i < n; ++i)
     lo[0] = std::min(lo[0], p_.x[i]), lo[1] = std::min(lo[1], p_.y[i]), lo[2] = std::min(lo[2], p_.z[i]);
@@ -60,7 +62,7 @@ void System::spatial_sort() {
   for (std::size_t i = 0; i < n; ++i) {
     const auto ix = static_cast<std::uint64_t>((p_.x[i] - lo[0]) / cs);
     const auto iy = static_cast<std::uint64_t>((p_.y[i] - lo[1]) / cs);
-    const auto iz = static_cast<std::uint64_t>((p_.z[i] - lo[2]) / cs);
+    const auto iz = static_cast<std::uint64_t>((p_.z[i] - lo[2]) / cs_z);
     key[i] = (iz << 42) | (iy << 21) | ix;
   }
   std::vector<std::size_t> perm(n);
