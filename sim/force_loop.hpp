@@ -207,22 +207,32 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
   if (s.list_build != act.filters || s.touch.size() != np || s.reach.size() != p.size() + 1) {
     // A new active list: a pair "was touching" exactly when it carries history, and no
     // record has been written yet.
-    s.touch.resize(np);
-    for (std::size_t a = 0; a < np; ++a) {
-      const double* h = hist + 3 * lp[a];
-      s.touch[a] = h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0;
-    }
     // Grown with room to spare, never shrunk: a fresh allocation at every filter costs
     // page faults (most of a filter's time on a virtual machine).
+    s.touch.resize(np);
     if (s.rec.size() < np) s.rec.resize(np + np / 4);
-    std::fill(s.rec.begin(), s.rec.begin() + static_cast<std::ptrdiff_t>(np), PairRecord{});
     s.reach.resize(p.size() + 1);
-    s.reach[0] = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      std::uint32_t far = s.reach[i];
-      for (auto k = act.offset[i]; k < act.offset[i + 1]; ++k) far = std::max(far, act.partner[k] + 1);
-      s.reach[i + 1] = far;
+    std::uint8_t* touched = s.touch.data();
+    PairRecord* records = s.rec.data();
+    std::uint32_t* far = s.reach.data();
+    const auto pairs = static_cast<std::int64_t>(np);
+#pragma omp parallel
+    {
+#pragma omp for schedule(static) nowait
+      for (std::int64_t a = 0; a < pairs; ++a) {
+        const double* h = hist + 3 * lp[a];
+        touched[a] = h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0;
+        records[a] = PairRecord{};
+      }
+#pragma omp for schedule(static)
+      for (std::int64_t i = 0; i < n; ++i) {
+        std::uint32_t m = 0;
+        for (auto k = act.offset[i]; k < act.offset[i + 1]; ++k) m = std::max(m, act.partner[k] + 1);
+        far[i + 1] = m;
+      }
     }
+    far[0] = 0;
+    for (std::int64_t i = 0; i < n; ++i) far[i + 1] = std::max(far[i + 1], far[i]);
     s.list_build = act.filters;
   }
   const int threads = omp_get_max_threads();
