@@ -1,7 +1,7 @@
 // Side-by-side speed of this engine and LAMMPS (Debian's lmp, gran/hertz/history) on the
 // same dense, sheared split-bottom packing with the paper's contact parameters and the
 // same skin and time step. Prints grain-steps per second for each and their ratios on
-// 1 thread/process and on 2, best of three runs each, alternating the two engines.
+// 1 thread/process and on 2, best of five rounds, each running both engines on both.
 // Usage: bench_vs_lammps [grains=10000] [steps=3000] [ours [threads]]
 #include <algorithm>
 #include <chrono>
@@ -102,7 +102,7 @@ double our_rate(const System& base, int threads, std::int64_t steps, bool show_t
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (show_timers) {
     // A digest of the final state: an A/B comparison of two builds shows whether a change
-    // kept the bits (for this thread count).
+    // kept the bits (the same for every thread count).
     std::uint64_t digest = 1469598103934665603ull;
     for (const auto* v : {&s.particles().x, &s.particles().vx, &s.particles().wz})
       for (double d : *v) {

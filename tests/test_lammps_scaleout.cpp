@@ -79,9 +79,9 @@ sfs::Fields engine_fields(const sfs::Preset& p, const fs::path& settled) {
 std::string engine_then_lammps(const fs::path& d, const std::vector<std::string>& extra) {
   std::vector<std::string> all = extra;
   all.insert(all.end(), short_drive.begin(), short_drive.end());
-  // Settled on one thread, so the packing is the same whatever the machine: a packing
-  // with a sliding contact within the damping lag of its cap would make the comparison
-  // inexact there (lammps_import.hpp), and thread counts give different packings.
+  // A fixed packing (the engine gives the same bits on any thread count; one thread
+  // keeps the run light): a packing with a sliding contact within the damping lag of its
+  // cap would make the comparison inexact there (lammps_import.hpp).
   auto r = sfs::test::run_sfsreport("simulate -q -j 1 -p ci -o " + (d / "eng").string() + set_args(all));
   if (r.exit_code != 0) return "simulate: " + r.output;
   r = sfs::test::run_sfsreport("lammps export -q -p ci -o " + (d / "lmp").string() + set_args(all) + " --from " + (d / "eng").string());
