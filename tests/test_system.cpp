@@ -50,6 +50,35 @@ System run_with_threads(int threads, int steps) {
   return s;
 }
 
+/// The OpenMP thread count for a scope.
+class Threads {
+public:
+  explicit Threads(int n) : before_(omp_get_max_threads()) { omp_set_num_threads(n); }
+  ~Threads() { omp_set_num_threads(before_); }
+  Threads(const Threads&) = delete;
+  Threads& operator=(const Threads&) = delete;
+
+private:
+  int before_;
+};
+
+/// A ci cell poured and run `steps` steps (a sort every 200), and a copy of it through a
+/// checkpoint with the given metadata (checked on loading).
+struct SavedAndLoaded {
+  System a, b;
+};
+SavedAndLoaded saved_and_loaded(const sfs::Preset& p, int steps, const std::string& metadata) {
+  System a = sfs::sim::build_cell(p);
+  a.setup();
+  a.run(steps);
+  sfs::test::TempDir dir;
+  a.save(dir / "state.ckpt", metadata);
+  System b(sfs::sim::system_config(p));
+  EXPECT_EQ(b.load(dir / "state.ckpt"), metadata);
+  b.walls() = a.walls();
+  return {std::move(a), std::move(b)};
+}
+
 }  // namespace
 
 TEST(System, TwoThreadsGiveTheSameBitsEveryRun) {
@@ -90,17 +119,8 @@ void run_equals_single_steps(int threads) {
   // force loop's region, thread range by thread range; the bits must be those of step().
   // From a pile in contact, with the settling drag on (also applied there) and enough
   // steps for re-filters and a rebuild with a sort in between.
-  const int before = omp_get_max_threads();
-  omp_set_num_threads(threads);
-  const auto p = ci({"integration.sort_every=200"});
-  System a = sfs::sim::build_cell(p);
-  a.setup();
-  a.run(1500);
-  sfs::test::TempDir dir;
-  a.save(dir / "state.ckpt", "{}");
-  System b(sfs::sim::system_config(p));
-  (void)b.load(dir / "state.ckpt");
-  b.walls() = a.walls();
+  const Threads scope(threads);
+  auto [a, b] = saved_and_loaded(ci({"integration.sort_every=200"}), 1500, "{}");
   const auto builds = a.neighbors().builds(), filters = a.neighbors().active.filters;
   a.set_damping(0.5), b.set_damping(0.5);
   for (int n = 0; n < 700; ++n) a.step();
@@ -112,32 +132,20 @@ void run_equals_single_steps(int threads) {
   EXPECT_GT(a.neighbors().active.filters, filters + 2);
   EXPECT_EQ(a.steps(), b.steps());
   EXPECT_TRUE(identical(a, b));
-  omp_set_num_threads(before);
 }
 
 TEST(System, RunOfManyStepsGivesTheBitsOfSingleSteps) { run_equals_single_steps(1); }
 TEST(System, RunOfManyStepsOnTwoThreadsGivesTheBitsOfSingleSteps) { run_equals_single_steps(2); }
 
 void restart_continues_bit_identically(int threads) {
-  const int before = omp_get_max_threads();
-  omp_set_num_threads(threads);
-  const auto p = ci({"integration.sort_every=200"});
-  System a = sfs::sim::build_cell(p);
-  a.setup();
-  for (int n = 0; n < 2000; ++n) a.step();
-  sfs::test::TempDir dir;
-  a.save(dir / "state.ckpt", "{\"note\":\"test\"}");
-  System b(sfs::sim::system_config(p));
-  EXPECT_EQ(b.load(dir / "state.ckpt"), "{\"note\":\"test\"}");
-  b.walls() = a.walls();
+  const Threads scope(threads);
+  auto [a, b] = saved_and_loaded(ci({"integration.sort_every=200"}), 2000, "{\"note\":\"test\"}");
   // The thread ranges start from the same split: the work they split is restored.
   EXPECT_EQ(a.neighbors().active.work, b.neighbors().active.work);
   for (int n = 0; n < 3000; ++n) a.step();
-
   for (int n = 0; n < 3000; ++n) b.step();
   EXPECT_EQ(a.steps(), b.steps());
   EXPECT_TRUE(identical(a, b));
-  omp_set_num_threads(before);
 }
 
 TEST(System, CheckpointRestartContinuesBitIdentically) { restart_continues_bit_identically(1); }
