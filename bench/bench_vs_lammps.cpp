@@ -112,9 +112,9 @@ double our_rate(const System& base, int threads, std::int64_t steps, bool show_t
       }
     std::printf("%d thread(s): state digest %016llx\n", threads, static_cast<unsigned long long>(digest));
     const auto& t = s.timers();
-    std::printf("%d thread(s), %.2f s: first half (kick, drift, walls, check, packing) %.2f, "
-                "forces and second half kick %.2f, rebuilds %.2f (%lld), filters %.2f s (%lld)\n",
-                threads, el, t.first_half, t.forces, t.rebuild, static_cast<long long>(t.rebuilds),
+    std::printf("%d thread(s), %.2f s: force regions (with both half kicks, drift, walls, checks, "
+                "packing) %.2f, first half alone %.2f, rebuilds %.2f (%lld), filters %.2f s (%lld)\n",
+                threads, el, t.forces, t.first_half, t.rebuild, static_cast<long long>(t.rebuilds),
                 t.filter, static_cast<long long>(t.filters));
   }
   return static_cast<double>(s.free_grains()) * static_cast<double>(steps) / el;
