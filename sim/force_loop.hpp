@@ -102,8 +102,10 @@ struct ForceScratch {
   std::vector<PackedPosition> pos;
   std::vector<PackedMotion> mot;
   /// Each active pair's result in its reverse-list slot, for a partner an earlier range
-  /// reaches (zero where a pair does not touch): that grain reads its partners' side in
-  /// sequence once the earlier ranges are done.
+  /// reaches: that grain reads its partners' side in sequence once the earlier ranges are
+  /// done. Zero where a pair does not touch (cleared with the list and when a pair
+  /// separates); where the partner is summed on the fly a slot may hold an older result,
+  /// which is rewritten before it is read again.
   std::vector<PairRecord> rec;
   /// The partners' side of a grain that no earlier range reaches, summed as its owners
   /// go (all in the same range, in order) and cleared when read.
@@ -115,8 +117,8 @@ struct ForceScratch {
   std::vector<ContactBatch> batch;    ///< one per thread
   std::int64_t list_build = -1;       ///< the neighbour-list build `touch` belongs to
   /// One past the furthest partner of the owners before grain i (n + 1 entries, per
-  /// list): a range starting at i reads no grain from there on of another range, and its
-  /// grains from there on have no owner in an earlier range.
+  /// list). In a range that starts at b, the grains from reach[b] on have no owner in an
+  /// earlier range; the owners of a range that ends at e read no grain from reach[e] on.
   std::vector<std::uint32_t> reach;
   RangeBalance balance;
   RangeDoneFlags done;
