@@ -78,18 +78,26 @@ void NeighborList::carry_history(const Particles& p, std::vector<double>& new_hi
             [](const Entry& u, const Entry& v) { return u.a != v.a ? u.a < v.a : u.b < v.b; });
   new_history.assign(3 * partner.size(), 0.0);
   if (old.empty()) return;
+  // Where each lower id's entries start (ids are dense: the creation order), so that a
+  // listed pair looks among its lower grain's few entries instead of searching them all.
+  const auto ids = static_cast<std::size_t>(old.back().a) + 1;
+  std::vector<std::uint32_t> first(ids + 1, 0);
+  for (const Entry& e : old) ++first[static_cast<std::size_t>(e.a) + 1];
+  for (std::size_t a = 0; a < ids; ++a) first[a + 1] += first[a];
   const auto n = static_cast<std::int64_t>(offset.size()) - 1;
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
     for (auto k = offset[i]; k < offset[i + 1]; ++k) {
       const auto I = p.id[i], J = p.id[partner[k]];
-      const Entry key{std::min(I, J), std::max(I, J), {0, 0, 0}};
-      auto it = std::lower_bound(old.begin(), old.end(), key, [](const Entry& u, const Entry& v) {
-        return u.a != v.a ? u.a < v.a : u.b < v.b;
-      });
-      if (it == old.end() || it->a != key.a || it->b != key.b) continue;
-      const double s = I < J ? 1.0 : -1.0;
-      for (int c = 0; c < 3; ++c) new_history[3 * k + c] = s * it->xi[c];
+      const auto a = static_cast<std::size_t>(std::min(I, J));
+      const auto b = std::max(I, J);
+      if (a >= ids) continue;
+      for (auto e = first[a]; e < first[a + 1]; ++e) {
+        if (old[e].b != b) continue;
+        const double s = I < J ? 1.0 : -1.0;
+        for (int c = 0; c < 3; ++c) new_history[3 * k + c] = s * old[e].xi[c];
+        break;
+      }
     }
   }
 }
