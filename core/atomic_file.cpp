@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <string>
 #include <unistd.h>
 
 #include "core/errors.hpp"
@@ -12,8 +13,12 @@ namespace fs = std::filesystem;
 
 AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
   // Hidden, unique per process: two concurrent writers never share a temporary.
-  temp_ = target_.parent_path() /
-          ("." + target_.filename().string() + ".tmp." + std::to_string(::getpid()));
+  // (Appended piece by piece: GCC 12 warns, wrongly, on "." + std::string&& [-Wrestrict].)
+  std::string name = ".";
+  name += target_.filename().string();
+  name += ".tmp.";
+  name += std::to_string(::getpid());
+  temp_ = target_.parent_path() / name;
   if (!target_.parent_path().empty()) fs::create_directories(target_.parent_path());
 }
 
