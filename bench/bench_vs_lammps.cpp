@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -18,6 +17,7 @@
 #include <unistd.h>
 
 #include "core/preset.hpp"
+#include "core/sha256.hpp"
 #include "sim/cell_builder.hpp"
 #include "sim/lammps_io.hpp"
 #include "sim/preset_checks.hpp"
@@ -103,14 +103,11 @@ double our_rate(const System& base, int threads, std::int64_t steps, bool show_t
   if (show_timers) {
     // A digest of the final state: an A/B comparison of two builds shows whether a change
     // kept the bits (the same for every thread count).
-    std::uint64_t digest = 1469598103934665603ull;
-    for (const auto* v : {&s.particles().x, &s.particles().vx, &s.particles().wz})
-      for (double d : *v) {
-        std::uint64_t b;
-        std::memcpy(&b, &d, sizeof b);
-        digest = (digest ^ b) * 1099511628211ull;
-      }
-    std::printf("%d thread(s): state digest %016llx\n", threads, static_cast<unsigned long long>(digest));
+    const auto& q = s.particles();
+    std::string bytes;
+    for (const auto* v : {&q.x, &q.y, &q.z, &q.vx, &q.vy, &q.vz, &q.wx, &q.wy, &q.wz})
+      bytes.append(reinterpret_cast<const char*>(v->data()), v->size() * sizeof(double));
+    std::printf("%d thread(s): state digest %.16s\n", threads, sfs::sha256_hex(bytes).c_str());
     const auto& t = s.timers();
     std::printf("%d thread(s), %.2f s: force regions (with both half kicks, drift, walls, checks, "
                 "packing) %.2f, first half alone %.2f, rebuilds %.2f (%lld), filters %.2f s (%lld)\n",

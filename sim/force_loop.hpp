@@ -208,9 +208,8 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
   const std::uint32_t* lp = act.pair.data();
   if (s.list_build != act.filters || s.touch.size() != np || s.reach.size() != p.size() + 1) {
     // A new active list: a pair "was touching" exactly when it carries history, and no
-    // record has been written yet.
-    // Grown with room to spare, never shrunk: a fresh allocation at every filter costs
-    // page faults (most of a filter's time on a virtual machine).
+    // record has been written yet. The records are grown with room to spare, never
+    // shrunk: a fresh allocation at every filter cost page faults on a virtual machine.
     s.touch.resize(np);
     if (s.rec.size() < np) s.rec.resize(np + np / 4);
     s.reach.resize(p.size() + 1);
@@ -307,7 +306,6 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
     }
     ContactBatch& B = s.batch[static_cast<std::size_t>(part_id)];
     ForceStats st;
-    std::int64_t free_contacts = 0;
     // Grains of this range from `border` on have no owner in an earlier range: their
     // partner side is summed on the fly. The others' comes from records.
     const auto border = std::clamp<std::int64_t>(reach[own.begin], own.begin, own.end);
@@ -340,7 +338,7 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
         const PackedMotion& mi = mot[i];
         const PackedMotion& mj = mot[j];
         const bool wall_i = mi.wall != 0.0, wall_j = mj.wall != 0.0;
-        free_contacts += !wall_i & !wall_j;
+        st.free_contacts += !wall_i & !wall_j;
         B.dvx[b] = mi.vx - mj.vx, B.dvy[b] = mi.vy - mj.vy, B.dvz[b] = mi.vz - mj.vz;
         B.wsx[b] = mi.wx + mj.wx, B.wsy[b] = mi.wy + mj.wy, B.wsz[b] = mi.wz + mj.wz;
         B.meff[b] = Law::effective_mass(mi.m, mj.m, wall_i, wall_j);
@@ -391,7 +389,6 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
       while (cur < i1) flush(cur++);
       st.contacts += static_cast<std::int64_t>(nb);
     }
-    st.free_contacts = free_contacts;
     s.thread_stats[static_cast<std::size_t>(part_id)] = st;
     // This range's records are written.
     if (!serial) s.done.publish(part_id, epoch);

@@ -262,13 +262,8 @@ void NeighborList::refilter(const Particles& p, const Domain& d, double dt) {
   for (auto j : a.partner) ++a.rev_offset[j + 1];
   for (std::size_t j = 0; j < n; ++j) a.rev_offset[j + 1] += a.rev_offset[j];
   a.rev_pos.resize(a.partner.size());
-  a.rev_owner.resize(a.partner.size());
   fill_.assign(a.rev_offset.begin(), a.rev_offset.end() - 1);
-  for (std::uint32_t k = 0; k < a.partner.size(); ++k) {
-    const auto slot = fill_[a.partner[k]]++;
-    a.rev_pos[k] = slot;
-    a.rev_owner[slot] = a.owner[k];
-  }
+  for (std::uint32_t k = 0; k < a.partner.size(); ++k) a.rev_pos[k] = fill_[a.partner[k]]++;
   a.xf = p.x;
   a.yf = p.y;
   a.zf = p.z;
@@ -300,12 +295,8 @@ void NeighborList::weigh_borders(int nparts) {
 void NeighborList::index_owners() {
   auto& a = active;
   a.owner.resize(a.partner.size());
-  a.rev_owner.resize(a.partner.size());
   for (std::size_t i = 0; i + 1 < a.offset.size(); ++i)
-    for (auto k = a.offset[i]; k < a.offset[i + 1]; ++k) {
-      a.owner[k] = static_cast<std::uint32_t>(i);
-      a.rev_owner[a.rev_pos[k]] = static_cast<std::uint32_t>(i);
-    }
+    for (auto k = a.offset[i]; k < a.offset[i + 1]; ++k) a.owner[k] = static_cast<std::uint32_t>(i);
 }
 
 NeighborList::Moved NeighborList::moved(const Particles& p, const Domain& d, GrainRange r) const {
@@ -339,17 +330,6 @@ NeighborList::Update NeighborList::update_for(const Particles& p, Moved m) const
   return Update::none;
 }
 
-NeighborList::Update NeighborList::update_needed(const Particles& p, const Domain& d,
-                                                 const GrainSplit& split) const {
-  double build = 0.0, filter = 0.0;
-#pragma omp parallel reduction(max : build, filter)
-  {
-    const Moved m = moved(p, d, split.mine());
-    build = m.build, filter = m.filter;
-  }
-  return update_for(p, {build, filter});
-}
-
 NeighborList::State NeighborList::state() const {
   return {offset, partner, rev_offset, rev_pair, history, xb, yb, zb, skin_, builds_, active};
 }
@@ -365,8 +345,8 @@ void NeighborList::restore(State s, const Particles& p) {
   zb = std::move(s.zb);
   skin_ = s.skin;
   builds_ = s.builds;
-  // The active list as it was: the force loop's thread ranges follow it, so a restart
-  // continues with the same summation order.
+  // The active list as it was (its pairs are what the force loop tests; its work is where
+  // the thread ranges start).
   active = std::move(s.active);
   index_owners();
   owner_id_.resize(partner.size());

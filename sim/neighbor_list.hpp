@@ -42,8 +42,6 @@ public:
   /// rebuild once any grain moved more than skin/2 since the last build, else a re-filter
   /// once any moved more than the active skin/2 since the last filter.
   [[nodiscard]] Update update_for(const Particles& p, Moved m) const;
-  /// Both at once, each thread checking its part of the split.
-  [[nodiscard]] Update update_needed(const Particles& p, const Domain& d, const GrainSplit& split) const;
   /// Re-filters the active list from the list proper (positions must be those of a
   /// valid list: no rebuild needed).
   void refilter(const Particles& p, const Domain& d, double dt);
@@ -82,10 +80,9 @@ public:
     /// Expected work of a step before each owner (CSR-like, n + 1 entries): listed pairs,
     /// contact_work_weight per pair carrying history (touching), owner_work_weight per
     /// grain, border_work_weight per pair crossing into the next thread's range (for
-    /// omp_get_max_threads() at the filter). Thread ranges (sim/thread_ranges.hpp) split it
-    /// evenly; it is fixed at the filter and checkpointed, so ranges replay on restart.
+    /// omp_get_max_threads() at the filter). Thread ranges (sim/thread_ranges.hpp) start
+    /// from an even split of it; results do not depend on it, only the speed does.
     std::vector<std::uint32_t> work;
-    std::vector<std::uint32_t> rev_owner;            ///< the owner of the pair in each reverse slot
     std::vector<double> xf, yf, zf;                  ///< positions at the last filter
     double skin = 0.0;                               ///< s_a of the last filter
     std::int64_t filters = 0;

@@ -131,7 +131,7 @@ void System::update_kicks() {
 }
 
 void System::setup() {
-  move_walls(p_, walls_, c_.domain, time(), grain_split(nl_.active.work, static_cast<std::int64_t>(p_.size())));
+  move_walls(p_, walls_, c_.domain, time(), GrainRange{0, static_cast<std::int64_t>(p_.size())});
   last_sort_ = step_ - c_.sort_every;  // sort at the first build
   rebuild();
   stats_ = compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, false, scratch_);

@@ -39,10 +39,4 @@ void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Doma
   }
 }
 
-void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Domain& d, double t,
-                const GrainSplit& split) {
-#pragma omp parallel
-  move_walls(p, motions, d, t, split.mine());
-}
-
 }  // namespace sfs::sim

@@ -21,11 +21,8 @@ struct WallMotion {
   double cx = 0, cy = 0;
 };
 
-/// Sets position, velocity and angular velocity of every wall grain for driven time t;
-/// each thread moves the wall grains of its part of the split.
-void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Domain& d, double t,
-                const GrainSplit& split);
-/// The same for the wall grains among grains r only (inside a thread's part of a step).
+/// Sets position, velocity and angular velocity of the wall grains among grains r for
+/// driven time t (a thread's part of a step moves its own).
 void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Domain& d, double t,
                 GrainRange r);
 

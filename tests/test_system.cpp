@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <iostream>
+#include <limits>
 #include <omp.h>
 
 #include "core/preset.hpp"
@@ -39,17 +40,6 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   return ::testing::AssertionSuccess();
 }
 
-/// Poured ci cell, run n steps with the given thread count.
-System run_with_threads(int threads, int steps) {
-  const int before = omp_get_max_threads();
-  omp_set_num_threads(threads);
-  System s = sfs::sim::build_cell(ci({"integration.sort_every=300"}));
-  s.setup();
-  for (int n = 0; n < steps; ++n) s.step();
-  omp_set_num_threads(before);
-  return s;
-}
-
 /// The OpenMP thread count for a scope.
 class Threads {
 public:
@@ -61,6 +51,15 @@ public:
 private:
   int before_;
 };
+
+/// Poured ci cell, run n steps with the given thread count.
+System run_with_threads(int threads, int steps) {
+  const Threads scope(threads);
+  System s = sfs::sim::build_cell(ci({"integration.sort_every=300"}));
+  s.setup();
+  for (int n = 0; n < steps; ++n) s.step();
+  return s;
+}
 
 /// A ci cell poured and run `steps` steps (a sort every 200), and a copy of it through a
 /// checkpoint with the given metadata (checked on loading).
@@ -98,13 +97,11 @@ TEST(System, OneTwoAndThreeThreadsGiveTheSameBits) {
   sfs::test::TempDir dir;
   pile.save(dir / "pile.ckpt", "{}");
   const auto continue_with = [&](int threads) {
-    const int before = omp_get_max_threads();
-    omp_set_num_threads(threads);
+    const Threads scope(threads);
     System s(sfs::sim::system_config(pr));
     (void)s.load(dir / "pile.ckpt");
     s.walls() = pile.walls();
     s.run(600);
-    omp_set_num_threads(before);
     return s;
   };
   const System one = continue_with(1);
@@ -132,6 +129,24 @@ void run_equals_single_steps(int threads) {
   EXPECT_GT(a.neighbors().active.filters, filters + 2);
   EXPECT_EQ(a.steps(), b.steps());
   EXPECT_TRUE(identical(a, b));
+}
+
+TEST(Simulation, NextSampledStepIsTheFirstSampledOneAfter) {
+  // The drive runs straight through to the step before the next sample: a step skipped
+  // here would be a sample lost.
+  for (const sfs::sim::SamplingSteps sampled : {sfs::sim::SamplingSteps{0, 95, 7, 100},
+                                                sfs::sim::SamplingSteps{30, 60, 10, 100},
+                                                sfs::sim::SamplingSteps{5, 4, 1, 100}}) {
+    for (std::int64_t n = 0; n < 100; ++n) {
+      std::int64_t expect = std::numeric_limits<std::int64_t>::max();
+      for (std::int64_t k = n + 1; k <= 100; ++k)
+        if (sampled.sampled(k)) {
+          expect = k;
+          break;
+        }
+      EXPECT_EQ(sampled.next_after(n), expect) << "after step " << n << ", every " << sampled.every;
+    }
+  }
 }
 
 TEST(System, RunOfManyStepsGivesTheBitsOfSingleSteps) { run_equals_single_steps(1); }
