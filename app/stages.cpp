@@ -76,10 +76,13 @@ void run_render(const RunFolder& run, const Preset& preset, const StageOptions& 
     // and a client can then meet the old socket ("bad X server connection").
     const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
     bool ok = false;
-    // Up to three tries: under load a client was seen to reach a fresh Xvfb before it listened.
+    // -noreset: an X server resets when its last client leaves, and every figure opens and
+    // closes its own connection, so the next figure's XOpenDisplay could land in the reset
+    // ("bad X server connection"; 1 run in 3 on a loaded 2-core machine, 0 in 25 with it).
+    // Up to three tries all the same, on other displays, for a server that fails to start.
     for (int attempt = 0; attempt < 3 && !ok; ++attempt) {
       const std::string cmd = "xvfb-run -a -n " + std::to_string(100 + (::getpid() + 37 * attempt) % 800) +
-                              " -s '-screen 0 1280x1024x24' env SFS_GL_BACKEND=glx '" + self + "' -q render '" +
+                              " -s '-screen 0 1280x1024x24 -noreset' env SFS_GL_BACKEND=glx '" + self + "' -q render '" +
                               run.dir().string() + "' --force";
       ok = std::system(cmd.c_str()) == 0;
       if (!ok) log::warn("render under Xvfb failed (" + cmd + ")" + (attempt < 2 ? "; trying another display" : ""));

@@ -42,14 +42,15 @@ set_target_properties(sfs_render_tests PROPERTIES ENABLE_EXPORTS ON)
 target_link_libraries(sfs_render_tests PRIVATE ${OSMESA_LIBRARY} sfs::render sfs::analysis ${VTK_LIBRARIES} GTest::gtest_main sfs::warnings)
 add_dependencies(sfs_render_tests sfsreport)
 vtk_module_autoinit(TARGETS sfs_render_tests MODULES ${VTK_LIBRARIES})
-# Rendering tests run alone: two xvfb-run -a starting at once race for a display, and a
-# virtual X server slow to start under load was seen to fail once.
+# Rendering tests run alone: two xvfb-run -a starting at once race for a display.
+# Xvfb gets -noreset: without it the server resets whenever its last client leaves, and a
+# figure opening the next connection during the reset fails under load.
 gtest_discover_tests(sfs_render_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive" RUN_SERIAL ON)
 
 # The same rendering tests on the Xvfb fallback (VTK's GLX window on a virtual X server).
 add_test(NAME render_tests_on_xvfb
-  COMMAND sh -c "command -v xvfb-run >/dev/null || { echo 'xvfb-run missing: skipped'; exit 0; }; xvfb-run -a -n 950 -s '-screen 0 1280x1024x24' env SFS_GL_BACKEND=glx $<TARGET_FILE:sfs_render_tests> --gtest_filter=Render.Offscreen*:Render.Map*:Render.Ratio*")
+  COMMAND sh -c "command -v xvfb-run >/dev/null || { echo 'xvfb-run missing: skipped'; exit 0; }; xvfb-run -a -n 950 -s '-screen 0 1280x1024x24 -noreset' env SFS_GL_BACKEND=glx $<TARGET_FILE:sfs_render_tests> --gtest_filter=Render.Offscreen*:Render.Map*:Render.Ratio*")
 set_tests_properties(render_tests_on_xvfb PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" RUN_SERIAL ON)
 
 # Report tests: they render a small run folder, so they link VTK and export the GLX shim
