@@ -15,7 +15,8 @@ add_library(sfs_core
 add_library(sfs::core ALIAS sfs_core)
 target_include_directories(sfs_core
   PUBLIC "${PROJECT_SOURCE_DIR}"
-  PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
+  PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated" "${CMAKE_BINARY_DIR}/generated")
+add_dependencies(sfs_core sfs_git_revision)
 target_compile_definitions(sfs_core PRIVATE SFS_PRESETS_DIR="${PROJECT_SOURCE_DIR}/presets")
 target_include_directories(sfs_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(sfs_core

@@ -6,6 +6,7 @@
 #include <ctime>
 #include <unistd.h>
 
+#include "core/git_revision.hpp"
 #include "core/version.hpp"
 
 namespace sfs {

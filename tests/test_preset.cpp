@@ -175,6 +175,15 @@ TEST(Cli, VersionNamesTheRevision) {
   const auto r = sfs::test::run_sfsreport("--version");
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.output.find("git "), std::string::npos) << r.output;
+  // The revision is the source tree's HEAD now, not the one the build was configured at
+  // (it is found at every build). Only the hash: the dirty mark can change after the build.
+  const std::string src = SFS_SOURCE_DIR;
+  if (!std::filesystem::exists(src + "/.git") || std::system("command -v git >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "not a git checkout";
+  const auto head = sfs::test::run_command("git -C '" + src + "' rev-parse --short=12 HEAD");
+  ASSERT_EQ(head.exit_code, 0) << head.output;
+  const std::string rev = head.output.substr(0, head.output.find('\n'));
+  EXPECT_NE(r.output.find("(git " + rev), std::string::npos) << r.output << " vs HEAD " << rev;
 }
 
 TEST(Cli, UsageErrorsExitTwo) {

@@ -34,17 +34,21 @@ struct CommandResult {
   std::string output;  ///< stdout and stderr together
 };
 
-/// Runs `sfsreport ARGS` (the binary of this build) and captures its output.
-inline CommandResult run_sfsreport(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + " SFS_PRESETS_DIR=" + SFS_SOURCE_DIR + "/presets " + SFS_BINARY + " " + args + " 2>&1";
+/// Runs a shell command and captures its output.
+inline CommandResult run_command(const std::string& cmd) {
   CommandResult r{-1, {}};
-  FILE* pipe = ::popen(cmd.c_str(), "r");
+  FILE* pipe = ::popen((cmd + " 2>&1").c_str(), "r");
   if (!pipe) return r;
   std::array<char, 4096> buf{};
   while (std::fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
   const int status = ::pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+/// Runs `sfsreport ARGS` (the binary of this build) and captures its output.
+inline CommandResult run_sfsreport(const std::string& args, const std::string& env = "") {
+  return run_command(env + " SFS_PRESETS_DIR=" + SFS_SOURCE_DIR + "/presets " + SFS_BINARY + " " + args);
 }
 
 }  // namespace sfs::test
