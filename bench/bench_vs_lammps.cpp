@@ -2,6 +2,10 @@
 // same dense, sheared split-bottom packing with the paper's contact parameters and the
 // same skin and time step. Prints grain-steps per second for each and their ratios on
 // 1 thread/process and on 2, best of five rounds, each running both engines on both.
+// Each round also runs two single-thread copies of each engine at once, one per core: the
+// throughput the two cores give this workload with no parallel overhead at all, the
+// ceiling a 2-thread run is measured against (on a machine whose memory throughput per
+// core drops when both cores work, or whose cores are shared, it sits below 2x one core).
 // Usage: bench_vs_lammps [grains=10000] [steps=3000] [ours [threads]]
 #include <algorithm>
 #include <chrono>
@@ -14,6 +18,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <unistd.h>
 
 #include "core/preset.hpp"
@@ -141,6 +146,17 @@ double lammps_rate(const System& s, int procs, std::int64_t steps, const fs::pat
   return static_cast<double>(s.free_grains()) * static_cast<double>(steps) / seconds;
 }
 
+/// Two copies of `rate(copy)` at once on their own threads (each engine single-threaded):
+/// their rates summed.
+template <class Rate>
+double two_copies_at_once(const Rate& rate) {
+  double r[2] = {0, 0};
+  std::thread other([&] { r[1] = rate(1); });
+  r[0] = rate(0);
+  other.join();
+  return r[0] + r[1];
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -171,16 +187,28 @@ int main(int argc, char** argv) {
     fs::remove_all(dir);
     return 0;
   }
+  // [1]: 1 thread/process, [2]: 2, [0]: two single-thread copies at once.
   double ours[3] = {0, 0, 0}, ref[3] = {0, 0, 0};
-  for (int r = 0; r < repeats; ++r)
+  const fs::path copy_dir[2] = {dir / "copy0", dir / "copy1"};
+  for (const auto& d : copy_dir) fs::create_directories(d);
+  for (int r = 0; r < repeats; ++r) {
     for (int t : {1, 2}) {
       ours[t] = std::max(ours[t], our_rate(s, t, steps));
       ref[t] = std::max(ref[t], lammps_rate(s, t, steps, dir));
     }
+    ours[0] = std::max(ours[0], two_copies_at_once([&](int) { return our_rate(s, 1, steps); }));
+    ref[0] = std::max(ref[0], two_copies_at_once([&](int c) { return lammps_rate(s, 1, steps, copy_dir[c]); }));
+  }
   for (int t : {1, 2})
     std::printf("%-28d %16.2f %16.2f %8.2f\n", t, ours[t] / 1e6, ref[t] / 1e6, ours[t] / ref[t]);
+  std::printf("%-28s %16.2f %16.2f %8.2f\n", "2 copies of 1, at once", ours[0] / 1e6, ref[0] / 1e6,
+              ours[0] / ref[0]);
   std::printf("speed-up 1 -> 2 threads/processes: sfsreport %.2f, LAMMPS %.2f\n", ours[2] / ours[1],
               ref[2] / ref[1]);
+  std::printf("two cores' throughput (2 copies at once) over 1: sfsreport %.2f, LAMMPS %.2f\n",
+              ours[0] / ours[1], ref[0] / ref[1]);
+  std::printf("2 threads/processes as a share of 2 copies at once: sfsreport %.2f, LAMMPS %.2f\n",
+              ours[2] / ours[0], ref[2] / ref[0]);
   fs::remove_all(dir);
   return 0;
 }
