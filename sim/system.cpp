@@ -245,9 +245,9 @@ void System::run(std::int64_t steps) {
     return all;
   };
   {
-    // The first half of the first step: one pass per thread over its grains
-    // (sim/thread_ranges.hpp).
-    const GrainSplit split = grain_split(nl_.active.work, n);
+    // The first half of the first step: one pass per thread over its grains, in the
+    // ranges the force loop uses (sim/thread_ranges.hpp).
+    const GrainSplit split = scratch_.balance.split(nl_.active.work, n, omp_get_max_threads());
 #pragma omp parallel
     note_moved(first_half(split.mine()));
     timers_.first_half += since(tick);
@@ -282,7 +282,7 @@ void System::run(std::int64_t steps) {
     } else {
       stats_ = compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, true, scratch_, packed);
       plane_forces(true);
-      const GrainSplit split = grain_split(nl_.active.work, n);
+      const GrainSplit split = scratch_.balance.split(nl_.active.work, n, omp_get_max_threads());
 #pragma omp parallel
       complete(split.mine());
     }

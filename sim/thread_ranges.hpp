@@ -116,13 +116,17 @@ inline void RangeBalance::report(const std::vector<double>& busy) {
   // Speeds, smoothed over about 20 steps (one step's time is noisy: interrupts, the
   // other guests of a shared machine).
   constexpr double smoothing = 0.05;
+  const auto work_of = [&](int t) {
+    return static_cast<double>(at(bounds_[static_cast<std::size_t>(t) + 1]) - at(bounds_[static_cast<std::size_t>(t)]));
+  };
+  // An evaluation with a part that did no measurable work says nothing: all or none.
+  for (int t = 0; t < parts_; ++t)
+    if (!(busy[static_cast<std::size_t>(t)] > 0.0) || !(work_of(t) > 0.0)) return;
   double total = 0.0;
   for (int t = 0; t < parts_; ++t) {
-    const auto w = static_cast<double>(at(bounds_[static_cast<std::size_t>(t) + 1]) - at(bounds_[static_cast<std::size_t>(t)]));
-    const double b = busy[static_cast<std::size_t>(t)];
-    if (!(b > 0.0) || !(w > 0.0)) return;
+    const double speed = work_of(t) / busy[static_cast<std::size_t>(t)];
     double& v = speed_[static_cast<std::size_t>(t)];
-    v = v > 0.0 ? (1.0 - smoothing) * v + smoothing * (w / b) : w / b;
+    v = v > 0.0 ? (1.0 - smoothing) * v + smoothing * speed : speed;
     total += v;
   }
   // Each part's share of the work in proportion to its speed, the borders moving by at
