@@ -16,6 +16,7 @@ option(SFS_BUILD_BENCH "Build the benchmarks" ON)
 option(SFS_NATIVE "Vectorise for this machine's CPU (-march=native); off for portable binaries" ON)
 
 include(cmake/Warnings.cmake)
+include(cmake/ExactFloatingPoint.cmake)
 include(cmake/GitRevision.cmake)
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
@@ -24,7 +25,7 @@ find_package(CLI11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(ZLIB REQUIRED)  # lammps import reads gzip dumps
+find_package(ZLIB REQUIRED)  # sfs::lammps: `lammps import` reads gzip dumps
 # Rendering (sfs::render only): VTK 9.1 driven off-screen through OSMesa.
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2
              RenderingFreeType RenderingContextOpenGL2 RenderingAnnotation ChartsCore ViewsContext2D IOImage
@@ -32,7 +33,9 @@ find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore Re
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(cg)
 add_subdirectory(sim)
+add_subdirectory(lammps)
 add_subdirectory(analysis)
 add_subdirectory(render)
 add_subdirectory(report)

@@ -6,6 +6,6 @@ target_link_libraries(sfs_app_stages PUBLIC sfs::core sfs::sim sfs::analysis sfs
 # export them, and link libOSMesa ahead of libGL.
 add_executable(sfsreport main.cpp $<TARGET_OBJECTS:sfs_glx_shim>)
 set_target_properties(sfsreport PROPERTIES ENABLE_EXPORTS ON)
-target_link_libraries(sfsreport PRIVATE ${OSMESA_LIBRARY} sfs_app_stages sfs::sim sfs::core CLI11::CLI11
+target_link_libraries(sfsreport PRIVATE ${OSMESA_LIBRARY} sfs_app_stages sfs::lammps sfs::sim sfs::core CLI11::CLI11
                       OpenMP::OpenMP_CXX ${VTK_LIBRARIES} sfs::warnings)
 vtk_module_autoinit(TARGETS sfsreport MODULES ${VTK_LIBRARIES})

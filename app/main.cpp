@@ -17,8 +17,8 @@
 #include "core/preset.hpp"
 #include "core/provenance.hpp"
 #include "core/run_lock.hpp"
-#include "sim/lammps_export.hpp"
-#include "sim/lammps_import.hpp"
+#include "lammps/export.hpp"
+#include "lammps/import.hpp"
 #include "sim/preset_checks.hpp"
 
 namespace {

@@ -24,7 +24,7 @@
 #include "core/preset.hpp"
 #include "core/sha256.hpp"
 #include "sim/cell_builder.hpp"
-#include "sim/lammps_io.hpp"
+#include "lammps/io.hpp"
 #include "sim/preset_checks.hpp"
 
 namespace fs = std::filesystem;
@@ -126,7 +126,7 @@ double lammps_rate(const System& s, int procs, std::int64_t steps, const fs::pat
   sfs::sim::write_lammps_data(s, dir / "data.lmp");
   std::ofstream in(dir / "in.lmp");
   in.precision(17);
-  // The cell as the test cross-checks and the export run it (sim/lammps_io.hpp); two
+  // The cell as the test cross-checks and the export run it (lammps/io.hpp); two
   // processes split the thin cell along x (docs/design.md §15).
   in << sfs::sim::lammps_cell_commands(s, "data.lmp", procs > 1 ? "processors * 1 1\n" : "")
      << sfs::sim::lammps_move_commands(s) << "thermo 1000\nrun 200\nrun " << steps << "\n";

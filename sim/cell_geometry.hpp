@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "core/preset.hpp"
-#include "sim/hertz_mindlin.hpp"
+#include "sim/vec3.hpp"
 
 namespace sfs::sim {
 

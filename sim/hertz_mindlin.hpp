@@ -16,11 +16,9 @@
 #include <cmath>
 #include <numbers>
 
-namespace sfs::sim {
+#include "sim/vec3.hpp"
 
-struct Vec3 {
-  double x = 0, y = 0, z = 0;
-};
+namespace sfs::sim {
 
 struct HertzMindlinParams {
   double kn = 2.0e5;           ///< [m g/d]

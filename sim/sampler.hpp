@@ -4,7 +4,7 @@
 // its contact point to the free grain's centre).
 #include <vector>
 
-#include "sim/coarse_grainer.hpp"
+#include "cg/coarse_grainer.hpp"
 #include "sim/system.hpp"
 
 namespace sfs::sim {

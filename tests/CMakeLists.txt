@@ -32,26 +32,26 @@ endfunction()
 sfs_test_executable(sfs_unit_tests unit
   SOURCES test_preset.cpp test_fields.cpp test_atomic.cpp test_hertz.cpp test_pair_kernels.cpp test_fits_and_basis.cpp
           test_analyze.cpp
-  LIBS sfs::core sfs::sim sfs::analysis)
+  LIBS sfs::core sfs::sim sfs::exact_fp sfs::analysis)
 target_include_directories(sfs_unit_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 
 # The same kernel tests built without AVX-512: the portable (scalar) distance test must
 # give the same results as the vectorised one. A separate program, since the two builds
 # of the inline kernels must not meet in one binary.
 add_executable(sfs_scalar_kernel_tests test_pair_kernels.cpp)
-target_link_libraries(sfs_scalar_kernel_tests PRIVATE sfs::sim GTest::gtest_main sfs::warnings)
+target_link_libraries(sfs_scalar_kernel_tests PRIVATE sfs::sim sfs::exact_fp GTest::gtest_main sfs::warnings)
 target_compile_options(sfs_scalar_kernel_tests PRIVATE -mno-avx512f)
 sfs_discover(sfs_scalar_kernel_tests unit TEST_PREFIX "Scalar.")
 
 # The engine on real piles: collisions, whole systems, coarse-graining of settled cells.
 sfs_test_executable(sfs_engine_tests engine
   SOURCES test_collision.cpp test_system.cpp test_coarse_grain.cpp
-  LIBS sfs::core sfs::sim sfs::analysis)
+  LIBS sfs::core sfs::sim sfs::exact_fp sfs::analysis)
 
 # Against Debian's lmp (skipped where it is missing).
 sfs_test_executable(sfs_lammps_tests lammps
   SOURCES test_lammps.cpp test_lammps_scaleout.cpp
-  LIBS sfs::core sfs::sim sfs::analysis)
+  LIBS sfs::core sfs::sim sfs::lammps sfs::exact_fp sfs::analysis)
 
 # The command line end to end: realisations, reliability.
 sfs_test_executable(sfs_cli_tests cli

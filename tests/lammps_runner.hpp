@@ -1,5 +1,5 @@
 #pragma once
-// Runs Debian's `lmp` on a System's state with the same physics (sim/lammps_io.hpp),
+// Runs Debian's `lmp` on a System's state with the same physics (lammps/io.hpp),
 // for cross-checks. Tests skip (with a message) where lmp is not installed.
 #include <cstdlib>
 #include <filesystem>
@@ -8,7 +8,7 @@
 #include <sstream>
 #include <string>
 
-#include "sim/lammps_io.hpp"
+#include "lammps/io.hpp"
 #include "sim/system.hpp"
 
 namespace sfs::test {

@@ -19,7 +19,7 @@
 #include "core/fields.hpp"
 #include "core/preset.hpp"
 #include "core/units.hpp"
-#include "sim/coarse_grainer.hpp"
+#include "cg/coarse_grainer.hpp"
 
 namespace sfs::test {
 

@@ -13,9 +13,9 @@
 #include "core/errors.hpp"
 #include "core/preset.hpp"
 #include "sim/cell_builder.hpp"
-#include "sim/cg_geometry.hpp"
+#include "cg/geometry.hpp"
 #include "sim/simulation.hpp"
-#include "sim/coarse_grainer.hpp"
+#include "cg/coarse_grainer.hpp"
 #include "sim/sampler.hpp"
 #include "sim/system.hpp"
 

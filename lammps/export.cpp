@@ -1,11 +1,11 @@
-#include "sim/lammps_export.hpp"
+#include "lammps/export.hpp"
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/log.hpp"
 #include "sim/cell_builder.hpp"
-#include "sim/lammps_deck.hpp"
-#include "sim/lammps_io.hpp"
+#include "lammps/deck.hpp"
+#include "lammps/io.hpp"
 
 namespace sfs::sim {
 

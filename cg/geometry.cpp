@@ -1,4 +1,4 @@
-#include "sim/cg_geometry.hpp"
+#include "cg/geometry.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -24,8 +24,8 @@
 
 #include "core/fields.hpp"
 #include "core/preset.hpp"
-#include "sim/cg_geometry.hpp"
-#include "sim/cg_kernel.hpp"
+#include "cg/geometry.hpp"
+#include "cg/kernel.hpp"
 
 namespace sfs::sim {
 

@@ -3,7 +3,7 @@
 // `mpirun -np N lmp -in deck.in` on a cluster, with the same contact model, walls,
 // driving and sampling as the embedded engine (docs/design.md §15).
 //
-// The deck reads a data file (lammps_io.hpp) holding either the poured, unsettled cell
+// The deck reads a data file (lammps/io.hpp) holding either the poured, unsettled cell
 // (the deck then settles it as sfsreport does: viscous drag at preparation.quench_damping
 // after preparation.quench_after, until the kinetic energy per grain is below
 // preparation.settle_ke, and writes settled.data) or an already settled packing. It then

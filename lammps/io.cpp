@@ -1,4 +1,4 @@
-#include "sim/lammps_io.hpp"
+#include "lammps/io.hpp"
 
 #include <cmath>
 #include <fstream>

@@ -1,4 +1,4 @@
-#include "sim/cg_kernel.hpp"
+#include "cg/kernel.hpp"
 
 #include <algorithm>
 #include <cmath>

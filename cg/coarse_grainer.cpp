@@ -1,4 +1,4 @@
-#include "sim/coarse_grainer.hpp"
+#include "cg/coarse_grainer.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
-#include "sim/cg_geometry.hpp"
+#include "cg/geometry.hpp"
 
 namespace sfs::sim {
 

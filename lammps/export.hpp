@@ -1,7 +1,7 @@
 #pragma once
 // `sfsreport lammps export -p PRESET -o DIR [--from RUN]`: DIR gets preset.json (so it
 // is a run folder that `lammps import`, analyze, render and report work on), deck.in
-// (lammps_deck.hpp) and packing.data: the settled packing of RUN (or of DIR itself) when
+// (lammps/deck.hpp) and packing.data: the settled packing of RUN (or of DIR itself) when
 // its checkpoints/settled.ckpt exists, else the poured cell, which the deck settles.
 #include <filesystem>
 #include <optional>

@@ -1,6 +1,6 @@
 #pragma once
 // `sfsreport lammps import DIR`: the dumps of a deck written by `lammps export`
-// (lammps_deck.hpp) -> DIR/fields.h5, through the same sampler geometry and
+// (lammps/deck.hpp) -> DIR/fields.h5, through the same sampler geometry and
 // CoarseGrainer as the engine, so analyze, render and report work unchanged.
 //
 // Frames are read one at a time from dumps/atoms.dump[.gz] and dumps/contacts.dump[.gz]

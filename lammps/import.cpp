@@ -1,4 +1,4 @@
-#include "sim/lammps_import.hpp"
+#include "lammps/import.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -13,10 +13,10 @@
 #include "core/log.hpp"
 #include "core/provenance.hpp"
 #include "sim/cell_builder.hpp"
-#include "sim/coarse_grainer.hpp"
+#include "cg/coarse_grainer.hpp"
 #include "sim/hertz_mindlin.hpp"
-#include "sim/lammps_deck.hpp"
-#include "sim/lammps_dump.hpp"
+#include "lammps/deck.hpp"
+#include "lammps/dump.hpp"
 #include "sim/sampler.hpp"
 #include "sim/system.hpp"
 

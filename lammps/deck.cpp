@@ -1,11 +1,11 @@
-#include "sim/lammps_deck.hpp"
+#include "lammps/deck.hpp"
 
 #include <cmath>
 #include <iomanip>
 #include <sstream>
 
 #include "core/provenance.hpp"
-#include "sim/lammps_io.hpp"
+#include "lammps/io.hpp"
 
 namespace sfs::sim {
 

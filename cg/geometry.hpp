@@ -5,7 +5,7 @@
 // [r0,r1] x [z0,z1] x all phi about the z axis (cylindrical cell).
 #include <vector>
 
-#include "sim/cg_kernel.hpp"
+#include "cg/kernel.hpp"
 
 namespace sfs::sim {
 

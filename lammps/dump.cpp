@@ -1,4 +1,4 @@
-#include "sim/lammps_dump.hpp"
+#include "lammps/dump.hpp"
 
 #include <zlib.h>
 
