@@ -256,7 +256,7 @@ int run(int argc, char** argv) {
     RunFolder folder(export_dir);
     FolderSession session(folder, "lammps export");
     write_run_preset(folder, p);
-    (void)sim::lammps_export(p, folder, export_from.empty() ? std::nullopt : std::optional<std::filesystem::path>(export_from));
+    (void)lammps::lammps_export(p, folder, export_from.empty() ? std::nullopt : std::optional<std::filesystem::path>(export_from));
     log::info("run it: cd " + export_dir + " && mpirun -np N lmp -in deck.in; then: sfsreport lammps import " + export_dir);
     return 0;
   }
@@ -264,7 +264,7 @@ int run(int argc, char** argv) {
     RunFolder folder(run_dir);
     const Preset p = run_folder_preset(folder, {});
     FolderSession session(folder, "lammps import");
-    (void)sim::lammps_import(p, folder);
+    (void)lammps::lammps_import(p, folder);
     return 0;
   }
   return 2;

@@ -123,13 +123,13 @@ double our_rate(const System& base, int threads, std::int64_t steps, bool show_t
 }
 
 double lammps_rate(const System& s, int procs, std::int64_t steps, const fs::path& dir) {
-  sfs::sim::write_lammps_data(s, dir / "data.lmp");
+  sfs::lammps::write_lammps_data(s, dir / "data.lmp");
   std::ofstream in(dir / "in.lmp");
   in.precision(17);
   // The cell as the test cross-checks and the export run it (lammps/io.hpp); two
   // processes split the thin cell along x (docs/design.md §15).
-  in << sfs::sim::lammps_cell_commands(s, "data.lmp", procs > 1 ? "processors * 1 1\n" : "")
-     << sfs::sim::lammps_move_commands(s) << "thermo 1000\nrun 200\nrun " << steps << "\n";
+  in << sfs::lammps::lammps_cell_commands(s, "data.lmp", procs > 1 ? "processors * 1 1\n" : "")
+     << sfs::lammps::lammps_move_commands(s) << "thermo 1000\nrun 200\nrun " << steps << "\n";
   in.close();
   const std::string launcher =
       procs > 1 ? "mpirun --allow-run-as-root --oversubscribe -np " + std::to_string(procs) + " lmp" : "lmp";

@@ -10,7 +10,7 @@
 #include "core/errors.hpp"
 #include "cg/geometry.hpp"
 
-namespace sfs::sim {
+namespace sfs::cg {
 
 namespace {
 /// Symmetrised outer product f (x) d in the order xx, yy, zz, xy, xz, yz.
@@ -305,4 +305,4 @@ void CoarseGrainer::restore_state(const std::string& s) {
   if (!in) throw RuntimeError("checkpoint's sampler state is truncated");
 }
 
-}  // namespace sfs::sim
+}  // namespace sfs::cg

@@ -27,7 +27,7 @@
 #include "cg/geometry.hpp"
 #include "cg/kernel.hpp"
 
-namespace sfs::sim {
+namespace sfs::cg {
 
 struct GrainPoint {
   double x, y, z;
@@ -108,4 +108,4 @@ private:
   std::vector<Sums> blocks_;
 };
 
-}  // namespace sfs::sim
+}  // namespace sfs::cg

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace sfs::sim {
+namespace sfs::cg {
 
 namespace {
 
@@ -120,4 +120,4 @@ void clip_branch(GeometryType g, const Axis& au, const Axis& az, const double a[
   }
 }
 
-}  // namespace sfs::sim
+}  // namespace sfs::cg

@@ -7,7 +7,7 @@
 
 #include "cg/kernel.hpp"
 
-namespace sfs::sim {
+namespace sfs::cg {
 
 /// Volume of the sphere (centre u = x or r = distance from the axis, height zc, radius R)
 /// inside one bin. Computed as the z-integral of the exact area of the sphere's
@@ -28,4 +28,4 @@ struct BranchPiece {
 void clip_branch(GeometryType g, const Axis& au, const Axis& az, const double a[3], const double b[3],
                  std::vector<BranchPiece>& out);
 
-}  // namespace sfs::sim
+}  // namespace sfs::cg

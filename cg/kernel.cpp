@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace sfs::sim {
+namespace sfs::cg {
 
 std::size_t Axis::bin(double v) const {
   const double t = std::floor((v - origin) / spacing);
@@ -66,4 +66,4 @@ const double GaussLegendre16::weight[16] = {
     0.094725305227534293, 0.091301707522461806, 0.08457825969750131, 0.074797994408288382,
     0.062314485627767015, 0.047579255841246296, 0.031126761969323853, 0.013576229705877019};
 
-}  // namespace sfs::sim
+}  // namespace sfs::cg

@@ -17,7 +17,7 @@
 
 #include "core/preset.hpp"
 
-namespace sfs::sim {
+namespace sfs::cg {
 
 /// Bin edges along one axis; the first and last bins reach to -inf/+inf for weights.
 struct Axis {
@@ -59,4 +59,4 @@ struct GaussLegendre16 {
   static const double weight[16];
 };
 
-}  // namespace sfs::sim
+}  // namespace sfs::cg

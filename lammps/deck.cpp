@@ -7,7 +7,9 @@
 #include "core/provenance.hpp"
 #include "lammps/io.hpp"
 
-namespace sfs::sim {
+namespace sfs::lammps {
+
+using namespace sfs::sim;  // the bridge speaks the engine's types throughout
 
 namespace {
 
@@ -97,4 +99,4 @@ std::string lammps_deck(const Preset& p, const System& s, bool settled, const La
   return o.str();
 }
 
-}  // namespace sfs::sim
+}  // namespace sfs::lammps

@@ -21,7 +21,7 @@
 #include "sim/simulation.hpp"
 #include "sim/system.hpp"
 
-namespace sfs::sim {
+namespace sfs::lammps {
 
 struct LammpsDeckFiles {
   std::string data = "packing.data";
@@ -35,7 +35,7 @@ inline constexpr const char* lammps_contact_force_compute = "contact_force";
 
 /// The deck's text for preset p whose cell (walls, types, domain) is s; `settled`: the
 /// data file holds a settled packing, so the deck skips settling.
-[[nodiscard]] std::string lammps_deck(const Preset& p, const System& s, bool settled, const LammpsDeckFiles& files = {});
+[[nodiscard]] std::string lammps_deck(const Preset& p, const sim::System& s, bool settled, const LammpsDeckFiles& files = {});
 
 
-}  // namespace sfs::sim
+}  // namespace sfs::lammps

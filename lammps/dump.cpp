@@ -8,7 +8,7 @@
 
 #include "core/errors.hpp"
 
-namespace sfs::sim {
+namespace sfs::lammps {
 
 DumpReader::DumpReader(std::filesystem::path path, std::string rows_item)
     : path_(std::move(path)), rows_item_(std::move(rows_item)), buf_(1 << 16) {
@@ -147,4 +147,4 @@ void DumpReader::skip_rows() {
   }
 }
 
-}  // namespace sfs::sim
+}  // namespace sfs::lammps

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace sfs::sim {
+namespace sfs::lammps {
 
 struct DumpFrame {
   std::int64_t step = 0;
@@ -52,4 +52,4 @@ private:
   std::vector<char> buf_;
 };
 
-}  // namespace sfs::sim
+}  // namespace sfs::lammps

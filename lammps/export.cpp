@@ -7,7 +7,9 @@
 #include "lammps/deck.hpp"
 #include "lammps/io.hpp"
 
-namespace sfs::sim {
+namespace sfs::lammps {
+
+using namespace sfs::sim;  // the bridge speaks the engine's types throughout
 
 namespace fs = std::filesystem;
 
@@ -49,4 +51,4 @@ ExportResult lammps_export(const Preset& p, const RunFolder& out, const std::opt
   return r;
 }
 
-}  // namespace sfs::sim
+}  // namespace sfs::lammps

@@ -9,7 +9,7 @@
 #include "core/preset.hpp"
 #include "core/run_folder.hpp"
 
-namespace sfs::sim {
+namespace sfs::lammps {
 
 struct ExportResult {
   bool settled = false;                  ///< packing.data holds a settled packing
@@ -18,4 +18,4 @@ struct ExportResult {
 
 ExportResult lammps_export(const Preset& p, const RunFolder& out, const std::optional<std::filesystem::path>& from);
 
-}  // namespace sfs::sim
+}  // namespace sfs::lammps

@@ -20,7 +20,9 @@
 #include "sim/sampler.hpp"
 #include "sim/system.hpp"
 
-namespace sfs::sim {
+namespace sfs::lammps {
+
+using namespace sfs::sim;  // the bridge speaks the engine's types throughout
 
 namespace {
 
@@ -118,10 +120,10 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   const double mu = cfg.law.mu;
 
   ImportSummary sum;
-  std::unique_ptr<CoarseGrainer> cg;
+  std::unique_ptr<cg::CoarseGrainer> grainer;
   Atoms a;
-  std::vector<GrainPoint> grains;
-  std::vector<ContactSegment> segs;
+  std::vector<cg::GrainPoint> grains;
+  std::vector<cg::ContactSegment> segs;
   std::vector<double> row;
   DumpFrame fa, fc;
   std::int64_t last_step = -1, grains_seen = 0, walls_seen = 0;
@@ -210,8 +212,8 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
       const double del[3] = {dx, dy, dz}, xi[3] = {a.x[i], a.y[i], a.z[i]};
       segs.push_back(contact_segment(xi, a.r[i], a.r[j], a.wall[i] != 0, a.wall[j] != 0, f, del));
     }
-    if (!cg) cg = std::make_unique<CoarseGrainer>(CoarseGrainer::for_preset(p, top + p.sampling.bin, block_plan(p)));
-    cg->add_sample(grains, segs, static_cast<double>(fa.step) * dt);
+    if (!grainer) grainer = std::make_unique<cg::CoarseGrainer>(cg::CoarseGrainer::for_preset(p, top + p.sampling.bin, block_plan(p)));
+    grainer->add_sample(grains, segs, static_cast<double>(fa.step) * dt);
     sum.contacts += static_cast<std::int64_t>(segs.size());
     ++sum.frames_sampled;
     progress.update(sum.frames_sampled, "step " + std::to_string(fa.step));
@@ -225,7 +227,7 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
     throw RuntimeError("lammps import: inconsistent dumps: " + contacts_path.string() + " has step " +
                        std::to_string(extra.step) + " beyond the last of " + atoms_path.string());
 
-  Fields f = cg->fields();
+  Fields f = grainer->fields();
   f.t_start = p.sampling.t_start, f.t_end = p.sampling.t_end, f.kernel_width = p.sampling.kernel_width;
   f.preset = p.to_json();
   auto prov = provenance();
@@ -261,4 +263,4 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   return sum;
 }
 
-}  // namespace sfs::sim
+}  // namespace sfs::lammps

@@ -19,7 +19,7 @@
 #include "core/preset.hpp"
 #include "core/run_folder.hpp"
 
-namespace sfs::sim {
+namespace sfs::lammps {
 
 struct ImportSummary {
   std::int64_t frames_read = 0, frames_sampled = 0;
@@ -30,4 +30,4 @@ struct ImportSummary {
 /// inconsistent dumps give a RuntimeError naming the file and the step.
 ImportSummary lammps_import(const Preset& p, const RunFolder& run);
 
-}  // namespace sfs::sim
+}  // namespace sfs::lammps

@@ -9,7 +9,9 @@
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 
-namespace sfs::sim {
+namespace sfs::lammps {
+
+using namespace sfs::sim;  // the bridge speaks the engine's types throughout
 
 namespace {
 std::string g17(double v) {
@@ -131,4 +133,4 @@ void write_lammps_data(const System& s, const std::filesystem::path& path) {
   write_text_atomic(path, o.str());
 }
 
-}  // namespace sfs::sim
+}  // namespace sfs::lammps

@@ -11,34 +11,34 @@
 #include "core/preset.hpp"
 #include "sim/system.hpp"
 
-namespace sfs::sim {
+namespace sfs::lammps {
 
 /// `pair_style gran/hertz/history ...` for our law. LAMMPS's Hertz factor is
 /// sqrt(delta R_eff), ours sqrt(delta R_eff / (d/4)): k_n, k_t, gamma_n, gamma_t scale by
 /// 1/sqrt(d/4) (= 2 for d = 1). gamma_t = 0 is passed with dampflag 0.
-[[nodiscard]] std::string lammps_pair_style(const HertzMindlinParams& law);
+[[nodiscard]] std::string lammps_pair_style(const sim::HertzMindlinParams& law);
 
 /// The `fix ... wall/gran ...` arguments (after the group) of a plane wall.
-[[nodiscard]] std::string lammps_fix_wall(const HertzMindlinParams& law, const PlaneWall& w);
+[[nodiscard]] std::string lammps_fix_wall(const sim::HertzMindlinParams& law, const sim::PlaneWall& w);
 
 /// The `fix move` arguments (after "move") of a wall motion, e.g. "linear 0 -0.25 0".
-[[nodiscard]] std::string lammps_fix_move(const WallMotion& m);
+[[nodiscard]] std::string lammps_fix_move(const sim::WallMotion& m);
 
 /// Writes a LAMMPS data file (atom_style sphere) with positions, velocities and angular
 /// velocities of every grain; box bounds from the domain (periodic y when it is).
-void write_lammps_data(const System& s, const std::filesystem::path& path);
+void write_lammps_data(const sim::System& s, const std::filesystem::path& path);
 
 /// The input lines that set up a System's cell in LAMMPS, from `units` to `timestep`:
 /// box and boundaries, the data file, the pair style, neighbours, the groups (free, walls,
 /// w1..), frozen wall grains, flat walls, nve/sphere and gravity. `before_read` goes just
 /// before read_data (e.g. `newton`, `processors`, which must precede the box).
 /// Walls are not moved here: lammps_move_commands gives their fix move lines.
-[[nodiscard]] std::string lammps_cell_commands(const System& s, const std::string& data_file,
+[[nodiscard]] std::string lammps_cell_commands(const sim::System& s, const std::string& data_file,
                                                const std::string& before_read = "");
 /// `fix move` lines for every moving wall part (motion from driven time 0 at definition).
-[[nodiscard]] std::string lammps_move_commands(const System& s);
+[[nodiscard]] std::string lammps_move_commands(const sim::System& s);
 
 /// Number of atom types write_lammps_data uses (1 + wall parts).
-[[nodiscard]] int lammps_atom_types(const System& s);
+[[nodiscard]] int lammps_atom_types(const sim::System& s);
 
-}  // namespace sfs::sim
+}  // namespace sfs::lammps

@@ -7,7 +7,7 @@
 
 namespace sfs::sim {
 
-ContactSegment contact_segment(const double xi[3], double ri, double rj, bool wall_i, bool wall_j, const double f[3],
+cg::ContactSegment contact_segment(const double xi[3], double ri, double rj, bool wall_i, bool wall_j, const double f[3],
                                const double del[3]) {
   const double r = std::sqrt(del[0] * del[0] + del[1] * del[1] + del[2] * del[2]);
   const double n[3] = {del[0] / r, del[1] / r, del[2] / r};
@@ -15,7 +15,7 @@ ContactSegment contact_segment(const double xi[3], double ri, double rj, bool wa
   // Contact point: the middle of the overlap, R_i - delta/2 from i's centre towards j.
   const double arm = ri - 0.5 * delta;
   const double c[3] = {xi[0] - arm * n[0], xi[1] - arm * n[1], xi[2] - arm * n[2]};
-  ContactSegment seg{};
+  cg::ContactSegment seg{};
   if (!wall_i && !wall_j) {
     for (int k = 0; k < 3; ++k) seg.a[k] = xi[k], seg.b[k] = xi[k] - del[k], seg.c[k] = c[k], seg.f[k] = f[k];
   } else if (!wall_i) {
@@ -28,7 +28,7 @@ ContactSegment contact_segment(const double xi[3], double ri, double rj, bool wa
   return seg;
 }
 
-void collect_sample(const System& s, std::vector<GrainPoint>& grains, std::vector<ContactSegment>& contacts) {
+void collect_sample(const System& s, std::vector<cg::GrainPoint>& grains, std::vector<cg::ContactSegment>& contacts) {
   const auto& p = s.particles();
   grains.clear();
   contacts.clear();
@@ -51,7 +51,7 @@ void collect_sample(const System& s, std::vector<GrainPoint>& grains, std::vecto
   }
 }
 
-BlockPlan block_plan(const Preset& p) { return {sampling_steps(p).count(), p.sampling.blocks}; }
+cg::BlockPlan block_plan(const Preset& p) { return {sampling_steps(p).count(), p.sampling.blocks}; }
 
 double pile_top(const System& s) {
   const auto& p = s.particles();

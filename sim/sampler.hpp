@@ -13,14 +13,14 @@ namespace sfs::sim {
 /// image applied), f the force on i. A grain-grain contact spans the branch i -> j; a
 /// contact with a wall grain spans the free grain's centre -> the contact point (the
 /// middle of the overlap). `lammps import` builds its segments with this too.
-[[nodiscard]] ContactSegment contact_segment(const double xi[3], double ri, double rj, bool wall_i, bool wall_j,
+[[nodiscard]] cg::ContactSegment contact_segment(const double xi[3], double ri, double rj, bool wall_i, bool wall_j,
                                              const double f[3], const double del[3]);
 
 /// Free grains and contacts of the system's current state.
-void collect_sample(const System& s, std::vector<GrainPoint>& grains, std::vector<ContactSegment>& contacts);
+void collect_sample(const System& s, std::vector<cg::GrainPoint>& grains, std::vector<cg::ContactSegment>& contacts);
 
 /// The preset's time blocks: sampling.blocks over the window's sampled steps.
-[[nodiscard]] BlockPlan block_plan(const Preset& p);
+[[nodiscard]] cg::BlockPlan block_plan(const Preset& p);
 
 /// Height of the highest free grain's top.
 [[nodiscard]] double pile_top(const System& s);

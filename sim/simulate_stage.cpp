@@ -17,10 +17,10 @@ namespace sfs::sim {
 using nlohmann::json;
 
 void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOptions& o) {
-  std::unique_ptr<CoarseGrainer> cg;
+  std::unique_ptr<cg::CoarseGrainer> grainer;
   double top = 0.0;
-  std::vector<GrainPoint> grains;
-  std::vector<ContactSegment> contacts;
+  std::vector<cg::GrainPoint> grains;
+  std::vector<cg::ContactSegment> contacts;
   const auto started = utc_now();
 
   SimulationOptions so;
@@ -28,19 +28,19 @@ void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOpt
   so.resume = o.resume;
   so.stop_at_step = o.stop_at_step;
   so.sample = [&](const System& s) {
-    if (!cg) {
+    if (!grainer) {
       // The grid reaches one bin above the pile's top at the first sample.
       top = pile_top(s) + p.sampling.bin;
-      cg = std::make_unique<CoarseGrainer>(CoarseGrainer::for_preset(p, top, block_plan(p)));
+      grainer = std::make_unique<cg::CoarseGrainer>(cg::CoarseGrainer::for_preset(p, top, block_plan(p)));
     }
     collect_sample(s, grains, contacts);
-    cg->add_sample(grains, contacts, s.time());
+    grainer->add_sample(grains, contacts, s.time());
   };
   so.save_extra = [&]() -> std::string {
-    if (!cg) return "";
+    if (!grainer) return "";
     std::ostringstream t;
     t.precision(17);
-    t << top << "\n" << cg->save_state();
+    t << top << "\n" << grainer->save_state();
     return t.str();
   };
   so.restore_extra = [&](const std::string& text) {
@@ -48,17 +48,17 @@ void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOpt
     std::istringstream in(text);
     in >> top;
     std::string rest((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    cg = std::make_unique<CoarseGrainer>(CoarseGrainer::for_preset(p, top, block_plan(p)));
-    cg->restore_state(rest);
+    grainer = std::make_unique<cg::CoarseGrainer>(cg::CoarseGrainer::for_preset(p, top, block_plan(p)));
+    grainer->restore_state(rest);
   };
 
   const auto summary = run_simulation(p, so);
   if (!summary.completed) return;  // interrupted on purpose: checkpoints only
-  if (!cg || cg->samples() == 0)
+  if (!grainer || grainer->samples() == 0)
     throw RuntimeError("no sample fell in the averaging window [" + std::to_string(p.sampling.t_start) +
                        ", " + std::to_string(p.sampling.t_end) + "] t0");
 
-  Fields f = cg->fields();
+  Fields f = grainer->fields();
   for (const auto& g : grains) {  // the last sample's grains
     auto& sn = f.snapshot;
     sn.x.push_back(g.x), sn.y.push_back(g.y), sn.z.push_back(g.z), sn.radius.push_back(g.r);
@@ -88,7 +88,7 @@ void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOpt
                     json{{"preset", p.to_json()}, {"provenance", prov}, {"summary", summary.to_json()}}.dump(2) +
                         "\n");
   write_fields(run.fields(), f);
-  log::info("fields: " + std::to_string(cg->samples()) + " samples on a " +
+  log::info("fields: " + std::to_string(grainer->samples()) + " samples on a " +
             std::to_string(f.grid.nx()) + " x " + std::to_string(f.grid.nz()) + " grid -> " +
             run.fields().string());
 }

@@ -24,10 +24,10 @@ struct LammpsAtom {
 /// state (walls moving as s.walls() says, from driven time 0), and reads the final dump.
 inline std::map<std::int64_t, LammpsAtom> run_lammps(const sim::System& s, const std::filesystem::path& dir,
                                                      std::int64_t steps, std::string* log = nullptr) {
-  sim::write_lammps_data(s, dir / "data.lmp");
+  lammps::write_lammps_data(s, dir / "data.lmp");
   std::ostringstream in;
   in.precision(17);
-  in << sim::lammps_cell_commands(s, "data.lmp") << sim::lammps_move_commands(s);
+  in << lammps::lammps_cell_commands(s, "data.lmp") << lammps::lammps_move_commands(s);
   in << "thermo 100\nrun " << steps << "\n"
      << "write_dump all custom final.dump id x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz "
         "modify sort id format float %.17g\n";

@@ -66,7 +66,7 @@ inline SyntheticSheets synthetic_sheets(const SfsFlow& s, const Preset& p) {
 inline Fields sfs_flow_fields(const SfsFlow& s, const Preset& p) {
   const auto sh = synthetic_sheets(s, p);
   const bool linear = sh.linear;
-  const auto cg = sim::CoarseGrainer::for_preset(p, sh.origin + sh.H + p.sampling.bin);
+  const auto cg = cg::CoarseGrainer::for_preset(p, sh.origin + sh.H + p.sampling.bin);
   Fields f = cg.fields();  // the preset's grid, all arrays zero
   f.arrays.clear();
   f.blocks.clear();

@@ -20,6 +20,7 @@
 #include "sim/system.hpp"
 
 using namespace sfs::sim;
+using namespace sfs::cg;
 using sfs::GeometryType;
 using sfs::KernelType;
 

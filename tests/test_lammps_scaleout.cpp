@@ -61,13 +61,13 @@ sfs::Fields engine_fields(const sfs::Preset& p, const fs::path& settled) {
   sfs::sim::set_driving(s, p);
   s.setup();
   const auto steps = sfs::sim::sampling_steps(p);
-  std::unique_ptr<sfs::sim::CoarseGrainer> cg;
-  std::vector<sfs::sim::GrainPoint> grains;
-  std::vector<sfs::sim::ContactSegment> contacts;
+  std::unique_ptr<sfs::cg::CoarseGrainer> cg;
+  std::vector<sfs::cg::GrainPoint> grains;
+  std::vector<sfs::cg::ContactSegment> contacts;
   while (s.steps() < steps.total) {
     s.step();
     if (!steps.sampled(s.steps())) continue;
-    if (!cg) cg = std::make_unique<sfs::sim::CoarseGrainer>(sfs::sim::CoarseGrainer::for_preset(p, sfs::sim::pile_top(s) + p.sampling.bin, sfs::sim::block_plan(p)));
+    if (!cg) cg = std::make_unique<sfs::cg::CoarseGrainer>(sfs::cg::CoarseGrainer::for_preset(p, sfs::sim::pile_top(s) + p.sampling.bin, sfs::sim::block_plan(p)));
     sfs::sim::collect_sample(s, grains, contacts);
     cg->add_sample(grains, contacts, s.time());
   }
@@ -81,7 +81,7 @@ std::string engine_then_lammps(const fs::path& d, const std::vector<std::string>
   all.insert(all.end(), short_drive.begin(), short_drive.end());
   // A fixed packing (the engine gives the same bits on any thread count; one thread
   // keeps the run light): a packing with a sliding contact within the damping lag of its
-  // cap would make the comparison inexact there (lammps_import.hpp).
+  // cap would make the comparison inexact there (lammps/import.hpp).
   auto r = sfs::test::run_sfsreport("simulate -q -j 1 -p ci -o " + (d / "eng").string() + set_args(all));
   if (r.exit_code != 0) return "simulate: " + r.output;
   r = sfs::test::run_sfsreport("lammps export -q -p ci -o " + (d / "lmp").string() + set_args(all) + " --from " + (d / "eng").string());
@@ -168,8 +168,8 @@ TEST_F(LammpsScaleOut, GzipDumpsGiveTheSameFields) {
   ASSERT_EQ(std::system(("gzip '" + (gz / "dumps" / "atoms.dump").string() + "' '" + (gz / "dumps" / "contacts.dump").string() + "'").c_str()), 0);
   ASSERT_TRUE(fs::exists(gz / "dumps" / "atoms.dump.gz"));
   const sfs::Preset p = short_preset();
-  (void)sfs::sim::lammps_import(p, sfs::RunFolder(plain));
-  (void)sfs::sim::lammps_import(p, sfs::RunFolder(gz));
+  (void)sfs::lammps::lammps_import(p, sfs::RunFolder(plain));
+  (void)sfs::lammps::lammps_import(p, sfs::RunFolder(gz));
   const auto a = sfs::read_fields(plain / "fields.h5"), b = sfs::read_fields(gz / "fields.h5");
   for (const auto& [name, arr] : a.arrays) EXPECT_EQ(arr.values(), b.arrays.at(name).values()) << name;
 }
@@ -178,7 +178,7 @@ TEST_F(LammpsScaleOut, MalformedDumpsAreRejectedNamingTheFileAndStep) {
   const sfs::Preset p = short_preset();
   const auto expect_error = [&](const fs::path& folder, const std::vector<std::string>& parts) {
     try {
-      (void)sfs::sim::lammps_import(p, sfs::RunFolder(folder));
+      (void)sfs::lammps::lammps_import(p, sfs::RunFolder(folder));
       ADD_FAILURE() << "no error for " << folder;
     } catch (const sfs::RuntimeError& e) {
       for (const auto& s : parts) EXPECT_NE(std::string(e.what()).find(s), std::string::npos) << e.what();
@@ -236,8 +236,8 @@ TEST_F(LammpsScaleOut, TheDeckRunsUnchangedOnTwoMpiRanks) {
   ASSERT_EQ(std::system(cmd.c_str()), 0) << "mpirun failed; see " << (mpi / "log.lammps");
   EXPECT_NE(sfs::read_text(mpi / "log.lammps").find("on 2 procs"), std::string::npos);
   const sfs::Preset p = short_preset();
-  (void)sfs::sim::lammps_import(p, sfs::RunFolder(serial));
-  (void)sfs::sim::lammps_import(p, sfs::RunFolder(mpi));
+  (void)sfs::lammps::lammps_import(p, sfs::RunFolder(serial));
+  (void)sfs::lammps::lammps_import(p, sfs::RunFolder(mpi));
   const auto a = sfs::read_fields(serial / "fields.h5"), b = sfs::read_fields(mpi / "fields.h5");
   for (const char* name : {"packing_fraction", "velocity", "stress_contact", "stress_kinetic"}) {
     const auto& x = a.arrays.at(name).values();
