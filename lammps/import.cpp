@@ -185,30 +185,30 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
       const double meff = HertzMindlin::effective_mass(a.m[i], a.m[j], a.wall[i] != 0, a.wall[j] != 0);
       // single()'s tangential force used end-of-step velocities: the history it implies.
       const double fs[3] = {row[c1], row[c2], row[c3]};
-      double s[3];
-      law.history_from_tangential(dx, dy, dz, rsq, a.vx[i] - a.vx[j], a.vy[i] - a.vy[j], a.vz[i] - a.vz[j],
-                                  a.r[i] * a.wx[i] + a.r[j] * a.wx[j], a.r[i] * a.wy[i] + a.r[j] * a.wy[j],
-                                  a.r[i] * a.wz[i] + a.r[j] * a.wz[j], a.r[i], a.r[j], meff, fs, s);
+      const PairGeometry g{dx, dy, dz, rsq, a.r[i], a.r[j]};
+      const PairMotion end_of_step{a.vx[i] - a.vx[j], a.vy[i] - a.vy[j], a.vz[i] - a.vz[j],
+                                   a.r[i] * a.wx[i] + a.r[j] * a.wx[j], a.r[i] * a.wy[i] + a.r[j] * a.wy[j],
+                                   a.r[i] * a.wz[i] + a.r[j] * a.wz[j], meff};
+      Spring s = law.history_from_tangential(g, end_of_step, fs);
       // The step's force: the law on the half-step velocities with that history.
-      double f[3], t[3], overlap, capped;
-      const double dv[3] = {a.hx[i] - a.hx[j], a.hy[i] - a.hy[j], a.hz[i] - a.hz[j]};
-      const double ws[3] = {a.r[i] * a.hwx[i] + a.r[j] * a.hwx[j], a.r[i] * a.hwy[i] + a.r[j] * a.hwy[j],
-                            a.r[i] * a.hwz[i] + a.r[j] * a.hwz[j]};
+      const PairMotion half_step{a.hx[i] - a.hx[j], a.hy[i] - a.hy[j], a.hz[i] - a.hz[j],
+                                 a.r[i] * a.hwx[i] + a.r[j] * a.hwx[j], a.r[i] * a.hwy[i] + a.r[j] * a.hwy[j],
+                                 a.r[i] * a.hwz[i] + a.r[j] * a.hwz[j], meff};
+      PairForce out{};
       const double fs_mag = std::sqrt(fs[0] * fs[0] + fs[1] * fs[1] + fs[2] * fs[2]);
       const double fn_single = mu * std::fabs(row[cf]);
       if (fs_mag > 0.0 && fs_mag >= fn_single * (1.0 - 1e-12)) {
         // single() capped F_t at mu |F_n(end of step)|, so the history above is sized to
         // that cap: size it to the step's own cap instead (exact when the step slid too).
         ++sum.capped_in_single;
-        double z0 = 0, z1 = 0, z2 = 0;  // the normal force alone (no history)
-        law.kernel<false>(dx, dy, dz, rsq, dv[0], dv[1], dv[2], ws[0], ws[1], ws[2], a.r[i], a.r[j], meff, dt, z0, z1, z2,
-                          f[0], f[1], f[2], t[0], t[1], t[2], overlap, capped);
-        const double fn = mu * std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+        Spring none{0.0, 0.0, 0.0};  // the normal force alone (no history)
+        law.kernel<false>(g, half_step, dt, none, out);
+        const double fn = mu * std::sqrt(out.fx * out.fx + out.fy * out.fy + out.fz * out.fz);
         if (fn > fn_single) ++sum.ambiguous;  // the step's cap is the higher: |F_t| lay between the two
-        for (double& q : s) q *= fn / fs_mag;
+        s.x *= fn / fs_mag, s.y *= fn / fs_mag, s.z *= fn / fs_mag;
       }
-      law.kernel<false>(dx, dy, dz, rsq, dv[0], dv[1], dv[2], ws[0], ws[1], ws[2], a.r[i], a.r[j], meff, dt, s[0], s[1],
-                        s[2], f[0], f[1], f[2], t[0], t[1], t[2], overlap, capped);
+      law.kernel<false>(g, half_step, dt, s, out);
+      const double f[3] = {out.fx, out.fy, out.fz};
       const double del[3] = {dx, dy, dz}, xi[3] = {a.x[i], a.y[i], a.z[i]};
       segs.push_back(contact_segment(xi, a.r[i], a.r[j], a.wall[i] != 0, a.wall[j] != 0, f, del));
     }

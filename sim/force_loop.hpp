@@ -1,7 +1,13 @@
 #pragma once
 // The pair traversal, written once for any contact law (HOOMD-blue's PotentialPair
-// shape): a law provides `kernel<Update>(...)` on plain doubles, branch-free, so a loop
-// over a batch of contacts vectorises and gives the same bits as one at a time.
+// shape): a law (the ContactLaw concept below) provides `kernel<Update>(...)` on small
+// structs of doubles, branch-free, so a loop over a batch of contacts vectorises and gives
+// the same bits as one at a time.
+//
+// One evaluation, in named steps: refresh_list_cache (after a new active list), then each
+// thread over its range of owners, batch by batch: the distance test (distance_test.hpp),
+// gather_motion, run_law, scatter_batch; then finish_range (the grains whose partners an
+// earlier range reaches) and the completion.
 //
 // Determinism: owners are processed in blocks, each thread one contiguous range of
 // them; each block gathers its touching pairs into a structure-of-arrays batch, runs the
@@ -20,6 +26,7 @@
 // thread waits only for the earlier ranges, and only for the grains they reach.
 #include <algorithm>
 #include <atomic>
+#include <concepts>
 #include <cstdint>
 #include <memory>
 #include <omp.h>
@@ -80,7 +87,7 @@ public:
   /// this thread's core.
   void wait(int t, std::int64_t e) const {
     for (int spins = 0; flags_[t].v.load(std::memory_order_acquire) != e; ++spins) {
-      if (spins > 4000) {
+      if (spins > spins_before_yield) {
         std::this_thread::yield();
         continue;
       }
@@ -91,6 +98,9 @@ public:
   }
 
 private:
+  /// Pause instructions before yielding: a few microseconds, longer than the usual wait
+  /// for a neighbouring range (its border grains), far shorter than a scheduler slice.
+  static constexpr int spins_before_yield = 4000;
   struct alignas(64) Flag {
     std::atomic<std::int64_t> v{0};
   };
@@ -144,28 +154,166 @@ inline void size_packing(const Particles& p, ForceScratch& s) {
 }
 
 
+/// What the force loop needs of a contact law (HertzMindlin, sim/hertz_mindlin.hpp, is the
+/// one law today): the law of a touching pair on the structs of hertz_mindlin.hpp,
+/// branch-free and always inlined, for a spring that is advanced (Update = true) or only
+/// read; and m_eff of a pair, given which grains are glued wall grains. The law is copied
+/// into each evaluation, so it holds constants only.
+template <class L>
+concept ContactLaw = std::copy_constructible<L> &&
+    requires(const L& law, const PairGeometry& g, const PairMotion& m, double dt, Spring& s, PairForce& out,
+             double mass, bool wall) {
+      law.template kernel<true>(g, m, dt, s, out);
+      law.template kernel<false>(g, m, dt, s, out);
+      { L::effective_mass(mass, mass, wall, wall) } -> std::convertible_to<double>;
+    };
+
 /// Batches before a thread range's end at which the partners beyond it are prefetched.
 inline constexpr std::int64_t border_prefetch_batches = 8;
+/// Room kept in the pair records beyond the active list's size, as a fraction of it, so
+/// that a slightly longer list after the next filter does not reallocate (a fresh
+/// allocation at every filter cost page faults on a virtual machine).
+inline constexpr std::size_t record_spare_divisor = 4;
+/// Entries a batch holds past its pairs: the AVX-512 distance test stores eight lanes at
+/// a time (DistanceTestIo).
+inline constexpr std::size_t batch_vector_tail = 8;
+
+/// A completion that does nothing (forces only).
+struct NoCompletion {
+  void operator()(GrainRange) const {}
+};
 
 namespace detail {
 
-template <bool Update, class Law>
+/// The arrays one evaluation reads and writes, named once.
+struct ForceViews {
+  std::int64_t n;  ///< grains
+  // The grains' packed state (pack_grains), masses and wall flags.
+  const PackedPosition* pos;
+  const PackedMotion* mot;
+  const double* mass;
+  const std::uint8_t* part;
+  // The active list (NeighborList::Active) and the list proper's history.
+  const std::uint32_t* offset;
+  const std::uint32_t* partner;
+  const std::uint32_t* owner;
+  const std::uint32_t* list_pair;
+  const std::uint32_t* rev_pos;
+  const std::uint32_t* rev_offset;
+  double* history;
+  // The scratch's per-pair and per-grain state (ForceScratch).
+  const std::uint32_t* reach;
+  std::uint8_t* touch;
+  PairRecord* rec;
+  PairRecord* partner_sum;
+  PairRecord* pair_result;  ///< null unless the pair results are kept
+  // The result.
+  double *fx, *fy, *fz, *tx, *ty, *tz;
+  double gravity;
+
+  /// Grain j's partner side q, once all its owners are done, then gravity (LAMMPS fix
+  /// gravity: after the pair forces).
+  void add_partner_side(std::int64_t j, const PairRecord& q) const {
+    const double rj = pos[j].r;
+    fx[j] -= q.f[0], fy[j] -= q.f[1], fz[j] -= q.f[2];
+    tx[j] -= rj * q.tor[0], ty[j] -= rj * q.tor[1], tz[j] -= rj * q.tor[2];
+    if (part[j] == 0) fz[j] -= mass[j] * gravity;
+  }
+  /// The same sum from the records, in the reverse list's order.
+  [[nodiscard]] PairRecord recorded_side(std::int64_t j) const {
+    PairRecord q{};
+    for (auto slot = rev_offset[j]; slot < rev_offset[j + 1]; ++slot) {
+      const PairRecord& r = rec[slot];
+      q.f[0] += r.f[0], q.f[1] += r.f[1], q.f[2] += r.f[2];
+      q.tor[0] += r.tor[0], q.tor[1] += r.tor[1], q.tor[2] += r.tor[2];
+    }
+    return q;
+  }
+};
+
+inline ForceViews views_of(Particles& p, NeighborList& nl, ForceScratch& s, double gravity) {
+  const auto& act = nl.active;
+  return {static_cast<std::int64_t>(p.size()), s.pos.data(), s.mot.data(), p.mass.data(), p.part.data(),
+          act.offset.data(), act.partner.data(), act.owner.data(), act.pair.data(), act.rev_pos.data(),
+          act.rev_offset.data(), nl.history.data(), s.reach.data(), s.touch.data(), s.rec.data(),
+          s.partner_sum.data(), s.keep_pair_results ? s.pair_result.data() : nullptr, p.fx.data(), p.fy.data(),
+          p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data(), gravity};
+}
+
+/// After a new active list: a pair "was touching" exactly when it carries history, no
+/// record has been written yet, and each grain's reach is recomputed. The records are
+/// grown with room to spare, never shrunk.
+inline void refresh_list_cache(const Particles& p, const NeighborList& nl, ForceScratch& s) {
+  const auto& act = nl.active;
+  const std::size_t np = act.pair.size();
+  if (s.list_build == act.filters && s.touch.size() == np && s.reach.size() == p.size() + 1) return;
+  const auto n = static_cast<std::int64_t>(p.size());
+  s.touch.resize(np);
+  if (s.rec.size() < np) s.rec.resize(np + np / record_spare_divisor);
+  s.reach.resize(p.size() + 1);
+  const double* hist = nl.history.data();
+  const std::uint32_t* lp = act.pair.data();
+  std::uint8_t* touched = s.touch.data();
+  PairRecord* records = s.rec.data();
+  std::uint32_t* far = s.reach.data();
+  const auto pairs = static_cast<std::int64_t>(np);
+#pragma omp parallel
+  {
+#pragma omp for schedule(static) nowait
+    for (std::int64_t a = 0; a < pairs; ++a) {
+      const double* h = hist + 3 * lp[a];
+      touched[a] = h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0;
+      records[a] = PairRecord{};
+    }
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+      std::uint32_t m = 0;
+      for (auto k = act.offset[i]; k < act.offset[i + 1]; ++k) m = std::max(m, act.partner[k] + 1);
+      far[i + 1] = m;
+    }
+  }
+  far[0] = 0;
+  for (std::int64_t i = 0; i < n; ++i) far[i + 1] = std::max(far[i + 1], far[i]);
+  s.list_build = act.filters;
+}
+
+/// Step 2: the rest of each touching pair's inputs (relative motion, m_eff, the spring).
+template <ContactLaw Law>
+void gather_motion(const ForceViews& v, ContactBatch& B, std::size_t nb, ForceStats& st) {
+  for (std::size_t b = 0; b < nb; ++b) {
+    const auto k = B.pair[b];
+    const PackedMotion& mi = v.mot[B.owner[b]];
+    const PackedMotion& mj = v.mot[v.partner[k]];
+    const bool wall_i = mi.wall != 0.0, wall_j = mj.wall != 0.0;
+    st.free_contacts += !wall_i & !wall_j;
+    B.dvx[b] = mi.vx - mj.vx, B.dvy[b] = mi.vy - mj.vy, B.dvz[b] = mi.vz - mj.vz;
+    B.wsx[b] = mi.wx + mj.wx, B.wsy[b] = mi.wy + mj.wy, B.wsz[b] = mi.wz + mj.wz;
+    B.meff[b] = Law::effective_mass(mi.m, mj.m, wall_i, wall_j);
+    const double* h = v.history + 3 * v.list_pair[k];
+    B.h0[b] = h[0], B.h1[b] = h[1], B.h2[b] = h[2];
+  }
+}
+
+/// Step 3: the law over the batch, one vectorised loop.
+template <bool Update, ContactLaw Law>
 void run_law(const Law& law, ContactBatch& B, std::size_t nb, double dt) {
-  // The law is copied so that its constants cannot alias the output arrays.
+  // The law is copied so that its constants cannot alias the output arrays, and the
+  // batch's arrays are named by local __restrict pointers: GCC takes no-alias facts from
+  // those, not from members of a struct, and without them this loop does not vectorise.
   const Law lw = law;
-  double* __restrict dx = B.dx.data();
-  double* __restrict dy = B.dy.data();
-  double* __restrict dz = B.dz.data();
-  double* __restrict rsq = B.rsq.data();
-  double* __restrict vx = B.dvx.data();
-  double* __restrict vy = B.dvy.data();
-  double* __restrict vz = B.dvz.data();
-  double* __restrict wx = B.wsx.data();
-  double* __restrict wy = B.wsy.data();
-  double* __restrict wz = B.wsz.data();
-  double* __restrict ri = B.ri.data();
-  double* __restrict rj = B.rj.data();
-  double* __restrict m = B.meff.data();
+  const double* __restrict dx = B.dx.data();
+  const double* __restrict dy = B.dy.data();
+  const double* __restrict dz = B.dz.data();
+  const double* __restrict rsq = B.rsq.data();
+  const double* __restrict ri = B.ri.data();
+  const double* __restrict rj = B.rj.data();
+  const double* __restrict dvx = B.dvx.data();
+  const double* __restrict dvy = B.dvy.data();
+  const double* __restrict dvz = B.dvz.data();
+  const double* __restrict wsx = B.wsx.data();
+  const double* __restrict wsy = B.wsy.data();
+  const double* __restrict wsz = B.wsz.data();
+  const double* __restrict meff = B.meff.data();
   double* __restrict h0 = B.h0.data();
   double* __restrict h1 = B.h1.data();
   double* __restrict h2 = B.h2.data();
@@ -178,70 +326,117 @@ void run_law(const Law& law, ContactBatch& B, std::size_t nb, double dt) {
   double* __restrict ov = B.overlap.data();
   double* __restrict cap = B.capped.data();
 #pragma omp simd
-  for (std::size_t b = 0; b < nb; ++b)
-    lw.template kernel<Update>(dx[b], dy[b], dz[b], rsq[b], vx[b], vy[b], vz[b], wx[b], wy[b],
-                               wz[b], ri[b], rj[b], m[b], dt, h0[b], h1[b], h2[b], fx[b], fy[b],
-                               fz[b], tx[b], ty[b], tz[b], ov[b], cap[b]);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const PairGeometry g{dx[b], dy[b], dz[b], rsq[b], ri[b], rj[b]};
+    const PairMotion m{dvx[b], dvy[b], dvz[b], wsx[b], wsy[b], wsz[b], meff[b]};
+    Spring s{h0[b], h1[b], h2[b]};
+    PairForce out;
+    lw.template kernel<Update>(g, m, dt, s, out);
+    if constexpr (Update) h0[b] = s.x, h1[b] = s.y, h2[b] = s.z;
+    fx[b] = out.fx, fy[b] = out.fy, fz[b] = out.fz;
+    tx[b] = out.tx, ty[b] = out.ty, tz[b] = out.tz;
+    ov[b] = out.overlap, cap[b] = out.capped;
+  }
 }
 
-}  // namespace detail
-
-/// A completion that does nothing (forces only).
-struct NoCompletion {
-  void operator()(GrainRange) const {}
+/// An owner's own sum over its pairs, in list order.
+struct OwnerSum {
+  double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
 };
 
-/// Computes contact forces and torques into p.f*, p.t* (overwritten), plus gravity on
-/// free grains. Advances tangential history only when update_history is true.
-/// packed: s.pos and s.mot already hold the grains' current state (pack_grains).
-/// complete(range) is called, on the thread that owns them, for grains whose force is
-/// final, each grain exactly once (the integrator's half kick, so that it needs no
-/// parallel region and no barrier of its own).
-template <class Law, class Completion = NoCompletion>
-ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const Domain& dom,
-                          double dt, double gravity, bool update_history, ForceScratch& s,
-                          bool packed = false, const Completion& complete = {}) {
-  const auto n = static_cast<std::int64_t>(p.size());
-  const auto& act = nl.active;
-  const std::size_t np = act.pair.size();
-  double* hist = nl.history.data();
-  const std::uint32_t* lp = act.pair.data();
-  if (s.list_build != act.filters || s.touch.size() != np || s.reach.size() != p.size() + 1) {
-    // A new active list: a pair "was touching" exactly when it carries history, and no
-    // record has been written yet. The records are grown with room to spare, never
-    // shrunk: a fresh allocation at every filter cost page faults on a virtual machine.
-    s.touch.resize(np);
-    if (s.rec.size() < np) s.rec.resize(np + np / 4);
-    s.reach.resize(p.size() + 1);
-    std::uint8_t* touched = s.touch.data();
-    PairRecord* records = s.rec.data();
-    std::uint32_t* far = s.reach.data();
-    const auto pairs = static_cast<std::int64_t>(np);
-#pragma omp parallel
-    {
-#pragma omp for schedule(static) nowait
-      for (std::int64_t a = 0; a < pairs; ++a) {
-        const double* h = hist + 3 * lp[a];
-        touched[a] = h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0;
-        records[a] = PairRecord{};
-      }
-#pragma omp for schedule(static)
-      for (std::int64_t i = 0; i < n; ++i) {
-        std::uint32_t m = 0;
-        for (auto k = act.offset[i]; k < act.offset[i + 1]; ++k) m = std::max(m, act.partner[k] + 1);
-        far[i + 1] = m;
-      }
-    }
-    far[0] = 0;
-    for (std::int64_t i = 0; i < n; ++i) far[i + 1] = std::max(far[i + 1], far[i]);
-    s.list_build = act.filters;
+/// Where a thread's partner sides go: grains in [on_the_fly_begin, on_the_fly_end) have no
+/// owner in an earlier range and are summed on the fly; the others read records.
+struct RangeBorder {
+  std::int64_t border;  ///< the first grain of the range summed on the fly
+  std::uint32_t on_the_fly_begin, on_the_fly_end;
+};
+
+/// Owner i is done: its own sum becomes its force (torque -R_i tor), and its partner side
+/// too where it is summed on the fly (all its owners lie below it, in this range).
+inline void flush_owner(const ForceViews& v, std::int64_t i, OwnerSum& sum, const RangeBorder& rb) {
+  const double ri = v.pos[i].r;
+  v.fx[i] = sum.fx, v.fy[i] = sum.fy, v.fz[i] = sum.fz;
+  v.tx[i] = -ri * sum.tx, v.ty[i] = -ri * sum.ty, v.tz[i] = -ri * sum.tz;
+  sum = OwnerSum{};
+  if (i >= rb.border) {
+    PairRecord& q = v.partner_sum[i];
+    v.add_partner_side(i, q);
+    q = PairRecord{};
   }
+}
+
+/// Step 4: the springs back, each result to its partner (on the fly or a record), and the
+/// owners' own sums; owners [i0, i1) are final at the end.
+inline void scatter_batch(const ForceViews& v, const ContactBatch& B, std::size_t nb, std::int64_t i0,
+                          std::int64_t i1, const RangeBorder& rb, ForceStats& st) {
+  std::int64_t cur = i0;
+  OwnerSum sum;
+  for (std::size_t b = 0; b < nb; ++b) {
+    const auto k = B.pair[b];
+    const std::int64_t i = B.owner[b];
+    while (cur < i) flush_owner(v, cur++, sum, rb);
+    double* h = v.history + 3 * v.list_pair[k];
+    h[0] = B.h0[b], h[1] = B.h1[b], h[2] = B.h2[b];
+    const PairRecord res{{B.fx[b], B.fy[b], B.fz[b]}, {B.tx[b], B.ty[b], B.tz[b]}};
+    if (v.pair_result != nullptr) v.pair_result[k] = res;
+    const auto j = v.partner[k];
+    if (j >= rb.on_the_fly_begin && j < rb.on_the_fly_end) {
+      PairRecord& q = v.partner_sum[j];
+      q.f[0] += res.f[0], q.f[1] += res.f[1], q.f[2] += res.f[2];
+      q.tor[0] += res.tor[0], q.tor[1] += res.tor[1], q.tor[2] += res.tor[2];
+    } else {
+      v.rec[v.rev_pos[k]] = res;
+    }
+    sum.fx += B.fx[b], sum.fy += B.fy[b], sum.fz += B.fz[b];
+    sum.tx += B.tx[b], sum.ty += B.ty[b], sum.tz += B.tz[b];
+    st.max_overlap = std::max(st.max_overlap, B.overlap[b]);
+    st.sliding += B.capped[b] != 0.0;
+  }
+  while (cur < i1) flush_owner(v, cur++, sum, rb);
+  st.contacts += static_cast<std::int64_t>(nb);
+}
+
+/// One thread's range of owners, batch by batch (steps 1-4); returns its statistics.
+template <bool Update, ContactLaw Law>
+ForceStats run_range(const Law& law, const ForceViews& v, const Domain& dom, double dt, ContactBatch& B,
+                     const GrainSplit& split, int part_id, int nparts, const RangeBorder& rb, GrainRange own) {
+  ForceStats st;
+  // The partners beyond the range were just packed by the next thread, in its core's
+  // cache: a few batches before the end their records are requested, so that they
+  // arrive while this thread still works.
+  const std::int64_t blk_end = split.first_batch(part_id + 1, nparts);
+  const std::int64_t prefetch_at = blk_end - border_prefetch_batches;
+  for (std::int64_t blk = split.first_batch(part_id, nparts); blk < blk_end; ++blk) {
+    const std::int64_t i0 = blk * owners_per_batch;
+    const std::int64_t i1 = std::min(v.n, i0 + owners_per_batch);
+    if (blk == prefetch_at)
+      for (std::int64_t j = own.end; j < v.reach[own.end]; ++j) {
+        __builtin_prefetch(v.pos + j);
+        __builtin_prefetch(v.mot + j);
+      }
+    B.reserve(v.offset[i1] - v.offset[i0] + batch_vector_tail);
+    // 1. Distance test (sim/distance_test.hpp).
+    DistanceTestIo io{v.pos, v.owner, v.partner, v.list_pair, v.rev_pos, v.touch, v.history, v.rec,
+                      B.dx.data(), B.dy.data(), B.dz.data(), B.rsq.data(), B.ri.data(),
+                      B.rj.data(), B.pair.data(), B.owner.data()};
+    const std::size_t nb = test_distances(io, dom, v.offset[i0], v.offset[i1]);
+    gather_motion<Law>(v, B, nb, st);  // 2.
+    run_law<Update>(law, B, nb, dt);   // 3.
+    scatter_batch(v, B, nb, i0, i1, rb, st);  // 4.
+  }
+  return st;
+}
+
+template <bool Update, ContactLaw Law, class Completion>
+ForceStats evaluate_forces(const Law& law, Particles& p, NeighborList& nl, const Domain& dom, double dt,
+                           double gravity, ForceScratch& s, bool packed, const Completion& complete) {
+  refresh_list_cache(p, nl, s);
+  const auto n = static_cast<std::int64_t>(p.size());
   const int threads = omp_get_max_threads();
   const bool serial = threads == 1;
-  const bool keep = s.keep_pair_results;
   s.partner_sum.resize(p.size());  // zero between evaluations: each grain clears its own
-  if (keep) s.pair_result.resize(np);
-  s.pair_results_valid = keep;
+  if (s.keep_pair_results) s.pair_result.resize(nl.active.pair.size());
+  s.pair_results_valid = s.keep_pair_results;
   if (!packed) size_packing(p, s);
   s.batch.resize(static_cast<std::size_t>(threads));
   s.thread_stats.assign(s.batch.size(), ForceStats{});
@@ -249,46 +444,8 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
   s.done.resize(s.batch.size());
   const std::int64_t epoch = ++s.evaluations;
   // Thread ranges: whole batches of owners, by expected work, then by measured speed.
-  const GrainSplit split = s.balance.split(act.work, n, threads);
-  PackedPosition* pos = s.pos.data();
-  PackedMotion* mot = s.mot.data();
-  const double* mass = p.mass.data();
-  const std::uint8_t* part = p.part.data();
-  const std::uint32_t* off = act.offset.data();
-  const std::uint32_t* jl = act.partner.data();
-  const std::uint32_t* aown = act.owner.data();
-  const std::uint32_t* rpos = act.rev_pos.data();
-  const std::uint32_t* roff = act.rev_offset.data();
-  const std::uint32_t* reach = s.reach.data();
-  PairRecord* rec = s.rec.data();
-  PairRecord* psum = s.partner_sum.data();
-  PairRecord* pres = s.pair_result.data();
-  std::uint8_t* touch = s.touch.data();
-  double* fx = p.fx.data();
-  double* fy = p.fy.data();
-  double* fz = p.fz.data();
-  double* tx = p.tx.data();
-  double* ty = p.ty.data();
-  double* tz = p.tz.data();
-
-  // Grain j's partner side q, once all its owners are done, then gravity (LAMMPS fix
-  // gravity: after the pair forces).
-  const auto add_partner_side = [&](std::int64_t j, const PairRecord& q) {
-    const double rj = pos[j].r;
-    fx[j] -= q.f[0], fy[j] -= q.f[1], fz[j] -= q.f[2];
-    tx[j] -= rj * q.tor[0], ty[j] -= rj * q.tor[1], tz[j] -= rj * q.tor[2];
-    if (part[j] == 0) fz[j] -= mass[j] * gravity;
-  };
-  // The same sum from the records, in the reverse list's order.
-  const auto recorded_side = [&](std::int64_t j) {
-    PairRecord q{};
-    for (auto slot = roff[j]; slot < roff[j + 1]; ++slot) {
-      const PairRecord& r = rec[slot];
-      q.f[0] += r.f[0], q.f[1] += r.f[1], q.f[2] += r.f[2];
-      q.tor[0] += r.tor[0], q.tor[1] += r.tor[1], q.tor[2] += r.tor[2];
-    }
-    return q;
-  };
+  const GrainSplit split = s.balance.split(nl.active.work, n, threads);
+  const ForceViews v = views_of(p, nl, s, gravity);
 
   // One parallel region. Each thread works on its own contiguous range of grains
   // throughout, the range the integrator gives it too, so the cores share only the
@@ -304,92 +461,12 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
 #pragma omp barrier
       if (!serial) clock = omp_get_wtime();
     }
-    ContactBatch& B = s.batch[static_cast<std::size_t>(part_id)];
-    ForceStats st;
     // Grains of this range from `border` on have no owner in an earlier range: their
     // partner side is summed on the fly. The others' comes from records.
-    const auto border = std::clamp<std::int64_t>(reach[own.begin], own.begin, own.end);
-    const auto on_the_fly_begin = static_cast<std::uint32_t>(border);
-    const auto on_the_fly_end = static_cast<std::uint32_t>(own.end);
-    // The partners beyond the range were just packed by the next thread, in its core's
-    // cache: a few batches before the end their records are requested, so that they
-    // arrive while this thread still works.
-    const std::int64_t blk_end = split.first_batch(part_id + 1, nparts);
-    const std::int64_t prefetch_at = blk_end - border_prefetch_batches;
-    for (std::int64_t blk = split.first_batch(part_id, nparts); blk < blk_end; ++blk) {
-      const std::int64_t i0 = blk * owners_per_batch;
-      const std::int64_t i1 = std::min(n, i0 + owners_per_batch);
-      if (blk == prefetch_at)
-        for (std::int64_t j = own.end; j < reach[own.end]; ++j) {
-          __builtin_prefetch(pos + j);
-          __builtin_prefetch(mot + j);
-        }
-      B.reserve(off[i1] - off[i0] + 8);
-      // 1. Distance test (sim/distance_test.hpp).
-      DistanceTestIo io{pos, aown, jl, lp, rpos, touch, hist, rec,
-                        B.dx.data(), B.dy.data(), B.dz.data(), B.rsq.data(), B.ri.data(),
-                        B.rj.data(), B.pair.data(), B.owner.data()};
-      const std::size_t nb = test_distances(io, dom, off[i0], off[i1]);
-      // 2. Gather the rest of each contact's inputs.
-      for (std::size_t b = 0; b < nb; ++b) {
-        const auto k = B.pair[b];
-        const auto i = B.owner[b];
-        const auto j = jl[k];
-        const PackedMotion& mi = mot[i];
-        const PackedMotion& mj = mot[j];
-        const bool wall_i = mi.wall != 0.0, wall_j = mj.wall != 0.0;
-        st.free_contacts += !wall_i & !wall_j;
-        B.dvx[b] = mi.vx - mj.vx, B.dvy[b] = mi.vy - mj.vy, B.dvz[b] = mi.vz - mj.vz;
-        B.wsx[b] = mi.wx + mj.wx, B.wsy[b] = mi.wy + mj.wy, B.wsz[b] = mi.wz + mj.wz;
-        B.meff[b] = Law::effective_mass(mi.m, mj.m, wall_i, wall_j);
-        const double* h = hist + 3 * lp[k];
-        B.h0[b] = h[0], B.h1[b] = h[1], B.h2[b] = h[2];
-      }
-      // 3. The law over the batch, vectorised.
-      if (update_history)
-        detail::run_law<true>(law, B, nb, dt);
-      else
-        detail::run_law<false>(law, B, nb, dt);
-      // 4. History back, records for the partners, and each owner's own sum in list order;
-      // a grain's partner side as soon as its owners are done (all below it).
-      std::int64_t cur = i0;
-      double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;
-      auto flush = [&](std::int64_t i) {
-        const double ri = pos[i].r;
-        fx[i] = sfx, fy[i] = sfy, fz[i] = sfz;
-        tx[i] = -ri * stx, ty[i] = -ri * sty, tz[i] = -ri * stz;
-        sfx = sfy = sfz = stx = sty = stz = 0;
-        if (i >= border) {
-          PairRecord& q = psum[i];
-          add_partner_side(i, q);
-          q = PairRecord{};
-        }
-      };
-      for (std::size_t b = 0; b < nb; ++b) {
-        const auto k = B.pair[b];
-        const std::int64_t i = B.owner[b];
-        while (cur < i) flush(cur++);
-        double* h = hist + 3 * lp[k];
-        h[0] = B.h0[b], h[1] = B.h1[b], h[2] = B.h2[b];
-        const PairRecord res{{B.fx[b], B.fy[b], B.fz[b]}, {B.tx[b], B.ty[b], B.tz[b]}};
-        if (keep) pres[k] = res;
-        const auto j = jl[k];
-        if (j >= on_the_fly_begin && j < on_the_fly_end) {
-          PairRecord& q = psum[j];
-          q.f[0] += res.f[0], q.f[1] += res.f[1], q.f[2] += res.f[2];
-          q.tor[0] += res.tor[0], q.tor[1] += res.tor[1], q.tor[2] += res.tor[2];
-        } else {
-          rec[rpos[k]] = res;
-        }
-        sfx += B.fx[b], sfy += B.fy[b], sfz += B.fz[b];
-        stx += B.tx[b], sty += B.ty[b], stz += B.tz[b];
-        st.max_overlap = std::max(st.max_overlap, B.overlap[b]);
-        st.sliding += B.capped[b] != 0.0;
-      }
-      while (cur < i1) flush(cur++);
-      st.contacts += static_cast<std::int64_t>(nb);
-    }
-    s.thread_stats[static_cast<std::size_t>(part_id)] = st;
+    const auto border = std::clamp<std::int64_t>(v.reach[own.begin], own.begin, own.end);
+    const RangeBorder rb{border, static_cast<std::uint32_t>(border), static_cast<std::uint32_t>(own.end)};
+    s.thread_stats[static_cast<std::size_t>(part_id)] = run_range<Update>(
+        law, v, dom, dt, s.batch[static_cast<std::size_t>(part_id)], split, part_id, nparts, rb, own);
     // This range's records are written.
     if (!serial) s.done.publish(part_id, epoch);
 
@@ -399,7 +476,7 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
       const double waiting = omp_get_wtime();
       for (int t = 0; t < part_id; ++t) s.done.wait(t, epoch);
       clock += omp_get_wtime() - waiting;  // waiting is not work
-      for (std::int64_t j = own.begin; j < border; ++j) add_partner_side(j, recorded_side(j));
+      for (std::int64_t j = own.begin; j < border; ++j) v.add_partner_side(j, v.recorded_side(j));
       complete(GrainRange{own.begin, border});
     }
     if (!serial) s.busy[static_cast<std::size_t>(part_id)] = omp_get_wtime() - clock;
@@ -413,6 +490,22 @@ ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const 
     total.max_overlap = std::max(total.max_overlap, t.max_overlap);
   }
   return total;
+}
+
+}  // namespace detail
+
+/// Computes contact forces and torques into p.f*, p.t* (overwritten), plus gravity on
+/// free grains. Advances tangential history only when update_history is true.
+/// packed: s.pos and s.mot already hold the grains' current state (pack_grains).
+/// complete(range) is called, on the thread that owns them, for grains whose force is
+/// final, each grain exactly once (the integrator's half kick, so that it needs no
+/// parallel region and no barrier of its own).
+template <ContactLaw Law, class Completion = NoCompletion>
+ForceStats compute_forces(const Law& law, Particles& p, NeighborList& nl, const Domain& dom,
+                          double dt, double gravity, bool update_history, ForceScratch& s,
+                          bool packed = false, const Completion& complete = {}) {
+  return update_history ? detail::evaluate_forces<true>(law, p, nl, dom, dt, gravity, s, packed, complete)
+                        : detail::evaluate_forces<false>(law, p, nl, dom, dt, gravity, s, packed, complete);
 }
 
 }  // namespace sfs::sim

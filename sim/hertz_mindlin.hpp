@@ -52,6 +52,34 @@ struct ContactOutput {
   bool sliding;    ///< the Coulomb cap was active
 };
 
+// The kernels' small per-pair structs: plain doubles only, so that inside a vectorised
+// loop over a batch the compiler keeps every member in a vector register (no bool, no
+// branch; the batch's arrays are loaded into them and stored back member by member).
+
+/// A touching pair's geometry: del = x_i - x_j (periodic image applied), rsq = |del|^2,
+/// already known to be < (R_i + R_j)^2, and the radii.
+struct PairGeometry {
+  double dx, dy, dz, rsq, ri, rj;
+};
+/// A grain against a flat wall: (dx, dy, dz) = the centre minus its foot point on the wall
+/// (length < R_i), and R_i.
+struct WallGeometry {
+  double dx, dy, dz, ri;
+};
+/// Relative motion: dv = v_i - v_j, ws = R_i w_i + R_j w_j, and m_eff.
+struct PairMotion {
+  double dvx, dvy, dvz, wsx, wsy, wsz, meff;
+};
+/// The tangential spring xi of a pair (its history), oriented for i.
+struct Spring {
+  double x, y, z;
+};
+/// The law's result: the force on i, tor = n x F_t (torque -R_i tor on i, -R_j tor on j),
+/// the overlap, and capped = 1 where the Coulomb cap was active, else 0.
+struct PairForce {
+  double fx, fy, fz, tx, ty, tz, overlap, capped;
+};
+
 class HertzMindlin {
 public:
   explicit HertzMindlin(const HertzMindlinParams& p)
@@ -71,19 +99,18 @@ public:
     return wall_i ? mj : (wall_j ? mi : mi * mj / (mi + mj));
   }
 
-  /// The history s for which the law's tangential force, before the Coulomb cap, is fs:
-  /// the inverse of F_t = -h (k_t s + m_eff gamma_t v_t) for the pair's geometry and
-  /// velocities (`lammps import` recovers LAMMPS's stored springs with it).
-  void history_from_tangential(double dx, double dy, double dz, double rsq, double dvx, double dvy, double dvz,
-                               double wsx, double wsy, double wsz, double ri, double rj, double meff,
-                               const double fs[3], double s[3]) const {
-    const double r = std::sqrt(rsq);
-    const double radsum = ri + rj;
-    const double polyhertz = std::sqrt((radsum - r) * ri * rj / radsum);
-    double vnnr, vtr1, vtr2, vtr3;
-    tangential_velocity(dx, dy, dz, 1.0 / rsq, 1.0 / r, dvx, dvy, dvz, wsx, wsy, wsz, vnnr, vtr1, vtr2, vtr3);
-    const double vtr[3] = {vtr1, vtr2, vtr3};
-    for (int q = 0; q < 3; ++q) s[q] = -(fs[q] / polyhertz + meff * gt_ * vtr[q]) / kt_;
+  /// The spring for which the law's tangential force, before the Coulomb cap, is fs: the
+  /// inverse of F_t = -h (k_t xi + m_eff gamma_t v_t) for the pair's geometry and motion
+  /// (`lammps import` recovers LAMMPS's stored springs with it).
+  [[nodiscard]] Spring history_from_tangential(const PairGeometry& g, const PairMotion& m, const double fs[3]) const {
+    const double r = std::sqrt(g.rsq);
+    const double radsum = g.ri + g.rj;
+    const double polyhertz = std::sqrt((radsum - r) * g.ri * g.rj / radsum);
+    const ContactVelocity v = tangential_velocity(g.dx, g.dy, g.dz, 1.0 / g.rsq, 1.0 / r, m);
+    const double vtr[3] = {v.vtr1, v.vtr2, v.vtr3};
+    double s[3];
+    for (int q = 0; q < 3; ++q) s[q] = -(fs[q] / polyhertz + m.meff * gt_ * vtr[q]) / kt_;
+    return {s[0], s[1], s[2]};
   }
 
   /// The Hertz factor h (docs/design.md §4).
@@ -91,75 +118,63 @@ public:
     return std::sqrt(delta * r_eff / (d_ref / 4.0));
   }
 
-  /// The law on plain doubles, branch-free so that a loop over a batch of contacts
-  /// vectorises (`#pragma omp simd`) and gives the same bits as one contact at a time.
-  /// Inputs as ContactInput; s0..s2 is the pair's history (advanced, kept in the tangent
-  /// plane and rescaled at the Coulomb cap only when update is true). Outputs: force on
-  /// i, tor = n x F_t, the overlap, and capped = 1 where the Coulomb cap was active.
-  /// `Update` is a template parameter: a select on a run-time flag would not vectorise.
+  /// The law, branch-free so that a loop over a batch of contacts vectorises
+  /// (`#pragma omp simd`) and gives the same bits as one contact at a time. The spring is
+  /// advanced, kept in the tangent plane and rescaled at the Coulomb cap only when `Update`
+  /// is true: a template parameter, because a select on a run-time flag would not vectorise.
   template <bool Update>
-  [[gnu::always_inline]] inline void kernel(double dx, double dy, double dz, double rsq, double dvx,
-                                            double dvy, double dvz, double wsx, double wsy,
-                                            double wsz, double ri, double rj, double meff,
-                                            double dt, double& s0, double& s1,
-                                            double& s2, double& fx, double& fy, double& fz,
-                                            double& tx, double& ty, double& tz, double& overlap,
-                                            double& capped) const {
-    const double r = std::sqrt(rsq);
-    const double radsum = ri + rj;
+  [[gnu::always_inline]] inline void kernel(const PairGeometry& g, const PairMotion& m, double dt,
+                                            Spring& s, PairForce& out) const {
+    const double r = std::sqrt(g.rsq);
+    const double radsum = g.ri + g.rj;
     // Hertz factor sqrt(delta R_eff), R_eff = R_i R_j / (R_i + R_j), in LAMMPS's order.
-    const double polyhertz = std::sqrt((radsum - r) * ri * rj / radsum);
-    contact<Update>(dx, dy, dz, rsq, r, radsum - r, polyhertz, dvx, dvy, dvz, wsx, wsy, wsz, meff, dt,
-                    s0, s1, s2, fx, fy, fz, tx, ty, tz, capped);
-    overlap = radsum - r;
+    const double polyhertz = std::sqrt((radsum - r) * g.ri * g.rj / radsum);
+    contact<Update>(Frame{g.dx, g.dy, g.dz, g.rsq, r, radsum - r, polyhertz}, m, dt, s, out);
+    out.overlap = radsum - r;
   }
 
   /// A grain against a flat wall (LAMMPS fix wall/gran hertz/history): the wall is an
-  /// infinitely large, infinitely heavy body, so R_eff = R_i and m_eff = m_i. (dx,dy,dz) is
-  /// the grain centre minus its foot point on the wall (length h < R_i); dv is the grain's
-  /// velocity minus the wall's, ws = R_i w_i.
+  /// infinitely large, infinitely heavy body, so R_eff = R_i and m_eff = m_i. The motion's
+  /// dv is the grain's velocity minus the wall's, ws = R_i w_i. out.overlap is not set.
   template <bool Update>
-  [[gnu::always_inline]] inline void wall_kernel(double dx, double dy, double dz, double ri,
-                                                 double dvx, double dvy, double dvz, double wsx,
-                                                 double wsy, double wsz, double mi, double dt,
-                                                 double& s0, double& s1, double& s2, double& fx,
-                                                 double& fy, double& fz, double& tx, double& ty,
-                                                 double& tz, double& capped) const {
-    const double rsq = dx * dx + dy * dy + dz * dz;
+  [[gnu::always_inline]] inline void wall_kernel(const WallGeometry& g, const PairMotion& m, double dt,
+                                                 Spring& s, PairForce& out) const {
+    const double rsq = g.dx * g.dx + g.dy * g.dy + g.dz * g.dz;
     const double r = std::sqrt(rsq);
-    const double polyhertz = std::sqrt((ri - r) * ri);
-    contact<Update>(dx, dy, dz, rsq, r, ri - r, polyhertz, dvx, dvy, dvz, wsx, wsy, wsz, mi, dt, s0,
-                    s1, s2, fx, fy, fz, tx, ty, tz, capped);
+    const double polyhertz = std::sqrt((g.ri - r) * g.ri);
+    contact<Update>(Frame{g.dx, g.dy, g.dz, rsq, r, g.ri - r, polyhertz}, m, dt, s, out);
   }
 
-  /// The law proper, once the contact's geometry is known: delta is the overlap and
-  /// polyhertz the Hertz factor in LAMMPS's form.
+  /// A contact's geometry once known: the separation, rsq, r, the overlap delta and the
+  /// Hertz factor in LAMMPS's form.
+  struct Frame {
+    double dx, dy, dz, rsq, r, delta, polyhertz;
+  };
+
+  /// The law proper, once the contact's geometry is known. Sets all of out but overlap.
   template <bool Update>
-  [[gnu::always_inline]] inline void contact(double dx, double dy, double dz, double rsq, double r,
-                                             double delta, double polyhertz, double dvx, double dvy,
-                                             double dvz, double wsx, double wsy, double wsz,
-                                             double meff, double dt, double& s0, double& s1,
-                                             double& s2, double& fx, double& fy, double& fz,
-                                             double& tx, double& ty, double& tz,
-                                             double& capped) const {
+  [[gnu::always_inline]] inline void contact(const Frame& c, const PairMotion& m, double dt, Spring& s,
+                                             PairForce& out) const {
+    const double dx = c.dx, dy = c.dy, dz = c.dz, r = c.r;
     const double rinv = 1.0 / r;
-    const double rsqinv = 1.0 / rsq;
+    const double rsqinv = 1.0 / c.rsq;
+    const double meff = m.meff;
 
-    double vnnr, vtr1, vtr2, vtr3;
-    tangential_velocity(dx, dy, dz, rsqinv, rinv, dvx, dvy, dvz, wsx, wsy, wsz, vnnr, vtr1, vtr2, vtr3);
+    const ContactVelocity v = tangential_velocity(dx, dy, dz, rsqinv, rinv, m);
+    const double vtr1 = v.vtr1, vtr2 = v.vtr2, vtr3 = v.vtr3;
 
-    const double damp = meff * gn_ * vnnr * rsqinv;
-    double ccel = kn_ * delta * rinv - damp;
-    ccel *= polyhertz;
+    const double damp = meff * gn_ * v.vnnr * rsqinv;
+    double ccel = kn_ * c.delta * rinv - damp;
+    ccel *= c.polyhertz;
 
     // History: advance by v_t dt, then project into the tangent plane (the pair has
     // rotated since it was stored). Its length before the projection decides, as in
     // LAMMPS, whether a capped spring can be rescaled. Every candidate value is computed
     // and then selected, never computed under a condition, so the compiler may
     // vectorise this body (a conditional FP operation counts as control flow).
-    const double a0 = Update ? s0 + vtr1 * dt : s0;
-    const double a1 = Update ? s1 + vtr2 * dt : s1;
-    const double a2 = Update ? s2 + vtr3 * dt : s2;
+    const double a0 = Update ? s.x + vtr1 * dt : s.x;
+    const double a1 = Update ? s.y + vtr2 * dt : s.y;
+    const double a2 = Update ? s.z + vtr3 * dt : s.z;
     const double shear_sq = a0 * a0 + a1 * a1 + a2 * a2;
     const double rsht = (a0 * dx + a1 * dy + a2 * dz) * rsqinv;
     const double p0 = a0 - rsht * dx, p1 = a1 - rsht * dy, p2 = a2 - rsht * dz;
@@ -167,9 +182,9 @@ public:
     const double b1 = Update ? p1 : a1;
     const double b2 = Update ? p2 : a2;
 
-    const double fs1 = -polyhertz * (kt_ * b0 + meff * gt_ * vtr1);
-    const double fs2 = -polyhertz * (kt_ * b1 + meff * gt_ * vtr2);
-    const double fs3 = -polyhertz * (kt_ * b2 + meff * gt_ * vtr3);
+    const double fs1 = -c.polyhertz * (kt_ * b0 + meff * gt_ * vtr1);
+    const double fs2 = -c.polyhertz * (kt_ * b1 + meff * gt_ * vtr2);
+    const double fs3 = -c.polyhertz * (kt_ * b2 + meff * gt_ * vtr3);
 
     // Coulomb cap: |F_t| <= mu |F_n|, the spring rescaled to give the capped force.
     const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2 + fs3 * fs3);
@@ -191,54 +206,54 @@ public:
     const double g2 = cap ? (spring ? q2 : 0.0) : fs2;
     const double g3 = cap ? (spring ? q3 : 0.0) : fs3;
     if constexpr (Update) {
-      s0 = c0;
-      s1 = c1;
-      s2 = c2;
+      s.x = c0;
+      s.y = c1;
+      s.z = c2;
     }
 
-    fx = dx * ccel + g1;
-    fy = dy * ccel + g2;
-    fz = dz * ccel + g3;
-    tx = rinv * (dy * g3 - dz * g2);
-    ty = rinv * (dz * g1 - dx * g3);
-    tz = rinv * (dx * g2 - dy * g1);
-    capped = cap ? 1.0 : 0.0;
+    out.fx = dx * ccel + g1;
+    out.fy = dy * ccel + g2;
+    out.fz = dz * ccel + g3;
+    out.tx = rinv * (dy * g3 - dz * g2);
+    out.ty = rinv * (dz * g1 - dx * g3);
+    out.tz = rinv * (dx * g2 - dy * g1);
+    out.capped = cap ? 1.0 : 0.0;
   }
+
+  /// v_n = (v_i - v_j).n times r, and the contact point's tangential velocity.
+  struct ContactVelocity {
+    double vnnr, vtr1, vtr2, vtr3;
+  };
 
   /// v_n = (v_i - v_j).n times r (vnnr) and the contact-point tangential velocity
   /// v_t - (R_i w_i + R_j w_j) x n, in LAMMPS's order of operations.
-  [[gnu::always_inline]] static inline void tangential_velocity(double dx, double dy, double dz, double rsqinv,
-                                                                double rinv, double dvx, double dvy, double dvz,
-                                                                double wsx, double wsy, double wsz, double& vnnr,
-                                                                double& vtr1, double& vtr2, double& vtr3) {
-    vnnr = dvx * dx + dvy * dy + dvz * dz;
-    const double vt1 = dvx - dx * vnnr * rsqinv;
-    const double vt2 = dvy - dy * vnnr * rsqinv;
-    const double vt3 = dvz - dz * vnnr * rsqinv;
-    const double wr1 = wsx * rinv;
-    const double wr2 = wsy * rinv;
-    const double wr3 = wsz * rinv;
-    vtr1 = vt1 - (dz * wr2 - dy * wr3);
-    vtr2 = vt2 - (dx * wr3 - dz * wr1);
-    vtr3 = vt3 - (dy * wr1 - dx * wr2);
+  [[gnu::always_inline]] static inline ContactVelocity tangential_velocity(double dx, double dy, double dz,
+                                                                         double rsqinv, double rinv,
+                                                                         const PairMotion& m) {
+    const double vnnr = m.dvx * dx + m.dvy * dy + m.dvz * dz;
+    const double vt1 = m.dvx - dx * vnnr * rsqinv;
+    const double vt2 = m.dvy - dy * vnnr * rsqinv;
+    const double vt3 = m.dvz - dz * vnnr * rsqinv;
+    const double wr1 = m.wsx * rinv;
+    const double wr2 = m.wsy * rinv;
+    const double wr3 = m.wsz * rinv;
+    return {vnnr, vt1 - (dz * wr2 - dy * wr3), vt2 - (dx * wr3 - dz * wr1), vt3 - (dy * wr1 - dx * wr2)};
   }
 
   /// Evaluates one touching pair. xi is the pair's tangential history (3 doubles,
   /// oriented for i); it is advanced only when update_history is true, so evaluating
   /// forces alone never changes a trajectory.
   ContactOutput evaluate(const ContactInput& c, double* xi, double dt, bool update_history) const {
-    ContactOutput out{};
-    double capped = 0.0;
+    const PairGeometry g{c.del.x, c.del.y, c.del.z, c.rsq, c.ri, c.rj};
+    const PairMotion m{c.dv.x, c.dv.y, c.dv.z, c.wsum.x, c.wsum.y, c.wsum.z, c.meff};
+    Spring s{xi[0], xi[1], xi[2]};
+    PairForce f{};
     if (update_history)
-      kernel<true>(c.del.x, c.del.y, c.del.z, c.rsq, c.dv.x, c.dv.y, c.dv.z, c.wsum.x, c.wsum.y,
-                   c.wsum.z, c.ri, c.rj, c.meff, dt, xi[0], xi[1], xi[2], out.f.x, out.f.y, out.f.z,
-                   out.tor.x, out.tor.y, out.tor.z, out.overlap, capped);
+      kernel<true>(g, m, dt, s, f);
     else
-      kernel<false>(c.del.x, c.del.y, c.del.z, c.rsq, c.dv.x, c.dv.y, c.dv.z, c.wsum.x, c.wsum.y,
-                    c.wsum.z, c.ri, c.rj, c.meff, dt, xi[0], xi[1], xi[2], out.f.x, out.f.y,
-                    out.f.z, out.tor.x, out.tor.y, out.tor.z, out.overlap, capped);
-    out.sliding = capped != 0.0;
-    return out;
+      kernel<false>(g, m, dt, s, f);
+    xi[0] = s.x, xi[1] = s.y, xi[2] = s.z;  // unchanged unless update_history
+    return {{f.fx, f.fy, f.fz}, {f.tx, f.ty, f.tz}, f.overlap, f.capped != 0.0};
   }
 
   /// Duration of a head-on collision of two grains of the given mass and radius at

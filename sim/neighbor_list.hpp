@@ -51,7 +51,6 @@ public:
 
   [[nodiscard]] std::size_t pairs() const { return partner.size(); }
   [[nodiscard]] bool valid() const { return valid_; }
-  [[nodiscard]] double skin() const { return skin_ / 12.0; }
   [[nodiscard]] std::int64_t builds() const { return builds_; }
 
   // CSR by owner: pairs of owner i are [offset[i], offset[i+1]).

@@ -168,15 +168,18 @@ void System::plane_forces(bool update_history) {
       double d[3] = {0.0, 0.0, 0.0};
       d[w.axis] = h;
       const double r = p_.radius[i];
-      double f[3], t[3], capped;
-      const double dv[3] = {p_.vx[i] - w.velocity[0], p_.vy[i] - w.velocity[1], p_.vz[i] - w.velocity[2]};
-      const double ws[3] = {r * p_.wx[i], r * p_.wy[i], r * p_.wz[i]};
+      const WallGeometry g{d[0], d[1], d[2], r};
+      const PairMotion m{p_.vx[i] - w.velocity[0], p_.vy[i] - w.velocity[1], p_.vz[i] - w.velocity[2],
+                         r * p_.wx[i], r * p_.wy[i], r * p_.wz[i], p_.mass[i]};
+      Spring spring{xi[0], xi[1], xi[2]};
+      PairForce out{};
       if (update_history)
-        law_.wall_kernel<true>(d[0], d[1], d[2], r, dv[0], dv[1], dv[2], ws[0], ws[1], ws[2], p_.mass[i],
-                               c_.dt, xi[0], xi[1], xi[2], f[0], f[1], f[2], t[0], t[1], t[2], capped);
+        law_.wall_kernel<true>(g, m, c_.dt, spring, out);
       else
-        law_.wall_kernel<false>(d[0], d[1], d[2], r, dv[0], dv[1], dv[2], ws[0], ws[1], ws[2], p_.mass[i],
-                                c_.dt, xi[0], xi[1], xi[2], f[0], f[1], f[2], t[0], t[1], t[2], capped);
+        law_.wall_kernel<false>(g, m, c_.dt, spring, out);
+      xi[0] = spring.x, xi[1] = spring.y, xi[2] = spring.z;  // unchanged unless update_history
+      const double f[3] = {out.fx, out.fy, out.fz}, t[3] = {out.tx, out.ty, out.tz};
+      const double capped = out.capped;
       p_.fx[i] += f[0], p_.fy[i] += f[1], p_.fz[i] += f[2];
       p_.tx[i] -= r * t[0], p_.ty[i] -= r * t[1], p_.tz[i] -= r * t[2];
       plane_reaction_[k].x -= f[0], plane_reaction_[k].y -= f[1], plane_reaction_[k].z -= f[2];
