@@ -31,22 +31,20 @@ struct Domain {
 
   /// Minimum image of an x separation (|dx| <= lx/2 after this).
   [[nodiscard]] double wrap_dx(double dx) const { return image_x()(dx); }
-  [[nodiscard]] double remap_x(double x) const {
-    if (!periodic_x) return x;
-    if (x >= lx || x < 0.0) return x - lx * std::floor(x / lx);
-    return x;
-  }
+  /// Puts an x coordinate back into [0, lx).
+  [[nodiscard]] double remap_x(double x) const { return remap(periodic_x, lx, x); }
   /// Minimum image of a y separation (|dy| <= ly/2 after this).
   [[nodiscard]] double wrap_dy(double dy) const { return image_y()(dy); }
   /// Puts a y coordinate back into [0, ly).
-  [[nodiscard]] double remap_y(double y) const {
-    if (!periodic_y) return y;
-    if (y >= ly) return y - ly * std::floor(y / ly);
-    if (y < 0.0) return y - ly * std::floor(y / ly);
-    return y;
-  }
+  [[nodiscard]] double remap_y(double y) const { return remap(periodic_y, ly, y); }
 
 private:
+  /// A coordinate of a periodic axis back into [0, period); untouched inside it, so that a
+  /// grain that did not cross keeps its bits.
+  static double remap(bool periodic, double period, double v) {
+    if (!periodic || (v < period && v >= 0.0)) return v;
+    return v - period * std::floor(v / period);
+  }
   static MinimumImage image(bool periodic, double period) {
     return {periodic ? 0.5 * period : std::numeric_limits<double>::infinity(), period};
   }

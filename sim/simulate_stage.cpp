@@ -74,15 +74,7 @@ void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOpt
   prov["engine"] = "sfsreport DEM (Hertz-Mindlin, velocity Verlet)";
   prov["started"] = started;
   prov["finished"] = utc_now();
-  prov["run"] = {{"grains", summary.grains},
-                 {"wall_grains", summary.wall_grains},
-                 {"settle_steps", summary.settle_steps},
-                 {"settle_time", summary.settle_time},
-                 {"drive_steps", summary.drive_steps},
-                 {"drive_time", summary.drive_time},
-                 {"wall_seconds", summary.wall_seconds},
-                 {"grain_steps_per_second", summary.grain_steps_per_second},
-                 {"resumed", summary.resumed}};
+  prov["run"] = summary.run_record();
   f.provenance = prov;
   write_text_atomic(run.dir() / "simulation.json",
                     json{{"preset", p.to_json()}, {"provenance", prov}, {"summary", summary.to_json()}}.dump(2) +

@@ -16,7 +16,7 @@ namespace sfs::sim {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-json SimulationSummary::to_json() const {
+json SimulationSummary::run_record() const {
   return {{"grains", grains},
           {"wall_grains", wall_grains},
           {"settle_steps", settle_steps},
@@ -25,9 +25,14 @@ json SimulationSummary::to_json() const {
           {"drive_time", drive_time},
           {"wall_seconds", wall_seconds},
           {"grain_steps_per_second", grain_steps_per_second},
-          {"resumed", resumed},
-          {"completed", completed},
-          {"thermo", thermo}};
+          {"resumed", resumed}};
+}
+
+json SimulationSummary::to_json() const {
+  json j = run_record();
+  j["completed"] = completed;
+  j["thermo"] = thermo;
+  return j;
 }
 
 namespace {

@@ -37,6 +37,10 @@ struct SimulationSummary {
   bool resumed = false;
   bool completed = false;  ///< false when stopped early by stop_at_step
   nlohmann::json thermo = nlohmann::json::array();  ///< one row per thermo line
+  /// The run's sizes, durations and speed: provenance's "run" block (fields.h5 and
+  /// simulation.json).
+  [[nodiscard]] nlohmann::json run_record() const;
+  /// run_record() with whether it completed and its thermo rows.
   [[nodiscard]] nlohmann::json to_json() const;
 };
 

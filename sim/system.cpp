@@ -405,7 +405,7 @@ private:
   std::string name_;
 };
 
-template <class IO, class P>
+template <class IO, class P>  // P: Particles (reading) or const Particles (writing)
 void particle_arrays(IO& io, P& p) {
   for (auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy, &p.fz,
                   &p.tx, &p.ty, &p.tz, &p.radius, &p.mass, &p.x0, &p.y0, &p.z0})
@@ -416,23 +416,28 @@ void particle_arrays(IO& io, P& p) {
 
 }  // namespace
 
+template <class IO, class Self>
+void System::checkpoint_fields(IO& io, Self& self, NeighborList::State& s) {
+  io.pod(self.step_);
+  io.pod(self.last_sort_);
+  io.pod(self.damping_);
+  particle_arrays(io, self.p_);
+  io.vec(s.offset), io.vec(s.partner), io.vec(s.rev_offset), io.vec(s.rev_pair);
+  io.vec(s.history), io.vec(s.xb), io.vec(s.yb), io.vec(s.zb);
+  io.pod(s.skin), io.pod(s.builds);
+  auto& a = s.active;
+  io.vec(a.offset), io.vec(a.partner), io.vec(a.pair), io.vec(a.rev_offset), io.vec(a.rev_pos);
+  io.vec(a.xf), io.vec(a.yf), io.vec(a.zf), io.pod(a.skin), io.pod(a.filters), io.vec(a.work);
+  io.pod(self.stats_);
+  io.vec(self.plane_hist_);
+}
+
 void System::save(const std::filesystem::path& path, const std::string& metadata) const {
   std::ostringstream buf(std::ios::binary);
   Writer w(buf);
   w.str(metadata);
-  w.pod(step_);
-  w.pod(last_sort_);
-  w.pod(damping_);
-  particle_arrays(w, const_cast<Particles&>(p_));
-  const auto s = nl_.state();
-  w.vec(s.offset), w.vec(s.partner), w.vec(s.rev_offset), w.vec(s.rev_pair);
-  w.vec(s.history), w.vec(s.xb), w.vec(s.yb), w.vec(s.zb);
-  w.pod(s.skin), w.pod(s.builds);
-  const auto& a = s.active;
-  w.vec(a.offset), w.vec(a.partner), w.vec(a.pair), w.vec(a.rev_offset), w.vec(a.rev_pos);
-  w.vec(a.xf), w.vec(a.yf), w.vec(a.zf), w.pod(a.skin), w.pod(a.filters), w.vec(a.work);
-  w.pod(stats_);
-  w.vec(plane_hist_);
+  NeighborList::State s = nl_.state();
+  checkpoint_fields(w, *this, s);
   const std::string payload = std::move(buf).str();
   const std::string digest = sha256_hex(payload);
   AtomicFile out(path);
@@ -469,19 +474,8 @@ std::string System::load(const std::filesystem::path& path) {
   Reader r(in, path.string());
   std::string metadata;
   r.str(metadata);
-  r.pod(step_);
-  r.pod(last_sort_);
-  r.pod(damping_);
-  particle_arrays(r, p_);
   NeighborList::State s;
-  r.vec(s.offset), r.vec(s.partner), r.vec(s.rev_offset), r.vec(s.rev_pair);
-  r.vec(s.history), r.vec(s.xb), r.vec(s.yb), r.vec(s.zb);
-  r.pod(s.skin), r.pod(s.builds);
-  auto& a = s.active;
-  r.vec(a.offset), r.vec(a.partner), r.vec(a.pair), r.vec(a.rev_offset), r.vec(a.rev_pos);
-  r.vec(a.xf), r.vec(a.yf), r.vec(a.zf), r.pod(a.skin), r.pod(a.filters), r.vec(a.work);
-  r.pod(stats_);
-  r.vec(plane_hist_);
+  checkpoint_fields(r, *this, s);
   if (in.peek() != std::char_traits<char>::eof()) r.fail();
   nl_.restore(std::move(s), p_);
   update_kicks();

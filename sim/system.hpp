@@ -148,6 +148,10 @@ private:
   void plane_forces(bool update_history);
   void spatial_sort();
   void check_bounds() const;
+  /// The checkpoint's contents after its metadata, one list for writing (IO a writer,
+  /// Self const System) and reading (a reader, System); defined in system.cpp.
+  template <class IO, class Self>
+  static void checkpoint_fields(IO& io, Self& self, NeighborList::State& list);
 
   SystemConfig c_;
   HertzMindlin law_;
