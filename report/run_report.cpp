@@ -226,6 +226,7 @@ json width_profile(const json& s) {
 json flow_notes(const Preset& p, const json& s) {
   json notes = json::array();
   for (const auto& n : p.notes) notes.push_back(n);
+  if (const std::string changed = changes_from_bundled_note(p); !changed.empty()) notes.push_back(changed);
   if (s.at("errors").at("source") == "cells")
     notes.push_back("The error bars of this run come from the scatter of the cells about the fits, which treats "
                     "neighbouring cells as independent and understates the errors: its fields.h5 has no time blocks "
@@ -265,6 +266,33 @@ json flow_notes(const Preset& p, const json& s) {
 }
 
 }  // namespace
+
+std::string changes_from_bundled_note(const Preset& p) {
+  const auto bundled_names = bundled_presets();
+  if (std::find(bundled_names.begin(), bundled_names.end(), p.name) == bundled_names.end()) return "";
+  json bundled;
+  try {
+    bundled = parse_preset(load_preset_json(p.name, {})).to_json();
+  } catch (const std::exception&) {
+    return "";  // a bundled file that no longer parses says nothing about this run
+  }
+  json mine = p.to_json();
+  for (json* j : {&mine, &bundled})
+    for (const char* prose : {"name", "description", "notes"}) j->erase(prose);
+  const auto keys = differing_keys(mine, bundled);
+  if (keys.empty()) return "";
+  std::string list;
+  for (const auto& k : keys) {
+    std::string pointer = "/" + k;
+    std::replace(pointer.begin(), pointer.end(), '.', '/');
+    const json::json_pointer at(pointer);
+    list += (list.empty() ? "" : ", ") + k + " = " + (mine.contains(at) ? mine.at(at).dump() : "(unset)") +
+            " (bundled: " + (bundled.contains(at) ? bundled.at(at).dump() : "unset") + ")";
+  }
+  return "This run changes the bundled preset '" + p.name + "': " + list +
+         ". The preset's own notes above were written for its bundled settings and may quote a value "
+         "that this run changed.";
+}
 
 json build_report(const Preset& p, const RunFolder& run) {
   if (!fs::exists(run.fields()))

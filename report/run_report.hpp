@@ -32,6 +32,12 @@ inline constexpr int report_schema_version = 2;
 /// nearer of the outer wall and the axis (the erf not cut off).
 [[nodiscard]] nlohmann::json shear_zone_check(const nlohmann::json& shear_zone, const Preset& p);
 
+/// Where a run's preset differs from the bundled preset of its name (a `--set`, or a file
+/// that keeps a bundled name), as a note that says so: the bundled preset's own notes were
+/// written for its settings and may quote a value this run changed. Empty when the name is
+/// not bundled or nothing differs but the text.
+[[nodiscard]] std::string changes_from_bundled_note(const Preset& p);
+
 /// index.html's text for a report built by build_report.
 [[nodiscard]] std::string render_report_html(const nlohmann::json& report);
 

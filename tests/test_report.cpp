@@ -382,3 +382,23 @@ TEST(ReportChecks, ShearZoneRoomIsMeasuredFromTheZonesCentreToTheNearerWallOrAxi
   no_width["width_mid"] = nullptr;
   EXPECT_EQ(sfs::report::shear_zone_check(no_width, lin).at("status"), "fail");
 }
+
+// A run that overrides a bundled preset says so beside the preset's notes, whose prose
+// quotes the bundled values (the linear preset's note quotes its I_cut).
+TEST(ReportNotes, ARunThatChangesABundledPresetNamesEachChangedKey) {
+  using sfs::load_preset_json;
+  using sfs::parse_preset;
+  const auto bundled = parse_preset(load_preset_json("linear", {}));
+  EXPECT_EQ(sfs::report::changes_from_bundled_note(bundled), "");
+
+  const auto slow = parse_preset(load_preset_json("linear", {"driving.velocity=0.05", "analysis.I_cut=3.43e-4"}));
+  const std::string note = sfs::report::changes_from_bundled_note(slow);
+  EXPECT_NE(note.find("'linear'"), std::string::npos) << note;
+  EXPECT_NE(note.find("driving.velocity = 0.05 (bundled: 0.15)"), std::string::npos) << note;
+  EXPECT_NE(note.find("analysis.I_cut = 0.000343 (bundled: 0.00103)"), std::string::npos) << note;
+  EXPECT_EQ(note.find("seed"), std::string::npos) << note;  // unchanged keys are not listed
+
+  auto renamed = load_preset_json("linear", {"driving.velocity=0.05"});
+  renamed["name"] = "my-linear";  // not a bundled name: nothing to compare with
+  EXPECT_EQ(sfs::report::changes_from_bundled_note(parse_preset(renamed)), "");
+}
