@@ -104,6 +104,10 @@ int run(int argc, char** argv) {
   sweep->add_option("--vary", vary_specs, "key.path=value1,value2,... (repeatable: a grid)")->required();
   sweep->add_flag("--force", stage.force, "re-run every stage of every member");
   sweep->add_flag("--resume", stage.resume, "continue interrupted members from their checkpoints");
+  bool same_strain = false;
+  sweep->add_flag("--same-strain", same_strain,
+                  "members at another driving rate run to the same displacement (run and sampling times "
+                  "as 1/rate, I_cut as the rate)");
   app::MemberOptions sweep_jobs;
   sweep->add_option("--jobs", sweep_jobs.jobs, "members side by side (default: one per core)")->check(CLI::Range(1, 1024));
 
@@ -175,7 +179,7 @@ int run(int argc, char** argv) {
     FolderSession session(folder, "sweep");
     write_text_atomic(folder.preset(), sim::validated_preset(base).to_json().dump(2) + "\n");
     sweep_jobs.threads = threads;
-    app::run_sweep(sweep_dir, base, vary, stage, sweep_jobs);
+    app::run_sweep(sweep_dir, base, vary, stage, sweep_jobs, same_strain);
     return 0;
   }
   if (build->parsed() && ensemble.realisations > 1) {

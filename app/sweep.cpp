@@ -1,5 +1,10 @@
 #include "app/sweep.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
 #include "analysis/analyze.hpp"
 #include "analysis/mu_of_i.hpp"
 #include "core/errors.hpp"
@@ -45,8 +50,52 @@ Variation parse_variation(const std::string& spec) {
   return v;
 }
 
+namespace {
+
+double round_significant(double v) {
+  if (v == 0.0 || !std::isfinite(v)) return v;
+  std::ostringstream t;
+  t << std::setprecision(12) << v;
+  return std::stod(t.str());
+}
+
+}  // namespace
+
+json at_equal_strain(const json& base, const json& member) {
+  const bool linear = base.at("geometry").at("type") == "linear";
+  const json::json_pointer rate_key(linear ? "/driving/velocity" : "/driving/omega");
+  const double rate = member.at(rate_key), base_rate = base.at(rate_key);
+  if (!(rate > 0.0) || !(base_rate > 0.0))
+    throw ConfigError("--same-strain: " + std::string(linear ? "driving.velocity" : "driving.omega") +
+                      " must be positive in the base preset and every member");
+  json out = member;
+  for (const char* k : {"/run/duration", "/sampling/t_start", "/sampling/t_end", "/sampling/every",
+                        "/analysis/I_cut", "/analysis/I_cut_scan"}) {
+    const json::json_pointer at(k);
+    if (member.at(at) != base.at(at)) {
+      std::string key = std::string(k).substr(1);
+      std::replace(key.begin(), key.end(), '/', '.');
+      throw ConfigError("--same-strain scales " + key + " with the driving rate: do not vary or set it per member");
+    }
+  }
+  if (rate == base_rate) return out;
+  const double slower = base_rate / rate;  // > 1 for a slower member
+  for (const char* k : {"/run/duration", "/sampling/t_start", "/sampling/t_end"}) {
+    const json::json_pointer at(k);
+    out[at] = round_significant(base.at(at).get<double>() * base_rate / rate);
+  }
+  const json::json_pointer every("/sampling/every");
+  out[every] = std::max<std::int64_t>(1, std::llround(base.at(every).get<double>() * slower));
+  const json::json_pointer cut("/analysis/I_cut"), scan("/analysis/I_cut_scan");
+  out[cut] = round_significant(base.at(cut).get<double>() * rate / base_rate);
+  json scaled = json::array();
+  for (const auto& v : base.at(scan)) scaled.push_back(round_significant(v.get<double>() * rate / base_rate));
+  out[scan] = scaled;
+  return out;
+}
+
 void run_sweep(const fs::path& dir, const json& base, const std::vector<Variation>& vary, const StageOptions& stage,
-               const MemberOptions& o) {
+               const MemberOptions& o, bool same_strain) {
   if (vary.empty()) throw ConfigError("sweep: give at least one --vary key=value1,value2,...");
   // The grid: the cartesian product, the first --vary varying slowest.
   std::vector<json> combos = {json::object()};
@@ -73,6 +122,7 @@ void run_sweep(const fs::path& dir, const json& base, const std::vector<Variatio
     Preset p;
     try {
       p = sim::validated_preset(j);
+      if (same_strain) p = sim::validated_preset(at_equal_strain(sim::validated_preset(base).to_json(), p.to_json()));
     } catch (const ConfigError& e) {
       throw ConfigError("sweep member " + std::to_string(i + 1) + " (" + label + "): " + e.what());
     }

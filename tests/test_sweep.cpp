@@ -11,6 +11,7 @@
 #include "browser_probe.hpp"
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/preset.hpp"
 #include "test_util.hpp"
 
 namespace {
@@ -27,6 +28,54 @@ TEST(Sweep, VaryParsesValuesAsJsonAndKeepsBracketsTogether) {
   EXPECT_EQ(w.values[1], "outer");
   EXPECT_THROW((void)sfs::app::parse_variation("driving.velocity"), sfs::ConfigError);
   EXPECT_THROW((void)sfs::app::parse_variation("driving.velocity=0.5,,0.2"), sfs::ConfigError);
+}
+
+// --same-strain: the hand-made 3x run of the linear preset (V = 0.45 against 0.15:
+// 140 t0, window 70-140, every 333 steps, I_cut x 3) is what the rule gives, to the digit.
+TEST(Sweep, SameStrainScalesTimesAsOneOverTheRateAndICutAsTheRate) {
+  const json base = sfs::parse_preset(sfs::load_preset_json("linear", {})).to_json();
+  auto member_at = [&](double v) {
+    json m = base;
+    m["driving"]["velocity"] = v;
+    return sfs::app::at_equal_strain(base, m);
+  };
+  const json fast = member_at(0.45);
+  EXPECT_EQ(fast["run"]["duration"].get<double>(), 140.0);
+  EXPECT_EQ(fast["sampling"]["t_start"].get<double>(), 70.0);
+  EXPECT_EQ(fast["sampling"]["t_end"].get<double>(), 140.0);
+  EXPECT_EQ(fast["sampling"]["every"].get<int>(), 333);
+  EXPECT_EQ(fast["analysis"]["I_cut"].get<double>(), 0.00309);
+  EXPECT_EQ(fast["analysis"]["I_cut_scan"], json({0.00078, 0.00156, 0.00309, 0.0063, 0.0123}));
+  const json slow = member_at(0.05);
+  EXPECT_EQ(slow["run"]["duration"].get<double>(), 1260.0);
+  EXPECT_EQ(slow["sampling"]["t_start"].get<double>(), 630.0);
+  EXPECT_EQ(slow["sampling"]["every"].get<int>(), 3000);
+  EXPECT_NEAR(slow["analysis"]["I_cut"].get<double>(), 1.03e-3 / 3, 1e-15);
+  // Displacement V t is the same for every member.
+  for (const json& m : {fast, slow, member_at(0.15)})
+    EXPECT_NEAR(m["driving"]["velocity"].get<double>() * m["run"]["duration"].get<double>(), 63.0, 1e-9);
+  EXPECT_EQ(member_at(0.15), base);
+  // Other keys are left alone.
+  EXPECT_EQ(fast["geometry"], base["geometry"]);
+  EXPECT_EQ(fast["run"]["checkpoint_every"], base["run"]["checkpoint_every"]);
+
+  // A member that also sets a scaled key is refused, naming it.
+  json clash = base;
+  clash["driving"]["velocity"] = 0.45;
+  clash["run"]["duration"] = 100.0;
+  try {
+    (void)sfs::app::at_equal_strain(base, clash);
+    FAIL() << "a member setting run.duration was accepted";
+  } catch (const sfs::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("run.duration"), std::string::npos) << e.what();
+  }
+
+  // The cylinder's rate is its angular velocity.
+  const json cyl = sfs::parse_preset(sfs::load_preset_json("cylindrical", {})).to_json();
+  json turning = cyl;
+  turning["driving"]["omega"] = 3 * cyl["driving"]["omega"].get<double>();
+  const json c3 = sfs::app::at_equal_strain(cyl, turning);
+  EXPECT_NEAR(c3["run"]["duration"].get<double>(), cyl["run"]["duration"].get<double>() / 3, 1e-9);
 }
 
 TEST(Sweep, TwoMembersOfTheCiPresetGiveAValidSweepReport) {
