@@ -15,6 +15,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "core/exact_fp_guard.hpp"
 #include "core/preset.hpp"
 
 namespace sfs::cg {

@@ -37,7 +37,12 @@ fs::path find_dump(const RunFolder& run, const std::string& name) {
                      "cd " + run.dir().string() + " && mpirun -np N lmp -in deck.in)");
 }
 
-/// One frame's atoms, indexed by LAMMPS id (1-based, as written by lammps_io).
+/// A dumped tangential force within this relative distance of mu |F_n| was capped by
+/// LAMMPS's single(): the dump's text keeps about 15 digits, and a capped force's ratio
+/// to the cap comes back as 1 to within a few ulps of that.
+constexpr double at_cap_tolerance = 1e-12;
+
+/// One frame's atoms, indexed by LAMMPS id (1-based, as written by lammps/io.hpp).
 struct Atoms {
   std::vector<std::int64_t> index;  // id -> row, -1 when absent
   std::vector<double> x, y, z, r, m;
@@ -185,19 +190,21 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
       const double meff = HertzMindlin::effective_mass(a.m[i], a.m[j], a.wall[i] != 0, a.wall[j] != 0);
       // single()'s tangential force used end-of-step velocities: the history it implies.
       const double fs[3] = {row[c1], row[c2], row[c3]};
-      const PairGeometry g{dx, dy, dz, rsq, a.r[i], a.r[j]};
-      const PairMotion end_of_step{a.vx[i] - a.vx[j], a.vy[i] - a.vy[j], a.vz[i] - a.vz[j],
-                                   a.r[i] * a.wx[i] + a.r[j] * a.wx[j], a.r[i] * a.wy[i] + a.r[j] * a.wy[j],
-                                   a.r[i] * a.wz[i] + a.r[j] * a.wz[j], meff};
+      const PairGeometry g{.dx = dx, .dy = dy, .dz = dz, .rsq = rsq, .ri = a.r[i], .rj = a.r[j]};
+      const PairMotion end_of_step{.dvx = a.vx[i] - a.vx[j], .dvy = a.vy[i] - a.vy[j], .dvz = a.vz[i] - a.vz[j],
+                                   .wsx = a.r[i] * a.wx[i] + a.r[j] * a.wx[j],
+                                   .wsy = a.r[i] * a.wy[i] + a.r[j] * a.wy[j],
+                                   .wsz = a.r[i] * a.wz[i] + a.r[j] * a.wz[j], .meff = meff};
       Spring s = law.history_from_tangential(g, end_of_step, fs);
       // The step's force: the law on the half-step velocities with that history.
-      const PairMotion half_step{a.hx[i] - a.hx[j], a.hy[i] - a.hy[j], a.hz[i] - a.hz[j],
-                                 a.r[i] * a.hwx[i] + a.r[j] * a.hwx[j], a.r[i] * a.hwy[i] + a.r[j] * a.hwy[j],
-                                 a.r[i] * a.hwz[i] + a.r[j] * a.hwz[j], meff};
+      const PairMotion half_step{.dvx = a.hx[i] - a.hx[j], .dvy = a.hy[i] - a.hy[j], .dvz = a.hz[i] - a.hz[j],
+                                 .wsx = a.r[i] * a.hwx[i] + a.r[j] * a.hwx[j],
+                                 .wsy = a.r[i] * a.hwy[i] + a.r[j] * a.hwy[j],
+                                 .wsz = a.r[i] * a.hwz[i] + a.r[j] * a.hwz[j], .meff = meff};
       PairForce out{};
       const double fs_mag = std::sqrt(fs[0] * fs[0] + fs[1] * fs[1] + fs[2] * fs[2]);
       const double fn_single = mu * std::fabs(row[cf]);
-      if (fs_mag > 0.0 && fs_mag >= fn_single * (1.0 - 1e-12)) {
+      if (fs_mag > 0.0 && fs_mag >= fn_single * (1.0 - at_cap_tolerance)) {
         // single() capped F_t at mu |F_n(end of step)|, so the history above is sized to
         // that cap: size it to the step's own cap instead (exact when the step slid too).
         ++sum.capped_in_single;

@@ -7,6 +7,7 @@
 // Both paths perform the same IEEE operations in the same order (the library is built
 // without FMA contraction), so they give the same bits: a binary built without AVX-512
 // runs the same physics.
+#include <cstddef>
 #include <cstdint>
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
 #include <immintrin.h>
@@ -30,6 +31,10 @@ struct PairRecord {
   double tor[3];
 };
 
+/// Entries each output array holds past the pairs tested: the AVX-512 path stores eight
+/// lanes at a time.
+inline constexpr std::size_t distance_test_vector_tail = 8;
+
 /// The pairs of a block and where the test's results go.
 struct DistanceTestIo {
   // In: the active pairs, flat (owner and partner of each), and the list pair each maps to.
@@ -44,7 +49,7 @@ struct DistanceTestIo {
   double* history;
   PairRecord* record;
   // Out, compacted to the touching pairs: separation, squared distance, radii, pair, owner.
-  // Each array needs room for 8 entries past the pairs tested (vector stores).
+  // Each array needs room for distance_test_vector_tail entries past the pairs tested.
   double *dx, *dy, *dz, *rsq, *ri, *rj;
   std::uint32_t *pair, *own;
 };

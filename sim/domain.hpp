@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/exact_fp_guard.hpp"
+
 namespace sfs::sim {
 
 struct Domain {

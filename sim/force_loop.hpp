@@ -1,13 +1,14 @@
 #pragma once
 // The pair traversal, written once for any contact law (HOOMD-blue's PotentialPair
-// shape): a law (the ContactLaw concept below) provides `kernel<Update>(...)` on small
-// structs of doubles, branch-free, so a loop over a batch of contacts vectorises and gives
-// the same bits as one at a time.
+// shape): a law (the ContactLaw concept, sim/contact.hpp) provides `kernel<Update>(...)` on
+// small structs of doubles, branch-free, so a loop over a batch of contacts vectorises and
+// gives the same bits as one at a time.
 //
-// One evaluation, in named steps: refresh_list_cache (after a new active list), then each
-// thread over its range of owners, batch by batch: the distance test (distance_test.hpp),
-// gather_motion, run_law, scatter_batch; then finish_range (the grains whose partners an
-// earlier range reaches) and the completion.
+// One evaluation, in named steps (evaluate_forces): refresh_list_cache (after a new active
+// list), then each thread over its range of owners, batch by batch (run_range): the distance
+// test (distance_test.hpp), gather_motion, run_law, scatter_batch; then, once the earlier
+// ranges are done, the partner side of the grains they reach (finish_reached_grains), each
+// part of the range handed to the completion as soon as it is final.
 //
 // Determinism: owners are processed in blocks, each thread one contiguous range of
 // them; each block gathers its touching pairs into a structure-of-arrays batch, runs the
@@ -26,7 +27,6 @@
 // thread waits only for the earlier ranges, and only for the grains they reach.
 #include <algorithm>
 #include <atomic>
-#include <concepts>
 #include <cstdint>
 #include <memory>
 #include <omp.h>
@@ -35,7 +35,7 @@
 
 #include "sim/distance_test.hpp"
 #include "sim/domain.hpp"
-#include "sim/hertz_mindlin.hpp"
+#include "sim/contact.hpp"
 #include "sim/neighbor_list.hpp"
 #include "sim/particles.hpp"
 #include "sim/thread_ranges.hpp"
@@ -154,29 +154,11 @@ inline void size_packing(const Particles& p, ForceScratch& s) {
 }
 
 
-/// What the force loop needs of a contact law (HertzMindlin, sim/hertz_mindlin.hpp, is the
-/// one law today): the law of a touching pair on the structs of hertz_mindlin.hpp,
-/// branch-free and always inlined, for a spring that is advanced (Update = true) or only
-/// read; and m_eff of a pair, given which grains are glued wall grains. The law is copied
-/// into each evaluation, so it holds constants only.
-template <class L>
-concept ContactLaw = std::copy_constructible<L> &&
-    requires(const L& law, const PairGeometry& g, const PairMotion& m, double dt, Spring& s, PairForce& out,
-             double mass, bool wall) {
-      law.template kernel<true>(g, m, dt, s, out);
-      law.template kernel<false>(g, m, dt, s, out);
-      { L::effective_mass(mass, mass, wall, wall) } -> std::convertible_to<double>;
-    };
-
 /// Batches before a thread range's end at which the partners beyond it are prefetched.
 inline constexpr std::int64_t border_prefetch_batches = 8;
-/// Room kept in the pair records beyond the active list's size, as a fraction of it, so
-/// that a slightly longer list after the next filter does not reallocate (a fresh
-/// allocation at every filter cost page faults on a virtual machine).
+/// The pair records grow to the active list's size plus 1/record_spare_divisor of it, so
+/// that a slightly longer list after the next filter does not reallocate.
 inline constexpr std::size_t record_spare_divisor = 4;
-/// Entries a batch holds past its pairs: the AVX-512 distance test stores eight lanes at
-/// a time (DistanceTestIo).
-inline constexpr std::size_t batch_vector_tail = 8;
 
 /// A completion that does nothing (forces only).
 struct NoCompletion {
@@ -208,7 +190,12 @@ struct ForceViews {
   PairRecord* partner_sum;
   PairRecord* pair_result;  ///< null unless the pair results are kept
   // The result.
-  double *fx, *fy, *fz, *tx, *ty, *tz;
+  double* fx;
+  double* fy;
+  double* fz;
+  double* tx;
+  double* ty;
+  double* tz;
   double gravity;
 
   /// Grain j's partner side q, once all its owners are done, then gravity (LAMMPS fix
@@ -233,16 +220,36 @@ struct ForceViews {
 
 inline ForceViews views_of(Particles& p, NeighborList& nl, ForceScratch& s, double gravity) {
   const auto& act = nl.active;
-  return {static_cast<std::int64_t>(p.size()), s.pos.data(), s.mot.data(), p.mass.data(), p.part.data(),
-          act.offset.data(), act.partner.data(), act.owner.data(), act.pair.data(), act.rev_pos.data(),
-          act.rev_offset.data(), nl.history.data(), s.reach.data(), s.touch.data(), s.rec.data(),
-          s.partner_sum.data(), s.keep_pair_results ? s.pair_result.data() : nullptr, p.fx.data(), p.fy.data(),
-          p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data(), gravity};
+  return {.n = static_cast<std::int64_t>(p.size()),
+          .pos = s.pos.data(),
+          .mot = s.mot.data(),
+          .mass = p.mass.data(),
+          .part = p.part.data(),
+          .offset = act.offset.data(),
+          .partner = act.partner.data(),
+          .owner = act.owner.data(),
+          .list_pair = act.pair.data(),
+          .rev_pos = act.rev_pos.data(),
+          .rev_offset = act.rev_offset.data(),
+          .history = nl.history.data(),
+          .reach = s.reach.data(),
+          .touch = s.touch.data(),
+          .rec = s.rec.data(),
+          .partner_sum = s.partner_sum.data(),
+          .pair_result = s.keep_pair_results ? s.pair_result.data() : nullptr,
+          .fx = p.fx.data(),
+          .fy = p.fy.data(),
+          .fz = p.fz.data(),
+          .tx = p.tx.data(),
+          .ty = p.ty.data(),
+          .tz = p.tz.data(),
+          .gravity = gravity};
 }
 
 /// After a new active list: a pair "was touching" exactly when it carries history, no
 /// record has been written yet, and each grain's reach is recomputed. The records are
-/// grown with room to spare, never shrunk.
+/// grown with room to spare (record_spare_divisor), never shrunk: a fresh allocation at
+/// every filter cost page faults on a virtual machine.
 inline void refresh_list_cache(const Particles& p, const NeighborList& nl, ForceScratch& s) {
   const auto& act = nl.active;
   const std::size_t np = act.pair.size();
@@ -327,8 +334,9 @@ void run_law(const Law& law, ContactBatch& B, std::size_t nb, double dt) {
   double* __restrict cap = B.capped.data();
 #pragma omp simd
   for (std::size_t b = 0; b < nb; ++b) {
-    const PairGeometry g{dx[b], dy[b], dz[b], rsq[b], ri[b], rj[b]};
-    const PairMotion m{dvx[b], dvy[b], dvz[b], wsx[b], wsy[b], wsz[b], meff[b]};
+    const PairGeometry g{.dx = dx[b], .dy = dy[b], .dz = dz[b], .rsq = rsq[b], .ri = ri[b], .rj = rj[b]};
+    const PairMotion m{.dvx = dvx[b], .dvy = dvy[b], .dvz = dvz[b], .wsx = wsx[b], .wsy = wsy[b], .wsz = wsz[b],
+                       .meff = meff[b]};
     Spring s{h0[b], h1[b], h2[b]};
     PairForce out;
     lw.template kernel<Update>(g, m, dt, s, out);
@@ -344,21 +352,22 @@ struct OwnerSum {
   double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
 };
 
-/// Where a thread's partner sides go: grains in [on_the_fly_begin, on_the_fly_end) have no
-/// owner in an earlier range and are summed on the fly; the others read records.
-struct RangeBorder {
-  std::int64_t border;  ///< the first grain of the range summed on the fly
-  std::uint32_t on_the_fly_begin, on_the_fly_end;
+/// The grains of a thread's range whose partner side is summed on the fly, [begin, end):
+/// from the first grain no earlier range reaches to the range's end. The range's other
+/// grains, and all grains outside it, get their partner side from records.
+struct OnTheFly {
+  std::uint32_t begin, end;
+  [[nodiscard]] bool holds(std::uint32_t j) const { return j >= begin && j < end; }
 };
 
 /// Owner i is done: its own sum becomes its force (torque -R_i tor), and its partner side
 /// too where it is summed on the fly (all its owners lie below it, in this range).
-inline void flush_owner(const ForceViews& v, std::int64_t i, OwnerSum& sum, const RangeBorder& rb) {
+inline void flush_owner(const ForceViews& v, std::int64_t i, OwnerSum& sum, const OnTheFly& fly) {
   const double ri = v.pos[i].r;
   v.fx[i] = sum.fx, v.fy[i] = sum.fy, v.fz[i] = sum.fz;
   v.tx[i] = -ri * sum.tx, v.ty[i] = -ri * sum.ty, v.tz[i] = -ri * sum.tz;
   sum = OwnerSum{};
-  if (i >= rb.border) {
+  if (i >= fly.begin) {
     PairRecord& q = v.partner_sum[i];
     v.add_partner_side(i, q);
     q = PairRecord{};
@@ -368,19 +377,19 @@ inline void flush_owner(const ForceViews& v, std::int64_t i, OwnerSum& sum, cons
 /// Step 4: the springs back, each result to its partner (on the fly or a record), and the
 /// owners' own sums; owners [i0, i1) are final at the end.
 inline void scatter_batch(const ForceViews& v, const ContactBatch& B, std::size_t nb, std::int64_t i0,
-                          std::int64_t i1, const RangeBorder& rb, ForceStats& st) {
+                          std::int64_t i1, const OnTheFly& fly, ForceStats& st) {
   std::int64_t cur = i0;
   OwnerSum sum;
   for (std::size_t b = 0; b < nb; ++b) {
     const auto k = B.pair[b];
     const std::int64_t i = B.owner[b];
-    while (cur < i) flush_owner(v, cur++, sum, rb);
+    while (cur < i) flush_owner(v, cur++, sum, fly);
     double* h = v.history + 3 * v.list_pair[k];
     h[0] = B.h0[b], h[1] = B.h1[b], h[2] = B.h2[b];
     const PairRecord res{{B.fx[b], B.fy[b], B.fz[b]}, {B.tx[b], B.ty[b], B.tz[b]}};
     if (v.pair_result != nullptr) v.pair_result[k] = res;
     const auto j = v.partner[k];
-    if (j >= rb.on_the_fly_begin && j < rb.on_the_fly_end) {
+    if (fly.holds(j)) {
       PairRecord& q = v.partner_sum[j];
       q.f[0] += res.f[0], q.f[1] += res.f[1], q.f[2] += res.f[2];
       q.tor[0] += res.tor[0], q.tor[1] += res.tor[1], q.tor[2] += res.tor[2];
@@ -392,14 +401,20 @@ inline void scatter_batch(const ForceViews& v, const ContactBatch& B, std::size_
     st.max_overlap = std::max(st.max_overlap, B.overlap[b]);
     st.sliding += B.capped[b] != 0.0;
   }
-  while (cur < i1) flush_owner(v, cur++, sum, rb);
+  while (cur < i1) flush_owner(v, cur++, sum, fly);
   st.contacts += static_cast<std::int64_t>(nb);
+}
+
+/// The grains of r, which earlier ranges reach: their partner side from the records, once
+/// those ranges are done.
+inline void finish_reached_grains(const ForceViews& v, GrainRange r) {
+  for (std::int64_t j = r.begin; j < r.end; ++j) v.add_partner_side(j, v.recorded_side(j));
 }
 
 /// One thread's range of owners, batch by batch (steps 1-4); returns its statistics.
 template <bool Update, ContactLaw Law>
 ForceStats run_range(const Law& law, const ForceViews& v, const Domain& dom, double dt, ContactBatch& B,
-                     const GrainSplit& split, int part_id, int nparts, const RangeBorder& rb, GrainRange own) {
+                     const GrainSplit& split, int part_id, int nparts, const OnTheFly& fly, GrainRange own) {
   ForceStats st;
   // The partners beyond the range were just packed by the next thread, in its core's
   // cache: a few batches before the end their records are requested, so that they
@@ -414,7 +429,7 @@ ForceStats run_range(const Law& law, const ForceViews& v, const Domain& dom, dou
         __builtin_prefetch(v.pos + j);
         __builtin_prefetch(v.mot + j);
       }
-    B.reserve(v.offset[i1] - v.offset[i0] + batch_vector_tail);
+    B.reserve(v.offset[i1] - v.offset[i0] + distance_test_vector_tail);
     // 1. Distance test (sim/distance_test.hpp).
     DistanceTestIo io{v.pos, v.owner, v.partner, v.list_pair, v.rev_pos, v.touch, v.history, v.rec,
                       B.dx.data(), B.dy.data(), B.dz.data(), B.rsq.data(), B.ri.data(),
@@ -422,7 +437,7 @@ ForceStats run_range(const Law& law, const ForceViews& v, const Domain& dom, dou
     const std::size_t nb = test_distances(io, dom, v.offset[i0], v.offset[i1]);
     gather_motion<Law>(v, B, nb, st);  // 2.
     run_law<Update>(law, B, nb, dt);   // 3.
-    scatter_batch(v, B, nb, i0, i1, rb, st);  // 4.
+    scatter_batch(v, B, nb, i0, i1, fly, st);  // 4.
   }
   return st;
 }
@@ -464,9 +479,9 @@ ForceStats evaluate_forces(const Law& law, Particles& p, NeighborList& nl, const
     // Grains of this range from `border` on have no owner in an earlier range: their
     // partner side is summed on the fly. The others' comes from records.
     const auto border = std::clamp<std::int64_t>(v.reach[own.begin], own.begin, own.end);
-    const RangeBorder rb{border, static_cast<std::uint32_t>(border), static_cast<std::uint32_t>(own.end)};
+    const OnTheFly fly{static_cast<std::uint32_t>(border), static_cast<std::uint32_t>(own.end)};
     s.thread_stats[static_cast<std::size_t>(part_id)] = run_range<Update>(
-        law, v, dom, dt, s.batch[static_cast<std::size_t>(part_id)], split, part_id, nparts, rb, own);
+        law, v, dom, dt, s.batch[static_cast<std::size_t>(part_id)], split, part_id, nparts, fly, own);
     // This range's records are written.
     if (!serial) s.done.publish(part_id, epoch);
 
@@ -476,7 +491,7 @@ ForceStats evaluate_forces(const Law& law, Particles& p, NeighborList& nl, const
       const double waiting = omp_get_wtime();
       for (int t = 0; t < part_id; ++t) s.done.wait(t, epoch);
       clock += omp_get_wtime() - waiting;  // waiting is not work
-      for (std::int64_t j = own.begin; j < border; ++j) v.add_partner_side(j, v.recorded_side(j));
+      finish_reached_grains(v, GrainRange{own.begin, border});
       complete(GrainRange{own.begin, border});
     }
     if (!serial) s.busy[static_cast<std::size_t>(part_id)] = omp_get_wtime() - clock;

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "sim/contact.hpp"
 #include "sim/vec3.hpp"
 
 namespace sfs::sim {
@@ -50,34 +51,6 @@ struct ContactOutput {
   Vec3 tor;
   double overlap;  ///< delta
   bool sliding;    ///< the Coulomb cap was active
-};
-
-// The kernels' small per-pair structs: plain doubles only, so that inside a vectorised
-// loop over a batch the compiler keeps every member in a vector register (no bool, no
-// branch; the batch's arrays are loaded into them and stored back member by member).
-
-/// A touching pair's geometry: del = x_i - x_j (periodic image applied), rsq = |del|^2,
-/// already known to be < (R_i + R_j)^2, and the radii.
-struct PairGeometry {
-  double dx, dy, dz, rsq, ri, rj;
-};
-/// A grain against a flat wall: (dx, dy, dz) = the centre minus its foot point on the wall
-/// (length < R_i), and R_i.
-struct WallGeometry {
-  double dx, dy, dz, ri;
-};
-/// Relative motion: dv = v_i - v_j, ws = R_i w_i + R_j w_j, and m_eff.
-struct PairMotion {
-  double dvx, dvy, dvz, wsx, wsy, wsz, meff;
-};
-/// The tangential spring xi of a pair (its history), oriented for i.
-struct Spring {
-  double x, y, z;
-};
-/// The law's result: the force on i, tor = n x F_t (torque -R_i tor on i, -R_j tor on j),
-/// the overlap, and capped = 1 where the Coulomb cap was active, else 0.
-struct PairForce {
-  double fx, fy, fz, tx, ty, tz, overlap, capped;
 };
 
 class HertzMindlin {
@@ -244,8 +217,9 @@ public:
   /// oriented for i); it is advanced only when update_history is true, so evaluating
   /// forces alone never changes a trajectory.
   ContactOutput evaluate(const ContactInput& c, double* xi, double dt, bool update_history) const {
-    const PairGeometry g{c.del.x, c.del.y, c.del.z, c.rsq, c.ri, c.rj};
-    const PairMotion m{c.dv.x, c.dv.y, c.dv.z, c.wsum.x, c.wsum.y, c.wsum.z, c.meff};
+    const PairGeometry g{.dx = c.del.x, .dy = c.del.y, .dz = c.del.z, .rsq = c.rsq, .ri = c.ri, .rj = c.rj};
+    const PairMotion m{.dvx = c.dv.x, .dvy = c.dv.y, .dvz = c.dv.z, .wsx = c.wsum.x, .wsy = c.wsum.y,
+                       .wsz = c.wsum.z, .meff = c.meff};
     Spring s{xi[0], xi[1], xi[2]};
     PairForce f{};
     if (update_history)
@@ -273,5 +247,7 @@ private:
   HertzMindlinParams p_;
   double kn_, kt_, gn_, gt_, gt_over_kt_;
 };
+
+static_assert(ContactLaw<HertzMindlin>);
 
 }  // namespace sfs::sim

@@ -136,10 +136,11 @@ void System::setup() {
   last_sort_ = step_ - c_.sort_every;  // sort at the first build
   rebuild();
   stats_ = compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, false, scratch_);
-  plane_forces(false);
+  plane_forces<false>();
 }
 
-void System::plane_forces(bool update_history) {
+template <bool Update>
+void System::plane_forces() {
   plane_reaction_.assign(planes_.size(), Vec3{});
   plane_contacts_.clear();
   if (planes_.empty()) return;
@@ -168,16 +169,14 @@ void System::plane_forces(bool update_history) {
       double d[3] = {0.0, 0.0, 0.0};
       d[w.axis] = h;
       const double r = p_.radius[i];
-      const WallGeometry g{d[0], d[1], d[2], r};
-      const PairMotion m{p_.vx[i] - w.velocity[0], p_.vy[i] - w.velocity[1], p_.vz[i] - w.velocity[2],
-                         r * p_.wx[i], r * p_.wy[i], r * p_.wz[i], p_.mass[i]};
+      const WallGeometry g{.dx = d[0], .dy = d[1], .dz = d[2], .ri = r};
+      const PairMotion m{.dvx = p_.vx[i] - w.velocity[0], .dvy = p_.vy[i] - w.velocity[1],
+                         .dvz = p_.vz[i] - w.velocity[2], .wsx = r * p_.wx[i], .wsy = r * p_.wy[i],
+                         .wsz = r * p_.wz[i], .meff = p_.mass[i]};
       Spring spring{xi[0], xi[1], xi[2]};
       PairForce out{};
-      if (update_history)
-        law_.wall_kernel<true>(g, m, c_.dt, spring, out);
-      else
-        law_.wall_kernel<false>(g, m, c_.dt, spring, out);
-      xi[0] = spring.x, xi[1] = spring.y, xi[2] = spring.z;  // unchanged unless update_history
+      law_.wall_kernel<Update>(g, m, c_.dt, spring, out);
+      if constexpr (Update) xi[0] = spring.x, xi[1] = spring.y, xi[2] = spring.z;
       const double f[3] = {out.fx, out.fy, out.fz}, t[3] = {out.tx, out.ty, out.tz};
       const double capped = out.capped;
       p_.fx[i] += f[0], p_.fy[i] += f[1], p_.fz[i] += f[2];
@@ -288,7 +287,7 @@ void System::run(std::int64_t steps) {
       stats_ = compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, true, scratch_, packed, complete);
     } else {
       stats_ = compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, true, scratch_, packed);
-      plane_forces(true);
+      plane_forces<true>();
       const GrainSplit split = scratch_.balance.split(nl_.active.work, n, omp_get_max_threads());
 #pragma omp parallel
       complete(split.mine());

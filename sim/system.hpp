@@ -16,6 +16,7 @@
 #include "sim/neighbor_list.hpp"
 #include "sim/particles.hpp"
 #include "sim/plane_wall.hpp"
+#include "sim/vec3.hpp"
 #include "sim/walls.hpp"
 
 namespace sfs::sim {
@@ -145,7 +146,8 @@ private:
   /// Half kick, drift, wall motion and packing for the step after step_, for grains r;
   /// returns their largest displacements since the last build and filter.
   NeighborList::Moved first_half(GrainRange r);
-  void plane_forces(bool update_history);
+  template <bool Update>
+  void plane_forces();
   void spatial_sort();
   void check_bounds() const;
   /// The checkpoint's contents after its metadata, one list for writing (IO a writer,

@@ -56,7 +56,7 @@ sfs_test_executable(sfs_lammps_tests lammps
 # The command line end to end: realisations, reliability.
 sfs_test_executable(sfs_cli_tests cli
   SOURCES test_ensemble.cpp test_reliability.cpp
-  LIBS sfs::core sfs::sim sfs::analysis)
+  LIBS sfs::core sfs::sim sfs::exact_fp sfs::analysis)
 target_include_directories(sfs_cli_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 
 # Rendering tests link VTK, so they get their own executable; it exports the GLX shim.
@@ -83,7 +83,7 @@ add_executable(sfs_report_tests test_report.cpp test_sweep.cpp $<TARGET_OBJECTS:
 target_compile_definitions(sfs_report_tests PRIVATE SFS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SFS_BINARY="$<TARGET_FILE:sfsreport>")
 set_target_properties(sfs_report_tests PROPERTIES ENABLE_EXPORTS ON)
 target_link_libraries(sfs_report_tests PRIVATE ${OSMESA_LIBRARY} sfs_app_stages sfs::report sfs::render sfs::analysis sfs::sim
-                      ${VTK_LIBRARIES} GTest::gtest_main sfs::warnings)
+                      sfs::exact_fp ${VTK_LIBRARIES} GTest::gtest_main sfs::warnings)
 add_dependencies(sfs_report_tests sfsreport)
 vtk_module_autoinit(TARGETS sfs_report_tests MODULES ${VTK_LIBRARIES})
 sfs_discover(sfs_report_tests report)

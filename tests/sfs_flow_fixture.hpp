@@ -66,8 +66,8 @@ inline SyntheticSheets synthetic_sheets(const SfsFlow& s, const Preset& p) {
 inline Fields sfs_flow_fields(const SfsFlow& s, const Preset& p) {
   const auto sh = synthetic_sheets(s, p);
   const bool linear = sh.linear;
-  const auto cg = cg::CoarseGrainer::for_preset(p, sh.origin + sh.H + p.sampling.bin);
-  Fields f = cg.fields();  // the preset's grid, all arrays zero
+  const auto grainer = cg::CoarseGrainer::for_preset(p, sh.origin + sh.H + p.sampling.bin);
+  Fields f = grainer.fields();  // the preset's grid, all arrays zero
   f.arrays.clear();
   f.blocks.clear();
   f.samples = 400;

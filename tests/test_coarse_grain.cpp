@@ -52,13 +52,13 @@ std::vector<ContactSegment> random_segments(int n, double radial_extent, bool cy
 }
 
 /// sum over bins of (value x bin volume x samples) for a 6-component array.
-std::array<double, 6> bin_total(const CoarseGrainer& cg, const sfs::Fields& f, const char* name) {
+std::array<double, 6> bin_total(const CoarseGrainer& grainer, const sfs::Fields& f, const char* name) {
   std::array<double, 6> t{};
   const auto& a = f.at(name);
   for (std::size_t iz = 0; iz < a.nz(); ++iz)
     for (std::size_t iu = 0; iu < a.nx(); ++iu)
       for (int q = 0; q < 6; ++q)
-        t[q] += a(iz, iu, q) * cg.bin_volume(iu, iz) * static_cast<double>(f.samples);
+        t[q] += a(iz, iu, q) * grainer.bin_volume(iu, iz) * static_cast<double>(f.samples);
   return t;
 }
 
@@ -79,11 +79,11 @@ std::array<double, 6> pair_total(const std::vector<ContactSegment>& segs) {
 class Exactness : public ::testing::TestWithParam<KernelType> {};
 
 TEST_P(Exactness, BinSumsEqualPairSumsLinear) {
-  auto cg = linear_grid(GetParam());
+  auto grainer = linear_grid(GetParam());
   const auto segs = random_segments(400, 5.0, false, 11);  // some reach beyond the grid
-  cg.add_sample({}, segs);
-  const auto f = cg.fields();
-  const auto bins = bin_total(cg, f, "stress_contact");
+  grainer.add_sample({}, segs);
+  const auto f = grainer.fields();
+  const auto bins = bin_total(grainer, f, "stress_contact");
   const auto pairs = pair_total(segs);
   for (int q = 0; q < 6; ++q) EXPECT_NEAR(bins[q], pairs[q], 1e-11 * (1.0 + std::fabs(pairs[q]))) << q;
   // Each branch is shared out completely.
@@ -93,11 +93,11 @@ TEST_P(Exactness, BinSumsEqualPairSumsLinear) {
 }
 
 TEST_P(Exactness, BinSumsKeepInvariantsCylindrical) {
-  auto cg = cylinder_grid(GetParam());
+  auto grainer = cylinder_grid(GetParam());
   const auto segs = random_segments(400, 6.0, true, 12);
-  cg.add_sample({}, segs);
-  const auto f = cg.fields();
-  const auto bins = bin_total(cg, f, "stress_contact");
+  grainer.add_sample({}, segs);
+  const auto f = grainer.fields();
+  const auto bins = bin_total(grainer, f, "stress_contact");
   const auto pairs = pair_total(segs);
   // The local basis turns each contribution about z: trace and zz are unchanged.
   EXPECT_NEAR(bins[0] + bins[1] + bins[2], pairs[0] + pairs[1] + pairs[2], 1e-10);
@@ -120,15 +120,15 @@ TEST(CoarseGrain, HeavisideSplitsABranchByLength) {
 
 TEST(CoarseGrain, RigidTranslationHasNoKineticStress) {
   for (auto k : {KernelType::heaviside, KernelType::lucy}) {
-    auto cg = linear_grid(k);
+    auto grainer = linear_grid(k);
     std::mt19937_64 rng(3);
     std::uniform_real_distribution<double> x(-4, 4), z(0.5, 6.5);
     for (int s = 0; s < 3; ++s) {
       std::vector<GrainPoint> g;
       for (int n = 0; n < 300; ++n) g.push_back({x(rng), 0.0, z(rng), 0.3, -1.7, 0.2, 1.0, 0.5});
-      cg.add_sample(g, {});
+      grainer.add_sample(g, {});
     }
-    const auto f = cg.fields();
+    const auto f = grainer.fields();
     double kmax = 0;
     for (double v : f.at("stress_kinetic").values()) kmax = std::max(kmax, std::fabs(v));
     EXPECT_LT(kmax, 1e-13);
@@ -137,7 +137,7 @@ TEST(CoarseGrain, RigidTranslationHasNoKineticStress) {
 }
 
 TEST(CoarseGrain, RigidRotationHasNoKineticStressInTheCylinder) {
-  auto cg = cylinder_grid(KernelType::heaviside);
+  auto grainer = cylinder_grid(KernelType::heaviside);
   std::mt19937_64 rng(4);
   std::uniform_real_distribution<double> xy(-8, 8), z(0.5, 6.5);
   const double omega = 0.015;
@@ -146,8 +146,8 @@ TEST(CoarseGrain, RigidRotationHasNoKineticStressInTheCylinder) {
     const double x = xy(rng), y = xy(rng);
     g.push_back({x, y, z(rng), -omega * y, omega * x, 0.0, 1.0, 0.5});
   }
-  cg.add_sample(g, {});
-  const auto f = cg.fields();
+  grainer.add_sample(g, {});
+  const auto f = grainer.fields();
   double kmax = 0, vmax = 0;
   for (double v : f.at("stress_kinetic").values()) kmax = std::max(kmax, std::fabs(v));
   for (double v : f.at("velocity").values()) vmax = std::max(vmax, std::fabs(v));
@@ -162,7 +162,7 @@ TEST(CoarseGrain, RigidRotationHasNoKineticStressInTheCylinder) {
 TEST(CoarseGrain, CylindricalLocalBasis) {
   // Radial compression only: in the local basis sigma_phiphi = sigma_rphi = 0 everywhere; a
   // Cartesian average over the ring would give sigma_xx = sigma_yy = sigma_rr / 2 instead.
-  auto cg = cylinder_grid(KernelType::heaviside);
+  auto grainer = cylinder_grid(KernelType::heaviside);
   std::vector<ContactSegment> segs;
   for (int k = 0; k < 360; ++k) {
     const double a = 2 * std::numbers::pi * k / 360.0, c = std::cos(a), s = std::sin(a);
@@ -175,8 +175,8 @@ TEST(CoarseGrain, CylindricalLocalBasis) {
       segs.push_back(seg);
     }
   }
-  cg.add_sample({}, segs);
-  const auto f = cg.fields();
+  grainer.add_sample({}, segs);
+  const auto f = grainer.fields();
   const auto& s = f.at("stress_contact");
   for (std::size_t iu = 3; iu < 8; ++iu) {
     EXPECT_GT(s(3, iu, 0), 0.0);
@@ -218,13 +218,13 @@ TEST(CoarseGrain, CylindricalLocalBasis) {
 TEST(CoarseGrain, PackingFractionOfASimpleCubicLattice) {
   // Spheres of diameter 0.9 on a simple cubic lattice of spacing 0.9 = the bin size:
   // every interior bin holds phi = pi/6 exactly.
-  auto cg = linear_grid(KernelType::heaviside);
+  auto grainer = linear_grid(KernelType::heaviside);
   std::vector<GrainPoint> g;
   for (double x = -4.5 + 0.2; x < 4.5; x += 0.9)
     for (double y = 0.1; y < 6.0 - 1e-9; y += 6.0 / 7.0)
       for (double z = 0.3; z < 7.2; z += 0.9) g.push_back({x, y, z, 0, 0, 0, 1.0, 0.45});
-  cg.add_sample(g, {});
-  const auto f = cg.fields();
+  grainer.add_sample(g, {});
+  const auto f = grainer.fields();
   // Seven grains per 6 d of y, a 0.9 x 0.9 cross-section: phi = 7 (pi/6) 0.9^3 / (0.81 * 6).
   const double expected = 7.0 * std::numbers::pi / 6.0 * 0.729 / (0.81 * 6.0);
   for (std::size_t iz = 1; iz < 7; ++iz)
@@ -233,7 +233,7 @@ TEST(CoarseGrain, PackingFractionOfASimpleCubicLattice) {
   // And the grains' total volume is conserved over the whole grid, edges included.
   double vol = 0;
   for (std::size_t iz = 0; iz < 8; ++iz)
-    for (std::size_t iu = 0; iu < 10; ++iu) vol += f.at("packing_fraction")(iz, iu) * cg.bin_volume(iu, iz);
+    for (std::size_t iu = 0; iu < 10; ++iu) vol += f.at("packing_fraction")(iz, iu) * grainer.bin_volume(iu, iz);
   EXPECT_NEAR(vol, static_cast<double>(g.size()) * std::numbers::pi / 6.0 * 0.729, 1e-9);
 }
 
@@ -282,17 +282,17 @@ TEST(CoarseGrain, HydrostaticsOfASettledLayer) {
   s.set_damping(0.0);
 
   Axis ax{0.0, 1.0, 8}, az{0.0, 0.9, 20};
-  CoarseGrainer cg(GeometryType::linear, ax, az, 8.0, KernelType::heaviside, 0.9);
+  CoarseGrainer grainer(GeometryType::linear, ax, az, 8.0, KernelType::heaviside, 0.9);
   std::vector<GrainPoint> grains;
   std::vector<ContactSegment> contacts;
   for (int t = 0; t < 4000; ++t) {
     s.step();
     if (t % 200 == 0) {
       collect_sample(s, grains, contacts);
-      cg.add_sample(grains, contacts);
+      grainer.add_sample(grains, contacts);
     }
   }
-  const auto f = cg.fields();
+  const auto f = grainer.fields();
   const double rho_s = 6.0 / std::numbers::pi;
   std::vector<double> phi(az.n, 0.0), szz(az.n, 0.0);
   for (std::size_t iz = 0; iz < az.n; ++iz)
@@ -329,10 +329,10 @@ TEST(CoarseGrain, RealPileBinSumsAndNearSymmetryAtRest) {
   std::vector<ContactSegment> contacts;
   collect_sample(s, grains, contacts);
   ASSERT_GT(contacts.size(), grains.size());
-  auto cg = CoarseGrainer::for_preset(p, pile_top(s) + 1.0);
-  cg.add_sample(grains, contacts);
-  const auto f = cg.fields();
-  const auto bins = bin_total(cg, f, "stress_contact");
+  auto grainer = CoarseGrainer::for_preset(p, pile_top(s) + 1.0);
+  grainer.add_sample(grains, contacts);
+  const auto f = grainer.fields();
+  const auto bins = bin_total(grainer, f, "stress_contact");
   const auto pairs = pair_total(contacts);
   for (int q = 0; q < 6; ++q) EXPECT_NEAR(bins[q], pairs[q], 1e-10 * std::fabs(pairs[2])) << q;
   double asym[3] = {0, 0, 0}, bound = 0, trace = 0;
@@ -360,14 +360,14 @@ TEST(CoarseGrain, TimeBlocksSplitTheWindowAndSumToIt) {
   // 10 samples in 4 blocks: samples 0-2, 3-4, 5-7, 8-9 (floor(i K / N)). Each block's
   // contact stress is its own samples' mean, and the window's is the mean over all.
   Axis u{-4.5, 0.9, 10}, z{0.0, 0.9, 8};
-  CoarseGrainer cg(GeometryType::linear, u, z, 6.0, KernelType::heaviside, 0.9, BlockPlan{10, 4});
+  CoarseGrainer grainer(GeometryType::linear, u, z, 6.0, KernelType::heaviside, 0.9, BlockPlan{10, 4});
   std::vector<std::array<double, 6>> totals;
   for (int i = 0; i < 10; ++i) {
     const auto segs = random_segments(30, 4.0, false, 100 + static_cast<unsigned>(i));
     totals.push_back(pair_total(segs));
-    cg.add_sample({}, segs, 0.5 * i);
+    grainer.add_sample({}, segs, 0.5 * i);
   }
-  const auto f = cg.fields();
+  const auto f = grainer.fields();
   ASSERT_EQ(f.blocks.size(), 4u);
   const std::int64_t counts[4] = {3, 2, 3, 2};
   int first = 0;
@@ -379,7 +379,7 @@ TEST(CoarseGrain, TimeBlocksSplitTheWindowAndSumToIt) {
     sfs::Fields one;
     one.samples = f.blocks[b].samples;
     one.arrays = f.blocks[b].arrays;
-    const auto bins = bin_total(cg, one, "stress_contact");
+    const auto bins = bin_total(grainer, one, "stress_contact");
     std::array<double, 6> want{};
     for (int i = first; i < first + counts[b]; ++i)
       for (int q = 0; q < 6; ++q) want[q] += totals[static_cast<std::size_t>(i)][q];
@@ -436,9 +436,9 @@ TEST(CoarseGrain, FlatWallContactsEnterTheStress) {
     plane_xx += c.f[0] * (s.particles().x[c.grain] - w.position);
   }
   EXPECT_GT(plane_xx, 0.0);  // compression positive: the wall pushes each grain away from it
-  auto cg = CoarseGrainer::for_preset(p, pile_top(s) + 1.0);
-  cg.add_sample(grains, contacts);
-  const auto bins = bin_total(cg, cg.fields(), "stress_contact");
+  auto grainer = CoarseGrainer::for_preset(p, pile_top(s) + 1.0);
+  grainer.add_sample(grains, contacts);
+  const auto bins = bin_total(grainer, grainer.fields(), "stress_contact");
   const auto pairs = pair_total(contacts);
   for (int q = 0; q < 6; ++q) EXPECT_NEAR(bins[q], pairs[q], 1e-10 * std::fabs(pairs[2])) << q;
   // The planes' segments (the last ones) hold exactly the planes' virial.
@@ -462,10 +462,10 @@ TEST(CoarseGrain, AnyThreadCountGivesTheSameBits) {
       const int before = omp_get_max_threads();
       omp_set_num_threads(threads);
       p.sampling.kernel = kernel;
-      auto cg = CoarseGrainer::for_preset(p, pile_top(s) + 1.0);
-      cg.add_sample(grains, contacts);
-      cg.add_sample(grains, contacts);
-      out.push_back(cg.fields());
+      auto grainer = CoarseGrainer::for_preset(p, pile_top(s) + 1.0);
+      grainer.add_sample(grains, contacts);
+      grainer.add_sample(grains, contacts);
+      out.push_back(grainer.fields());
       omp_set_num_threads(before);
     }
     for (std::size_t t = 1; t < out.size(); ++t)

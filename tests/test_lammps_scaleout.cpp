@@ -61,17 +61,17 @@ sfs::Fields engine_fields(const sfs::Preset& p, const fs::path& settled) {
   sfs::sim::set_driving(s, p);
   s.setup();
   const auto steps = sfs::sim::sampling_steps(p);
-  std::unique_ptr<sfs::cg::CoarseGrainer> cg;
+  std::unique_ptr<sfs::cg::CoarseGrainer> grainer;
   std::vector<sfs::cg::GrainPoint> grains;
   std::vector<sfs::cg::ContactSegment> contacts;
   while (s.steps() < steps.total) {
     s.step();
     if (!steps.sampled(s.steps())) continue;
-    if (!cg) cg = std::make_unique<sfs::cg::CoarseGrainer>(sfs::cg::CoarseGrainer::for_preset(p, sfs::sim::pile_top(s) + p.sampling.bin, sfs::sim::block_plan(p)));
+    if (!grainer) grainer = std::make_unique<sfs::cg::CoarseGrainer>(sfs::cg::CoarseGrainer::for_preset(p, sfs::sim::pile_top(s) + p.sampling.bin, sfs::sim::block_plan(p)));
     sfs::sim::collect_sample(s, grains, contacts);
-    cg->add_sample(grains, contacts, s.time());
+    grainer->add_sample(grains, contacts, s.time());
   }
-  return cg->fields();
+  return grainer->fields();
 }
 
 /// Settles the preset in the engine (DIR/eng), exports a deck from that packing (DIR/lmp)
