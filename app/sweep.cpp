@@ -52,6 +52,16 @@ Variation parse_variation(const std::string& spec) {
 
 namespace {
 
+/// The keys --same-strain scales with the driving rate.
+constexpr const char* same_strain_keys[] = {"run.duration", "sampling.t_start", "sampling.t_end", "sampling.every",
+                                            "analysis.I_cut", "analysis.I_cut_scan"};
+
+std::string pointer_of(const std::string& dotted) {
+  std::string p = "/" + dotted;
+  std::replace(p.begin(), p.end(), '.', '/');
+  return p;
+}
+
 double round_significant(double v) {
   if (v == 0.0 || !std::isfinite(v)) return v;
   std::ostringstream t;
@@ -63,20 +73,23 @@ double round_significant(double v) {
 
 json at_equal_strain(const json& base, const json& member) {
   const bool linear = base.at("geometry").at("type") == "linear";
+  const char* rate_name = linear ? "driving.velocity" : "driving.omega";
+  const char* idle_name = linear ? "driving.omega" : "driving.velocity";
   const json::json_pointer rate_key(linear ? "/driving/velocity" : "/driving/omega");
-  const double rate = member.at(rate_key), base_rate = base.at(rate_key);
+  const json::json_pointer idle_key(linear ? "/driving/omega" : "/driving/velocity");
+  if (member.at(idle_key) != base.at(idle_key))
+    throw ConfigError(std::string("--same-strain: ") + idle_name + " does not drive a " +
+                      (linear ? "linear" : "cylindrical") + " cell; vary " + rate_name);
+  // Magnitudes: a reversed drive shears the same way, mirrored.
+  const double rate = std::fabs(member.at(rate_key).get<double>());
+  const double base_rate = std::fabs(base.at(rate_key).get<double>());
   if (!(rate > 0.0) || !(base_rate > 0.0))
-    throw ConfigError("--same-strain: " + std::string(linear ? "driving.velocity" : "driving.omega") +
-                      " must be positive in the base preset and every member");
+    throw ConfigError(std::string("--same-strain: ") + rate_name + " must be nonzero in the base preset and every member");
   json out = member;
-  for (const char* k : {"/run/duration", "/sampling/t_start", "/sampling/t_end", "/sampling/every",
-                        "/analysis/I_cut", "/analysis/I_cut_scan"}) {
-    const json::json_pointer at(k);
-    if (member.at(at) != base.at(at)) {
-      std::string key = std::string(k).substr(1);
-      std::replace(key.begin(), key.end(), '/', '.');
-      throw ConfigError("--same-strain scales " + key + " with the driving rate: do not vary or set it per member");
-    }
+  for (const char* k : same_strain_keys) {
+    const json::json_pointer at(pointer_of(k));
+    if (member.at(at) != base.at(at))
+      throw ConfigError(std::string("--same-strain scales ") + k + " with the driving rate: do not vary or set it per member");
   }
   if (rate == base_rate) return out;
   const double slower = base_rate / rate;  // > 1 for a slower member
@@ -85,7 +98,12 @@ json at_equal_strain(const json& base, const json& member) {
     out[at] = round_significant(base.at(at).get<double>() * base_rate / rate);
   }
   const json::json_pointer every("/sampling/every");
-  out[every] = std::max<std::int64_t>(1, std::llround(base.at(every).get<double>() * slower));
+  const double steps = base.at(every).get<double>() * slower;
+  if (!(steps < 1e15))
+    throw ConfigError(std::string("--same-strain: ") + rate_name + " is so much slower than the base preset's that " +
+                      "sampling.every would be " + std::to_string(steps) + " steps");
+  // Below one step a faster member samples every step, more often per unit strain.
+  out[every] = std::max<std::int64_t>(1, std::llround(steps));
   const json::json_pointer cut("/analysis/I_cut"), scan("/analysis/I_cut_scan");
   out[cut] = round_significant(base.at(cut).get<double>() * rate / base_rate);
   json scaled = json::array();
@@ -128,7 +146,10 @@ void run_sweep(const fs::path& dir, const json& base, const std::vector<Variatio
     }
     const fs::path folder = "member-" + std::to_string(i + 1);
     members.push_back({folder, p, label});
-    entries.push_back({folder, combos[i]});
+    json values = combos[i];
+    if (same_strain)  // the sweep report lists what --same-strain changed with the rate
+      for (const char* k : same_strain_keys) values[k] = p.to_json().at(json::json_pointer(pointer_of(k)));
+    entries.push_back({folder, values});
     figure_members.push_back({dir / folder, label});
   }
   log::info("sweep: " + std::to_string(members.size()) + " members");
@@ -146,6 +167,9 @@ void run_sweep(const fs::path& dir, const json& base, const std::vector<Variatio
   for (const auto& f : figs) figures.push_back({f.file, f.caption});
   std::vector<std::string> keys;
   for (const auto& v : vary) keys.push_back(v.key);
+  if (same_strain)
+    for (const char* k : same_strain_keys)
+      if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
   report::sweep_report_stage(dir, keys, entries, law, figures);
   log::info("report: " + fs::absolute(dir / "index.html").lexically_normal().string());
 }

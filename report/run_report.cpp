@@ -268,30 +268,32 @@ json flow_notes(const Preset& p, const json& s) {
 }  // namespace
 
 std::string changes_from_bundled_note(const Preset& p) {
-  const auto bundled_names = bundled_presets();
-  if (std::find(bundled_names.begin(), bundled_names.end(), p.name) == bundled_names.end()) return "";
+  // The bundled file itself, never a file of that name in the working folder.
+  const fs::path bundled_file = fs::path(presets_dir()) / (p.name + ".json");
+  std::error_code ec;
+  if (p.name.empty() || p.name.find('/') != std::string::npos || !fs::is_regular_file(bundled_file, ec)) return "";
   json bundled;
   try {
-    bundled = parse_preset(load_preset_json(p.name, {})).to_json();
+    bundled = parse_preset(load_preset_json(bundled_file.string(), {})).to_json();
   } catch (const std::exception&) {
     return "";  // a bundled file that no longer parses says nothing about this run
   }
   json mine = p.to_json();
+  // Prose, and the seed (realisations differ by it; no prose quotes it).
   for (json* j : {&mine, &bundled})
-    for (const char* prose : {"name", "description", "notes"}) j->erase(prose);
+    for (const char* k : {"name", "description", "notes", "seed"}) j->erase(k);
   const auto keys = differing_keys(mine, bundled);
   if (keys.empty()) return "";
   std::string list;
   for (const auto& k : keys) {
     std::string pointer = "/" + k;
     std::replace(pointer.begin(), pointer.end(), '.', '/');
-    const json::json_pointer at(pointer);
-    list += (list.empty() ? "" : ", ") + k + " = " + (mine.contains(at) ? mine.at(at).dump() : "(unset)") +
-            " (bundled: " + (bundled.contains(at) ? bundled.at(at).dump() : "unset") + ")";
+    const json::json_pointer at(pointer);  // both sides are effective presets: every key is present
+    list += (list.empty() ? "" : ", ") + k + " = " + mine.at(at).dump() + " (bundled: " + bundled.at(at).dump() + ")";
   }
-  return "This run changes the bundled preset '" + p.name + "': " + list +
-         ". The preset's own notes above were written for its bundled settings and may quote a value "
-         "that this run changed.";
+  return "This run's preset differs from the bundled preset '" + p.name + "' of this build: " + list +
+         ". The preset's description and notes were written for the bundled settings and may quote a value "
+         "that differs here.";
 }
 
 json build_report(const Preset& p, const RunFolder& run) {

@@ -32,10 +32,11 @@ inline constexpr int report_schema_version = 2;
 /// nearer of the outer wall and the axis (the erf not cut off).
 [[nodiscard]] nlohmann::json shear_zone_check(const nlohmann::json& shear_zone, const Preset& p);
 
-/// Where a run's preset differs from the bundled preset of its name (a `--set`, or a file
-/// that keeps a bundled name), as a note that says so: the bundled preset's own notes were
-/// written for its settings and may quote a value this run changed. Empty when the name is
-/// not bundled or nothing differs but the text.
+/// Where a run's preset differs from the bundled preset of its name in this build (a `--set`,
+/// a file that keeps a bundled name, or a bundled preset retuned since the run), as a note
+/// that says so: the preset's description and notes were written for the bundled settings
+/// and may quote a value that differs. The seed is not compared (realisations differ by it).
+/// Empty when the name is not bundled or nothing differs but the prose and the seed.
 [[nodiscard]] std::string changes_from_bundled_note(const Preset& p);
 
 /// index.html's text for a report built by build_report.

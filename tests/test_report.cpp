@@ -393,10 +393,12 @@ TEST(ReportNotes, ARunThatChangesABundledPresetNamesEachChangedKey) {
 
   const auto slow = parse_preset(load_preset_json("linear", {"driving.velocity=0.05", "analysis.I_cut=3.43e-4"}));
   const std::string note = sfs::report::changes_from_bundled_note(slow);
-  EXPECT_NE(note.find("'linear'"), std::string::npos) << note;
+  EXPECT_NE(note.find("bundled preset 'linear'"), std::string::npos) << note;
   EXPECT_NE(note.find("driving.velocity = 0.05 (bundled: 0.15)"), std::string::npos) << note;
   EXPECT_NE(note.find("analysis.I_cut = 0.000343 (bundled: 0.00103)"), std::string::npos) << note;
-  EXPECT_EQ(note.find("seed"), std::string::npos) << note;  // unchanged keys are not listed
+  EXPECT_EQ(note.find("sampling"), std::string::npos) << note;  // unchanged keys are not listed
+  // Realisations differ by their seed, which no prose quotes: no note.
+  EXPECT_EQ(sfs::report::changes_from_bundled_note(parse_preset(load_preset_json("linear", {"seed=7"}))), "");
 
   auto renamed = load_preset_json("linear", {"driving.velocity=0.05"});
   renamed["name"] = "my-linear";  // not a bundled name: nothing to compare with

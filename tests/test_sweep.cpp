@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "app/sweep.hpp"
@@ -70,6 +71,18 @@ TEST(Sweep, SameStrainScalesTimesAsOneOverTheRateAndICutAsTheRate) {
     EXPECT_NE(std::string(e.what()).find("run.duration"), std::string::npos) << e.what();
   }
 
+  // The rate key the cell does not use is refused, naming the one it does.
+  json idle = base;
+  idle["driving"]["omega"] = 0.5;
+  try {
+    (void)sfs::app::at_equal_strain(base, idle);
+    FAIL() << "--same-strain accepted driving.omega on a linear cell";
+  } catch (const sfs::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("driving.velocity"), std::string::npos) << e.what();
+  }
+  // A reversed drive runs to the same displacement.
+  EXPECT_EQ(member_at(-0.45)["run"]["duration"].get<double>(), 140.0);
+
   // The cylinder's rate is its angular velocity.
   const json cyl = sfs::parse_preset(sfs::load_preset_json("cylindrical", {})).to_json();
   json turning = cyl;
@@ -102,4 +115,32 @@ TEST(Sweep, TwoMembersOfTheCiPresetGiveAValidSweepReport) {
   EXPECT_TRUE(probe.broken.empty()) << probe.broken.front();
   EXPECT_TRUE(probe.errors.empty()) << probe.errors.front();
   EXPECT_TRUE(probe.console.empty()) << probe.console.front();
+}
+
+// --same-strain end to end: the faster member runs half as long, sweep.json lists the
+// scaled keys as varied (each member's values) and still validates.
+TEST(Sweep, SameStrainMembersRunToTheSameDisplacementAndTheReportSaysSo) {
+  sfs::test::TempDir dir;
+  const auto out = dir / "sweep";
+  const auto r = sfs::test::run_sfsreport("--quiet sweep -p ci --set run.duration=3 --set sampling.t_end=3 --set render.width=500 "
+                                          "--set render.height=400 --set render.font_size=12 --vary driving.velocity=0.5,1.0 "
+                                          "--same-strain -o " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json p2 = json::parse(sfs::read_text(out / "member-2" / "preset.json"));
+  EXPECT_EQ(p2.at("run").at("duration").get<double>(), 1.5);
+  EXPECT_EQ(p2.at("sampling").at("t_start").get<double>(), 1.0);
+  EXPECT_EQ(p2.at("sampling").at("every").get<int>(), 100);
+  EXPECT_EQ(p2.at("analysis").at("I_cut").get<double>(), 8e-05);
+  const json s = json::parse(sfs::read_text(out / "sweep.json"));
+  std::set<std::string> varied;
+  for (const auto& v : s.at("varied")) varied.insert(v.at("key").get<std::string>());
+  for (const char* k : {"driving.velocity", "run.duration", "sampling.t_start", "sampling.t_end", "sampling.every",
+                        "analysis.I_cut", "analysis.I_cut_scan"})
+    EXPECT_TRUE(varied.count(k)) << k;
+  EXPECT_EQ(s.at("crossover").at("key"), "driving.velocity");
+  EXPECT_EQ(s.at("members")[1].at("values").at("run.duration").get<double>(), 1.5);
+  if (sfs::test::jsonschema_available()) {
+    const auto v = sfs::test::validate_json("sweep.schema.json", out / "sweep.json");
+    EXPECT_EQ(v.exit_code, 0) << v.output;
+  }
 }
