@@ -1,6 +1,9 @@
 #include "cg/geometry.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstddef>
+#include <utility>
 #include <cmath>
 #include <numbers>
 
@@ -33,6 +36,20 @@ double section_area(GeometryType g, double u, double rho, double u0, double u1) 
   return lens(u, rho, u1) - lens(u, rho, std::max(u0, 0.0));
 }
 
+/// The edges i (1 <= i < n) of axis a that can lie in [lo, hi], as [first, last), with a bin
+/// to spare on each side: an edge outside gives no cut, so trying fewer changes nothing.
+std::pair<std::size_t, std::size_t> edges_near(const Axis& a, double lo, double hi) {
+  if (a.n < 2 || !std::isfinite(lo) || !std::isfinite(hi) || lo > hi) return {1, std::max<std::size_t>(1, a.n)};
+  const std::size_t b0 = a.bin(lo), b1 = a.bin(hi);
+  return {std::max<std::size_t>(1, b0 == 0 ? 0 : b0 - 1), std::min(a.n, b1 + 3)};
+}
+
+/// clip_branch's cut list, kept per thread so that a sample allocates nothing per contact.
+std::vector<double>& clip_cuts_scratch() {
+  thread_local std::vector<double> cuts;
+  return cuts;
+}
+
 }  // namespace
 
 double sphere_volume_in_bin(GeometryType g, double u, double zc, double R, double u0, double u1,
@@ -40,23 +57,27 @@ double sphere_volume_in_bin(GeometryType g, double u, double zc, double R, doubl
   const double lo = std::max(z0, zc - R), hi = std::min(z1, zc + R);
   if (!(hi > lo)) return 0.0;
   // Kinks of the section area: heights where the section radius meets an edge distance.
-  std::vector<double> cuts = {lo, hi};
-  std::vector<double> q;
+  // Fixed-size arrays: this runs for every grain and bin it reaches at every sample.
+  std::array<double, 10> cuts{lo, hi};
+  std::size_t ncuts = 2;
+  std::array<double, 4> q{};
+  std::size_t nq = 0;
   if (g == GeometryType::linear) {
-    q = {std::fabs(u0 - u), std::fabs(u1 - u)};
+    q[nq++] = std::fabs(u0 - u), q[nq++] = std::fabs(u1 - u);
   } else {
     for (double e : {u0, u1})
-      if (e > 0) q.push_back(std::fabs(u - e)), q.push_back(u + e);
+      if (e > 0) q[nq++] = std::fabs(u - e), q[nq++] = u + e;
   }
-  for (double qq : q) {
+  for (std::size_t k = 0; k < nq; ++k) {
+    const double qq = q[k];
     if (qq >= R) continue;
     const double h = std::sqrt(R * R - qq * qq);
     for (double z : {zc - h, zc + h})
-      if (z > lo && z < hi) cuts.push_back(z);
+      if (z > lo && z < hi) cuts[ncuts++] = z;
   }
-  std::sort(cuts.begin(), cuts.end());
+  std::sort(cuts.begin(), cuts.begin() + static_cast<std::ptrdiff_t>(ncuts));
   double vol = 0.0;
-  for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
+  for (std::size_t c = 0; c + 1 < ncuts; ++c) {
     const double a = cuts[c], b = cuts[c + 1];
     if (!(b > a)) continue;
     // z = a + (b - a) s(t), s = 3t^2 - 2t^3: square-root behaviour at a kink or pole
@@ -77,16 +98,19 @@ void clip_branch(GeometryType g, const Axis& au, const Axis& az, const double a[
                  std::vector<BranchPiece>& out) {
   out.clear();
   const double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-  std::vector<double> cuts = {0.0, 1.0};
-  // z edges: z(s) = b_z + s d_z.
+  std::vector<double>& cuts = clip_cuts_scratch();
+  cuts.assign({0.0, 1.0});
+  // z edges: z(s) = b_z + s d_z; only the edges the branch can reach are tried.
+  const auto [z_first, z_last] = edges_near(az, std::min(a[2], b[2]), std::max(a[2], b[2]));
   if (d[2] != 0.0)
-    for (std::size_t i = 1; i < az.n; ++i) {
+    for (std::size_t i = z_first; i < z_last; ++i) {
       const double s = (az.edge(i) - b[2]) / d[2];
       if (s > 0.0 && s < 1.0) cuts.push_back(s);
     }
   if (g == GeometryType::linear) {
+    const auto [u_first, u_last] = edges_near(au, std::min(a[0], b[0]), std::max(a[0], b[0]));
     if (d[0] != 0.0)
-      for (std::size_t i = 1; i < au.n; ++i) {
+      for (std::size_t i = u_first; i < u_last; ++i) {
         const double s = (au.edge(i) - b[0]) / d[0];
         if (s > 0.0 && s < 1.0) cuts.push_back(s);
       }
@@ -95,8 +119,12 @@ void clip_branch(GeometryType g, const Axis& au, const Axis& az, const double a[
     const double A = d[0] * d[0] + d[1] * d[1];
     const double B = b[0] * d[0] + b[1] * d[1];
     const double C = b[0] * b[0] + b[1] * b[1];
+    // r over the branch: from its closest approach to the axis to the farther end.
+    const double s_near = A > 0.0 ? std::clamp(-B / A, 0.0, 1.0) : 0.0;
+    const double r_near = std::sqrt(std::max(0.0, (A * s_near + 2.0 * B) * s_near + C));
+    const auto [u_first, u_last] = edges_near(au, r_near, std::max(std::hypot(a[0], a[1]), std::hypot(b[0], b[1])));
     if (A > 0.0)
-      for (std::size_t i = 1; i < au.n; ++i) {
+      for (std::size_t i = u_first; i < u_last; ++i) {
         const double e = au.edge(i);
         const double disc = B * B - A * (C - e * e);
         if (disc <= 0.0) continue;
