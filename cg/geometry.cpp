@@ -36,7 +36,7 @@ double section_area(GeometryType g, double u, double rho, double u0, double u1) 
   return lens(u, rho, u1) - lens(u, rho, std::max(u0, 0.0));
 }
 
-/// The edges i (1 <= i < n) of axis a that can lie in [lo, hi], as [first, last), with a bin
+/// The edges i (1 <= i < n) of axis a that can lie in [lo, hi], as [first, last), with two edges
 /// to spare on each side: an edge outside gives no cut, so trying fewer changes nothing.
 std::pair<std::size_t, std::size_t> edges_near(const Axis& a, double lo, double hi) {
   if (a.n < 2 || !std::isfinite(lo) || !std::isfinite(hi) || lo > hi) return {1, std::max<std::size_t>(1, a.n)};
