@@ -27,6 +27,7 @@
 #include "cg/coarse_grainer.hpp"
 #include "core/log.hpp"
 #include "core/preset.hpp"
+#include "bench/lammps_rate.hpp"
 #include "lammps/io.hpp"
 #include "sim/cell_builder.hpp"
 #include "sim/preset_checks.hpp"
@@ -84,27 +85,6 @@ fs::path settled_only(const fs::path& from, const fs::path& dir) {
   return dir;
 }
 
-double lammps_rate(const System& s, std::int64_t steps, int procs, const fs::path& dir) {
-  sfs::lammps::write_lammps_data(s, dir / "data.lmp");
-  std::ofstream in(dir / "in.lmp");
-  in.precision(17);
-  in << sfs::lammps::lammps_cell_commands(s, "data.lmp", procs > 1 ? "processors * 1 1\n" : "")
-     << sfs::lammps::lammps_move_commands(s) << "thermo 10000\nrun " << steps << "\n";
-  in.close();
-  const std::string launcher =
-      procs > 1 ? "mpirun --allow-run-as-root --oversubscribe -np " + std::to_string(procs) + " lmp" : "lmp";
-  const std::string cmd = "cd '" + dir.string() + "' && OMP_NUM_THREADS=1 " + launcher +
-                          " -in in.lmp -log lammps.log -screen none";
-  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("lmp failed: see " + (dir / "lammps.log").string());
-  std::ifstream log(dir / "lammps.log");
-  std::string line;
-  const std::regex loop("Loop time of ([0-9.eE+-]+) on ([0-9]+) procs for ([0-9]+) steps");
-  double seconds = 0;
-  std::smatch m;
-  while (std::getline(log, line))
-    if (std::regex_search(line, m, loop)) seconds = std::stod(m[1]);
-  return static_cast<double>(s.free_grains()) * static_cast<double>(steps) / seconds;
-}
 
 }  // namespace
 
@@ -144,7 +124,7 @@ int main(int argc, char** argv) {
   s.run(steps);
   const double engine_seconds = seconds_since(t0);
   const double engine_rate = static_cast<double>(s.free_grains()) * static_cast<double>(steps) / engine_seconds;
-  const double lammps = with_lammps ? lammps_rate(settled, steps, threads, dir) : 0.0;
+  const double lammps = with_lammps ? sfs::bench::lammps_rate(settled, threads, steps, dir, 0) : 0.0;
 
   const auto rate = [&](double secs) { return grains * static_cast<double>(steps) / secs; };
   const double settle_seconds = whole.seconds - sampled.seconds;

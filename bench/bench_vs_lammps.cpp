@@ -24,6 +24,7 @@
 #include "core/preset.hpp"
 #include "core/sha256.hpp"
 #include "sim/cell_builder.hpp"
+#include "bench/lammps_rate.hpp"
 #include "lammps/io.hpp"
 #include "sim/preset_checks.hpp"
 
@@ -122,29 +123,6 @@ double our_rate(const System& base, int threads, std::int64_t steps, bool show_t
   return static_cast<double>(s.free_grains()) * static_cast<double>(steps) / el;
 }
 
-double lammps_rate(const System& s, int procs, std::int64_t steps, const fs::path& dir) {
-  sfs::lammps::write_lammps_data(s, dir / "data.lmp");
-  std::ofstream in(dir / "in.lmp");
-  in.precision(17);
-  // The cell as the test cross-checks and the export run it (lammps/io.hpp); two
-  // processes split the thin cell along x (docs/design.md §15).
-  in << sfs::lammps::lammps_cell_commands(s, "data.lmp", procs > 1 ? "processors * 1 1\n" : "")
-     << sfs::lammps::lammps_move_commands(s) << "thermo 1000\nrun 200\nrun " << steps << "\n";
-  in.close();
-  const std::string launcher =
-      procs > 1 ? "mpirun --allow-run-as-root --oversubscribe -np " + std::to_string(procs) + " lmp" : "lmp";
-  const std::string cmd = "cd '" + dir.string() + "' && OMP_NUM_THREADS=1 " + launcher +
-                          " -in in.lmp -log lammps.log -screen none";
-  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("lmp failed: see " + (dir / "lammps.log").string());
-  std::ifstream log(dir / "lammps.log");
-  std::string line, last;
-  const std::regex loop("Loop time of ([0-9.eE+-]+) on ([0-9]+) procs for ([0-9]+) steps");
-  double seconds = 0;
-  std::smatch m;
-  while (std::getline(log, line))
-    if (std::regex_search(line, m, loop)) seconds = std::stod(m[1]);
-  return static_cast<double>(s.free_grains()) * static_cast<double>(steps) / seconds;
-}
 
 /// Two copies of `rate(copy)` at once on their own threads (each engine single-threaded):
 /// their rates summed.
@@ -194,10 +172,10 @@ int main(int argc, char** argv) {
   for (int r = 0; r < repeats; ++r) {
     for (int t : {1, 2}) {
       ours[t] = std::max(ours[t], our_rate(s, t, steps));
-      ref[t] = std::max(ref[t], lammps_rate(s, t, steps, dir));
+      ref[t] = std::max(ref[t], sfs::bench::lammps_rate(s, t, steps, dir));
     }
     ours[0] = std::max(ours[0], two_copies_at_once([&](int) { return our_rate(s, 1, steps); }));
-    ref[0] = std::max(ref[0], two_copies_at_once([&](int c) { return lammps_rate(s, 1, steps, copy_dir[c]); }));
+    ref[0] = std::max(ref[0], two_copies_at_once([&](int c) { return sfs::bench::lammps_rate(s, 1, steps, copy_dir[c]); }));
   }
   for (int t : {1, 2})
     std::printf("%-28d %16.2f %16.2f %8.2f\n", t, ours[t] / 1e6, ref[t] / 1e6, ours[t] / ref[t]);
