@@ -88,8 +88,11 @@ int run(int argc, char** argv) {
   auto* build = app.add_subcommand("build", "simulate -> analyze -> render -> report, skipping stages that are up to date");
   add_preset_args(build, preset_args);
   build->add_option("-o,--output", out_dir, "run folder")->capture_default_str();
-  build->add_flag("--force", stage.force, "re-run every stage");
+  auto* build_force = build->add_flag("--force", stage.force, "re-run every stage");
   build->add_flag("--resume", stage.resume, "continue an interrupted simulation from its newest checkpoint");
+  const char* reuse_help = "take an existing fields.h5 made with this preset's simulation keys by any revision of sfsreport "
+                           "(its provenance names it) instead of simulating again";
+  build->add_flag("--reuse-fields", stage.reuse_fields, reuse_help)->excludes(build_force);
   app::EnsembleOptions ensemble;
   build->add_option("--realisations", ensemble.realisations,
                     "build N realisations of the preset (seeds seed, seed+1, ...) in OUT/realisation-K, and the ensemble report in OUT")
@@ -102,8 +105,9 @@ int run(int argc, char** argv) {
   sweep->add_option("-o,--output", sweep_dir, "sweep folder")->capture_default_str();
   std::vector<std::string> vary_specs;
   sweep->add_option("--vary", vary_specs, "key.path=value1,value2,... (repeatable: a grid)")->required();
-  sweep->add_flag("--force", stage.force, "re-run every stage of every member");
+  auto* sweep_force = sweep->add_flag("--force", stage.force, "re-run every stage of every member");
   sweep->add_flag("--resume", stage.resume, "continue interrupted members from their checkpoints");
+  sweep->add_flag("--reuse-fields", stage.reuse_fields, reuse_help)->excludes(sweep_force);
   bool same_strain = false;
   sweep->add_flag("--same-strain", same_strain,
                   "members at another driving rate run to the same displacement (run and sampling times "
@@ -114,8 +118,9 @@ int run(int argc, char** argv) {
   auto* simulate = app.add_subcommand("simulate", "run the DEM engine and write fields.h5");
   add_preset_args(simulate, preset_args);
   simulate->add_option("-o,--output", out_dir, "run folder")->capture_default_str();
-  simulate->add_flag("--force", stage.force, "re-run even when up to date");
+  auto* simulate_force = simulate->add_flag("--force", stage.force, "re-run even when up to date");
   simulate->add_flag("--resume", stage.resume, "continue from the newest checkpoint");
+  simulate->add_flag("--reuse-fields", stage.reuse_fields, reuse_help)->excludes(simulate_force);
 
   auto add_run_stage = [&](const char* name, const char* help) {
     auto* c = app.add_subcommand(name, help);

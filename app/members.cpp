@@ -49,6 +49,7 @@ void build_members(const fs::path& dir, const std::vector<Member>& members, cons
                                        "-p", (folder / "preset.json").string(), "-o", folder.string()};
       if (stage.force) argv.push_back("--force");
       if (stage.resume) argv.push_back("--resume");
+      if (stage.reuse_fields) argv.push_back("--reuse-fields");
       running[spawn(argv).pid] = i;
       log::info(m.folder.string() + " (" + m.label + "): started");
     }

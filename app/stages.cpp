@@ -8,6 +8,7 @@
 #include "core/child_process.hpp"
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/fields.hpp"
 #include "core/log.hpp"
 #include "analysis/analyze.hpp"
 #include "render/offscreen_window.hpp"
@@ -45,10 +46,48 @@ void staged(const RunFolder& run, const StageInputs& in, const StageOptions& o,
 
 }  // namespace
 
+namespace {
+
+/// --reuse-fields: whether the folder's fields.h5 is a finished simulation of this preset's
+/// simulation keys; says which revision made it, or why it is not taken.
+bool reusable_fields(const RunFolder& run, const json& simulation_keys) {
+  if (!std::filesystem::exists(run.fields())) return false;
+  Fields f;
+  try {
+    f = read_fields(run.fields());
+  } catch (const RuntimeError& e) {
+    log::warn(std::string("simulate: --reuse-fields: ") + e.what() + "; simulating");
+    return false;
+  }
+  std::vector<std::string> diff;
+  try {
+    diff = differing_keys(simulation_part(parse_preset(f.preset).to_json()), simulation_keys);
+  } catch (const std::exception& e) {
+    log::warn("simulate: --reuse-fields: the preset recorded in " + run.fields().string() + " is not one this sfsreport reads (" +
+              e.what() + "); simulating");
+    return false;
+  }
+  if (!diff.empty()) {
+    std::string keys;
+    for (const auto& k : diff) keys += (keys.empty() ? "" : ", ") + k;
+    log::info("simulate: --reuse-fields: " + run.fields().string() + " was made with other settings (" + keys + "); simulating");
+    return false;
+  }
+  log::info("simulate: --reuse-fields: " + run.fields().string() + " has this preset's simulation keys; taken as made (git " +
+            f.provenance.value("git_revision", std::string("unknown")) + ", " + f.provenance.value("finished", std::string("?")) + ")");
+  return true;
+}
+
+}  // namespace
+
 void run_simulate(const RunFolder& run, const Preset& preset, const StageOptions& o) {
   const auto j = preset.to_json();
   StageInputs in{"simulate", simulation_part(j), {}, {run.fields()}};
-  staged(run, in, o, [&] { sim::simulate_to_fields(preset, run, {o.resume, -1}); });
+  if (o.reuse_fields && !o.force && !stage_up_to_date(run, in) && reusable_fields(run, in.preset_part)) {
+    record_stage(run, in);
+  } else {
+    staged(run, in, o, [&] { sim::simulate_to_fields(preset, run, {o.resume, -1}); });
+  }
   // The folder's preset now describes its fields.h5.
   write_text_atomic(run.preset(), preset.to_json().dump(2) + "\n");
 }

@@ -12,6 +12,11 @@ namespace sfs::app {
 struct StageOptions {
   bool force = false;   ///< run even when up to date
   bool resume = false;  ///< simulate: continue from the newest checkpoint
+  /// simulate: take an existing fields.h5 as this preset's simulation when the preset it
+  /// records has the same simulation keys, whichever revision of the tool made it (its own
+  /// provenance keeps that revision). The stamp alone would re-simulate after any rebuild,
+  /// because it keys on the tool's version.
+  bool reuse_fields = false;
 };
 
 void run_simulate(const RunFolder& run, const Preset& preset, const StageOptions& o);

@@ -118,6 +118,113 @@ TEST(CoarseGrain, HeavisideSplitsABranchByLength) {
   EXPECT_NEAR(pieces[2].fraction, 0.5 / 2.25, 1e-15);
 }
 
+/// clip_branch as it was before it tried only the edges a branch can reach: every edge of
+/// both axes, the same cut formulae. The limited search must give the same pieces, bit for bit.
+std::vector<BranchPiece> clip_branch_all_edges(GeometryType g, const Axis& au, const Axis& az, const double a[3],
+                                               const double b[3]) {
+  const double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+  std::vector<double> cuts = {0.0, 1.0};
+  for (std::size_t i = 1; i < az.n && d[2] != 0.0; ++i) {
+    const double s = (az.edge(i) - b[2]) / d[2];
+    if (s > 0.0 && s < 1.0) cuts.push_back(s);
+  }
+  const double A = d[0] * d[0] + d[1] * d[1], B = b[0] * d[0] + b[1] * d[1], C = b[0] * b[0] + b[1] * b[1];
+  for (std::size_t i = 1; i < au.n; ++i) {
+    if (g == GeometryType::linear) {
+      const double s = d[0] != 0.0 ? (au.edge(i) - b[0]) / d[0] : -1.0;
+      if (s > 0.0 && s < 1.0) cuts.push_back(s);
+    } else if (A > 0.0) {
+      const double e = au.edge(i), disc = B * B - A * (C - e * e);
+      if (disc <= 0.0) continue;
+      for (double s : {(-B - std::sqrt(disc)) / A, (-B + std::sqrt(disc)) / A})
+        if (s > 0.0 && s < 1.0) cuts.push_back(s);
+    }
+  }
+  std::sort(cuts.begin(), cuts.end());
+  std::vector<BranchPiece> out;
+  for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
+    const double len = cuts[c + 1] - cuts[c];
+    if (!(len > 0.0)) continue;
+    const double s = 0.5 * (cuts[c] + cuts[c + 1]);
+    const double p[3] = {b[0] + s * d[0], b[1] + s * d[1], b[2] + s * d[2]};
+    const BranchPiece piece{au.bin(g == GeometryType::linear ? p[0] : std::hypot(p[0], p[1])), az.bin(p[2]), len};
+    if (!out.empty() && out.back().iu == piece.iu && out.back().iz == piece.iz)
+      out.back().fraction += len;
+    else
+      out.push_back(piece);
+  }
+  return out;
+}
+
+/// Random branches of both cells: short and long, inside and beyond the grid, vertical,
+/// horizontal, through or next to the cylinder's axis, and with ends on bin edges.
+TEST(CoarseGrain, BranchClippingTriesEveryEdgeItCanReach) {
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (GeometryType g : {GeometryType::linear, GeometryType::cylindrical}) {
+    const bool cyl = g == GeometryType::cylindrical;
+    const Axis au{cyl ? 0.0 : -9.0, 0.9, 20}, az{0.0, 0.9, 16};
+    std::vector<BranchPiece> pieces;
+    int compared = 0;
+    for (int n = 0; n < 20000; ++n) {
+      const int kind = n % 6;
+      // Ends up to 3 bins beyond the grid on every side.
+      const auto coordinate = [&](const Axis& ax) { return ax.origin - 2.7 + unit(rng) * (ax.spacing * static_cast<double>(ax.n) + 5.4); };
+      double a[3], b[3];
+      const double r_max = au.spacing * static_cast<double>(au.n) + 2.7;
+      b[0] = cyl ? (unit(rng) - 0.5) * 2.0 * r_max : coordinate(au);
+      b[1] = cyl ? (unit(rng) - 0.5) * 2.0 * r_max : (unit(rng) - 0.5) * 6.0;
+      b[2] = coordinate(az);
+      const double length = kind == 0 ? 1e-9 * unit(rng) : kind == 1 ? 30.0 * unit(rng) : 1.5 * unit(rng);
+      double dir[3] = {unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5};
+      if (kind == 2) dir[0] = dir[1] = 0.0;  // vertical
+      if (kind == 3) dir[2] = 0.0;           // horizontal
+      if (kind == 4 && cyl) {                // through (or within 1e-12 of) the axis
+        b[0] = 0.3 * (unit(rng) - 0.5), b[1] = 0.3 * (unit(rng) - 0.5);
+        dir[0] = -b[0] + 1e-12 * unit(rng), dir[1] = -b[1];
+      }
+      if (kind == 5) b[2] = az.edge(static_cast<std::size_t>(unit(rng) * static_cast<double>(az.n))), b[0] = cyl ? au.edge(3) : au.edge(7);
+      const double norm = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+      if (!(norm > 0.0)) continue;
+      for (int k = 0; k < 3; ++k) a[k] = b[k] + (kind == 4 && cyl && k < 2 ? 2.0 * dir[k] : length * dir[k] / norm);
+      clip_branch(g, au, az, a, b, pieces);
+      const auto reference = clip_branch_all_edges(g, au, az, a, b);
+      ASSERT_EQ(pieces.size(), reference.size()) << "branch " << n << (cyl ? " (cylinder)" : " (linear)");
+      for (std::size_t i = 0; i < pieces.size(); ++i) {
+        ASSERT_EQ(pieces[i].iu, reference[i].iu) << "branch " << n;
+        ASSERT_EQ(pieces[i].iz, reference[i].iz) << "branch " << n;
+        ASSERT_EQ(std::memcmp(&pieces[i].fraction, &reference[i].fraction, sizeof(double)), 0) << "branch " << n;
+      }
+      ++compared;
+    }
+    EXPECT_GT(compared, 19000);
+  }
+}
+
+/// An independent reference for the cylinder: the bins of 200 001 points along the branch.
+TEST(CoarseGrain, CylindricalBranchPiecesMatchPointSampling) {
+  const Axis au{0.0, 0.9, 10}, az{0.0, 0.9, 8};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> c(-9.5, 9.5), h(-0.5, 7.7);
+  std::vector<BranchPiece> pieces;
+  for (int n = 0; n < 40; ++n) {
+    const double b[3] = {c(rng), c(rng), h(rng)};
+    const double a[3] = {n % 2 ? -b[0] + 0.2 : c(rng), n % 2 ? -b[1] : c(rng), h(rng)};
+    clip_branch(GeometryType::cylindrical, au, az, a, b, pieces);
+    std::vector<double> exact(au.n * az.n, 0.0), sampled(au.n * az.n, 0.0);
+    for (const auto& p : pieces) exact[p.iu * az.n + p.iz] += p.fraction;
+    constexpr int points = 200001;
+    for (int k = 0; k < points; ++k) {
+      const double s = (k + 0.5) / points;
+      const double p[3] = {b[0] + s * (a[0] - b[0]), b[1] + s * (a[1] - b[1]), b[2] + s * (a[2] - b[2])};
+      sampled[au.bin(std::hypot(p[0], p[1])) * az.n + az.bin(p[2])] += 1.0 / points;
+    }
+    // A bin's share from points is off by at most one point per crossing of its edges, and a
+    // straight branch crosses an annulus's edges at most four times: 4 / 200001 < 5e-5.
+    for (std::size_t i = 0; i < exact.size(); ++i) EXPECT_NEAR(exact[i], sampled[i], 5e-5) << "branch " << n << " bin " << i;
+  }
+}
+
 TEST(CoarseGrain, RigidTranslationHasNoKineticStress) {
   for (auto k : {KernelType::heaviside, KernelType::lucy}) {
     auto grainer = linear_grid(k);

@@ -194,6 +194,40 @@ TEST_F(Reliability, InterruptedBuildResumesWithoutForce) {
   EXPECT_NE(sfs::read_text(run / "run.log").find("resumed from"), std::string::npos);
 }
 
+TEST_F(Reliability, ReuseFieldsTakesOnlyTheSameSimulation) {
+  const std::vector<std::string> ci = {"-p", "ci", "--set", "run.duration=3", "--set", "sampling.t_end=3", "--set",
+                                       "run.checkpoint_every=4000"};
+  const auto with = [&](std::vector<std::string> tail) {
+    std::vector<std::string> a = {"simulate"};
+    a.insert(a.end(), ci.begin(), ci.end());
+    a.insert(a.end(), tail.begin(), tail.end());
+    return a;
+  };
+  const auto run = copy("reuse");
+  const std::string sha = sfs::sha256_file(run / "fields.h5");
+  // What another revision of the tool leaves: a simulate stamp whose key this build does not make.
+  json stamp = json::parse(sfs::read_text(run / ".stamps" / "simulate.json"));
+  stamp["inputs"] = "made-by-another-revision";
+  sfs::write_text_atomic(run / ".stamps" / "simulate.json", stamp.dump());
+  auto r = run_binary(with({"-o", run.string(), "--reuse-fields"}));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("taken as made"), std::string::npos) << r.output;
+  EXPECT_EQ(sfs::sha256_file(run / "fields.h5"), sha);
+  // The stamp is now this build's: a plain simulate skips.
+  r = run_binary(with({"-o", run.string()}));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("simulate: up to date"), std::string::npos) << r.output;
+  // Another simulation key: simulated again, and the log names the key.
+  r = run_binary(with({"--set", "driving.velocity=0.3", "-o", run.string(), "--reuse-fields"}));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("other settings (driving.velocity)"), std::string::npos) << r.output;
+  EXPECT_NE(sfs::sha256_file(run / "fields.h5"), sha);
+  // --force means simulate again: the two together are refused.
+  r = run_binary(with({"-o", run.string(), "--reuse-fields", "--force"}));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--force"), std::string::npos) << r.output;
+}
+
 TEST_F(Reliability, FlippedBytesAreRefused) {
   const auto run = copy("flipped");
   flip_byte_in_dataset(run / "fields.h5", "/fields/stress_contact");
