@@ -122,7 +122,13 @@ void errors_from_fits(json& j) {
 
 }  // namespace
 
-AnalysisResult analyze_fields(const Fields& f, const Preset& p) {
+Fields analysed_window(const Fields& f, const Preset& p) {
+  if (!(p.analysis.window_start > f.t_start)) return f;
+  return window_from(f, p.analysis.window_start, "analysis.window_start");
+}
+
+AnalysisResult analyze_fields(const Fields& whole, const Preset& p) {
+  const Fields f = analysed_window(whole, p);
   AnalysisResult R;
   const std::size_t K = f.blocks.size();
   const bool blocks = K >= 2;

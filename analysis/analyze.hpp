@@ -42,6 +42,12 @@ struct AnalysisResult {
   std::map<std::string, CellArray> field_errors;           ///< per-cell standard errors of the fields (block means)
 };
 
+/// The fields the analysis averages: sampling's whole window, or its time blocks from
+/// analysis.window_start on (resampling.hpp, window_from). Render and report draw and quote
+/// the same window.
+[[nodiscard]] Fields analysed_window(const Fields& f, const Preset& p);
+
+/// The whole analysis of analysed_window(f, p).
 [[nodiscard]] AnalysisResult analyze_fields(const Fields& f, const Preset& p);
 
 /// Writes analysis.h5 (maps, their errors, the width profile; summary JSON as an attribute) atomically.

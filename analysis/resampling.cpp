@@ -105,6 +105,29 @@ Fields leave_one_out(const Fields& f, std::size_t b) {
   return combine(f, w);
 }
 
+Fields window_from(const Fields& f, double t, const std::string& key) {
+  if (f.blocks.empty())
+    throw ConfigError(key + " = " + std::to_string(t) + ": these fields have no time blocks, so their window cannot be trimmed");
+  std::vector<double> w(f.blocks.size(), 0.0);
+  std::size_t kept = 0;
+  for (std::size_t b = 0; b < f.blocks.size(); ++b)
+    if (f.blocks[b].t_start >= t) w[b] = 1.0, ++kept;
+  if (kept < 2)
+    throw ConfigError(key + " = " + std::to_string(t) + " leaves " + std::to_string(kept) + " of the " +
+                      std::to_string(f.blocks.size()) + " time blocks (window " + std::to_string(f.t_start) + " to " +
+                      std::to_string(f.t_end) + " t0); at least two are needed for errors");
+  Fields out = combine(f, w);
+  // combine() scales counts to the whole window's samples; this window's counts are its own.
+  const double scale = static_cast<double>(out.samples) / static_cast<double>(f.samples);
+  for (auto& [name, a] : out.arrays)
+    if (count_field(name))
+      for (auto& v : a.values()) v *= scale;
+  out.snapshot = f.snapshot;
+  for (std::size_t b = 0; b < f.blocks.size(); ++b)
+    if (w[b] > 0) out.blocks.push_back(f.blocks[b]);
+  return out;
+}
+
 Fields block_fields(const Fields& f, std::size_t b) {
   std::vector<double> w(f.blocks.size(), 0.0);
   w.at(b) = 1.0;

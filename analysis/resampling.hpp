@@ -30,6 +30,11 @@ namespace sfs::analysis {
 /// that count thresholds mask the same cells as in the whole window.
 [[nodiscard]] Fields leave_one_out(const Fields& f, std::size_t b);
 
+/// The window from driven time t on: the blocks that begin at or after t, averaged as a
+/// whole window of their own (counts are theirs, not rescaled). Throws a ConfigError naming
+/// `key` when fewer than two blocks remain or the fields have none.
+[[nodiscard]] Fields window_from(const Fields& f, double t, const std::string& key);
+
 /// Block b alone as a set of fields (counts rescaled as above; window = the block's span).
 [[nodiscard]] Fields block_fields(const Fields& f, std::size_t b);
 

@@ -147,7 +147,8 @@ json time_axis(const std::vector<Estimate>& blocks, const std::vector<FieldBlock
       else if (first > 0)
         warnings.push_back("the averaging window starts before the flow is steady: W at mid-height settles only from t = " +
                            std::to_string(spans[first].t_start) + " t0 (window from " + std::to_string(spans.front().t_start) +
-                           " t0); start sampling.t_start later");
+                           " t0); start sampling.t_start later, or set analysis.window_start = " +
+                           std::to_string(spans[first].t_start) + " to average from there");
     } else {
       out["steady"] = {{"W_mid_mean", nullptr}, {"W_mid_steady", nullptr}, {"W_mid_block_sd", nullptr}, {"since", nullptr},
                        {"window_start", spans.front().t_start}};

@@ -54,7 +54,7 @@ namespace {
 
 /// The keys --same-strain scales with the driving rate.
 constexpr const char* same_strain_keys[] = {"run.duration", "sampling.t_start", "sampling.t_end", "sampling.every",
-                                            "analysis.I_cut", "analysis.I_cut_scan"};
+                                            "analysis.window_start", "analysis.I_cut", "analysis.I_cut_scan"};
 
 std::string pointer_of(const std::string& dotted) {
   std::string p = "/" + dotted;
@@ -93,7 +93,7 @@ json at_equal_strain(const json& base, const json& member) {
   }
   if (rate == base_rate) return out;
   const double slower = base_rate / rate;  // > 1 for a slower member
-  for (const char* k : {"/run/duration", "/sampling/t_start", "/sampling/t_end"}) {
+  for (const char* k : {"/run/duration", "/sampling/t_start", "/sampling/t_end", "/analysis/window_start"}) {
     const json::json_pointer at(k);
     out[at] = round_significant(base.at(at).get<double>() * base_rate / rate);
   }

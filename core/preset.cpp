@@ -89,6 +89,7 @@ json Preset::to_json() const {
         {"blocks", sampling.blocks}}},
       {"analysis",
        {{"I_cut", analysis.I_cut},
+        {"window_start", analysis.window_start},
         {"smoothing", analysis.smoothing},
         {"min_samples", analysis.min_samples},
         {"wall_margin", analysis.wall_margin},
@@ -202,6 +203,7 @@ void parse_sampling(StrictReader r, SamplingParams& p) {
 
 void parse_analysis(StrictReader r, AnalysisParams& p) {
   p.I_cut = r.number("I_cut", p.I_cut, Range::positive());
+  p.window_start = r.number("window_start", p.window_start, Range::non_negative());
   p.smoothing = r.number("smoothing", p.smoothing, Range::non_negative());
   p.min_samples = r.integer("min_samples", p.min_samples, Range::non_negative());
   p.wall_margin = r.number("wall_margin", p.wall_margin, Range::non_negative());

@@ -41,7 +41,7 @@ double num(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : s
 
 std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run) {
   const auto t_start = std::chrono::steady_clock::now();
-  const Fields f = read_fields(run.fields());
+  const Fields f = analysis::analysed_window(read_fields(run.fields()), p);
   const auto a = analysis::read_analysis(run.analysis());
   // The analysis must be of these fields (an interrupted or partial rebuild can leave an old one).
   const std::string fields_hash = sha256_file(run.fields());

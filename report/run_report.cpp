@@ -301,7 +301,7 @@ json build_report(const Preset& p, const RunFolder& run) {
     throw RuntimeError("report: " + run.fields().string() + " is missing; run `sfsreport simulate` (or `lammps import`) first");
   if (!fs::exists(run.analysis()))
     throw RuntimeError("report: " + run.analysis().string() + " is missing; run `sfsreport analyze " + run.dir().string() + "` first");
-  const Fields f = read_fields(run.fields());
+  const Fields f = analysis::analysed_window(read_fields(run.fields()), p);
   const analysis::AnalysisFile a = analysis::read_analysis(run.analysis());
   const json manifest = read_manifest(run);
   check_inputs_belong(run, p, a, manifest);

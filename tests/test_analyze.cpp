@@ -242,6 +242,38 @@ TEST(Analyze, TimeAxisSeesAGrowingZone) {
   EXPECT_FALSE(t.at("warnings").empty());
 }
 
+TEST(Analyze, WindowStartDropsTheBlocksBeforeSteadyFlow) {
+  // The growing zone of TimeAxisSeesAGrowingZone, analysed from the time W settles: the
+  // unsteady blocks are gone from the averages and the warning with them.
+  Preset p = test::sfs_flow_preset();
+  test::SfsFlow s;
+  s.blocks = 10;
+  auto f = test::sfs_flow_fields(s, p);
+  for (std::size_t b = 0; b < f.blocks.size(); ++b) {
+    test::SfsFlow g = s;
+    g.blocks = 0, g.W0 = b < 5 ? 4.0 + 0.8 * static_cast<double>(b) : 8.0;
+    const auto fb = test::sfs_flow_fields(g, p);
+    for (const auto& [name, a] : fb.arrays)
+      if (name != "grain_samples") f.blocks[b].arrays.at(name) = a;
+  }
+  // The whole window's fields as sfsreport writes them: the blocks' means.
+  f = analysis::window_from(f, f.blocks.front().t_start, "test");
+  const auto whole = analysis::analyze_fields(f, p);
+  ASSERT_FALSE(whole.summary.at("time_axis").at("warnings").empty());
+  const double since = whole.summary.at("time_axis").at("steady").at("since").get<double>();
+  p.analysis.window_start = since;
+  const auto late = analysis::analyze_fields(f, p);
+  const auto& t = late.summary.at("time_axis");
+  EXPECT_EQ(t.at("series").size(), 5u);
+  EXPECT_TRUE(t.at("warnings").empty()) << t.at("warnings").dump();
+  EXPECT_DOUBLE_EQ(t.at("steady").at("window_start").get<double>(), since);
+  // W at mid-height is the steady 8 d of the later blocks, not pulled down by the early ones.
+  const double w_whole = whole.summary.at("shear_zone").at("width_mid").get<double>();
+  const double w_late = late.summary.at("shear_zone").at("width_mid").get<double>();
+  EXPECT_GT(w_late, w_whole);
+  EXPECT_NEAR(w_late, t.at("steady").at("W_mid_steady").get<double>(), 0.05 * w_late);
+}
+
 TEST(Analyze, RigidRotationInTheCylinderHasNoStrainRate) {
   // omega = Omega everywhere (v_phi = Omega r): no cell shears and none is in the zone; an
   // implementation using d v_phi / dr would see gamma_dot = Omega everywhere.
@@ -296,6 +328,42 @@ TEST(Resampling, LeaveOneOutIsTheMeanOfTheOtherBlocks) {
   double s2 = 0;
   for (double x : xs) s2 += (x - mean) * (x - mean);
   EXPECT_NEAR(analysis::jackknife_errors(reps).at("/q"), std::sqrt(s2 / 3.0 / 4.0), 1e-12);
+}
+
+TEST(Resampling, WindowFromIsAWindowOfTheLaterBlocks) {
+  const Preset p = test::sfs_flow_preset();
+  test::SfsFlow s;
+  s.blocks = 4, s.mu_noise = 0.05;
+  const auto f = test::sfs_flow_fields(s, p);
+  const auto g = analysis::window_from(f, f.blocks[1].t_start, "analysis.window_start");
+  ASSERT_EQ(g.blocks.size(), 3u);
+  EXPECT_EQ(g.t_start, f.blocks[1].t_start);
+  EXPECT_EQ(g.t_end, f.blocks[3].t_end);
+  EXPECT_EQ(g.samples, f.blocks[1].samples + f.blocks[2].samples + f.blocks[3].samples);
+  const auto& a = g.at("stress_contact").values();
+  for (std::size_t n = 0; n < a.size(); n += 97) {
+    double m = 0;
+    for (std::size_t b = 1; b < 4; ++b) m += f.blocks[b].at("stress_contact").values()[n] / 3.0;
+    EXPECT_NEAR(a[n], m, 1e-12 * (1 + std::fabs(m)));
+  }
+  // Counts are the kept blocks' own: a shorter window has fewer grain samples.
+  for (std::size_t n = 0; n < g.at("grain_samples").values().size(); n += 7) {
+    double c = 0;
+    for (std::size_t b = 1; b < 4; ++b) c += f.blocks[b].at("grain_samples").values()[n];
+    EXPECT_NEAR(g.at("grain_samples").values()[n], c, 1e-9 * (1 + c));
+  }
+  // From the window's own start: the window itself.
+  const auto all = analysis::window_from(f, f.t_start, "analysis.window_start");
+  EXPECT_EQ(all.blocks.size(), 4u);
+  for (std::size_t n = 0; n < a.size(); n += 97)
+    EXPECT_NEAR(all.at("stress_contact").values()[n], f.at("stress_contact").values()[n], 1e-12 * (1 + std::fabs(a[n])));
+  // One block left cannot give errors: refused, naming the key.
+  try {
+    (void)analysis::window_from(f, f.blocks[3].t_start, "analysis.window_start");
+    ADD_FAILURE() << "one block was accepted";
+  } catch (const sfs::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("analysis.window_start"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Resampling, SpatialTilesSpreadOverTheCrossSectionForAnyWidth) {

@@ -56,6 +56,12 @@ TEST(Sweep, SameStrainScalesTimesAsOneOverTheRateAndICutAsTheRate) {
   for (const json& m : {fast, slow, member_at(0.15)})
     EXPECT_NEAR(m["driving"]["velocity"].get<double>() * m["run"]["duration"].get<double>(), 63.0, 1e-9);
   EXPECT_EQ(member_at(0.15), base);
+  // A trimmed analysis window scales with the times it trims.
+  json trimmed = base;
+  trimmed["analysis"]["window_start"] = 252.0;
+  json trimmed_slow = trimmed;
+  trimmed_slow["driving"]["velocity"] = 0.05;
+  EXPECT_EQ(sfs::app::at_equal_strain(trimmed, trimmed_slow)["analysis"]["window_start"].get<double>(), 756.0);
   // Other keys are left alone.
   EXPECT_EQ(fast["geometry"], base["geometry"]);
   EXPECT_EQ(fast["run"]["checkpoint_every"], base["run"]["checkpoint_every"]);
