@@ -57,6 +57,18 @@ RunLock::~RunLock() {
 
 std::string RunLock::child_environment() const { return "SFS_LOCK_HELD=" + canonical_text(dir_); }
 
+namespace {
+
+/// preset.json is written once fields.h5 is, so an interrupted simulation leaves only its
+/// log and checkpoints: that folder is a run folder too, or --resume could not continue it,
+/// but only when the log is sfsreport's own (run.log and checkpoints/ are common names).
+bool is_run_folder(const fs::path& dir) {
+  return (fs::exists(dir / "preset.json") && (fs::exists(dir / "run.log") || fs::exists(dir / ".stamps"))) ||
+         (log_written_by_sfsreport(dir / "run.log") && fs::is_directory(dir / "checkpoints"));
+}
+
+}  // namespace
+
 void check_output_folder(const fs::path& dir, bool force) {
   if (dir.empty() || dir.string().find_first_not_of(' ') == std::string::npos)
     throw ConfigError("output folder: an empty name is not a folder (give -o DIR)");
@@ -66,16 +78,13 @@ void check_output_folder(const fs::path& dir, bool force) {
   std::error_code ec;
   if (!fs::exists(dir, ec)) return;
   if (!fs::is_directory(dir, ec)) throw ConfigError("output folder '" + dir.string() + "' exists and is not a folder");
-  // preset.json is written once fields.h5 is, so an interrupted simulation leaves only its
-  // log and checkpoints: that folder is a run folder too, or --resume could not continue it,
-  // but only when the log is sfsreport's own (run.log and checkpoints/ are common names).
-  const bool run_folder = (fs::exists(dir / "preset.json") && (fs::exists(dir / "run.log") || fs::exists(dir / ".stamps"))) ||
-                          (log_written_by_sfsreport(dir / "run.log") && fs::is_directory(dir / "checkpoints"));
-  if (run_folder || force) return;
+  if (is_run_folder(dir) || force) return;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const auto name = e.path().filename().string();
     // A refused or failed sfsreport start leaves these (figures/ empty).
     if (name == ".lock" || name == "run.log" || (name == "figures" && fs::is_empty(e.path(), ec))) continue;
+    // Run folders copied in to be a sweep's or an ensemble's members (with --reuse-fields).
+    if (e.is_directory(ec) && is_run_folder(e.path())) continue;
     throw ConfigError("output folder '" + dir.string() + "' holds other files (" + name +
                       ", ...) and is not an sfsreport run folder: choose another folder, or add --force to write into it");
   }

@@ -17,6 +17,7 @@
 #include "analysis/analyze.hpp"
 #include "core/atomic_file.hpp"
 #include "core/child_process.hpp"
+#include "core/errors.hpp"
 #include "core/fields.hpp"
 #include "core/run_lock.hpp"
 #include "core/sha256.hpp"
@@ -294,6 +295,15 @@ TEST_F(Reliability, UnsafeOutputFoldersAreRefused) {
   EXPECT_EQ(t.exit_code, 2) << t.output;
   EXPECT_EQ(sfs::read_text(theirs / "run.log"), "epoch 1 loss 0.3\n");
   EXPECT_FALSE(fs::exists(theirs / "index.html"));
+  // A folder of sfsreport run folders copied in as a sweep's members is accepted; one with
+  // anything else beside them is not.
+  const fs::path assembled = dir_->path() / "assembled";
+  fs::create_directories(assembled);
+  fs::rename(copy("member"), assembled / "member-1");
+  EXPECT_NO_THROW(sfs::check_output_folder(assembled, false));
+  fs::create_directories(assembled / "notes");
+  sfs::write_text_atomic(assembled / "notes" / "todo.txt", "mine");
+  EXPECT_THROW(sfs::check_output_folder(assembled, false), sfs::ConfigError);
 }
 
 TEST_F(Reliability, HostilePresetsGetExitTwo) {
