@@ -4,6 +4,7 @@
 #include <array>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "render/ratio_chart.hpp"
@@ -25,6 +26,19 @@ struct XYChart {
   double x_min = 0, x_max = 1;
   std::vector<Series> series;
 };
+
+/// Where the legend goes: the plot's corner that hides the fewest data points (top right,
+/// VTK's default, on a tie), with the y axis extended beyond the data on the legend's side
+/// when every corner hides some, so that no point is drawn under it. `pts` are the plotted
+/// points in axis coordinates (log10 already taken); the legend's size is estimated from
+/// its rows, its longest label (characters) and the style's font and figure size.
+struct LegendPlacement {
+  bool top = true, right = true;
+  bool extend_y = false;        ///< the y axis spans [y_min, y_max] instead of VTK's own range
+  double y_min = 0, y_max = 1;
+};
+[[nodiscard]] LegendPlacement place_legend(const std::vector<std::pair<double, double>>& pts, std::size_t labels,
+                                           std::size_t longest_label, const ChartStyle& style);
 
 void render_xy_chart(const std::filesystem::path& png, const XYChart& c, const ChartStyle& style);
 

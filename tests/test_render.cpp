@@ -27,6 +27,7 @@
 #include "render/paraview_export.hpp"
 #include "render/render_stage.hpp"
 #include "render/snapshot_figure.hpp"
+#include "render/xy_chart.hpp"
 #include "analysis/analyze.hpp"
 #include "core/preset.hpp"
 #include "core/run_folder.hpp"
@@ -82,6 +83,29 @@ TEST(Render, OffscreenWithoutDisplay) {
   EXPECT_LT(at(2, 2, 0), 50);           // blue background in the corner
   EXPECT_GT(at(2, 2, 2), 200);
   EXPECT_EQ(render_sphere(w, h), img);  // the same input gives the same bytes
+}
+
+TEST(Render, LegendGoesWhereItHidesNoData) {
+  const sfs::render::ChartStyle style;
+  std::vector<std::pair<double, double>> rising;  // a curve rising to the top right
+  for (int i = 0; i <= 100; ++i) rising.emplace_back(i / 100.0, i / 100.0);
+  auto at = sfs::render::place_legend(rising, 5, 24, style);
+  EXPECT_TRUE(at.top && !at.right) << "a rising curve leaves the top left free";
+  EXPECT_FALSE(at.extend_y);
+  std::vector<std::pair<double, double>> falling;
+  for (int i = 0; i <= 100; ++i) falling.emplace_back(i / 100.0, 1.0 - i / 100.0);
+  at = sfs::render::place_legend(falling, 5, 24, style);
+  EXPECT_TRUE(at.top && at.right);
+  // Data in every corner: the axis is extended on the legend's side, past the data.
+  std::vector<std::pair<double, double>> full;
+  for (int i = 0; i <= 40; ++i)
+    for (int j = 0; j <= 40; ++j) full.emplace_back(i / 40.0, 2.0 + j / 40.0);
+  at = sfs::render::place_legend(full, 5, 24, style);
+  ASSERT_TRUE(at.extend_y);
+  EXPECT_LT(at.y_min, 2.0);
+  EXPECT_GT(at.y_max, 3.0);
+  if (at.top) EXPECT_GT(at.y_max - 3.0, 0.1 * (at.y_max - at.y_min));
+  else EXPECT_GT(2.0 - at.y_min, 0.1 * (at.y_max - at.y_min));
 }
 
 TEST(Render, CrossSectionVtiHoldsEachBinAsACell) {
