@@ -65,6 +65,33 @@ json run_summary(const json& r, const fs::path& dir) {
 
 }  // namespace
 
+// Rate independence as the paper tests it: W(z) of the two runs at every height both
+// fitted, equal within analysis.tolerances.width_equal (relative).
+json compare_width_profiles(const json& A, const json& B) {
+  const double width_tol = A.at("preset").at("analysis").at("tolerances").at("width_equal");
+  json heights = json::array();
+  double worst = 0.0;
+  int within = 0, both = 0;
+  for (const auto& ha : A.at("width_profile"))
+    for (const auto& hb : B.at("width_profile")) {
+      if (std::fabs(ha.at("z").get<double>() - hb.at("z").get<double>()) > 1e-9) continue;
+      if (!ha.at("W").is_number() || !hb.at("W").is_number()) continue;
+      const double w_a = ha.at("W"), w_b = hb.at("W");
+      const double rel = (w_b - w_a) / w_a;
+      const double ea = number_at(ha, "W_err").value_or(0.0), eb = number_at(hb, "W_err").value_or(0.0);
+      const double rel_err = std::hypot(eb / w_a, w_b * ea / (w_a * w_a));
+      ++both;
+      within += std::fabs(rel) <= width_tol;
+      worst = std::max(worst, std::fabs(rel));
+      heights.push_back({{"z", ha.at("z")}, {"a", w_a}, {"a_err", json_number(ea)}, {"b", w_b}, {"b_err", json_number(eb)},
+                         {"relative_difference", rel}, {"relative_difference_err", json_number(rel_err)},
+                         {"within", std::fabs(rel) <= width_tol}});
+    }
+  return {{"tolerance", width_tol}, {"heights", heights}, {"compared", both}, {"within", within},
+          {"max_relative_difference", both ? json(worst) : json(nullptr)},
+          {"equal", both > 0 && within == both}};
+}
+
 json build_comparison(const fs::path& run_a, const fs::path& run_b) {
   const json A = read_report(run_a), B = read_report(run_b);
   if (A.at("geometry") != B.at("geometry"))
@@ -104,30 +131,7 @@ json build_comparison(const fs::path& run_a, const fs::path& run_b) {
         checks.push_back({{"name", ca.at("name")}, {"a", ca.at("value")}, {"a_status", ca.at("status")},
                           {"b", cb.at("value")}, {"b_status", cb.at("status")}, {"tolerance", ca.at("tolerance")}});
 
-  // Rate independence as the paper tests it: W(z) of the two runs at every height both
-  // fitted, equal within analysis.tolerances.width_equal (relative).
-  const double width_tol = A.at("preset").at("analysis").at("tolerances").at("width_equal");
-  json heights = json::array();
-  double worst = 0.0;
-  int within = 0, both = 0;
-  for (const auto& ha : A.at("width_profile"))
-    for (const auto& hb : B.at("width_profile")) {
-      if (std::fabs(ha.at("z").get<double>() - hb.at("z").get<double>()) > 1e-9) continue;
-      if (!ha.at("W").is_number() || !hb.at("W").is_number()) continue;
-      const double w_a = ha.at("W"), w_b = hb.at("W");
-      const double rel = (w_b - w_a) / w_a;
-      const double ea = number_at(ha, "W_err").value_or(0.0), eb = number_at(hb, "W_err").value_or(0.0);
-      const double rel_err = std::hypot(eb / w_a, w_b * ea / (w_a * w_a));
-      ++both;
-      within += std::fabs(rel) <= width_tol;
-      worst = std::max(worst, std::fabs(rel));
-      heights.push_back({{"z", ha.at("z")}, {"a", w_a}, {"a_err", json_number(ea)}, {"b", w_b}, {"b_err", json_number(eb)},
-                         {"relative_difference", rel}, {"relative_difference_err", json_number(rel_err)},
-                         {"within", std::fabs(rel) <= width_tol}});
-    }
-  const json width = {{"tolerance", width_tol}, {"heights", heights}, {"compared", both}, {"within", within},
-                      {"max_relative_difference", both ? json(worst) : json(nullptr)},
-                      {"equal", both > 0 && within == both}};
+  const json width = compare_width_profiles(A, B);
 
   json preset_diff = json::array();
   differing_keys(A.at("preset"), B.at("preset"), "", preset_diff);

@@ -17,6 +17,12 @@ inline constexpr int compare_schema_version = 2;
 /// schema version, gives a RuntimeError naming the file.
 [[nodiscard]] nlohmann::json build_comparison(const std::filesystem::path& run_a, const std::filesystem::path& run_b);
 
+/// W(z) of report B against report A (two report.json trees) at every height both fitted:
+/// each relative difference (B - A)/A with its error, and whether it is within A's
+/// analysis.tolerances.width_equal; the count within, the largest difference, and `equal`
+/// (every compared height within). The paper's test of rate independence.
+[[nodiscard]] nlohmann::json compare_width_profiles(const nlohmann::json& report_a, const nlohmann::json& report_b);
+
 /// Writes OUT/compare.json, OUT/index.html and OUT/figures/{a,b}/; each file atomically.
 void compare_stage(const std::filesystem::path& run_a, const std::filesystem::path& run_b,
                    const std::filesystem::path& out);

@@ -8,6 +8,7 @@
 #include "core/log.hpp"
 #include "core/provenance.hpp"
 #include "core/sha256.hpp"
+#include "report/compare_report.hpp"
 #include "report/format.hpp"
 #include "report/html.hpp"
 #include "report/run_report.hpp"
@@ -35,8 +36,10 @@ json build_sweep(const fs::path& dir, const std::vector<std::string>& keys, cons
   if (members.empty()) throw RuntimeError("sweep: no members");
   json rows = json::array();
   json first;
+  std::vector<json> reports;
   for (std::size_t i = 0; i < members.size(); ++i) {
     const json r = read_run_report(dir / members[i].folder / "report.json", "sweep", " (the member's build failed?)");
+    reports.push_back(r);
     if (i == 0) first = r;
     const auto& we = r.at("width_exponent");
     const auto& ex = r.at("zone").at("mu_eff_explained_by");
@@ -92,6 +95,30 @@ json build_sweep(const fs::path& dir, const std::vector<std::string>& keys, cons
                 " (see each member's R² and their errors).";
   }
   crossover["statement"] = statement;
+
+  // W(z) against the member with the smallest value of the first key (the slowest of a rate
+  // sweep): where the others' W(z) collapse onto its, the flow is rate-independent (the
+  // paper's test, as in report --compare).
+  const std::size_t ref = order.front();
+  json collapse_rows = json::array();
+  std::string collapse = "W(z) against member " + std::to_string(ref + 1) + " (" + key + " = " + format_number(value_of(ref)) + "), " +
+                         "within " + format_number(100.0 * reports[ref].at("preset").at("analysis").at("tolerances").at("width_equal").get<double>()) +
+                         " %: ";
+  bool first_row = true;
+  for (const std::size_t k : order) {
+    const json w = compare_width_profiles(reports[ref], reports[k]);
+    rows[k]["width_against_reference"] = {{"reference", ref + 1}, {"compared", w.at("compared")}, {"within", w.at("within")},
+                                          {"max_relative_difference", w.at("max_relative_difference")}, {"equal", w.at("equal")}};
+    if (k == ref) continue;
+    collapse += std::string(first_row ? "" : "; ") + key + " = " + format_number(value_of(k)) + ": " + w.at("within").dump() + " of " +
+                w.at("compared").dump() + " heights" +
+                (w.at("max_relative_difference").is_number()
+                     ? " (largest difference " + format_number(100.0 * w.at("max_relative_difference").get<double>(), 2) + " %)"
+                     : std::string());
+    first_row = false;
+  }
+  if (first_row) collapse += "no other member to compare.";
+  else collapse += ".";
   json figs = json::array();
   for (const auto& f : figures) {
     const fs::path path = dir / "figures" / f.file;
@@ -118,6 +145,7 @@ json build_sweep(const fs::path& dir, const std::vector<std::string>& keys, cons
                        {"rms", opt(law.rms)},
                        {"errors", "least-squares errors treating the zone cells as independent (understated)"}}},
           {"crossover", crossover},
+          {"width_collapse", {{"reference", ref + 1}, {"statement", collapse}}},
           {"figures", figs},
           {"provenance", provenance()}};
 }
@@ -136,7 +164,12 @@ std::string render_sweep_html(const json& s) {
     rows.push_back({{"index", m.at("index").dump()}, {"report", m.at("report")}, {"values", values}, {"kappa", t("kappa")},
                     {"alpha", t("alpha")}, {"alpha_W", t("alpha_W")}, {"width_mid", t("width_mid")}, {"r2_theta", t("r2_theta")},
                     {"r2_inertial", t("r2_inertial")}, {"p_prime", t("p_prime_over_p")}, {"I", t("inertial_number_median")},
-                    {"cells", m.at("zone_cells").dump()}, {"follows", m.at("mu_eff_follows")}});
+                    {"cells", m.at("zone_cells").dump()}, {"follows", m.at("mu_eff_follows")},
+                    {"width_vs_reference",
+                     m.at("width_against_reference").at("within").dump() + "/" + m.at("width_against_reference").at("compared").dump() +
+                         (m.at("width_against_reference").at("max_relative_difference").is_number()
+                              ? " (≤ " + format_number(100.0 * m.at("width_against_reference").at("max_relative_difference").get<double>(), 2) + " %)"
+                              : std::string())}});
   }
   json figures = json::array();
   int n = 0;
@@ -152,7 +185,8 @@ std::string render_sweep_html(const json& s) {
   const json view = {{"title", s.at("title")}, {"description", s.at("description")},
                      {"version", s.at("provenance").at("version")}, {"git_revision", s.at("provenance").at("git_revision")},
                      {"finished", s.at("provenance").at("time")}, {"rows", rows}, {"figures", figures},
-                     {"law", law_text}, {"crossover", s.at("crossover").at("statement")}};
+                     {"law", law_text}, {"crossover", s.at("crossover").at("statement")},
+                     {"width_collapse", s.at("width_collapse").at("statement")}};
   return render_html("sweep.html.mustache", view);
 }
 

@@ -2,7 +2,9 @@
 // The report of a sweep (`sfsreport sweep`): for each member and against the varied keys,
 // kappa, alpha, alpha_W and W at mid-height with their errors, the R^2 of mu_eff against
 // theta and against log I over the zone's interior, the mean P'/P in the zone against 1,
-// the zone's size; the mu(I) law fitted to all members; and where theta stops explaining
+// the zone's size; W(z) of each member against the member with the smallest value of the
+// first key (rate independence where they collapse); the mu(I) law fitted to all members;
+// and where theta stops explaining
 // mu_eff better than I, or the statement that the sweep does not bracket it (sweep.json,
 // schema report/schema/sweep.schema.json; index.html with the sweep's figures).
 #include <filesystem>
@@ -14,7 +16,7 @@
 
 namespace sfs::report {
 
-inline constexpr int sweep_schema_version = 1;
+inline constexpr int sweep_schema_version = 2;
 
 struct SweepEntry {
   std::filesystem::path folder;  ///< relative to the sweep folder

@@ -110,6 +110,20 @@ TEST(Sweep, TwoMembersOfTheCiPresetGiveAValidSweepReport) {
   const json p2 = json::parse(sfs::read_text(out / "member-2" / "preset.json"));
   EXPECT_EQ(p2.at("driving").at("velocity"), 0.25);
   EXPECT_FALSE(s.at("crossover").at("statement").get<std::string>().empty());
+  // W(z) is compared against the slower member, whose own comparison is exact, and the
+  // faster member's against report --compare of the same two folders.
+  EXPECT_EQ(s.at("width_collapse").at("reference"), 2);
+  const auto& self = s.at("members")[1].at("width_against_reference");
+  EXPECT_TRUE(self.at("equal").get<bool>());
+  EXPECT_EQ(self.at("max_relative_difference").get<double>(), 0.0);
+  const auto c = sfs::test::run_sfsreport("--quiet report --compare " + (out / "member-2").string() + " " + (out / "member-1").string() +
+                                          " -o " + (dir / "compare").string());
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  const json cmp = json::parse(sfs::read_text(dir / "compare" / "compare.json")).at("width_profile");
+  const auto& fast = s.at("members")[0].at("width_against_reference");
+  EXPECT_EQ(fast.at("compared"), cmp.at("compared"));
+  EXPECT_EQ(fast.at("within"), cmp.at("within"));
+  EXPECT_EQ(fast.at("max_relative_difference"), cmp.at("max_relative_difference"));
   if (sfs::test::jsonschema_available()) {
     const auto v = sfs::test::validate_json("sweep.schema.json", out / "sweep.json");
     EXPECT_EQ(v.exit_code, 0) << v.output;
