@@ -111,7 +111,7 @@ Fields window_from(const Fields& f, double t, const std::string& key) {
   std::vector<double> w(f.blocks.size(), 0.0);
   std::size_t kept = 0;
   for (std::size_t b = 0; b < f.blocks.size(); ++b)
-    if (f.blocks[b].t_start >= t) w[b] = 1.0, ++kept;
+    if (0.5 * (f.blocks[b].t_start + f.blocks[b].t_end) >= t) w[b] = 1.0, ++kept;
   if (kept < 2)
     throw ConfigError(key + " = " + std::to_string(t) + " leaves " + std::to_string(kept) + " of the " +
                       std::to_string(f.blocks.size()) + " time blocks (window " + std::to_string(f.t_start) + " to " +

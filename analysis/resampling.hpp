@@ -30,8 +30,9 @@ namespace sfs::analysis {
 /// that count thresholds mask the same cells as in the whole window.
 [[nodiscard]] Fields leave_one_out(const Fields& f, std::size_t b);
 
-/// The window from driven time t on: the blocks that begin at or after t, averaged as a
-/// whole window of their own (counts are theirs, not rescaled). Throws a ConfigError naming
+/// The window from driven time t on: the blocks whose middle is at or after t (so the window
+/// starts at the block boundary nearest t, whatever the sample times' rounding), averaged as
+/// a whole window of their own (counts are theirs, not rescaled). Throws a ConfigError naming
 /// `key` when fewer than two blocks remain or the fields have none.
 [[nodiscard]] Fields window_from(const Fields& f, double t, const std::string& key);
 

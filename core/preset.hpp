@@ -109,9 +109,10 @@ struct AnalysisTolerances {
 struct AnalysisParams {
   double I_cut = paper::I_cut;           ///< fluidized zone: I > I_cut (paper)
   double window_start = 0.0;             ///< driven time [t0] from which the time blocks are
-                                         ///< averaged; earlier blocks are dropped (0: all of
-                                         ///< sampling's window). Trims a window that began
-                                         ///< before steady flow without simulating again.
+                                         ///< averaged: blocks whose middle is earlier are
+                                         ///< dropped (0: all of sampling's window). Trims a
+                                         ///< window that began before steady flow without
+                                         ///< simulating again.
   double smoothing = 0.45;               ///< Gaussian smoothing of the flow before the gradient
                                          ///< that sets gamma_dot and I [d] (theta comes from
                                          ///< the fitted sheets, which need none)
