@@ -48,6 +48,7 @@ json build_sweep(const fs::path& dir, const std::vector<std::string>& keys, cons
                 {"values", members[i].values},
                 {"kappa", triple(we, "kappa")}, {"alpha", triple(we, "alpha")}, {"alpha_W", triple(we, "alpha_W")},
                 {"width_mid", triple(r.at("shear_zone"), "width_mid")},
+                {"mu_eff_at_theta_0", triple(r.at("mu_eff"), "at_theta_0")},
                 {"r2_theta", triple(ex.at("interior"), "theta")}, {"r2_inertial", triple(ex.at("interior"), "inertial_number")},
                 {"r2_theta_minus_inertial", triple(ex, "interior_theta_minus_inertial")},
                 {"p_prime_over_p", triple(r.at("zone_mean"), "s11")},
@@ -119,6 +120,25 @@ json build_sweep(const fs::path& dir, const std::vector<std::string>& keys, cons
   }
   if (first_row) collapse += "no other member to compare.";
   else collapse += ".";
+
+  // mu_eff(0) against the reference: rate-independent in the SFS picture, rising with I in
+  // mu(I). The difference's error is statistical only: the members share the analysis's
+  // choices, so their systematic shifts are alike and largely cancel.
+  const double mu_ref = num(rows[ref].at("mu_eff_at_theta_0"), "value"), mu_ref_err = num(rows[ref].at("mu_eff_at_theta_0"), "err");
+  std::string mu_shift;
+  for (const std::size_t k : order) {
+    const double d = num(rows[k].at("mu_eff_at_theta_0"), "value") - mu_ref;
+    const double e = std::hypot(num(rows[k].at("mu_eff_at_theta_0"), "err"), mu_ref_err);
+    const bool shifted = k != ref && std::isfinite(d) && std::isfinite(e) && std::fabs(d) > 2.0 * e;
+    rows[k]["mu_eff_at_theta_0_shift"] = {{"value", std::isfinite(d) ? json(d) : json(nullptr)},
+                                          {"err", std::isfinite(e) ? json(e) : json(nullptr)}, {"beyond_two_errors", shifted}};
+    if (shifted && mu_shift.empty()) mu_shift = key + " = " + format_number(value_of(k));
+  }
+  const std::string mu_statement =
+      !std::isfinite(mu_ref) ? "μ_eff(0) of the reference member is unknown."
+      : mu_shift.empty()     ? "μ_eff(0) of every member equals the reference's within twice the statistical error of the difference."
+                             : "μ_eff(0) differs from the reference's by more than twice the statistical error of the difference first at " +
+                               mu_shift + " (along " + key + " from the reference).";
   json figs = json::array();
   for (const auto& f : figures) {
     const fs::path path = dir / "figures" / f.file;
@@ -146,6 +166,7 @@ json build_sweep(const fs::path& dir, const std::vector<std::string>& keys, cons
                        {"errors", "least-squares errors treating the zone cells as independent (understated)"}}},
           {"crossover", crossover},
           {"width_collapse", {{"reference", ref + 1}, {"statement", collapse}}},
+          {"mu_eff_at_theta_0_shift", {{"reference", ref + 1}, {"statement", mu_statement}}},
           {"figures", figs},
           {"provenance", provenance()}};
 }
@@ -162,7 +183,7 @@ std::string render_sweep_html(const json& s) {
       return format_stat_sys(number_at(o, "value"), number_at(o, "err"), number_at(o, "sys"));
     };
     rows.push_back({{"index", m.at("index").dump()}, {"report", m.at("report")}, {"values", values}, {"kappa", t("kappa")},
-                    {"alpha", t("alpha")}, {"alpha_W", t("alpha_W")}, {"width_mid", t("width_mid")}, {"r2_theta", t("r2_theta")},
+                    {"alpha", t("alpha")}, {"alpha_W", t("alpha_W")}, {"width_mid", t("width_mid")}, {"mu0", t("mu_eff_at_theta_0")}, {"r2_theta", t("r2_theta")},
                     {"r2_inertial", t("r2_inertial")}, {"p_prime", t("p_prime_over_p")}, {"I", t("inertial_number_median")},
                     {"cells", m.at("zone_cells").dump()}, {"follows", m.at("mu_eff_follows")},
                     {"width_vs_reference",
@@ -186,7 +207,8 @@ std::string render_sweep_html(const json& s) {
                      {"version", s.at("provenance").at("version")}, {"git_revision", s.at("provenance").at("git_revision")},
                      {"finished", s.at("provenance").at("time")}, {"rows", rows}, {"figures", figures},
                      {"law", law_text}, {"crossover", s.at("crossover").at("statement")},
-                     {"width_collapse", s.at("width_collapse").at("statement")}};
+                     {"width_collapse", s.at("width_collapse").at("statement")},
+                     {"mu_shift", s.at("mu_eff_at_theta_0_shift").at("statement")}};
   return render_html("sweep.html.mustache", view);
 }
 

@@ -3,10 +3,10 @@
 // kappa, alpha, alpha_W and W at mid-height with their errors, the R^2 of mu_eff against
 // theta and against log I over the zone's interior, the mean P'/P in the zone against 1,
 // the zone's size; W(z) of each member against the member with the smallest value of the
-// first key (rate independence where they collapse); the mu(I) law fitted to all members;
-// and where theta stops explaining
-// mu_eff better than I, or the statement that the sweep does not bracket it (sweep.json,
-// schema report/schema/sweep.schema.json; index.html with the sweep's figures).
+// first key (rate independence where they collapse) and its mu_eff(0) against that member's;
+// the mu(I) law fitted to all members; and where theta stops explaining mu_eff better than
+// I, or the statement that the sweep does not bracket it (sweep.json, schema
+// report/schema/sweep.schema.json; index.html with the sweep's figures).
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>

@@ -124,6 +124,10 @@ TEST(Sweep, TwoMembersOfTheCiPresetGiveAValidSweepReport) {
   EXPECT_EQ(fast.at("compared"), cmp.at("compared"));
   EXPECT_EQ(fast.at("within"), cmp.at("within"));
   EXPECT_EQ(fast.at("max_relative_difference"), cmp.at("max_relative_difference"));
+  // mu_eff(0) against the reference: zero for the reference itself.
+  EXPECT_EQ(s.at("members")[1].at("mu_eff_at_theta_0_shift").at("value").get<double>(), 0.0);
+  EXPECT_FALSE(s.at("members")[1].at("mu_eff_at_theta_0_shift").at("beyond_two_errors").get<bool>());
+  EXPECT_FALSE(s.at("mu_eff_at_theta_0_shift").at("statement").get<std::string>().empty());
   if (sfs::test::jsonschema_available()) {
     const auto v = sfs::test::validate_json("sweep.schema.json", out / "sweep.json");
     EXPECT_EQ(v.exit_code, 0) << v.output;
