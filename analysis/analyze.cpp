@@ -221,9 +221,10 @@ AnalysisResult analyze_fields(const Fields& whole, const Preset& p) {
   // The time axis.
   json time = {{"blocks", K}, {"series", json::array()}, {"warnings", json::array()}};
   if (blocks) {
+    // Over all of fields.h5's blocks (time_axis.hpp), the analysed window's start beside.
     std::vector<Estimate> per_block;
-    for (std::size_t b = 0; b < K; ++b) per_block.push_back(estimate(block_fields(f, b), p, in));
-    time = time_axis(per_block, f.blocks, R.nominal, p);
+    for (std::size_t b = 0; b < whole.blocks.size(); ++b) per_block.push_back(estimate(block_fields(whole, b), p, in));
+    time = time_axis(per_block, whole.blocks, R.nominal, p, f.t_start);
   }
   R.field_errors = field_errors(f);
 

@@ -13,8 +13,13 @@ namespace {
 bool count_field(const std::string& name) { return name == "grain_samples" || name == "contacts"; }
 bool flow_field(const std::string& name) { return name == "velocity" || name == "omega"; }
 
+/// How combine() gives count fields (grain_samples, contacts): scaled to the whole window's
+/// samples (a replicate of the whole window: masks stay as they are), or the kept blocks' own
+/// sums (a window or block of its own).
+enum class Counts { as_whole_window, own };
+
 /// Sample-weighted combination of the blocks with weight w_b (0 drops a block).
-Fields combine(const Fields& f, const std::vector<double>& weight) {
+Fields combine(const Fields& f, const std::vector<double>& weight, Counts counts = Counts::as_whole_window) {
   if (f.blocks.empty()) throw RuntimeError("the fields have no time blocks to resample");
   Fields out;
   out.grid = f.grid, out.kernel = f.kernel, out.kernel_width = f.kernel_width;
@@ -27,7 +32,7 @@ Fields combine(const Fields& f, const std::vector<double>& weight) {
     }
   out.samples = static_cast<std::int64_t>(samples);
   out.t_start = t0, out.t_end = t1;
-  const double count_scale = samples > 0 ? static_cast<double>(f.samples) / samples : 0.0;
+  const double count_scale = counts == Counts::own ? 1.0 : samples > 0 ? static_cast<double>(f.samples) / samples : 0.0;
   const auto& gs_name = std::string("grain_samples");
   for (const auto& [name, whole] : f.arrays) {
     CellArray acc(whole.nz(), whole.nx(), whole.ncomp());
@@ -116,12 +121,7 @@ Fields window_from(const Fields& f, double t, const std::string& key) {
     throw ConfigError(key + " = " + std::to_string(t) + " leaves " + std::to_string(kept) + " of the " +
                       std::to_string(f.blocks.size()) + " time blocks (window " + std::to_string(f.t_start) + " to " +
                       std::to_string(f.t_end) + " t0); at least two are needed for errors");
-  Fields out = combine(f, w);
-  // combine() scales counts to the whole window's samples; this window's counts are its own.
-  const double scale = static_cast<double>(out.samples) / static_cast<double>(f.samples);
-  for (auto& [name, a] : out.arrays)
-    if (count_field(name))
-      for (auto& v : a.values()) v *= scale;
+  Fields out = combine(f, w, Counts::own);
   out.snapshot = f.snapshot;
   for (std::size_t b = 0; b < f.blocks.size(); ++b)
     if (w[b] > 0) out.blocks.push_back(f.blocks[b]);
@@ -144,15 +144,10 @@ Fields merged_blocks(const Fields& f, std::size_t factor) {
     const std::size_t last = (first + 2 * factor > K) ? K : first + factor;  // the last group takes the rest
     std::vector<double> w(K, 0.0);
     for (std::size_t b = first; b < last; ++b) w[b] = 1.0;
-    const Fields m = combine(f, w);
+    const Fields m = combine(f, w, Counts::own);  // a block's counts are its own
     FieldBlock fb;
     fb.t_start = m.t_start, fb.t_end = m.t_end, fb.samples = m.samples;
     fb.arrays = m.arrays;
-    // combine() scaled the counts to the whole window; a block's counts are its own.
-    const double scale = static_cast<double>(m.samples) / static_cast<double>(f.samples);
-    for (const char* name : {"grain_samples", "contacts"})
-      if (auto it = fb.arrays.find(name); it != fb.arrays.end())
-        for (auto& v : it->second.values()) v *= scale;
     out.blocks.push_back(std::move(fb));
     if (last == K) break;
   }

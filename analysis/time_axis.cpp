@@ -49,7 +49,7 @@ double lag1_autocorrelation(const std::vector<double>& s) {
 }
 
 json time_axis(const std::vector<Estimate>& blocks, const std::vector<FieldBlock>& spans, const Estimate& whole,
-               const Preset& p) {
+               const Preset& p, double analysed_from) {
   const std::size_t K = blocks.size();
   json out = {{"blocks", K}};
   json warnings = json::array();
@@ -141,39 +141,45 @@ json time_axis(const std::vector<Estimate>& blocks, const std::vector<FieldBlock
       }
       out["steady"] = {{"W_mid_mean", mw}, {"W_mid_steady", m}, {"W_mid_block_sd", sd},
                        {"since", first < K ? json(spans[first].t_start) : json(nullptr)},
-                       {"window_start", spans.front().t_start}};
+                       {"window_start", spans.front().t_start}, {"analysed_from", analysed_from}};
       if (first >= K)
         warnings.push_back("W at mid-height is not steady in the window: the last block lies outside twice the later blocks' scatter of their mean");
-      else if (first > 0)
+      else if (spans[first].t_start > analysed_from + 1e-9 * (1.0 + std::fabs(analysed_from)))
         warnings.push_back("the averaging window starts before the flow is steady: W at mid-height settles only from t = " +
-                           std::to_string(spans[first].t_start) + " t0 (window from " + std::to_string(spans.front().t_start) +
+                           std::to_string(spans[first].t_start) + " t0 (window from " + std::to_string(analysed_from) +
                            " t0); start sampling.t_start later, or set analysis.window_start = " +
                            std::to_string(spans[first].t_start) + " to average from there");
     } else {
       out["steady"] = {{"W_mid_mean", nullptr}, {"W_mid_steady", nullptr}, {"W_mid_block_sd", nullptr}, {"since", nullptr},
-                       {"window_start", spans.front().t_start}};
+                       {"window_start", spans.front().t_start}, {"analysed_from", analysed_from}};
     }
   }
 
   // Lag-1 autocorrelations of the block series.
   {
+    // Over the analysed blocks only: they are the jackknife's, whose independence this judges
+    // (a transient before analysis.window_start would read as correlation).
+    std::size_t a0 = 0;
+    while (a0 < K && 0.5 * (spans[a0].t_start + spans[a0].t_end) < analysed_from) ++a0;
+    const std::size_t KA = K - a0;
     std::vector<double> flow_r, mu_r;
+    const std::vector<double> wmid_analysed(wmid.begin() + static_cast<std::ptrdiff_t>(a0), wmid.end());
     const auto& wc = whole.cells;
     for (std::size_t k = 0; k < wc.fitted.size(); ++k) {
       if (wc.fitted[k] != 1.0) continue;
       std::vector<double> mu;
-      for (const auto& E : blocks) mu.push_back(E.cells.ratio[mu_eff_ratio][k]);
+      for (std::size_t b = a0; b < K; ++b) mu.push_back(blocks[b].cells.ratio[mu_eff_ratio][k]);
       mu_r.push_back(lag1_autocorrelation(mu));
     }
     for (std::size_t k = 0; k < wc.fitted.size(); ++k) {
       if (wc.fitted[k] != 1.0) continue;
       std::vector<double> g;
-      for (const auto& E : blocks) g.push_back(E.cells.gamma_dot[k]);
+      for (std::size_t b = a0; b < K; ++b) g.push_back(blocks[b].cells.gamma_dot[k]);
       flow_r.push_back(lag1_autocorrelation(g));
     }
-    const double rw = lag1_autocorrelation(wmid), rf = median(flow_r), rm = median(mu_r);
+    const double rw = lag1_autocorrelation(wmid_analysed), rf = median(flow_r), rm = median(mu_r);
     out["lag1_autocorrelation"] = {{"W_mid", number(rw)}, {"gamma_dot_median", number(rf)}, {"mu_eff_median", number(rm)},
-                                   {"white_noise", -1.0 / static_cast<double>(K)}, {"warn_above", correlated_blocks}};
+                                   {"blocks", KA}, {"white_noise", -1.0 / static_cast<double>(KA)}, {"warn_above", correlated_blocks}};
     for (const auto& [name, r] : {std::pair<const char*, double>{"W at mid-height", rw}, {"the strain rate (median over the zone)", rf},
                                   {"mu_eff (median over the zone)", rm}})
       if (std::isfinite(r) && r > correlated_blocks)

@@ -23,9 +23,13 @@
 
 namespace sfs::analysis {
 
-/// The blocks' estimates (in time order), the whole window's and its fields' blocks.
+/// The blocks' estimates (in time order), the whole window's and its fields' blocks. The
+/// blocks are all of fields.h5's, whatever analysis.window_start keeps: the steady time is a
+/// property of the run, and judged on the analysed window alone it would move each time the
+/// window is trimmed. `analysed_from` is the analysed window's start; the warning says
+/// whether that window begins before the steady time.
 [[nodiscard]] nlohmann::json time_axis(const std::vector<Estimate>& blocks, const std::vector<FieldBlock>& spans,
-                                       const Estimate& whole, const Preset& p);
+                                       const Estimate& whole, const Preset& p, double analysed_from);
 
 /// Lag-1 autocorrelation of a series (NaN for fewer than three finite points).
 [[nodiscard]] double lag1_autocorrelation(const std::vector<double>& s);

@@ -179,7 +179,7 @@ int run(int argc, char** argv) {
     for (const auto& v : vary_specs) vary.push_back(app::parse_variation(v));
     const json base = load_preset_json(preset_args.preset, preset_args.overrides);
     (void)sim::validated_preset(base);  // the base itself must be valid
-    check_output_folder(sweep_dir, stage.force);
+    check_output_folder(sweep_dir, stage.force, /*members=*/true);
     RunFolder folder(sweep_dir);
     FolderSession session(folder, "sweep");
     write_text_atomic(folder.preset(), sim::validated_preset(base).to_json().dump(2) + "\n");
@@ -189,7 +189,7 @@ int run(int argc, char** argv) {
   }
   if (build->parsed() && ensemble.realisations > 1) {
     const Preset p = effective_preset(preset_args);
-    check_output_folder(out_dir, stage.force);
+    check_output_folder(out_dir, stage.force, /*members=*/true);
     RunFolder folder(out_dir);
     FolderSession session(folder, "build --realisations " + std::to_string(ensemble.realisations));
     write_run_preset(folder, p);

@@ -48,32 +48,41 @@ void staged(const RunFolder& run, const StageInputs& in, const StageOptions& o,
 
 namespace {
 
-/// --reuse-fields: whether the folder's fields.h5 is a finished simulation of this preset's
-/// simulation keys; says which revision made it, or why it is not taken.
+/// --reuse-fields: whether the folder holds a finished simulation of this preset's simulation
+/// keys by sfsreport's engine (then it is taken as made, and the revision that made it is
+/// logged). No fields.h5: false, and the stage simulates. A fields.h5 that is unreadable,
+/// another engine's or of other settings is refused (ConfigError): simulating over a file the
+/// user asked to keep would cost hours and replace it.
 bool reusable_fields(const RunFolder& run, const json& simulation_keys) {
-  if (!std::filesystem::exists(run.fields())) return false;
+  const std::string name = run.fields().string();
+  if (!std::filesystem::exists(run.fields())) {
+    log::warn("simulate: --reuse-fields: " + name + " does not exist; simulating");
+    return false;
+  }
+  const std::string keep = "; remove it to simulate again, or run without --reuse-fields";
   Fields f;
   try {
     f = read_fields(run.fields());
   } catch (const RuntimeError& e) {
-    log::warn(std::string("simulate: --reuse-fields: ") + e.what() + "; simulating");
-    return false;
+    throw ConfigError(std::string("--reuse-fields: ") + e.what() + keep);
   }
+  const std::string engine = f.provenance.value("engine", std::string());
+  if (engine != sim::engine_name)
+    throw ConfigError("--reuse-fields: " + name + " was not simulated by sfsreport's engine (" +
+                      (engine.empty() ? std::string("no engine recorded") : engine) + ")" + keep);
   std::vector<std::string> diff;
   try {
     diff = differing_keys(simulation_part(parse_preset(f.preset).to_json()), simulation_keys);
   } catch (const std::exception& e) {
-    log::warn("simulate: --reuse-fields: the preset recorded in " + run.fields().string() + " is not one this sfsreport reads (" +
-              e.what() + "); simulating");
-    return false;
+    throw ConfigError("--reuse-fields: the preset recorded in " + name + " is not one this sfsreport reads (" + e.what() + ")" +
+                      keep);
   }
   if (!diff.empty()) {
     std::string keys;
     for (const auto& k : diff) keys += (keys.empty() ? "" : ", ") + k;
-    log::info("simulate: --reuse-fields: " + run.fields().string() + " was made with other settings (" + keys + "); simulating");
-    return false;
+    throw ConfigError("--reuse-fields: " + name + " was made with other simulation settings (" + keys + ")" + keep);
   }
-  log::info("simulate: --reuse-fields: " + run.fields().string() + " has this preset's simulation keys; taken as made (git " +
+  log::info("simulate: --reuse-fields: " + name + " has this preset's simulation keys; taken as made (git " +
             f.provenance.value("git_revision", std::string("unknown")) + ", " + f.provenance.value("finished", std::string("?")) + ")");
   return true;
 }

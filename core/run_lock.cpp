@@ -67,9 +67,21 @@ bool is_run_folder(const fs::path& dir) {
          (log_written_by_sfsreport(dir / "run.log") && fs::is_directory(dir / "checkpoints"));
 }
 
+/// A member folder of a sweep or of --realisations: its name, a real folder (not a link), and
+/// a run folder whose log sfsreport began.
+bool is_member_folder(const fs::directory_entry& e) {
+  std::error_code ec;
+  const std::string name = e.path().filename().string();
+  std::string_view index;
+  for (const std::string_view prefix : {"member-", "realisation-"})
+    if (name.starts_with(prefix)) index = std::string_view(name).substr(prefix.size());
+  if (index.empty() || index.find_first_not_of("0123456789") != std::string_view::npos) return false;
+  return !e.is_symlink(ec) && e.is_directory(ec) && is_run_folder(e.path()) && log_written_by_sfsreport(e.path() / "run.log");
+}
+
 }  // namespace
 
-void check_output_folder(const fs::path& dir, bool force) {
+void check_output_folder(const fs::path& dir, bool force, bool members) {
   if (dir.empty() || dir.string().find_first_not_of(' ') == std::string::npos)
     throw ConfigError("output folder: an empty name is not a folder (give -o DIR)");
   const fs::path abs = fs::absolute(dir).lexically_normal();
@@ -84,7 +96,7 @@ void check_output_folder(const fs::path& dir, bool force) {
     // A refused or failed sfsreport start leaves these (figures/ empty).
     if (name == ".lock" || name == "run.log" || (name == "figures" && fs::is_empty(e.path(), ec))) continue;
     // Run folders copied in to be a sweep's or an ensemble's members (with --reuse-fields).
-    if (e.is_directory(ec) && is_run_folder(e.path())) continue;
+    if (members && is_member_folder(e)) continue;
     throw ConfigError("output folder '" + dir.string() + "' holds other files (" + name +
                       ", ...) and is not an sfsreport run folder: choose another folder, or add --force to write into it");
   }

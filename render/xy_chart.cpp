@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -29,11 +30,12 @@
 namespace sfs::render {
 
 LegendPlacement place_legend(const std::vector<std::pair<double, double>>& pts, std::size_t labels, std::size_t longest_label,
-                             const ChartStyle& s) {
+                             const ChartStyle& s, std::optional<std::pair<double, double>> x_range) {
   LegendPlacement out;
   if (pts.empty()) return out;
   double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
   for (const auto& [x, y] : pts) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+  if (x_range) x0 = x_range->first, x1 = x_range->second;  // a fixed axis: corners are its own
   if (!(x1 > x0) || !(y1 > y0)) return out;
   // The legend's size as a fraction of the plot area (about 80 % of the figure), from its
   // font (0.75 of the figure's): a glyph is about 0.6 em wide and a row 1.3 em high.
@@ -46,7 +48,7 @@ LegendPlacement place_legend(const std::vector<std::pair<double, double>>& pts, 
     std::size_t hidden = 0;
     for (const auto& [x, y] : pts) {
       const double u = (x - x0) / (x1 - x0), v = (y - y0) / (y1 - y0);
-      if ((right ? u >= 1.0 - fw : u <= fw) && (top ? v >= 1.0 - fh : v <= fh)) ++hidden;
+      if (u >= 0.0 && u <= 1.0 && (right ? u >= 1.0 - fw : u <= fw) && (top ? v >= 1.0 - fh : v <= fh)) ++hidden;
     }
     if (hidden < best) best = hidden, out.top = top, out.right = right;
   }
@@ -124,7 +126,8 @@ void render_xy_chart(const std::filesystem::path& png, const XYChart& c, const C
   if (any_label) {
     chart->SetShowLegend(true);
     style_text(chart->GetLegend()->GetLabelProperties(), s, static_cast<int>(0.75 * s.font_size));
-    const LegendPlacement at = place_legend(plotted, labels, longest_label, s);
+    const LegendPlacement at = place_legend(plotted, labels, longest_label, s,
+                                            c.fixed_x ? std::optional(std::pair(c.x_min, c.x_max)) : std::nullopt);
     chart->GetLegend()->SetHorizontalAlignment(at.right ? vtkChartLegend::RIGHT : vtkChartLegend::LEFT);
     chart->GetLegend()->SetVerticalAlignment(at.top ? vtkChartLegend::TOP : vtkChartLegend::BOTTOM);
     if (at.extend_y) {

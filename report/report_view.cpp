@@ -134,8 +134,9 @@ std::string render_report_html(const json& r) {
   const auto& t = r.at("time_axis");
   std::string steady = "n/a", icut_exp = "n/a", lag = "n/a";
   if (t.contains("steady") && t.at("steady").at("since").is_number())
-    steady = "from t = " + format_json_value(t.at("steady").at("since"), 4) + " t0 (window from " +
-             format_json_value(t.at("steady").at("window_start"), 4) + " t0)";
+    steady = "from t = " + format_json_value(t.at("steady").at("since"), 4) + " t0 (sampled from " +
+             format_json_value(t.at("steady").at("window_start"), 4) + " t0, analysed from " +
+             format_json_value(t.at("steady").value("analysed_from", t.at("steady").at("window_start")), 4) + " t0)";
   if (t.contains("I_cut_exponent") && t.at("I_cut_exponent").at("beta").is_number())
     icut_exp = format_value_error(t.at("I_cut_exponent"), "beta", "beta_err") + " (the paper's guess: −1)";
   if (t.contains("lag1_autocorrelation")) {

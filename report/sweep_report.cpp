@@ -71,6 +71,12 @@ json build_sweep(const fs::path& dir, const std::vector<std::string>& keys, cons
     return v.contains(key) && v.at(key).is_number() ? v.at(key).get<double>() : static_cast<double>(k);
   };
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return value_of(a) < value_of(b); });
+  // "key = value" of member k as its values give it (a non-numeric key orders by member).
+  const auto named = [&](std::size_t k) {
+    const auto& v = rows[k].at("values");
+    if (!v.contains(key)) return "member " + std::to_string(k + 1);
+    return key + " = " + (v.at(key).is_number() ? format_number(v.at(key).get<double>()) : v.at(key).dump());
+  };
   json crossover = {{"key", key}, {"bracketed", false}, {"between", nullptr}};
   std::string statement;
   int last_theta = -1, first_inertial = -1;
@@ -101,8 +107,7 @@ json build_sweep(const fs::path& dir, const std::vector<std::string>& keys, cons
   // sweep): where the others' W(z) collapse onto its, the flow is rate-independent (the
   // paper's test, as in report --compare).
   const std::size_t ref = order.front();
-  json collapse_rows = json::array();
-  std::string collapse = "W(z) against member " + std::to_string(ref + 1) + " (" + key + " = " + format_number(value_of(ref)) + "), " +
+  std::string collapse = "W(z) against member " + std::to_string(ref + 1) + " (" + named(ref) + "), " +
                          "within " + format_number(100.0 * reports[ref].at("preset").at("analysis").at("tolerances").at("width_equal").get<double>()) +
                          " %: ";
   bool first_row = true;
@@ -111,7 +116,7 @@ json build_sweep(const fs::path& dir, const std::vector<std::string>& keys, cons
     rows[k]["width_against_reference"] = {{"reference", ref + 1}, {"compared", w.at("compared")}, {"within", w.at("within")},
                                           {"max_relative_difference", w.at("max_relative_difference")}, {"equal", w.at("equal")}};
     if (k == ref) continue;
-    collapse += std::string(first_row ? "" : "; ") + key + " = " + format_number(value_of(k)) + ": " + w.at("within").dump() + " of " +
+    collapse += std::string(first_row ? "" : "; ") + named(k) + ": " + w.at("within").dump() + " of " +
                 w.at("compared").dump() + " heights" +
                 (w.at("max_relative_difference").is_number()
                      ? " (largest difference " + format_number(100.0 * w.at("max_relative_difference").get<double>(), 2) + " %)"
@@ -123,22 +128,35 @@ json build_sweep(const fs::path& dir, const std::vector<std::string>& keys, cons
 
   // mu_eff(0) against the reference: rate-independent in the SFS picture, rising with I in
   // mu(I). The difference's error is statistical only: the members share the analysis's
-  // choices, so their systematic shifts are alike and largely cancel.
+  // choices, and differencing each variant's shift between members is not done here.
   const double mu_ref = num(rows[ref].at("mu_eff_at_theta_0"), "value"), mu_ref_err = num(rows[ref].at("mu_eff_at_theta_0"), "err");
-  std::string mu_shift;
+  std::string mu_shift, unknown;
+  int compared = 0;
   for (const std::size_t k : order) {
+    if (k == ref) {
+      rows[k]["mu_eff_at_theta_0_shift"] = {{"value", std::isfinite(mu_ref) ? json(0.0) : json(nullptr)}, {"err", nullptr},
+                                            {"beyond_two_errors", false}};
+      continue;
+    }
     const double d = num(rows[k].at("mu_eff_at_theta_0"), "value") - mu_ref;
     const double e = std::hypot(num(rows[k].at("mu_eff_at_theta_0"), "err"), mu_ref_err);
-    const bool shifted = k != ref && std::isfinite(d) && std::isfinite(e) && std::fabs(d) > 2.0 * e;
+    const bool known = std::isfinite(d) && std::isfinite(e) && e > 0.0;
+    const bool shifted = known && std::fabs(d) > 2.0 * e;
     rows[k]["mu_eff_at_theta_0_shift"] = {{"value", std::isfinite(d) ? json(d) : json(nullptr)},
                                           {"err", std::isfinite(e) ? json(e) : json(nullptr)}, {"beyond_two_errors", shifted}};
-    if (shifted && mu_shift.empty()) mu_shift = key + " = " + format_number(value_of(k));
+    if (!known) unknown += (unknown.empty() ? "" : ", ") + named(k);
+    compared += known;
+    if (shifted && mu_shift.empty()) mu_shift = named(k);
   }
-  const std::string mu_statement =
-      !std::isfinite(mu_ref) ? "μ_eff(0) of the reference member is unknown."
-      : mu_shift.empty()     ? "μ_eff(0) of every member equals the reference's within twice the statistical error of the difference."
-                             : "μ_eff(0) differs from the reference's by more than twice the statistical error of the difference first at " +
+  std::string mu_statement =
+      !std::isfinite(mu_ref) || !std::isfinite(mu_ref_err) ? "μ_eff(0) of the reference member, or its error, is unknown."
+      : compared == 0                                      ? "No member's μ_eff(0) could be compared with the reference's."
+      : mu_shift.empty() ? "μ_eff(0) of every compared member equals the reference's within twice the statistical error of the difference."
+                         : "μ_eff(0) differs from the reference's by more than twice the statistical error of the difference first at " +
                                mu_shift + " (along " + key + " from the reference).";
+  if (!unknown.empty() && std::isfinite(mu_ref)) mu_statement += " Not compared (value or error unknown): " + unknown + ".";
+  mu_statement += " The error is statistical only: the members share the analysis's choices, whose systematic shifts are not "
+                  "differenced here.";
   json figs = json::array();
   for (const auto& f : figures) {
     const fs::path path = dir / "figures" / f.file;

@@ -71,7 +71,7 @@ void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOpt
   auto prov = provenance();
   prov["seed"] = p.seed;
   prov["preset"] = p.name;
-  prov["engine"] = "sfsreport DEM (Hertz-Mindlin, velocity Verlet)";
+  prov["engine"] = engine_name;
   prov["started"] = started;
   prov["finished"] = utc_now();
   prov["run"] = summary.run_record();

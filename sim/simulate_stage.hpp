@@ -8,6 +8,9 @@
 
 namespace sfs::sim {
 
+/// What fields.h5's provenance says made it ("engine"); --reuse-fields takes only these.
+inline constexpr const char* engine_name = "sfsreport DEM (Hertz-Mindlin, velocity Verlet)";
+
 struct SimulateOptions {
   bool resume = false;
   std::int64_t stop_at_step = -1;  ///< for tests: emulate an interruption

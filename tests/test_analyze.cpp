@@ -264,9 +264,12 @@ TEST(Analyze, WindowStartDropsTheBlocksBeforeSteadyFlow) {
   p.analysis.window_start = since;
   const auto late = analysis::analyze_fields(f, p);
   const auto& t = late.summary.at("time_axis");
-  EXPECT_EQ(t.at("series").size(), 5u);
+  // The time axis still covers every block, so the steady time does not move with the trim.
+  EXPECT_EQ(t.at("series").size(), 10u);
+  EXPECT_EQ(t.at("steady").at("since").get<double>(), since);
   EXPECT_TRUE(t.at("warnings").empty()) << t.at("warnings").dump();
-  EXPECT_DOUBLE_EQ(t.at("steady").at("window_start").get<double>(), since);
+  EXPECT_DOUBLE_EQ(t.at("steady").at("analysed_from").get<double>(), since);
+  EXPECT_DOUBLE_EQ(late.summary.at("errors").at("blocks").get<double>(), 5.0);
   // W at mid-height is the steady 8 d of the later blocks, not pulled down by the early ones.
   const double w_whole = whole.summary.at("shear_zone").at("width_mid").get<double>();
   const double w_late = late.summary.at("shear_zone").at("width_mid").get<double>();
@@ -357,6 +360,12 @@ TEST(Resampling, WindowFromIsAWindowOfTheLaterBlocks) {
   EXPECT_EQ(all.blocks.size(), 4u);
   for (std::size_t n = 0; n < a.size(); n += 97)
     EXPECT_NEAR(all.at("stress_contact").values()[n], f.at("stress_contact").values()[n], 1e-12 * (1 + std::fabs(a[n])));
+  // A start off a block boundary keeps the blocks whose middle is at or after it: just past a
+  // boundary, or up to half a block early, the window starts at that boundary.
+  const double half = 0.5 * (f.blocks[1].t_end - f.blocks[1].t_start);
+  for (const double t : {f.blocks[1].t_start + 1e-9, f.blocks[1].t_start - 0.99 * half, f.blocks[1].t_start + 0.99 * half})
+    EXPECT_EQ(analysis::window_from(f, t, "analysis.window_start").t_start, f.blocks[1].t_start) << t;
+  EXPECT_EQ(analysis::window_from(f, f.blocks[1].t_start + 1.01 * half, "analysis.window_start").t_start, f.blocks[2].t_start);
   // One block left cannot give errors: refused, naming the key.
   try {
     (void)analysis::window_from(f, f.blocks[3].t_start, "analysis.window_start");

@@ -218,11 +218,22 @@ TEST_F(Reliability, ReuseFieldsTakesOnlyTheSameSimulation) {
   r = run_binary(with({"-o", run.string()}));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("simulate: up to date"), std::string::npos) << r.output;
-  // Another simulation key: simulated again, and the log names the key.
-  r = run_binary(with({"--set", "driving.velocity=0.3", "-o", run.string(), "--reuse-fields"}));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("other settings (driving.velocity)"), std::string::npos) << r.output;
-  EXPECT_NE(sfs::sha256_file(run / "fields.h5"), sha);
+  // Another simulation key, or only another seed: refused, naming the key, and the file kept.
+  stamp["inputs"] = "made-by-another-revision";
+  sfs::write_text_atomic(run / ".stamps" / "simulate.json", stamp.dump());
+  for (const std::string& set : {std::string("driving.velocity=0.3"), std::string("seed=12345")}) {
+    r = run_binary(with({"--set", set, "-o", run.string(), "--reuse-fields"}));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("other simulation settings (" + set.substr(0, set.find('=')) + ")"), std::string::npos) << r.output;
+    EXPECT_EQ(sfs::sha256_file(run / "fields.h5"), sha);
+  }
+  // A fields.h5 that is not sfsreport's own simulation (a damaged one here) is refused too.
+  const auto damaged = copy("reuse-damaged");
+  sfs::write_text_atomic(damaged / "fields.h5", "not HDF5");
+  r = run_binary(with({"-o", damaged.string(), "--reuse-fields"}));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--reuse-fields"), std::string::npos) << r.output;
+  EXPECT_EQ(sfs::read_text(damaged / "fields.h5"), "not HDF5");
   // --force means simulate again: the two together are refused.
   r = run_binary(with({"-o", run.string(), "--reuse-fields", "--force"}));
   EXPECT_NE(r.exit_code, 0);
@@ -300,10 +311,19 @@ TEST_F(Reliability, UnsafeOutputFoldersAreRefused) {
   const fs::path assembled = dir_->path() / "assembled";
   fs::create_directories(assembled);
   fs::rename(copy("member"), assembled / "member-1");
-  EXPECT_NO_THROW(sfs::check_output_folder(assembled, false));
+  EXPECT_NO_THROW(sfs::check_output_folder(assembled, false, /*members=*/true));
+  // Only where members are expected (sweep, --realisations): not as a build's own folder.
+  EXPECT_THROW(sfs::check_output_folder(assembled, false), sfs::ConfigError);
+  // A run folder under another name, or a link to one, is not a member.
+  fs::create_directory_symlink(assembled / "member-1", assembled / "member-2");
+  EXPECT_THROW(sfs::check_output_folder(assembled, false, true), sfs::ConfigError);
+  fs::remove(assembled / "member-2");
+  fs::rename(copy("member"), assembled / "runs-of-mine");
+  EXPECT_THROW(sfs::check_output_folder(assembled, false, true), sfs::ConfigError);
+  fs::remove_all(assembled / "runs-of-mine");
   fs::create_directories(assembled / "notes");
   sfs::write_text_atomic(assembled / "notes" / "todo.txt", "mine");
-  EXPECT_THROW(sfs::check_output_folder(assembled, false), sfs::ConfigError);
+  EXPECT_THROW(sfs::check_output_folder(assembled, false, true), sfs::ConfigError);
 }
 
 TEST_F(Reliability, HostilePresetsGetExitTwo) {

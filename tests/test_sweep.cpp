@@ -3,6 +3,8 @@
 // run report (every image decodes, no resource or console error).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <set>
@@ -110,24 +112,43 @@ TEST(Sweep, TwoMembersOfTheCiPresetGiveAValidSweepReport) {
   const json p2 = json::parse(sfs::read_text(out / "member-2" / "preset.json"));
   EXPECT_EQ(p2.at("driving").at("velocity"), 0.25);
   EXPECT_FALSE(s.at("crossover").at("statement").get<std::string>().empty());
-  // W(z) is compared against the slower member, whose own comparison is exact, and the
-  // faster member's against report --compare of the same two folders.
+  // W(z) is compared against the slower member, recomputed here from the two members'
+  // report.json width profiles.
   EXPECT_EQ(s.at("width_collapse").at("reference"), 2);
   const auto& self = s.at("members")[1].at("width_against_reference");
   EXPECT_TRUE(self.at("equal").get<bool>());
-  EXPECT_EQ(self.at("max_relative_difference").get<double>(), 0.0);
-  const auto c = sfs::test::run_sfsreport("--quiet report --compare " + (out / "member-2").string() + " " + (out / "member-1").string() +
-                                          " -o " + (dir / "compare").string());
-  ASSERT_EQ(c.exit_code, 0) << c.output;
-  const json cmp = json::parse(sfs::read_text(dir / "compare" / "compare.json")).at("width_profile");
+  const json slow = json::parse(sfs::read_text(out / "member-2" / "report.json"));
+  const json quick = json::parse(sfs::read_text(out / "member-1" / "report.json"));
+  int compared = 0, within = 0;
+  double worst = 0.0;
+  for (const auto& hs : slow.at("width_profile"))
+    for (const auto& hq : quick.at("width_profile"))
+      if (hs.at("z") == hq.at("z") && hs.at("W").is_number() && hq.at("W").is_number()) {
+        const double rel = std::fabs(hq.at("W").get<double>() / hs.at("W").get<double>() - 1.0);
+        ++compared, within += rel <= 0.05, worst = std::max(worst, rel);
+      }
   const auto& fast = s.at("members")[0].at("width_against_reference");
-  EXPECT_EQ(fast.at("compared"), cmp.at("compared"));
-  EXPECT_EQ(fast.at("within"), cmp.at("within"));
-  EXPECT_EQ(fast.at("max_relative_difference"), cmp.at("max_relative_difference"));
-  // mu_eff(0) against the reference: zero for the reference itself.
-  EXPECT_EQ(s.at("members")[1].at("mu_eff_at_theta_0_shift").at("value").get<double>(), 0.0);
-  EXPECT_FALSE(s.at("members")[1].at("mu_eff_at_theta_0_shift").at("beyond_two_errors").get<bool>());
-  EXPECT_FALSE(s.at("mu_eff_at_theta_0_shift").at("statement").get<std::string>().empty());
+  ASSERT_GT(compared, 0);
+  EXPECT_EQ(fast.at("compared").get<int>(), compared);
+  EXPECT_EQ(fast.at("within").get<int>(), within);
+  EXPECT_NEAR(fast.at("max_relative_difference").get<double>(), worst, 1e-12);
+  // mu_eff(0) against the reference, from the members' own reports.
+  const auto& shift = s.at("members")[0].at("mu_eff_at_theta_0_shift");
+  const auto& m_slow = slow.at("mu_eff");
+  const auto& m_fast = quick.at("mu_eff");
+  if (m_slow.at("at_theta_0").is_number() && m_fast.at("at_theta_0").is_number() && m_slow.at("at_theta_0_err").is_number() &&
+      m_fast.at("at_theta_0_err").is_number()) {
+    const double d = m_fast.at("at_theta_0").get<double>() - m_slow.at("at_theta_0").get<double>();
+    const double e = std::hypot(m_fast.at("at_theta_0_err").get<double>(), m_slow.at("at_theta_0_err").get<double>());
+    EXPECT_NEAR(shift.at("value").get<double>(), d, 1e-12);
+    EXPECT_NEAR(shift.at("err").get<double>(), e, 1e-12);
+    EXPECT_EQ(shift.at("beyond_two_errors").get<bool>(), std::fabs(d) > 2 * e);
+    const std::string st = s.at("mu_eff_at_theta_0_shift").at("statement");
+    EXPECT_NE(st.find(std::fabs(d) > 2 * e ? "first at driving.velocity = 0.5" : "equals the reference"), std::string::npos) << st;
+  } else {
+    EXPECT_NE(s.at("mu_eff_at_theta_0_shift").at("statement").get<std::string>().find("unknown"), std::string::npos);
+  }
+  EXPECT_TRUE(s.at("members")[1].at("mu_eff_at_theta_0_shift").at("err").is_null());
   if (sfs::test::jsonschema_available()) {
     const auto v = sfs::test::validate_json("sweep.schema.json", out / "sweep.json");
     EXPECT_EQ(v.exit_code, 0) << v.output;
