@@ -183,7 +183,11 @@ TEST(CoarseGrain, BranchClippingTriesEveryEdgeItCanReach) {
         b[0] = 0.3 * (unit(rng) - 0.5), b[1] = 0.3 * (unit(rng) - 0.5);
         dir[0] = -b[0] + 1e-12 * unit(rng), dir[1] = -b[1];
       }
-      if (kind == 5) b[2] = az.edge(static_cast<std::size_t>(unit(rng) * static_cast<double>(az.n))), b[0] = cyl ? au.edge(3) : au.edge(7);
+      if (kind == 5) {  // an end on a z edge and on an x (or radial: y = 0) edge
+        b[2] = az.edge(static_cast<std::size_t>(unit(rng) * static_cast<double>(az.n)));
+        b[0] = cyl ? au.edge(3) : au.edge(7);
+        if (cyl) b[1] = 0.0;
+      }
       const double norm = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
       if (!(norm > 0.0)) continue;
       for (int k = 0; k < 3; ++k) a[k] = b[k] + (kind == 4 && cyl && k < 2 ? 2.0 * dir[k] : length * dir[k] / norm);
