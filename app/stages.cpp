@@ -44,10 +44,6 @@ void staged(const RunFolder& run, const StageInputs& in, const StageOptions& o,
   log::info(in.stage + ": done");
 }
 
-}  // namespace
-
-namespace {
-
 /// --reuse-fields: whether the folder holds a finished simulation of this preset's simulation
 /// keys by sfsreport's engine (then it is taken as made, and the revision that made it is
 /// logged). No fields.h5: false, and the stage simulates. A fields.h5 that is unreadable,

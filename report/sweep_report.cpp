@@ -35,12 +35,10 @@ json build_sweep(const fs::path& dir, const std::vector<std::string>& keys, cons
                  const analysis::MuOfI& law, const std::vector<SweepFigure>& figures) {
   if (members.empty()) throw RuntimeError("sweep: no members");
   json rows = json::array();
-  json first;
   std::vector<json> reports;
   for (std::size_t i = 0; i < members.size(); ++i) {
     const json r = read_run_report(dir / members[i].folder / "report.json", "sweep", " (the member's build failed?)");
     reports.push_back(r);
-    if (i == 0) first = r;
     const auto& we = r.at("width_exponent");
     const auto& ex = r.at("zone").at("mu_eff_explained_by");
     const auto& cells = r.at("zone").at("cells");
@@ -89,8 +87,7 @@ json build_sweep(const fs::path& dir, const std::vector<std::string>& keys, cons
     const auto a = order[static_cast<std::size_t>(last_theta)], b = order[static_cast<std::size_t>(first_inertial)];
     crossover["bracketed"] = true;
     crossover["between"] = {value_of(a), value_of(b)};
-    statement = "μ_eff follows θ better than log I up to " + key + " = " + format_number(value_of(a)) +
-                " and log I better than θ from " + key + " = " + format_number(value_of(b)) +
+    statement = "μ_eff follows θ better than log I up to " + named(a) + " and log I better than θ from " + named(b) +
                 " (R² differences beyond twice their errors): the crossover lies between.";
   } else if (last_theta >= 0 && first_inertial >= 0) {
     statement = "Members where μ_eff follows θ and members where it follows log I do not separate along " + key +
@@ -172,10 +169,10 @@ json build_sweep(const fs::path& dir, const std::vector<std::string>& keys, cons
   const auto opt = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
   return {{"format", "sfsreport-sweep"},
           {"schema_version", sweep_schema_version},
-          {"title", "sfsreport sweep: " + first.at("preset_name").get<std::string>()},
-          {"preset_name", first.at("preset_name")},
-          {"description", first.at("description")},
-          {"geometry", first.at("geometry")},
+          {"title", "sfsreport sweep: " + reports.front().at("preset_name").get<std::string>()},
+          {"preset_name", reports.front().at("preset_name")},
+          {"description", reports.front().at("description")},
+          {"geometry", reports.front().at("geometry")},
           {"varied", varied},
           {"members", rows},
           {"mu_of_I", {{"ok", law.ok}, {"points", law.n}, {"mu_s", opt(law.mu_s)}, {"mu_s_err", opt(law.mu_s_err)},
