@@ -11,13 +11,6 @@ namespace sfs::cg {
 
 namespace {
 
-/// Area of the disc of radius rho centred at u = 0 to the left of the line u = t, up to
-/// a constant that cancels in differences.
-double strip_primitive(double t, double rho) {
-  const double u = std::clamp(t, -rho, rho);
-  return u * std::sqrt(std::max(0.0, rho * rho - u * u)) + rho * rho * std::asin(rho > 0 ? u / rho : 0.0);
-}
-
 /// Area of the intersection of a disc (radius rho, centre at distance d from the origin)
 /// with the disc of radius r about the origin.
 double lens(double d, double rho, double r) {
@@ -31,8 +24,48 @@ double lens(double d, double rho, double r) {
   return r * r * std::acos(c1) + rho * rho * std::acos(c2) - 0.5 * std::sqrt(std::max(0.0, k));
 }
 
-double section_area(GeometryType g, double u, double rho, double u0, double u1) {
-  if (g == GeometryType::linear) return strip_primitive(u1 - u, rho) - strip_primitive(u0 - u, rho);
+/// Volume of the ball of radius R about the origin above the plane z = b (a cap).
+double cap_above(double b, double R) {
+  if (b >= R) return 0.0;
+  if (b <= -R) return 4.0 / 3.0 * std::numbers::pi * R * R * R;
+  return std::numbers::pi * (2.0 / 3.0 * R * R * R - R * R * b + b * b * b / 3.0);
+}
+
+/// Volume of the ball of radius R about the origin with x > a and z > b, for a, b >= 0.
+/// The y-integral of the ball over the quarter-disc region is 2 sqrt(R^2 - x^2 - z^2);
+/// integrating it over x in [a, w(z)], w = sqrt(R^2 - z^2), and then over z in [b, c],
+/// c = sqrt(R^2 - a^2), gives V = G(c) - G(b) with the primitive
+///   G(z) = pi/2 (R^2 z - z^3/3) - a/2 (z s + c^2 A) - (R^2 z - z^3/3) S
+///          + a ((c^2 A - z s)/6 - 2 R^2 A / 3) + 2 R^3 T / 3,
+/// s = sqrt(c^2 - z^2), A = asin(z/c), S = asin(a/w), T = atan(a z / (R s))
+/// (the S term integrated by parts; its remainder splits into three standard integrals).
+/// The arcsines are written as atan2 of the same sides, which stays accurate where they
+/// approach pi/2; at z = c all three angles are pi/2 (their limit for any a > 0, and the
+/// a = 0 terms cancel there).
+double quarter_ball(double a, double b, double R) {
+  if (a * a + b * b >= R * R) return 0.0;
+  const double c = std::sqrt((R - a) * (R + a));
+  const double half_pi = 0.5 * std::numbers::pi;
+  const auto G = [&](double z, double s, double A, double S, double T) {
+    const double P = R * R * z - z * z * z / 3.0;
+    return half_pi * P - 0.5 * a * (z * s + c * c * A) - P * S + a * ((c * c * A - z * s) / 6.0 - 2.0 / 3.0 * R * R * A) +
+           2.0 / 3.0 * R * R * R * T;
+  };
+  const double s = std::sqrt((c - b) * (c + b));
+  return G(c, 0.0, half_pi, half_pi, half_pi) - G(b, s, std::atan2(b, s), std::atan2(a, s), std::atan2(a * b, R * s));
+}
+
+/// Volume of the ball of radius R about the origin with x > a and z > b, any signs:
+/// a negative bound is the complement of its mirror image.
+double quadrant_ball(double a, double b, double R) {
+  if (a < 0.0) return cap_above(b, R) - quadrant_ball(-a, b, R);
+  if (b < 0.0) return cap_above(a, R) - quarter_ball(a, -b, R);
+  return quarter_ball(a, b, R);
+}
+
+/// Area of the disc of radius rho centred at distance u from the axis inside the annulus
+/// u0 <= r <= u1.
+double annulus_section_area(double u, double rho, double u0, double u1) {
   return lens(u, rho, u1) - lens(u, rho, std::max(u0, 0.0));
 }
 
@@ -54,6 +87,12 @@ std::vector<double>& clip_cuts_scratch() {
 
 double sphere_volume_in_bin(GeometryType g, double u, double zc, double R, double u0, double u1,
                             double z0, double z1) {
+  if (g == GeometryType::linear) {
+    // Closed form: the bin is the difference of four quadrants {x > x_k, z > z_l}.
+    return quadrant_ball(u0 - u, z0 - zc, R) - quadrant_ball(u1 - u, z0 - zc, R) - quadrant_ball(u0 - u, z1 - zc, R) +
+           quadrant_ball(u1 - u, z1 - zc, R);
+  }
+  // The annulus has no such closed form (elliptic integrals): the section area is integrated.
   const double lo = std::max(z0, zc - R), hi = std::min(z1, zc + R);
   if (!(hi > lo)) return 0.0;
   // Kinks of the section area: heights where the section radius meets an edge distance.
@@ -62,12 +101,8 @@ double sphere_volume_in_bin(GeometryType g, double u, double zc, double R, doubl
   std::size_t ncuts = 2;
   std::array<double, 4> q{};
   std::size_t nq = 0;
-  if (g == GeometryType::linear) {
-    q[nq++] = std::fabs(u0 - u), q[nq++] = std::fabs(u1 - u);
-  } else {
-    for (double e : {u0, u1})
-      if (e > 0) q[nq++] = std::fabs(u - e), q[nq++] = u + e;
-  }
+  for (double e : {u0, u1})
+    if (e > 0) q[nq++] = std::fabs(u - e), q[nq++] = u + e;
   for (std::size_t k = 0; k < nq; ++k) {
     const double qq = q[k];
     if (qq >= R) continue;
@@ -88,7 +123,7 @@ double sphere_volume_in_bin(GeometryType g, double u, double zc, double R, doubl
       const double ds = 6.0 * t * (1.0 - t);
       const double z = a + (b - a) * s;
       const double rho = std::sqrt(std::max(0.0, R * R - (z - zc) * (z - zc)));
-      vol += GaussLegendre16::weight[k] * ds * (b - a) * section_area(g, u, rho, u0, u1);
+      vol += GaussLegendre16::weight[k] * ds * (b - a) * annulus_section_area(u, rho, u0, u1);
     }
   }
   return vol;

@@ -10,10 +10,11 @@
 namespace sfs::cg {
 
 /// Volume of the sphere (centre u = x or r = distance from the axis, height zc, radius R)
-/// inside one bin. Computed as the z-integral of the exact area of the sphere's
-/// horizontal section inside the bin's strip or annulus, split at every kink of that
-/// area and integrated with a smoothing substitution + 16-point Gauss-Legendre
-/// (relative error ~1e-10).
+/// inside one bin. Linear cell: in closed form, as the sum of four quadrants
+/// {x > x_k, z > z_l} of the ball with signs (round-off only, ~1e-15 R^3). Cylindrical
+/// cell: the z-integral of the exact area of the sphere's horizontal section inside the
+/// annulus, split at every kink of that area and integrated with a smoothing
+/// substitution + 16-point Gauss-Legendre (relative error ~1e-10).
 [[nodiscard]] double sphere_volume_in_bin(GeometryType g, double u, double zc, double R, double u0,
                                           double u1, double z0, double z1);
 

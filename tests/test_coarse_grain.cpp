@@ -3,6 +3,7 @@
 // local basis, and the packing fraction of a lattice.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <omp.h>
@@ -346,6 +347,68 @@ TEST(CoarseGrain, PackingFractionOfASimpleCubicLattice) {
   for (std::size_t iz = 0; iz < 8; ++iz)
     for (std::size_t iu = 0; iu < 10; ++iu) vol += f.at("packing_fraction")(iz, iu) * grainer.bin_volume(iu, iz);
   EXPECT_NEAR(vol, static_cast<double>(g.size()) * std::numbers::pi / 6.0 * 0.729, 1e-9);
+}
+
+namespace {
+/// Reference for a sphere's volume in a strip bin, computed independently of the closed
+/// form: the z-integral of the disc-in-strip area, with z = zc - R cos(phi) and the phi
+/// range split at every kink (where the section radius R sin(phi) meets an edge distance),
+/// each piece graded towards its ends and integrated by 32 panels of 16-point Gauss-Legendre.
+double strip_bin_volume_by_quadrature(double u, double zc, double R, double u0, double u1, double z0, double z1) {
+  const auto area = [&](double rho) {
+    const auto F = [&](double t) {
+      const double c = std::clamp(t, -rho, rho);
+      return rho * rho * std::asin(rho > 0 ? c / rho : 0.0) + c * std::sqrt(std::max(0.0, rho * rho - c * c));
+    };
+    return F(u1 - u) - F(u0 - u);
+  };
+  const double lo = std::acos(std::clamp((zc - z0) / R, -1.0, 1.0)), hi = std::acos(std::clamp((zc - z1) / R, -1.0, 1.0));
+  std::vector<double> cut = {lo, hi};
+  for (double q : {std::fabs(u0 - u), std::fabs(u1 - u)})
+    if (q < R)
+      for (double phi : {std::asin(q / R), std::numbers::pi - std::asin(q / R)})
+        if (phi > lo && phi < hi) cut.push_back(phi);
+  std::sort(cut.begin(), cut.end());
+  // On each piece phi = lo + (hi - lo) s(t), s = 3t^2 - 2t^3: the area's (rho - q)^(3/2)
+  // at a kink becomes smooth in t.
+  double vol = 0;
+  for (std::size_t c = 0; c + 1 < cut.size(); ++c)
+    for (int panel = 0; panel < 32; ++panel)
+      for (int k = 0; k < 16; ++k) {
+        const double t = (panel + GaussLegendre16::node[k]) / 32.0;
+        const double phi = cut[c] + (cut[c + 1] - cut[c]) * t * t * (3.0 - 2.0 * t);
+        const double dphi = (cut[c + 1] - cut[c]) * 6.0 * t * (1.0 - t) / 32.0;
+        vol += GaussLegendre16::weight[k] * dphi * area(R * std::sin(phi)) * R * std::sin(phi);
+      }
+  return vol;
+}
+}  // namespace
+
+TEST(CoarseGrain, SphereVolumeInAStripBinIsExact) {
+  std::mt19937_64 rng(20261215);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double worst = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double R = 0.25 + 0.5 * unit(rng), u = 2.0 * unit(rng) - 1.0, zc = 2.0 * unit(rng) - 1.0;
+    const double w = 0.2 + 1.2 * unit(rng), h = 0.2 + 1.2 * unit(rng);
+    // Bins placed anywhere the sphere can reach, edges through it included.
+    const double u0 = u - R - w + (2.0 * R + w) * unit(rng), z0 = zc - R - h + (2.0 * R + h) * unit(rng);
+    const double closed = sphere_volume_in_bin(GeometryType::linear, u, zc, R, u0, u0 + w, z0, z0 + h);
+    const double ref = strip_bin_volume_by_quadrature(u, zc, R, u0, u0 + w, z0, z0 + h);
+    worst = std::max(worst, std::fabs(closed - ref) / (R * R * R));
+  }
+  EXPECT_LT(worst, 1e-13);  // the quadrature this replaced was good to ~1e-10 relative
+  // Exact by symmetry: a quadrant about the centre holds a quarter of the ball.
+  const double R = 0.45, ball = 4.0 / 3.0 * std::numbers::pi * R * R * R;
+  EXPECT_NEAR(sphere_volume_in_bin(GeometryType::linear, 0.3, 0.7, R, 0.3, 1e300, 0.7, 1e300), ball / 4.0, 1e-15);
+  EXPECT_NEAR(sphere_volume_in_bin(GeometryType::linear, 0.3, 0.7, R, -1e300, 0.3, -1e300, 1e300), ball / 2.0, 1e-15);
+  // Conserved over a grid of bins, to round-off.
+  double total = 0;
+  for (int i = -1; i < 8; ++i)
+    for (int k = -1; k < 5; ++k)
+      total += sphere_volume_in_bin(GeometryType::linear, 1.3, 1.1, 0.5, i < 0 ? -1e300 : i * 0.4, i == 7 ? 1e300 : (i + 1) * 0.4,
+                                    k < 0 ? -1e300 : k * 0.6, k == 4 ? 1e300 : (k + 1) * 0.6);
+  EXPECT_NEAR(total, 4.0 / 3.0 * std::numbers::pi * 0.125, 1e-15);
 }
 
 TEST(CoarseGrain, SphereVolumeInAnnulusIsConserved) {
