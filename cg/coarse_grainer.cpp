@@ -110,6 +110,7 @@ void CoarseGrainer::add_sample(std::span<const GrainPoint> grains, std::span<con
     const auto mine = [&](std::size_t iz) { return iz >= r0 && iz < r1; };
     AxisWeights wu, wz;
     std::vector<BranchPiece> pieces;
+    std::vector<double> corner;  // ball quadrants at a grain's bin corners (linear cell)
     for (const auto& g : grains) {
       const std::size_t zlo = z_.bin(g.z - std::max(g.r, kernel_.support())), zhi = z_.bin(g.z + std::max(g.r, kernel_.support()));
       if (zhi < r0 || zlo >= r1) continue;  // touches none of my rows
@@ -141,13 +142,28 @@ void CoarseGrainer::add_sample(std::span<const GrainPoint> grains, std::span<con
         // Exact: the part of the sphere inside each bin it reaches.
         const std::size_t u0 = u_.bin(L.u - g.r), u1 = u_.bin(L.u + g.r);
         const std::size_t z0 = std::max(z_.bin(g.z - g.r), r0), z1 = std::min(z_.bin(g.z + g.r), r1 - 1);
-        for (std::size_t iz = z0; iz <= z1 && iz < r1; ++iz)
-          for (std::size_t iu = u0; iu <= u1; ++iu) {
-            // Outermost bins extend to infinity, as for the weights.
-            const double e0 = iu == 0 ? -1e300 : u_.edge(iu), e1 = iu + 1 == nu ? 1e300 : u_.edge(iu + 1);
-            const double f0 = iz == 0 ? -1e300 : z_.edge(iz), f1 = iz + 1 == nz ? 1e300 : z_.edge(iz + 1);
-            S.vol[iz * nu + iu] += sphere_volume_in_bin(g_, L.u, g.z, g.r, e0, e1, f0, f1);
-          }
+        // Outermost bins extend to infinity, as for the weights.
+        const auto u_edge = [&](std::size_t i) { return i == 0 ? -1e300 : i == nu ? 1e300 : u_.edge(i); };
+        const auto z_edge = [&](std::size_t i) { return i == 0 ? -1e300 : i == nz ? 1e300 : z_.edge(i); };
+        if (g_ == GeometryType::linear && z0 <= z1) {
+          // Neighbouring bins share corners: each corner's quadrant once, combined per bin
+          // exactly as sphere_volume_in_bin does (the same bits).
+          const std::size_t cu = u1 - u0 + 2, cz = z1 - z0 + 2;
+          corner.resize(cu * cz);
+          for (std::size_t j = 0; j < cz; ++j)
+            for (std::size_t i = 0; i < cu; ++i)
+              corner[j * cu + i] = ball_quadrant(u_edge(u0 + i) - L.u, z_edge(z0 + j) - g.z, g.r);
+          for (std::size_t j = 0; j + 1 < cz; ++j)
+            for (std::size_t i = 0; i + 1 < cu; ++i) {
+              const double* c0 = &corner[j * cu + i];
+              const double* c1 = c0 + cu;
+              S.vol[(z0 + j) * nu + u0 + i] += c0[0] - c0[1] - c1[0] + c1[1];
+            }
+        } else {
+          for (std::size_t iz = z0; iz <= z1 && iz < r1; ++iz)
+            for (std::size_t iu = u0; iu <= u1; ++iu)
+              S.vol[iz * nu + iu] += sphere_volume_in_bin(g_, L.u, g.z, g.r, u_edge(iu), u_edge(iu + 1), z_edge(iz), z_edge(iz + 1));
+        }
       }
     }
 

@@ -55,14 +55,6 @@ double quarter_ball(double a, double b, double R) {
   return G(c, 0.0, half_pi, half_pi, half_pi) - G(b, s, std::atan2(b, s), std::atan2(a, s), std::atan2(a * b, R * s));
 }
 
-/// Volume of the ball of radius R about the origin with x > a and z > b, any signs:
-/// a negative bound is the complement of its mirror image.
-double quadrant_ball(double a, double b, double R) {
-  if (a < 0.0) return cap_above(b, R) - quadrant_ball(-a, b, R);
-  if (b < 0.0) return cap_above(a, R) - quarter_ball(a, -b, R);
-  return quarter_ball(a, b, R);
-}
-
 /// Area of the disc of radius rho centred at distance u from the axis inside the annulus
 /// u0 <= r <= u1.
 double annulus_section_area(double u, double rho, double u0, double u1) {
@@ -85,12 +77,19 @@ std::vector<double>& clip_cuts_scratch() {
 
 }  // namespace
 
+// A negative bound is the complement of its mirror image.
+double ball_quadrant(double a, double b, double R) {
+  if (a < 0.0) return cap_above(b, R) - ball_quadrant(-a, b, R);
+  if (b < 0.0) return cap_above(a, R) - quarter_ball(a, -b, R);
+  return quarter_ball(a, b, R);
+}
+
 double sphere_volume_in_bin(GeometryType g, double u, double zc, double R, double u0, double u1,
                             double z0, double z1) {
   if (g == GeometryType::linear) {
     // Closed form: the bin is the difference of four quadrants {x > x_k, z > z_l}.
-    return quadrant_ball(u0 - u, z0 - zc, R) - quadrant_ball(u1 - u, z0 - zc, R) - quadrant_ball(u0 - u, z1 - zc, R) +
-           quadrant_ball(u1 - u, z1 - zc, R);
+    return ball_quadrant(u0 - u, z0 - zc, R) - ball_quadrant(u1 - u, z0 - zc, R) - ball_quadrant(u0 - u, z1 - zc, R) +
+           ball_quadrant(u1 - u, z1 - zc, R);
   }
   // The annulus has no such closed form (elliptic integrals): the section area is integrated.
   const double lo = std::max(z0, zc - R), hi = std::min(z1, zc + R);

@@ -18,6 +18,10 @@ namespace sfs::cg {
 [[nodiscard]] double sphere_volume_in_bin(GeometryType g, double u, double zc, double R, double u0,
                                           double u1, double z0, double z1);
 
+/// Volume of the ball of radius R about the origin with x > a and z > b (all y); the
+/// linear cell's bin volumes are signed sums of four of these, one per bin corner.
+[[nodiscard]] double ball_quadrant(double a, double b, double R);
+
 /// A piece of a branch inside one bin: bin indices and the fraction of the branch's length.
 struct BranchPiece {
   std::size_t iu, iz;

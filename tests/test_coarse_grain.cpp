@@ -411,6 +411,34 @@ TEST(CoarseGrain, SphereVolumeInAStripBinIsExact) {
   EXPECT_NEAR(total, 4.0 / 3.0 * std::numbers::pi * 0.125, 1e-15);
 }
 
+TEST(CoarseGrain, SampledSphereVolumesAreThoseOfEachBin) {
+  // The sampler shares each corner's quadrant between neighbouring bins: the volume it puts
+  // in a bin must be sphere_volume_in_bin's for that bin, bit for bit, edge bins included.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> x(-5.0, 5.0), z(-0.6, 7.8), r(0.2, 0.8);
+  for (int trial = 0; trial < 300; ++trial) {
+    auto grainer = linear_grid(KernelType::heaviside);
+    const GrainPoint g{x(rng), 1.0, z(rng), 0, 0, 0, 1.0, r(rng)};
+    grainer.add_sample(std::vector<GrainPoint>{g}, {});
+    const auto f = grainer.fields();
+    const Axis& au = grainer.axis_u();
+    const Axis& az = grainer.axis_z();
+    for (std::size_t iz = 0; iz < az.n; ++iz)
+      for (std::size_t iu = 0; iu < au.n; ++iu) {
+        const double u0 = iu == 0 ? -1e300 : au.edge(iu), u1 = iu + 1 == au.n ? 1e300 : au.edge(iu + 1);
+        const double z0 = iz == 0 ? -1e300 : az.edge(iz), z1 = iz + 1 == az.n ? 1e300 : az.edge(iz + 1);
+        const double expected = (0.0 + sphere_volume_in_bin(GeometryType::linear, g.x, g.z, g.r, u0, u1, z0, z1)) /
+                                grainer.bin_volume(iu, iz);
+        // A bin the sphere does not reach is not visited: its value is 0, where the closed
+        // form gives 0 to round-off.
+        if (f.at("packing_fraction")(iz, iu) == 0.0)
+          ASSERT_NEAR(expected, 0.0, 1e-15) << trial << ": bin " << iz << " " << iu;
+        else
+          ASSERT_EQ(f.at("packing_fraction")(iz, iu), expected) << trial << ": bin " << iz << " " << iu;
+      }
+  }
+}
+
 TEST(CoarseGrain, SphereVolumeInAnnulusIsConserved) {
   double total = 0;
   for (int i = 0; i < 8; ++i)
