@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace sfs::analysis {
 
@@ -27,9 +28,62 @@ double colinearity_above(const CellMaps& c, double icut, int& cells) {
   return cells ? std::sqrt(s / cells) : std::nan("");
 }
 
+/// Standard errors by which the blocks MSER drops must differ from the kept ones for the cut
+/// to count. MSER picks the cut where the dropped blocks deviate most, so the usual 2 would
+/// flag 14 % of white-noise series of 20 blocks (20 % of 10); 3 flags 4 % (7 %) and still
+/// finds 95 % of transients that start 5 block-sd high and decay over 2 blocks.
+constexpr double transient_significance = 3.0;
+constexpr const char* steady_rule =
+    "MSER on the blocks' W_mid; its cut counts when the dropped blocks differ by more than 3 standard errors";
+
 /// Warn when block means are correlated beyond this lag-1 autocorrelation.
 constexpr double correlated_blocks = 0.3;
 }  // namespace
+
+SteadyStart steady_start(const std::vector<double>& series) {
+  SteadyStart out;
+  std::vector<std::size_t> at;  // block index of each finite point
+  for (std::size_t i = 0; i < series.size(); ++i)
+    if (std::isfinite(series[i])) at.push_back(i);
+  const std::size_t n = at.size();
+  out.first = series.size();
+  if (n < 3) return out;
+  const auto x = [&](std::size_t i) { return series[at[i]]; };
+  const auto tail = [&](std::size_t d, double& mean, double& sse) {
+    mean = 0, sse = 0;
+    for (std::size_t i = d; i < n; ++i) mean += x(i);
+    mean /= static_cast<double>(n - d);
+    for (std::size_t i = d; i < n; ++i) sse += (x(i) - mean) * (x(i) - mean);
+  };
+  std::size_t best = 0;
+  double best_score = std::numeric_limits<double>::infinity();
+  for (std::size_t d = 0; d <= n / 2; ++d) {
+    double mean = 0, sse = 0;
+    tail(d, mean, sse);
+    const double kept = static_cast<double>(n - d);
+    if (const double score = sse / (kept * kept); score < best_score) best_score = score, best = d;
+  }
+  double mean = 0, sse = 0;
+  tail(best, mean, sse);
+  const double sd = std::sqrt(sse / static_cast<double>(n - best - 1));
+  if (best > 0) {
+    double dropped = 0;
+    for (std::size_t i = 0; i < best; ++i) dropped += x(i);
+    dropped /= static_cast<double>(best);
+    const double se = sd * std::sqrt(1.0 / static_cast<double>(best) + 1.0 / static_cast<double>(n - best));
+    out.transient = std::fabs(dropped - mean) > transient_significance * se;
+  }
+  if (!out.transient) {
+    best = 0;
+    tail(0, mean, sse);
+    out.mean = mean, out.sd = std::sqrt(sse / static_cast<double>(n - 1));
+  } else {
+    out.mean = mean, out.sd = sd;
+    out.at_bound = best == n / 2;
+  }
+  out.first = at[best];
+  return out;
+}
 
 double lag1_autocorrelation(const std::vector<double>& s) {
   std::vector<double> v;
@@ -120,37 +174,37 @@ json time_axis(const std::vector<Estimate>& blocks, const std::vector<FieldBlock
                                  : json{{"beta", nullptr}, {"beta_err", nullptr}, {"points", f.n}, {"paper_guess", -1.0}};
   }
 
+  // The first analysed block (analysis.window_start keeps those whose middle is past it).
+  std::size_t first_analysed = 0;
+  while (first_analysed < K && 0.5 * (spans[first_analysed].t_start + spans[first_analysed].t_end) < analysed_from)
+    ++first_analysed;
+
   // Steady state of W_mid.
   {
-    std::vector<double> late(wmid.begin() + static_cast<std::ptrdiff_t>(K / 2), wmid.end());
-    double m = 0, s2 = 0, mw = 0;
-    int nl = 0, nw = 0;
-    for (double x : late)
-      if (std::isfinite(x)) m += x, ++nl;
+    double mw = 0;
+    int nw = 0;
     for (double x : wmid)
       if (std::isfinite(x)) mw += x, ++nw;
-    if (nl >= 2 && nw >= 2) {
-      m /= nl, mw /= nw;
-      for (double x : late)
-        if (std::isfinite(x)) s2 += (x - m) * (x - m);
-      const double sd = std::sqrt(s2 / (nl - 1));
-      std::size_t first = K;
-      for (std::size_t b = K; b-- > 0;) {
-        if (!std::isfinite(wmid[b]) || std::fabs(wmid[b] - m) > 2.0 * sd) break;
-        first = b;
-      }
-      out["steady"] = {{"W_mid_mean", mw}, {"W_mid_steady", m}, {"W_mid_block_sd", sd},
-                       {"since", first < K ? json(spans[first].t_start) : json(nullptr)},
+    const SteadyStart st = steady_start(wmid);
+    if (st.first < K && nw >= 2) {
+      mw /= nw;
+      out["steady"] = {{"rule", steady_rule},
+                       {"W_mid_mean", mw}, {"W_mid_steady", st.mean}, {"W_mid_block_sd", st.sd},
+                       {"transient", st.transient}, {"since", spans[st.first].t_start},
                        {"window_start", spans.front().t_start}, {"analysed_from", analysed_from}};
-      if (first >= K)
-        warnings.push_back("W at mid-height is not steady in the window: the last block lies outside twice the later blocks' scatter of their mean");
-      else if (spans[first].t_start > analysed_from + 1e-9 * (1.0 + std::fabs(analysed_from)))
+      if (st.at_bound)
+        warnings.push_back("W at mid-height may not be steady in the window: its transient reaches the half of the blocks "
+                           "that the steady-state rule can cut (from t = " + std::to_string(spans[st.first].t_start) +
+                           " t0); run longer");
+      else if (st.first > first_analysed)  // by block: the first sample's time lies past analysed_from
         warnings.push_back("the averaging window starts before the flow is steady: W at mid-height settles only from t = " +
-                           std::to_string(spans[first].t_start) + " t0 (window from " + std::to_string(analysed_from) +
+                           std::to_string(spans[st.first].t_start) + " t0 (window from " + std::to_string(analysed_from) +
                            " t0); start sampling.t_start later, or set analysis.window_start = " +
-                           std::to_string(spans[first].t_start) + " to average from there");
+                           std::to_string(spans[st.first].t_start) + " to average from there");
     } else {
-      out["steady"] = {{"W_mid_mean", nullptr}, {"W_mid_steady", nullptr}, {"W_mid_block_sd", nullptr}, {"since", nullptr},
+      out["steady"] = {{"rule", steady_rule},
+                       {"W_mid_mean", nullptr}, {"W_mid_steady", nullptr}, {"W_mid_block_sd", nullptr},
+                       {"transient", nullptr}, {"since", nullptr},
                        {"window_start", spans.front().t_start}, {"analysed_from", analysed_from}};
     }
   }
@@ -159,8 +213,7 @@ json time_axis(const std::vector<Estimate>& blocks, const std::vector<FieldBlock
   {
     // Over the analysed blocks only: they are the jackknife's, whose independence this judges
     // (a transient before analysis.window_start would read as correlation).
-    std::size_t a0 = 0;
-    while (a0 < K && 0.5 * (spans[a0].t_start + spans[a0].t_end) < analysed_from) ++a0;
+    const std::size_t a0 = first_analysed;
     const std::size_t KA = K - a0;
     std::vector<double> flow_r, mu_r;
     const std::vector<double> wmid_analysed(wmid.begin() + static_cast<std::ptrdiff_t>(a0), wmid.end());

@@ -9,13 +9,12 @@
 //   - I_cut(t): per block, the lowest I_cut whose zone's rms co-linearity angle is at most
 //     the target accuracy, the median over blocks of that rms at the preset's I_cut (so
 //     blocks are compared at their own noise level); a power law I_cut ~ t^beta is fitted.
-//   - steady state: the start of the earliest block from which every block's W_mid stays
-//     within twice the blocks' scatter of the steady value (both from the later half of
-//     the blocks: the window's own mean would carry the transient); a warning when that is
-//     later than the window's start.
+//   - steady state: where W_mid's transient ends (steady_start: MSER with a significance
+//     test); a warning when that is later than the analysed window's start.
 //   - lag-1 autocorrelation of the block series (W_mid; per cell, the flow and mu_eff,
 //     median over the zone): near 0 for independent blocks, about -1/K for white noise; a
 //     warning above 0.3, where the jackknife understates the errors.
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -30,6 +29,23 @@ namespace sfs::analysis {
 /// whether that window begins before the steady time.
 [[nodiscard]] nlohmann::json time_axis(const std::vector<Estimate>& blocks, const std::vector<FieldBlock>& spans,
                                        const Estimate& whole, const Preset& p, double analysed_from);
+
+/// Where a series of block means becomes steady (White's MSER rule on batch means):
+/// `first` is the d <= K/2 that minimises the squared standard error of the mean of the
+/// blocks from d on, sum (x_i - mean_d)^2 / (K - d)^2, so a transient is cut where keeping
+/// it would cost more than the blocks it drops. The cut counts only when the dropped blocks'
+/// mean differs from the kept ones' by more than 3 standard errors (from the kept blocks'
+/// scatter; 3, not 2, because MSER picks the cut where they deviate most); otherwise the series is steady from its first block, so that noise
+/// alone does not make a steady run look late. `at_bound`: the cut is at K/2, where the
+/// rule may not have seen the whole transient. Non-finite points are skipped.
+struct SteadyStart {
+  std::size_t first = 0;        ///< index of the first steady block (K: none judged)
+  bool transient = false;       ///< a significant transient was cut
+  bool at_bound = false;        ///< the cut is at the rule's bound, K/2
+  double mean = std::nan("");   ///< mean of the steady blocks
+  double sd = std::nan("");     ///< their standard deviation
+};
+[[nodiscard]] SteadyStart steady_start(const std::vector<double>& series);
 
 /// Lag-1 autocorrelation of a series (NaN for fewer than three finite points).
 [[nodiscard]] double lag1_autocorrelation(const std::vector<double>& s);

@@ -4,11 +4,16 @@
 // time blocks against noise of known variance.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include <random>
+
 #include <cmath>
 #include <numbers>
 #include <set>
 
 #include "analysis/analyze.hpp"
+#include "analysis/time_axis.hpp"
 #include "analysis/resampling.hpp"
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
@@ -238,20 +243,80 @@ TEST(Analyze, TimeAxisSeesAGrowingZone) {
   ASSERT_EQ(t.at("series").size(), 10u);
   EXPECT_LT(t.at("series")[0].at("W_mid").get<double>(), t.at("series")[9].at("W_mid").get<double>());
   ASSERT_TRUE(t.at("steady").at("since").is_number());
-  EXPECT_GT(t.at("steady").at("since").get<double>(), f.blocks[0].t_start);
-  EXPECT_FALSE(t.at("warnings").empty());
+  EXPECT_EQ(t.at("steady").at("since").get<double>(), f.blocks[5].t_start);
+  EXPECT_TRUE(t.at("steady").at("transient").get<bool>());
+  // The growth fills half the window, as far as the steady-state rule looks: it says so.
+  ASSERT_FALSE(t.at("warnings").empty());
+  EXPECT_NE(t.at("warnings").dump().find("may not be steady"), std::string::npos) << t.at("warnings").dump();
+}
+
+TEST(Analyze, SteadyStartFindsTransientsNotNoise) {
+  // Synthetic block series against what the rule must tell apart (rates measured over 2000
+  // series each; a rule that walks back from the end to the first block beyond 2 sd, as
+  // this one replaced, flags 61 % of the white-noise series).
+  std::mt19937_64 rng(1215);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const int series = 2000;
+  int flagged = 0, found = 0;
+  std::vector<std::size_t> cuts;
+  for (int k = 0; k < series; ++k) {
+    std::vector<double> white(20), decaying(20);
+    for (std::size_t i = 0; i < 20; ++i) {
+      white[i] = 10.0 + noise(rng);
+      decaying[i] = 10.0 + 5.0 * std::exp(-static_cast<double>(i) / 2.0) + noise(rng);
+    }
+    const auto w = analysis::steady_start(white);
+    flagged += w.transient;
+    if (!w.transient) {
+      EXPECT_EQ(w.first, 0u);
+    }
+    const auto d = analysis::steady_start(decaying);
+    found += d.transient;
+    if (d.transient) cuts.push_back(d.first);
+  }
+  // White noise: steady from the first block but in about 4 % of series.
+  EXPECT_LT(flagged, series * 8 / 100);
+  // A transient 5 sd high decaying over 2 blocks: found in about 95 %, cut where it has
+  // fallen to about one sd (block 3 in the median).
+  EXPECT_GT(found, series * 90 / 100);
+  std::sort(cuts.begin(), cuts.end());
+  const std::size_t median_cut = cuts[cuts.size() / 2];
+  EXPECT_GE(median_cut, 2u);
+  EXPECT_LE(median_cut, 5u);
+  // Non-finite blocks are skipped; too few finite ones judge nothing.
+  const double nan = std::nan("");
+  const auto s = analysis::steady_start({nan, 20.0, 20.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, nan, 10.0});
+  EXPECT_TRUE(s.transient);
+  EXPECT_EQ(s.first, 3u);
+  EXPECT_EQ(s.mean, 10.0);
+  EXPECT_EQ(analysis::steady_start({nan, 1.0, 2.0}).first, 3u);
+}
+
+TEST(Analyze, ASteadyFlowSampledAfterTheWindowOpensIsNotWarned) {
+  // A run's first sample comes a little after sampling.t_start, and so does its first block:
+  // a steady flow is steady from its first block, which is no later start.
+  const Preset p = test::sfs_flow_preset();
+  test::SfsFlow s;
+  s.blocks = 10;
+  auto f = test::sfs_flow_fields(s, p);
+  for (auto& b : f.blocks) b.t_start += 0.02, b.t_end += 0.02;
+  const auto r = analysis::analyze_fields(f, p);
+  const auto& t = r.summary.at("time_axis");
+  EXPECT_FALSE(t.at("steady").at("transient").get<bool>());
+  EXPECT_EQ(t.at("steady").at("since").get<double>(), f.blocks[0].t_start);
+  EXPECT_EQ(t.at("warnings").dump().find("steady"), std::string::npos) << t.at("warnings").dump();
 }
 
 TEST(Analyze, WindowStartDropsTheBlocksBeforeSteadyFlow) {
-  // The growing zone of TimeAxisSeesAGrowingZone, analysed from the time W settles: the
-  // unsteady blocks are gone from the averages and the warning with them.
+  // A growing zone as in TimeAxisSeesAGrowingZone, for 4 of 10 blocks, analysed from the time
+  // W settles: the unsteady blocks are gone from the averages and the warning with them.
   Preset p = test::sfs_flow_preset();
   test::SfsFlow s;
   s.blocks = 10;
   auto f = test::sfs_flow_fields(s, p);
   for (std::size_t b = 0; b < f.blocks.size(); ++b) {
     test::SfsFlow g = s;
-    g.blocks = 0, g.W0 = b < 5 ? 4.0 + 0.8 * static_cast<double>(b) : 8.0;
+    g.blocks = 0, g.W0 = b < 4 ? 4.0 + 0.8 * static_cast<double>(b) : 8.0;
     const auto fb = test::sfs_flow_fields(g, p);
     for (const auto& [name, a] : fb.arrays)
       if (name != "grain_samples") f.blocks[b].arrays.at(name) = a;
@@ -269,7 +334,8 @@ TEST(Analyze, WindowStartDropsTheBlocksBeforeSteadyFlow) {
   EXPECT_EQ(t.at("steady").at("since").get<double>(), since);
   EXPECT_TRUE(t.at("warnings").empty()) << t.at("warnings").dump();
   EXPECT_DOUBLE_EQ(t.at("steady").at("analysed_from").get<double>(), since);
-  EXPECT_DOUBLE_EQ(late.summary.at("errors").at("blocks").get<double>(), 5.0);
+  EXPECT_EQ(since, f.blocks[4].t_start);
+  EXPECT_DOUBLE_EQ(late.summary.at("errors").at("blocks").get<double>(), 6.0);
   // W at mid-height is the steady 8 d of the later blocks, not pulled down by the early ones.
   const double w_whole = whole.summary.at("shear_zone").at("width_mid").get<double>();
   const double w_late = late.summary.at("shear_zone").at("width_mid").get<double>();
