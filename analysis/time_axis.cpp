@@ -81,7 +81,9 @@ SteadyStart steady_start(const std::vector<double>& series) {
     out.mean = mean, out.sd = sd;
     out.at_bound = best == n / 2;
   }
-  out.first = at[best];
+  // Steady from the first block when no transient is cut, even if that block's point is not
+  // finite (a failed fit there is no later start).
+  out.first = out.transient ? at[best] : 0;
   return out;
 }
 

@@ -43,8 +43,11 @@ double cap_above(double b, double R) {
 /// approach pi/2; at z = c all three angles are pi/2 (their limit for any a > 0, and the
 /// a = 0 terms cancel there).
 double quarter_ball(double a, double b, double R) {
-  if (a * a + b * b >= R * R) return 0.0;
+  // Empty when the corner lies outside the ball; tested on the same rounded c as the square
+  // root below, so a corner within an ulp of the surface gives 0, not sqrt(-tiny) = NaN.
+  if (a >= R) return 0.0;
   const double c = std::sqrt((R - a) * (R + a));
+  if (b >= c) return 0.0;
   const double half_pi = 0.5 * std::numbers::pi;
   const auto G = [&](double z, double s, double A, double S, double T) {
     const double P = R * R * z - z * z * z / 3.0;

@@ -251,9 +251,9 @@ TEST(Analyze, TimeAxisSeesAGrowingZone) {
 }
 
 TEST(Analyze, SteadyStartFindsTransientsNotNoise) {
-  // Synthetic block series against what the rule must tell apart (rates measured over 2000
-  // series each; a rule that walks back from the end to the first block beyond 2 sd, as
-  // this one replaced, flags 61 % of the white-noise series).
+  // Synthetic series of 20 blocks against what the rule must tell apart (2000 series each; a
+  // rule that walks back from the end to the first block beyond 2 sd, as this one replaced,
+  // flags 61 % of the white-noise series).
   std::mt19937_64 rng(1215);
   std::normal_distribution<double> noise(0.0, 1.0);
   const int series = 2000;
@@ -278,7 +278,7 @@ TEST(Analyze, SteadyStartFindsTransientsNotNoise) {
   EXPECT_LT(flagged, series * 8 / 100);
   // A transient 5 sd high decaying over 2 blocks: found in about 95 %, cut where it has
   // fallen to about one sd (block 3 in the median).
-  EXPECT_GT(found, series * 90 / 100);
+  ASSERT_GT(found, series * 90 / 100);
   std::sort(cuts.begin(), cuts.end());
   const std::size_t median_cut = cuts[cuts.size() / 2];
   EXPECT_GE(median_cut, 2u);
@@ -290,6 +290,10 @@ TEST(Analyze, SteadyStartFindsTransientsNotNoise) {
   EXPECT_EQ(s.first, 3u);
   EXPECT_EQ(s.mean, 10.0);
   EXPECT_EQ(analysis::steady_start({nan, 1.0, 2.0}).first, 3u);
+  // Without a transient the series is steady from its first block, finite or not.
+  const auto flat = analysis::steady_start({nan, 10.0, 10.5, 9.5, 10.0, 10.5, 9.5});
+  EXPECT_FALSE(flat.transient);
+  EXPECT_EQ(flat.first, 0u);
 }
 
 TEST(Analyze, ASteadyFlowSampledAfterTheWindowOpensIsNotWarned) {

@@ -402,7 +402,14 @@ TEST(CoarseGrain, SphereVolumeInAStripBinIsExact) {
   const double R = 0.45, ball = 4.0 / 3.0 * std::numbers::pi * R * R * R;
   EXPECT_NEAR(sphere_volume_in_bin(GeometryType::linear, 0.3, 0.7, R, 0.3, 1e300, 0.7, 1e300), ball / 4.0, 1e-15);
   EXPECT_NEAR(sphere_volume_in_bin(GeometryType::linear, 0.3, 0.7, R, -1e300, 0.3, -1e300, 1e300), ball / 2.0, 1e-15);
-  // Conserved over a grid of bins, to round-off.
+  // A corner within an ulp of the sphere's surface is empty, not NaN (found by review: the
+  // outside test and the square root used to round differently).
+  const double q = ball_quadrant(0.25422406668785086, 0.11075984436080615, 0.27730419976289367);
+  EXPECT_TRUE(std::isfinite(q));
+  EXPECT_NEAR(q, 0.0, 1e-15);
+  // Conserved over a grid of bins, to round-off. The sum telescopes to the outer corners, so
+  // this checks the grid's edge handling (the +-1e300 outer bins), not the quarter formula,
+  // which the quadrature comparison above checks.
   double total = 0;
   for (int i = -1; i < 8; ++i)
     for (int k = -1; k < 5; ++k)
@@ -414,9 +421,12 @@ TEST(CoarseGrain, SphereVolumeInAStripBinIsExact) {
 TEST(CoarseGrain, SampledSphereVolumesAreThoseOfEachBin) {
   // The sampler shares each corner's quadrant between neighbouring bins: the volume it puts
   // in a bin must be sphere_volume_in_bin's for that bin, bit for bit, edge bins included.
+  // On 1 thread and on 3 (each owning a range of z rows, so rows from r0 > 0 are covered).
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> x(-5.0, 5.0), z(-0.6, 7.8), r(0.2, 0.8);
+  const int threads_before = omp_get_max_threads();
   for (int trial = 0; trial < 300; ++trial) {
+    omp_set_num_threads(trial % 2 == 0 ? 1 : 3);
     auto grainer = linear_grid(KernelType::heaviside);
     const GrainPoint g{x(rng), 1.0, z(rng), 0, 0, 0, 1.0, r(rng)};
     grainer.add_sample(std::vector<GrainPoint>{g}, {});
@@ -437,6 +447,7 @@ TEST(CoarseGrain, SampledSphereVolumesAreThoseOfEachBin) {
           ASSERT_EQ(f.at("packing_fraction")(iz, iu), expected) << trial << ": bin " << iz << " " << iu;
       }
   }
+  omp_set_num_threads(threads_before);
 }
 
 TEST(CoarseGrain, SphereVolumeInAnnulusIsConserved) {

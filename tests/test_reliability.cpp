@@ -215,13 +215,13 @@ TEST_F(Reliability, ReuseFieldsTakesOnlyTheSameSimulation) {
   std::size_t log_size = sfs::read_text(run / "run.log").size();
   auto r = run_binary(with({"-o", run.string(), "--reuse-fields"}));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(log_since(log_size).find("taken as made"), std::string::npos) << r.output;
+  EXPECT_NE(log_since(log_size).find("taken as made"), std::string::npos) << log_since(log_size);
   EXPECT_EQ(sfs::sha256_file(run / "fields.h5"), sha);
   // The stamp is now this build's: a plain simulate skips.
   log_size = sfs::read_text(run / "run.log").size();
   r = run_binary(with({"-o", run.string()}));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(log_since(log_size).find("simulate: up to date"), std::string::npos) << r.output;
+  EXPECT_NE(log_since(log_size).find("simulate: up to date"), std::string::npos) << log_since(log_size);
   // Another simulation key, or only another seed: refused, naming the key, and the file kept.
   stamp["inputs"] = "made-by-another-revision";
   sfs::write_text_atomic(run / ".stamps" / "simulate.json", stamp.dump());
