@@ -49,23 +49,27 @@ struct Sampler {
   std::unique_ptr<sfs::cg::CoarseGrainer> grainer;
   std::vector<sfs::cg::GrainPoint> grains;
   std::vector<sfs::cg::ContactSegment> contacts;
+  double seconds = 0;  ///< time spent in the sampler itself
   void operator()(const System& s) {
+    const auto t0 = std::chrono::steady_clock::now();
     if (!grainer)
       grainer = std::make_unique<sfs::cg::CoarseGrainer>(sfs::cg::CoarseGrainer::for_preset(
           p, sfs::sim::pile_top(s) + p.sampling.bin, sfs::sim::block_plan(p)));
     sfs::sim::collect_sample(s, grains, contacts);
     grainer->add_sample(grains, contacts, s.time());
+    seconds += seconds_since(t0);
   }
 };
 
-/// One run_simulation: seconds, and the summary.
+/// One run_simulation: seconds, the sampler's own seconds within them, and the summary.
 struct Timed {
   double seconds = 0;
+  double sampler_seconds = 0;
   sfs::sim::SimulationSummary summary;
 };
 
 Timed simulate(const sfs::Preset& p, const fs::path& checkpoints, bool resume, bool sample) {
-  Sampler sampler{p, nullptr, {}, {}};
+  Sampler sampler{p, nullptr, {}, {}, 0.0};
   sfs::sim::SimulationOptions o;
   o.checkpoint_dir = checkpoints;
   o.resume = resume;
@@ -74,6 +78,7 @@ Timed simulate(const sfs::Preset& p, const fs::path& checkpoints, bool resume, b
   Timed t;
   t.summary = sfs::sim::run_simulation(p, o);
   t.seconds = seconds_since(t0);
+  t.sampler_seconds = sampler.seconds;
   return t;
 }
 
@@ -146,6 +151,11 @@ int main(int argc, char** argv) {
                 grains * static_cast<double>(steps) / lammps, lammps / 1e6);
   std::printf("the sampler's share of a sampled drive: %.1f %% (every %lld steps)\n",
               100.0 * (1.0 - bare.seconds / sampled.seconds), static_cast<long long>(p.sampling.every));
+  // The same share timed inside the one sampled drive: free of the minute-to-minute speed
+  // changes between drives (2) and (3), but blind to what sampling costs the force loop
+  // (keeping each contact's force for the sampler).
+  std::printf("  timed inside drive 2: %.2f s in the sampler, %.1f %% of the drive\n", sampled.sampler_seconds,
+              100.0 * sampled.sampler_seconds / sampled.seconds);
   std::printf("a sampled drive against the engine alone: %.2f\n", rate(sampled.seconds) / engine_rate);
   if (with_lammps) std::printf("the engine alone against LAMMPS: %.2f\n", engine_rate / lammps);
   std::printf("settling: %.1f s; projected share of the preset's own run (%.0f t0, window %.0f %%): %.1f %%\n",
