@@ -34,10 +34,10 @@ namespace sfs::analysis {
 /// the n finite points, the cut d <= n/2 that minimises the squared standard error of the
 /// mean of the points from d on, sum (x_i - mean_d)^2 / (n - d)^2, so a transient is cut
 /// where keeping it would cost more than the points it drops; `first` is the block index of
-/// the d-th finite point. The cut counts only when the dropped blocks'
-/// mean differs from the kept ones' by more than 3 standard errors (from the kept blocks'
-/// scatter; 3, not 2, because MSER picks the cut where they deviate most); otherwise the series is steady from its first block, so that noise
-/// alone does not make a steady run look late. `at_bound`: the cut is at n/2, where the
+/// the d-th finite point. The cut counts only when the dropped blocks' mean differs from
+/// the kept ones' by more than 3 standard errors (from the kept blocks' scatter; 3, not 2,
+/// because MSER picks the cut where they deviate most); otherwise the series is steady
+/// from its first block, so that noise alone does not make a steady run look late. `at_bound`: the cut is at n/2, where the
 /// rule may not have seen the whole transient.
 struct SteadyStart {
   std::size_t first = 0;        ///< index of the first steady block (K: none judged)

@@ -147,7 +147,7 @@ void CoarseGrainer::add_sample(std::span<const GrainPoint> grains, std::span<con
         const auto z_edge = [&](std::size_t i) { return i == 0 ? -1e300 : i == nz ? 1e300 : z_.edge(i); };
         if (g_ == GeometryType::linear && z0 <= z1) {
           // Neighbouring bins share corners: each corner's quadrant once, combined per bin
-          // exactly as sphere_volume_in_bin does (the same bits).
+          // by sphere_volume_in_bin's own expression (the same bits).
           const std::size_t cu = u1 - u0 + 2, cz = z1 - z0 + 2;
           corner.resize(cu * cz);
           for (std::size_t j = 0; j < cz; ++j)
@@ -157,10 +157,10 @@ void CoarseGrainer::add_sample(std::span<const GrainPoint> grains, std::span<con
             for (std::size_t i = 0; i + 1 < cu; ++i) {
               const double* c0 = &corner[j * cu + i];
               const double* c1 = c0 + cu;
-              S.vol[(z0 + j) * nu + u0 + i] += c0[0] - c0[1] - c1[0] + c1[1];
+              S.vol[(z0 + j) * nu + u0 + i] += bin_from_quadrants(c0[0], c0[1], c1[0], c1[1]);
             }
         } else {
-          for (std::size_t iz = z0; iz <= z1 && iz < r1; ++iz)
+          for (std::size_t iz = z0; iz <= z1; ++iz)
             for (std::size_t iu = u0; iu <= u1; ++iu)
               S.vol[iz * nu + iu] += sphere_volume_in_bin(g_, L.u, g.z, g.r, u_edge(iu), u_edge(iu + 1), z_edge(iz), z_edge(iz + 1));
         }

@@ -91,8 +91,8 @@ double sphere_volume_in_bin(GeometryType g, double u, double zc, double R, doubl
                             double z0, double z1) {
   if (g == GeometryType::linear) {
     // Closed form: the bin is the difference of four quadrants {x > x_k, z > z_l}.
-    return ball_quadrant(u0 - u, z0 - zc, R) - ball_quadrant(u1 - u, z0 - zc, R) - ball_quadrant(u0 - u, z1 - zc, R) +
-           ball_quadrant(u1 - u, z1 - zc, R);
+    return bin_from_quadrants(ball_quadrant(u0 - u, z0 - zc, R), ball_quadrant(u1 - u, z0 - zc, R),
+                              ball_quadrant(u0 - u, z1 - zc, R), ball_quadrant(u1 - u, z1 - zc, R));
   }
   // The annulus has no such closed form (elliptic integrals): the section area is integrated.
   const double lo = std::max(z0, zc - R), hi = std::min(z1, zc + R);

@@ -22,6 +22,13 @@ namespace sfs::cg {
 /// linear cell's bin volumes are signed sums of four of these, one per bin corner.
 [[nodiscard]] double ball_quadrant(double a, double b, double R);
 
+/// A linear-cell bin's share of the ball from the quadrants at its corners (x0, z0),
+/// (x1, z0), (x0, z1), (x1, z1). One expression for sphere_volume_in_bin and for the
+/// sampler, which shares corners between neighbouring bins: the same bits by construction.
+[[nodiscard]] inline double bin_from_quadrants(double q00, double q10, double q01, double q11) {
+  return q00 - q10 - q01 + q11;
+}
+
 /// A piece of a branch inside one bin: bin indices and the fraction of the branch's length.
 struct BranchPiece {
   std::size_t iu, iz;
