@@ -395,6 +395,8 @@ TEST(CoarseGrain, SphereVolumeInAStripBinIsExact) {
     const double u0 = u - R - w + (2.0 * R + w) * unit(rng), z0 = zc - R - h + (2.0 * R + h) * unit(rng);
     const double closed = sphere_volume_in_bin(GeometryType::linear, u, zc, R, u0, u0 + w, z0, z0 + h);
     const double ref = strip_bin_volume_by_quadrature(u, zc, R, u0, u0 + w, z0, z0 + h);
+    // Not through std::max alone: it would pass a NaN over.
+    ASSERT_TRUE(std::isfinite(closed)) << trial;
     worst = std::max(worst, std::fabs(closed - ref) / (R * R * R));
   }
   EXPECT_LT(worst, 1e-13);  // the quadrature this replaced was good to ~1e-10 relative
