@@ -3,14 +3,18 @@
 //   1. the simulation as `sfsreport build` runs it (pour, settle, then drive with the
 //      coarse-graining sampler every sampling.every steps, thermo, checkpoints), for
 //      DRIVE t0 of driving with the whole drive inside the sampling window;
+// then ROUNDS interleaved rounds, each of
 //   2. the same drive again from that run's settled packing, with the sampler;
 //   3. the same drive from the settled packing without the sampler (thermo and
-//      checkpoints kept): the sampler's share is 1 - (2)/(3) in grain-steps/s;
+//      checkpoints kept);
 //   4. the engine alone on the settled packing (System::run, the bench_vs_lammps way);
-//   5. LAMMPS (Debian's lmp) on the settled packing for the same steps.
-// Settling's share of the preset's own run is projected from (1) - (2) and the preset's
-// run.duration. Prints grain-steps/s of each and the ratios; run with the machine to itself.
-// Usage: bench_preset [preset=linear] [drive_t0=10] [threads=2] [--no-lammps]
+//   5. LAMMPS (Debian's lmp) on the settled packing for the same steps (unless --no-lammps);
+// in an order that turns each round (2-3-4-5, 3-4-5-2, ...), so that this machine's slow
+// minutes fall on every kind of run alike.
+// The ratios are formed within each round (runs a minute apart) and summarised as median,
+// minimum and maximum over the rounds. Settling's share of the preset's own run is
+// projected from (1) - (2) and the preset's run.duration. Run with the machine to itself.
+// Usage: bench_preset [preset=linear] [drive_t0=10] [threads=2] [--rounds=3] [--no-lammps]
 #include <algorithm>
 #include <chrono>
 #include <memory>
@@ -91,12 +95,47 @@ fs::path settled_only(const fs::path& from, const fs::path& dir) {
 }
 
 
+/// The engine alone, started as run_simulation starts a drive from the settled packing.
+double engine_seconds(const System& settled, std::int64_t steps) {
+  System s = settled;
+  s.keep_contact_forces(false);
+  s.setup();
+  const auto t0 = std::chrono::steady_clock::now();
+  s.run(steps);
+  return seconds_since(t0);
+}
+
+/// Median, minimum and maximum of a few figures, as "median (min-max)".
+std::string spread(std::vector<double> v, const char* fmt) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  const double median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  char buf[128];
+  std::snprintf(buf, sizeof buf, fmt, median);
+  std::string out = buf;
+  if (n > 1) {
+    out += " (";
+    std::snprintf(buf, sizeof buf, fmt, v.front());
+    out += buf;
+    out += " to ";
+    std::snprintf(buf, sizeof buf, fmt, v.back());
+    out += buf;
+    out += ")";
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   bool with_lammps = true;
-  std::erase_if(args, [&](const std::string& a) { return a == "--no-lammps" ? (with_lammps = false, true) : false; });
+  int rounds = 3;
+  std::erase_if(args, [&](const std::string& a) {
+    if (a == "--no-lammps") return with_lammps = false, true;
+    if (a.rfind("--rounds=", 0) == 0) return rounds = std::max(1, std::atoi(a.c_str() + 9)), true;
+    return false;
+  });
   const std::string name = args.size() > 0 ? args[0] : "linear";
   const double drive = args.size() > 1 ? std::atof(args[1].c_str()) : 10.0;
   const int threads = args.size() > 2 ? std::atoi(args[2].c_str()) : 2;
@@ -114,53 +153,69 @@ int main(int argc, char** argv) {
   const Timed whole = simulate(p, dir / "whole", false, true);
   const std::int64_t steps = whole.summary.drive_steps;
   const double grains = static_cast<double>(whole.summary.grains);
-  const Timed sampled = simulate(p, settled_only(dir / "whole", dir / "sampled"), true, true);
-  const Timed bare = simulate(p, settled_only(dir / "whole", dir / "bare"), true, false);
-
-  // The engine alone, started as run_simulation starts a drive from the settled packing.
-  System s(sfs::sim::system_config(p));
-  (void)s.load(dir / "whole" / "settled.ckpt");
-  s.reset_time();
-  sfs::sim::set_driving(s, p);
-  const System settled = s;
-  s.keep_contact_forces(false);
-  s.setup();
-  auto t0 = std::chrono::steady_clock::now();
-  s.run(steps);
-  const double engine_seconds = seconds_since(t0);
-  const double engine_rate = static_cast<double>(s.free_grains()) * static_cast<double>(steps) / engine_seconds;
-  const double lammps = with_lammps ? sfs::bench::lammps_rate(settled, threads, steps, dir, 0) : 0.0;
-
   const auto rate = [&](double secs) { return grains * static_cast<double>(steps) / secs; };
-  const double settle_seconds = whole.seconds - sampled.seconds;
-  // The preset's own run: settling, then its duration of driving, sampled in its window.
-  const double window = (full.sampling.t_end - full.sampling.t_start) / full.run.duration;
-  const double drive_seconds_full =
-      full.run.duration / drive * (bare.seconds + window * (sampled.seconds - bare.seconds));
-  std::printf("preset %s: %.0f free grains, %lld drive steps (%.1f t0), sampling every %lld steps, %d thread(s)\n",
+
+  System settled(sfs::sim::system_config(p));
+  (void)settled.load(dir / "whole" / "settled.ckpt");
+  settled.reset_time();
+  sfs::sim::set_driving(settled, p);
+
+  struct Round {
+    Timed sampled, bare;
+    double engine = 0;
+    double lammps = 0;  ///< grain-steps/s
+  };
+  std::vector<Round> r(static_cast<std::size_t>(rounds));
+  for (int k = 0; k < rounds; ++k) {
+    Round& x = r[static_cast<std::size_t>(k)];
+    const int kinds = with_lammps ? 4 : 3;
+    for (int j = 0; j < kinds; ++j) switch ((j + k) % kinds) {
+        case 0: x.sampled = simulate(p, settled_only(dir / "whole", dir / "sampled"), true, true); break;
+        case 1: x.bare = simulate(p, settled_only(dir / "whole", dir / "bare"), true, false); break;
+        case 2: x.engine = engine_seconds(settled, steps); break;
+        default: x.lammps = sfs::bench::lammps_rate(settled, threads, steps, dir, 0); break;
+      }
+  }
+
+  std::vector<double> sampled_rate, bare_rate, engine_rate, lammps_speed, share, share_inside, vs_engine, vs_lammps, settle;
+  for (const Round& x : r) {
+    sampled_rate.push_back(rate(x.sampled.seconds) / 1e6);
+    bare_rate.push_back(rate(x.bare.seconds) / 1e6);
+    engine_rate.push_back(rate(x.engine) / 1e6);
+    share.push_back(100.0 * (1.0 - x.bare.seconds / x.sampled.seconds));
+    share_inside.push_back(100.0 * x.sampled.sampler_seconds / x.sampled.seconds);
+    vs_engine.push_back(x.engine / x.sampled.seconds);
+    if (with_lammps) {
+      lammps_speed.push_back(x.lammps / 1e6);
+      vs_lammps.push_back(rate(x.engine) / x.lammps);
+    }
+    // The preset's own run: settling, then its duration of driving, sampled in its window.
+    const double window = (full.sampling.t_end - full.sampling.t_start) / full.run.duration;
+    const double drive_full =
+        full.run.duration / drive * (x.bare.seconds + window * (x.sampled.seconds - x.bare.seconds));
+    const double settle_seconds = whole.seconds - x.sampled.seconds;
+    settle.push_back(100.0 * settle_seconds / (settle_seconds + drive_full));
+  }
+  std::printf("preset %s: %.0f free grains, %lld drive steps (%.1f t0), sampling every %lld steps, %d thread(s), "
+              "%d round(s)\n",
               name.c_str(), grains, static_cast<long long>(steps), drive, static_cast<long long>(p.sampling.every),
-              threads);
-  std::printf("%-52s %10s %10s\n", "", "seconds", "M grain-steps/s");
-  std::printf("%-52s %10.1f\n", "1. pour + settle + drive with the sampler", whole.seconds);
-  std::printf("%-52s %10.1f %10.2f\n", "2. drive from the settled packing, with the sampler", sampled.seconds,
-              rate(sampled.seconds) / 1e6);
-  std::printf("%-52s %10.1f %10.2f\n", "3. the same, without the sampler", bare.seconds, rate(bare.seconds) / 1e6);
-  std::printf("%-52s %10.1f %10.2f\n", "4. the engine alone (System::run)", engine_seconds, engine_rate / 1e6);
+              threads, rounds);
+  std::printf("figures are median (minimum to maximum) over the rounds\n");
+  std::printf("%-58s %.1f s\n", "1. pour + settle + drive with the sampler", whole.seconds);
+  std::printf("%-58s %s M grain-steps/s\n", "2. drive from the settled packing, with the sampler",
+              spread(sampled_rate, "%.2f").c_str());
+  std::printf("%-58s %s M grain-steps/s\n", "3. the same, without the sampler", spread(bare_rate, "%.2f").c_str());
+  std::printf("%-58s %s M grain-steps/s\n", "4. the engine alone (System::run)", spread(engine_rate, "%.2f").c_str());
   if (with_lammps)
-    std::printf("%-52s %10.1f %10.2f\n", "5. LAMMPS on the settled packing",
-                grains * static_cast<double>(steps) / lammps, lammps / 1e6);
-  std::printf("the sampler's share of a sampled drive: %.1f %% (every %lld steps)\n",
-              100.0 * (1.0 - bare.seconds / sampled.seconds), static_cast<long long>(p.sampling.every));
-  // The same share timed inside the one sampled drive: free of the minute-to-minute speed
-  // changes between drives (2) and (3), but blind to what sampling costs the force loop
-  // (keeping each contact's force for the sampler).
-  std::printf("  timed inside drive 2: %.2f s in the sampler, %.1f %% of the drive\n", sampled.sampler_seconds,
-              100.0 * sampled.sampler_seconds / sampled.seconds);
-  std::printf("a sampled drive against the engine alone: %.2f\n", rate(sampled.seconds) / engine_rate);
-  if (with_lammps) std::printf("the engine alone against LAMMPS: %.2f\n", engine_rate / lammps);
-  std::printf("settling: %.1f s; projected share of the preset's own run (%.0f t0, window %.0f %%): %.1f %%\n",
-              settle_seconds, full.run.duration, 100.0 * window,
-              100.0 * settle_seconds / (settle_seconds + drive_seconds_full));
+    std::printf("%-58s %s M grain-steps/s\n", "5. LAMMPS on the settled packing", spread(lammps_speed, "%.2f").c_str());
+  std::printf("%-58s %s %%\n", "the sampler's share, 1 - t(3)/t(2) per round", spread(share, "%.1f").c_str());
+  // Timed inside each sampled drive: free of the speed changes between drives, but blind to
+  // what sampling costs the force loop (keeping each contact's force for the sampler).
+  std::printf("%-58s %s %%\n", "the sampler's share, timed inside drive 2", spread(share_inside, "%.1f").c_str());
+  std::printf("%-58s %s\n", "a sampled drive against the engine alone, rate (2)/(4)", spread(vs_engine, "%.3f").c_str());
+  if (with_lammps)
+    std::printf("%-58s %s\n", "the engine alone against LAMMPS, rate (4)/(5)", spread(vs_lammps, "%.2f").c_str());
+  std::printf("%-58s %s %%\n", "settling, projected share of the preset's own run", spread(settle, "%.1f").c_str());
   fs::remove_all(dir);
   return 0;
 }
