@@ -10,11 +10,12 @@
 //   4. the engine alone on the settled packing (System::run, the bench_vs_lammps way);
 //   5. LAMMPS (Debian's lmp) on the settled packing for the same steps (unless --no-lammps);
 // in an order that turns each round (2-3-4-5, 3-4-5-2, ...), so that this machine's slow
-// minutes fall on every kind of run alike.
+// minutes fall on every kind of run alike; a multiple of the kinds (the default: one round
+// per kind) puts each kind in every place equally often.
 // The ratios are formed within each round (runs a minute apart) and summarised as median,
 // minimum and maximum over the rounds. Settling's share of the preset's own run is
 // projected from (1) - (2) and the preset's run.duration. Run with the machine to itself.
-// Usage: bench_preset [preset=linear] [drive_t0=10] [threads=2] [--rounds=3] [--no-lammps]
+// Usage: bench_preset [preset=linear] [drive_t0=10] [threads=2] [--rounds=N] [--no-lammps]
 #include <algorithm>
 #include <chrono>
 #include <memory>
@@ -127,18 +128,44 @@ std::string spread(std::vector<double> v, const char* fmt) {
 
 }  // namespace
 
+/// A positive integer, or exits naming the argument.
+int positive(const std::string& what, const std::string& text) {
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || v < 1 || v > 1000000) {
+    std::fprintf(stderr, "bench_preset: %s must be a positive integer, not '%s'\n", what.c_str(), text.c_str());
+    std::exit(2);
+  }
+  return static_cast<int>(v);
+}
+
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   bool with_lammps = true;
-  int rounds = 3;
+  int rounds = 0;  // default: one per kind of run, so that each kind takes every place once
   std::erase_if(args, [&](const std::string& a) {
     if (a == "--no-lammps") return with_lammps = false, true;
-    if (a.rfind("--rounds=", 0) == 0) return rounds = std::max(1, std::atoi(a.c_str() + 9)), true;
+    if (a.rfind("--rounds=", 0) == 0) return rounds = positive("--rounds", a.substr(9)), true;
+    if (a.rfind("--", 0) == 0) {
+      std::fprintf(stderr, "bench_preset: unknown option '%s' (usage: bench_preset [preset] [t0] [threads] "
+                           "[--rounds=N] [--no-lammps])\n", a.c_str());
+      std::exit(2);
+    }
     return false;
   });
+  if (args.size() > 3) {
+    std::fprintf(stderr, "bench_preset: at most three positional arguments (preset, t0, threads)\n");
+    return 2;
+  }
   const std::string name = args.size() > 0 ? args[0] : "linear";
   const double drive = args.size() > 1 ? std::atof(args[1].c_str()) : 10.0;
-  const int threads = args.size() > 2 ? std::atoi(args[2].c_str()) : 2;
+  if (!(drive > 0)) {
+    std::fprintf(stderr, "bench_preset: t0 of driving must be positive, not '%s'\n", args[1].c_str());
+    return 2;
+  }
+  const int threads = args.size() > 2 ? positive("threads", args[2]) : 2;
+  const int kinds = with_lammps ? 4 : 3;
+  if (rounds == 0) rounds = kinds;
   omp_set_num_threads(threads);
   sfs::log::set_quiet(true);
 
@@ -168,7 +195,6 @@ int main(int argc, char** argv) {
   std::vector<Round> r(static_cast<std::size_t>(rounds));
   for (int k = 0; k < rounds; ++k) {
     Round& x = r[static_cast<std::size_t>(k)];
-    const int kinds = with_lammps ? 4 : 3;
     for (int j = 0; j < kinds; ++j) switch ((j + k) % kinds) {
         case 0: x.sampled = simulate(p, settled_only(dir / "whole", dir / "sampled"), true, true); break;
         case 1: x.bare = simulate(p, settled_only(dir / "whole", dir / "bare"), true, false); break;
@@ -215,7 +241,7 @@ int main(int argc, char** argv) {
   std::printf("%-58s %s\n", "a sampled drive against the engine alone, rate (2)/(4)", spread(vs_engine, "%.3f").c_str());
   if (with_lammps)
     std::printf("%-58s %s\n", "the engine alone against LAMMPS, rate (4)/(5)", spread(vs_lammps, "%.2f").c_str());
-  std::printf("%-58s %s %%\n", "settling, projected share of the preset's own run", spread(settle, "%.1f").c_str());
+  std::printf("%-58s %s %%\n", "settling's share of the preset's run, from (1) - (2)", spread(settle, "%.1f").c_str());
   fs::remove_all(dir);
   return 0;
 }
