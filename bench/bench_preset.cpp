@@ -95,7 +95,6 @@ fs::path settled_only(const fs::path& from, const fs::path& dir) {
   return dir;
 }
 
-
 /// The engine alone, started as run_simulation starts a drive from the settled packing.
 double engine_seconds(const System& settled, std::int64_t steps) {
   System s = settled;
@@ -189,7 +188,7 @@ int main(int argc, char** argv) {
 
   struct Round {
     Timed sampled, bare;
-    double engine = 0;
+    double engine = 0;  ///< seconds
     double lammps = 0;  ///< grain-steps/s
   };
   std::vector<Round> r(static_cast<std::size_t>(rounds));
@@ -203,6 +202,8 @@ int main(int argc, char** argv) {
       }
   }
 
+  // The preset's own run: settling, then its duration of driving, sampled in its window.
+  const double window = (full.sampling.t_end - full.sampling.t_start) / full.run.duration;
   std::vector<double> sampled_rate, bare_rate, engine_rate, lammps_speed, share, share_inside, vs_engine, vs_lammps, settle;
   for (const Round& x : r) {
     sampled_rate.push_back(rate(x.sampled.seconds) / 1e6);
@@ -215,8 +216,6 @@ int main(int argc, char** argv) {
       lammps_speed.push_back(x.lammps / 1e6);
       vs_lammps.push_back(rate(x.engine) / x.lammps);
     }
-    // The preset's own run: settling, then its duration of driving, sampled in its window.
-    const double window = (full.sampling.t_end - full.sampling.t_start) / full.run.duration;
     const double drive_full =
         full.run.duration / drive * (x.bare.seconds + window * (x.sampled.seconds - x.bare.seconds));
     const double settle_seconds = whole.seconds - x.sampled.seconds;
