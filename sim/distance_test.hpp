@@ -1,20 +1,17 @@
 #pragma once
 // Step 1 of the force loop: which listed pairs touch. Most of a step's listed pairs are
-// tested here and about a third are rejected, so this loop is the force loop's largest
-// single cost; with AVX-512 it runs eight pairs at a time (gathers for the two grains'
-// position records, compress for the branch-free compaction of touching pairs).
+// tested here and about a third are rejected; with AVX-512 it runs eight pairs at a time
+// (the two grains' position records loaded and transposed into columns, compress for the
+// branch-free compaction of touching pairs).
 //
 // Both paths perform the same IEEE operations in the same order (the library is built
 // without FMA contraction), so they give the same bits: a binary built without AVX-512
 // runs the same physics.
 #include <cstddef>
 #include <cstdint>
-#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
-#include <immintrin.h>
-#define SFS_AVX512_DISTANCE_TEST 1
-#endif
 
 #include "sim/domain.hpp"
+#include "sim/simd_transpose.hpp"
 
 namespace sfs::sim {
 
@@ -56,6 +53,29 @@ struct DistanceTestIo {
 
 namespace detail {
 
+#ifdef SFS_AVX512_KERNELS
+/// The position records of eight grains (indices idx) as columns x, y, z, r: eight 32-byte
+/// loads and a 4x8 transpose, in place of eight gathers, which cost more on this project's
+/// machine (bench/README.md). Lanes beyond a range's end carry index 0, a valid grain.
+inline void load_positions(const PackedPosition* pos, __m256i idx, __m512d& x, __m512d& y, __m512d& z,
+                           __m512d& r) {
+  alignas(32) std::uint32_t g[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(g), idx);
+  // q[p] = [record p | record p + 4].
+  __m512d q[4];
+  for (int p = 0; p < 4; ++p)
+    q[p] = _mm512_mask_broadcast_f64x4(_mm512_maskz_loadu_pd(0x0F, &pos[g[p]].x), 0xF0,
+                                       _mm256_load_pd(&pos[g[p + 4]].x));
+  // Per 128-bit piece, the even (x, z) or odd (y, r) elements of two records side by side.
+  const __m512d xz01 = _mm512_shuffle_pd(q[0], q[1], 0x00), yr01 = _mm512_shuffle_pd(q[0], q[1], 0xFF);
+  const __m512d xz23 = _mm512_shuffle_pd(q[2], q[3], 0x00), yr23 = _mm512_shuffle_pd(q[2], q[3], 0xFF);
+  const __m512i first = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i second = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  x = _mm512_permutex2var_pd(xz01, first, xz23), z = _mm512_permutex2var_pd(xz01, second, xz23);
+  y = _mm512_permutex2var_pd(yr01, first, yr23), r = _mm512_permutex2var_pd(yr01, second, yr23);
+}
+#endif
+
 inline void separate(DistanceTestIo& io, std::uint32_t k) {
   double* h = io.history + 3 * io.list_pair[k];
   h[0] = h[1] = h[2] = 0.0;
@@ -69,7 +89,7 @@ inline void separate(DistanceTestIo& io, std::uint32_t k) {
 inline std::size_t test_distances(DistanceTestIo& io, const Domain& dom, std::uint32_t k0,
                                   std::uint32_t k1) {
   std::size_t nb = 0;
-#ifdef SFS_AVX512_DISTANCE_TEST
+#ifdef SFS_AVX512_KERNELS
   // Domain::MinimumImage, eight lanes at a time.
   const Domain::MinimumImage ix = dom.image_x(), iy = dom.image_y();
   const __m512d hx = _mm512_set1_pd(ix.half), nhx = _mm512_set1_pd(-ix.half);
@@ -77,21 +97,14 @@ inline std::size_t test_distances(DistanceTestIo& io, const Domain& dom, std::ui
   const __m512d lx = _mm512_set1_pd(ix.period), ly = _mm512_set1_pd(iy.period);
   const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const __m128i one = _mm_set1_epi8(1);
-  const double* base = &io.pos[0].x;
   for (std::uint32_t k = k0; k < k1; k += 8) {
     const std::uint32_t left = k1 - k;
     const __mmask8 live = left >= 8 ? __mmask8(0xFF) : __mmask8((1u << left) - 1u);
-    const __m512d none = _mm512_setzero_pd();
-    auto gather = [&](__m256i idx, int field) {
-      return _mm512_mask_i32gather_pd(none, live, idx, base + field, 8);
-    };
     const __m256i vi = _mm256_maskz_loadu_epi32(live, io.owner + k);
     const __m256i vj = _mm256_maskz_loadu_epi32(live, io.partner + k);
-    const __m256i gi = _mm256_slli_epi32(vi, 2), gj = _mm256_slli_epi32(vj, 2);
-    const __m512d xi = gather(gi, 0), xj = gather(gj, 0);
-    const __m512d yi = gather(gi, 1), yj = gather(gj, 1);
-    const __m512d zi = gather(gi, 2), zj = gather(gj, 2);
-    const __m512d ri = gather(gi, 3), rj = gather(gj, 3);
+    __m512d xi, yi, zi, ri, xj, yj, zj, rj;
+    detail::load_positions(io.pos, vi, xi, yi, zi, ri);
+    detail::load_positions(io.pos, vj, xj, yj, zj, rj);
     __m512d dx = _mm512_sub_pd(xi, xj);
     dx = _mm512_mask_add_pd(_mm512_mask_sub_pd(dx, _mm512_cmp_pd_mask(dx, hx, _CMP_GT_OQ), dx, lx),
                             _mm512_cmp_pd_mask(dx, nhx, _CMP_LT_OQ), dx, lx);

@@ -38,27 +38,34 @@
 #include "sim/contact.hpp"
 #include "sim/neighbor_list.hpp"
 #include "sim/particles.hpp"
+#include "sim/simd_transpose.hpp"
 #include "sim/thread_ranges.hpp"
 
 namespace sfs::sim {
 
 /// What the pair loop reads of a touching pair's grains besides their positions
-/// (PackedPosition, all the distance test reads), packed for the same reason.
+/// (PackedPosition, all the distance test reads), packed for the same reason. The mass
+/// carries the wall flag in its sign, and stands twice, so that the vector gather builds
+/// a pair's record [v_i - v_j, m_i, w_i + w_j, m_j] from the two grains' records with
+/// masked operations only (gather_motion).
 struct alignas(64) PackedMotion {
-  double vx, vy, vz, m;
+  double vx, vy, vz;
+  double m;           ///< the mass, negative for a glued wall grain
   double wx, wy, wz;  ///< R w (the contact-velocity term), premultiplied
-  double wall;        ///< 1 for a glued wall grain, else 0
+  double m_again;     ///< m
 };
+/// PackedMotion's m: a grain's mass, with the wall flag as its sign.
+[[nodiscard]] inline double signed_mass(double mass, bool wall) { return wall ? -mass : mass; }
 /// The touching pairs of a block of owners, as structure-of-arrays so that the law runs
 /// over them as one vectorised loop.
 struct ContactBatch {
-  std::vector<double> dx, dy, dz, rsq, dvx, dvy, dvz, wsx, wsy, wsz, ri, rj, meff, h0, h1, h2;
+  std::vector<double> dx, dy, dz, rsq, dvx, dvy, dvz, wsx, wsy, wsz, ri, rj, mi, mj, meff, h0, h1, h2;
   std::vector<double> fx, fy, fz, tx, ty, tz, overlap, capped;
   std::vector<std::uint32_t> pair, owner;
   void reserve(std::size_t n) {
     if (pair.size() >= n) return;
-    for (auto* v : {&dx, &dy, &dz, &rsq, &dvx, &dvy, &dvz, &wsx, &wsy, &wsz, &ri, &rj, &meff, &h0,
-                    &h1, &h2, &fx, &fy, &fz, &tx, &ty, &tz, &overlap, &capped})
+    for (auto* v : {&dx, &dy, &dz, &rsq, &dvx, &dvy, &dvz, &wsx, &wsy, &wsz, &ri, &rj, &mi, &mj, &meff,
+                    &h0, &h1, &h2, &fx, &fy, &fz, &tx, &ty, &tz, &overlap, &capped})
       v->resize(n);
     pair.resize(n);
     owner.resize(n);
@@ -143,9 +150,9 @@ inline void pack_grains(const Particles& p, GrainRange r, ForceScratch& s) {
   PackedMotion* mot = s.mot.data();
   for (std::int64_t i = r.begin; i < r.end; ++i) {
     const double rad = p.radius[i];
+    const double m = signed_mass(p.mass[i], p.part[i] != 0);
     pos[i] = {p.x[i], p.y[i], p.z[i], rad};
-    mot[i] = {p.vx[i], p.vy[i], p.vz[i], p.mass[i], rad * p.wx[i], rad * p.wy[i], rad * p.wz[i],
-              p.part[i] != 0 ? 1.0 : 0.0};
+    mot[i] = {p.vx[i], p.vy[i], p.vz[i], m, rad * p.wx[i], rad * p.wy[i], rad * p.wz[i], m};
   }
 }
 inline void size_packing(const Particles& p, ForceScratch& s) {
@@ -284,20 +291,52 @@ inline void refresh_list_cache(const Particles& p, const NeighborList& nl, Force
   s.list_build = act.filters;
 }
 
-/// Step 2: the rest of each touching pair's inputs (relative motion, m_eff, the spring).
+/// Step 2: the rest of each touching pair's inputs (relative motion, m_eff, the spring),
+/// in three loops: the two grains' motion records into columns (eight pairs at a time with
+/// AVX-512: a 64-byte load per grain and one transpose; bench/README.md has the gain), m_eff
+/// from the signed masses (vectorised), the springs.
 template <ContactLaw Law>
 void gather_motion(const ForceViews& v, ContactBatch& B, std::size_t nb, ForceStats& st) {
-  for (std::size_t b = 0; b < nb; ++b) {
-    const auto k = B.pair[b];
+  std::size_t b = 0;
+#ifdef SFS_AVX512_KERNELS
+  // Lanes 0-2: v_i + (-v_j), IEEE's v_i - v_j; 4-6: w_i + w_j; 3 keeps m_i; 7 takes m_j.
+  const __m512i negate_v = _mm512_setr_epi64(INT64_MIN, INT64_MIN, INT64_MIN, 0, 0, 0, 0, 0);
+  for (; b + 8 <= nb; b += 8) {
+    __m512d r[8];
+    for (int l = 0; l < 8; ++l) {
+      const __m512d mi = _mm512_load_pd(&v.mot[B.owner[b + l]]);
+      const __m512d mj = _mm512_load_pd(&v.mot[v.partner[B.pair[b + l]]]);
+      const __m512d mj_signed = _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(mj), negate_v));
+      r[l] = _mm512_mask_mov_pd(_mm512_mask_add_pd(mi, 0x77, mi, mj_signed), 0x80, mj);
+    }
+    simd::transpose8x8(r);
+    _mm512_storeu_pd(&B.dvx[b], r[0]), _mm512_storeu_pd(&B.dvy[b], r[1]), _mm512_storeu_pd(&B.dvz[b], r[2]);
+    _mm512_storeu_pd(&B.mi[b], r[3]);
+    _mm512_storeu_pd(&B.wsx[b], r[4]), _mm512_storeu_pd(&B.wsy[b], r[5]), _mm512_storeu_pd(&B.wsz[b], r[6]);
+    _mm512_storeu_pd(&B.mj[b], r[7]);
+  }
+#endif
+  for (; b < nb; ++b) {
     const PackedMotion& mi = v.mot[B.owner[b]];
-    const PackedMotion& mj = v.mot[v.partner[k]];
-    const bool wall_i = mi.wall != 0.0, wall_j = mj.wall != 0.0;
-    st.free_contacts += !wall_i & !wall_j;
+    const PackedMotion& mj = v.mot[v.partner[B.pair[b]]];
     B.dvx[b] = mi.vx - mj.vx, B.dvy[b] = mi.vy - mj.vy, B.dvz[b] = mi.vz - mj.vz;
     B.wsx[b] = mi.wx + mj.wx, B.wsy[b] = mi.wy + mj.wy, B.wsz[b] = mi.wz + mj.wz;
-    B.meff[b] = Law::effective_mass(mi.m, mj.m, wall_i, wall_j);
-    const double* h = v.history + 3 * v.list_pair[k];
-    B.h0[b] = h[0], B.h1[b] = h[1], B.h2[b] = h[2];
+    B.mi[b] = mi.m, B.mj[b] = mj.m;
+  }
+  const double* __restrict msi = B.mi.data();
+  const double* __restrict msj = B.mj.data();
+  double* __restrict meff = B.meff.data();
+  std::int64_t free_pairs = 0;
+#pragma omp simd reduction(+ : free_pairs)
+  for (std::size_t c = 0; c < nb; ++c) {
+    const bool wall_i = msi[c] < 0.0, wall_j = msj[c] < 0.0;
+    free_pairs += !wall_i & !wall_j;
+    meff[c] = Law::effective_mass(wall_i ? -msi[c] : msi[c], wall_j ? -msj[c] : msj[c], wall_i, wall_j);
+  }
+  st.free_contacts += free_pairs;
+  for (std::size_t c = 0; c < nb; ++c) {
+    const double* h = v.history + 3 * v.list_pair[B.pair[c]];
+    B.h0[c] = h[0], B.h1[c] = h[1], B.h2[c] = h[2];
   }
 }
 

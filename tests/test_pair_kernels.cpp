@@ -1,6 +1,7 @@
 // The force loop's building blocks against plain references written here: the distance
-// test (vectorised where AVX-512 is available), the split of grains into thread ranges and
-// its adaptation to the threads' speeds.
+// test and the gather of the touching pairs' motion (both vectorised where AVX-512 is
+// available), the split of grains into thread ranges and its adaptation to the threads'
+// speeds.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -10,6 +11,8 @@
 
 #include "sim/distance_test.hpp"
 #include "sim/domain.hpp"
+#include "sim/force_loop.hpp"
+#include "sim/hertz_mindlin.hpp"
 #include "sim/thread_ranges.hpp"
 
 namespace {
@@ -136,6 +139,62 @@ TEST(DistanceTest, OpenAxesNeverWrap) {
   EXPECT_EQ(sfs::sim::test_distances(io, s.dom, 0, 1), 0u);  // pair 0 is (0, 1)
   s.dom.periodic_x = true;
   EXPECT_EQ(sfs::sim::test_distances(io, s.dom, 0, 1), 1u);
+}
+
+TEST(GatherMotion, MatchesThePairsDefinitionOnEveryBatchLength) {
+  // Grains with random motion and masses, every third a glued wall grain, packed as a step
+  // packs them; every pair listed, each batch taken as if all its pairs touched.
+  sfs::sim::Particles p;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = 12;
+  for (int i = 0; i < n; ++i) {
+    const double r = 0.4 + 0.1 * (u(rng) + 1.0);
+    p.add(u(rng), u(rng), u(rng), r, 0.8 + 0.3 * (u(rng) + 1.0), i % 3 == 2 ? 1 : 0);
+    p.vx[i] = u(rng), p.vy[i] = u(rng), p.vz[i] = u(rng);
+    p.wx[i] = 3 * u(rng), p.wy[i] = 3 * u(rng), p.wz[i] = 3 * u(rng);
+  }
+  sfs::sim::ForceScratch scratch;
+  sfs::sim::size_packing(p, scratch);
+  sfs::sim::pack_grains(p, GrainRange{0, n}, scratch);
+  std::vector<std::uint32_t> owner, partner, list_pair;
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t j = i + 1; j < n; ++j) owner.push_back(i), partner.push_back(j);
+  const auto np = static_cast<std::uint32_t>(owner.size());
+  std::vector<double> history(3 * np);
+  for (std::uint32_t k = 0; k < np; ++k) list_pair.push_back((k * 5) % np);  // a bijection (np = 66)
+  for (double& h : history) h = u(rng);
+  sfs::sim::detail::ForceViews v{};
+  v.n = n, v.mot = scratch.mot.data(), v.partner = partner.data(), v.list_pair = list_pair.data();
+  v.history = history.data();
+
+  for (std::uint32_t k0 : {0u, 5u, 40u})
+    for (std::uint32_t len = 0; len <= 20 && k0 + len <= np; ++len) {
+      sfs::sim::ContactBatch B;
+      B.reserve(len + sfs::sim::distance_test_vector_tail);
+      for (std::uint32_t b = 0; b < len; ++b) B.pair[b] = k0 + b, B.owner[b] = owner[k0 + b];
+      sfs::sim::ForceStats st;
+      sfs::sim::detail::gather_motion<sfs::sim::HertzMindlin>(v, B, len, st);
+      std::int64_t free_pairs = 0;
+      for (std::uint32_t b = 0; b < len; ++b) {
+        const std::uint32_t k = k0 + b, i = owner[k], j = partner[k];
+        const bool wi = p.is_wall(i), wj = p.is_wall(j);
+        free_pairs += !wi && !wj;
+        // The same bits as the definitions (sim/contact.hpp): dv = v_i - v_j, ws = R_i w_i + R_j w_j.
+        EXPECT_EQ(B.dvx[b], p.vx[i] - p.vx[j]) << "pair " << k;
+        EXPECT_EQ(B.dvy[b], p.vy[i] - p.vy[j]) << "pair " << k;
+        EXPECT_EQ(B.dvz[b], p.vz[i] - p.vz[j]) << "pair " << k;
+        EXPECT_EQ(B.wsx[b], p.radius[i] * p.wx[i] + p.radius[j] * p.wx[j]) << "pair " << k;
+        EXPECT_EQ(B.wsy[b], p.radius[i] * p.wy[i] + p.radius[j] * p.wy[j]) << "pair " << k;
+        EXPECT_EQ(B.wsz[b], p.radius[i] * p.wz[i] + p.radius[j] * p.wz[j]) << "pair " << k;
+        EXPECT_EQ(B.meff[b], sfs::sim::HertzMindlin::effective_mass(p.mass[i], p.mass[j], wi, wj)) << "pair " << k;
+        const double* h = &history[3 * list_pair[k]];
+        EXPECT_EQ(B.h0[b], h[0]);
+        EXPECT_EQ(B.h1[b], h[1]);
+        EXPECT_EQ(B.h2[b], h[2]);
+      }
+      EXPECT_EQ(st.free_contacts, free_pairs) << "k0 " << k0 << " len " << len;
+    }
 }
 
 TEST(GrainSplit, RangesTileTheGrainsInWholeBatchesAndBalanceWork) {
