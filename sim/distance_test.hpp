@@ -55,24 +55,20 @@ namespace detail {
 
 #ifdef SFS_AVX512_KERNELS
 /// The position records of eight grains (indices idx) as columns x, y, z, r: eight 32-byte
-/// loads and a 4x8 transpose, in place of eight gathers, which cost more on this project's
-/// machine (bench/README.md). Lanes beyond a range's end carry index 0, a valid grain.
+/// loads and one transpose, in place of a gather per field (four). Lanes beyond a range's
+/// end carry index 0, a valid grain.
 inline void load_positions(const PackedPosition* pos, __m256i idx, __m512d& x, __m512d& y, __m512d& z,
                            __m512d& r) {
   alignas(32) std::uint32_t g[8];
   _mm256_store_si256(reinterpret_cast<__m256i*>(g), idx);
-  // q[p] = [record p | record p + 4].
+  // q[p] = [record p | record p + 4], built with a masked load and a masked broadcast:
+  // GCC 12's cast and insert intrinsics warn of an uninitialised upper half.
   __m512d q[4];
   for (int p = 0; p < 4; ++p)
     q[p] = _mm512_mask_broadcast_f64x4(_mm512_maskz_loadu_pd(0x0F, &pos[g[p]].x), 0xF0,
                                        _mm256_load_pd(&pos[g[p + 4]].x));
-  // Per 128-bit piece, the even (x, z) or odd (y, r) elements of two records side by side.
-  const __m512d xz01 = _mm512_shuffle_pd(q[0], q[1], 0x00), yr01 = _mm512_shuffle_pd(q[0], q[1], 0xFF);
-  const __m512d xz23 = _mm512_shuffle_pd(q[2], q[3], 0x00), yr23 = _mm512_shuffle_pd(q[2], q[3], 0xFF);
-  const __m512i first = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
-  const __m512i second = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-  x = _mm512_permutex2var_pd(xz01, first, xz23), z = _mm512_permutex2var_pd(xz01, second, xz23);
-  y = _mm512_permutex2var_pd(yr01, first, yr23), r = _mm512_permutex2var_pd(yr01, second, yr23);
+  simd::transpose_blocks4(q);
+  x = q[0], y = q[1], z = q[2], r = q[3];
 }
 #endif
 

@@ -27,6 +27,7 @@
 // thread waits only for the earlier ranges, and only for the grains they reach.
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cstdint>
 #include <memory>
 #include <omp.h>
@@ -52,13 +53,15 @@ struct alignas(64) PackedMotion {
   double vx, vy, vz;
   double m;           ///< the mass, negative for a glued wall grain
   double wx, wy, wz;  ///< R w (the contact-velocity term), premultiplied
-  double m_again;     ///< m
+  double m_again;     ///< m again, for lane 7 of the vector gather's pair record
 };
-/// PackedMotion's m: a grain's mass, with the wall flag as its sign.
+/// PackedMotion's m: a grain's mass, with the wall flag as its sign bit (so that a wall
+/// grain of zero mass, -0, keeps it).
 [[nodiscard]] inline double signed_mass(double mass, bool wall) { return wall ? -mass : mass; }
 /// The touching pairs of a block of owners, as structure-of-arrays so that the law runs
 /// over them as one vectorised loop.
 struct ContactBatch {
+  /// mi, mj: the two grains' signed masses (signed_mass), read by gather_motion's m_eff pass.
   std::vector<double> dx, dy, dz, rsq, dvx, dvy, dvz, wsx, wsy, wsz, ri, rj, mi, mj, meff, h0, h1, h2;
   std::vector<double> fx, fy, fz, tx, ty, tz, overlap, capped;
   std::vector<std::uint32_t> pair, owner;
@@ -292,22 +295,21 @@ inline void refresh_list_cache(const Particles& p, const NeighborList& nl, Force
 }
 
 /// Step 2: the rest of each touching pair's inputs (relative motion, m_eff, the spring),
-/// in three loops: the two grains' motion records into columns (eight pairs at a time with
-/// AVX-512: a 64-byte load per grain and one transpose; bench/README.md has the gain), m_eff
-/// from the signed masses (vectorised), the springs.
+/// in three passes: the two grains' motion records into columns (eight pairs at a time with
+/// AVX-512: a 64-byte load per grain and one transpose, the tail one pair at a time;
+/// bench/README.md has the gain), m_eff from the signed masses (vectorised), the springs.
 template <ContactLaw Law>
 void gather_motion(const ForceViews& v, ContactBatch& B, std::size_t nb, ForceStats& st) {
   std::size_t b = 0;
 #ifdef SFS_AVX512_KERNELS
-  // Lanes 0-2: v_i + (-v_j), IEEE's v_i - v_j; 4-6: w_i + w_j; 3 keeps m_i; 7 takes m_j.
-  const __m512i negate_v = _mm512_setr_epi64(INT64_MIN, INT64_MIN, INT64_MIN, 0, 0, 0, 0, 0);
+  // A pair's record: lanes 0-2 v_i - v_j, 4-6 w_i + w_j, 3 keeps m_i, 7 takes m_j.
   for (; b + 8 <= nb; b += 8) {
     __m512d r[8];
     for (int l = 0; l < 8; ++l) {
       const __m512d mi = _mm512_load_pd(&v.mot[B.owner[b + l]]);
       const __m512d mj = _mm512_load_pd(&v.mot[v.partner[B.pair[b + l]]]);
-      const __m512d mj_signed = _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(mj), negate_v));
-      r[l] = _mm512_mask_mov_pd(_mm512_mask_add_pd(mi, 0x77, mi, mj_signed), 0x80, mj);
+      const __m512d dv = _mm512_mask_sub_pd(mi, 0x07, mi, mj);
+      r[l] = _mm512_mask_mov_pd(_mm512_mask_add_pd(dv, 0x70, mi, mj), 0x80, mj);
     }
     simd::transpose8x8(r);
     _mm512_storeu_pd(&B.dvx[b], r[0]), _mm512_storeu_pd(&B.dvy[b], r[1]), _mm512_storeu_pd(&B.dvz[b], r[2]);
@@ -329,7 +331,8 @@ void gather_motion(const ForceViews& v, ContactBatch& B, std::size_t nb, ForceSt
   std::int64_t free_pairs = 0;
 #pragma omp simd reduction(+ : free_pairs)
   for (std::size_t c = 0; c < nb; ++c) {
-    const bool wall_i = msi[c] < 0.0, wall_j = msj[c] < 0.0;
+    // The sign bit as an integer test (std::signbit kept GCC from vectorising the loop).
+    const bool wall_i = std::bit_cast<std::int64_t>(msi[c]) < 0, wall_j = std::bit_cast<std::int64_t>(msj[c]) < 0;
     free_pairs += !wall_i & !wall_j;
     meff[c] = Law::effective_mass(wall_i ? -msi[c] : msi[c], wall_j ? -msj[c] : msj[c], wall_i, wall_j);
   }

@@ -142,8 +142,11 @@ TEST(DistanceTest, OpenAxesNeverWrap) {
 }
 
 TEST(GatherMotion, MatchesThePairsDefinitionOnEveryBatchLength) {
-  // Grains with random motion and masses, every third a glued wall grain, packed as a step
-  // packs them; every pair listed, each batch taken as if all its pairs touched.
+  // Grains with random motion and masses, every third a glued wall grain (one of mass 0:
+  // its flag must survive as the sign of -0), packed as a step packs them; every pair
+  // listed, each batch taken as if all its pairs touched. The engine never lists a pair of
+  // two wall grains, but they are here: m_eff is symmetric in the masses otherwise, and only
+  // they would show the two grains' masses swapped.
   sfs::sim::Particles p;
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -154,6 +157,7 @@ TEST(GatherMotion, MatchesThePairsDefinitionOnEveryBatchLength) {
     p.vx[i] = u(rng), p.vy[i] = u(rng), p.vz[i] = u(rng);
     p.wx[i] = 3 * u(rng), p.wy[i] = 3 * u(rng), p.wz[i] = 3 * u(rng);
   }
+  p.mass[5] = 0.0;  // a wall grain
   sfs::sim::ForceScratch scratch;
   sfs::sim::size_packing(p, scratch);
   sfs::sim::pack_grains(p, GrainRange{0, n}, scratch);
