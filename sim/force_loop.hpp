@@ -56,8 +56,11 @@ struct alignas(64) PackedMotion {
   double m_again;     ///< m again, for lane 7 of the vector gather's pair record
 };
 /// PackedMotion's m: a grain's mass, with the wall flag as its sign bit (so that a wall
-/// grain of zero mass, -0, keeps it).
+/// grain of zero mass, -0, keeps it), and the two read back from it.
 [[nodiscard]] inline double signed_mass(double mass, bool wall) { return wall ? -mass : mass; }
+/// The sign bit as an integer test: std::signbit kept GCC from vectorising the m_eff loop.
+[[nodiscard]] inline bool wall_of_signed_mass(double m) { return std::bit_cast<std::int64_t>(m) < 0; }
+[[nodiscard]] inline double mass_of_signed_mass(double m) { return wall_of_signed_mass(m) ? -m : m; }
 /// The touching pairs of a block of owners, as structure-of-arrays so that the law runs
 /// over them as one vectorised loop.
 struct ContactBatch {
@@ -331,10 +334,9 @@ void gather_motion(const ForceViews& v, ContactBatch& B, std::size_t nb, ForceSt
   std::int64_t free_pairs = 0;
 #pragma omp simd reduction(+ : free_pairs)
   for (std::size_t c = 0; c < nb; ++c) {
-    // The sign bit as an integer test (std::signbit kept GCC from vectorising the loop).
-    const bool wall_i = std::bit_cast<std::int64_t>(msi[c]) < 0, wall_j = std::bit_cast<std::int64_t>(msj[c]) < 0;
+    const bool wall_i = wall_of_signed_mass(msi[c]), wall_j = wall_of_signed_mass(msj[c]);
     free_pairs += !wall_i & !wall_j;
-    meff[c] = Law::effective_mass(wall_i ? -msi[c] : msi[c], wall_j ? -msj[c] : msj[c], wall_i, wall_j);
+    meff[c] = Law::effective_mass(mass_of_signed_mass(msi[c]), mass_of_signed_mass(msj[c]), wall_i, wall_j);
   }
   st.free_contacts += free_pairs;
   for (std::size_t c = 0; c < nb; ++c) {
