@@ -14,7 +14,10 @@
 // per kind) puts each kind in every place equally often.
 // The ratios are formed within each round (runs a minute apart) and summarised as median,
 // minimum and maximum over the rounds. Settling's share of the preset's own run is
-// projected from (1) - (2) and the preset's run.duration. Run with the machine to itself.
+// projected from (1) - (2) and the preset's run.duration. The sampler is also timed inside
+// each drive (2), split into collect_sample and add_sample, and the digest of drive 2's
+// sums (the same in every round and for any thread count) checks that a change to the
+// sampler kept fields.h5's bits. Run with the machine to itself.
 // Usage: bench_preset [preset=linear] [drive_t0=10] [threads=2] [--rounds=N] [--no-lammps]
 #include <algorithm>
 #include <chrono>
@@ -31,6 +34,7 @@
 
 #include "cg/coarse_grainer.hpp"
 #include "core/log.hpp"
+#include "core/sha256.hpp"
 #include "core/preset.hpp"
 #include "bench/lammps_rate.hpp"
 #include "lammps/io.hpp"
@@ -54,13 +58,15 @@ struct Sampler {
   std::unique_ptr<sfs::cg::CoarseGrainer> grainer;
   std::vector<sfs::cg::GrainPoint> grains;
   std::vector<sfs::cg::ContactSegment> contacts;
-  double seconds = 0;  ///< time spent in the sampler itself
+  double seconds = 0;          ///< time spent in the sampler itself
+  double collect_seconds = 0;  ///< of which in collect_sample (the rest: add_sample)
   void operator()(const System& s) {
     const auto t0 = std::chrono::steady_clock::now();
     if (!grainer)
       grainer = std::make_unique<sfs::cg::CoarseGrainer>(sfs::cg::CoarseGrainer::for_preset(
           p, sfs::sim::pile_top(s) + p.sampling.bin, sfs::sim::block_plan(p)));
     sfs::sim::collect_sample(s, grains, contacts);
+    collect_seconds += seconds_since(t0);
     grainer->add_sample(grains, contacts, s.time());
     seconds += seconds_since(t0);
   }
@@ -70,6 +76,8 @@ struct Sampler {
 struct Timed {
   double seconds = 0;
   double sampler_seconds = 0;
+  double collect_seconds = 0;  ///< the part of sampler_seconds in collect_sample
+  std::string sums_digest;     ///< of the sampler's sums: the same bits across builds and threads
   sfs::sim::SimulationSummary summary;
 };
 
@@ -84,6 +92,8 @@ Timed simulate(const sfs::Preset& p, const fs::path& checkpoints, bool resume, b
   t.summary = sfs::sim::run_simulation(p, o);
   t.seconds = seconds_since(t0);
   t.sampler_seconds = sampler.seconds;
+  t.collect_seconds = sampler.collect_seconds;
+  if (sampler.grainer) t.sums_digest = sfs::sha256_hex(sampler.grainer->save_state()).substr(0, 16);
   return t;
 }
 
@@ -204,13 +214,15 @@ int main(int argc, char** argv) {
 
   // The preset's own run: settling, then its duration of driving, sampled in its window.
   const double window = (full.sampling.t_end - full.sampling.t_start) / full.run.duration;
-  std::vector<double> sampled_rate, bare_rate, engine_rate, lammps_speed, share, share_inside, vs_engine, vs_lammps, settle;
+  std::vector<double> sampled_rate, bare_rate, engine_rate, lammps_speed, share, share_inside, share_collect, vs_engine,
+      vs_lammps, settle;
   for (const Round& x : r) {
     sampled_rate.push_back(rate(x.sampled.seconds) / 1e6);
     bare_rate.push_back(rate(x.bare.seconds) / 1e6);
     engine_rate.push_back(rate(x.engine) / 1e6);
     share.push_back(100.0 * (1.0 - x.bare.seconds / x.sampled.seconds));
     share_inside.push_back(100.0 * x.sampled.sampler_seconds / x.sampled.seconds);
+    share_collect.push_back(100.0 * x.sampled.collect_seconds / x.sampled.seconds);
     vs_engine.push_back(x.engine / x.sampled.seconds);
     if (with_lammps) {
       lammps_speed.push_back(x.lammps / 1e6);
@@ -237,10 +249,16 @@ int main(int argc, char** argv) {
   // Timed inside each sampled drive: free of the speed changes between drives, but blind to
   // what sampling costs the force loop (keeping each contact's force for the sampler).
   std::printf("%-58s %s %%\n", "the sampler's share, timed inside drive 2", spread(share_inside, "%.1f").c_str());
+  std::printf("%-58s %s %%\n", "  of which collect_sample (the rest: add_sample)", spread(share_collect, "%.1f").c_str());
   std::printf("%-58s %s\n", "a sampled drive against the engine alone, rate (2)/(4)", spread(vs_engine, "%.3f").c_str());
   if (with_lammps)
     std::printf("%-58s %s\n", "the engine alone against LAMMPS, rate (4)/(5)", spread(vs_lammps, "%.2f").c_str());
   std::printf("%-58s %s %%\n", "settling's share of the preset's run, from (1) - (2)", spread(settle, "%.1f").c_str());
+  // Every sampled drive starts from the same packing: one digest, whatever the thread count.
+  std::string digests;
+  for (const Round& x : r)
+    if (digests.find(x.sampled.sums_digest) == std::string::npos) digests += " " + x.sampled.sums_digest;
+  std::printf("%-58s%s\n", "digest of drive 2's sampler sums", digests.c_str());
   fs::remove_all(dir);
   return 0;
 }

@@ -5,6 +5,7 @@
 add_library(sfs_cg
   coarse_grainer.cpp
   geometry.cpp
-  kernel.cpp)
+  kernel.cpp
+  row_balance.cpp)
 add_library(sfs::cg ALIAS sfs_cg)
 target_link_libraries(sfs_cg PUBLIC sfs::core OpenMP::OpenMP_CXX PRIVATE sfs::exact_fp sfs::warnings)

@@ -56,7 +56,7 @@ void CoarseGrainer::Sums::add(const Sums& o) {
 
 CoarseGrainer::CoarseGrainer(GeometryType g, Axis u, Axis z, double extent_y, KernelType k, double width,
                              BlockPlan plan)
-    : g_(g), u_(u), z_(z), extent_y_(extent_y), kernel_(k, width), plan_(plan), nbins_(u.n * z.n) {
+    : g_(g), u_(u), z_(z), extent_y_(extent_y), kernel_(k, width), plan_(plan), nbins_(u.n * z.n), balance_(z.n) {
   // At most one block per sample; without a known sample count, one block.
   plan_.blocks = plan_.samples > 0 ? std::clamp<std::int64_t>(plan_.blocks, 1, plan_.samples) : 1;
   blocks_.assign(static_cast<std::size_t>(plan_.blocks), Sums(nbins_));
@@ -101,19 +101,46 @@ void CoarseGrainer::add_sample(std::span<const GrainPoint> grains, std::span<con
   const bool heaviside = kernel_.type() == KernelType::heaviside;
   // In parallel by rows of bins: each thread owns a contiguous range of z rows and adds, item
   // by item in the order given, only what falls in its rows. Every bin then sums its terms in
-  // the same order whatever the thread count: the same bits on 1 or N threads.
+  // the same order whatever the thread count and wherever the ranges' borders lie: the same
+  // bits on 1 or N threads. The borders follow the rows' work (RowBalance); they are set
+  // before the threads start counting this sample's work into it.
   const int threads = std::max(1, std::min(omp_get_max_threads(), static_cast<int>(nz)));
+  const std::vector<std::size_t> borders = balance_.borders(static_cast<std::size_t>(threads));
+  std::vector<RowBalance::Tally> tallies(static_cast<std::size_t>(threads));
+  item_rows_.resize(grains.size() + contacts.size());
 #pragma omp parallel num_threads(threads)
   {
     const auto nt = static_cast<std::size_t>(omp_get_num_threads()), tid = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t r0 = nz * tid / nt, r1 = nz * (tid + 1) / nt;  // my rows [r0, r1)
+    // Fewer threads than asked for (a nested or limited region): even rows.
+    const bool planned = nt == static_cast<std::size_t>(threads);
+    const std::size_t r0 = planned ? borders[tid] : nz * tid / nt;  // my rows [r0, r1)
+    const std::size_t r1 = planned ? borders[tid + 1] : nz * (tid + 1) / nt;
     const auto mine = [&](std::size_t iz) { return iz >= r0 && iz < r1; };
+    RowBalance::Tally& tally = tallies[tid];
+    tally.start(r0, r1);
+    double clock = omp_get_wtime();
+    // First the rows each item reaches, over an even share of the items: each thread then
+    // reads only its own items whole, not every grain and contact of the sample.
+    const double grain_reach = kernel_.support(), contact_reach = heaviside ? 0.0 : kernel_.support();
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < grains.size(); ++i) {
+      const GrainPoint& g = grains[i];
+      item_rows_[i] = {z_.bin(g.z - std::max(g.r, grain_reach)), z_.bin(g.z + std::max(g.r, grain_reach))};
+    }
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < contacts.size(); ++i) {
+      const ContactSegment& c = contacts[i];
+      item_rows_[grains.size() + i] = {z_.bin(std::min(c.a[2], c.b[2]) - contact_reach),
+                                       z_.bin(std::max(c.a[2], c.b[2]) + contact_reach)};
+    }
     AxisWeights wu, wz;
     std::vector<BranchPiece> pieces;
     std::vector<double> corner;  // ball quadrants at a grain's bin corners (linear cell)
-    for (const auto& g : grains) {
-      const std::size_t zlo = z_.bin(g.z - std::max(g.r, kernel_.support())), zhi = z_.bin(g.z + std::max(g.r, kernel_.support()));
+    for (std::size_t item = 0; item < grains.size(); ++item) {
+      const auto [zlo, zhi] = item_rows_[item];
       if (zhi < r0 || zlo >= r1) continue;  // touches none of my rows
+      const GrainPoint& g = grains[item];
+      tally.count_grain(std::max(zlo, r0));
       const Local L = local_at(g.x, g.y);
       const double v[3] = {g.vx * L.e1[0] + g.vy * L.e1[1], g.vx * L.e2[0] + g.vy * L.e2[1], g.vz};
       kernel_.weights(z_, g.z, wz);
@@ -167,10 +194,13 @@ void CoarseGrainer::add_sample(std::span<const GrainPoint> grains, std::span<con
       }
     }
 
-    for (const auto& c : contacts) {
-      const double reach = heaviside ? 0.0 : kernel_.support();
-      const std::size_t zlo = z_.bin(std::min(c.a[2], c.b[2]) - reach), zhi = z_.bin(std::max(c.a[2], c.b[2]) + reach);
+    tally.grain_seconds = omp_get_wtime() - clock;
+    clock = omp_get_wtime();
+    for (std::size_t item = 0; item < contacts.size(); ++item) {
+      const auto [zlo, zhi] = item_rows_[grains.size() + item];
       if (zhi < r0 || zlo >= r1) continue;
+      const ContactSegment& c = contacts[item];
+      tally.count_contact(std::max(zlo, r0));
       const Local L = local_at(c.c[0], c.c[1]);
       const double d[3] = {c.a[0] - c.b[0], c.a[1] - c.b[1], c.a[2] - c.b[2]};
       const double fl[3] = {c.f[0] * L.e1[0] + c.f[1] * L.e1[1], c.f[0] * L.e2[0] + c.f[1] * L.e2[1], c.f[2]};
@@ -202,7 +232,9 @@ void CoarseGrainer::add_sample(std::span<const GrainPoint> grains, std::span<con
         }
       }
     }
+    tally.contact_seconds = omp_get_wtime() - clock;
   }
+  balance_.update(tallies);
   if (S.samples == 0) S.t_first = t;
   S.t_last = t;
   ++S.samples;

@@ -20,12 +20,14 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/fields.hpp"
 #include "core/preset.hpp"
 #include "cg/geometry.hpp"
 #include "cg/kernel.hpp"
+#include "cg/row_balance.hpp"
 
 namespace sfs::cg {
 
@@ -106,6 +108,9 @@ private:
   std::int64_t samples_ = 0;
   std::size_t nbins_;
   std::vector<Sums> blocks_;
+  RowBalance balance_;  ///< add_sample's row ranges (not checkpointed: it changes no sum)
+  /// add_sample's scratch: the first and last row each grain, then each contact, reaches.
+  std::vector<std::pair<std::size_t, std::size_t>> item_rows_;
 };
 
 }  // namespace sfs::cg

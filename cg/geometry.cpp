@@ -64,12 +64,14 @@ double annulus_section_area(double u, double rho, double u0, double u1) {
   return lens(u, rho, u1) - lens(u, rho, std::max(u0, 0.0));
 }
 
-/// The edges i (1 <= i < n) of axis a that can lie in [lo, hi], as [first, last), with two edges
-/// to spare on each side: an edge outside gives no cut, so trying fewer changes nothing.
+/// The edges i (1 <= i < n) of axis a that can lie in [lo, hi], as [first, last): the edges
+/// of the bins lo and hi fall in, b0 to b1 + 1. The edges strictly inside are b0 + 1 to b1;
+/// the two bounding ones are spares against a bin() rounded at an edge, and an edge further
+/// out lies a whole bin beyond the segment's end, so it gives no cut.
 std::pair<std::size_t, std::size_t> edges_near(const Axis& a, double lo, double hi) {
   if (a.n < 2 || !std::isfinite(lo) || !std::isfinite(hi) || lo > hi) return {1, std::max<std::size_t>(1, a.n)};
   const std::size_t b0 = a.bin(lo), b1 = a.bin(hi);
-  return {std::max<std::size_t>(1, b0 == 0 ? 0 : b0 - 1), std::min(a.n, b1 + 3)};
+  return {std::max<std::size_t>(1, b0), std::min(a.n, b1 + 2)};
 }
 
 /// clip_branch's cut list, kept per thread so that a sample allocates nothing per contact.
@@ -135,46 +137,51 @@ void clip_branch(GeometryType g, const Axis& au, const Axis& az, const double a[
                  std::vector<BranchPiece>& out) {
   out.clear();
   const double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-  std::vector<double>& cuts = clip_cuts_scratch();
-  cuts.assign({0.0, 1.0});
-  // z edges: z(s) = b_z + s d_z; only the edges the branch can reach are tried.
+  // Only the edges the branch can reach are tried. Every tried edge's parameter is written
+  // and kept when it lies inside the branch, without a branch on it: most tried edges
+  // give no cut, at no fixed pattern.
   const auto [z_first, z_last] = edges_near(az, std::min(a[2], b[2]), std::max(a[2], b[2]));
-  if (d[2] != 0.0)
-    for (std::size_t i = z_first; i < z_last; ++i) {
-      const double s = (az.edge(i) - b[2]) / d[2];
-      if (s > 0.0 && s < 1.0) cuts.push_back(s);
-    }
+  std::pair<std::size_t, std::size_t> u_edges;
+  double A = 0.0, B = 0.0, C = 0.0;  // cylindrical: r(s)^2 = A s^2 + 2 B s + C in the horizontal plane
   if (g == GeometryType::linear) {
-    const auto [u_first, u_last] = edges_near(au, std::min(a[0], b[0]), std::max(a[0], b[0]));
-    if (d[0] != 0.0)
-      for (std::size_t i = u_first; i < u_last; ++i) {
-        const double s = (au.edge(i) - b[0]) / d[0];
-        if (s > 0.0 && s < 1.0) cuts.push_back(s);
-      }
+    u_edges = edges_near(au, std::min(a[0], b[0]), std::max(a[0], b[0]));
   } else {
-    // r(s)^2 = A s^2 + 2 B s + C in the horizontal plane.
-    const double A = d[0] * d[0] + d[1] * d[1];
-    const double B = b[0] * d[0] + b[1] * d[1];
-    const double C = b[0] * b[0] + b[1] * b[1];
+    A = d[0] * d[0] + d[1] * d[1];
+    B = b[0] * d[0] + b[1] * d[1];
+    C = b[0] * b[0] + b[1] * b[1];
     // r over the branch: from its closest approach to the axis to the farther end.
     const double s_near = A > 0.0 ? std::clamp(-B / A, 0.0, 1.0) : 0.0;
     const double r_near = std::sqrt(std::max(0.0, (A * s_near + 2.0 * B) * s_near + C));
-    const auto [u_first, u_last] = edges_near(au, r_near, std::max(std::hypot(a[0], a[1]), std::hypot(b[0], b[1])));
-    if (A > 0.0)
-      for (std::size_t i = u_first; i < u_last; ++i) {
-        const double e = au.edge(i);
-        const double disc = B * B - A * (C - e * e);
-        if (disc <= 0.0) continue;
-        const double sq = std::sqrt(disc);
-        for (double s : {(-B - sq) / A, (-B + sq) / A})
-          if (s > 0.0 && s < 1.0) cuts.push_back(s);
-      }
+    u_edges = edges_near(au, r_near, std::max(std::hypot(a[0], a[1]), std::hypot(b[0], b[1])));
   }
-  std::sort(cuts.begin(), cuts.end());
-  for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
-    const double len = cuts[c + 1] - cuts[c];
+  const auto [u_first, u_last] = u_edges;
+  std::vector<double>& cuts = clip_cuts_scratch();
+  const std::size_t room = 2 + (z_last - z_first) + 2 * (u_last - u_first);  // two roots per circle
+  if (cuts.size() < room) cuts.resize(room);
+  double* cut = cuts.data();
+  std::size_t n = 0;
+  const auto keep = [&](double s) { cut[n] = s, n += (s > 0.0) & (s < 1.0); };
+  cut[n++] = 0.0, cut[n++] = 1.0;
+  // z edges: z(s) = b_z + s d_z.
+  if (d[2] != 0.0)
+    for (std::size_t i = z_first; i < z_last; ++i) keep((az.edge(i) - b[2]) / d[2]);
+  if (g == GeometryType::linear) {
+    if (d[0] != 0.0)
+      for (std::size_t i = u_first; i < u_last; ++i) keep((au.edge(i) - b[0]) / d[0]);
+  } else if (A > 0.0) {
+    for (std::size_t i = u_first; i < u_last; ++i) {
+      const double e = au.edge(i);
+      const double disc = B * B - A * (C - e * e);
+      if (disc <= 0.0) continue;
+      const double sq = std::sqrt(disc);
+      keep((-B - sq) / A), keep((-B + sq) / A);
+    }
+  }
+  std::sort(cut, cut + n);
+  for (std::size_t c = 0; c + 1 < n; ++c) {
+    const double len = cut[c + 1] - cut[c];
     if (!(len > 0.0)) continue;
-    const double s = 0.5 * (cuts[c] + cuts[c + 1]);
+    const double s = 0.5 * (cut[c] + cut[c + 1]);
     const double p[3] = {b[0] + s * d[0], b[1] + s * d[1], b[2] + s * d[2]};
     const double u = g == GeometryType::linear ? p[0] : std::hypot(p[0], p[1]);
     const BranchPiece piece{au.bin(u), az.bin(p[2]), len};

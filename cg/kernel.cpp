@@ -5,12 +5,6 @@
 
 namespace sfs::cg {
 
-std::size_t Axis::bin(double v) const {
-  const double t = std::floor((v - origin) / spacing);
-  if (!(t >= 0.0)) return 0;
-  return std::min(n - 1, static_cast<std::size_t>(t));
-}
-
 Kernel1D::Kernel1D(KernelType type, double width) : type_(type), width_(width) {
   switch (type) {
     case KernelType::heaviside: support_ = 0.0; norm_ = 1.0; break;

@@ -12,6 +12,8 @@
 // support c = kernel_width) and Gaussian (standard deviation kernel_width, truncated at
 // 3 sigma and renormalised): a branch's weights are integrated along it by 16-point
 // Gauss-Legendre quadrature.
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -27,8 +29,13 @@ struct Axis {
   std::size_t n = 0;     ///< number of bins
   [[nodiscard]] double edge(std::size_t i) const { return origin + spacing * static_cast<double>(i); }
   [[nodiscard]] double centre(std::size_t i) const { return origin + spacing * (static_cast<double>(i) + 0.5); }
-  /// Bin containing v (clamped to the grid).
-  [[nodiscard]] std::size_t bin(double v) const;
+  /// Bin containing v (clamped to the grid). Inline: the sampler asks it several times for
+  /// every grain and contact of every sample.
+  [[nodiscard]] std::size_t bin(double v) const {
+    const double t = std::floor((v - origin) / spacing);
+    if (!(t >= 0.0)) return 0;
+    return std::min(n - 1, static_cast<std::size_t>(t));
+  }
 };
 
 /// Non-zero weights of one coordinate: bins [first, first + w.size()).

@@ -2,13 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <omp.h>
 
 #include "sim/simulation.hpp"
 
 namespace sfs::sim {
 
-cg::ContactSegment contact_segment(const double xi[3], double ri, double rj, bool wall_i, bool wall_j, const double f[3],
-                               const double del[3]) {
+namespace {
+// contact_segment's body, inlined into collect_sample's loop over every contact.
+[[gnu::always_inline]] inline cg::ContactSegment segment_of(const double xi[3], double ri, double rj, bool wall_i,
+                                                            bool wall_j, const double f[3], const double del[3]) {
   const double r = std::sqrt(del[0] * del[0] + del[1] * del[1] + del[2] * del[2]);
   const double n[3] = {del[0] / r, del[1] / r, del[2] / r};
   const double delta = ri + rj - r;
@@ -27,17 +30,61 @@ cg::ContactSegment contact_segment(const double xi[3], double ri, double rj, boo
   }
   return seg;
 }
+}  // namespace
+
+cg::ContactSegment contact_segment(const double xi[3], double ri, double rj, bool wall_i, bool wall_j, const double f[3],
+                               const double del[3]) {
+  return segment_of(xi, ri, rj, wall_i, wall_j, f, del);
+}
+
+namespace {
+
+/// Fills `out` with the items of the indices [0, n) in index order, in parallel: each thread
+/// takes a contiguous range of indices, counts its items (count(first, end)), and after the
+/// prefix sums writes them from its offset (fill(first, end, destination)). The same vector,
+/// element for element, as a serial loop, for any thread count.
+template <class T, class Count, class Fill>
+void fill_in_order(std::size_t n, std::vector<T>& out, Count count, Fill fill) {
+  std::vector<std::size_t> start(static_cast<std::size_t>(omp_get_max_threads()) + 1, 0);
+#pragma omp parallel
+  {
+    const auto nt = static_cast<std::size_t>(omp_get_num_threads()), tid = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t first = n * tid / nt, end = n * (tid + 1) / nt;
+    start[tid + 1] = count(first, end);
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t t = 0; t < nt; ++t) start[t + 1] += start[t];
+      out.resize(start[nt]);  // a vector kept between samples: no new elements to initialise
+    }
+    fill(first, end, out.data() + start[tid]);
+  }
+}
+
+}  // namespace
 
 void collect_sample(const System& s, std::vector<cg::GrainPoint>& grains, std::vector<cg::ContactSegment>& contacts) {
   const auto& p = s.particles();
-  grains.clear();
-  contacts.clear();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.part[i] == 0) grains.push_back({p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.mass[i], p.radius[i]});
-  s.for_each_contact([&](std::size_t i, std::size_t j, const double* f, const double* del) {
-    const double xi[3] = {p.x[i], p.y[i], p.z[i]};
-    contacts.push_back(contact_segment(xi, p.radius[i], p.radius[j], p.part[i] != 0, p.part[j] != 0, f, del));
-  });
+  fill_in_order(
+      p.size(), grains,
+      [&](std::size_t first, std::size_t end) {
+        return static_cast<std::size_t>(std::count(p.part.begin() + static_cast<std::ptrdiff_t>(first),
+                                                   p.part.begin() + static_cast<std::ptrdiff_t>(end), 0));
+      },
+      [&](std::size_t first, std::size_t end, cg::GrainPoint* out) {
+        for (std::size_t i = first; i < end; ++i)
+          if (p.part[i] == 0) *out++ = {p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.mass[i], p.radius[i]};
+      });
+  fill_in_order(
+      s.contact_owners(), contacts, [&](std::size_t first, std::size_t end) { return s.contacts_of(first, end); },
+      [&](std::size_t first, std::size_t end, cg::ContactSegment* out) {
+        s.for_each_contact(
+            [&](std::size_t i, std::size_t j, const double* f, const double* del) {
+              const double xi[3] = {p.x[i], p.y[i], p.z[i]};
+              *out++ = segment_of(xi, p.radius[i], p.radius[j], p.part[i] != 0, p.part[j] != 0, f, del);
+            },
+            first, end);
+      });
   // A flat wall contact as a wall-grain contact with the grain's mirror image: its branch
   // runs from the grain's centre to the plane.
   for (const auto& c : s.plane_contacts()) {

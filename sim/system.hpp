@@ -3,6 +3,7 @@
 // step of LAMMPS `fix nve/sphere` (half kick, drift, forces from half-step
 // velocities, half kick; moment of inertia 0.4 m R^2). The integrator knows nothing
 // of the contact law; the force loop knows nothing of the integrator.
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <stdexcept>
@@ -107,14 +108,17 @@ public:
   void keep_contact_forces(bool on) { scratch_.keep_pair_results = on; }
 
   /// Calls f(i, j, force on i, x_i - x_j) for every pair that touched at the last force
-  /// evaluation (i the owner; x_i - x_j with the periodic image applied). The evaluation
-  /// must have kept its contact forces (keep_contact_forces): std::logic_error otherwise.
+  /// evaluation (i the owner; x_i - x_j with the periodic image applied), in owner order;
+  /// with a range, for the owners i in [first_owner, end_owner) only (end clamped to
+  /// contact_owners()), so that threads can share the pairs and keep their order. The
+  /// evaluation must have kept its contact forces (keep_contact_forces): std::logic_error
+  /// otherwise.
   template <class F>
-  void for_each_contact(F&& f) const {
+  void for_each_contact(F&& f, std::size_t first_owner = 0, std::size_t end_owner = SIZE_MAX) const {
     if (!scratch_.pair_results_valid)
       throw std::logic_error("for_each_contact: the last step did not keep its contact forces (keep_contact_forces)");
     const auto& a = nl_.active;
-    for (std::size_t i = 0; i + 1 < a.offset.size(); ++i)
+    for (std::size_t i = first_owner; i < std::min(end_owner, contact_owners()); ++i)
       for (auto k = a.offset[i]; k < a.offset[i + 1]; ++k) {
         if (k >= scratch_.touch.size() || !scratch_.touch[k]) continue;
         const auto j = a.partner[k];
@@ -122,6 +126,18 @@ public:
         const double del[3] = {c_.domain.wrap_dx(p_.x[i] - p_.x[j]), c_.domain.wrap_dy(p_.y[i] - p_.y[j]), p_.z[i] - p_.z[j]};
         f(i, static_cast<std::size_t>(j), r.f, del);
       }
+  }
+  /// The owners for_each_contact can visit: grains [0, contact_owners()).
+  [[nodiscard]] std::size_t contact_owners() const {
+    return nl_.active.offset.empty() ? 0 : nl_.active.offset.size() - 1;
+  }
+  /// How many pairs for_each_contact(f, first_owner, end_owner) visits.
+  [[nodiscard]] std::size_t contacts_of(std::size_t first_owner, std::size_t end_owner) const {
+    const auto& a = nl_.active;
+    std::size_t n = 0;
+    for (std::size_t i = first_owner; i < std::min(end_owner, contact_owners()); ++i)
+      for (auto k = a.offset[i]; k < a.offset[i + 1]; ++k) n += k < scratch_.touch.size() && scratch_.touch[k];
+    return n;
   }
 
   /// A grain touching a plane wall at the last force evaluation.

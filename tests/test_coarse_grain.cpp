@@ -17,6 +17,7 @@
 #include "cg/geometry.hpp"
 #include "sim/simulation.hpp"
 #include "cg/coarse_grainer.hpp"
+#include "cg/row_balance.hpp"
 #include "sim/sampler.hpp"
 #include "sim/system.hpp"
 
@@ -671,6 +672,19 @@ TEST(CoarseGrain, AnyThreadCountGivesTheSameBits) {
   std::vector<GrainPoint> grains;
   std::vector<ContactSegment> contacts;
   collect_sample(s, grains, contacts);
+  // collect_sample too fills its vectors in parallel: element for element the same.
+  for (int threads : {1, 2, 3}) {
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    std::vector<GrainPoint> g2(3);  // kept vectors of another size, as between samples
+    std::vector<ContactSegment> c2(contacts.size() + 5);
+    collect_sample(s, g2, c2);
+    omp_set_num_threads(before);
+    ASSERT_EQ(g2.size(), grains.size());
+    ASSERT_EQ(c2.size(), contacts.size());
+    EXPECT_EQ(std::memcmp(g2.data(), grains.data(), grains.size() * sizeof(GrainPoint)), 0) << threads << " threads";
+    EXPECT_EQ(std::memcmp(c2.data(), contacts.data(), contacts.size() * sizeof(ContactSegment)), 0) << threads << " threads";
+  }
   for (const auto kernel : {KernelType::heaviside, KernelType::lucy, KernelType::gaussian}) {
     std::vector<sfs::Fields> out;
     for (int threads : {1, 2, 3}) {
@@ -678,6 +692,8 @@ TEST(CoarseGrain, AnyThreadCountGivesTheSameBits) {
       omp_set_num_threads(threads);
       p.sampling.kernel = kernel;
       auto grainer = CoarseGrainer::for_preset(p, pile_top(s) + 1.0);
+      // The first sample splits the rows evenly, the later ones by the last one's work.
+      grainer.add_sample(grains, contacts);
       grainer.add_sample(grains, contacts);
       grainer.add_sample(grains, contacts);
       out.push_back(grainer.fields());
@@ -690,4 +706,24 @@ TEST(CoarseGrain, AnyThreadCountGivesTheSameBits) {
         EXPECT_EQ(std::memcmp(a.values().data(), b.data(), b.size() * sizeof(double)), 0) << name << " with " << t + 1 << " threads";
       }
   }
+}
+
+TEST(RowBalance, BordersFollowTheRowsWork) {
+  sfs::cg::RowBalance balance(10);
+  EXPECT_EQ(balance.borders(2), (std::vector<std::size_t>{0, 5, 10}));  // even before a tally
+  // All the work in rows 0-3: one grain per row, and three contacts in row 0.
+  std::vector<sfs::cg::RowBalance::Tally> tallies(2);
+  tallies[0].start(0, 5), tallies[1].start(5, 10);
+  for (std::size_t r = 0; r < 4; ++r) tallies[0].count_grain(r);
+  for (int k = 0; k < 3; ++k) tallies[0].count_contact(0);
+  tallies[0].grain_seconds = 4e-3, tallies[0].contact_seconds = 3e-3 / 2.0;
+  balance.update(tallies);
+  // A grain 1 ms, a contact 0.5 ms: row 0 holds 2.5 ms, rows 1-3 1 ms each, 5.5 ms in all.
+  // The border nearest half of it is row 1's (2.5 ms below it; row 2's has 3.5 ms).
+  EXPECT_EQ(balance.borders(2), (std::vector<std::size_t>{0, 1, 10}));
+  const auto b3 = balance.borders(3);
+  ASSERT_EQ(b3.size(), 4u);
+  EXPECT_EQ(b3.front(), 0u);
+  EXPECT_EQ(b3.back(), 10u);
+  EXPECT_TRUE(std::is_sorted(b3.begin(), b3.end()));
 }
