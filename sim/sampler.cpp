@@ -75,6 +75,7 @@ void collect_sample(const System& s, std::vector<cg::GrainPoint>& grains, std::v
         for (std::size_t i = first; i < end; ++i)
           if (p.part[i] == 0) *out++ = {p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.mass[i], p.radius[i]};
       });
+  s.require_contact_forces();  // here: for_each_contact's throw inside the threads would end the program
   fill_in_order(
       s.contact_owners(), contacts, [&](std::size_t first, std::size_t end) { return s.contacts_of(first, end); },
       [&](std::size_t first, std::size_t end, cg::ContactSegment* out) {

@@ -115,8 +115,7 @@ public:
   /// otherwise.
   template <class F>
   void for_each_contact(F&& f, std::size_t first_owner = 0, std::size_t end_owner = SIZE_MAX) const {
-    if (!scratch_.pair_results_valid)
-      throw std::logic_error("for_each_contact: the last step did not keep its contact forces (keep_contact_forces)");
+    require_contact_forces();
     const auto& a = nl_.active;
     for (std::size_t i = first_owner; i < std::min(end_owner, contact_owners()); ++i)
       for (auto k = a.offset[i]; k < a.offset[i + 1]; ++k) {
@@ -126,6 +125,13 @@ public:
         const double del[3] = {c_.domain.wrap_dx(p_.x[i] - p_.x[j]), c_.domain.wrap_dy(p_.y[i] - p_.y[j]), p_.z[i] - p_.z[j]};
         f(i, static_cast<std::size_t>(j), r.f, del);
       }
+  }
+  /// std::logic_error unless the last force evaluation kept its contact forces: what
+  /// for_each_contact checks, for a caller to check before it shares the pairs among
+  /// threads (an exception must not leave an OpenMP region).
+  void require_contact_forces() const {
+    if (!scratch_.pair_results_valid)
+      throw std::logic_error("for_each_contact: the last step did not keep its contact forces (keep_contact_forces)");
   }
   /// The owners for_each_contact can visit: grains [0, contact_owners()).
   [[nodiscard]] std::size_t contact_owners() const {

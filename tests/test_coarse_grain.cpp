@@ -667,11 +667,12 @@ TEST(CoarseGrain, AnyThreadCountGivesTheSameBits) {
   // order, so 1, 2 and 3 threads give the same bits for every kernel.
   auto p = sfs::parse_preset(sfs::load_preset_json("ci", {}));
   System s = build_cell(p);
-  s.setup();
-  for (int k = 0; k < 200; ++k) s.step();
+  SimulationSummary summary;
+  settle(s, p, summary);  // a pile: contacts with each other and with the walls
   std::vector<GrainPoint> grains;
   std::vector<ContactSegment> contacts;
   collect_sample(s, grains, contacts);
+  ASSERT_GT(contacts.size(), grains.size());
   // collect_sample too fills its vectors in parallel: element for element the same.
   for (int threads : {1, 2, 3}) {
     const int before = omp_get_max_threads();
@@ -726,4 +727,21 @@ TEST(RowBalance, BordersFollowTheRowsWork) {
   EXPECT_EQ(b3.front(), 0u);
   EXPECT_EQ(b3.back(), 10u);
   EXPECT_TRUE(std::is_sorted(b3.begin(), b3.end()));
+}
+
+TEST(CoarseGrain, SamplingAStepThatKeptNoContactForcesIsAnError) {
+  // Checked before the threads share the pairs: a throw inside them would end the program.
+  auto p = sfs::parse_preset(sfs::load_preset_json("ci", {}));
+  System s = build_cell(p);
+  SimulationSummary summary;
+  settle(s, p, summary);
+  s.keep_contact_forces(false);
+  s.step();
+  std::vector<GrainPoint> grains;
+  std::vector<ContactSegment> contacts;
+  EXPECT_THROW(collect_sample(s, grains, contacts), std::logic_error);
+  s.keep_contact_forces(true);
+  s.step();
+  EXPECT_NO_THROW(collect_sample(s, grains, contacts));
+  EXPECT_FALSE(contacts.empty());
 }
