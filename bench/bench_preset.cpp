@@ -59,14 +59,15 @@ struct Sampler {
   std::vector<sfs::cg::GrainPoint> grains;
   std::vector<sfs::cg::ContactSegment> contacts;
   double seconds = 0;          ///< time spent in the sampler itself
-  double collect_seconds = 0;  ///< of which in collect_sample (the rest: add_sample)
+  double collect_seconds = 0;  ///< of which in collect_sample (the rest: add_sample, the first sample's grid)
   void operator()(const System& s) {
     const auto t0 = std::chrono::steady_clock::now();
     if (!grainer)
       grainer = std::make_unique<sfs::cg::CoarseGrainer>(sfs::cg::CoarseGrainer::for_preset(
           p, sfs::sim::pile_top(s) + p.sampling.bin, sfs::sim::block_plan(p)));
+    const auto t1 = std::chrono::steady_clock::now();  // after the first sample's grid is built
     sfs::sim::collect_sample(s, grains, contacts);
-    collect_seconds += seconds_since(t0);
+    collect_seconds += seconds_since(t1);
     grainer->add_sample(grains, contacts, s.time());
     seconds += seconds_since(t0);
   }

@@ -118,7 +118,6 @@ void CoarseGrainer::add_sample(std::span<const GrainPoint> grains, std::span<con
     const auto mine = [&](std::size_t iz) { return iz >= r0 && iz < r1; };
     RowBalance::Tally& tally = tallies[tid];
     tally.start(r0, r1);
-    double clock = omp_get_wtime();
     // First the rows each item reaches, over an even share of the items: each thread then
     // reads only its own items whole, not every grain and contact of the sample.
     const double grain_reach = kernel_.support(), contact_reach = heaviside ? 0.0 : kernel_.support();
@@ -136,6 +135,7 @@ void CoarseGrainer::add_sample(std::span<const GrainPoint> grains, std::span<con
     AxisWeights wu, wz;
     std::vector<BranchPiece> pieces;
     std::vector<double> corner;  // ball quadrants at a grain's bin corners (linear cell)
+    double clock = omp_get_wtime();
     for (std::size_t item = 0; item < grains.size(); ++item) {
       const auto [zlo, zhi] = item_rows_[item];
       if (zhi < r0 || zlo >= r1) continue;  // touches none of my rows

@@ -11,7 +11,7 @@ std::vector<std::size_t> RowBalance::borders(std::size_t threads) const {
   std::vector<double> before(rows + 1, 0.0);  // the work below each row border
   for (std::size_t r = 0; r < rows; ++r) before[r + 1] = before[r] + grain_cost_ * grains_[r] + contact_cost_ * contacts_[r];
   const double total = before[rows];
-  const bool even = !tallied_ || !(total > 0.0);
+  const bool even = !tallied_ || !(total > 0.0) || threads > rows;
   for (std::size_t t = 1; t < threads; ++t) {
     if (even) {
       b[t] = rows * t / threads;
@@ -21,7 +21,9 @@ std::vector<std::size_t> RowBalance::borders(std::size_t threads) const {
     const double target = total * static_cast<double>(t) / static_cast<double>(threads);
     auto k = static_cast<std::size_t>(std::lower_bound(before.begin(), before.end(), target) - before.begin());
     if (k > 0 && target - before[k - 1] < before[k] - target) --k;
-    b[t] = std::max(k, b[t - 1]);
+    // Every thread at least one row: an empty range in the middle would still meet the items
+    // that span it.
+    b[t] = std::clamp(k, b[t - 1] + 1, rows - (threads - t));
   }
   return b;
 }

@@ -14,14 +14,14 @@ class RowBalance {
 public:
   explicit RowBalance(std::size_t rows) : grains_(rows, 0.0), contacts_(rows, 0.0) {}
 
-  /// Borders of `threads` contiguous row ranges: thread t owns rows [b[t], b[t + 1]).
-  /// Even until a sample has been tallied.
+  /// Borders of `threads` contiguous row ranges: thread t owns rows [b[t], b[t + 1]), at
+  /// least one row each (when threads <= rows). Even until a sample has been tallied.
   [[nodiscard]] std::vector<std::size_t> borders(std::size_t threads) const;
 
   /// One thread's tally of a sample over the rows [first_row, end_row) it owns: the grains
   /// and contacts it handled, each counted at the first of its rows the item reaches, and
-  /// the seconds each loop took. Counted by the thread on its own (no cache line shared
-  /// with another thread's counts), then stored.
+  /// the seconds each loop took. Counted by the thread into its own vectors (not into the
+  /// shared per-row arrays, whose border lines both threads would write), then stored.
   struct Tally {
     std::size_t first_row = 0;
     std::vector<double> grains, contacts;  ///< per row of the thread's range

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <omp.h>
+#include <utility>
 
 #include "sim/simulation.hpp"
 
@@ -40,30 +41,43 @@ cg::ContactSegment contact_segment(const double xi[3], double ri, double rj, boo
 namespace {
 
 /// Fills `out` with the items of the indices [0, n) in index order, in parallel: each thread
-/// takes a contiguous range of indices, counts its items (count(first, end)), and after the
-/// prefix sums writes them from its offset (fill(first, end, destination)). The same vector,
-/// element for element, as a serial loop, for any thread count.
+/// takes a contiguous range of indices and counts its items (count(first, end)); after the
+/// prefix sums, each writes them from its offset (fill(first, end, destination)). The same
+/// vector, element for element, as a serial loop, for any thread count. The vector is sized
+/// between the two parallel regions, so that a bad_alloc reaches the caller.
 template <class T, class Count, class Fill>
 void fill_in_order(std::size_t n, std::vector<T>& out, Count count, Fill fill) {
-  std::vector<std::size_t> start(static_cast<std::size_t>(omp_get_max_threads()) + 1, 0);
-#pragma omp parallel
+  const auto threads = static_cast<std::size_t>(omp_get_max_threads());
+  const auto range = [&](std::size_t tid, std::size_t nt) { return std::pair{n * tid / nt, n * (tid + 1) / nt}; };
+  std::vector<std::size_t> start(threads + 1, 0);
+  std::size_t team = 1;
+#pragma omp parallel num_threads(threads)
   {
     const auto nt = static_cast<std::size_t>(omp_get_num_threads()), tid = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t first = n * tid / nt, end = n * (tid + 1) / nt;
+    const auto [first, end] = range(tid, nt);
     start[tid + 1] = count(first, end);
-#pragma omp barrier
-#pragma omp single
-    {
-      for (std::size_t t = 0; t < nt; ++t) start[t + 1] += start[t];
-      out.resize(start[nt]);  // a vector kept between samples: no new elements to initialise
+    if (tid == 0) team = nt;
+  }
+  for (std::size_t t = 0; t < team; ++t) start[t + 1] += start[t];
+  out.resize(start[team]);
+#pragma omp parallel num_threads(team)
+  {
+    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
+    // A smaller team than the first region's is possible only in principle: then one
+    // thread writes every range.
+    for (std::size_t t = tid; t < team; t += static_cast<std::size_t>(omp_get_num_threads())) {
+      const auto [first, end] = range(t, team);
+      fill(first, end, out.data() + start[t]);
     }
-    fill(first, end, out.data() + start[tid]);
   }
 }
 
 }  // namespace
 
 void collect_sample(const System& s, std::vector<cg::GrainPoint>& grains, std::vector<cg::ContactSegment>& contacts) {
+  // Checked here, before anything is written: for_each_contact's throw inside the threads
+  // would end the program.
+  s.require_contact_forces();
   const auto& p = s.particles();
   fill_in_order(
       p.size(), grains,
@@ -75,7 +89,6 @@ void collect_sample(const System& s, std::vector<cg::GrainPoint>& grains, std::v
         for (std::size_t i = first; i < end; ++i)
           if (p.part[i] == 0) *out++ = {p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.mass[i], p.radius[i]};
       });
-  s.require_contact_forces();  // here: for_each_contact's throw inside the threads would end the program
   fill_in_order(
       s.contact_owners(), contacts, [&](std::size_t first, std::size_t end) { return s.contacts_of(first, end); },
       [&](std::size_t first, std::size_t end, cg::ContactSegment* out) {

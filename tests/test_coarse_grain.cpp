@@ -673,18 +673,33 @@ TEST(CoarseGrain, AnyThreadCountGivesTheSameBits) {
   std::vector<ContactSegment> contacts;
   collect_sample(s, grains, contacts);
   ASSERT_GT(contacts.size(), grains.size());
-  // collect_sample too fills its vectors in parallel: element for element the same.
-  for (int threads : {1, 2, 3}) {
+  // collect_sample too fills its vectors in parallel: element for element the same, also
+  // with flat side walls (their contacts appended after the pairs').
+  for (const char* walls : {"glued", "flat"}) {
+    auto pw = sfs::parse_preset(sfs::load_preset_json("ci", {std::string("geometry.side_walls=") + walls}));
+    System sw = build_cell(pw);
+    SimulationSummary sum_w;
+    settle(sw, pw, sum_w);
+    std::vector<GrainPoint> g1;
+    std::vector<ContactSegment> c1;
     const int before = omp_get_max_threads();
-    omp_set_num_threads(threads);
-    std::vector<GrainPoint> g2(3);  // kept vectors of another size, as between samples
-    std::vector<ContactSegment> c2(contacts.size() + 5);
-    collect_sample(s, g2, c2);
+    omp_set_num_threads(1);
+    collect_sample(sw, g1, c1);
     omp_set_num_threads(before);
-    ASSERT_EQ(g2.size(), grains.size());
-    ASSERT_EQ(c2.size(), contacts.size());
-    EXPECT_EQ(std::memcmp(g2.data(), grains.data(), grains.size() * sizeof(GrainPoint)), 0) << threads << " threads";
-    EXPECT_EQ(std::memcmp(c2.data(), contacts.data(), contacts.size() * sizeof(ContactSegment)), 0) << threads << " threads";
+    if (std::string(walls) == "flat") {
+      ASSERT_FALSE(sw.plane_contacts().empty());
+    }
+    for (int threads : {2, 3}) {
+      omp_set_num_threads(threads);
+      std::vector<GrainPoint> g2(3);  // kept vectors of another size, as between samples
+      std::vector<ContactSegment> c2(c1.size() + 5);
+      collect_sample(sw, g2, c2);
+      omp_set_num_threads(before);
+      ASSERT_EQ(g2.size(), g1.size());
+      ASSERT_EQ(c2.size(), c1.size());
+      EXPECT_EQ(std::memcmp(g2.data(), g1.data(), g1.size() * sizeof(GrainPoint)), 0) << threads << " threads, " << walls;
+      EXPECT_EQ(std::memcmp(c2.data(), c1.data(), c1.size() * sizeof(ContactSegment)), 0) << threads << " threads, " << walls;
+    }
   }
   for (const auto kernel : {KernelType::heaviside, KernelType::lucy, KernelType::gaussian}) {
     std::vector<sfs::Fields> out;
@@ -722,11 +737,19 @@ TEST(RowBalance, BordersFollowTheRowsWork) {
   // A grain 1 ms, a contact 0.5 ms: row 0 holds 2.5 ms, rows 1-3 1 ms each, 5.5 ms in all.
   // The border nearest half of it is row 1's (2.5 ms below it; row 2's has 3.5 ms).
   EXPECT_EQ(balance.borders(2), (std::vector<std::size_t>{0, 1, 10}));
-  const auto b3 = balance.borders(3);
-  ASSERT_EQ(b3.size(), 4u);
-  EXPECT_EQ(b3.front(), 0u);
-  EXPECT_EQ(b3.back(), 10u);
-  EXPECT_TRUE(std::is_sorted(b3.begin(), b3.end()));
+  // Thirds: 1.83 ms and 3.67 ms, nearest the borders of rows 1 (2.5 ms) and 2 (3.5 ms).
+  EXPECT_EQ(balance.borders(3), (std::vector<std::size_t>{0, 1, 2, 10}));
+  // Two rows holding nearly all the work still leave every thread a row of its own: an empty
+  // range would meet the items that span it.
+  std::vector<sfs::cg::RowBalance::Tally> heavy(1);
+  heavy[0].start(0, 10);
+  for (std::size_t r = 0; r < 10; ++r)
+    for (int k = 0; k < (r < 2 ? 10 : 1); ++k) heavy[0].count_grain(r);
+  heavy[0].grain_seconds = 1.0;
+  balance.update(heavy);
+  EXPECT_EQ(balance.borders(4), (std::vector<std::size_t>{0, 1, 2, 3, 10}));
+  EXPECT_EQ(balance.borders(10), (std::vector<std::size_t>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10}));
+  EXPECT_EQ(balance.borders(12).size(), 13u);  // more threads than rows: even, some empty
 }
 
 TEST(CoarseGrain, SamplingAStepThatKeptNoContactForcesIsAnError) {
