@@ -134,7 +134,7 @@ void CoarseGrainer::add_sample(std::span<const GrainPoint> grains, std::span<con
     }
     AxisWeights wu, wz;
     std::vector<BranchPiece> pieces;
-    std::vector<double> corner;  // ball quadrants at a grain's bin corners (linear cell)
+    std::vector<double> corner;  // a grain's ball quadrants at its bins' corners (linear cell), or its parts within each annulus edge (cylinder)
     double clock = omp_get_wtime();
     for (std::size_t item = 0; item < grains.size(); ++item) {
       const auto [zlo, zhi] = item_rows_[item];
@@ -186,10 +186,16 @@ void CoarseGrainer::add_sample(std::span<const GrainPoint> grains, std::span<con
               const double* c1 = c0 + cu;
               S.vol[(z0 + j) * nu + u0 + i] += bin_from_quadrants(c0[0], c0[1], c1[0], c1[1]);
             }
-        } else {
-          for (std::size_t iz = z0; iz <= z1; ++iz)
-            for (std::size_t iu = u0; iu <= u1; ++iu)
-              S.vol[iz * nu + iu] += sphere_volume_in_bin(g_, L.u, g.z, g.r, u_edge(iu), u_edge(iu + 1), z_edge(iz), z_edge(iz + 1));
+        } else if (g_ == GeometryType::cylindrical) {
+          // Neighbouring annuli share an edge: each edge's part of the ball once per row,
+          // combined per bin by sphere_volume_in_bin's own expression (the same bits).
+          const std::size_t cu = u1 - u0 + 2;
+          corner.resize(cu);
+          for (std::size_t iz = z0; iz <= z1; ++iz) {
+            for (std::size_t i = 0; i < cu; ++i)
+              corner[i] = ball_within_radius(L.u, g.z, g.r, u_edge(u0 + i), z_edge(iz), z_edge(iz + 1));
+            for (std::size_t i = 0; i + 1 < cu; ++i) S.vol[iz * nu + u0 + i] += annulus_from_radii(corner[i], corner[i + 1]);
+          }
         }
       }
     }

@@ -58,12 +58,6 @@ double quarter_ball(double a, double b, double R) {
   return G(c, 0.0, half_pi, half_pi, half_pi) - G(b, s, std::atan2(b, s), std::atan2(a, s), std::atan2(a * b, R * s));
 }
 
-/// Area of the disc of radius rho centred at distance u from the axis inside the annulus
-/// u0 <= r <= u1.
-double annulus_section_area(double u, double rho, double u0, double u1) {
-  return lens(u, rho, u1) - lens(u, rho, std::max(u0, 0.0));
-}
-
 /// The edges i (1 <= i < n) of axis a that can lie in [lo, hi], as [first, last): the edges
 /// of the bins lo and hi fall in, b0 to b1 + 1. The edges strictly inside are b0 + 1 to b1;
 /// the two bounding ones are spares against a bin() rounded at an edge, and an edge further
@@ -96,25 +90,30 @@ double sphere_volume_in_bin(GeometryType g, double u, double zc, double R, doubl
     return bin_from_quadrants(ball_quadrant(u0 - u, z0 - zc, R), ball_quadrant(u1 - u, z0 - zc, R),
                               ball_quadrant(u0 - u, z1 - zc, R), ball_quadrant(u1 - u, z1 - zc, R));
   }
-  // The annulus has no such closed form (elliptic integrals): the section area is integrated.
+  return annulus_from_radii(ball_within_radius(u, zc, R, u0, z0, z1), ball_within_radius(u, zc, R, u1, z0, z1));
+}
+
+double ball_within_radius(double u, double zc, double R, double e, double z0, double z1) {
   const double lo = std::max(z0, zc - R), hi = std::min(z1, zc + R);
-  if (!(hi > lo)) return 0.0;
-  // Kinks of the section area: heights where the section radius meets an edge distance.
-  // Fixed-size arrays: this runs for every grain and bin it reaches at every sample.
-  std::array<double, 10> cuts{lo, hi};
+  if (!(hi > lo) || e <= 0.0 || e <= u - R) return 0.0;  // nothing of the ball within e
+  if (e >= u + R) {
+    // The whole section lies within e: the ball's slice between lo and hi, in closed form.
+    const double a = lo - zc, b = hi - zc;
+    return std::numbers::pi * (R * R * (b - a) - (b * b * b - a * a * a) / 3.0);
+  }
+  // The section's part within e has no elementary primitive (elliptic integrals): it is
+  // integrated, split at its kinks, the heights where the section radius equals |u - e|
+  // or u + e.
+  std::array<double, 6> cuts{lo, hi};
   std::size_t ncuts = 2;
-  std::array<double, 4> q{};
-  std::size_t nq = 0;
-  for (double e : {u0, u1})
-    if (e > 0) q[nq++] = std::fabs(u - e), q[nq++] = u + e;
-  for (std::size_t k = 0; k < nq; ++k) {
-    const double qq = q[k];
+  for (double qq : {std::fabs(u - e), u + e}) {
     if (qq >= R) continue;
     const double h = std::sqrt(R * R - qq * qq);
     for (double z : {zc - h, zc + h})
       if (z > lo && z < hi) cuts[ncuts++] = z;
   }
-  std::sort(cuts.begin(), cuts.begin() + static_cast<std::ptrdiff_t>(ncuts));
+  for (std::size_t i = 1; i < ncuts; ++i)  // insertion sort of at most six
+    for (std::size_t j = i; j > 0 && cuts[j] < cuts[j - 1]; --j) std::swap(cuts[j], cuts[j - 1]);
   double vol = 0.0;
   for (std::size_t c = 0; c + 1 < ncuts; ++c) {
     const double a = cuts[c], b = cuts[c + 1];
@@ -127,7 +126,7 @@ double sphere_volume_in_bin(GeometryType g, double u, double zc, double R, doubl
       const double ds = 6.0 * t * (1.0 - t);
       const double z = a + (b - a) * s;
       const double rho = std::sqrt(std::max(0.0, R * R - (z - zc) * (z - zc)));
-      vol += GaussLegendre16::weight[k] * ds * (b - a) * annulus_section_area(u, rho, u0, u1);
+      vol += GaussLegendre16::weight[k] * ds * (b - a) * lens(u, rho, e);
     }
   }
   return vol;

@@ -12,11 +12,26 @@ namespace sfs::cg {
 /// Volume of the sphere (centre u = x or r = distance from the axis, height zc, radius R)
 /// inside one bin. Linear cell: in closed form, as the sum of four quadrants
 /// {x > x_k, z > z_l} of the ball with signs (round-off only, ~1e-15 R^3). Cylindrical
-/// cell: the z-integral of the exact area of the sphere's horizontal section inside the
-/// annulus, split at every kink of that area and integrated with a smoothing
-/// substitution + 16-point Gauss-Legendre (relative error ~1e-10).
+/// cell: the part within the outer radius less the part within the inner one
+/// (ball_within_radius; against the same quadrature on a z range split 64 times, 90 % of
+/// random bins agree to 3e-11 R^3 and the worst to 8e-8 R^3).
 [[nodiscard]] double sphere_volume_in_bin(GeometryType g, double u, double zc, double R, double u0,
                                           double u1, double z0, double z1);
+
+/// Volume of the ball (centre at distance u >= 0 from the z axis, height zc, radius R)
+/// within distance e of the axis and between heights z0 and z1: 0 or the ball's slice in
+/// closed form where the edge misses the ball; otherwise the z-integral of the exact area
+/// of the horizontal section within e, split at the area's kinks and integrated with a
+/// smoothing substitution + 16-point Gauss-Legendre. An annulus's volumes are differences
+/// of two of these, one per edge, so neighbouring annuli share their edge's.
+[[nodiscard]] double ball_within_radius(double u, double zc, double R, double e, double z0, double z1);
+
+/// A cylindrical bin's share of the ball from ball_within_radius at its inner and outer
+/// edges. One expression for sphere_volume_in_bin and for the sampler, which shares edges
+/// between neighbouring annuli: the same bits by construction.
+[[nodiscard]] inline double annulus_from_radii(double within_inner, double within_outer) {
+  return within_outer - within_inner;
+}
 
 /// Volume of the ball of radius R about the origin with x > a and z > b (all y); the
 /// linear cell's bin volumes are signed sums of four of these, one per bin corner.

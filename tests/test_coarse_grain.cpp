@@ -422,16 +422,21 @@ TEST(CoarseGrain, SphereVolumeInAStripBinIsExact) {
 }
 
 TEST(CoarseGrain, SampledSphereVolumesAreThoseOfEachBin) {
-  // The sampler shares each corner's quadrant between neighbouring bins: the volume it puts
-  // in a bin must be sphere_volume_in_bin's for that bin, bit for bit, edge bins included.
-  // On 1 thread and on 3 (each owning a range of z rows, so rows from r0 > 0 are covered).
+  // The sampler shares each corner's quadrant (linear cell), or each annulus edge's part of
+  // the ball (cylinder), between neighbouring bins: the volume it puts in a bin must be
+  // sphere_volume_in_bin's for that bin, bit for bit, edge bins included. On 1 thread and
+  // on 3 (each owning a range of z rows, so rows from r0 > 0 are covered).
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> x(-5.0, 5.0), z(-0.6, 7.8), r(0.2, 0.8);
   const int threads_before = omp_get_max_threads();
-  for (int trial = 0; trial < 300; ++trial) {
+  for (int trial = 0; trial < 400; ++trial) {
     omp_set_num_threads(trial % 2 == 0 ? 1 : 3);
-    auto grainer = linear_grid(KernelType::heaviside);
-    const GrainPoint g{x(rng), 1.0, z(rng), 0, 0, 0, 1.0, r(rng)};
+    const bool cyl = trial >= 300;
+    const GeometryType geometry = cyl ? GeometryType::cylindrical : GeometryType::linear;
+    auto grainer = cyl ? cylinder_grid(KernelType::heaviside) : linear_grid(KernelType::heaviside);
+    // In the cylinder: centres from the axis (spheres across it) to beyond the grid.
+    const GrainPoint g{cyl ? 0.5 * std::fabs(x(rng)) + (trial % 7 == 0 ? 0.0 : 2.0 * std::fabs(x(rng)) / 5.0) : x(rng),
+                       cyl ? 0.0 : 1.0, z(rng), 0, 0, 0, 1.0, r(rng)};
     grainer.add_sample(std::vector<GrainPoint>{g}, {});
     const auto f = grainer.fields();
     const Axis& au = grainer.axis_u();
@@ -440,7 +445,7 @@ TEST(CoarseGrain, SampledSphereVolumesAreThoseOfEachBin) {
       for (std::size_t iu = 0; iu < au.n; ++iu) {
         const double u0 = iu == 0 ? -1e300 : au.edge(iu), u1 = iu + 1 == au.n ? 1e300 : au.edge(iu + 1);
         const double z0 = iz == 0 ? -1e300 : az.edge(iz), z1 = iz + 1 == az.n ? 1e300 : az.edge(iz + 1);
-        const double expected = (0.0 + sphere_volume_in_bin(GeometryType::linear, g.x, g.z, g.r, u0, u1, z0, z1)) /
+        const double expected = (0.0 + sphere_volume_in_bin(geometry, g.x, g.z, g.r, u0, u1, z0, z1)) /
                                 grainer.bin_volume(iu, iz);
         // A bin the sphere does not reach is not visited: its value is 0, where the closed
         // form gives 0 to round-off.
@@ -451,6 +456,72 @@ TEST(CoarseGrain, SampledSphereVolumesAreThoseOfEachBin) {
       }
   }
   omp_set_num_threads(threads_before);
+}
+
+TEST(CoarseGrain, BallWithinRadiusOnTheAxisIsExact) {
+  // A ball centred on the axis: its section within e is pi min(e^2, rho^2), integrable in
+  // closed form. ball_within_radius takes the quadrature's path for every e < R here.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const double R = 0.2 + 0.6 * unit(rng), zc = 2.0 * unit(rng), e = 1.2 * R * unit(rng);
+    const double z0 = zc - 1.2 * R + 1.4 * R * unit(rng), z1 = z0 + 1.4 * R * unit(rng);
+    // The slab of the ball between a and b (relative to the centre) within radius e.
+    const auto primitive = [&](double w) {  // integral of pi min(e^2, R^2 - w^2) dw from 0 to w
+      const double h = e < R ? std::sqrt(R * R - e * e) : 0.0;
+      const double sgn = w < 0 ? -1.0 : 1.0, aw = std::min(std::fabs(w), R);
+      const double inner = std::min(aw, h);
+      double v = std::numbers::pi * e * e * inner;
+      if (aw > h) v += std::numbers::pi * (R * R * (aw - h) - (aw * aw * aw - h * h * h) / 3.0);
+      return sgn * v;
+    };
+    const double expected = primitive(z1 - zc) - primitive(z0 - zc);
+    EXPECT_NEAR(ball_within_radius(0.0, zc, R, e, z0, z1), expected, 1e-12 * R * R * R) << trial;
+  }
+}
+
+TEST(CoarseGrain, BallWithinRadiusMatchesAPolarIntegration) {
+  // Off the axis: against a direct integration of the ball's indicator in (z, r, phi), as
+  // sum over z and r of 2 r * (the angle of the circle of radius r inside the section),
+  // with the midpoint rule on a fine grid (an independent, slowly converging reference).
+  const struct {
+    double u, zc, R, e, z0, z1;
+  } cases[] = {{1.3, 1.1, 0.5, 1.2, 0.7, 1.4}, {0.3, 0.0, 0.5, 0.4, -1.0, 1.0}, {2.0, 0.5, 0.45, 2.1, 0.3, 0.9},
+               {0.2, 0.0, 0.5, 0.15, -0.2, 0.4}};
+  for (const auto& c : cases) {
+    const int nz = 800, nr = 800;
+    double reference = 0.0;
+    const double lo = std::max(c.z0, c.zc - c.R), hi = std::min(c.z1, c.zc + c.R);
+    for (int i = 0; i < nz; ++i) {
+      const double z = lo + (hi - lo) * (i + 0.5) / nz;
+      const double rho2 = c.R * c.R - (z - c.zc) * (z - c.zc);
+      if (rho2 <= 0) continue;
+      for (int j = 0; j < nr; ++j) {
+        const double r = c.e * (j + 0.5) / nr;
+        // The circle of radius r about the axis inside the disc of radius rho about (u, 0).
+        const double cosine = (r * r + c.u * c.u - rho2) / (2.0 * r * c.u);
+        const double angle = cosine <= -1.0 ? std::numbers::pi : cosine >= 1.0 ? 0.0 : std::acos(cosine);
+        reference += 2.0 * angle * r * (c.e / nr) * ((hi - lo) / nz);
+      }
+    }
+    const double v = ball_within_radius(c.u, c.zc, c.R, c.e, c.z0, c.z1);
+    EXPECT_NEAR(v, reference, 2e-4 * reference) << c.u << " " << c.e;
+    EXPECT_GT(v, 0.0);
+  }
+}
+
+TEST(CoarseGrain, BallWithinRadiusIsContinuousWhereItsFormChanges) {
+  // Past u + R the slice is taken in closed form, below u - R it is zero: the quadrature
+  // must meet both there.
+  const double u = 1.3, zc = 1.1, R = 0.5;
+  for (const auto& [z0, z1] : {std::pair{-1e300, 1e300}, std::pair{0.9, 1.3}, std::pair{1.2, 2.0}}) {
+    const double outside = ball_within_radius(u, zc, R, u + R + 1e-9, z0, z1);
+    const double inside = ball_within_radius(u, zc, R, u + R - 1e-9, z0, z1);
+    EXPECT_NEAR(inside, outside, 1e-9 * R * R * R) << z0;
+    EXPECT_NEAR(ball_within_radius(u, zc, R, u - R + 1e-9, z0, z1), 0.0, 1e-9 * R * R * R) << z0;
+    EXPECT_EQ(ball_within_radius(u, zc, R, u - R - 1e-9, z0, z1), 0.0);
+  }
+  EXPECT_NEAR(ball_within_radius(u, zc, R, 1e300, -1e300, 1e300), 4.0 / 3.0 * std::numbers::pi * R * R * R, 1e-15);
 }
 
 TEST(CoarseGrain, SphereVolumeInAnnulusIsConserved) {
