@@ -95,9 +95,13 @@ double sphere_volume_in_bin(GeometryType g, double u, double zc, double R, doubl
 
 double ball_within_radius(double u, double zc, double R, double e, double z0, double z1) {
   const double lo = std::max(z0, zc - R), hi = std::min(z1, zc + R);
-  if (!(hi > lo) || e <= 0.0 || e <= u - R) return 0.0;  // nothing of the ball within e
-  if (e >= u + R) {
-    // The whole section lies within e: the ball's slice between lo and hi, in closed form.
+  if (!(hi > lo) || e <= 0.0) return 0.0;
+  // The largest section radius in the slab: at the centre's height, or at the nearer end.
+  const double w = zc >= lo && zc <= hi ? 0.0 : std::min(std::fabs(lo - zc), std::fabs(hi - zc));
+  const double rho_max = std::sqrt(std::max(0.0, (R - w) * (R + w)));
+  if (e <= u - rho_max) return 0.0;  // no section of the slab reaches within e
+  if (e >= u + rho_max) {
+    // Every section of the slab lies within e: the ball's slice, in closed form.
     const double a = lo - zc, b = hi - zc;
     return std::numbers::pi * (R * R * (b - a) - (b * b * b - a * a * a) / 3.0);
   }

@@ -20,7 +20,7 @@ namespace sfs::cg {
 
 /// Volume of the ball (centre at distance u >= 0 from the z axis, height zc, radius R)
 /// within distance e of the axis and between heights z0 and z1: 0 or the ball's slice in
-/// closed form where the edge misses the ball; otherwise the z-integral of the exact area
+/// closed form where the edge misses or encloses every section of the slab; otherwise the z-integral of the exact area
 /// of the horizontal section within e, split at the area's kinks and integrated with a
 /// smoothing substitution + 16-point Gauss-Legendre. An annulus's volumes are differences
 /// of two of these, one per edge, so neighbouring annuli share their edge's.
@@ -28,7 +28,9 @@ namespace sfs::cg {
 
 /// A cylindrical bin's share of the ball from ball_within_radius at its inner and outer
 /// edges. One expression for sphere_volume_in_bin and for the sampler, which shares edges
-/// between neighbouring annuli: the same bits by construction.
+/// between neighbouring annuli: the same bits by construction. A row's annuli then sum to
+/// its slice of the ball exactly, but a bin whose true share is below the quadrature's
+/// error (at most ~1e-7 R^3) can come out slightly negative.
 [[nodiscard]] inline double annulus_from_radii(double within_inner, double within_outer) {
   return within_outer - within_inner;
 }

@@ -434,9 +434,12 @@ TEST(CoarseGrain, SampledSphereVolumesAreThoseOfEachBin) {
     const bool cyl = trial >= 300;
     const GeometryType geometry = cyl ? GeometryType::cylindrical : GeometryType::linear;
     auto grainer = cyl ? cylinder_grid(KernelType::heaviside) : linear_grid(KernelType::heaviside);
-    // In the cylinder: centres from the axis (spheres across it) to beyond the grid.
-    const GrainPoint g{cyl ? 0.5 * std::fabs(x(rng)) + (trial % 7 == 0 ? 0.0 : 2.0 * std::fabs(x(rng)) / 5.0) : x(rng),
-                       cyl ? 0.0 : 1.0, z(rng), 0, 0, 0, 1.0, r(rng)};
+    // In the cylinder (radial edges 0 to 9): centres on the axis, across it (u < R), and out
+    // to beyond the grid.
+    const double along = x(rng), height = z(rng), radius = r(rng);
+    const double radial = trial % 10 == 0 ? 0.0 : trial % 10 < 3 ? 0.8 * radius * std::fabs(along) / 5.0
+                                                                 : 0.95 * (along + 5.0);
+    const GrainPoint g{cyl ? radial : along, cyl ? 0.0 : 1.0, height, 0, 0, 0, 1.0, radius};
     grainer.add_sample(std::vector<GrainPoint>{g}, {});
     const auto f = grainer.fields();
     const Axis& au = grainer.axis_u();
@@ -524,13 +527,26 @@ TEST(CoarseGrain, BallWithinRadiusIsContinuousWhereItsFormChanges) {
   EXPECT_NEAR(ball_within_radius(u, zc, R, 1e300, -1e300, 1e300), 4.0 / 3.0 * std::numbers::pi * R * R * R, 1e-15);
 }
 
-TEST(CoarseGrain, SphereVolumeInAnnulusIsConserved) {
-  double total = 0;
-  for (int i = 0; i < 8; ++i)
-    for (int k = 0; k < 4; ++k)
-      total += sphere_volume_in_bin(GeometryType::cylindrical, 1.3, 1.1, 0.5, i * 0.4, (i + 1) * 0.4, k * 0.6,
-                                    (k + 1) * 0.6);
-  EXPECT_NEAR(total, 4.0 / 3.0 * std::numbers::pi * 0.125, 1e-9);
+TEST(CoarseGrain, BallWithinRadiusConvergesOffTheAxis) {
+  // Off the axis, with the kinks of the section area inside the slab (|u - e| < R or
+  // u + e < R): against itself on the slab split into 256 panels, where each panel's
+  // quadrature error is far smaller. A kink left out costs ~1e-5 R^3; the measured worst
+  // case of the quadrature (a kink near a pole) is 8e-8 R^3.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double worst = 0.0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double R = 0.3 + 0.3 * unit(rng);
+    const double u = trial % 4 == 0 ? R * unit(rng) : 3.0 * unit(rng);  // a quarter across the axis
+    const double e = std::max(1e-3, u + R * (2.0 * unit(rng) - 1.0));
+    const double zc = 1.0, z0 = zc - 1.2 * R + 1.2 * R * unit(rng), z1 = z0 + 1.2 * R * unit(rng);
+    const double v = ball_within_radius(u, zc, R, e, z0, z1);
+    double refined = 0.0;
+    for (int k = 0; k < 256; ++k)
+      refined += ball_within_radius(u, zc, R, e, z0 + (z1 - z0) * k / 256.0, z0 + (z1 - z0) * (k + 1) / 256.0);
+    worst = std::max(worst, std::fabs(v - refined) / (R * R * R));
+  }
+  EXPECT_LT(worst, 2e-7);
 }
 
 TEST(CoarseGrain, HydrostaticsOfASettledLayer) {
