@@ -41,6 +41,7 @@ target_include_directories(sfs_unit_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 add_executable(sfs_scalar_kernel_tests test_pair_kernels.cpp)
 target_link_libraries(sfs_scalar_kernel_tests PRIVATE sfs::sim sfs::exact_fp GTest::gtest_main sfs::warnings)
 target_compile_options(sfs_scalar_kernel_tests PRIVATE -mno-avx512f)
+target_compile_definitions(sfs_scalar_kernel_tests PRIVATE SFS_SCALAR_KERNEL_TESTS=1)
 sfs_discover(sfs_scalar_kernel_tests unit TEST_PREFIX "Scalar.")
 
 # The engine on real piles: collisions, whole systems, coarse-graining of settled cells.

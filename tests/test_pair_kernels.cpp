@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <cstdlib>
 #include <random>
+#include <limits>
+#include <bit>
 #include <vector>
 
 #include "sim/distance_test.hpp"
@@ -141,6 +143,20 @@ TEST(DistanceTest, OpenAxesNeverWrap) {
   EXPECT_EQ(sfs::sim::test_distances(io, s.dom, 0, 1), 1u);
 }
 
+TEST(PairKernels, ThisProgramTestsTheKernelPathItIsBuiltFor) {
+  // This file is built twice: with the host's AVX-512 paths (sfs_unit_tests) and without
+  // (sfs_scalar_kernel_tests). On a host or build without AVX-512 both test the scalar path:
+  // said here as a skipped test, not left silent.
+#if defined(SFS_SCALAR_KERNEL_TESTS)
+#ifdef SFS_AVX512_KERNELS
+  FAIL() << "the scalar kernel tests were built with the AVX-512 paths";
+#endif
+#elif !defined(SFS_AVX512_KERNELS)
+  GTEST_SKIP() << "built without AVX-512 (an older CPU or -DSFS_NATIVE=OFF): the vector kernels are not tested "
+                  "here, only the scalar ones, twice";
+#endif
+}
+
 TEST(GatherMotion, MatchesThePairsDefinitionOnEveryBatchLength) {
   // Grains with random motion and masses, every third a glued wall grain (one of mass 0:
   // its flag must survive as the sign of -0), packed as a step packs them; every pair
@@ -158,6 +174,12 @@ TEST(GatherMotion, MatchesThePairsDefinitionOnEveryBatchLength) {
     p.wx[i] = 3 * u(rng), p.wy[i] = 3 * u(rng), p.wz[i] = 3 * u(rng);
   }
   p.mass[5] = 0.0;  // a wall grain
+  // NaNs of both signs, owners' and partners': v_i - v_j must carry the NaN a scalar
+  // subtraction gives (v_i + (-v_j), the negation a sign flip, would flip a partner's NaN's
+  // sign: checked by breaking it), and so must ws.
+  p.vx[3] = std::numeric_limits<double>::quiet_NaN();
+  p.vz[7] = -std::numeric_limits<double>::quiet_NaN();
+  p.wy[4] = -std::numeric_limits<double>::quiet_NaN();
   sfs::sim::ForceScratch scratch;
   sfs::sim::size_packing(p, scratch);
   sfs::sim::pack_grains(p, GrainRange{0, n}, scratch);
@@ -185,12 +207,14 @@ TEST(GatherMotion, MatchesThePairsDefinitionOnEveryBatchLength) {
         const bool wi = p.is_wall(i), wj = p.is_wall(j);
         free_pairs += !wi && !wj;
         // The same bits as the definitions (sim/contact.hpp): dv = v_i - v_j, ws = R_i w_i + R_j w_j.
-        EXPECT_EQ(B.dvx[b], p.vx[i] - p.vx[j]) << "pair " << k;
-        EXPECT_EQ(B.dvy[b], p.vy[i] - p.vy[j]) << "pair " << k;
-        EXPECT_EQ(B.dvz[b], p.vz[i] - p.vz[j]) << "pair " << k;
-        EXPECT_EQ(B.wsx[b], p.radius[i] * p.wx[i] + p.radius[j] * p.wx[j]) << "pair " << k;
-        EXPECT_EQ(B.wsy[b], p.radius[i] * p.wy[i] + p.radius[j] * p.wy[j]) << "pair " << k;
-        EXPECT_EQ(B.wsz[b], p.radius[i] * p.wz[i] + p.radius[j] * p.wz[j]) << "pair " << k;
+        // Compared as bits: a NaN must be the same NaN.
+        const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+        EXPECT_EQ(bits(B.dvx[b]), bits(p.vx[i] - p.vx[j])) << "pair " << k;
+        EXPECT_EQ(bits(B.dvy[b]), bits(p.vy[i] - p.vy[j])) << "pair " << k;
+        EXPECT_EQ(bits(B.dvz[b]), bits(p.vz[i] - p.vz[j])) << "pair " << k;
+        EXPECT_EQ(bits(B.wsx[b]), bits(p.radius[i] * p.wx[i] + p.radius[j] * p.wx[j])) << "pair " << k;
+        EXPECT_EQ(bits(B.wsy[b]), bits(p.radius[i] * p.wy[i] + p.radius[j] * p.wy[j])) << "pair " << k;
+        EXPECT_EQ(bits(B.wsz[b]), bits(p.radius[i] * p.wz[i] + p.radius[j] * p.wz[j])) << "pair " << k;
         EXPECT_EQ(B.meff[b], sfs::sim::HertzMindlin::effective_mass(p.mass[i], p.mass[j], wi, wj)) << "pair " << k;
         const double* h = &history[3 * list_pair[k]];
         EXPECT_EQ(B.h0[b], h[0]);
