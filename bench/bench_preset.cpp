@@ -36,6 +36,7 @@
 #include "core/log.hpp"
 #include "core/sha256.hpp"
 #include "core/preset.hpp"
+#include "bench/bench_args.hpp"
 #include "bench/lammps_rate.hpp"
 #include "lammps/io.hpp"
 #include "sim/cell_builder.hpp"
@@ -48,9 +49,7 @@ using sfs::sim::System;
 
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+using sfs::bench::seconds_since;
 
 /// The simulate stage's sampler (sim/simulate_stage.cpp) on a preset, without fields.h5.
 struct Sampler {
@@ -140,13 +139,7 @@ std::string spread(std::vector<double> v, const char* fmt) {
 
 /// A positive integer, or exits naming the argument.
 int positive(const std::string& what, const std::string& text) {
-  char* end = nullptr;
-  const long v = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || v < 1 || v > 1000000) {
-    std::fprintf(stderr, "bench_preset: %s must be a positive integer, not '%s'\n", what.c_str(), text.c_str());
-    std::exit(2);
-  }
-  return static_cast<int>(v);
+  return sfs::bench::positive_argument("bench_preset", what, text);
 }
 
 int main(int argc, char** argv) {

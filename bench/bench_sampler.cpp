@@ -19,6 +19,7 @@
 #include <unistd.h>
 #include <vector>
 
+#include "bench/bench_args.hpp"
 #include "cg/coarse_grainer.hpp"
 #include "core/log.hpp"
 #include "core/preset.hpp"
@@ -34,17 +35,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using sfs::bench::seconds_since;
 
-int positive(const char* what, const char* text) {
-  char* end = nullptr;
-  const long v = std::strtol(text, &end, 10);
-  if (*text == '\0' || *end != '\0' || v < 1 || v > 1000000) {
-    std::fprintf(stderr, "bench_sampler: %s must be a positive integer, not '%s'\n", what, text);
-    std::exit(2);
-  }
-  return static_cast<int>(v);
-}
+int positive(const char* what, const char* text) { return sfs::bench::positive_argument("bench_sampler", what, text); }
 
 /// The preset's packing, settled as its run settles it and driven for 1 t0; from the
 /// checkpoint SFS_BENCH_STATE names when it exists (written there otherwise).

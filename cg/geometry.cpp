@@ -101,9 +101,8 @@ double ball_within_radius(double u, double zc, double R, double e, double z0, do
   const double rho_max = std::sqrt(std::max(0.0, (R - w) * (R + w)));
   if (e <= u - rho_max) return 0.0;  // no section of the slab reaches within e
   if (e >= u + rho_max) {
-    // Every section of the slab lies within e: the ball's slice, in closed form.
-    const double a = lo - zc, b = hi - zc;
-    return std::numbers::pi * (R * R * (b - a) - (b * b * b - a * a * a) / 3.0);
+    // Every section of the slab lies within e: the ball's slice, as two caps.
+    return cap_above(lo - zc, R) - cap_above(hi - zc, R);
   }
   // The section's part within e has no elementary primitive (elliptic integrals): it is
   // integrated, split at its kinks, the heights where the section radius equals |u - e|

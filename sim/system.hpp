@@ -119,7 +119,7 @@ public:
     const auto& a = nl_.active;
     for (std::size_t i = first_owner; i < std::min(end_owner, contact_owners()); ++i)
       for (auto k = a.offset[i]; k < a.offset[i + 1]; ++k) {
-        if (k >= scratch_.touch.size() || !scratch_.touch[k]) continue;
+        if (!touched(k)) continue;
         const auto j = a.partner[k];
         const PairRecord& r = scratch_.pair_result[k];
         const double del[3] = {c_.domain.wrap_dx(p_.x[i] - p_.x[j]), c_.domain.wrap_dy(p_.y[i] - p_.y[j]), p_.z[i] - p_.z[j]};
@@ -142,7 +142,7 @@ public:
     const auto& a = nl_.active;
     std::size_t n = 0;
     for (std::size_t i = first_owner; i < std::min(end_owner, contact_owners()); ++i)
-      for (auto k = a.offset[i]; k < a.offset[i + 1]; ++k) n += k < scratch_.touch.size() && scratch_.touch[k];
+      for (auto k = a.offset[i]; k < a.offset[i + 1]; ++k) n += touched(k);
     return n;
   }
 
@@ -161,6 +161,8 @@ public:
   std::string load(const std::filesystem::path& path);
 
 private:
+  /// Whether active pair k touched at the last force evaluation (for_each_contact, contacts_of).
+  [[nodiscard]] bool touched(std::size_t k) const { return k < scratch_.touch.size() && scratch_.touch[k]; }
   void rebuild();
   void update_kicks();
   /// Drag of the settling quench and the second half kick, for grains r.
