@@ -34,21 +34,22 @@ inline constexpr std::size_t distance_test_vector_tail = 8;
 
 /// The pairs of a block and where the test's results go.
 struct DistanceTestIo {
-  // In: the active pairs, flat (owner and partner of each), and the list pair each maps to.
+  // In: the active pairs, flat (owner and partner of each).
   const PackedPosition* pos;
   const std::uint32_t* owner;
   const std::uint32_t* partner;
-  const std::uint32_t* list_pair;
   const std::uint32_t* rev_pos;  ///< reverse-list slot of each active pair
-  // In/out: touching at the last evaluation (becomes: touching now); history and the
-  // partner's record, both cleared where a pair separated.
+  // In/out: touching at the last evaluation (becomes: touching now); history (3 per active
+  // pair, NeighborList::Active::history) and the partner's record (by reverse slot), both
+  // cleared where a pair separated.
   std::uint8_t* touch;
   double* history;
   PairRecord* record;
-  // Out, compacted to the touching pairs: separation, squared distance, radii, pair, owner.
+  // Out, compacted to the touching pairs: separation, squared distance, radii, pair, owner,
+  // partner.
   // Each array needs room for distance_test_vector_tail entries past the pairs tested.
   double *dx, *dy, *dz, *rsq, *ri, *rj;
-  std::uint32_t *pair, *own;
+  std::uint32_t *pair, *own, *mate;  ///< mate: the pair's partner
 };
 
 namespace detail {
@@ -73,7 +74,7 @@ inline void load_positions(const PackedPosition* pos, __m256i idx, __m512d& x, _
 #endif
 
 inline void separate(DistanceTestIo& io, std::uint32_t k) {
-  double* h = io.history + 3 * io.list_pair[k];
+  double* h = io.history + 3 * k;
   h[0] = h[1] = h[2] = 0.0;
   io.record[io.rev_pos[k]] = PairRecord{};
 }
@@ -128,6 +129,7 @@ inline std::size_t test_distances(DistanceTestIo& io, const Domain& dom, std::ui
     const __m256i vk = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lanes);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(io.pair + nb), _mm256_maskz_compress_epi32(t, vk));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(io.own + nb), _mm256_maskz_compress_epi32(t, vi));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(io.mate + nb), _mm256_maskz_compress_epi32(t, vj));
     nb += static_cast<std::size_t>(__builtin_popcount(t));
   }
 #else
@@ -147,7 +149,7 @@ inline std::size_t test_distances(DistanceTestIo& io, const Domain& dom, std::ui
     io.touch[k] = t;
     io.dx[nb] = dx, io.dy[nb] = dy, io.dz[nb] = dz, io.rsq[nb] = rsq;
     io.ri[nb] = gi.r, io.rj[nb] = gj.r;
-    io.pair[nb] = k, io.own[nb] = io.owner[k];
+    io.pair[nb] = k, io.own[nb] = io.owner[k], io.mate[nb] = io.partner[k];
     nb += t;
   }
 #endif

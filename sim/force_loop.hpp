@@ -67,7 +67,7 @@ struct ContactBatch {
   /// mi, mj: the two grains' signed masses (signed_mass), read by gather_motion's m_eff pass.
   std::vector<double> dx, dy, dz, rsq, dvx, dvy, dvz, wsx, wsy, wsz, ri, rj, mi, mj, meff, h0, h1, h2;
   std::vector<double> fx, fy, fz, tx, ty, tz, overlap, capped;
-  std::vector<std::uint32_t> pair, owner;
+  std::vector<std::uint32_t> pair, owner, partner;
   void reserve(std::size_t n) {
     if (pair.size() >= n) return;
     for (auto* v : {&dx, &dy, &dz, &rsq, &dvx, &dvy, &dvz, &wsx, &wsy, &wsz, &ri, &rj, &mi, &mj, &meff,
@@ -75,6 +75,7 @@ struct ContactBatch {
       v->resize(n);
     pair.resize(n);
     owner.resize(n);
+    partner.resize(n);
   }
 };
 
@@ -188,11 +189,10 @@ struct ForceViews {
   const PackedMotion* mot;
   const double* mass;
   const std::uint8_t* part;
-  // The active list (NeighborList::Active) and the list proper's history.
+  // The active list (NeighborList::Active), with its history.
   const std::uint32_t* offset;
   const std::uint32_t* partner;
   const std::uint32_t* owner;
-  const std::uint32_t* list_pair;
   const std::uint32_t* rev_pos;
   const std::uint32_t* rev_offset;
   double* history;
@@ -232,7 +232,7 @@ struct ForceViews {
 };
 
 inline ForceViews views_of(Particles& p, NeighborList& nl, ForceScratch& s, double gravity) {
-  const auto& act = nl.active;
+  auto& act = nl.active;
   return {.n = static_cast<std::int64_t>(p.size()),
           .pos = s.pos.data(),
           .mot = s.mot.data(),
@@ -241,10 +241,9 @@ inline ForceViews views_of(Particles& p, NeighborList& nl, ForceScratch& s, doub
           .offset = act.offset.data(),
           .partner = act.partner.data(),
           .owner = act.owner.data(),
-          .list_pair = act.pair.data(),
           .rev_pos = act.rev_pos.data(),
           .rev_offset = act.rev_offset.data(),
-          .history = nl.history.data(),
+          .history = act.history.data(),
           .reach = s.reach.data(),
           .touch = s.touch.data(),
           .rec = s.rec.data(),
@@ -271,8 +270,7 @@ inline void refresh_list_cache(const Particles& p, const NeighborList& nl, Force
   s.touch.resize(np);
   if (s.rec.size() < np) s.rec.resize(np + np / record_spare_divisor);
   s.reach.resize(p.size() + 1);
-  const double* hist = nl.history.data();
-  const std::uint32_t* lp = act.pair.data();
+  const double* hist = act.history.data();
   std::uint8_t* touched = s.touch.data();
   PairRecord* records = s.rec.data();
   std::uint32_t* far = s.reach.data();
@@ -281,7 +279,7 @@ inline void refresh_list_cache(const Particles& p, const NeighborList& nl, Force
   {
 #pragma omp for schedule(static) nowait
     for (std::int64_t a = 0; a < pairs; ++a) {
-      const double* h = hist + 3 * lp[a];
+      const double* h = hist + 3 * a;
       touched[a] = h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0;
       records[a] = PairRecord{};
     }
@@ -310,7 +308,7 @@ void gather_motion(const ForceViews& v, ContactBatch& B, std::size_t nb, ForceSt
     __m512d r[8];
     for (int l = 0; l < 8; ++l) {
       const __m512d mi = _mm512_load_pd(&v.mot[B.owner[b + l]]);
-      const __m512d mj = _mm512_load_pd(&v.mot[v.partner[B.pair[b + l]]]);
+      const __m512d mj = _mm512_load_pd(&v.mot[B.partner[b + l]]);
       const __m512d dv = _mm512_mask_sub_pd(mi, 0x07, mi, mj);
       r[l] = _mm512_mask_mov_pd(_mm512_mask_add_pd(dv, 0x70, mi, mj), 0x80, mj);
     }
@@ -323,7 +321,7 @@ void gather_motion(const ForceViews& v, ContactBatch& B, std::size_t nb, ForceSt
 #endif
   for (; b < nb; ++b) {
     const PackedMotion& mi = v.mot[B.owner[b]];
-    const PackedMotion& mj = v.mot[v.partner[B.pair[b]]];
+    const PackedMotion& mj = v.mot[B.partner[b]];
     B.dvx[b] = mi.vx - mj.vx, B.dvy[b] = mi.vy - mj.vy, B.dvz[b] = mi.vz - mj.vz;
     B.wsx[b] = mi.wx + mj.wx, B.wsy[b] = mi.wy + mj.wy, B.wsz[b] = mi.wz + mj.wz;
     B.mi[b] = mi.m, B.mj[b] = mj.m;
@@ -340,7 +338,7 @@ void gather_motion(const ForceViews& v, ContactBatch& B, std::size_t nb, ForceSt
   }
   st.free_contacts += free_pairs;
   for (std::size_t c = 0; c < nb; ++c) {
-    const double* h = v.history + 3 * v.list_pair[B.pair[c]];
+    const double* h = v.history + 3 * B.pair[c];
     B.h0[c] = h[0], B.h1[c] = h[1], B.h2[c] = h[2];
   }
 }
@@ -424,15 +422,19 @@ inline void scatter_batch(const ForceViews& v, const ContactBatch& B, std::size_
                           std::int64_t i1, const OnTheFly& fly, ForceStats& st) {
   std::int64_t cur = i0;
   OwnerSum sum;
+  // Local statistics: through the reference, every contact would load and store them
+  // (the compiler cannot rule out that they alias the force arrays).
+  double max_overlap = st.max_overlap;
+  std::int64_t sliding = 0;
   for (std::size_t b = 0; b < nb; ++b) {
     const auto k = B.pair[b];
     const std::int64_t i = B.owner[b];
     while (cur < i) flush_owner(v, cur++, sum, fly);
-    double* h = v.history + 3 * v.list_pair[k];
+    double* h = v.history + 3 * k;
     h[0] = B.h0[b], h[1] = B.h1[b], h[2] = B.h2[b];
     const PairRecord res{{B.fx[b], B.fy[b], B.fz[b]}, {B.tx[b], B.ty[b], B.tz[b]}};
     if (v.pair_result != nullptr) v.pair_result[k] = res;
-    const auto j = v.partner[k];
+    const auto j = B.partner[b];
     if (fly.holds(j)) {
       PairRecord& q = v.partner_sum[j];
       q.f[0] += res.f[0], q.f[1] += res.f[1], q.f[2] += res.f[2];
@@ -442,9 +444,11 @@ inline void scatter_batch(const ForceViews& v, const ContactBatch& B, std::size_
     }
     sum.fx += B.fx[b], sum.fy += B.fy[b], sum.fz += B.fz[b];
     sum.tx += B.tx[b], sum.ty += B.ty[b], sum.tz += B.tz[b];
-    st.max_overlap = std::max(st.max_overlap, B.overlap[b]);
-    st.sliding += B.capped[b] != 0.0;
+    max_overlap = std::max(max_overlap, B.overlap[b]);
+    sliding += B.capped[b] != 0.0;
   }
+  st.max_overlap = max_overlap;
+  st.sliding += sliding;
   while (cur < i1) flush_owner(v, cur++, sum, fly);
   st.contacts += static_cast<std::int64_t>(nb);
 }
@@ -475,9 +479,9 @@ ForceStats run_range(const Law& law, const ForceViews& v, const Domain& dom, dou
       }
     B.reserve(v.offset[i1] - v.offset[i0] + distance_test_vector_tail);
     // 1. Distance test (sim/distance_test.hpp).
-    DistanceTestIo io{v.pos, v.owner, v.partner, v.list_pair, v.rev_pos, v.touch, v.history, v.rec,
+    DistanceTestIo io{v.pos, v.owner, v.partner, v.rev_pos, v.touch, v.history, v.rec,
                       B.dx.data(), B.dy.data(), B.dz.data(), B.rsq.data(), B.ri.data(),
-                      B.rj.data(), B.pair.data(), B.owner.data()};
+                      B.rj.data(), B.pair.data(), B.owner.data(), B.partner.data()};
     const std::size_t nb = test_distances(io, dom, v.offset[i0], v.offset[i1]);
     gather_motion<Law>(v, B, nb, st);  // 2.
     run_law<Update>(law, B, nb, dt);   // 3.

@@ -102,7 +102,22 @@ void NeighborList::carry_history(const Particles& p, std::vector<double>& new_hi
   }
 }
 
+void NeighborList::store_active_history() {
+  const auto& a = active;
+  if (a.history.size() != 3 * a.pair.size()) return;
+  for (std::size_t k = 0; k < a.pair.size(); ++k)
+    for (int c = 0; c < 3; ++c) history[3 * a.pair[k] + c] = a.history[3 * k + c];
+}
+
+void NeighborList::load_active_history() {
+  auto& a = active;
+  a.history.resize(3 * a.pair.size());
+  for (std::size_t k = 0; k < a.pair.size(); ++k)
+    for (int c = 0; c < 3; ++c) a.history[3 * k + c] = history[3 * a.pair[k] + c];
+}
+
 void NeighborList::build(const Particles& p, const Domain& d, double skin, double dt) {
+  store_active_history();
   skin_ = skin;
   const std::size_t n = p.size();
   double rmax = 0.0;
@@ -198,10 +213,15 @@ void NeighborList::build(const Particles& p, const Domain& d, double skin, doubl
   zb = p.z;
   valid_ = true;
   ++builds_;
-  refilter(p, d, dt);
+  filter(p, d, dt);
 }
 
 void NeighborList::refilter(const Particles& p, const Domain& d, double dt) {
+  store_active_history();
+  filter(p, d, dt);
+}
+
+void NeighborList::filter(const Particles& p, const Domain& d, double dt) {
   const std::size_t n = p.size();
   double vmax2 = 0.0;
   const auto ni = static_cast<std::int64_t>(n);
@@ -267,6 +287,7 @@ void NeighborList::refilter(const Particles& p, const Domain& d, double dt) {
   a.xf = p.x;
   a.yf = p.y;
   a.zf = p.z;
+  load_active_history();
   ++a.filters;
 }
 
@@ -331,7 +352,16 @@ NeighborList::Update NeighborList::update_for(const Particles& p, Moved m) const
 }
 
 NeighborList::State NeighborList::state() const {
-  return {offset, partner, rev_offset, rev_pair, history, xb, yb, zb, skin_, builds_, active};
+  return {offset, partner, rev_offset, rev_pair, current_history(), xb, yb, zb, skin_, builds_, active};
+}
+
+std::vector<double> NeighborList::current_history() const {
+  std::vector<double> h = history;
+  const auto& a = active;
+  if (a.history.size() == 3 * a.pair.size())
+    for (std::size_t k = 0; k < a.pair.size(); ++k)
+      for (int c = 0; c < 3; ++c) h[3 * a.pair[k] + c] = a.history[3 * k + c];
+  return h;
 }
 
 void NeighborList::restore(State s, const Particles& p) {
@@ -349,6 +379,7 @@ void NeighborList::restore(State s, const Particles& p) {
   // the thread ranges start).
   active = std::move(s.active);
   index_owners();
+  load_active_history();
   owner_id_.resize(partner.size());
   partner_id_.resize(partner.size());
   for (std::size_t i = 0; i + 1 < offset.size(); ++i)

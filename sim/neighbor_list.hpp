@@ -56,7 +56,9 @@ public:
   // CSR by owner: pairs of owner i are [offset[i], offset[i+1]).
   std::vector<std::uint32_t> offset;
   std::vector<std::uint32_t> partner;
-  std::vector<double> history;  ///< 3 per pair, oriented for the owner
+  /// 3 per pair, oriented for the owner. Stale for the active pairs while a filter lasts
+  /// (their history is Active::history): read current_history().
+  std::vector<double> history;
   // Reverse CSR: pairs where grain j is the partner are rev_pair[rev_offset[j] .. rev_offset[j+1]).
   std::vector<std::uint32_t> rev_offset;
   std::vector<std::uint32_t> rev_pair;
@@ -76,6 +78,11 @@ public:
     std::vector<std::uint32_t> offset, partner, pair;
     std::vector<std::uint32_t> rev_offset, rev_pos;  ///< reverse CSR: slot of each active pair
     std::vector<std::uint32_t> owner;                ///< the owner of each active pair (a flat loop's i)
+    /// 3 per active pair: the tangential history while this filter lasts, in the order the
+    /// force loop walks. The list proper's copy of these pairs is stale until the next
+    /// filter or build writes it back (every other listed pair's history is zero: a pair
+    /// with history stays active).
+    std::vector<double> history;
     /// Expected work of a step before each owner (CSR-like, n + 1 entries): listed pairs,
     /// contact_work_weight per pair carrying history (touching), owner_work_weight per
     /// grain, border_work_weight per pair crossing into the next thread's range (for
@@ -96,10 +103,20 @@ public:
     Active active;
   };
   [[nodiscard]] State state() const;
+  /// Every listed pair's tangential history as it is now: `history` with the active
+  /// pairs' written over it.
+  [[nodiscard]] std::vector<double> current_history() const;
   void restore(State s, const Particles& p);
 
 private:
   void carry_history(const Particles& p, std::vector<double>& new_history) const;
+  /// refilter's work, without first writing the active history back (build has replaced
+  /// the list the active pairs pointed into).
+  void filter(const Particles& p, const Domain& d, double dt);
+  /// The active pairs' history into the list proper's, before the active list changes.
+  void store_active_history();
+  /// The active pairs' history from the list proper's, after a filter.
+  void load_active_history();
   void index_owners();
   void weigh_borders(int nparts);
 

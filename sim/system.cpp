@@ -123,6 +123,7 @@ void System::complete_step(GrainRange r) {
 void System::update_kicks() {
   const std::size_t n = p_.size();
   kick_.resize(n), rkick_.resize(n), drift_.resize(n);
+  wall_grains_ = wall_grains(p_);
   for (std::size_t i = 0; i < n; ++i) {
     const bool free = p_.part[i] == 0;
     kick_[i] = free ? nve_sphere_kick(c_.dt, p_.mass[i]) : 0.0;
@@ -132,7 +133,7 @@ void System::update_kicks() {
 }
 
 void System::setup() {
-  move_walls(p_, walls_, c_.domain, time(), GrainRange{0, static_cast<std::int64_t>(p_.size())});
+  move_walls(p_, walls_, c_.domain, time(), wall_grains(p_));
   last_sort_ = step_ - c_.sort_every;  // sort at the first build
   rebuild();
   stats_ = compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, false, scratch_);
@@ -222,7 +223,7 @@ NeighborList::Moved System::first_half(GrainRange r) {
     p.y[i] += drift[i] * p.vy[i];
     p.z[i] += drift[i] * p.vz[i];
   }
-  move_walls(p, walls_, c_.domain, static_cast<double>(step_ + 1) * c_.dt, r);
+  move_walls(p, walls_, c_.domain, static_cast<double>(step_ + 1) * c_.dt, walls_in(wall_grains_, r));
   const NeighborList::Moved m = nl_.moved(p, c_.domain, r);
   pack_grains(p, r, scratch_);
   return m;

@@ -194,6 +194,7 @@ private:
   // Per-grain integration factors, 0 for wall grains (so the loops need no branch):
   // dt/2m, dt/(2 I/(m R^2) m R^2) as LAMMPS computes them, and dt.
   std::vector<double> kick_, rkick_, drift_;
+  std::vector<std::uint32_t> wall_grains_;  ///< wall_grains(p_), with the factors
   double damping_ = 0.0;
   std::int64_t step_ = 0;
   std::int64_t last_sort_ = 0;

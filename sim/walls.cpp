@@ -1,15 +1,14 @@
 #include "sim/walls.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sfs::sim {
 
 void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Domain& d, double t,
-                GrainRange r) {
-  for (std::int64_t i = r.begin; i < r.end; ++i) {
-    const auto k = p.part[i];
-    if (k == 0) continue;
-    const WallMotion& m = motions[k];
+                std::span<const std::uint32_t> grains) {
+  for (const std::uint32_t i : grains) {
+    const WallMotion& m = motions[p.part[i]];
     switch (m.kind) {
       case WallMotion::Kind::fixed:
         p.x[i] = p.x0[i], p.y[i] = p.y0[i], p.z[i] = p.z0[i];
@@ -37,6 +36,21 @@ void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Doma
       }
     }
   }
+}
+
+std::vector<std::uint32_t> wall_grains(const Particles& p) {
+  std::vector<std::uint32_t> walls;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.part[i] != 0) walls.push_back(static_cast<std::uint32_t>(i));
+  return walls;
+}
+
+std::span<const std::uint32_t> walls_in(const std::vector<std::uint32_t>& walls, GrainRange r) {
+  const auto first = std::lower_bound(walls.begin(), walls.end(), r.begin,
+                                      [](std::uint32_t w, std::int64_t i) { return w < i; });
+  const auto last = std::lower_bound(first, walls.end(), r.end,
+                                     [](std::uint32_t w, std::int64_t i) { return w < i; });
+  return {first, last};
 }
 
 }  // namespace sfs::sim

@@ -31,9 +31,9 @@ using sfs::sim::PairRecord;
 struct PairSet {
   Domain dom;
   std::vector<PackedPosition> pos;
-  std::vector<std::uint32_t> owner, partner, list_pair, rev_pos;
+  std::vector<std::uint32_t> owner, partner, rev_pos;
   std::vector<std::uint8_t> touch;
-  std::vector<double> history;
+  std::vector<double> history;  ///< 3 per pair, in pair order (as NeighborList::Active::history)
   std::vector<PairRecord> record;  ///< by reverse slot
 
   explicit PairSet(unsigned seed) {
@@ -51,14 +51,13 @@ struct PairSet {
       }
     const auto np = owner.size();
     for (std::uint32_t k = 0; k < np; ++k) {
-      list_pair.push_back(static_cast<std::uint32_t>(np - 1 - k));  // any permutation
       rev_pos.push_back(static_cast<std::uint32_t>((k * 7) % np));  // a bijection (np = 66, gcd 1)
       touch.push_back(static_cast<std::uint8_t>(u(rng) < 0.5));
     }
     history.assign(3 * np, 0.0);
     record.assign(np, PairRecord{{7.0, 0, 0}, {0, 0, -7.0}});  // what the last evaluation left
     for (std::uint32_t k = 0; k < np; ++k)
-      if (touch[k]) history[3 * list_pair[k] + 0] = 1.0 + k, history[3 * list_pair[k] + 2] = -1.0;
+      if (touch[k]) history[3 * k + 0] = 1.0 + k, history[3 * k + 2] = -1.0;
   }
 };
 
@@ -78,11 +77,11 @@ TEST(DistanceTest, MatchesAPlainLoopOnEveryRangeLength) {
       for (std::uint32_t len = 0; len <= 17 && k0 + len <= np; ++len) {
         PairSet s = ref;
         std::vector<double> dx(len + 8), dy(len + 8), dz(len + 8), rsq(len + 8), ri(len + 8), rj(len + 8);
-        std::vector<std::uint32_t> pair(len + 8), own(len + 8);
-        DistanceTestIo io{s.pos.data(), s.owner.data(), s.partner.data(), s.list_pair.data(),
-                          s.rev_pos.data(), s.touch.data(), s.history.data(), s.record.data(),
+        std::vector<std::uint32_t> pair(len + 8), own(len + 8), mate(len + 8);
+        DistanceTestIo io{s.pos.data(), s.owner.data(), s.partner.data(), s.rev_pos.data(),
+                          s.touch.data(), s.history.data(), s.record.data(),
                           dx.data(), dy.data(), dz.data(), rsq.data(), ri.data(), rj.data(),
-                          pair.data(), own.data()};
+                          pair.data(), own.data(), mate.data()};
         const std::size_t nb = sfs::sim::test_distances(io, s.dom, k0, k0 + len);
 
         std::size_t expect = 0;
@@ -91,7 +90,7 @@ TEST(DistanceTest, MatchesAPlainLoopOnEveryRangeLength) {
           const PackedPosition& b = ref.pos[ref.partner[k]];
           const bool t = wrapped_rsq(ref, k) < (a.r + b.r) * (a.r + b.r);
           EXPECT_EQ(s.touch[k], t ? 1 : 0) << "pair " << k;
-          const double* h = &s.history[3 * ref.list_pair[k]];
+          const double* h = &s.history[3 * k];
           if (ref.touch[k] && !t) {
             EXPECT_EQ(h[0], 0.0) << "separated pair " << k << " keeps history";
           }
@@ -107,6 +106,7 @@ TEST(DistanceTest, MatchesAPlainLoopOnEveryRangeLength) {
           ASSERT_LT(expect, nb);
           EXPECT_EQ(pair[expect], k);
           EXPECT_EQ(own[expect], ref.owner[k]);
+          EXPECT_EQ(mate[expect], ref.partner[k]);
           EXPECT_EQ(rsq[expect], wrapped_rsq(ref, k));  // the same bits
           EXPECT_EQ(dx[expect], ref.dom.wrap_dx(a.x - b.x));
           EXPECT_EQ(dy[expect], ref.dom.wrap_dy(a.y - b.y));
@@ -134,10 +134,10 @@ TEST(DistanceTest, OpenAxesNeverWrap) {
   s.pos[1] = {2.9, 0.0, 0.0, 0.5};
   std::vector<double> buf(16);
   std::vector<std::uint32_t> ibuf(16);
-  DistanceTestIo io{s.pos.data(), s.owner.data(), s.partner.data(), s.list_pair.data(),
-                    s.rev_pos.data(), s.touch.data(), s.history.data(), s.record.data(),
+  DistanceTestIo io{s.pos.data(), s.owner.data(), s.partner.data(), s.rev_pos.data(),
+                    s.touch.data(), s.history.data(), s.record.data(),
                     buf.data(), buf.data(), buf.data(), buf.data(), buf.data(), buf.data(),
-                    ibuf.data(), ibuf.data()};
+                    ibuf.data(), ibuf.data(), ibuf.data()};
   EXPECT_EQ(sfs::sim::test_distances(io, s.dom, 0, 1), 0u);  // pair 0 is (0, 1)
   s.dom.periodic_x = true;
   EXPECT_EQ(sfs::sim::test_distances(io, s.dom, 0, 1), 1u);
@@ -183,27 +183,30 @@ TEST(GatherMotion, MatchesThePairsDefinitionOnEveryBatchLength) {
   sfs::sim::ForceScratch scratch;
   sfs::sim::size_packing(p, scratch);
   sfs::sim::pack_grains(p, GrainRange{0, n}, scratch);
-  std::vector<std::uint32_t> owner, partner, list_pair;
+  std::vector<std::uint32_t> owner, partner;
   for (std::uint32_t i = 0; i < n; ++i)
     for (std::uint32_t j = i + 1; j < n; ++j) owner.push_back(i), partner.push_back(j);
   const auto np = static_cast<std::uint32_t>(owner.size());
-  std::vector<double> history(3 * np);
-  for (std::uint32_t k = 0; k < np; ++k) list_pair.push_back((k * 5) % np);  // a bijection (np = 66)
+  std::vector<double> history(3 * np);  // 3 per pair, in pair order
   for (double& h : history) h = u(rng);
   sfs::sim::detail::ForceViews v{};
-  v.n = n, v.mot = scratch.mot.data(), v.partner = partner.data(), v.list_pair = list_pair.data();
+  v.n = n, v.mot = scratch.mot.data();
   v.history = history.data();
 
   for (std::uint32_t k0 : {0u, 5u, 40u})
     for (std::uint32_t len = 0; len <= 20 && k0 + len <= np; ++len) {
       sfs::sim::ContactBatch B;
       B.reserve(len + sfs::sim::distance_test_vector_tail);
-      for (std::uint32_t b = 0; b < len; ++b) B.pair[b] = k0 + b, B.owner[b] = owner[k0 + b];
+      // Each batch in reverse pair order: the springs must follow the pair, not the slot.
+      for (std::uint32_t b = 0; b < len; ++b) {
+        const std::uint32_t k = k0 + len - 1 - b;
+        B.pair[b] = k, B.owner[b] = owner[k], B.partner[b] = partner[k];
+      }
       sfs::sim::ForceStats st;
       sfs::sim::detail::gather_motion<sfs::sim::HertzMindlin>(v, B, len, st);
       std::int64_t free_pairs = 0;
       for (std::uint32_t b = 0; b < len; ++b) {
-        const std::uint32_t k = k0 + b, i = owner[k], j = partner[k];
+        const std::uint32_t k = k0 + len - 1 - b, i = owner[k], j = partner[k];
         const bool wi = p.is_wall(i), wj = p.is_wall(j);
         free_pairs += !wi && !wj;
         // The same bits as the definitions (sim/contact.hpp): dv = v_i - v_j, ws = R_i w_i + R_j w_j.
@@ -216,7 +219,7 @@ TEST(GatherMotion, MatchesThePairsDefinitionOnEveryBatchLength) {
         EXPECT_EQ(bits(B.wsy[b]), bits(p.radius[i] * p.wy[i] + p.radius[j] * p.wy[j])) << "pair " << k;
         EXPECT_EQ(bits(B.wsz[b]), bits(p.radius[i] * p.wz[i] + p.radius[j] * p.wz[j])) << "pair " << k;
         EXPECT_EQ(B.meff[b], sfs::sim::HertzMindlin::effective_mass(p.mass[i], p.mass[j], wi, wj)) << "pair " << k;
-        const double* h = &history[3 * list_pair[k]];
+        const double* h = &history[3 * k];
         EXPECT_EQ(B.h0[b], h[0]);
         EXPECT_EQ(B.h1[b], h[1]);
         EXPECT_EQ(B.h2[b], h[2]);

@@ -35,7 +35,7 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   const std::vector<const std::vector<double>*> qa = {&q.x, &q.y, &q.z, &q.vx, &q.vy, &q.vz, &q.wx, &q.wy, &q.wz, &q.fx, &q.fy, &q.fz, &q.tx, &q.ty, &q.tz};
   for (std::size_t k = 0; k < pa.size(); ++k)
     if (!same_bits(*pa[k], *qa[k])) return ::testing::AssertionFailure() << "array " << k << " differs";
-  if (!same_bits(a.neighbors().history, b.neighbors().history))
+  if (!same_bits(a.neighbors().current_history(), b.neighbors().current_history()))
     return ::testing::AssertionFailure() << "tangential history differs";
   return ::testing::AssertionSuccess();
 }
