@@ -4,39 +4,50 @@
 # speed (on a shared machine the two differ by tens of per cent for minutes at a time)
 # cancels in each pair of rounds' geometric mean of B/A (bench/README.md).
 #
-#   bench/ab_paired.sh BUILD_A BUILD_B [ROUNDS=6] [STEPS=3000]
+#   bench/ab_paired.sh BUILD_A BUILD_B [ROUNDS=6, even] [STEPS=3000]
 #   EA='VAR=value' / EB='VAR=value': environment for one side only.
-# Set SFS_BENCH_STATE=file to prepare the packing once and load it afterwards.
+# Set SFS_BENCH_STATE=file, or every round prepares the packing again (48 000 steps).
 set -euo pipefail
-if [ $# -lt 2 ]; then
-  echo "usage: $0 BUILD_A BUILD_B [ROUNDS] [STEPS]" >&2
-  exit 2
-fi
+usage() { echo "usage: $0 BUILD_A BUILD_B [ROUNDS (even)] [STEPS]" >&2; exit 2; }
+[ $# -ge 2 ] || usage
 a_bin=$1 b_bin=$2 rounds=${3:-6} steps=${4:-3000}
 for b in "$a_bin" "$b_bin"; do
   [ -x "$b" ] || { echo "$0: not an executable: $b" >&2; exit 2; }
 done
-case $rounds in '' | *[!0-9]* | 0) echo "$0: ROUNDS must be a positive integer, not '$rounds'" >&2; exit 2 ;; esac
+case $rounds in '' | *[!0-9]* | 0) echo "$0: ROUNDS must be a positive even integer, not '$rounds'" >&2; exit 2 ;; esac
+[ $((rounds % 2)) = 0 ] || { echo "$0: ROUNDS must be even (the cores swap each round), not $rounds" >&2; exit 2; }
+case $steps in '' | *[!0-9]* | 0) echo "$0: STEPS must be a positive integer, not '$steps'" >&2; exit 2 ;; esac
+[ -n "${SFS_BENCH_STATE:-}" ] || echo "$0: SFS_BENCH_STATE is not set: each round prepares the packing" >&2
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-rate() { grep -o '[0-9.]* M grain-steps/s' "$1" | head -1 | cut -d' ' -f1; }
+rate() { grep -o '[0-9.]* M grain-steps/s' "$1" | head -1 | cut -d' ' -f1 || true; }
+digest() { grep -o 'digest [0-9a-f]*' "$1" | head -1 | cut -d' ' -f2 || true; }
 ratios=()
 for r in $(seq "$rounds"); do
   if [ $((r % 2)) = 1 ]; then ca=0 cb=1; else ca=1 cb=0; fi
   # shellcheck disable=SC2086  # EA/EB are lists of assignments
-  env ${EA:-} OMP_NUM_THREADS=1 taskset -c $ca "$a_bin" 10000 "$steps" ours 1 >"$out/a" 2>&1 &
+  env ${EA:-} OMP_NUM_THREADS=1 taskset -c $ca "$a_bin" 10000 "$steps" ours 1 >"$out/a" 2>&1 & pa=$!
   # shellcheck disable=SC2086
-  env ${EB:-} OMP_NUM_THREADS=1 taskset -c $cb "$b_bin" 10000 "$steps" ours 1 >"$out/b" 2>&1 &
-  wait
+  env ${EB:-} OMP_NUM_THREADS=1 taskset -c $cb "$b_bin" 10000 "$steps" ours 1 >"$out/b" 2>&1 & pb=$!
+  sa=0 sb=0
+  wait $pa || sa=$?
+  wait $pb || sb=$?
   ra=$(rate "$out/a") rb=$(rate "$out/b")
-  [ -n "$ra" ] && [ -n "$rb" ] || { echo "$0: a run gave no rate:"; tail -3 "$out/a" "$out/b"; exit 1; } >&2
-  echo "round $r: A on core $ca $ra M/s, B on core $cb $rb M/s ($(grep -o 'digest [0-9a-f]*' "$out/a" | head -1) / $(grep -o 'digest [0-9a-f]*' "$out/b" | head -1))"
+  if [ $sa != 0 ] || [ $sb != 0 ] || [ -z "$ra" ] || [ -z "$rb" ]; then
+    echo "$0: round $r failed (exit $sa / $sb):" >&2
+    tail -3 "$out/a" "$out/b" >&2
+    exit 1
+  fi
+  da=$(digest "$out/a") db=$(digest "$out/b")
+  note=""
+  [ "$da" = "$db" ] || note="  DIGESTS DIFFER: the builds do not give the same bits"
+  echo "round $r: A on core $ca $ra M/s, B on core $cb $rb M/s (digests $da / $db)$note"
   ratios+=("$(python3 -c "print($rb / $ra)")")
 done
 python3 - "${ratios[@]}" <<'PY'
 import math, sys
 r = [float(x) for x in sys.argv[1:]]
-pairs = [math.sqrt(r[i] * r[i + 1]) for i in range(0, len(r) - 1, 2)]
-print("B/A per pair of rounds:", " ".join(f"{p:.3f}" for p in pairs) or "(needs two rounds)")
-print(f"B/A geometric mean over all rounds: {math.exp(sum(map(math.log, r)) / len(r)):.3f}")
+pairs = [math.sqrt(r[i] * r[i + 1]) for i in range(0, len(r), 2)]
+print("B/A per pair of rounds:", " ".join(f"{p:.3f}" for p in pairs))
+print(f"B/A geometric mean: {math.exp(sum(map(math.log, pairs)) / len(pairs)):.3f}")
 PY

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <omp.h>
 
 namespace sfs::sim {
@@ -104,7 +105,9 @@ void NeighborList::carry_history(const Particles& p, std::vector<double>& new_hi
 
 void NeighborList::store_active_history() {
   const auto& a = active;
-  if (a.history.size() != 3 * a.pair.size()) return;
+  if (a.pair.empty()) return;  // no filter yet
+  if (a.history.size() != 3 * a.pair.size() || history.size() != 3 * partner.size())
+    throw std::logic_error("NeighborList: the active history does not match the active list");
   for (std::size_t k = 0; k < a.pair.size(); ++k)
     for (int c = 0; c < 3; ++c) history[3 * a.pair[k] + c] = a.history[3 * k + c];
 }

@@ -3,7 +3,9 @@
 // rebuilds (LAMMPS `neighbor SKIN bin` + `neigh_modify every 1 delay 0 check yes`).
 //
 // Pairs are stored by owner (the grain of lower memory index), partners sorted, as a
-// flat CSR slab with the tangential history parallel to it (LAMMPS fix neigh/history).
+// flat CSR slab with the tangential history parallel to it (LAMMPS fix neigh/history);
+// while an active list (below) lasts, its pairs' history lives in its own order instead
+// (Active::history) and is written back at the next filter or build.
 // A reverse CSR lists, for each grain, the pairs where it is the partner, so forces can
 // be gathered per grain in a fixed order (force_loop.hpp).
 // History survives rebuilds and re-orderings: it is carried by grain id.
@@ -56,9 +58,6 @@ public:
   // CSR by owner: pairs of owner i are [offset[i], offset[i+1]).
   std::vector<std::uint32_t> offset;
   std::vector<std::uint32_t> partner;
-  /// 3 per pair, oriented for the owner. Stale for the active pairs while a filter lasts
-  /// (their history is Active::history): read current_history().
-  std::vector<double> history;
   // Reverse CSR: pairs where grain j is the partner are rev_pair[rev_offset[j] .. rev_offset[j+1]).
   std::vector<std::uint32_t> rev_offset;
   std::vector<std::uint32_t> rev_pair;
@@ -109,12 +108,15 @@ public:
   void restore(State s, const Particles& p);
 
 private:
+  /// 3 per listed pair, oriented for the owner. Stale for the active pairs while a filter
+  /// lasts (theirs is Active::history): current_history() is the up-to-date copy.
+  std::vector<double> history;
   void carry_history(const Particles& p, std::vector<double>& new_history) const;
   /// refilter's work, without first writing the active history back (build has replaced
   /// the list the active pairs pointed into).
   void filter(const Particles& p, const Domain& d, double dt);
   /// The active pairs' history into the list proper's, before the active list changes.
-  void store_active_history();
+  void store_active_history();  // std::logic_error if the two lists disagree
   /// The active pairs' history from the list proper's, after a filter.
   void load_active_history();
   void index_owners();

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <cmath>
 #include <cstring>
 #include <iostream>
@@ -316,4 +318,60 @@ TEST(System, BaseLatticeAndJitterFollowThePreset) {
   EXPECT_LE(zt, 0.1 + 1e-12);
   EXPECT_LE(zs, 0.25 + 1e-12);
   EXPECT_GT(zs, 0.15);
+}
+
+TEST(NeighborList, ActiveHistoryIsWrittenBackAndSurvivesAFilterABuildAndACheckpoint) {
+  // While a filter lasts the active pairs' springs live in the active list's order
+  // (Active::history); a filter, a build and a checkpoint must all see them, not the list
+  // proper's stale copy. Mid-filter, on a pile in contact.
+  System s = run_with_threads(1, 8000);
+  sfs::sim::NeighborList& nl = s.neighbors();
+  const auto& a = nl.active;
+  ASSERT_GT(s.last_stats().contacts, 100);
+  const std::vector<double> now = nl.current_history();
+  ASSERT_EQ(now.size(), 3 * nl.pairs());
+  ASSERT_EQ(a.history.size(), 3 * a.pair.size());
+  std::size_t springs = 0;
+  std::vector<bool> active_pair(nl.pairs(), false);
+  for (std::size_t k = 0; k < a.pair.size(); ++k) {
+    active_pair[a.pair[k]] = true;
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(now[3 * a.pair[k] + c], a.history[3 * k + c]) << "active pair " << k;
+    springs += a.history[3 * k] != 0.0;
+  }
+  EXPECT_GT(springs, 100u);
+  // The invariant the write-back relies on: a listed pair that is not active carries none.
+  for (std::size_t k = 0; k < nl.pairs(); ++k)
+    if (!active_pair[k]) {
+      EXPECT_TRUE(now[3 * k] == 0.0 && now[3 * k + 1] == 0.0 && now[3 * k + 2] == 0.0) << "listed pair " << k;
+    }
+
+  // A checkpoint's state, restored into a fresh list.
+  sfs::sim::NeighborList restored;
+  restored.restore(nl.state(), s.particles());
+  EXPECT_TRUE(same_bits(restored.current_history(), now));
+  EXPECT_TRUE(same_bits(restored.active.history, a.history));
+
+  // A re-filter (the grains have not moved) and then a build keep every spring.
+  const auto& cfg = s.config();
+  nl.refilter(s.particles(), cfg.domain, cfg.dt);
+  EXPECT_TRUE(same_bits(nl.current_history(), now));
+  // The build lists the pairs of the grains' present places (not quite the old list): each
+  // spring must follow its pair, found by the grains' ids.
+  const auto& id = s.particles().id;
+  std::map<std::pair<std::int64_t, std::int64_t>, std::array<double, 3>> before;
+  for (std::size_t i = 0; i + 1 < nl.offset.size(); ++i)
+    for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k)
+      if (now[3 * k] != 0.0 || now[3 * k + 1] != 0.0 || now[3 * k + 2] != 0.0)
+        before[{id[i], id[nl.partner[k]]}] = {now[3 * k], now[3 * k + 1], now[3 * k + 2]};
+  nl.build(s.particles(), cfg.domain, cfg.skin, cfg.dt);
+  const std::vector<double> after = nl.current_history();
+  std::size_t carried = 0;
+  for (std::size_t i = 0; i + 1 < nl.offset.size(); ++i)
+    for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const auto it = before.find({id[i], id[nl.partner[k]]});
+      const std::array<double, 3> expect = it == before.end() ? std::array<double, 3>{} : it->second;
+      carried += it != before.end();
+      for (int c = 0; c < 3; ++c) EXPECT_EQ(after[3 * k + c], expect[c]) << "pair " << id[i] << "-" << id[nl.partner[k]];
+    }
+  EXPECT_EQ(carried, before.size()) << "a spring's pair left the list";
 }
