@@ -113,7 +113,9 @@ double our_rate(const System& base, int threads, std::int64_t steps, bool show_t
     std::string bytes;
     for (const auto* v : {&q.x, &q.y, &q.z, &q.vx, &q.vy, &q.vz, &q.wx, &q.wy, &q.wz})
       bytes.append(reinterpret_cast<const char*>(v->data()), v->size() * sizeof(double));
-    std::printf("%d thread(s): state digest %.16s\n", threads, sfs::sha256_hex(bytes).c_str());
+    std::printf("%d thread(s): state digest %.16s, %lld contacts at the end (%lld at the Coulomb cap)\n", threads,
+                sfs::sha256_hex(bytes).c_str(), static_cast<long long>(s.last_stats().contacts),
+                static_cast<long long>(s.last_stats().sliding));
     const auto& t = s.timers();
     std::printf("%d thread(s), %.2f s: force regions (with both half kicks, drift, walls, checks, "
                 "packing) %.2f, first half alone %.2f, rebuilds %.2f (%lld), filters %.2f s (%lld)\n",
