@@ -165,11 +165,14 @@ private:
   [[nodiscard]] bool touched(std::size_t k) const { return k < scratch_.touch.size() && scratch_.touch[k]; }
   void rebuild();
   void update_kicks();
-  /// Drag of the settling quench and the second half kick, for grains r.
+  /// Drag of the settling quench, on final forces of grains r (nothing without it).
+  void drag(GrainRange r);
+  /// Drag and the second half kick, for grains r.
   void complete_step(GrainRange r);
   /// Half kick, drift, wall motion and packing for the step after step_, for grains r;
-  /// returns their largest displacements since the last build and filter.
-  NeighborList::Moved first_half(GrainRange r);
+  /// returns their largest displacements since the last build and filter. With
+  /// second_half_kick_first, the last step's second half kick comes first, in the same pass.
+  NeighborList::Moved first_half(GrainRange r, bool second_half_kick_first = false);
   template <bool Update>
   void plane_forces();
   void spatial_sort();
