@@ -1,18 +1,27 @@
 #!/bin/bash
-# Paired A/B of two bench_vs_lammps builds on this engine alone, one thread: each round runs
-# both at the same time, one per core, and the next round swaps the cores, so that a core's
-# speed (on a shared machine the two differ by tens of per cent for minutes at a time)
-# cancels in each pair of rounds' geometric mean of B/A (bench/README.md).
+# Paired A/B of two bench_vs_lammps runs on one core each: each round runs both at the same
+# time, one per core, and the next round swaps the cores, so that a core's speed (on a
+# shared machine the two differ by tens of per cent for minutes at a time) cancels in each
+# pair of rounds' geometric mean of B/A (bench/README.md).
 #
-#   bench/ab_paired.sh BUILD_A BUILD_B [ROUNDS=6, even] [STEPS=3000]
+#   bench/ab_paired.sh BUILD_A[:MODE] BUILD_B[:MODE] [ROUNDS=6, even] [STEPS=3000]
+#   MODE: ours (this engine on one thread, the default) or lammps (LAMMPS on one process,
+#   which the bench runs as a child on the same core): BUILD:lammps BUILD gives this
+#   engine against LAMMPS, core for core.
 #   EA='VAR=value' / EB='VAR=value': environment for one side only.
 # Set SFS_BENCH_STATE=file, or every round prepares the packing again (48 000 steps).
 set -euo pipefail
 usage() { echo "usage: $0 BUILD_A BUILD_B [ROUNDS (even)] [STEPS]" >&2; exit 2; }
 [ $# -ge 2 ] || usage
-a_bin=$1 b_bin=$2 rounds=${3:-6} steps=${4:-3000}
+a_bin=${1%%:*} b_bin=${2%%:*} rounds=${3:-6} steps=${4:-3000}
+a_mode=ours b_mode=ours
+[ "$1" = "$a_bin" ] || a_mode=${1#*:}
+[ "$2" = "$b_bin" ] || b_mode=${2#*:}
 for b in "$a_bin" "$b_bin"; do
   [ -x "$b" ] || { echo "$0: not an executable: $b" >&2; exit 2; }
+done
+for m in "$a_mode" "$b_mode"; do
+  case $m in ours | lammps) ;; *) echo "$0: MODE must be ours or lammps, not '$m'" >&2; exit 2 ;; esac
 done
 case $rounds in '' | *[!0-9]* | 0) echo "$0: ROUNDS must be a positive even integer, not '$rounds'" >&2; exit 2 ;; esac
 [ $((rounds % 2)) = 0 ] || { echo "$0: ROUNDS must be even (the cores swap each round), not $rounds" >&2; exit 2; }
@@ -26,9 +35,9 @@ ratios=()
 for r in $(seq "$rounds"); do
   if [ $((r % 2)) = 1 ]; then ca=0 cb=1; else ca=1 cb=0; fi
   # shellcheck disable=SC2086  # EA/EB are lists of assignments
-  env ${EA:-} OMP_NUM_THREADS=1 taskset -c $ca "$a_bin" 10000 "$steps" ours 1 >"$out/a" 2>&1 & pa=$!
+  env ${EA:-} OMP_NUM_THREADS=1 taskset -c $ca "$a_bin" 10000 "$steps" "$a_mode" 1 >"$out/a" 2>&1 & pa=$!
   # shellcheck disable=SC2086
-  env ${EB:-} OMP_NUM_THREADS=1 taskset -c $cb "$b_bin" 10000 "$steps" ours 1 >"$out/b" 2>&1 & pb=$!
+  env ${EB:-} OMP_NUM_THREADS=1 taskset -c $cb "$b_bin" 10000 "$steps" "$b_mode" 1 >"$out/b" 2>&1 & pb=$!
   sa=0 sb=0
   wait $pa || sa=$?
   wait $pb || sb=$?
@@ -40,8 +49,9 @@ for r in $(seq "$rounds"); do
   fi
   da=$(digest "$out/a") db=$(digest "$out/b")
   note=""
-  [ "$da" = "$db" ] || note="  DIGESTS DIFFER: the builds do not give the same bits"
-  echo "round $r: A on core $ca $ra M/s, B on core $cb $rb M/s (digests $da / $db)$note"
+  [ "$a_mode" != ours ] || [ "$b_mode" != ours ] || [ "$da" = "$db" ] ||
+    note="  DIGESTS DIFFER: the builds do not give the same bits"
+  echo "round $r: A ($a_mode) on core $ca $ra M/s, B ($b_mode) on core $cb $rb M/s (digests ${da:--} / ${db:--})$note"
   ratios+=("$(python3 -c "print($rb / $ra)")")
 done
 python3 - "${ratios[@]}" <<'PY'

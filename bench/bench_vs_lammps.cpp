@@ -145,6 +145,9 @@ int main(int argc, char** argv) {
   // "ours": this engine only, on 1 and 2 threads (or only on the thread count given after
   // it), with its timers (for profiling: `perf record -D <ms>` past the preparation).
   const bool ours_only = argc > 3 && std::string(argv[3]) == "ours";
+  // "lammps": LAMMPS only, once, on 1 and 2 processes or on the count given after it (for a
+  // paired comparison with "ours" on the other core: bench/vs_lammps_paired.sh).
+  const bool lammps_only = argc > 3 && std::string(argv[3]) == "lammps";
   const int only_threads = argc > 4 ? std::atoi(argv[4]) : 0;
   const fs::path dir = fs::temp_directory_path() / ("sfs_bench_" + std::to_string(::getpid()));
   fs::create_directories(dir);
@@ -164,6 +167,14 @@ int main(int argc, char** argv) {
     for (int t = 1; t <= std::min(2, omp_get_num_procs()); ++t)
       if (only_threads == 0 || t == only_threads)
         std::printf("%d thread(s): %.2f M grain-steps/s\n", t, our_rate(s, t, steps, true) / 1e6);
+    fs::remove_all(dir);
+    return 0;
+  }
+  if (lammps_only) {
+    std::fprintf(stderr, "prepared; running LAMMPS alone\n");
+    for (int t = 1; t <= std::min(2, omp_get_num_procs()); ++t)
+      if (only_threads == 0 || t == only_threads)
+        std::printf("LAMMPS %d process(es): %.2f M grain-steps/s\n", t, sfs::bench::lammps_rate(s, t, steps, dir) / 1e6);
     fs::remove_all(dir);
     return 0;
   }
