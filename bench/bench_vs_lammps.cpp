@@ -6,7 +6,7 @@
 // throughput the two cores give this workload with no parallel overhead at all, the
 // ceiling a 2-thread run is measured against (on a machine whose memory throughput per
 // core drops when both cores work, or whose cores are shared, it sits below 2x one core).
-// Usage: bench_vs_lammps [grains=10000] [steps=3000] [ours [threads]]
+// Usage: bench_vs_lammps [grains=10000] [steps=3000] [ours [threads] | lammps [processes]]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
   // it), with its timers (for profiling: `perf record -D <ms>` past the preparation).
   const bool ours_only = argc > 3 && std::string(argv[3]) == "ours";
   // "lammps": LAMMPS only, once, on 1 and 2 processes or on the count given after it (for a
-  // paired comparison with "ours" on the other core: bench/vs_lammps_paired.sh).
+  // paired comparison with "ours" on the other core: bench/ab_paired.sh).
   const bool lammps_only = argc > 3 && std::string(argv[3]) == "lammps";
   const int only_threads = argc > 4 ? std::atoi(argv[4]) : 0;
   const fs::path dir = fs::temp_directory_path() / ("sfs_bench_" + std::to_string(::getpid()));
