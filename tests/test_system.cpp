@@ -375,3 +375,24 @@ TEST(NeighborList, ActiveHistoryIsWrittenBackAndSurvivesAFilterABuildAndACheckpo
     }
   EXPECT_EQ(carried, before.size()) << "a spring's pair left the list";
 }
+
+TEST(System, RunOfManyStepsGivesTheBitsOfSingleStepsWithFlatWallsWhileDriven) {
+  // The same as RunOfManyStepsGivesTheBitsOfSingleSteps on the path with flat side walls
+  // (plane forces between the pair forces and the kicks, a completion region of its own)
+  // and moving walls: the fused kicks of run() must give step()'s bits there too.
+  const auto p = ci({"geometry.side_walls=flat", "integration.sort_every=200"});
+  System a = sfs::sim::build_cell(p);
+  a.setup();
+  a.run(8000);  // a pile in contact
+  a.reset_time();  // driving starts at t = 0, as the simulate stage starts it
+  sfs::sim::set_driving(a, p);
+  ASSERT_EQ(a.planes().size(), 2u);
+  System b = a;
+  const auto builds = a.neighbors().builds();
+  for (int n = 0; n < 1200; ++n) a.step();
+  b.run(700), b.run(1), b.run(499);
+  EXPECT_GT(a.neighbors().builds(), builds);
+  EXPECT_GT(a.last_stats().contacts, 100);
+  EXPECT_EQ(a.steps(), b.steps());
+  EXPECT_TRUE(identical(a, b));
+}
