@@ -73,9 +73,7 @@ struct ContactBatch {
     for (auto* v : {&dx, &dy, &dz, &rsq, &dvx, &dvy, &dvz, &wsx, &wsy, &wsz, &ri, &rj, &mi, &mj, &meff,
                     &h0, &h1, &h2, &fx, &fy, &fz, &tx, &ty, &tz, &overlap, &capped})
       v->resize(n);
-    pair.resize(n);
-    owner.resize(n);
-    partner.resize(n);
+    for (auto* v : {&pair, &owner, &partner}) v->resize(n);
   }
 };
 

@@ -108,8 +108,13 @@ void NeighborList::store_active_history() {
   if (a.pair.empty()) return;  // no filter yet
   if (a.history.size() != 3 * a.pair.size() || history.size() != 3 * partner.size())
     throw std::logic_error("NeighborList: the active history does not match the active list");
+  write_active_history(history);
+}
+
+void NeighborList::write_active_history(std::vector<double>& h) const {
+  const auto& a = active;
   for (std::size_t k = 0; k < a.pair.size(); ++k)
-    for (int c = 0; c < 3; ++c) history[3 * a.pair[k] + c] = a.history[3 * k + c];
+    for (int c = 0; c < 3; ++c) h[3 * a.pair[k] + c] = a.history[3 * k + c];
 }
 
 void NeighborList::load_active_history() {
@@ -360,10 +365,7 @@ NeighborList::State NeighborList::state() const {
 
 std::vector<double> NeighborList::current_history() const {
   std::vector<double> h = history;
-  const auto& a = active;
-  if (a.history.size() == 3 * a.pair.size())
-    for (std::size_t k = 0; k < a.pair.size(); ++k)
-      for (int c = 0; c < 3; ++c) h[3 * a.pair[k] + c] = a.history[3 * k + c];
+  if (active.history.size() == 3 * active.pair.size()) write_active_history(h);
   return h;
 }
 

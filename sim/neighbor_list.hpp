@@ -117,6 +117,8 @@ private:
   void filter(const Particles& p, const Domain& d, double dt);
   /// The active pairs' history into the list proper's, before the active list changes.
   void store_active_history();  // std::logic_error if the two lists disagree
+  /// The active pairs' history over their entries of h (3 per listed pair).
+  void write_active_history(std::vector<double>& h) const;
   /// The active pairs' history from the list proper's, after a filter.
   void load_active_history();
   void index_owners();

@@ -99,6 +99,19 @@ inline void kick_grain(Particles& p, double kick, double rkick, std::int64_t i) 
   p.wy[i] += rkick * p.ty[i];
   p.wz[i] += rkick * p.tz[i];
 }
+/// A half kick and the drift of grains r, after another half kick when Twice (the last
+/// step's second and this step's first: the order of two passes, in one).
+template <bool Twice>
+void kick_and_drift(Particles& p, const double* kick, const double* rkick, const double* drift, GrainRange r) {
+#pragma omp simd
+  for (std::int64_t i = r.begin; i < r.end; ++i) {
+    if constexpr (Twice) kick_grain(p, kick[i], rkick[i], i);
+    kick_grain(p, kick[i], rkick[i], i);
+    p.x[i] += drift[i] * p.vx[i];
+    p.y[i] += drift[i] * p.vy[i];
+    p.z[i] += drift[i] * p.vz[i];
+  }
+}
 }  // namespace
 
 void System::drag(GrainRange r) {
@@ -220,31 +233,13 @@ NeighborList::Moved System::first_half(GrainRange r, bool second_half_kick_first
   // is set by move_walls right after, for the step's end time. With the last step's
   // second half kick first, the two kicks are those of two passes, in the same order:
   // the same bits in one pass over the grains' arrays instead of two (1.5-4 % faster, measured).
-  Particles& p = p_;
-  const double* kick = kick_.data();
-  const double* rkick = rkick_.data();
-  const double* drift = drift_.data();
-  if (second_half_kick_first) {
-#pragma omp simd
-    for (std::int64_t i = r.begin; i < r.end; ++i) {
-      kick_grain(p, kick[i], rkick[i], i);
-      kick_grain(p, kick[i], rkick[i], i);
-      p.x[i] += drift[i] * p.vx[i];
-      p.y[i] += drift[i] * p.vy[i];
-      p.z[i] += drift[i] * p.vz[i];
-    }
-  } else {
-#pragma omp simd
-    for (std::int64_t i = r.begin; i < r.end; ++i) {
-      kick_grain(p, kick[i], rkick[i], i);
-      p.x[i] += drift[i] * p.vx[i];
-      p.y[i] += drift[i] * p.vy[i];
-      p.z[i] += drift[i] * p.vz[i];
-    }
-  }
-  move_walls(p, walls_, c_.domain, static_cast<double>(step_ + 1) * c_.dt, walls_in(wall_grains_, r));
-  const NeighborList::Moved m = nl_.moved(p, c_.domain, r);
-  pack_grains(p, r, scratch_);
+  if (second_half_kick_first)
+    kick_and_drift<true>(p_, kick_.data(), rkick_.data(), drift_.data(), r);
+  else
+    kick_and_drift<false>(p_, kick_.data(), rkick_.data(), drift_.data(), r);
+  move_walls(p_, walls_, c_.domain, static_cast<double>(step_ + 1) * c_.dt, walls_in(wall_grains_, r));
+  const NeighborList::Moved m = nl_.moved(p_, c_.domain, r);
+  pack_grains(p_, r, scratch_);
   return m;
 }
 

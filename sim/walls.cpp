@@ -41,7 +41,7 @@ void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Doma
 std::vector<std::uint32_t> wall_grains(const Particles& p) {
   std::vector<std::uint32_t> walls;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.part[i] != 0) walls.push_back(static_cast<std::uint32_t>(i));
+    if (p.is_wall(i)) walls.push_back(static_cast<std::uint32_t>(i));
   return walls;
 }
 
