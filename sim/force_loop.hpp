@@ -387,11 +387,6 @@ void run_law(const Law& law, ContactBatch& B, std::size_t nb, double dt) {
   }
 }
 
-/// An owner's own sum over its pairs, in list order.
-struct OwnerSum {
-  double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
-};
-
 /// The grains of a thread's range whose partner side is summed on the fly, [begin, end):
 /// from the first grain no earlier range reaches to the range's end. The range's other
 /// grains, and all grains outside it, get their partner side from records.
@@ -400,14 +395,23 @@ struct OnTheFly {
   [[nodiscard]] bool holds(std::uint32_t j) const { return j >= begin && j < end; }
 };
 
-/// Owner i is done: its own sum becomes its force (torque -R_i tor), and its partner side
-/// too where it is summed on the fly (all its owners lie below it, in this range).
-inline void flush_owner(const ForceViews& v, std::int64_t i, OwnerSum& sum, const OnTheFly& fly) {
-  const double ri = v.pos[i].r;
-  v.fx[i] = sum.fx, v.fy[i] = sum.fy, v.fz[i] = sum.fz;
-  v.tx[i] = -ri * sum.tx, v.ty[i] = -ri * sum.ty, v.tz[i] = -ri * sum.tz;
-  sum = OwnerSum{};
-  if (i >= fly.begin) {
+/// The owners' own sums of a block, one column per component, by owner within the block.
+struct OwnerSums {
+  alignas(64) double f[6][owners_per_batch];
+};
+
+/// Owners [i0, i1) are done: each one's own sum becomes its force (torque -R_i tor), and its
+/// partner side too where that is summed on the fly (all its owners lie below it, in this
+/// range, so they are done as well).
+inline void flush_owners(const ForceViews& v, std::int64_t i0, std::int64_t i1, const OwnerSums& sums,
+                         const OnTheFly& fly) {
+  for (std::int64_t i = i0; i < i1; ++i) {
+    const auto o = static_cast<std::size_t>(i - i0);
+    const double ri = v.pos[i].r;
+    v.fx[i] = sums.f[0][o], v.fy[i] = sums.f[1][o], v.fz[i] = sums.f[2][o];
+    v.tx[i] = -ri * sums.f[3][o], v.ty[i] = -ri * sums.f[4][o], v.tz[i] = -ri * sums.f[5][o];
+  }
+  for (std::int64_t i = std::max<std::int64_t>(i0, fly.begin); i < i1; ++i) {
     PairRecord& q = v.partner_sum[i];
     v.add_partner_side(i, q);
     q = PairRecord{};
@@ -418,8 +422,16 @@ inline void flush_owner(const ForceViews& v, std::int64_t i, OwnerSum& sum, cons
 /// owners' own sums; owners [i0, i1) are final at the end.
 inline void scatter_batch(const ForceViews& v, const ContactBatch& B, std::size_t nb, std::int64_t i0,
                           std::int64_t i1, const OnTheFly& fly, ForceStats& st) {
-  std::int64_t cur = i0;
-  OwnerSum sum;
+  // Each owner's sum runs over its pairs in list order, from +0; it restarts where the
+  // owner changes and is stored at every pair, so that an owner's last store is its sum
+  // (owners without a contact keep the zero they start with), and the block's owners are
+  // made final in one pass after it (flush_owners). A flush inside this loop, at each
+  // owner change (a loop of varying trip count around the partner side), was 5 % slower
+  // overall (bench/README.md).
+  OwnerSums sums;
+  for (auto& col : sums.f) std::fill(std::begin(col), std::end(col), 0.0);
+  double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0;
+  std::int64_t last = -1;
   // Local statistics: through the reference, every contact would load and store them
   // (the compiler cannot rule out that they alias the force arrays).
   double max_overlap = st.max_overlap;
@@ -427,7 +439,6 @@ inline void scatter_batch(const ForceViews& v, const ContactBatch& B, std::size_
   for (std::size_t b = 0; b < nb; ++b) {
     const auto k = B.pair[b];
     const std::int64_t i = B.owner[b];
-    while (cur < i) flush_owner(v, cur++, sum, fly);
     double* h = v.history + 3 * k;
     h[0] = B.h0[b], h[1] = B.h1[b], h[2] = B.h2[b];
     const PairRecord res{{B.fx[b], B.fy[b], B.fz[b]}, {B.tx[b], B.ty[b], B.tz[b]}};
@@ -440,14 +451,19 @@ inline void scatter_batch(const ForceViews& v, const ContactBatch& B, std::size_
     } else {
       v.rec[v.rev_pos[k]] = res;
     }
-    sum.fx += B.fx[b], sum.fy += B.fy[b], sum.fz += B.fz[b];
-    sum.tx += B.tx[b], sum.ty += B.ty[b], sum.tz += B.tz[b];
+    const bool same = i == last;
+    last = i;
+    s0 = (same ? s0 : 0.0) + res.f[0], s1 = (same ? s1 : 0.0) + res.f[1], s2 = (same ? s2 : 0.0) + res.f[2];
+    s3 = (same ? s3 : 0.0) + res.tor[0], s4 = (same ? s4 : 0.0) + res.tor[1], s5 = (same ? s5 : 0.0) + res.tor[2];
+    const auto o = static_cast<std::size_t>(i - i0);
+    sums.f[0][o] = s0, sums.f[1][o] = s1, sums.f[2][o] = s2;
+    sums.f[3][o] = s3, sums.f[4][o] = s4, sums.f[5][o] = s5;
     max_overlap = std::max(max_overlap, B.overlap[b]);
     sliding += B.capped[b] != 0.0;
   }
   st.max_overlap = max_overlap;
   st.sliding += sliding;
-  while (cur < i1) flush_owner(v, cur++, sum, fly);
+  flush_owners(v, i0, i1, sums, fly);
   st.contacts += static_cast<std::int64_t>(nb);
 }
 
