@@ -166,8 +166,14 @@ inline void size_packing(const Particles& p, ForceScratch& s) {
 }
 
 
-/// Batches before a thread range's end at which the partners beyond it are prefetched.
-inline constexpr std::int64_t border_prefetch_batches = 8;
+/// Owners per block of the force loop: the touching pairs of a block's owners are tested,
+/// gathered, run through the law and scattered as one batch. Larger blocks cost less per
+/// pair (each pass's set-up and vector tail per block; 256 against 64 owners: +5 % on the
+/// bench, 512 no more than 256, bench/README.md), while the thread ranges stay whole split
+/// units of owners_per_batch, so that they can be balanced finely.
+inline constexpr std::int64_t owners_per_block = 256;
+/// Owners before a thread range's end at which the partners beyond it are prefetched.
+inline constexpr std::int64_t border_prefetch_owners = 512;
 /// The pair records grow to the active list's size plus 1/record_spare_divisor of it, so
 /// that a slightly longer list after the next filter does not reallocate.
 inline constexpr std::size_t record_spare_divisor = 4;
@@ -397,7 +403,7 @@ struct OnTheFly {
 
 /// The owners' own sums of a block, one column per component, by owner within the block.
 struct OwnerSums {
-  alignas(64) double f[6][owners_per_batch];
+  alignas(64) double f[6][owners_per_block];
 };
 
 /// Owners [i0, i1) are done: each one's own sum becomes its force (torque -R_i tor), and its
@@ -473,24 +479,25 @@ inline void finish_reached_grains(const ForceViews& v, GrainRange r) {
   for (std::int64_t j = r.begin; j < r.end; ++j) v.add_partner_side(j, v.recorded_side(j));
 }
 
-/// One thread's range of owners, batch by batch (steps 1-4); returns its statistics.
+/// One thread's range of owners, block by block (steps 1-4); returns its statistics.
 template <bool Update, ContactLaw Law>
 ForceStats run_range(const Law& law, const ForceViews& v, const Domain& dom, double dt, ContactBatch& B,
-                     const GrainSplit& split, int part_id, int nparts, const OnTheFly& fly, GrainRange own) {
+                     const OnTheFly& fly, GrainRange own) {
   ForceStats st;
   // The partners beyond the range were just packed by the next thread, in its core's
-  // cache: a few batches before the end their records are requested, so that they
+  // cache: a few hundred owners before the end their records are requested, so that they
   // arrive while this thread still works.
-  const std::int64_t blk_end = split.first_batch(part_id + 1, nparts);
-  const std::int64_t prefetch_at = blk_end - border_prefetch_batches;
-  for (std::int64_t blk = split.first_batch(part_id, nparts); blk < blk_end; ++blk) {
-    const std::int64_t i0 = blk * owners_per_batch;
-    const std::int64_t i1 = std::min(v.n, i0 + owners_per_batch);
-    if (blk == prefetch_at)
+  const std::int64_t prefetch_from = own.end - border_prefetch_owners;
+  bool prefetched = false;
+  for (std::int64_t i0 = own.begin; i0 < own.end; i0 += owners_per_block) {
+    const std::int64_t i1 = std::min(own.end, i0 + owners_per_block);
+    if (!prefetched && i1 > prefetch_from) {
+      prefetched = true;
       for (std::int64_t j = own.end; j < v.reach[own.end]; ++j) {
         __builtin_prefetch(v.pos + j);
         __builtin_prefetch(v.mot + j);
       }
+    }
     B.reserve(v.offset[i1] - v.offset[i0] + distance_test_vector_tail);
     // 1. Distance test (sim/distance_test.hpp).
     DistanceTestIo io{v.pos, v.owner, v.partner, v.rev_pos, v.touch, v.history, v.rec,
@@ -542,8 +549,8 @@ ForceStats evaluate_forces(const Law& law, Particles& p, NeighborList& nl, const
     // partner side is summed on the fly. The others' comes from records.
     const auto border = std::clamp<std::int64_t>(v.reach[own.begin], own.begin, own.end);
     const OnTheFly fly{static_cast<std::uint32_t>(border), static_cast<std::uint32_t>(own.end)};
-    s.thread_stats[static_cast<std::size_t>(part_id)] = run_range<Update>(
-        law, v, dom, dt, s.batch[static_cast<std::size_t>(part_id)], split, part_id, nparts, fly, own);
+    s.thread_stats[static_cast<std::size_t>(part_id)] =
+        run_range<Update>(law, v, dom, dt, s.batch[static_cast<std::size_t>(part_id)], fly, own);
     // This range's records are written.
     if (!serial) s.done.publish(part_id, epoch);
 

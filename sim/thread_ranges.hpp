@@ -15,8 +15,9 @@
 
 namespace sfs::sim {
 
-/// Owners per force-loop batch: enough touching pairs (~2 per owner) to fill vector
-/// lanes, few enough that the batch stays in L1. Ranges are whole batches.
+/// The unit of the thread ranges: a range is whole units ("batches" of owners below), small
+/// so that the ranges can follow the threads' speeds finely. The force loop runs a range in
+/// larger blocks (owners_per_block, force_loop.hpp).
 inline constexpr std::int64_t owners_per_batch = 64;
 
 struct GrainRange {
