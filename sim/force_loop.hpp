@@ -66,12 +66,12 @@ struct alignas(64) PackedMotion {
 struct ContactBatch {
   /// mi, mj: the two grains' signed masses (signed_mass), read by gather_motion's m_eff pass.
   std::vector<double> dx, dy, dz, rsq, dvx, dvy, dvz, wsx, wsy, wsz, ri, rj, mi, mj, meff, h0, h1, h2;
-  std::vector<double> fx, fy, fz, tx, ty, tz, overlap, capped;
+  std::vector<double> fx, fy, fz, tx, ty, tz;
   std::vector<std::uint32_t> pair, owner, partner;
   void reserve(std::size_t n) {
     if (pair.size() >= n) return;
     for (auto* v : {&dx, &dy, &dz, &rsq, &dvx, &dvy, &dvz, &wsx, &wsy, &wsz, &ri, &rj, &mi, &mj, &meff,
-                    &h0, &h1, &h2, &fx, &fy, &fz, &tx, &ty, &tz, &overlap, &capped})
+                    &h0, &h1, &h2, &fx, &fy, &fz, &tx, &ty, &tz})
       v->resize(n);
     for (auto* v : {&pair, &owner, &partner}) v->resize(n);
   }
@@ -347,9 +347,10 @@ void gather_motion(const ForceViews& v, ContactBatch& B, std::size_t nb, ForceSt
   }
 }
 
-/// Step 3: the law over the batch, one vectorised loop.
+/// Step 3: the law over the batch, one vectorised loop, with the statistics of its contacts
+/// (the largest overlap and the count at the Coulomb cap: exact in any order).
 template <bool Update, ContactLaw Law>
-void run_law(const Law& law, ContactBatch& B, std::size_t nb, double dt) {
+void run_law(const Law& law, ContactBatch& B, std::size_t nb, double dt, ForceStats& st) {
   // The law is copied so that its constants cannot alias the output arrays, and the
   // batch's arrays are named by local __restrict pointers: GCC takes no-alias facts from
   // those, not from members of a struct, and without them this loop does not vectorise.
@@ -376,9 +377,9 @@ void run_law(const Law& law, ContactBatch& B, std::size_t nb, double dt) {
   double* __restrict tx = B.tx.data();
   double* __restrict ty = B.ty.data();
   double* __restrict tz = B.tz.data();
-  double* __restrict ov = B.overlap.data();
-  double* __restrict cap = B.capped.data();
-#pragma omp simd
+  double max_overlap = st.max_overlap;
+  std::int64_t sliding = 0;
+#pragma omp simd reduction(max : max_overlap) reduction(+ : sliding)
   for (std::size_t b = 0; b < nb; ++b) {
     const PairGeometry g{.dx = dx[b], .dy = dy[b], .dz = dz[b], .rsq = rsq[b], .ri = ri[b], .rj = rj[b]};
     const PairMotion m{.dvx = dvx[b], .dvy = dvy[b], .dvz = dvz[b], .wsx = wsx[b], .wsy = wsy[b], .wsz = wsz[b],
@@ -389,8 +390,11 @@ void run_law(const Law& law, ContactBatch& B, std::size_t nb, double dt) {
     if constexpr (Update) h0[b] = s.x, h1[b] = s.y, h2[b] = s.z;
     fx[b] = out.fx, fy[b] = out.fy, fz[b] = out.fz;
     tx[b] = out.tx, ty[b] = out.ty, tz[b] = out.tz;
-    ov[b] = out.overlap, cap[b] = out.capped;
+    max_overlap = std::max(max_overlap, out.overlap);
+    sliding += out.capped != 0.0;
   }
+  st.max_overlap = max_overlap;
+  st.sliding += sliding;
 }
 
 /// The grains of a thread's range whose partner side is summed on the fly, [begin, end):
@@ -438,10 +442,6 @@ inline void scatter_batch(const ForceViews& v, const ContactBatch& B, std::size_
   for (auto& col : sums.f) std::fill(std::begin(col), std::end(col), 0.0);
   double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0;
   std::int64_t last = -1;
-  // Local statistics: through the reference, every contact would load and store them
-  // (the compiler cannot rule out that they alias the force arrays).
-  double max_overlap = st.max_overlap;
-  std::int64_t sliding = 0;
   for (std::size_t b = 0; b < nb; ++b) {
     const auto k = B.pair[b];
     const std::int64_t i = B.owner[b];
@@ -464,11 +464,7 @@ inline void scatter_batch(const ForceViews& v, const ContactBatch& B, std::size_
     const auto o = static_cast<std::size_t>(i - i0);
     sums.f[0][o] = s0, sums.f[1][o] = s1, sums.f[2][o] = s2;
     sums.f[3][o] = s3, sums.f[4][o] = s4, sums.f[5][o] = s5;
-    max_overlap = std::max(max_overlap, B.overlap[b]);
-    sliding += B.capped[b] != 0.0;
   }
-  st.max_overlap = max_overlap;
-  st.sliding += sliding;
   flush_owners(v, i0, i1, sums, fly);
   st.contacts += static_cast<std::int64_t>(nb);
 }
@@ -505,7 +501,7 @@ ForceStats run_range(const Law& law, const ForceViews& v, const Domain& dom, dou
                       B.rj.data(), B.pair.data(), B.owner.data(), B.partner.data()};
     const std::size_t nb = test_distances(io, dom, v.offset[i0], v.offset[i1]);
     gather_motion<Law>(v, B, nb, st);  // 2.
-    run_law<Update>(law, B, nb, dt);   // 3.
+    run_law<Update>(law, B, nb, dt, st);  // 3.
     scatter_batch(v, B, nb, i0, i1, fly, st);  // 4.
   }
   return st;
