@@ -149,16 +149,44 @@ struct ForceScratch {
   std::vector<double> busy;  ///< per thread: seconds worked in the last evaluation
 };
 
+/// Packs grain i for the pair loop.
+inline void pack_grain(const Particles& p, std::int64_t i, PackedPosition* pos, PackedMotion* mot) {
+  const double rad = p.radius[i];
+  const double m = signed_mass(p.mass[i], p.part[i] != 0);
+  pos[i] = {p.x[i], p.y[i], p.z[i], rad};
+  mot[i] = {p.vx[i], p.vy[i], p.vz[i], m, rad * p.wx[i], rad * p.wy[i], rad * p.wz[i], m};
+}
+
+#ifdef SFS_AVX512_KERNELS
+/// Packs grains i..i+7 from their state as columns (x, v, w: one lane per grain), the
+/// rest read from p: pack_grain's copies and products, eight at a time (the records
+/// built by transposes).
+inline void pack_eight(const Particles& p, std::int64_t i, __m512d x, __m512d y, __m512d z, __m512d vx,
+                       __m512d vy, __m512d vz, __m512d wx, __m512d wy, __m512d wz, PackedPosition* pos,
+                       PackedMotion* mot) {
+  const __m512d rad = _mm512_loadu_pd(&p.radius[i]);
+  const __m128i part = _mm_maskz_loadu_epi8(0xFF, &p.part[i]);
+  const auto wall = static_cast<__mmask8>(_mm_test_epi8_mask(part, part));
+  const __m512d mass = _mm512_loadu_pd(&p.mass[i]);
+  const __m512d m = _mm512_mask_xor_pd(mass, wall, mass, _mm512_set1_pd(-0.0));  // signed_mass
+  __m512d q[4] = {x, y, z, rad};
+  simd::transpose_blocks4(q);  // q[g]: grain g's record | grain g + 4's
+  // Two adjacent records per store: [g | g + 1] from the low halves of q[g], q[g + 1], and
+  // [g + 4 | g + 5] from their high halves.
+  const __m512i low = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11), high = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+  for (int g = 0; g < 4; g += 2) {
+    _mm512_storeu_pd(&pos[i + g].x, _mm512_permutex2var_pd(q[g], low, q[g + 1]));
+    _mm512_storeu_pd(&pos[i + g + 4].x, _mm512_permutex2var_pd(q[g], high, q[g + 1]));
+  }
+  __m512d c[8] = {vx, vy, vz, m, _mm512_mul_pd(rad, wx), _mm512_mul_pd(rad, wy), _mm512_mul_pd(rad, wz), m};
+  simd::transpose8x8(c);  // c[g]: grain g's record
+  for (int g = 0; g < 8; ++g) _mm512_store_pd(&mot[i + g].vx, c[g]);
+}
+#endif
+
 /// Packs grains r for the pair loop (s.pos and s.mot sized for p by size_packing).
 inline void pack_grains(const Particles& p, GrainRange r, ForceScratch& s) {
-  PackedPosition* pos = s.pos.data();
-  PackedMotion* mot = s.mot.data();
-  for (std::int64_t i = r.begin; i < r.end; ++i) {
-    const double rad = p.radius[i];
-    const double m = signed_mass(p.mass[i], p.part[i] != 0);
-    pos[i] = {p.x[i], p.y[i], p.z[i], rad};
-    mot[i] = {p.vx[i], p.vy[i], p.vz[i], m, rad * p.wx[i], rad * p.wy[i], rad * p.wz[i], m};
-  }
+  for (std::int64_t i = r.begin; i < r.end; ++i) pack_grain(p, i, s.pos.data(), s.mot.data());
 }
 inline void size_packing(const Particles& p, ForceScratch& s) {
   s.pos.resize(p.size());

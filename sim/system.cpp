@@ -100,16 +100,42 @@ inline void kick_grain(Particles& p, double kick, double rkick, std::int64_t i) 
   p.wz[i] += rkick * p.tz[i];
 }
 /// A half kick and the drift of grains r, after another half kick when Twice (the last
-/// step's second and this step's first: the order of two passes, in one).
+/// step's second and this step's first: the order of two passes, in one), and their
+/// records for the pair loop packed from the new state.
 template <bool Twice>
-void kick_and_drift(Particles& p, const double* kick, const double* rkick, const double* drift, GrainRange r) {
-#pragma omp simd
-  for (std::int64_t i = r.begin; i < r.end; ++i) {
+void kick_drift_and_pack(Particles& p, const double* kick, const double* rkick, const double* drift, GrainRange r,
+                         ForceScratch& s) {
+  PackedPosition* pos = s.pos.data();
+  PackedMotion* mot = s.mot.data();
+  std::int64_t i = r.begin;
+#ifdef SFS_AVX512_KERNELS
+  // Eight grains at a time, packed from the registers (the scalar loop's operations in
+  // its order): the packing does not read the new state back from the arrays.
+  const auto kick8 = [](__m512d& a, __m512d k, const double* f) { a = _mm512_add_pd(a, _mm512_mul_pd(k, _mm512_loadu_pd(f))); };
+  for (; i + 8 <= r.end; i += 8) {
+    const __m512d k = _mm512_loadu_pd(kick + i), rk = _mm512_loadu_pd(rkick + i), d = _mm512_loadu_pd(drift + i);
+    __m512d vx = _mm512_loadu_pd(&p.vx[i]), vy = _mm512_loadu_pd(&p.vy[i]), vz = _mm512_loadu_pd(&p.vz[i]);
+    __m512d wx = _mm512_loadu_pd(&p.wx[i]), wy = _mm512_loadu_pd(&p.wy[i]), wz = _mm512_loadu_pd(&p.wz[i]);
+    for (int pass = 0; pass < (Twice ? 2 : 1); ++pass) {
+      kick8(vx, k, &p.fx[i]), kick8(vy, k, &p.fy[i]), kick8(vz, k, &p.fz[i]);
+      kick8(wx, rk, &p.tx[i]), kick8(wy, rk, &p.ty[i]), kick8(wz, rk, &p.tz[i]);
+    }
+    const __m512d x = _mm512_add_pd(_mm512_loadu_pd(&p.x[i]), _mm512_mul_pd(d, vx));
+    const __m512d y = _mm512_add_pd(_mm512_loadu_pd(&p.y[i]), _mm512_mul_pd(d, vy));
+    const __m512d z = _mm512_add_pd(_mm512_loadu_pd(&p.z[i]), _mm512_mul_pd(d, vz));
+    _mm512_storeu_pd(&p.vx[i], vx), _mm512_storeu_pd(&p.vy[i], vy), _mm512_storeu_pd(&p.vz[i], vz);
+    _mm512_storeu_pd(&p.wx[i], wx), _mm512_storeu_pd(&p.wy[i], wy), _mm512_storeu_pd(&p.wz[i], wz);
+    _mm512_storeu_pd(&p.x[i], x), _mm512_storeu_pd(&p.y[i], y), _mm512_storeu_pd(&p.z[i], z);
+    pack_eight(p, i, x, y, z, vx, vy, vz, wx, wy, wz, pos, mot);
+  }
+#endif
+  for (; i < r.end; ++i) {
     if constexpr (Twice) kick_grain(p, kick[i], rkick[i], i);
     kick_grain(p, kick[i], rkick[i], i);
     p.x[i] += drift[i] * p.vx[i];
     p.y[i] += drift[i] * p.vy[i];
     p.z[i] += drift[i] * p.vz[i];
+    pack_grain(p, i, pos, mot);
   }
 }
 }  // namespace
@@ -234,13 +260,14 @@ NeighborList::Moved System::first_half(GrainRange r, bool second_half_kick_first
   // second half kick first, the two kicks are those of two passes, in the same order:
   // the same bits in one pass over the grains' arrays instead of two (1.5-4 % faster, measured).
   if (second_half_kick_first)
-    kick_and_drift<true>(p_, kick_.data(), rkick_.data(), drift_.data(), r);
+    kick_drift_and_pack<true>(p_, kick_.data(), rkick_.data(), drift_.data(), r, scratch_);
   else
-    kick_and_drift<false>(p_, kick_.data(), rkick_.data(), drift_.data(), r);
-  move_walls(p_, walls_, c_.domain, static_cast<double>(step_ + 1) * c_.dt, walls_in(wall_grains_, r));
-  const NeighborList::Moved m = nl_.moved(p_, c_.domain, r);
-  pack_grains(p_, r, scratch_);
-  return m;
+    kick_drift_and_pack<false>(p_, kick_.data(), rkick_.data(), drift_.data(), r, scratch_);
+  // The wall grains move as they are told (their kicks are zero), and are packed again.
+  const auto walls = walls_in(wall_grains_, r);
+  move_walls(p_, walls_, c_.domain, static_cast<double>(step_ + 1) * c_.dt, walls);
+  for (const std::uint32_t i : walls) pack_grain(p_, i, scratch_.pos.data(), scratch_.mot.data());
+  return nl_.moved(p_, c_.domain, r);
 }
 
 void System::step() { run(1); }

@@ -4,6 +4,7 @@
 // speeds.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <random>
@@ -154,6 +155,50 @@ TEST(PairKernels, ThisProgramTestsTheKernelPathItIsBuiltFor) {
 #elif !defined(SFS_AVX512_KERNELS)
   GTEST_SKIP() << "built without AVX-512 (an older CPU or -DSFS_NATIVE=OFF): the vector kernels are not tested "
                   "here, only the scalar ones, twice";
+#endif
+}
+
+TEST(PackGrains, EightAtATimeGivesTheRecordsOfOneAtATime) {
+  // The integrator packs eight grains at a time from its registers (pack_eight): every
+  // field of every record must have the bits of pack_grain's, a wall grain's mass sign
+  // included (one of mass 0, whose flag is the sign of -0), and NaNs unchanged.
+#ifndef SFS_AVX512_KERNELS
+  GTEST_SKIP() << "built without AVX-512: the integrator packs one grain at a time (pack_grain)";
+#else
+  sfs::sim::Particles p;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = 16;
+  for (int i = 0; i < n; ++i) {
+    p.add(u(rng), u(rng), u(rng), 0.4 + 0.1 * (u(rng) + 1.0), 0.8 + 0.3 * (u(rng) + 1.0), i % 3 == 2 ? 1 : 0);
+    p.vx[i] = u(rng), p.vy[i] = u(rng), p.vz[i] = u(rng);
+    p.wx[i] = 3 * u(rng), p.wy[i] = 3 * u(rng), p.wz[i] = 3 * u(rng);
+  }
+  p.mass[5] = 0.0;  // a wall grain
+  p.vy[9] = -std::numeric_limits<double>::quiet_NaN();
+  p.wz[12] = std::numeric_limits<double>::quiet_NaN();
+  sfs::sim::ForceScratch one, eight;
+  sfs::sim::size_packing(p, one);
+  sfs::sim::size_packing(p, eight);
+  for (int i = 0; i < n; ++i) sfs::sim::pack_grain(p, i, one.pos.data(), one.mot.data());
+  for (int i = 0; i < n; i += 8) {
+    const auto col = [&](const std::vector<double>& a) { return _mm512_loadu_pd(&a[static_cast<std::size_t>(i)]); };
+    sfs::sim::pack_eight(p, i, col(p.x), col(p.y), col(p.z), col(p.vx), col(p.vy), col(p.vz), col(p.wx), col(p.wy),
+                         col(p.wz), eight.pos.data(), eight.mot.data());
+  }
+  const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+  for (int i = 0; i < n; ++i) {
+    const auto& a = one.pos[static_cast<std::size_t>(i)];
+    const auto& b = eight.pos[static_cast<std::size_t>(i)];
+    EXPECT_EQ(bits(a.x), bits(b.x)) << "grain " << i;
+    EXPECT_EQ(bits(a.y), bits(b.y)) << "grain " << i;
+    EXPECT_EQ(bits(a.z), bits(b.z)) << "grain " << i;
+    EXPECT_EQ(bits(a.r), bits(b.r)) << "grain " << i;
+    const double* ma = &one.mot[static_cast<std::size_t>(i)].vx;
+    const double* mb = &eight.mot[static_cast<std::size_t>(i)].vx;
+    for (int f = 0; f < 8; ++f) EXPECT_EQ(bits(ma[f]), bits(mb[f])) << "grain " << i << " field " << f;
+  }
+  EXPECT_TRUE(std::signbit(one.mot[5].m)) << "the zero-mass wall grain lost its flag";
 #endif
 }
 
