@@ -161,9 +161,10 @@ inline void pack_grain(const Particles& p, std::int64_t i, PackedPosition* pos, 
 /// Packs grains i..i+7 from their state as columns (x, v, w: one lane per grain), the
 /// rest read from p: pack_grain's copies and products, eight at a time (the records
 /// built by transposes).
-inline void pack_eight(const Particles& p, std::int64_t i, __m512d x, __m512d y, __m512d z, __m512d vx,
-                       __m512d vy, __m512d vz, __m512d wx, __m512d wy, __m512d wz, PackedPosition* pos,
-                       PackedMotion* mot) {
+/// Inlined: as a call, its nine vector arguments went through memory (2 % of a step).
+[[gnu::always_inline]] inline void pack_eight(const Particles& p, std::int64_t i, __m512d x, __m512d y,
+                                              __m512d z, __m512d vx, __m512d vy, __m512d vz, __m512d wx,
+                                              __m512d wy, __m512d wz, PackedPosition* pos, PackedMotion* mot) {
   const __m512d rad = _mm512_loadu_pd(&p.radius[i]);
   const __m128i part = _mm_maskz_loadu_epi8(0xFF, &p.part[i]);
   const auto wall = static_cast<__mmask8>(_mm_test_epi8_mask(part, part));
