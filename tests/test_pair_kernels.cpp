@@ -158,13 +158,13 @@ TEST(PairKernels, ThisProgramTestsTheKernelPathItIsBuiltFor) {
 #endif
 }
 
+// Only where the vector path exists (without AVX-512 the integrator packs one grain at a
+// time with pack_grain itself; ThisProgramTestsTheKernelPathItIsBuiltFor says which is tested).
+#ifdef SFS_AVX512_KERNELS
 TEST(PackGrains, EightAtATimeGivesTheRecordsOfOneAtATime) {
   // The integrator packs eight grains at a time from its registers (pack_eight): every
   // field of every record must have the bits of pack_grain's, a wall grain's mass sign
   // included (one of mass 0, whose flag is the sign of -0), and NaNs unchanged.
-#ifndef SFS_AVX512_KERNELS
-  GTEST_SKIP() << "built without AVX-512: the integrator packs one grain at a time (pack_grain)";
-#else
   sfs::sim::Particles p;
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -199,8 +199,8 @@ TEST(PackGrains, EightAtATimeGivesTheRecordsOfOneAtATime) {
     for (int f = 0; f < 8; ++f) EXPECT_EQ(bits(ma[f]), bits(mb[f])) << "grain " << i << " field " << f;
   }
   EXPECT_TRUE(std::signbit(one.mot[5].m)) << "the zero-mass wall grain lost its flag";
-#endif
 }
+#endif
 
 TEST(GatherMotion, MatchesThePairsDefinitionOnEveryBatchLength) {
   // Grains with random motion and masses, every third a glued wall grain (one of mass 0:
