@@ -221,6 +221,7 @@ struct ForceViews {
   const PackedPosition* pos;
   const PackedMotion* mot;
   const double* mass;
+  const double* radius;  ///< the grains' radii, as in pos (a column: the owners' flush vectorises)
   const std::uint8_t* part;
   // The active list (NeighborList::Active), with its history.
   const std::uint32_t* offset;
@@ -270,6 +271,7 @@ inline ForceViews views_of(Particles& p, NeighborList& nl, ForceScratch& s, doub
           .pos = s.pos.data(),
           .mot = s.mot.data(),
           .mass = p.mass.data(),
+          .radius = p.radius.data(),
           .part = p.part.data(),
           .offset = act.offset.data(),
           .partner = act.partner.data(),
@@ -444,11 +446,14 @@ struct OwnerSums {
 /// range, so they are done as well).
 inline void flush_owners(const ForceViews& v, std::int64_t i0, std::int64_t i1, const OwnerSums& sums,
                          const OnTheFly& fly) {
-  for (std::int64_t i = i0; i < i1; ++i) {
-    const auto o = static_cast<std::size_t>(i - i0);
-    const double ri = v.pos[i].r;
-    v.fx[i] = sums.f[0][o], v.fy[i] = sums.f[1][o], v.fz[i] = sums.f[2][o];
-    v.tx[i] = -ri * sums.f[3][o], v.ty[i] = -ri * sums.f[4][o], v.tz[i] = -ri * sums.f[5][o];
+  // Columns in, columns out: one vectorised loop (the force arrays are distinct).
+  double *fx = v.fx + i0, *fy = v.fy + i0, *fz = v.fz + i0, *tx = v.tx + i0, *ty = v.ty + i0, *tz = v.tz + i0;
+  const double* r = v.radius + i0;
+  const std::int64_t owners = i1 - i0;
+#pragma omp simd
+  for (std::int64_t o = 0; o < owners; ++o) {
+    fx[o] = sums.f[0][o], fy[o] = sums.f[1][o], fz[o] = sums.f[2][o];
+    tx[o] = -r[o] * sums.f[3][o], ty[o] = -r[o] * sums.f[4][o], tz[o] = -r[o] * sums.f[5][o];
   }
   for (std::int64_t i = std::max<std::int64_t>(i0, fly.begin); i < i1; ++i) {
     PairRecord& q = v.partner_sum[i];
