@@ -1,12 +1,26 @@
 #include "sim/walls.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace sfs::sim {
 
+namespace {
+/// Parts a grain can belong to: Particles::part is one byte.
+constexpr std::size_t part_limit = 256;
+}  // namespace
+
 void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Domain& d, double t,
                 std::span<const std::uint32_t> grains) {
+  // A rotation's cosine and sine at t, once per part: the same for all its grains (before,
+  // they were taken for each grain, two library calls per wall grain and step).
+  std::array<std::array<double, 2>, part_limit> turn;
+  for (std::size_t k = 0; k < std::min(motions.size(), part_limit); ++k)
+    if (motions[k].kind == WallMotion::Kind::rotate) {
+      const double a = motions[k].omega * t;
+      turn[k] = {std::cos(a), std::sin(a)};
+    }
   for (const std::uint32_t i : grains) {
     const WallMotion& m = motions[p.part[i]];
     switch (m.kind) {
@@ -25,8 +39,7 @@ void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Doma
       case WallMotion::Kind::rotate: {
         // Rigid rotation about the vertical axis: the grains also spin at omega (as
         // LAMMPS fix move rotate sets omega), so the contact velocity is that of the body.
-        const double a = m.omega * t;
-        const double c = std::cos(a), s = std::sin(a);
+        const double c = turn[p.part[i]][0], s = turn[p.part[i]][1];
         const double rx = p.x0[i] - m.cx, ry = p.y0[i] - m.cy;
         const double qx = c * rx - s * ry, qy = s * rx + c * ry;
         p.x[i] = m.cx + qx, p.y[i] = m.cy + qy, p.z[i] = p.z0[i];
