@@ -224,12 +224,32 @@ void NeighborList::build(const Particles& p, const Domain& d, double skin, doubl
   filter(p, d, dt);
 }
 
-void NeighborList::refilter(const Particles& p, const Domain& d, double dt) {
+void NeighborList::refilter(const Particles& p, const Domain& d, double dt, const PackedPosition* packed) {
   store_active_history();
-  filter(p, d, dt);
+  filter(p, d, dt, packed);
 }
 
-void NeighborList::filter(const Particles& p, const Domain& d, double dt) {
+namespace {
+#ifdef SFS_AVX512_KERNELS
+/// Which of eight listed pairs carry history (any of its three components nonzero, NaN
+/// included), from the 24 doubles at h (the first 3 * pairs of them read).
+inline __mmask8 carries_history(const double* h, std::uint32_t pairs) {
+  std::uint32_t lanes = 0;  // bit 3p + c: pair p's component c is nonzero
+  for (std::uint32_t v = 0; v < 3; ++v) {
+    const std::uint32_t here = 3 * pairs > 8 * v ? std::min(3 * pairs - 8 * v, 8u) : 0u;
+    const auto m = static_cast<__mmask8>(here >= 8 ? 0xFFu : (1u << here) - 1u);
+    const __m512d x = _mm512_maskz_loadu_pd(m, h + 8 * v);
+    lanes |= static_cast<std::uint32_t>(_mm512_mask_cmp_pd_mask(m, x, _mm512_setzero_pd(), _CMP_NEQ_UQ)) << (8 * v);
+  }
+  const std::uint32_t any = lanes | (lanes >> 1) | (lanes >> 2);
+  __mmask8 out = 0;
+  for (std::uint32_t q = 0; q < 8; ++q) out |= static_cast<__mmask8>(((any >> (3 * q)) & 1u) << q);
+  return out;
+}
+#endif
+}  // namespace
+
+void NeighborList::filter(const Particles& p, const Domain& d, double dt, const PackedPosition* packed) {
   const std::size_t n = p.size();
   double vmax2 = 0.0;
   const auto ni = static_cast<std::int64_t>(n);
@@ -250,7 +270,45 @@ void NeighborList::filter(const Particles& p, const Domain& d, double dt) {
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < ni; ++i) {
     std::uint32_t kept = 0, work = owner_work_weight;
-    for (auto k = offset[i]; k < offset[i + 1]; ++k) {
+    auto k = offset[i];
+#ifdef SFS_AVX512_KERNELS
+    // Eight of the owner's pairs at a time, the partners' positions from their records
+    // (sim/distance_test.hpp), the scalar loop's operations below lane by lane.
+    if (packed != nullptr) {
+      const Domain::MinimumImage ix = d.image_x(), iy = d.image_y();
+      const __m512d hx = _mm512_set1_pd(ix.half), nhx = _mm512_set1_pd(-ix.half), lx = _mm512_set1_pd(ix.period);
+      const __m512d hy = _mm512_set1_pd(iy.half), nhy = _mm512_set1_pd(-iy.half), ly = _mm512_set1_pd(iy.period);
+      const __m512d xi = _mm512_set1_pd(p.x[i]), yi = _mm512_set1_pd(p.y[i]), zi = _mm512_set1_pd(p.z[i]);
+      const __m512d ri = _mm512_set1_pd(p.radius[i]), skin = _mm512_set1_pd(s_act);
+      const __m128i one = _mm_set1_epi8(1);
+      for (const auto end = offset[i + 1]; k < end; k += 8) {
+        const std::uint32_t left = end - k < 8 ? end - k : 8;
+        const auto live = static_cast<__mmask8>(left >= 8 ? 0xFFu : (1u << left) - 1u);
+        __m512d xj, yj, zj, rj;
+        detail::load_positions(packed, _mm256_maskz_loadu_epi32(live, partner.data() + k), xj, yj, zj, rj);
+        __m512d dx = _mm512_sub_pd(xi, xj);
+        dx = _mm512_mask_add_pd(_mm512_mask_sub_pd(dx, _mm512_cmp_pd_mask(dx, hx, _CMP_GT_OQ), dx, lx),
+                                _mm512_cmp_pd_mask(dx, nhx, _CMP_LT_OQ), dx, lx);
+        __m512d dy = _mm512_sub_pd(yi, yj);
+        dy = _mm512_mask_add_pd(_mm512_mask_sub_pd(dy, _mm512_cmp_pd_mask(dy, hy, _CMP_GT_OQ), dy, ly),
+                                _mm512_cmp_pd_mask(dy, nhy, _CMP_LT_OQ), dy, ly);
+        const __m512d dz = _mm512_sub_pd(zi, zj);
+        const __m512d rsq = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+                                          _mm512_mul_pd(dz, dz));
+        const __m512d rc = _mm512_add_pd(_mm512_add_pd(ri, rj), skin);
+        const __mmask8 touching = carries_history(&history[3 * std::size_t{k}], left);
+        const auto keep = static_cast<__mmask8>(
+            (_mm512_mask_cmp_pd_mask(live, rsq, _mm512_mul_pd(rc, rc), _CMP_LT_OQ) | touching) & live);
+        _mm_mask_storeu_epi8(keep_.data() + k, live, _mm_maskz_mov_epi8(keep, one));
+        kept += static_cast<std::uint32_t>(__builtin_popcount(keep));
+        work += static_cast<std::uint32_t>(__builtin_popcount(keep)) +
+                contact_work_weight * static_cast<std::uint32_t>(__builtin_popcount(keep & touching));
+      }
+    }
+#else
+    (void)packed;
+#endif
+    for (; k < offset[i + 1]; ++k) {
       const auto j = partner[k];
       const double dx = d.wrap_dx(p.x[i] - p.x[j]);
       const double dy = d.wrap_dy(p.y[i] - p.y[j]);

@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/distance_test.hpp"
 #include "sim/domain.hpp"
 #include "sim/particles.hpp"
 #include "sim/thread_ranges.hpp"
@@ -45,8 +46,10 @@ public:
   /// once any moved more than the active skin/2 since the last filter.
   [[nodiscard]] Update update_for(const Particles& p, Moved m) const;
   /// Re-filters the active list from the list proper (positions must be those of a
-  /// valid list: no rebuild needed).
-  void refilter(const Particles& p, const Domain& d, double dt);
+  /// valid list: no rebuild needed). packed: the grains' current positions as the force
+  /// loop's records (pack_grains), if the caller has them: then the pairs are tested eight
+  /// at a time (with AVX-512; the same operations, the same list).
+  void refilter(const Particles& p, const Domain& d, double dt, const PackedPosition* packed = nullptr);
   /// Called after particles were permuted by perm (new k = old perm[k]); the list is
   /// invalid until the next build, but history is kept by id.
   void note_permutation() { valid_ = false; }
@@ -114,7 +117,7 @@ private:
   void carry_history(const Particles& p, std::vector<double>& new_history) const;
   /// refilter's work, without first writing the active history back (build has replaced
   /// the list the active pairs pointed into).
-  void filter(const Particles& p, const Domain& d, double dt);
+  void filter(const Particles& p, const Domain& d, double dt, const PackedPosition* packed = nullptr);
   /// The active pairs' history into the list proper's, before the active list changes.
   void store_active_history();  // std::logic_error if the two lists disagree
   /// The active pairs' history over their entries of h (3 per listed pair).

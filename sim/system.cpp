@@ -309,7 +309,7 @@ void System::run(std::int64_t steps) {
       ++timers_.rebuilds;
       timers_.rebuild += since(tick);
     } else if (update == NeighborList::Update::refilter) {
-      nl_.refilter(p_, c_.domain, c_.dt);
+      nl_.refilter(p_, c_.domain, c_.dt, scratch_.pos.data());  // packed by the first half just run
       ++timers_.filters;
       timers_.filter += since(tick);
     }

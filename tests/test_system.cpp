@@ -13,6 +13,7 @@
 
 #include "core/preset.hpp"
 #include "sim/cell_builder.hpp"
+#include "sim/force_loop.hpp"
 #include "sim/preset_checks.hpp"
 #include "sim/simulation.hpp"
 #include "test_util.hpp"
@@ -374,6 +375,52 @@ TEST(NeighborList, ActiveHistoryIsWrittenBackAndSurvivesAFilterABuildAndACheckpo
       for (int c = 0; c < 3; ++c) EXPECT_EQ(after[3 * k + c], expect[c]) << "pair " << id[i] << "-" << id[nl.partner[k]];
     }
   EXPECT_EQ(carried, before.size()) << "a spring's pair left the list";
+}
+
+TEST(NeighborList, RefilterFromPackedRecordsGivesTheSameActiveList) {
+  // The engine re-filters from the force loop's packed records, eight pairs at a time with
+  // AVX-512; the list must be the one the portable test of each pair gives. On a sheared pile
+  // in contact (the ci preset, periodic along y): many pairs near the cut-off and across the
+  // periodic boundary, and pairs with springs.
+  System s = run_with_threads(1, 8000);
+  const auto& cfg = s.config();
+  const sfs::sim::Particles& p = s.particles();
+  // Springs on listed pairs far apart, each with one component set (x, y or z; one NaN):
+  // every one must count as carrying history, so that the filter keeps it.
+  sfs::sim::NeighborList::State state = s.neighbors().state();
+  std::vector<bool> active_pair(s.neighbors().pairs(), false);
+  for (const auto k : state.active.pair) active_pair[k] = true;
+  std::vector<std::uint32_t> planted;
+  for (std::uint32_t k = 0; k < active_pair.size() && planted.size() < 24; k += 7)
+    if (!active_pair[k]) {
+      const auto c = planted.size() % 3;
+      state.history[3 * k + c] = planted.size() == 5 ? std::numeric_limits<double>::quiet_NaN() : 1e-3;
+      planted.push_back(k);
+    }
+  ASSERT_EQ(planted.size(), 24u);
+  sfs::sim::NeighborList portable, packed;
+  portable.restore(state, p);
+  packed.restore(state, p);
+  sfs::sim::ForceScratch scratch;
+  sfs::sim::size_packing(p, scratch);
+  sfs::sim::pack_grains(p, sfs::sim::GrainRange{0, static_cast<std::int64_t>(p.size())}, scratch);
+  portable.refilter(p, cfg.domain, cfg.dt);
+  packed.refilter(p, cfg.domain, cfg.dt, scratch.pos.data());
+  const auto& a = portable.active;
+  const auto& b = packed.active;
+  ASSERT_GT(a.pair.size(), 500u);
+  ASSERT_LT(a.pair.size(), portable.pairs());  // the filter drops pairs
+  EXPECT_EQ(a.skin, b.skin);
+  EXPECT_EQ(a.offset, b.offset);
+  EXPECT_EQ(a.partner, b.partner);
+  EXPECT_EQ(a.pair, b.pair);
+  EXPECT_EQ(a.owner, b.owner);
+  EXPECT_EQ(a.work, b.work);
+  EXPECT_EQ(a.rev_pos, b.rev_pos);
+  EXPECT_TRUE(same_bits(a.history, b.history));
+  for (const auto k : planted) {
+    EXPECT_NE(std::find(b.pair.begin(), b.pair.end(), k), b.pair.end()) << "listed pair " << k << " lost its spring";
+  }
 }
 
 TEST(System, RunOfManyStepsGivesTheBitsOfSingleStepsWithFlatWallsWhileDriven) {
