@@ -102,12 +102,8 @@ inline std::size_t test_distances(DistanceTestIo& io, const Domain& dom, std::ui
     __m512d xi, yi, zi, ri, xj, yj, zj, rj;
     detail::load_positions(io.pos, vi, xi, yi, zi, ri);
     detail::load_positions(io.pos, vj, xj, yj, zj, rj);
-    __m512d dx = _mm512_sub_pd(xi, xj);
-    dx = _mm512_mask_add_pd(_mm512_mask_sub_pd(dx, _mm512_cmp_pd_mask(dx, hx, _CMP_GT_OQ), dx, lx),
-                            _mm512_cmp_pd_mask(dx, nhx, _CMP_LT_OQ), dx, lx);
-    __m512d dy = _mm512_sub_pd(yi, yj);
-    dy = _mm512_mask_add_pd(_mm512_mask_sub_pd(dy, _mm512_cmp_pd_mask(dy, hy, _CMP_GT_OQ), dy, ly),
-                            _mm512_cmp_pd_mask(dy, nhy, _CMP_LT_OQ), dy, ly);
+    const __m512d dx = simd::minimum_image(_mm512_sub_pd(xi, xj), hx, nhx, lx);
+    const __m512d dy = simd::minimum_image(_mm512_sub_pd(yi, yj), hy, nhy, ly);
     const __m512d dz = _mm512_sub_pd(zi, zj);
     const __m512d rsq = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
                                       _mm512_mul_pd(dz, dz));

@@ -5,7 +5,7 @@
 // gives the same bits as one at a time.
 //
 // One evaluation, in named steps (evaluate_forces): refresh_list_cache (after a new active
-// list), then each thread over its range of owners, batch by batch (run_range): the distance
+// list), then each thread over its range of owners, block by block (run_range): the distance
 // test (distance_test.hpp), gather_motion, run_law, scatter_batch; then, once the earlier
 // ranges are done, the partner side of the grains they reach (finish_reached_grains), each
 // part of the range handed to the completion as soon as it is final.
@@ -161,7 +161,8 @@ inline void pack_grain(const Particles& p, std::int64_t i, PackedPosition* pos, 
 /// Packs grains i..i+7 from their state as columns (x, v, w: one lane per grain), the
 /// rest read from p: pack_grain's copies and products, eight at a time (the records
 /// built by transposes).
-/// Inlined: as a call, its nine vector arguments went through memory (2 % of a step).
+/// Inlined: as a call, its nine vector arguments went through memory (the call was 4.7 % of
+/// a one-thread profile).
 [[gnu::always_inline]] inline void pack_eight(const Particles& p, std::int64_t i, __m512d x, __m512d y,
                                               __m512d z, __m512d vx, __m512d vy, __m512d vz, __m512d wx,
                                               __m512d wy, __m512d wz, PackedPosition* pos, PackedMotion* mot) {
@@ -221,7 +222,7 @@ struct ForceViews {
   const PackedPosition* pos;
   const PackedMotion* mot;
   const double* mass;
-  const double* radius;  ///< the grains' radii, as in pos (a column: the owners' flush vectorises)
+  const double* radius;  ///< the grains' radii: pos[i].r is a copy (a column: the owners' flush vectorises)
   const std::uint8_t* part;
   // The active list (NeighborList::Active), with its history.
   const std::uint32_t* offset;

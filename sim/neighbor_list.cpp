@@ -1,5 +1,7 @@
 #include "sim/neighbor_list.hpp"
 
+#include "sim/distance_test.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -267,6 +269,11 @@ void NeighborList::filter(const Particles& p, const Domain& d, double dt, const 
   a.work.resize(n + 1);
   keep_.resize(partner.size());
   a.offset[0] = a.work[0] = 0;
+#ifdef SFS_AVX512_KERNELS
+  const Domain::MinimumImage ix = d.image_x(), iy = d.image_y();
+  const __m512d hx = _mm512_set1_pd(ix.half), nhx = _mm512_set1_pd(-ix.half), lx = _mm512_set1_pd(ix.period);
+  const __m512d hy = _mm512_set1_pd(iy.half), nhy = _mm512_set1_pd(-iy.half), ly = _mm512_set1_pd(iy.period);
+#endif
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < ni; ++i) {
     std::uint32_t kept = 0, work = owner_work_weight;
@@ -275,9 +282,6 @@ void NeighborList::filter(const Particles& p, const Domain& d, double dt, const 
     // Eight of the owner's pairs at a time, the partners' positions from their records
     // (sim/distance_test.hpp), the scalar loop's operations below lane by lane.
     if (packed != nullptr) {
-      const Domain::MinimumImage ix = d.image_x(), iy = d.image_y();
-      const __m512d hx = _mm512_set1_pd(ix.half), nhx = _mm512_set1_pd(-ix.half), lx = _mm512_set1_pd(ix.period);
-      const __m512d hy = _mm512_set1_pd(iy.half), nhy = _mm512_set1_pd(-iy.half), ly = _mm512_set1_pd(iy.period);
       const __m512d xi = _mm512_set1_pd(p.x[i]), yi = _mm512_set1_pd(p.y[i]), zi = _mm512_set1_pd(p.z[i]);
       const __m512d ri = _mm512_set1_pd(p.radius[i]), skin = _mm512_set1_pd(s_act);
       const __m128i one = _mm_set1_epi8(1);
@@ -286,12 +290,8 @@ void NeighborList::filter(const Particles& p, const Domain& d, double dt, const 
         const auto live = static_cast<__mmask8>(left >= 8 ? 0xFFu : (1u << left) - 1u);
         __m512d xj, yj, zj, rj;
         detail::load_positions(packed, _mm256_maskz_loadu_epi32(live, partner.data() + k), xj, yj, zj, rj);
-        __m512d dx = _mm512_sub_pd(xi, xj);
-        dx = _mm512_mask_add_pd(_mm512_mask_sub_pd(dx, _mm512_cmp_pd_mask(dx, hx, _CMP_GT_OQ), dx, lx),
-                                _mm512_cmp_pd_mask(dx, nhx, _CMP_LT_OQ), dx, lx);
-        __m512d dy = _mm512_sub_pd(yi, yj);
-        dy = _mm512_mask_add_pd(_mm512_mask_sub_pd(dy, _mm512_cmp_pd_mask(dy, hy, _CMP_GT_OQ), dy, ly),
-                                _mm512_cmp_pd_mask(dy, nhy, _CMP_LT_OQ), dy, ly);
+        const __m512d dx = simd::minimum_image(_mm512_sub_pd(xi, xj), hx, nhx, lx);
+        const __m512d dy = simd::minimum_image(_mm512_sub_pd(yi, yj), hy, nhy, ly);
         const __m512d dz = _mm512_sub_pd(zi, zj);
         const __m512d rsq = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
                                           _mm512_mul_pd(dz, dz));

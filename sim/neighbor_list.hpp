@@ -21,12 +21,13 @@
 #include <cstdint>
 #include <vector>
 
-#include "sim/distance_test.hpp"
 #include "sim/domain.hpp"
 #include "sim/particles.hpp"
 #include "sim/thread_ranges.hpp"
 
 namespace sfs::sim {
+
+struct PackedPosition;  // sim/distance_test.hpp: the force loop's record of a grain's position
 
 class NeighborList {
 public:

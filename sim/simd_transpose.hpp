@@ -32,6 +32,13 @@ inline void transpose_blocks4(__m512d q[4]) {
   q[3] = _mm512_permutex2var_pd(odd01, second, odd23);
 }
 
+/// Domain::MinimumImage, eight lanes at a time, with the same selects: one period taken off
+/// where v > half, added where v < -half (NaN: neither).
+inline __m512d minimum_image(__m512d v, __m512d half, __m512d minus_half, __m512d period) {
+  return _mm512_mask_add_pd(_mm512_mask_sub_pd(v, _mm512_cmp_pd_mask(v, half, _CMP_GT_OQ), v, period),
+                            _mm512_cmp_pd_mask(v, minus_half, _CMP_LT_OQ), v, period);
+}
+
 /// In place: row l's element c becomes row c's element l.
 inline void transpose8x8(__m512d r[8]) {
   transpose_blocks4(r);      // r[c]: element c | 4 + c of rows 0-3

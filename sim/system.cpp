@@ -129,14 +129,18 @@ void kick_drift_and_pack(Particles& p, const double* kick, const double* rkick, 
     pack_eight(p, i, x, y, z, vx, vy, vz, wx, wy, wz, pos, mot);
   }
 #endif
-  for (; i < r.end; ++i) {
-    if constexpr (Twice) kick_grain(p, kick[i], rkick[i], i);
-    kick_grain(p, kick[i], rkick[i], i);
-    p.x[i] += drift[i] * p.vx[i];
-    p.y[i] += drift[i] * p.vy[i];
-    p.z[i] += drift[i] * p.vz[i];
-    pack_grain(p, i, pos, mot);
+  // The rest (all of r without AVX-512): kick and drift as one vectorised loop, then the
+  // packing, each grain from its new state.
+  const std::int64_t rest = i;
+#pragma omp simd
+  for (std::int64_t g = rest; g < r.end; ++g) {
+    if constexpr (Twice) kick_grain(p, kick[g], rkick[g], g);
+    kick_grain(p, kick[g], rkick[g], g);
+    p.x[g] += drift[g] * p.vx[g];
+    p.y[g] += drift[g] * p.vy[g];
+    p.z[g] += drift[g] * p.vz[g];
   }
+  for (std::int64_t g = rest; g < r.end; ++g) pack_grain(p, g, pos, mot);
 }
 }  // namespace
 

@@ -106,6 +106,9 @@ public:
   /// Whether force evaluations keep each contact's force for for_each_contact (default on).
   /// A run turns it off except before the steps it samples: it costs a store per contact.
   void keep_contact_forces(bool on) { scratch_.keep_pair_results = on; }
+  /// The force loop's position records as the last first half packed them: the grains'
+  /// positions after run() (the last step's second half kick moves no grain).
+  [[nodiscard]] const std::vector<PackedPosition>& packed_positions() const { return scratch_.pos; }
 
   /// Calls f(i, j, force on i, x_i - x_j) for every pair that touched at the last force
   /// evaluation (i the owner; x_i - x_j with the periodic image applied), in owner order;

@@ -15,7 +15,7 @@ void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Doma
                 std::span<const std::uint32_t> grains) {
   // A rotation's cosine and sine at t, once per part: the same for all its grains (before,
   // they were taken for each grain, two library calls per wall grain and step).
-  std::array<std::array<double, 2>, part_limit> turn;
+  std::array<std::array<double, 2>, part_limit> turn{};
   for (std::size_t k = 0; k < std::min(motions.size(), part_limit); ++k)
     if (motions[k].kind == WallMotion::Kind::rotate) {
       const double a = motions[k].omega * t;

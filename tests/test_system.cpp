@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <array>
 #include <map>
 #include <cmath>
@@ -382,6 +383,9 @@ TEST(NeighborList, RefilterFromPackedRecordsGivesTheSameActiveList) {
   // AVX-512; the list must be the one the portable test of each pair gives. On a sheared pile
   // in contact (the ci preset, periodic along y): many pairs near the cut-off and across the
   // periodic boundary, and pairs with springs.
+#ifndef SFS_AVX512_KERNELS
+  GTEST_SKIP() << "built without AVX-512: the re-filter has one path only";
+#endif
   System s = run_with_threads(1, 8000);
   const auto& cfg = s.config();
   const sfs::sim::Particles& p = s.particles();
@@ -421,6 +425,38 @@ TEST(NeighborList, RefilterFromPackedRecordsGivesTheSameActiveList) {
   for (const auto k : planted) {
     EXPECT_NE(std::find(b.pair.begin(), b.pair.end(), k), b.pair.end()) << "listed pair " << k << " lost its spring";
   }
+}
+
+TEST(System, RecordsPackedInTheKickAreThoseOfTheGrainsAfterTheStep) {
+  // The integrator packs the force loop's records in its kick-and-drift pass (eight grains
+  // at a time from its registers with AVX-512) and packs the wall grains again once they
+  // have moved: after a run, every record must be pack_grain's of the grain as it is, the
+  // driven walls' included. (A swapped register or a missed re-pack would pass the
+  // thread-count and run-against-step tests: both sides would share it.)
+  const auto p = ci({"integration.sort_every=200"});
+  System s = sfs::sim::build_cell(p);
+  s.setup();
+  s.run(2000);
+  s.reset_time();
+  sfs::sim::set_driving(s, p);
+  s.run(701);  // an odd count: the tails of the eight-grain loop
+  const sfs::sim::Particles& g = s.particles();
+  std::size_t moved_walls = 0;  // the linear cell's plates slide along y
+  for (std::size_t i = 0; i < g.size(); ++i) moved_walls += g.is_wall(i) && g.y[i] != g.y0[i];
+  ASSERT_GT(moved_walls, 100u);
+  sfs::sim::ForceScratch fresh;
+  sfs::sim::size_packing(g, fresh);
+  sfs::sim::pack_grains(g, sfs::sim::GrainRange{0, static_cast<std::int64_t>(g.size())}, fresh);
+  const auto& packed = s.packed_positions();
+  ASSERT_EQ(packed.size(), g.size());
+  const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+  std::size_t wrong = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const auto &a = packed[i], &b = fresh.pos[i];
+    wrong += bits(a.x) != bits(b.x) || bits(a.y) != bits(b.y) || bits(a.z) != bits(b.z) || bits(a.r) != bits(b.r);
+  }
+  EXPECT_EQ(wrong, 0u) << "of " << g.size() << " records";
+  EXPECT_GT(g.size() % 8, 0u) << "the grain count has no tail: choose another preset";
 }
 
 TEST(System, RunOfManyStepsGivesTheBitsOfSingleStepsWithFlatWallsWhileDriven) {
