@@ -96,7 +96,7 @@ inline std::size_t test_distances(DistanceTestIo& io, const Domain& dom, std::ui
   const __m128i one = _mm_set1_epi8(1);
   for (std::uint32_t k = k0; k < k1; k += 8) {
     const std::uint32_t left = k1 - k;
-    const __mmask8 live = left >= 8 ? __mmask8(0xFF) : __mmask8((1u << left) - 1u);
+    const __mmask8 live = simd::first_lanes(left);
     const __m256i vi = _mm256_maskz_loadu_epi32(live, io.owner + k);
     const __m256i vj = _mm256_maskz_loadu_epi32(live, io.partner + k);
     __m512d xi, yi, zi, ri, xj, yj, zj, rj;

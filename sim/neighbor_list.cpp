@@ -238,8 +238,7 @@ namespace {
 inline __mmask8 carries_history(const double* h, std::uint32_t pairs) {
   std::uint32_t lanes = 0;  // bit 3p + c: pair p's component c is nonzero
   for (std::uint32_t v = 0; v < 3; ++v) {
-    const std::uint32_t here = 3 * pairs > 8 * v ? std::min(3 * pairs - 8 * v, 8u) : 0u;
-    const auto m = static_cast<__mmask8>(here >= 8 ? 0xFFu : (1u << here) - 1u);
+    const __mmask8 m = simd::first_lanes(3 * pairs > 8 * v ? 3 * pairs - 8 * v : 0u);
     const __m512d x = _mm512_maskz_loadu_pd(m, h + 8 * v);
     lanes |= static_cast<std::uint32_t>(_mm512_mask_cmp_pd_mask(m, x, _mm512_setzero_pd(), _CMP_NEQ_UQ)) << (8 * v);
   }
@@ -287,7 +286,7 @@ void NeighborList::filter(const Particles& p, const Domain& d, double dt, const 
       const __m128i one = _mm_set1_epi8(1);
       for (const auto end = offset[i + 1]; k < end; k += 8) {
         const std::uint32_t left = end - k < 8 ? end - k : 8;
-        const auto live = static_cast<__mmask8>(left >= 8 ? 0xFFu : (1u << left) - 1u);
+        const __mmask8 live = simd::first_lanes(left);
         __m512d xj, yj, zj, rj;
         detail::load_positions(packed, _mm256_maskz_loadu_epi32(live, partner.data() + k), xj, yj, zj, rj);
         const __m512d dx = simd::minimum_image(_mm512_sub_pd(xi, xj), hx, nhx, lx);

@@ -9,6 +9,7 @@
 // data only: on this project's machine eight loads and a transpose cost less than a gather
 // per field (bench/README.md).
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
+#include <cstdint>
 #include <immintrin.h>
 #define SFS_AVX512_KERNELS 1
 
@@ -31,6 +32,9 @@ inline void transpose_blocks4(__m512d q[4]) {
   q[2] = _mm512_permutex2var_pd(even01, second, even23);
   q[3] = _mm512_permutex2var_pd(odd01, second, odd23);
 }
+
+/// Lanes [0, n) of eight: all eight for n >= 8 (a range's tail: the lanes that hold items).
+inline __mmask8 first_lanes(std::uint32_t n) { return n >= 8 ? __mmask8(0xFF) : __mmask8((1u << n) - 1u); }
 
 /// Domain::MinimumImage, eight lanes at a time, with the same selects: one period taken off
 /// where v > half, added where v < -half (NaN: neither).

@@ -62,6 +62,24 @@ struct PairSet {
   }
 };
 
+/// n grains with random positions, radii, masses, velocities and spins, every third a glued
+/// wall grain, grain 5 among them with mass 0 (its flag must survive as the sign of -0).
+sfs::sim::Particles random_grains(int n, unsigned seed) {
+  sfs::sim::Particles p;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < n; ++i) {
+    const double x = u(rng), y = u(rng), z = u(rng);
+    const double r = 0.4 + 0.1 * (u(rng) + 1.0);
+    const double m = 0.8 + 0.3 * (u(rng) + 1.0);
+    p.add(x, y, z, r, m, i % 3 == 2 ? 1 : 0);
+    p.vx[i] = u(rng), p.vy[i] = u(rng), p.vz[i] = u(rng);
+    p.wx[i] = 3 * u(rng), p.wy[i] = 3 * u(rng), p.wz[i] = 3 * u(rng);
+  }
+  p.mass[5] = 0.0;
+  return p;
+}
+
 double wrapped_rsq(const PairSet& s, std::uint32_t k) {
   const PackedPosition& a = s.pos[s.owner[k]];
   const PackedPosition& b = s.pos[s.partner[k]];
@@ -165,16 +183,8 @@ TEST(PackGrains, EightAtATimeGivesTheRecordsOfOneAtATime) {
   // The integrator packs eight grains at a time from its registers (pack_eight): every
   // field of every record must have the bits of pack_grain's, a wall grain's mass sign
   // included (one of mass 0, whose flag is the sign of -0), and NaNs unchanged.
-  sfs::sim::Particles p;
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   const int n = 16;
-  for (int i = 0; i < n; ++i) {
-    p.add(u(rng), u(rng), u(rng), 0.4 + 0.1 * (u(rng) + 1.0), 0.8 + 0.3 * (u(rng) + 1.0), i % 3 == 2 ? 1 : 0);
-    p.vx[i] = u(rng), p.vy[i] = u(rng), p.vz[i] = u(rng);
-    p.wx[i] = 3 * u(rng), p.wy[i] = 3 * u(rng), p.wz[i] = 3 * u(rng);
-  }
-  p.mass[5] = 0.0;  // a wall grain
+  sfs::sim::Particles p = random_grains(n, 5);
   p.vy[9] = -std::numeric_limits<double>::quiet_NaN();
   p.wz[12] = std::numeric_limits<double>::quiet_NaN();
   sfs::sim::ForceScratch one, eight;
@@ -208,17 +218,10 @@ TEST(GatherMotion, MatchesThePairsDefinitionOnEveryBatchLength) {
   // listed, each batch taken as if all its pairs touched. The engine never lists a pair of
   // two wall grains, but they are here: m_eff is symmetric in the masses otherwise, and only
   // they would show the two grains' masses swapped.
-  sfs::sim::Particles p;
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   const int n = 12;
-  for (int i = 0; i < n; ++i) {
-    const double r = 0.4 + 0.1 * (u(rng) + 1.0);
-    p.add(u(rng), u(rng), u(rng), r, 0.8 + 0.3 * (u(rng) + 1.0), i % 3 == 2 ? 1 : 0);
-    p.vx[i] = u(rng), p.vy[i] = u(rng), p.vz[i] = u(rng);
-    p.wx[i] = 3 * u(rng), p.wy[i] = 3 * u(rng), p.wz[i] = 3 * u(rng);
-  }
-  p.mass[5] = 0.0;  // a wall grain
+  sfs::sim::Particles p = random_grains(n, 11);
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
   // NaNs of both signs, owners' and partners': v_i - v_j must carry the NaN a scalar
   // subtraction gives (v_i + (-v_j), the negation a sign flip, would flip a partner's NaN's
   // sign: checked by breaking it), and so must ws.
