@@ -56,12 +56,13 @@ struct Section {
   bool linear = true;
   double h = 0.9;           ///< bin size
   double wall_room = 0.0;   ///< |u| (linear) or r (cylinder) of the side wall
+  double inner_wall = -1e300;  ///< r of the cylinder's inner wall (none: far inside the axis)
   double origin = 0.0;      ///< height origin z0
   std::vector<double> surface;  ///< free-surface height per column
   ProfileModel profile;
 
   [[nodiscard]] double wall_distance(double u, double z) const {
-    return std::min(wall_room - (linear ? std::fabs(u) : u), z - origin);
+    return std::min({wall_room - (linear ? std::fabs(u) : u), u - inner_wall, z - origin});
   }
 };
 
@@ -70,6 +71,7 @@ Section section_of(const Fields& f, const Preset& p) {
   s.linear = f.grid.geometry == GeometryType::linear;
   s.h = f.grid.spacing;
   s.wall_room = s.linear ? 0.5 * p.geometry.linear.width_x : p.geometry.cylindrical.outer_radius;
+  if (!s.linear && p.geometry.cylindrical.has_inner_wall()) s.inner_wall = p.geometry.cylindrical.inner_radius;
   s.origin = height_origin(p);
   const auto& phi = f.at("packing_fraction");
   s.surface.assign(f.grid.nx(), 0.0);

@@ -76,15 +76,16 @@ CoarseGrainer CoarseGrainer::for_preset(const Preset& p, double top, BlockPlan p
   } else {
     u.n = static_cast<std::size_t>(std::ceil(p.geometry.cylindrical.outer_radius / b));
     u.origin = 0.0;
-    extent = 2.0 * std::numbers::pi;
+    extent = p.geometry.cylindrical.sector_angle();  // the sector averaged over [rad]
   }
   return {p.geometry.type, u, z, extent, p.sampling.kernel, p.sampling.kernel_width, plan};
 }
 
 double CoarseGrainer::bin_volume(std::size_t iu, std::size_t /*iz: bins are alike along z*/) const {
   if (g_ == GeometryType::linear) return u_.spacing * z_.spacing * extent_y_;
+  // An annulus of the sector averaged over (extent_y_ radians; 2 pi: the full ring).
   const double r0 = u_.edge(iu), r1 = u_.edge(iu + 1);
-  return std::numbers::pi * (r1 * r1 - r0 * r0) * z_.spacing;
+  return 0.5 * extent_y_ * (r1 * r1 - r0 * r0) * z_.spacing;
 }
 
 CoarseGrainer::Local CoarseGrainer::local_at(double x, double y) const {

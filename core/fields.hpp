@@ -65,7 +65,7 @@ struct CrossSectionGrid {
   std::vector<double> x;  ///< cell centres across the split: x or r [d]
   std::vector<double> z;  ///< cell centres along z [d]
   double spacing = 0.9;   ///< cell size [d]
-  double extent_y = 0.0;  ///< depth averaged over: length_y [d] (linear) or 2 pi [rad]
+  double extent_y = 0.0;  ///< depth averaged over: length_y [d] (linear) or the sector, 2 pi for the full cell [rad]
   [[nodiscard]] std::size_t nx() const { return x.size(); }
   [[nodiscard]] std::size_t nz() const { return z.size(); }
 };

@@ -30,6 +30,16 @@ std::string to_string(KernelType k) {
   return "heaviside";
 }
 
+bool sector_divides_full_turn(double degrees) {
+  if (!(degrees > 0.0 && degrees <= 360.0 + 1e-9)) return false;
+  const double copies = 360.0 / degrees;
+  return std::fabs(copies - std::round(copies)) < 1e-9 * copies;
+}
+
+double CylindricalGeometry::sector_angle() const {
+  return 2.0 * std::numbers::pi / std::round(360.0 / sector);
+}
+
 double Preset::grain_mass(double d_i) const {
   return material.density * std::numbers::pi * d_i * d_i * d_i / 6.0;
 }
@@ -53,7 +63,9 @@ json Preset::to_json() const {
         {"cylindrical",
          {{"split_radius", g.cylindrical.split_radius},
           {"outer_radius", g.cylindrical.outer_radius},
-          {"rotating", g.cylindrical.rotating}}}}},
+          {"rotating", g.cylindrical.rotating},
+          {"sector", g.cylindrical.sector},
+          {"inner_radius", g.cylindrical.inner_radius}}}}},
       {"material",
        {{"diameter", material.diameter},
         {"polydispersity", material.polydispersity},
@@ -140,6 +152,15 @@ void parse_geometry(StrictReader r, GeometryParams& g) {
                                        std::to_string(g.cylindrical.outer_radius),
                                        "must be larger than geometry.cylindrical.split_radius (" +
                                            std::to_string(g.cylindrical.split_radius) + ")"));
+    g.cylindrical.sector = c.number("sector", g.cylindrical.sector, Range::half_open(0.0, 360.0 + 1e-9));
+    if (!sector_divides_full_turn(g.cylindrical.sector))
+      throw ConfigError(config_message(c.key_path("sector"), format_number(g.cylindrical.sector),
+                                       "must divide 360 degrees (360, 180, 120, 90, 72, 60, 45, 40, 36, 30, ...)"));
+    g.cylindrical.inner_radius = c.number("inner_radius", g.cylindrical.inner_radius, Range::non_negative());
+    if (!(g.cylindrical.inner_radius < g.cylindrical.split_radius))
+      throw ConfigError(config_message(c.key_path("inner_radius"), format_number(g.cylindrical.inner_radius),
+                                       "must be smaller than geometry.cylindrical.split_radius (" +
+                                           format_number(g.cylindrical.split_radius) + ")"));
     c.finish();
   }
   r.finish();

@@ -48,7 +48,18 @@ struct CylindricalGeometry {
   double split_radius = 28.0;    ///< R_s, radius of the bottom disc [d]
   double outer_radius = 37.0;    ///< radius of the container wall [d]
   std::string rotating = "disc"; ///< "disc": disc turns, rest at rest; "outer": the converse
+  double sector = 360.0;         ///< the cell is the sector 0 <= phi < sector about the axis, with
+                                 ///< angular periodic faces [degrees]; must divide 360
+  double inner_radius = 0.0;     ///< an inner wall of glued grains turning with the disc at this
+                                 ///< radius [d]; 0: none (a sector needs one, sim::check_preset)
+  [[nodiscard]] bool has_inner_wall() const { return inner_radius > 0.0; }
+  /// The sector in radians, 2 pi over the copies that tile the full cell (sim::Sector's).
+  [[nodiscard]] double sector_angle() const;
 };
+
+/// Whether a sector of `degrees` tiles the full cell: 0 < degrees <= 360 and 360 / degrees an
+/// integer (to 1e-9).
+[[nodiscard]] bool sector_divides_full_turn(double degrees);
 
 struct GeometryParams {
   GeometryType type = GeometryType::linear;

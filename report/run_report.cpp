@@ -96,11 +96,13 @@ void check_inputs_belong(const RunFolder& run, const Preset& p, const analysis::
 double room_to_side_wall(const json& sz, const Preset& p) {
   // Measured from the zone's fitted centre at mid-height, not from the split: in the
   // cylinder the zone moves inward with height. There the axis cuts the erf off as a wall
-  // would (omega(r) cannot continue past r = 0), so the room is to the nearer of the two.
+  // would (omega(r) cannot continue past r = 0), and so does an inner wall, so the room is
+  // to the nearer of the outer wall and the inner wall (or the axis).
   const auto centre = number_at(sz, "centre_mid");
   if (p.geometry.type == GeometryType::linear) return 0.5 * p.geometry.linear.width_x - (centre ? std::fabs(*centre) : 0.0);
-  const double c = centre ? *centre : p.geometry.cylindrical.split_radius;
-  return std::min(p.geometry.cylindrical.outer_radius - c, c);
+  const auto& g = p.geometry.cylindrical;
+  const double c = centre ? *centre : g.split_radius;
+  return std::min(g.outer_radius - c, c - g.inner_radius);
 }
 
 }  // namespace
@@ -125,7 +127,7 @@ json shear_zone_check(const json& sz, const Preset& p) {
   const double room = std::max(0.0, room_to_side_wall(sz, p));
   const std::string rule =
       "10-90 % span of the erf profile at mid-height >= tolerance [d], and W below half the room between its centre and the side "
-      "wall (in the cylinder: or the axis)";
+      "wall (in the cylinder: or the inner wall, or the axis where there is none)";
   json c = {{"name", "shear_zone_developed"}, {"tolerance", 2.0}, {"rule", rule}, {"source", "report"},
             {"value_err", nullptr}, {"value_sys", nullptr}, {"decisive", nullptr}};
   const auto span = number_at(sz, "span_10_90"), w = number_at(sz, "width_mid");
@@ -144,7 +146,7 @@ json shear_zone_check(const json& sz, const Preset& p) {
     c["reason"] = "the zone's fitted centre at mid-height lies outside the cell";
   else if (!clear)
     c["reason"] = "W at mid-height, " + format_number(*w, 3) + " d, is above half the " + format_number(room, 3) +
-                  " d between the zone's centre and the nearer side wall or axis: the profile is cut off";
+                  " d between the zone's centre and the nearer wall (or the axis): the profile is cut off";
   if (const auto y = number_at(sz, "span_10_90_sys"); y) c["value_sys"] = *y;
   // Decisive as to the condition that decides it: the span against 2 d while the profile is
   // resolved and clear or unresolved; W against half the room when the room decides.

@@ -7,6 +7,8 @@ add_library(sfs_sim
   particles.cpp
   preset_checks.cpp
   sampler.cpp
+  seam_pairs.cpp
+  sector.cpp
   simulate_stage.cpp
   simulation.cpp
   system.cpp

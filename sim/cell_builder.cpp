@@ -53,39 +53,77 @@ void add_linear_walls(System& s, const Preset& p, std::mt19937_64& rng) {
   }
 }
 
+/// The floor of a cylindrical cell as rings about the axis, from the inner wall out, each ring
+/// evenly spaced over the sector, so that the lattice continues across the seam (a Cartesian
+/// lattice cut to a sector would not). Used where the cell has a seam or an inner wall.
+void add_ring_floor(Particles& P, const Preset& p, double h, std::uniform_real_distribution<double>& jit,
+                    std::mt19937_64& rng) {
+  const auto& c = p.geometry.cylindrical;
+  const double dw = p.geometry.wall_grain_diameter;
+  const double angle = Sector(c.sector).angle();
+  const double mwall = p.grain_mass(dw);
+  const bool square = p.geometry.base_lattice == "square";
+  for (int k = 0;; ++k) {
+    const double r = c.inner_radius + k * h;
+    if (r > c.outer_radius - 0.5 * dw) break;
+    const int around = std::max(1, static_cast<int>(std::floor(angle * r / dw)));
+    const double offset = (k % 2 != 0 && !square) ? 0.5 : 0.0;
+    for (int m = 0; m < around; ++m) {
+      const double a = angle * (m + offset) / around;
+      P.add(r * std::cos(a), r * std::sin(a), jit(rng), 0.5 * dw, mwall, r < c.split_radius ? 1 : 2);
+    }
+  }
+}
+
+/// A cylindrical wall of glued grains at radius R over the sector, in rows up to the top of the
+/// pour region, each grain jittered radially.
+void add_cylinder_wall(Particles& P, const Preset& p, double R, std::uint8_t part,
+                       std::uniform_real_distribution<double>& jit, std::mt19937_64& rng) {
+  const double dw = p.geometry.wall_grain_diameter;
+  const double angle = Sector(p.geometry.cylindrical.sector).angle();
+  const double mwall = p.grain_mass(dw);
+  const int around = std::max(1, static_cast<int>(std::floor(angle * R / dw)));
+  const double hs = std::sqrt(3.0) / 2.0 * dw;
+  for (int k = 1; k * hs <= p.geometry.box_height + dw; ++k) {
+    const double offset = (k % 2) * 0.5;
+    for (int m = 0; m < around; ++m) {
+      const double a = angle * (m + offset) / around;
+      const double r = R + jit(rng);
+      P.add(r * std::cos(a), r * std::sin(a), k * hs, 0.5 * dw, mwall, part);
+    }
+  }
+}
+
 void add_cylindrical_walls(System& s, const Preset& p, std::mt19937_64& rng) {
   auto& P = s.particles();
+  const auto& c = p.geometry.cylindrical;
   const double dw = p.geometry.wall_grain_diameter;
-  const double Rs = p.geometry.cylindrical.split_radius;
-  const double Ro = p.geometry.cylindrical.outer_radius;
+  const double Rs = c.split_radius;
+  const double Ro = c.outer_radius;
   const bool square = p.geometry.base_lattice == "square";
   const double h = square ? dw : std::sqrt(3.0) / 2.0 * dw;
   const double jitter = p.geometry.wall_jitter * dw;
   std::uniform_real_distribution<double> jit(-jitter, jitter);
   const double mwall = p.grain_mass(dw);
-  const double rmax = Ro - 0.5 * dw;
-  const int rows = static_cast<int>(std::ceil(rmax / h));
-  for (int k = -rows; k <= rows; ++k) {
-    const double y = k * h;
-    const double shift = (k % 2 != 0 && !square) ? 0.5 * dw : 0.0;
-    const int cols = static_cast<int>(std::ceil(rmax / dw)) + 1;
-    for (int m = -cols; m <= cols; ++m) {
-      const double x = m * dw + shift;
-      const double r = std::hypot(x, y);
-      if (r > rmax) continue;
-      P.add(x, y, jit(rng), 0.5 * dw, mwall, r < Rs ? 1 : 2);
+  if (c.sector < 360.0 || c.has_inner_wall()) {
+    add_ring_floor(P, p, h, jit, rng);
+  } else {
+    const double rmax = Ro - 0.5 * dw;
+    const int rows = static_cast<int>(std::ceil(rmax / h));
+    for (int k = -rows; k <= rows; ++k) {
+      const double y = k * h;
+      const double shift = (k % 2 != 0 && !square) ? 0.5 * dw : 0.0;
+      const int cols = static_cast<int>(std::ceil(rmax / dw)) + 1;
+      for (int m = -cols; m <= cols; ++m) {
+        const double x = m * dw + shift;
+        const double r = std::hypot(x, y);
+        if (r > rmax) continue;
+        P.add(x, y, jit(rng), 0.5 * dw, mwall, r < Rs ? 1 : 2);
+      }
     }
   }
-  const int around = static_cast<int>(std::floor(2.0 * std::numbers::pi * Ro / dw));
-  const double hs = std::sqrt(3.0) / 2.0 * dw;
-  for (int k = 1; k * hs <= p.geometry.box_height + dw; ++k) {
-    const double offset = (k % 2) * 0.5;
-    for (int m = 0; m < around; ++m) {
-      const double a = 2.0 * std::numbers::pi * (m + offset) / around;
-      const double r = Ro + jit(rng);
-      P.add(r * std::cos(a), r * std::sin(a), k * hs, 0.5 * dw, mwall, 3);
-    }
-  }
+  add_cylinder_wall(P, p, Ro, 3, jit, rng);
+  if (c.has_inner_wall()) add_cylinder_wall(P, p, c.inner_radius, 4, jit, rng);
 }
 
 /// The flat side walls of a linear cell (geometry.side_walls = "flat"): frictional planes
@@ -110,8 +148,9 @@ void name_wall_parts(System& s, const Preset& p) {
     w[1].name = "bottom x<0", w[2].name = "bottom x>0";
     w[3].name = "side x=-W/2", w[4].name = "side x=+W/2";
   } else {
-    w.assign(4, WallMotion{});
+    w.assign(p.geometry.cylindrical.has_inner_wall() ? 5 : 4, WallMotion{});
     w[1].name = "disc r<R_s", w[2].name = "bottom r>R_s", w[3].name = "outer wall";
+    if (w.size() > 4) w[4].name = "inner wall";
   }
 }
 
@@ -161,6 +200,7 @@ SystemConfig system_config(const Preset& p) {
     const double ro = p.geometry.cylindrical.outer_radius + margin;
     c.domain.lo[0] = -ro, c.domain.hi[0] = ro;
     c.domain.lo[1] = -ro, c.domain.hi[1] = ro;
+    c.domain.sector = Sector(p.geometry.cylindrical.sector);
   }
   c.domain.lo[2] = -margin, c.domain.hi[2] = top;
   return c;
@@ -191,8 +231,10 @@ void set_driving(System& s, const Preset& p) {
     side_planes(s, p, half);
   } else {
     const bool disc = p.geometry.cylindrical.rotating == "disc";
-    for (int k = 1; k <= 3; ++k) {
-      const bool turns = disc ? k == 1 : k != 1;
+    for (std::size_t k = 1; k < w.size(); ++k) {
+      // The inner wall turns with the disc.
+      const bool with_disc = k == 1 || k == 4;
+      const bool turns = disc ? with_disc : !with_disc;
       w[k].kind = turns ? K::rotate : K::fixed;
       w[k].omega = turns ? p.driving.omega : 0.0;
       w[k].cx = w[k].cy = 0.0;

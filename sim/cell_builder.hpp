@@ -4,8 +4,11 @@
 //
 // Linear cell, wall parts: 1 bottom x<0, 2 bottom x>0, 3 side wall x = -W/2,
 // 4 side wall x = +W/2; driving moves 1 and 3 at -V/2, 2 and 4 at +V/2 along y.
-// Cylindrical cell: 1 bottom disc r < R_s, 2 bottom r > R_s, 3 outer wall; driving
-// turns 1 at Omega ("disc") or 2 and 3 at Omega ("outer") about the z axis.
+// Cylindrical cell: 1 bottom disc r < R_s, 2 bottom r > R_s, 3 outer wall, 4 the inner wall
+// (where geometry.cylindrical.inner_radius sets one); driving turns 1 and 4 at Omega ("disc")
+// or 2 and 3 at Omega ("outer") about the z axis. A sector (geometry.cylindrical.sector)
+// has its walls over the sector only, the floor in rings so that it continues across the
+// seam (as it does wherever there is an inner wall).
 // Rough walls are lattices of wall grains of diameter d_w (touching neighbours, so no grain
 // can pass): the floor triangular or square (geometry.base_lattice), the side walls
 // triangular, each grain jittered by up to geometry.wall_jitter d_w normal to its wall so

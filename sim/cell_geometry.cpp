@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "sim/sector.hpp"
+
 namespace sfs::sim {
 
 double max_grain_diameter(const Preset& p) {
@@ -26,11 +28,23 @@ std::vector<Vec3> pour_sites(const Preset& p) {
         for (double x = -half; x <= half + 1e-12; x += s)
           sites.push_back({x, (iy + 0.5) * sy, z});
   } else {
-    const double rmax = p.geometry.cylindrical.outer_radius - 0.5 * dw - 0.5 * s;
+    const auto& c = p.geometry.cylindrical;
+    const double rmax = c.outer_radius - 0.5 * dw - 0.5 * s;
+    // Clear of the inner wall, and in a sector half a spacing clear of both faces, so that
+    // no grain is poured onto another's image across the seam.
+    const double rmin = c.has_inner_wall() ? c.inner_radius + 0.5 * dw + 0.5 * s : 0.0;
+    const Sector sector(c.sector);
+    const auto inside = [&](double x, double y) {
+      const double r2 = x * x + y * y;
+      if (r2 > rmax * rmax || r2 < rmin * rmin) return false;
+      if (!sector.has_seam()) return true;
+      return Sector::above_face_0(x, y) >= 0.5 * s && sector.below_far_face(x, y) >= 0.5 * s &&
+             sector.fold_steps(x, y) == 0;
+    };
     for (double z = z0; z <= z1; z += s)
       for (double y = -rmax; y <= rmax + 1e-12; y += s)
         for (double x = -rmax; x <= rmax + 1e-12; x += s)
-          if (x * x + y * y <= rmax * rmax) sites.push_back({x, y, z});
+          if (inside(x, y)) sites.push_back({x, y, z});
   }
   return sites;
 }

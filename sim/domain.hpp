@@ -1,11 +1,13 @@
 #pragma once
 // The simulation domain: periodic along y (the linear cell's split direction) and
-// optionally along x, open elsewhere. Grains that leave the bounds abort the run.
-// Periodic boxes span [0, L) along their axis.
+// optionally along x, or a sector of a cylinder with angular periodic faces (sim/sector.hpp),
+// open elsewhere. Grains that leave the bounds abort the run. Periodic boxes span [0, L)
+// along their axis.
 #include <cmath>
 #include <limits>
 
 #include "core/exact_fp_guard.hpp"
+#include "sim/sector.hpp"
 
 namespace sfs::sim {
 
@@ -27,6 +29,8 @@ struct Domain {
   double lx = 0.0;  ///< periodic length along x [d]
   bool periodic_y = false;
   double ly = 0.0;  ///< periodic length along y [d]
+  /// The cylindrical cell's angular periodicity about the z axis (the full cell: no seam).
+  Sector sector;
   /// Bounds a grain centre must stay within (else the run aborts) [d].
   double lo[3] = {-1e30, -1e30, -1e30};
   double hi[3] = {1e30, 1e30, 1e30};

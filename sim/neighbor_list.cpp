@@ -62,21 +62,36 @@ CellGrid bin_particles(const Particles& p, const Domain& d, double cutoff) {
 
 }  // namespace
 
-void NeighborList::carry_history(const Particles& p, std::vector<double>& new_history) const {
-  // Old touching pairs keyed by (lower id, higher id), xi oriented for the lower id.
+void NeighborList::carry_history(const Particles& p, const Domain& d, std::span<const std::int16_t> folds,
+                                 std::vector<double>& new_history, SeamPairs& new_seam) const {
+  // Old touching pairs keyed by (lower id, higher id), xi oriented for the lower id and in its
+  // frame after this build's folds. A fold by m sector angles rotates the springs a grain owns
+  // by m; a spring oriented for the higher id q' of a pair seen from q' through image s (its
+  // partner at R(s) x) is, in the lower id's frame after the folds k, -R(k_lower - s) of it
+  // (docs/design.md §16). Without a seam every rotation is the identity: xi or -xi.
   struct Entry {
     std::int64_t a, b;
     double xi[3];
   };
+  const Sector& sec = d.sector;
+  const auto fold_of = [&](std::int64_t id) {
+    return static_cast<std::size_t>(id) < folds.size() ? int{folds[static_cast<std::size_t>(id)]} : 0;
+  };
   std::vector<Entry> old;
-  for (std::size_t k = 0; k < owner_id_.size(); ++k) {
-    const double* h = &history[3 * k];
-    if (h[0] == 0.0 && h[1] == 0.0 && h[2] == 0.0) continue;
-    const bool owner_low = owner_id_[k] < partner_id_[k];
-    const double s = owner_low ? 1.0 : -1.0;
-    old.push_back({std::min(owner_id_[k], partner_id_[k]), std::max(owner_id_[k], partner_id_[k]),
-                   {s * h[0], s * h[1], s * h[2]}});
-  }
+  const auto keep_old = [&](std::int64_t o, std::int64_t q, int image, const double* h) {
+    if (h[0] == 0.0 && h[1] == 0.0 && h[2] == 0.0) return;
+    Entry e{std::min(o, q), std::max(o, q), {h[0], h[1], h[2]}};
+    if (o < q) {
+      sec.rotation(fold_of(o)).apply(e.xi);
+    } else {
+      sec.rotation(fold_of(q) - image).apply(e.xi);
+      for (double& c : e.xi) c = -c;
+    }
+    old.push_back(e);
+  };
+  for (std::size_t k = 0; k < owner_id_.size(); ++k) keep_old(owner_id_[k], partner_id_[k], 0, &history[3 * k]);
+  for (std::size_t k = 0; k < seam_owner_id_.size(); ++k)
+    keep_old(seam_owner_id_[k], seam_partner_id_[k], seam.image[k], &seam.history[3 * k]);
   std::sort(old.begin(), old.end(),
             [](const Entry& u, const Entry& v) { return u.a != v.a ? u.a < v.a : u.b < v.b; });
   new_history.assign(3 * partner.size(), 0.0);
@@ -87,22 +102,28 @@ void NeighborList::carry_history(const Particles& p, std::vector<double>& new_hi
   std::vector<std::uint32_t> first(ids + 1, 0);
   for (const Entry& e : old) ++first[static_cast<std::size_t>(e.a) + 1];
   for (std::size_t a = 0; a < ids; ++a) first[a + 1] += first[a];
+  // The spring of a new pair (owner id I, partner id J, partner seen through image s).
+  const auto spring_of = [&](std::int64_t I, std::int64_t J, int image, double* out) {
+    const auto a = static_cast<std::size_t>(std::min(I, J));
+    const auto b = std::max(I, J);
+    if (a >= ids) return;
+    for (auto e = first[a]; e < first[a + 1]; ++e) {
+      if (old[e].b != b) continue;
+      double xi[3] = {old[e].xi[0], old[e].xi[1], old[e].xi[2]};
+      if (I > J) {
+        sec.rotation(image).apply(xi);
+        for (double& c : xi) c = -c;
+      }
+      for (int c = 0; c < 3; ++c) out[c] = xi[c];
+      return;
+    }
+  };
   const auto n = static_cast<std::int64_t>(offset.size()) - 1;
 #pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
-    for (auto k = offset[i]; k < offset[i + 1]; ++k) {
-      const auto I = p.id[i], J = p.id[partner[k]];
-      const auto a = static_cast<std::size_t>(std::min(I, J));
-      const auto b = std::max(I, J);
-      if (a >= ids) continue;
-      for (auto e = first[a]; e < first[a + 1]; ++e) {
-        if (old[e].b != b) continue;
-        const double s = I < J ? 1.0 : -1.0;
-        for (int c = 0; c < 3; ++c) new_history[3 * k + c] = s * old[e].xi[c];
-        break;
-      }
-    }
-  }
+  for (std::int64_t i = 0; i < n; ++i)
+    for (auto k = offset[i]; k < offset[i + 1]; ++k) spring_of(p.id[i], p.id[partner[k]], 0, &new_history[3 * k]);
+  for (std::size_t k = 0; k < new_seam.size(); ++k)
+    spring_of(p.id[new_seam.owner[k]], p.id[new_seam.partner[k]], new_seam.image[k], &new_seam.history[3 * k]);
 }
 
 void NeighborList::store_active_history() {
@@ -126,7 +147,8 @@ void NeighborList::load_active_history() {
     for (int c = 0; c < 3; ++c) a.history[3 * k + c] = history[3 * a.pair[k] + c];
 }
 
-void NeighborList::build(const Particles& p, const Domain& d, double skin, double dt) {
+void NeighborList::build(const Particles& p, const Domain& d, double skin, double dt,
+                         std::span<const std::int16_t> folds) {
   store_active_history();
   skin_ = skin;
   const std::size_t n = p.size();
@@ -196,12 +218,14 @@ void NeighborList::build(const Particles& p, const Domain& d, double skin, doubl
   new_partner.reserve(new_offset[n]);
   for (auto& v : part_partner) new_partner.insert(new_partner.end(), v.begin(), v.end());
 
-  // Carry history from the old list (keyed by id), then adopt the new list.
+  // Carry history from the old lists (keyed by id), then adopt the new ones.
   offset.swap(new_offset);
   partner.swap(new_partner);
+  SeamPairs new_seam = find_seam_pairs(p, d, skin);
   std::vector<double> new_history;
-  carry_history(p, new_history);
+  carry_history(p, d, folds, new_history, new_seam);
   history.swap(new_history);
+  seam = std::move(new_seam);
 
   // Reverse CSR, pairs in increasing index for each partner (fixed summation order).
   rev_offset.assign(n + 1, 0);
@@ -211,13 +235,7 @@ void NeighborList::build(const Particles& p, const Domain& d, double skin, doubl
   std::vector<std::uint32_t> fill(rev_offset.begin(), rev_offset.end() - 1);
   for (std::uint32_t k = 0; k < partner.size(); ++k) rev_pair[fill[partner[k]]++] = k;
 
-  owner_id_.resize(partner.size());
-  partner_id_.resize(partner.size());
-  for (std::size_t i = 0; i < n; ++i)
-    for (auto k = offset[i]; k < offset[i + 1]; ++k) {
-      owner_id_[k] = p.id[i];
-      partner_id_[k] = p.id[partner[k]];
-    }
+  record_ids(p);
   xb = p.x;
   yb = p.y;
   zb = p.z;
@@ -417,7 +435,23 @@ NeighborList::Update NeighborList::update_for(const Particles& p, Moved m) const
 }
 
 NeighborList::State NeighborList::state() const {
-  return {offset, partner, rev_offset, rev_pair, current_history(), xb, yb, zb, skin_, builds_, active};
+  return {offset, partner, rev_offset, rev_pair, current_history(), xb, yb, zb, skin_, builds_, active, seam};
+}
+
+void NeighborList::record_ids(const Particles& p) {
+  owner_id_.resize(partner.size());
+  partner_id_.resize(partner.size());
+  for (std::size_t i = 0; i + 1 < offset.size(); ++i)
+    for (auto k = offset[i]; k < offset[i + 1]; ++k) {
+      owner_id_[k] = p.id[i];
+      partner_id_[k] = p.id[partner[k]];
+    }
+  seam_owner_id_.resize(seam.size());
+  seam_partner_id_.resize(seam.size());
+  for (std::size_t k = 0; k < seam.size(); ++k) {
+    seam_owner_id_[k] = p.id[seam.owner[k]];
+    seam_partner_id_[k] = p.id[seam.partner[k]];
+  }
 }
 
 std::vector<double> NeighborList::current_history() const {
@@ -442,13 +476,8 @@ void NeighborList::restore(State s, const Particles& p) {
   active = std::move(s.active);
   index_owners();
   load_active_history();
-  owner_id_.resize(partner.size());
-  partner_id_.resize(partner.size());
-  for (std::size_t i = 0; i + 1 < offset.size(); ++i)
-    for (auto k = offset[i]; k < offset[i + 1]; ++k) {
-      owner_id_[k] = p.id[i];
-      partner_id_[k] = p.id[partner[k]];
-    }
+  seam = std::move(s.seam);
+  record_ids(p);
   valid_ = true;
 }
 

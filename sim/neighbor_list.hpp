@@ -18,11 +18,17 @@
 // [skin/100, skin/4]): in a dense slow flow it is far below the skin. In a dense slow flow
 // most listed pairs are not touching; the active list spares testing them every step.
 // Physics is unchanged: every pair that can touch before the next filter is active.
+//
+// In a sector of a cylinder (sim/sector.hpp) the pairs across the seam are a list of their own
+// (SeamPairs, sim/seam_pairs.hpp): the list proper and the active list hold interior pairs
+// only, which the vectorised force loop walks unchanged.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "sim/domain.hpp"
 #include "sim/particles.hpp"
+#include "sim/seam_pairs.hpp"
 #include "sim/thread_ranges.hpp"
 
 namespace sfs::sim {
@@ -31,9 +37,11 @@ struct PackedPosition;  // sim/distance_test.hpp: the force loop's record of a g
 
 class NeighborList {
 public:
-  /// Rebuilds the list for the current positions; history of pairs that are still
-  /// listed is carried over, oriented for the new owner.
-  void build(const Particles& p, const Domain& d, double skin, double dt);
+  /// Rebuilds the list (and the seam pairs of a sector) for the current positions; history
+  /// of pairs that are still listed is carried over, oriented for the new owner and in its
+  /// frame. folds: the sector angles each grain was just rotated by (fold_into_sector), by
+  /// grain id; empty where none was.
+  void build(const Particles& p, const Domain& d, double skin, double dt, std::span<const std::int16_t> folds = {});
   enum class Update { none, refilter, rebuild };
   /// Largest squared displacements since the last build and since the last filter.
   struct Moved {
@@ -97,6 +105,9 @@ public:
     std::int64_t filters = 0;
   } active;
 
+  /// The pairs across a sector's seam (empty in a full cell), with their springs.
+  SeamPairs seam;
+
   /// Raw state for checkpoints.
   struct State {
     std::vector<std::uint32_t> offset, partner, rev_offset, rev_pair;
@@ -104,6 +115,7 @@ public:
     double skin;
     std::int64_t builds;
     Active active;
+    SeamPairs seam;
   };
   [[nodiscard]] State state() const;
   /// Every listed pair's tangential history as it is now: `history` with the active
@@ -115,7 +127,11 @@ private:
   /// 3 per listed pair, oriented for the owner. Stale for the active pairs while a filter
   /// lasts (theirs is Active::history): current_history() is the up-to-date copy.
   std::vector<double> history;
-  void carry_history(const Particles& p, std::vector<double>& new_history) const;
+  /// The springs of the last list (the list proper's and the seam's), by grain id, onto the
+  /// new one: new_history for the list proper (already in place), new_seam's history for its
+  /// pairs.
+  void carry_history(const Particles& p, const Domain& d, std::span<const std::int16_t> folds,
+                     std::vector<double>& new_history, SeamPairs& new_seam) const;
   /// refilter's work, without first writing the active history back (build has replaced
   /// the list the active pairs pointed into).
   void filter(const Particles& p, const Domain& d, double dt, const PackedPosition* packed = nullptr);
@@ -131,8 +147,11 @@ private:
   double skin_ = 0.0;
   bool valid_ = false;
   std::int64_t builds_ = 0;
-  // History of the last list keyed by grain id: ids of owners, partners, xi.
+  // History of the last list keyed by grain id: ids of owners, partners, xi (the seam
+  // pairs' ids likewise).
   std::vector<std::int64_t> owner_id_, partner_id_;
+  std::vector<std::int64_t> seam_owner_id_, seam_partner_id_;
+  void record_ids(const Particles& p);
   // Scratch of refilter, kept so that a filter does not fault in fresh pages: which listed
   // pairs stay, and the reverse list's fill pointers.
   std::vector<std::uint8_t> keep_;

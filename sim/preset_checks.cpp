@@ -7,6 +7,7 @@
 #include "core/strict_json.hpp"
 #include "sim/cell_geometry.hpp"
 #include "sim/hertz_mindlin.hpp"
+#include "sim/sector.hpp"
 
 namespace sfs::sim {
 
@@ -34,6 +35,21 @@ void check_preset(const Preset& p) {
     throw ConfigError(config_message("geometry.linear.length_y", num(p.geometry.linear.length_y),
                                      "the periodic length must be at least 3 neighbour cutoffs (" +
                                          num(3.0 * cutoff) + ")"));
+
+  // A sector narrows toward the axis: grains there would meet their own images. The inner
+  // wall keeps them out (docs/design.md §16); its grains, jittered radially, must lie where
+  // a grain's two images are more than two cutoffs apart.
+  if (p.geometry.type == GeometryType::cylindrical && p.geometry.cylindrical.sector < 360.0) {
+    const auto& c = p.geometry.cylindrical;
+    const double smallest = Sector::smallest_interaction_radius(c.sector, cutoff) +
+                            p.geometry.wall_jitter * p.geometry.wall_grain_diameter;
+    if (!(c.inner_radius >= smallest))
+      throw ConfigError(config_message(
+          "geometry.cylindrical.inner_radius", num(c.inner_radius),
+          "a sector of " + num(c.sector) + " degrees needs an inner wall at least " + num(smallest) +
+              " d from the axis, so that no grain meets its own image (neighbour cutoff " + num(cutoff) +
+              " d, wall jitter " + num(p.geometry.wall_jitter * p.geometry.wall_grain_diameter) + " d)"));
+  }
 
   // Sizes that would not fit in memory (or overflow a step count) are refused here, before
   // anything is allocated: the pouring lattice, the box the engine's cells cover, the

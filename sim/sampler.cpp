@@ -99,6 +99,15 @@ void collect_sample(const System& s, std::vector<cg::GrainPoint>& grains, std::v
             },
             first, end);
       });
+  // A contact across a sector's seam: its branch runs to the partner's image (del), in the
+  // owner's frame; the partner's own end of it lies outside the sector, where its image's
+  // (r, z) is the partner's.
+  const auto& seam = s.neighbors().seam;
+  for (const auto& c : s.seam_contacts()) {
+    const std::size_t i = seam.owner[c.pair], j = seam.partner[c.pair];
+    const double xi[3] = {p.x[i], p.y[i], p.z[i]};
+    contacts.push_back(contact_segment(xi, p.radius[i], p.radius[j], p.part[i] != 0, p.part[j] != 0, c.f, c.del));
+  }
   // A flat wall contact as a wall-grain contact with the grain's mirror image: its branch
   // runs from the grain's centre to the plane.
   for (const auto& c : s.plane_contacts()) {

@@ -13,6 +13,7 @@
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/sha256.hpp"
+#include "sim/seam_forces.hpp"
 #include "sim/thread_ranges.hpp"
 
 namespace sfs::sim {
@@ -83,9 +84,12 @@ void System::rebuild() {
     for (std::size_t i = 0; i < p_.size(); ++i) p_.x[i] = c_.domain.remap_x(p_.x[i]);
   if (c_.domain.periodic_y)
     for (std::size_t i = 0; i < p_.size(); ++i) p_.y[i] = c_.domain.remap_y(p_.y[i]);
+  // Back into a sector through its faces likewise; the list carries the springs the folded
+  // grains own into their new frames.
+  const std::vector<std::int16_t> folds = fold_into_sector(p_, c_.domain);
   check_bounds();
   if (c_.sort_every > 0 && (step_ - last_sort_ >= c_.sort_every || !nl_.valid())) spatial_sort();
-  nl_.build(p_, c_.domain, c_.skin, c_.dt);
+  nl_.build(p_, c_.domain, c_.skin, c_.dt, folds);
   update_kicks();
 }
 
@@ -187,6 +191,14 @@ void System::setup() {
   rebuild();
   stats_ = compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, false, scratch_);
   plane_forces<false>();
+  seam_forces<false>();
+}
+
+template <bool Update>
+void System::seam_forces() {
+  const bool keep = scratch_.keep_pair_results;
+  if (!keep) seam_contacts_.clear();
+  add_seam_forces<Update>(law_, p_, nl_.seam, c_.domain.sector, c_.dt, stats_, keep ? &seam_contacts_ : nullptr);
 }
 
 template <bool Update>
@@ -321,8 +333,8 @@ void System::run(std::int64_t steps) {
     // Forces; then, on each thread as soon as its grains' forces are final, their second
     // half kick and (unless this is the last step) the first half of the next step, in the
     // force loop's region: a thread that finishes its forces early goes on with its
-    // grains instead of waiting at a barrier. Plane walls add their forces serially in
-    // between, so with planes the rest takes a region of its own.
+    // grains instead of waiting at a barrier. Plane walls and a sector's seam pairs add their
+    // forces serially in between, so with either the rest takes a region of its own.
     const bool packed = update != NeighborList::Update::rebuild;
     const bool next = left > 1;
     const auto complete = [&](GrainRange r) {
@@ -333,11 +345,12 @@ void System::run(std::int64_t steps) {
         complete_step(r);
       }
     };
-    if (planes_.empty()) {
+    if (planes_.empty() && nl_.seam.size() == 0) {
       stats_ = compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, true, scratch_, packed, complete);
     } else {
       stats_ = compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, true, scratch_, packed);
       plane_forces<true>();
+      seam_forces<true>();
       const GrainSplit split = scratch_.balance.split(nl_.active.work, n, omp_get_max_threads());
 #pragma omp parallel
       complete(split.mine());
@@ -398,7 +411,8 @@ Diagnostics System::diagnostics() const {
 namespace {
 
 // Version 4: the payload's SHA-256 before the trailer, so a flipped byte is refused.
-constexpr char magic[8] = {'S', 'F', 'S', 'C', 'K', 'P', 'T', '4'};
+// Version 5: the seam pairs of a sector.
+constexpr char magic[8] = {'S', 'F', 'S', 'C', 'K', 'P', 'T', '5'};
 constexpr std::size_t digest_chars = 64;  // hex SHA-256
 
 class Writer {
@@ -479,6 +493,7 @@ void System::checkpoint_fields(IO& io, Self& self, NeighborList::State& s) {
   io.vec(a.xf), io.vec(a.yf), io.vec(a.zf), io.pod(a.skin), io.pod(a.filters), io.vec(a.work);
   io.pod(self.stats_);
   io.vec(self.plane_hist_);
+  io.vec(s.seam.owner), io.vec(s.seam.partner), io.vec(s.seam.image), io.vec(s.seam.history);
 }
 
 void System::save(const std::filesystem::path& path, const std::string& metadata) const {
@@ -512,7 +527,7 @@ std::string System::load(const std::filesystem::path& path) {
     throw RuntimeError("cannot read checkpoint '" + path.string() + "'");
   }
   if (file.size() < 2 * sizeof magic + digest_chars || !std::equal(magic, magic + 8, file.data()))
-    throw RuntimeError("'" + path.string() + "' is not an sfsreport checkpoint (version 4)");
+    throw RuntimeError("'" + path.string() + "' is not an sfsreport checkpoint (version 5)");
   if (!std::equal(magic, magic + 8, file.data() + file.size() - sizeof magic))
     throw RuntimeError("checkpoint '" + path.string() + "' is truncated or corrupt");
   const std::string_view payload(file.data() + sizeof magic, file.size() - 2 * sizeof magic - digest_chars);

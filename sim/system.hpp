@@ -17,6 +17,7 @@
 #include "sim/neighbor_list.hpp"
 #include "sim/particles.hpp"
 #include "sim/plane_wall.hpp"
+#include "sim/seam_forces.hpp"
 #include "sim/vec3.hpp"
 #include "sim/walls.hpp"
 
@@ -149,6 +150,11 @@ public:
     return n;
   }
 
+  /// The seam pairs of a sector that touched at the last force evaluation (kept, like
+  /// for_each_contact's forces, only when keep_contact_forces is on): pair (the index into
+  /// neighbors().seam), the force on its owner and x_owner - R(image) x_partner.
+  [[nodiscard]] const std::vector<SeamContact>& seam_contacts() const { return seam_contacts_; }
+
   /// A grain touching a plane wall at the last force evaluation.
   struct PlaneContact {
     std::size_t grain, plane;
@@ -178,6 +184,8 @@ private:
   NeighborList::Moved first_half(GrainRange r, bool second_half_kick_first = false);
   template <bool Update>
   void plane_forces();
+  template <bool Update>
+  void seam_forces();
   void spatial_sort();
   void check_bounds() const;
   /// The checkpoint's contents after its metadata, one list for writing (IO a writer,
@@ -197,6 +205,7 @@ private:
   std::vector<double> plane_hist_;    ///< 3 per (grain id, plane): tangential history
   std::vector<Vec3> plane_reaction_;  ///< force of the grains on each plane, last step
   std::vector<PlaneContact> plane_contacts_;  ///< the last evaluation's, when kept
+  std::vector<SeamContact> seam_contacts_;    ///< likewise
   // Per-grain integration factors, 0 for wall grains (so the loops need no branch):
   // dt/2m, dt/(2 I/(m R^2) m R^2) as LAMMPS computes them, and dt.
   std::vector<double> kick_, rkick_, drift_;
