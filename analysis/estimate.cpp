@@ -265,9 +265,9 @@ Estimate estimate(const Fields& f, const Preset& p, const PassInputs& in) {
     return rms(d);
   };
 
-  // mu_eff: its value at theta = 0, its relative variation over the zone's theta range (the
-  // middle 90 % of its cells, so that a few extreme cells do not set it), and where the
-  // full quadratic has its extremum.
+  // mu_eff and P'/P: their values at theta = 0, their relative variation over the zone's theta
+  // range (the middle 90 % of its cells, so that a few extreme cells do not set it), and where
+  // mu_eff's full quadratic has its extremum.
   double lo = INFINITY, hi = -INFINITY;
   {
     std::vector<double> th;
@@ -279,13 +279,17 @@ Estimate estimate(const Fields& f, const Preset& p, const PassInputs& in) {
       lo = at(0.05), hi = at(0.95);
     }
   }
-  double variation = std::nan("");
-  if (mu.ok && hi > lo) {
-    double mmin = std::min(mu.at(lo), mu.at(hi)), mmax = std::max(mu.at(lo), mu.at(hi));
-    const double t_star = mu.c != 0.0 ? -mu.b / (2 * mu.c) : NAN;
-    if (t_star > lo && t_star < hi) mmin = std::min(mmin, mu.at(t_star)), mmax = std::max(mmax, mu.at(t_star));
-    if (mmax > 0.0) variation = (mmax - mmin) / mmax;
-  }
+  // (max - min) / max of a ratio's headline fit over [lo, hi] (its extremum included where it
+  // lies inside): how much the ratio varies over the zone.
+  const auto variation_of = [&](const PolyFit& q) {
+    if (!q.ok || !(hi > lo)) return std::nan("");
+    double qmin = std::min(q.at(lo), q.at(hi)), qmax = std::max(q.at(lo), q.at(hi));
+    const double t_star = q.c != 0.0 ? -q.b / (2 * q.c) : NAN;
+    if (t_star > lo && t_star < hi) qmin = std::min(qmin, q.at(t_star)), qmax = std::max(qmax, q.at(t_star));
+    return qmax > 0.0 ? (qmax - qmin) / qmax : std::nan("");
+  };
+  const double variation = variation_of(mu);
+  const PolyFit& p_ratio = E.headline(0);  // sigma11/sigma33 = P'/P
   const PolyFit& full_mu = E.inside[mu_eff_ratio];
   const double vertex = full_mu.ok && full_mu.c != 0.0 ? -full_mu.b / (2.0 * full_mu.c) : std::nan("");
 
@@ -357,6 +361,8 @@ Estimate estimate(const Fields& f, const Preset& p, const PassInputs& in) {
         {"alpha_minus_alpha_W", have_mu && have_w ? number(e.alpha - law.exponent) : json(nullptr)}}},
       {"mu_eff", {{"at_theta_0", have_mu ? number(mu.a) : json(nullptr)}, {"variation", number(variation)},
                   {"vertex_theta", number(vertex)}}},
+      {"p_prime_over_p", {{"at_theta_0", p_ratio.ok ? number(p_ratio.a) : json(nullptr)},
+                          {"variation", number(variation_of(p_ratio))}}},
       {"shear_zone", zone_mid},
       {"width_profile", width_rows},
       {"mu_eff_explained_by", [&] {

@@ -264,7 +264,7 @@ int run(int argc, char** argv) {
     check_output_folder(export_dir, false);
     RunFolder folder(export_dir);
     FolderSession session(folder, "lammps export");
-    write_run_preset(folder, p);
+    write_run_preset(folder, lammps::exported_preset(p));  // a sector's full cell: what LAMMPS runs
     (void)lammps::lammps_export(p, folder, export_from.empty() ? std::nullopt : std::optional<std::filesystem::path>(export_from));
     log::info("run it: cd " + export_dir + " && mpirun -np N lmp -in deck.in; then: sfsreport lammps import " + export_dir);
     return 0;

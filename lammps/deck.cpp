@@ -21,7 +21,7 @@ std::string one_line(std::string s) {
 
 }  // namespace
 
-std::string lammps_deck(const Preset& p, const System& s, bool settled, const LammpsDeckFiles& files) {
+std::string lammps_deck(const Preset& p, const System& s, bool settled, const LammpsDeckFiles& files, const std::string& note) {
   std::ostringstream o;
   o << std::setprecision(17);
   const bool linear = p.geometry.type == GeometryType::linear;
@@ -31,6 +31,7 @@ std::string lammps_deck(const Preset& p, const System& s, bool settled, const La
   o << "# LAMMPS input deck written by sfsreport " << version_string() << " on " << utc_now() << "\n"
     << "# preset '" << one_line(p.name) << "': " << one_line(p.description) << "\n"
     << "# seed " << p.seed << " (the poured packing in " << files.data << " was made with it)\n"
+    << (note.empty() ? std::string() : "# NOTE: " + one_line(note) + "\n")
     << "#\n"
     << "# Run from this folder:   mpirun -np N lmp -in deck.in\n"
     << "# then:                   sfsreport lammps import <this folder>\n"

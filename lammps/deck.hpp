@@ -35,7 +35,9 @@ inline constexpr const char* lammps_contact_force_compute = "contact_force";
 
 /// The deck's text for preset p whose cell (walls, types, domain) is s; `settled`: the
 /// data file holds a settled packing, so the deck skips settling.
-[[nodiscard]] std::string lammps_deck(const Preset& p, const sim::System& s, bool settled, const LammpsDeckFiles& files = {});
+/// `note`, if any, goes into the header (the export of a sector as its full cell says so).
+[[nodiscard]] std::string lammps_deck(const Preset& p, const sim::System& s, bool settled, const LammpsDeckFiles& files = {},
+                                      const std::string& note = "");
 
 
 }  // namespace sfs::lammps

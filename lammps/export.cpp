@@ -3,7 +3,9 @@
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/log.hpp"
+#include "core/strict_json.hpp"
 #include "sim/cell_builder.hpp"
+#include "sim/full_cell.hpp"
 #include "lammps/deck.hpp"
 #include "lammps/io.hpp"
 
@@ -12,6 +14,44 @@ namespace sfs::lammps {
 using namespace sfs::sim;  // the bridge speaks the engine's types throughout
 
 namespace fs = std::filesystem;
+
+namespace {
+bool is_sector(const Preset& p) {
+  return p.geometry.type == GeometryType::cylindrical && p.geometry.cylindrical.sector < 360.0;
+}
+
+/// s's cell whole, for LAMMPS: the sector's grains and their turned copies, in the full cell's
+/// configuration, with the same wall motions.
+System full_cell_system(const System& s, const Preset& full) {
+  System f(system_config(full));
+  f.particles() = full_cell_of(s.particles(), s.domain().sector);
+  f.walls() = s.walls();
+  f.planes() = s.planes();
+  return f;
+}
+}  // namespace
+
+Preset exported_preset(const Preset& p) {
+  if (!is_sector(p)) return p;
+  Preset full = p;
+  const auto copies = static_cast<std::int64_t>(std::llround(360.0 / p.geometry.cylindrical.sector));
+  full.geometry.cylindrical.sector = 360.0;
+  full.geometry.grains = p.geometry.grains * copies;
+  full.description = p.description + " [exported by sfsreport lammps export as its full 360-degree cell: the " +
+                     format_number(p.geometry.cylindrical.sector) + "-degree sector and its " + std::to_string(copies - 1) +
+                     " turned copies, " + std::to_string(full.geometry.grains) + " grains]";
+  return full;
+}
+
+std::string full_cell_note(const Preset& p) {
+  if (!is_sector(p)) return "";
+  const Preset full = exported_preset(p);
+  return "preset '" + p.name + "' is a " + format_number(p.geometry.cylindrical.sector) +
+         "-degree sector with angular periodic faces, which LAMMPS does not have: the deck runs the full 360-degree cell, "
+         "the sector's packing and its " + std::to_string(full.geometry.grains / p.geometry.grains - 1) + " turned copies (" +
+         std::to_string(full.geometry.grains) + " free grains instead of " + std::to_string(p.geometry.grains) +
+         "), and preset.json here is that cell's";
+}
 
 ExportResult lammps_export(const Preset& p, const RunFolder& out, const std::optional<fs::path>& from) {
   ExportResult r;
@@ -33,18 +73,23 @@ ExportResult lammps_export(const Preset& p, const RunFolder& out, const std::opt
     s.reset_time();
     set_driving(s, p);
     s.setup();  // the walls take their driven velocities, which LAMMPS's first force call sees
-    write_lammps_data(s, out.dir() / "packing.data");
     r.settled = true, r.settled_source = ckpt;
   } else {
     s = build_cell(p);
-    write_lammps_data(s, out.dir() / "packing.data");  // walls at rest while LAMMPS settles
-    set_driving(s, p);
+    set_driving(s, p);  // the deck's wall motions; the grains stay at rest while LAMMPS settles them
   }
   // Grains on a flat wall (fix wall/gran) would be missing from the contact dump that
   // import reads; no preset builds one, and the export refuses rather than lose them.
   if (!s.planes().empty())
     throw RuntimeError("lammps export: this cell has flat walls, whose contacts the LAMMPS dumps do not carry");
-  write_text_atomic(out.dir() / "deck.in", lammps_deck(p, s, r.settled));
+  const Preset full = exported_preset(p);
+  const std::string note = full_cell_note(p);
+  if (!note.empty()) {
+    s = full_cell_system(s, full);
+    log::info("lammps export: " + note);
+  }
+  write_lammps_data(s, out.dir() / "packing.data");
+  write_text_atomic(out.dir() / "deck.in", lammps_deck(full, s, r.settled, {}, note));
   log::info("lammps export: deck.in and packing.data (" +
             (r.settled ? "the settled packing of " + ckpt.string() : std::string("the poured cell; the deck settles it")) +
             ") in " + out.dir().string());

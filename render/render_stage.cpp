@@ -253,6 +253,43 @@ std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run) {
     render_xy_chart(dir / "width_vs_height.png", c, style);
     figs.push_back({"width_vs_height.png", "Shear-zone width W(z) on log axes with the fitted exponent α_W, beside the α = 1/(1+κ) predicted by the curvature of μ_eff(θ)."});
   }
+  // The zone by height: its fitted centre with its statistical error, and its width as the
+  // band centre +- W, in the cross-section (z up), with the walls the check measures to.
+  if (!a.width.z.empty()) {
+    const auto& w = a.width;
+    XYChart c;
+    c.x_title = u_title, c.y_title = "z [d]";
+    c.title = linear ? "The shear zone by height: centre x_c(z) and centre ± W(z)" : "The shear zone by height: centre r_c(z) and centre ± W(z)";
+    Series centre, lo, hi;
+    for (std::size_t j = 0; j < w.z.size(); ++j) {
+      centre.x.push_back(w.centre[j]), centre.y.push_back(w.z[j]);
+      lo.x.push_back(w.centre[j] - w.width[j]), lo.y.push_back(w.z[j]);
+      hi.x.push_back(w.centre[j] + w.width[j]), hi.y.push_back(w.z[j]);
+      Series bar;  // the centre's statistical error
+      bar.x = {w.centre[j] - w.centre_err[j], w.centre[j] + w.centre_err[j]}, bar.y = {w.z[j], w.z[j]};
+      bar.line = true, bar.size = 2.0f;
+      c.series.push_back(bar);
+    }
+    centre.label = linear ? "x_c (erf fits, ± stat)" : "r_c (erf fits, ± stat)";
+    lo.line = hi.line = true, lo.size = hi.size = 2.5f, lo.rgb = hi.rgb = {30, 90, 200};
+    lo.label = "centre ± W";
+    c.series.push_back(centre), c.series.push_back(lo), c.series.push_back(hi);
+    const double wall = linear ? 0.5 * p.geometry.linear.width_x : p.geometry.cylindrical.outer_radius;
+    const double inner = linear ? -wall : (p.geometry.cylindrical.has_inner_wall() ? p.geometry.cylindrical.inner_radius : 0.0);
+    const double z_top = w.z.back() + 1.0;
+    for (const double u : {inner, wall}) {
+      Series edge;
+      edge.x = {u, u}, edge.y = {0.0, z_top};
+      edge.line = true, edge.size = 2.0f, edge.rgb = {150, 150, 150};
+      c.series.push_back(edge);
+    }
+    c.series.back().label = linear ? "side walls" : (p.geometry.cylindrical.has_inner_wall() ? "inner and outer walls" : "axis and outer wall");
+    render_xy_chart(dir / "zone_by_height.png", c, style);
+    figs.push_back({"zone_by_height.png", std::string("The shear zone at each fitted height: its centre ") +
+                                              (linear ? "x_c" : "r_c") +
+                                              " from the erf fit (bars: statistical error) and the band centre ± W, with the walls "
+                                              "that shear_zone_developed measures the room to."});
+  }
   // The time axis from the blocks: W at mid-height, the zone's size, I_cut at fixed co-linearity.
   if (const auto& t = a.summary.at("time_axis"); !t.at("series").empty()) {
     XYChart w;

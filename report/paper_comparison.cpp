@@ -142,18 +142,54 @@ std::vector<ComparisonRow> compare_with_paper(const json& s, double sigmas) {
     ours_from(r, s, "mu_eff", "at_theta_0");
     rows.push_back(r);
   }
+  // The paper's Fig. 2 (linear) reads a variation of about 10 %; its Fig. 4 (cylinder) says only
+  // that mu_eff and P'/P vary over the zone: there a variation counts when it is more than two
+  // combined errors from none.
+  const auto varies = [&](ComparisonRow& r) {
+    if (!r.ours) {
+      r.verdict = "not comparable";
+      return;
+    }
+    const double e = std::hypot(r.ours_err.value_or(0.0), r.ours_sys.value_or(0.0));
+    r.deviation = e > 0.0 ? std::optional<double>(*r.ours / e) : std::nullopt;
+    r.verdict = e > 0.0 && *r.ours > 2.0 * e ? "agrees" : "not shown";
+    r.comment += "; it varies where it is more than two combined errors from none";
+  };
   {
-    ComparisonRow r{"variation of μ_eff over the zone", "(max − min)/max of the fit", {}, {}, {}, "≈ 10 %",
-                    paper::mu_eff_variation, {}, {}, {}, "the quadratic fit evaluated over the zone's θ range"};
+    ComparisonRow r{"variation of μ_eff over the zone", "(max − min)/max of the fit", {}, {}, {},
+                    linear ? "≈ 10 %" : "varies over the zone (Fig. 4)", linear ? std::optional<double>(paper::mu_eff_variation) : std::nullopt,
+                    {}, {}, {}, "the headline fit evaluated over the zone's θ range"};
     ours_from(r, s, "mu_eff", "variation");
-    // "Roughly 10 %": agreement within a factor of two.
-    if (r.ours) {
+    if (!linear) {
+      varies(r);
+    } else if (r.ours) {
+      // "Roughly 10 %": agreement within a factor of two.
       const double q = *r.ours / paper::mu_eff_variation;
       r.verdict = q > 0.5 && q < 2.0 ? "agrees" : "differs";
       r.comment += "; agreement means within a factor of two of 10 %";
     } else {
       r.verdict = "not comparable";
     }
+    rows.push_back(r);
+  }
+  {
+    ComparisonRow r{"P′/P = σ11/σ33 at θ = 0", "P′/P(0)", {}, {}, {}, "< 1 (P′ ≠ P, Fig. " + std::string(linear ? "2" : "4") + ")",
+                    1.0, {}, {}, "not comparable",
+                    "the headline fit's value at θ = 0; μ(I) rheology has P′ = P; below 1 where it is more than two combined errors below"};
+    ours_from(r, s, "p_prime_over_p", "at_theta_0");
+    if (r.ours) {
+      const double e = std::hypot(r.ours_err.value_or(0.0), r.ours_sys.value_or(0.0));
+      r.deviation = e > 0.0 ? std::optional<double>(std::fabs(1.0 - *r.ours) / e) : std::nullopt;
+      r.verdict = e > 0.0 && 1.0 - *r.ours > 2.0 * e ? "agrees" : (e > 0.0 && *r.ours - 1.0 > 2.0 * e ? "differs" : "not shown");
+    }
+    rows.push_back(r);
+  }
+  {
+    ComparisonRow r{"variation of P′/P over the zone", "(max − min)/max of the fit", {}, {}, {},
+                    std::string("varies over the zone (Fig. ") + (linear ? "2" : "4") + ")", {}, {}, {}, {},
+                    "the headline fit evaluated over the zone's θ range"};
+    ours_from(r, s, "p_prime_over_p", "variation");
+    varies(r);
     rows.push_back(r);
   }
   return rows;

@@ -120,6 +120,13 @@ std::string render_report_html(const json& r) {
   json figure_hashes = json::array();
   for (const auto& f : r.at("figures")) figure_hashes.push_back({{"path", f.at("path")}, {"sha256", f.at("sha256")}});
 
+  // The zone at each fitted height: its centre (x_c or r_c) and width W, both errors.
+  json zone_heights = json::array();
+  for (const auto& h : r.at("width_profile"))
+    if (h.at("W").is_number())
+      zone_heights.push_back({{"z", format_json_value(h.at("z"), 4)}, {"centre", format_stat_sys(h, "centre")},
+                              {"W", format_stat_sys(h, "W")}});
+
   json scan = json::array();
   for (const auto& s : zone.at("I_cut_scan"))
     scan.push_back({{"I_cut", format_json_value(s.at("I_cut"))}, {"cells", s.at("cells").dump()}, {"kappa", format_stat_sys(s, "kappa")}});
@@ -188,6 +195,8 @@ std::string render_report_html(const json& r) {
                                " d, " + format_json_value(we.at("alpha_W_points")) + " points"},
                           {"μ_eff(0)", format_stat_sys(mu, "at_theta_0")},
                           {"variation of μ_eff over the zone", format_stat_sys(mu, "variation")},
+                          {"P′/P(0) = σ11/σ33 at θ = 0", format_stat_sys(r.at("p_prime_over_p"), "at_theta_0")},
+                          {"variation of P′/P over the zone", format_stat_sys(r.at("p_prime_over_p"), "variation")},
                           {"W at mid-height (z = " + format_json_value(sz.value("z_mid", json(nullptr))) + " d)",
                            format_stat_sys(sz, "width_mid") + " d (10–90 % over " + format_stat_sys(sz, "span_10_90") + " d)"}})},
       {"zone_rows", rows({{"I_cut", format_json_value(zone.at("I_cut"))},
@@ -205,6 +214,9 @@ std::string render_report_html(const json& r) {
                            format_stat_sys(expl.at("zone"), "inertial_number") + " / " +
                                format_stat_sys(expl.at("interior"), "inertial_number")}})},
       {"scan", scan},
+      {"has_zone_heights", !zone_heights.empty()},
+      {"zone_heights", zone_heights},
+      {"centre_symbol", r.at("geometry") == "linear" ? "x_c" : "r_c"},
       {"run_rows", rows({{"engine", format_json_value(run.at("engine"))},
                          {"grains (free / wall)", format_json_value(run.at("grains"), 6) + " / " + format_json_value(run.at("wall_grains"), 6)},
                          {"time step", format_json_value(run.at("dt")) + " t0"},

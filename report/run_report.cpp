@@ -211,6 +211,42 @@ std::string with_errors(const json& o, const std::string& k, int digits = 2) {
   return (e ? format_with_error(*v, *e) : format_number(*v, digits));
 }
 
+/// value ± stat ± sys of o[k], as the comparison table writes it.
+std::string stat_sys(const json& o, const std::string& k) {
+  return format_stat_sys(number_at(o, k), number_at(o, k + "_err"), number_at(o, k + "_sys"));
+}
+
+/// The paper's findings on the form of the stress (its Fig. 2 in the linear cell, Fig. 4 in the
+/// cylinder), as this run measures them with both errors: sigma12/sigma33 and sigma13/sigma33
+/// about zero, sigma22/sigma33 about one, P'/P and mu_eff varying over the zone.
+std::string sfs_form_findings(const json& s) {
+  const auto check = [&](const char* name) -> const json* {
+    for (const auto& c : s.at("checks"))
+      if (c.at("name") == name) return &c;
+    return nullptr;
+  };
+  const json* c12 = check("sigma12_over_sigma33_zero");
+  const json* c13 = check("sigma13_over_sigma33_zero");
+  const json* c22 = check("sigma22_over_sigma33_one");
+  if (!c12 || !c13 || !c22 || !c12->at("value").is_number()) return "";
+  const auto verdict = [](const json& c) { return c.at("status") == "pass" ? "passes" : "fails"; };
+  // A variation is shown when it is more than two combined errors from none.
+  const auto varies = [&](const json& o) {
+    const auto v = number_at(o, "variation");
+    if (!v) return std::string("could not be measured");
+    const double e = std::hypot(number_at(o, "variation_err").value_or(0.0), number_at(o, "variation_sys").value_or(0.0));
+    return "is " + stat_sys(o, "variation") + " of its largest value, " +
+           (e > 0.0 && *v > 2.0 * e ? std::string("more") : std::string("not more")) + " than two combined errors from none";
+  };
+  const bool linear = s.at("geometry") == "linear";
+  return std::string("The paper's Fig. ") + (linear ? "2" : "4") + " findings, as this run measures them (value ± statistical ± "
+         "systematic): the rms of σ12/σ33 over the zone is " + stat_sys(*c12, "value") + " (" + verdict(*c12) +
+         " its ≈ 0 check), of σ13/σ33 " + stat_sys(*c13, "value") + " (" + verdict(*c13) + "), and of σ22/σ33 − 1 " +
+         stat_sys(*c22, "value") + " (" + verdict(*c22) + "); P′/P at θ = 0 is " + stat_sys(s.at("p_prime_over_p"), "at_theta_0") +
+         ", and its variation over the zone " + varies(s.at("p_prime_over_p")) + "; μ_eff's variation over the zone " +
+         varies(s.at("mu_eff")) + ".";
+}
+
 /// W(z) at every fitted height, with its errors (heights the erf fit did not take are left out).
 json width_profile(const json& s) {
   json out = json::array();
@@ -263,6 +299,7 @@ json flow_notes(const Preset& p, const json& s) {
   if (s.at("geometry") == "cylindrical")
     notes.push_back("In the cylindrical cell the paper expects the SFS form (σ12, σ13 ≈ 0, σ22 ≈ σ33) but no law of "
                     "μ_eff in θ alone and no relation between μ_eff(θ) and the width: the α checks read 'not applicable'.");
+  if (const std::string f = sfs_form_findings(s); !f.empty()) notes.push_back(f);
   for (const auto& w : s.at("time_axis").at("warnings")) notes.push_back(w);
   return notes;
 }
@@ -364,6 +401,7 @@ json build_report(const Preset& p, const RunFolder& run) {
           {"paper_comparison", comparison},
           {"width_exponent", we},
           {"mu_eff", s.at("mu_eff")},
+          {"p_prime_over_p", s.at("p_prime_over_p")},
           {"shear_zone", zone_shape},
           {"width_profile", width_profile(s)},
           {"zone",

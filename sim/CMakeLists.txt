@@ -3,6 +3,7 @@
 add_library(sfs_sim
   cell_builder.cpp
   cell_geometry.cpp
+  full_cell.cpp
   neighbor_list.cpp
   particles.cpp
   preset_checks.cpp

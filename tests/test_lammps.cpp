@@ -3,13 +3,17 @@
 // cap, run for a few hundred steps in both engines from the same state.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "core/preset.hpp"
+#include "lammps/export.hpp"
 #include "lammps_runner.hpp"
+#include "sim/full_cell.hpp"
 #include "sim/cell_builder.hpp"
 #include "sim/preset_checks.hpp"
 #include "test_util.hpp"
@@ -175,4 +179,75 @@ TEST(LammpsPlaneWall, GrainsOnASlidingFlatFloorMatch) {
   std::cout << "plane wall: max |diff| v, omega " << dv << "  f " << df << " (max |f| " << fscale << ")\n";
   EXPECT_LT(dv, 1e-10);
   EXPECT_LT(df, 1e-10 * fscale);
+}
+
+TEST(LammpsSector, SectorCellMatchesLammpsOnItsFullCell) {
+  if (!sfs::test::have_lammps()) GTEST_SKIP() << "lmp (Debian package lammps) not installed";
+  // A quarter sector of a cylinder with an inner wall, settled and sheared in the engine, then
+  // run on from the same state (springs relaxed) by the engine as the sector and by LAMMPS as
+  // its full cell, the sector and its three turned copies (sim/full_cell.hpp), which has no
+  // seam: every grain of the sector must follow its copy-0 twin in LAMMPS, turned by the folds
+  // it took through the faces, to round-off.
+  const auto p = sfs::sim::validated_preset(sfs::load_preset_json(
+      "ci", {"geometry.type=cylindrical", "geometry.cylindrical.split_radius=5", "geometry.cylindrical.outer_radius=7.5",
+             "geometry.cylindrical.sector=90", "geometry.cylindrical.inner_radius=2.5", "geometry.grains=300",
+             "geometry.box_height=24", "driving.omega=0.6", "integration.sort_every=200"}));
+  const System pile = sheared_pile(p);
+  System ours = restart_from(pile, p);
+  System full(sfs::sim::system_config(sfs::lammps::exported_preset(p)));
+  full.particles() = sfs::sim::full_cell_of(ours.particles(), ours.domain().sector);
+  full.walls() = ours.walls();
+  ASSERT_EQ(full.free_grains(), 4 * ours.free_grains());
+  sfs::test::TempDir dir;
+  std::string err;
+  constexpr std::int64_t steps = 2500;  // the disc turns 0.375 rad: its grains cross the seam
+  const auto ref = sfs::test::run_lammps(full, dir.path(), steps, &err);
+  ASSERT_FALSE(ref.empty()) << err;
+
+  ours.setup();
+  std::int64_t sliding = 0, seam = 0;
+  for (std::int64_t n = 0; n < steps; ++n) {
+    ours.step();
+    sliding = std::max(sliding, ours.last_stats().sliding);
+    seam = std::max<std::int64_t>(seam, static_cast<std::int64_t>(ours.neighbors().seam.size()));
+  }
+  EXPECT_GT(sliding, 0) << "no contact reached the Coulomb cap: the test would not cover it";
+  EXPECT_GT(seam, 20) << "pairs across the seam";
+
+  const auto& P = ours.particles();
+  const double angle = ours.domain().sector.angle();
+  double dx = 0, dv = 0, dw = 0, df = 0, dt = 0, fscale = 0;
+  int folded = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    auto it = ref.find(P.id[i]);
+    ASSERT_NE(it, ref.end()) << "LAMMPS lost grain " << P.id[i];
+    const auto& a = it->second;
+    // The sector angles by which this grain's folds turned it away from its twin.
+    const int m = static_cast<int>(std::lround((std::atan2(a.x[1], a.x[0]) - std::atan2(P.y[i], P.x[i])) / angle));
+    folded += m % 4 != 0;
+    double v[5][3] = {{P.x[i], P.y[i], P.z[i]}, {P.vx[i], P.vy[i], P.vz[i]}, {P.wx[i], P.wy[i], P.wz[i]},
+                      {P.fx[i], P.fy[i], P.fz[i]}, {P.tx[i], P.ty[i], P.tz[i]}};
+    for (auto& q : v) ours.domain().sector.rotation(m).apply(q);
+    dx = std::max({dx, std::fabs(v[0][0] - a.x[0]), std::fabs(v[0][1] - a.x[1]), std::fabs(v[0][2] - a.x[2])});
+    if (P.part[i] != 0) continue;  // fix freeze zeroes wall forces in LAMMPS's output
+    for (int c = 0; c < 3; ++c) {
+      dv = std::max(dv, std::fabs(v[1][c] - a.v[c]));
+      dw = std::max(dw, std::fabs(v[2][c] - a.w[c]));
+      df = std::max(df, std::fabs(v[3][c] - a.f[c]));
+      dt = std::max(dt, std::fabs(v[4][c] - a.t[c]));
+      fscale = std::max(fscale, std::fabs(a.f[c]));
+    }
+  }
+  std::cout << "sector against its full cell in LAMMPS after " << steps << " steps: x " << dx << "  v " << dv << "  omega "
+            << dw << "  f " << df << " (max |f| " << fscale << ")  torque " << dt << "; " << folded
+            << " grains folded through a face\n";
+  EXPECT_GT(folded, 0) << "no grain crossed the seam: the test would not cover the folds";
+  // The interior cross-check's tolerances: over these 2500 steps round-off grows through the
+  // sheared contact network to ~1e-12 in x, ~3e-11 in v and omega, ~1e-11 |f| in forces and
+  // ~1e-12 |f| in torques (measured); a seam pair turned the wrong way is off by O(1).
+  EXPECT_LT(dx, 1e-11);
+  EXPECT_LT(dv, 1e-10);
+  EXPECT_LT(dw, 1e-10);
+  EXPECT_LT(df, 1e-10 * fscale);
+  EXPECT_LT(dt, 1e-10 * fscale);
 }

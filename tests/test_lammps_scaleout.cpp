@@ -5,11 +5,15 @@
 // are the same trajectory and the fields must agree to round-off.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
+#include <numbers>
+#include <sstream>
 #include <unistd.h>
 
 #include "core/atomic_file.hpp"
@@ -264,6 +268,52 @@ TEST(LammpsExport, DeckOfAnUnsettledPresetSettlesAndNamesEveryDump) {
   const auto bad = sfs::test::run_sfsreport("lammps export -q -p ci -o " + (dir / "x").string() + " --from " + (dir / "nowhere").string());
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.output.find("nowhere/checkpoints/settled.ckpt is missing"), std::string::npos) << bad.output;
+}
+
+TEST(LammpsExport, SectorPresetIsExportedAsItsFullCellAndSaysSo) {
+  // LAMMPS has no angular periodic boundary: the 45-degree sector of `cylindrical` goes out as its
+  // full cell, eight copies of the sector's walls and grains, and preset.json is that cell's.
+  TempDir dir;
+  const auto r = sfs::test::run_sfsreport("lammps export -p cylindrical --set geometry.grains=2000 -o " + dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("45-degree sector"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("full 360-degree cell"), std::string::npos) << r.output;
+  const auto deck = sfs::read_text(dir / "deck.in");
+  EXPECT_NE(deck.find("# NOTE: preset 'cylindrical' is a 45-degree sector"), std::string::npos);
+  const auto preset = nlohmann::json::parse(sfs::read_text(dir / "preset.json"));
+  EXPECT_EQ(preset.at("geometry").at("grains").get<int>(), 16000);
+  EXPECT_EQ(preset.at("geometry").at("cylindrical").at("sector").get<double>(), 360.0);
+  // The data file: eight copies of the sector's grains, ids unique, every copy turned by 45 degrees.
+  const sfs::Preset sector = sfs::sim::validated_preset(sfs::load_preset_json("cylindrical", {"geometry.grains=2000"}));
+  const sfs::sim::System cell = sfs::sim::build_cell(sector);
+  std::ifstream data(dir / "packing.data");
+  std::string line;
+  std::size_t atoms = 0;
+  while (std::getline(data, line))
+    if (line.find(" atoms") != std::string::npos) atoms = std::stoul(line);
+  EXPECT_EQ(atoms, 8 * cell.particles().size());
+  data.clear(), data.seekg(0);
+  std::map<std::int64_t, std::array<double, 3>> at;
+  while (std::getline(data, line) && line.rfind("Atoms", 0) != 0) {}
+  std::getline(data, line);
+  while (std::getline(data, line) && !line.empty()) {
+    std::istringstream row(line);
+    std::int64_t id;
+    int type;
+    double dia, rho, x, y, z;
+    row >> id >> type >> dia >> rho >> x >> y >> z;
+    EXPECT_TRUE(at.emplace(id - 1, std::array<double, 3>{x, y, z}).second) << "id " << id << " twice";
+  }
+  ASSERT_EQ(at.size(), atoms);
+  const auto n = static_cast<std::int64_t>(cell.particles().size());
+  for (std::int64_t i = 0; i < n; i += 97)
+    for (int m = 1; m < 8; ++m) {
+      const auto& a = at.at(i), &b = at.at(i + m * n);
+      const double turn = std::atan2(b[1], b[0]) - std::atan2(a[1], a[0]);
+      EXPECT_NEAR(std::remainder(turn - m * std::numbers::pi / 4, 2 * std::numbers::pi), 0.0, 1e-12) << i << " copy " << m;
+      EXPECT_NEAR(std::hypot(a[0], a[1]), std::hypot(b[0], b[1]), 1e-12);
+      EXPECT_EQ(a[2], b[2]);
+    }
 }
 
 }  // namespace
