@@ -324,7 +324,7 @@ sfs::Preset small_sector(std::vector<std::string> more = {}) {
                                   "integration.sort_every=300",
                                   "driving.omega=0.2"};
   set.insert(set.end(), more.begin(), more.end());
-  return sfs::sim::validated_preset(sfs::load_preset_json("cylindrical", set));
+  return sfs::sim::validated_preset(sfs::load_preset_json("cylindrical-small", set));
 }
 
 class Threads {
@@ -451,7 +451,7 @@ TEST(Sector, GrainsStayInsideTheSectorAndTouchTheirNeighboursAcrossTheSeam) {
 TEST(Sector, PresetsThatCannotWorkAreRefusedNamingTheKey) {
   const auto refused = [](std::vector<std::string> set, const std::string& key, const std::string& words) {
     try {
-      (void)sfs::sim::validated_preset(sfs::load_preset_json("cylindrical", set));
+      (void)sfs::sim::validated_preset(sfs::load_preset_json("cylindrical-small", set));
     } catch (const sfs::ConfigError& e) {
       const std::string what = e.what();
       EXPECT_NE(what.find(key), std::string::npos) << what;
@@ -467,17 +467,18 @@ TEST(Sector, PresetsThatCannotWorkAreRefusedNamingTheKey) {
   refused({"geometry.cylindrical.sector=45", "geometry.grains=1000", "geometry.cylindrical.inner_radius=2"},
           "geometry.cylindrical.inner_radius", "at least 3.");
   refused({"geometry.cylindrical.inner_radius=12"}, "geometry.cylindrical.inner_radius", "smaller than");
+  refused({"geometry.cylindrical.inner_radius=-1"}, "geometry.cylindrical.inner_radius", "");
   // The smallest radius allowed is accepted; a full cell with an inner wall needs no minimum.
   const double cutoff = 1.0 + 0.3, jitter = 0.1;
   const double smallest = Sector::smallest_interaction_radius(45.0, cutoff) + jitter;
   EXPECT_NO_THROW((void)sfs::sim::validated_preset(sfs::load_preset_json(
-      "cylindrical", {"geometry.cylindrical.sector=45", "geometry.grains=1000",
+      "cylindrical-small", {"geometry.cylindrical.sector=45", "geometry.grains=1000",
                       "geometry.cylindrical.inner_radius=" + std::to_string(smallest + 1e-6)})));
   refused({"geometry.cylindrical.sector=45", "geometry.grains=1000",
            "geometry.cylindrical.inner_radius=" + std::to_string(smallest - 1e-6)},
           "geometry.cylindrical.inner_radius", "at least");
   EXPECT_NO_THROW((void)sfs::sim::validated_preset(
-      sfs::load_preset_json("cylindrical", {"geometry.cylindrical.inner_radius=0.5"})));
+      sfs::load_preset_json("cylindrical-small", {"geometry.cylindrical.inner_radius=0.5"})));
 }
 
 TEST(Sector, CoarseGrainingOverTheSectorKeepsTheGrainsVolumeAndTheStressTrace) {
