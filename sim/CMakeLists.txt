@@ -13,6 +13,7 @@ add_library(sfs_sim
   simulate_stage.cpp
   simulation.cpp
   system.cpp
+  team_governor.cpp
   walls.cpp)
 add_library(sfs::sim ALIAS sfs_sim)
 target_link_libraries(sfs_sim PUBLIC sfs::core sfs::cg OpenMP::OpenMP_CXX PRIVATE sfs::exact_fp sfs::warnings)

@@ -10,6 +10,7 @@
 #include "core/errors.hpp"
 #include "core/log.hpp"
 #include "sim/cell_builder.hpp"
+#include "sim/team_governor.hpp"
 
 namespace sfs::sim {
 
@@ -121,6 +122,7 @@ void settle(System& s, const Preset& p, SimulationSummary& summary) {
   const auto quench_step = static_cast<std::int64_t>(std::llround(p.preparation.quench_after / dt));
   const std::int64_t check_every = std::max<std::int64_t>(1, static_cast<std::int64_t>(0.1 / dt));
   s.setup();
+  TeamGovernor team;  // the faster of the full team and one thread, as the machine allows
   log::Progress progress("settle  ", max_steps);
   const auto t0 = std::chrono::steady_clock::now();
   const double nfree = static_cast<double>(s.free_grains());
@@ -132,12 +134,12 @@ void settle(System& s, const Preset& p, SimulationSummary& summary) {
                                               {check_every, p.run.thermo_every});
     if (next - s.steps() > 1) {
       s.keep_contact_forces(false);
-      s.run(next - s.steps() - 1);
+      team.run(s, next - s.steps() - 1);
     }
     // Settling may end only at a kinetic-energy check: those steps keep their contact
     // forces, so the settled state can be sampled at once.
     s.keep_contact_forces(next % check_every == 0);
-    s.step();
+    team.step(s);
     if (s.steps() % p.run.thermo_every == 0) {
       auto row = thermo_row(s, "settle");
       log::info(thermo_text(row));
@@ -253,6 +255,7 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const std::int64_t start_step = s.steps();
   const double nfree = static_cast<double>(s.free_grains());
+  TeamGovernor team;  // the faster of the full team and one thread, as the machine allows
   auto drive_metadata = [&] {
     return json{{"phase", "drive"},
                 {"settle_steps", summary.settle_steps},
@@ -277,10 +280,10 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
                                               {p.run.thermo_every, p.run.checkpoint_every, progress_every});
     if (next - s.steps() > 1) {
       s.keep_contact_forces(false);
-      s.run(next - s.steps() - 1);
+      team.run(s, next - s.steps() - 1);
     }
     s.keep_contact_forces(o.sample && sampled.sampled(s.steps() + 1));
-    s.step();
+    team.step(s);
     const auto n = s.steps();
     if (o.sample && sampled.sampled(n)) o.sample(s);
     if (n % p.run.thermo_every == 0) {
@@ -305,6 +308,10 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
       el > 0 ? nfree * static_cast<double>(s.steps() - start_step) / el : 0.0;
   log::info("driven " + std::to_string(summary.drive_steps) + " steps: " +
             rate_text(summary.grain_steps_per_second, s.time()));
+  if (team.single_thread_steps() > 0)
+    log::info(std::to_string(team.single_thread_steps()) + " of the " + std::to_string(team.steps()) +
+              " driven steps ran on one thread, which was faster here than the full team of " +
+              std::to_string(team.choice().full_team()) + " (a small cell, or another process on the cores)");
   s.save(o.checkpoint_dir / "final.ckpt", drive_metadata());
   summary.completed = true;
   return summary;

@@ -46,7 +46,7 @@ sfs_discover(sfs_scalar_kernel_tests unit TEST_PREFIX "Scalar.")
 
 # The engine on real piles: collisions, whole systems, coarse-graining of settled cells.
 sfs_test_executable(sfs_engine_tests engine
-  SOURCES test_collision.cpp test_system.cpp test_coarse_grain.cpp test_sector.cpp
+  SOURCES test_collision.cpp test_system.cpp test_coarse_grain.cpp test_sector.cpp test_team_governor.cpp
   LIBS sfs::core sfs::sim sfs::exact_fp sfs::analysis)
 
 # Against Debian's lmp (skipped where it is missing).

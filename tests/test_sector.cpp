@@ -516,3 +516,4 @@ TEST(Sector, CoarseGrainingOverTheSectorKeepsTheGrainsVolumeAndTheStressTrace) {
   EXPECT_GT(phi(iz, iu), 0.5);
   EXPECT_LT(phi(iz, iu), 0.7);
 }
+

@@ -1,0 +1,65 @@
+#include "sim/team_governor.hpp"
+
+#include <algorithm>
+#include <omp.h>
+
+namespace sfs::sim {
+
+TeamChoice::Stretch TeamChoice::next() const {
+  switch (phase_) {
+    case Phase::probe_full: return {full_, probe_steps};
+    case Phase::probe_single: return {1, probe_steps};
+    case Phase::run_chosen: break;
+  }
+  return {chosen_, probe_steps * exploit_probes << backoff_};
+}
+
+void TeamChoice::measured(double seconds_per_step) {
+  if (full_ <= 1) return;
+  switch (phase_) {
+    case Phase::probe_full:
+      full_time_ = seconds_per_step;
+      phase_ = Phase::probe_single;
+      return;
+    case Phase::probe_single: {
+      chosen_ = seconds_per_step < full_time_ ? 1 : full_;
+      // A full team far ahead (the machine is ours): probe less and less often.
+      backoff_ = full_time_ * wide_margin < seconds_per_step ? std::min(backoff_ + 1, max_backoff) : 0;
+      phase_ = Phase::run_chosen;
+      return;
+    }
+    case Phase::run_chosen:
+      phase_ = Phase::probe_full;
+      return;
+  }
+}
+
+TeamGovernor::TeamGovernor() : choice_(omp_get_max_threads()) {}
+
+TeamGovernor::~TeamGovernor() { omp_set_num_threads(choice_.full_team()); }
+
+void TeamGovernor::run(System& s, std::int64_t steps) {
+  if (choice_.full_team() <= 1) {
+    s.run(steps);
+    steps_ += steps;
+    return;
+  }
+  while (steps > 0) {
+    if (left_in_stretch_ == 0) {
+      const auto next = choice_.next();
+      threads_ = next.threads, left_in_stretch_ = next.steps;
+      stretch_seconds_ = 0.0, stretch_steps_ = 0;
+      omp_set_num_threads(threads_);
+    }
+    const std::int64_t n = std::min(steps, left_in_stretch_);
+    const auto start = std::chrono::steady_clock::now();
+    s.run(n);
+    stretch_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    stretch_steps_ += n;
+    steps -= n, left_in_stretch_ -= n, steps_ += n;
+    if (threads_ == 1) single_steps_ += n;
+    if (left_in_stretch_ == 0) choice_.measured(stretch_seconds_ / static_cast<double>(stretch_steps_));
+  }
+}
+
+}  // namespace sfs::sim

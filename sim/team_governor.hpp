@@ -1,0 +1,79 @@
+#pragma once
+// The team of threads a run's steps go on, chosen by how fast each team is on this machine now
+// (docs/design.md §6): a workstation is rarely idle, and when another process takes a core, a
+// team of two waits for its slower thread at every step and can run slower than one thread.
+// Any thread count gives the same bits, so the team may change between any two steps. Every so
+// often the governor times a stretch of steps on the full team and one on a single thread, and
+// runs on with the faster; while the full team keeps winning by a wide margin it probes less
+// and less often, so that an idle machine loses little to the probes.
+#include <chrono>
+#include <cstdint>
+
+#include "sim/system.hpp"
+
+namespace sfs::sim {
+
+/// The decision alone, from measured times (so that it can be tested without a clock).
+class TeamChoice {
+public:
+  explicit TeamChoice(int full_team) : full_(full_team) {}
+
+  /// The team for the next stretch and how many steps it lasts.
+  struct Stretch {
+    int threads;
+    std::int64_t steps;
+  };
+  [[nodiscard]] Stretch next() const;
+  /// The seconds the stretch given by next() took per step.
+  void measured(double seconds_per_step);
+
+  [[nodiscard]] int full_team() const { return full_; }
+  /// The team the last comparison chose.
+  [[nodiscard]] int chosen() const { return chosen_; }
+
+  /// Steps of each probe; the stretch run on the chosen team between probes starts at
+  /// exploit_probes probes' worth and doubles (up to max_backoff times) while the full team
+  /// wins by more than wide_margin.
+  static constexpr std::int64_t probe_steps = 200;
+  static constexpr std::int64_t exploit_probes = 20;
+  static constexpr int max_backoff = 5;
+  static constexpr double wide_margin = 1.3;
+
+private:
+  enum class Phase { probe_full, probe_single, run_chosen };
+  int full_;
+  int chosen_ = full_;
+  Phase phase_ = Phase::probe_full;
+  double full_time_ = 0.0;
+  int backoff_ = 0;
+};
+
+/// Runs s's steps on the team TeamChoice picks (a full team of omp_get_max_threads() at
+/// construction; with one thread it only runs). Restores that team when it dies.
+class TeamGovernor {
+public:
+  TeamGovernor();
+  ~TeamGovernor();
+  TeamGovernor(const TeamGovernor&) = delete;
+  TeamGovernor& operator=(const TeamGovernor&) = delete;
+
+  /// s.run(steps), in stretches on the teams chosen for them.
+  void run(System& s, std::int64_t steps);
+  /// One step (System::step) on the current team.
+  void step(System& s) { run(s, 1); }
+
+  /// Steps run on a single thread while a larger team was asked for.
+  [[nodiscard]] std::int64_t single_thread_steps() const { return single_steps_; }
+  [[nodiscard]] std::int64_t steps() const { return steps_; }
+  [[nodiscard]] const TeamChoice& choice() const { return choice_; }
+
+private:
+  TeamChoice choice_;
+  std::int64_t left_in_stretch_ = 0;  ///< steps of the current stretch still to run
+  int threads_ = 1;                   ///< the current stretch's team
+  double stretch_seconds_ = 0.0;      ///< time spent in the current stretch so far
+  std::int64_t stretch_steps_ = 0;
+  std::int64_t single_steps_ = 0, steps_ = 0;
+};
+
+}  // namespace sfs::sim

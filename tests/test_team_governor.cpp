@@ -1,0 +1,107 @@
+// The team of threads a run goes on (sim/team_governor.hpp): the faster of the full team and
+// one thread, chosen from measured times, and never a change of a single bit.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <omp.h>
+
+#include "core/preset.hpp"
+#include "sim/cell_builder.hpp"
+#include "sim/preset_checks.hpp"
+#include "sim/team_governor.hpp"
+
+namespace {
+
+using sfs::sim::System;
+
+class Threads {
+public:
+  explicit Threads(int n) : before_(omp_get_max_threads()) { omp_set_num_threads(n); }
+  ~Threads() { omp_set_num_threads(before_); }
+  Threads(const Threads&) = delete;
+  Threads& operator=(const Threads&) = delete;
+
+private:
+  int before_;
+};
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+::testing::AssertionResult identical(const System& a, const System& b) {
+  const auto& p = a.particles();
+  const auto& q = b.particles();
+  if (p.id != q.id) return ::testing::AssertionFailure() << "grain order differs";
+  for (const auto m : {&sfs::sim::Particles::x, &sfs::sim::Particles::vx, &sfs::sim::Particles::wz, &sfs::sim::Particles::fy,
+                       &sfs::sim::Particles::tx})
+    if (!same_bits(p.*m, q.*m)) return ::testing::AssertionFailure() << "a state array differs";
+  if (!same_bits(a.neighbors().current_history(), b.neighbors().current_history()))
+    return ::testing::AssertionFailure() << "tangential history differs";
+  return ::testing::AssertionSuccess();
+}
+
+/// The ci cell poured and run into a pile on one thread.
+System pile() {
+  const Threads scope(1);
+  System s = sfs::sim::build_cell(sfs::sim::validated_preset(sfs::load_preset_json("ci", {"integration.sort_every=300"})));
+  s.setup();
+  s.run(6000);
+  return s;
+}
+
+}  // namespace
+
+TEST(TeamGovernor, ChoosesTheFasterTeamAndProbesLessWhileTheFullTeamWinsWide) {
+  using sfs::sim::TeamChoice;
+  TeamChoice c(2);
+  // Probe the full team, then one thread, then run on the faster.
+  auto s = c.next();
+  EXPECT_EQ(s.threads, 2);
+  EXPECT_EQ(s.steps, TeamChoice::probe_steps);
+  c.measured(1.0e-3);
+  s = c.next();
+  EXPECT_EQ(s.threads, 1);
+  c.measured(1.5e-3);  // two threads 1.5x as fast: a wide margin
+  s = c.next();
+  EXPECT_EQ(s.threads, 2);
+  EXPECT_EQ(s.steps, 2 * TeamChoice::probe_steps * TeamChoice::exploit_probes);
+  // Winning wide every time: the stretches between probes double, up to the limit.
+  std::int64_t longest = 0;
+  for (int k = 0; k < 10; ++k) {
+    c.measured(1.0e-3), c.measured(1.0e-3), c.measured(2.0e-3);
+    longest = c.next().steps;
+  }
+  EXPECT_EQ(longest, TeamChoice::probe_steps * TeamChoice::exploit_probes << TeamChoice::max_backoff);
+  // Another process takes a core: one thread now wins, and the probes come often again.
+  c.measured(1.0e-3);  // the long stretch ends
+  EXPECT_EQ(c.next().threads, 2);
+  c.measured(5.0e-3);
+  EXPECT_EQ(c.next().threads, 1);
+  c.measured(2.0e-3);
+  s = c.next();
+  EXPECT_EQ(s.threads, 1);
+  EXPECT_EQ(c.chosen(), 1);
+  EXPECT_EQ(s.steps, TeamChoice::probe_steps * TeamChoice::exploit_probes);
+  // A full team of one only runs.
+  TeamChoice one(1);
+  EXPECT_EQ(one.next().threads, 1);
+}
+
+TEST(TeamGovernor, ChangingTheTeamBetweenStepsKeepsTheBits) {
+  // The governor's first probes run 200 steps on the full team and 200 on one thread, then
+  // whichever was faster: the trajectory must be the one thread's, bit for bit.
+  const auto plain = [] {
+    const Threads scope(1);
+    System s = pile();
+    s.run(700);
+    return s;
+  }();
+  const Threads scope(2);
+  System s = pile();
+  sfs::sim::TeamGovernor team;
+  team.run(s, 250), team.step(s), team.run(s, 449);
+  EXPECT_GE(team.single_thread_steps(), 200);
+  EXPECT_LE(team.single_thread_steps(), 500);
+  EXPECT_TRUE(identical(plain, s));
+}
