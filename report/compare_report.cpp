@@ -1,6 +1,7 @@
 #include "report/compare_report.hpp"
 
 #include <cmath>
+#include <tuple>
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
@@ -124,6 +125,17 @@ json build_comparison(const fs::path& run_a, const fs::path& run_b) {
       }
     }
   }
+  // The zone's shape, height by height: its width and its centre (the cylinder's zone moves in
+  // with height; a sector and its full cell must put it in the same place).
+  for (const auto& ha : A.at("width_profile"))
+    for (const auto& hb : B.at("width_profile")) {
+      if (std::fabs(ha.at("z").get<double>() - hb.at("z").get<double>()) > 1e-9) continue;
+      const std::string at = " at z = " + format_number(ha.at("z").get<double>(), 4) + " d";
+      const char* centre = A.at("geometry") == "linear" ? "x_c" : "r_c";
+      for (const auto& [key, what, sym] : {std::tuple{"W", "zone width", "W"}, std::tuple{"centre", "zone centre", centre}})
+        rows.push_back(difference(what + at, sym, number_at(ha, key), number_at(ha, std::string(key) + "_err"), number_at(hb, key),
+                                  number_at(hb, std::string(key) + "_err"), sigmas));
+    }
   json checks = json::array();
   for (const auto& ca : A.at("checks"))
     for (const auto& cb : B.at("checks"))

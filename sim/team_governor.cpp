@@ -23,6 +23,7 @@ void TeamChoice::measured(double seconds_per_step) {
       return;
     case Phase::probe_single: {
       chosen_ = seconds_per_step < full_time_ ? 1 : full_;
+      chosen_time_ = std::min(seconds_per_step, full_time_);
       // A full team far ahead (the machine is ours): probe less and less often.
       backoff_ = full_time_ * wide_margin < seconds_per_step ? std::min(backoff_ + 1, max_backoff) : 0;
       phase_ = Phase::run_chosen;
@@ -32,6 +33,14 @@ void TeamChoice::measured(double seconds_per_step) {
       phase_ = Phase::probe_full;
       return;
   }
+}
+
+bool TeamChoice::machine_changed(double seconds_per_step) const {
+  return phase_ == Phase::run_chosen && seconds_per_step > changed_margin * chosen_time_;
+}
+
+void TeamChoice::end_stretch() {
+  if (phase_ == Phase::run_chosen) phase_ = Phase::probe_full;
 }
 
 TeamGovernor::TeamGovernor() : choice_(omp_get_max_threads()) {}
@@ -54,11 +63,20 @@ void TeamGovernor::run(System& s, std::int64_t steps) {
     const std::int64_t n = std::min(steps, left_in_stretch_);
     const auto start = std::chrono::steady_clock::now();
     s.run(n);
-    stretch_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    stretch_seconds_ += took;
     stretch_steps_ += n;
     steps -= n, left_in_stretch_ -= n, steps_ += n;
     if (threads_ == 1) single_steps_ += n;
-    if (left_in_stretch_ == 0) choice_.measured(stretch_seconds_ / static_cast<double>(stretch_steps_));
+    // A run of a few steps says little about the machine: only one of a probe's length or more
+    // may end the stretch early.
+    if (left_in_stretch_ > 0 && stretch_steps_ >= TeamChoice::probe_steps &&
+        choice_.machine_changed(took / static_cast<double>(n)) && n * 4 >= TeamChoice::probe_steps) {
+      choice_.end_stretch();
+      left_in_stretch_ = 0;
+    } else if (left_in_stretch_ == 0) {
+      choice_.measured(stretch_seconds_ / static_cast<double>(stretch_steps_));
+    }
   }
 }
 

@@ -26,6 +26,11 @@ public:
   [[nodiscard]] Stretch next() const;
   /// The seconds the stretch given by next() took per step.
   void measured(double seconds_per_step);
+  /// Whether a part of the stretch given by next(), at this many seconds per step, ran so much
+  /// slower than the chosen team did in its probe that the machine has changed: then the
+  /// stretch ends there (end_stretch) and the teams are probed again.
+  [[nodiscard]] bool machine_changed(double seconds_per_step) const;
+  void end_stretch();
 
   [[nodiscard]] int full_team() const { return full_; }
   /// The team the last comparison chose.
@@ -38,13 +43,16 @@ public:
   static constexpr std::int64_t exploit_probes = 20;
   static constexpr int max_backoff = 5;
   static constexpr double wide_margin = 1.3;
+  /// A stretch on the chosen team ends early when a part of it is this much slower than the
+  /// chosen team's probe (another process took a core meanwhile).
+  static constexpr double changed_margin = 1.5;
 
 private:
   enum class Phase { probe_full, probe_single, run_chosen };
   int full_;
   int chosen_ = full_;
   Phase phase_ = Phase::probe_full;
-  double full_time_ = 0.0;
+  double full_time_ = 0.0, chosen_time_ = 0.0;
   int backoff_ = 0;
 };
 
@@ -57,7 +65,8 @@ public:
   TeamGovernor(const TeamGovernor&) = delete;
   TeamGovernor& operator=(const TeamGovernor&) = delete;
 
-  /// s.run(steps), in stretches on the teams chosen for them.
+  /// s.run(steps), in stretches on the teams chosen for them; a stretch on the chosen team is
+  /// cut short when one of the runs that make it up is much slower than the probe was.
   void run(System& s, std::int64_t steps);
   /// One step (System::step) on the current team.
   void step(System& s) { run(s, 1); }

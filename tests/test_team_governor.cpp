@@ -83,6 +83,13 @@ TEST(TeamGovernor, ChoosesTheFasterTeamAndProbesLessWhileTheFullTeamWinsWide) {
   EXPECT_EQ(s.threads, 1);
   EXPECT_EQ(c.chosen(), 1);
   EXPECT_EQ(s.steps, TeamChoice::probe_steps * TeamChoice::exploit_probes);
+  // On the chosen team, a run much slower than its probe ends the stretch: probe again.
+  EXPECT_FALSE(c.machine_changed(2.9e-3));  // within 1.5 of the single thread's 2e-3
+  EXPECT_TRUE(c.machine_changed(3.1e-3));
+  c.end_stretch();
+  EXPECT_EQ(c.next().threads, 2);
+  EXPECT_EQ(c.next().steps, TeamChoice::probe_steps);
+  EXPECT_FALSE(c.machine_changed(1.0));  // a probe runs whole
   // A full team of one only runs.
   TeamChoice one(1);
   EXPECT_EQ(one.next().threads, 1);
