@@ -5,7 +5,6 @@
 #include <cctype>
 #include <cstdlib>
 #include <iostream>
-#include <cstdlib>
 #include <omp.h>
 
 #include "app/ensemble.hpp"
@@ -78,6 +77,8 @@ int run(int argc, char** argv) {
   app.add_option("-j,--threads", threads, "OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   app.set_version_flag("-V,--version", "sfsreport " + version_string());
+  // Every command's options at once: the man page is made from it (cmake/Install.cmake).
+  app.set_help_all_flag("--help-all", "print this help with every command's options, and exit");
 
   app::StageOptions stage;
   PresetArgs preset_args;

@@ -5,6 +5,7 @@ configure_file(version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/core/versio
 add_library(sfs_core
   atomic_file.cpp
   child_process.cpp
+  data_dir.cpp
   run_lock.cpp
   fields.cpp
   h5_util.cpp
@@ -19,7 +20,8 @@ target_include_directories(sfs_core
   PUBLIC "${PROJECT_SOURCE_DIR}"
   PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated" "${CMAKE_BINARY_DIR}/generated")
 add_dependencies(sfs_core sfs_git_revision)
-target_compile_definitions(sfs_core PRIVATE SFS_PRESETS_DIR="${PROJECT_SOURCE_DIR}/presets")
+# The data folder relative to the executable (cmake/DataFiles.cmake); no absolute path.
+set_source_files_properties(data_dir.cpp PROPERTIES COMPILE_DEFINITIONS "SFS_DATA_RELATIVE=\"${SFS_DATA_RELATIVE}\"")
 target_include_directories(sfs_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(sfs_core
   PUBLIC nlohmann_json::nlohmann_json

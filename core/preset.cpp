@@ -7,12 +7,9 @@
 #include <numbers>
 #include <set>
 
+#include "core/data_dir.hpp"
 #include "core/errors.hpp"
 #include "core/strict_json.hpp"
-
-#ifndef SFS_PRESETS_DIR
-#define SFS_PRESETS_DIR "presets"
-#endif
 
 namespace sfs {
 
@@ -386,13 +383,20 @@ std::vector<std::string> differing_keys(const json& a, const json& b) {
 
 std::string presets_dir() {
   if (const char* env = std::getenv("SFS_PRESETS_DIR"); env && *env) return env;
-  return SFS_PRESETS_DIR;
+  return (data_dir() / "presets").string();
 }
 
 std::vector<std::string> bundled_presets() {
-  std::vector<std::string> names;
+  const fs::path dir = presets_dir();
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(presets_dir(), ec))
+  if (!fs::is_directory(dir, ec)) {
+    const bool from_env = std::getenv("SFS_PRESETS_DIR") && *std::getenv("SFS_PRESETS_DIR");
+    throw ConfigError("the bundled presets' folder " + dir.string() + " is missing" +
+                      (from_env ? std::string(" (SFS_PRESETS_DIR names it)")
+                                : std::string(": sfsreport looks for its data beside its executable; rebuild, reinstall, or set SFS_PRESETS_DIR")));
+  }
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir, ec))
     if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
   std::sort(names.begin(), names.end());
   return names;
@@ -410,7 +414,11 @@ json load_preset_json(const std::string& name_or_path, const std::vector<std::st
       path = bundled;
     } else {
       std::string known;
-      for (const auto& n : bundled_presets()) known += (known.empty() ? "" : ", ") + n;
+      try {
+        for (const auto& n : bundled_presets()) known += (known.empty() ? "" : ", ") + n;
+      } catch (const ConfigError& e) {
+        throw ConfigError("preset '" + name_or_path + "' is not a file, and " + e.what());
+      }
       throw ConfigError("preset '" + name_or_path + "' is neither a file nor a bundled preset (" +
                         known + ")");
     }

@@ -189,9 +189,10 @@ void apply_override(nlohmann::json& j, const std::string& assignment);
 /// The dotted key paths at which two JSON trees differ ("driving.velocity", ...).
 [[nodiscard]] std::vector<std::string> differing_keys(const nlohmann::json& a, const nlohmann::json& b);
 
-/// Folder where bundled presets live (source tree presets/, or an install location).
+/// Folder where bundled presets live: SFS_PRESETS_DIR when set, else presets/ in the
+/// executable's data folder (core/data_dir.hpp).
 [[nodiscard]] std::string presets_dir();
-/// Names of the bundled presets, sorted.
+/// Names of the bundled presets, sorted; a ConfigError naming the folder when it is missing.
 [[nodiscard]] std::vector<std::string> bundled_presets();
 
 }  // namespace sfs

@@ -14,6 +14,9 @@ packages=(
   libvtk9-dev libosmesa6-dev fonts-dejavu-core
   # the rendering fallback where no OSMesa context can be made
   xvfb xauth
+  # the man page (from the command line's help) and the Debian package (cpack -G DEB reads
+  # the binary's libraries with dpkg-shlibdeps, from dpkg-dev, and file)
+  help2man dpkg-dev file
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # cross-checks and scale-out: LAMMPS (GRANULAR package) with OpenMPI

@@ -89,6 +89,14 @@ add_dependencies(sfs_report_tests sfsreport)
 vtk_module_autoinit(TARGETS sfs_report_tests MODULES ${VTK_LIBRARIES})
 sfs_discover(sfs_report_tests report)
 
+# The installed tree and the Debian package: `cmake --install` and cpack of this build.
+sfs_test_executable(sfs_install_tests install SOURCES test_install.cpp LIBS sfs::core)
+target_compile_definitions(sfs_install_tests PRIVATE SFS_BUILD_DIR="${CMAKE_BINARY_DIR}" SFS_CMAKE="${CMAKE_COMMAND}")
+add_dependencies(sfs_install_tests sfs_data)
+if(TARGET sfs_man_page)
+  add_dependencies(sfs_install_tests sfs_man_page)
+endif()
+
 # Slow validation runs (label slow; CI runs them, `ctest -LE slow` leaves them out).
 sfs_test_executable(sfs_slow_tests slow SOURCES test_error_model.cpp LIBS sfs::core)
 
