@@ -13,6 +13,7 @@
 #include "core/h5_util.hpp"
 #include "core/log.hpp"
 #include "core/paper.hpp"
+#include "core/prose_numbers.hpp"
 #include "core/provenance.hpp"
 #include "core/sha256.hpp"
 #include "core/units.hpp"
@@ -375,15 +376,21 @@ void analyze_stage(const Preset& p, const RunFolder& run) {
   write_text_atomic(run.dir() / "analysis.json", doc.dump(2) + "\n");
   write_analysis(run.analysis(), r, prov);
   const auto& s = r.summary;
-  const auto text = [](const json& v) { return v.is_number() ? std::to_string(v.get<double>()) : std::string("null"); };
+  const auto num = [](const json& o, const std::string& k) {
+    return o.contains(k) && o.at(k).is_number() ? std::optional<double>(o.at(k).get<double>()) : std::nullopt;
+  };
+  const auto with_errors = [&](const json& o, const std::string& k) {
+    return prose::format_stat_sys(num(o, k), num(o, k + "_err"), num(o, k + "_sys"));
+  };
   const auto& we = s.at("width_exponent");
   log::info("analysis: " + std::to_string(s.at("cells").at("fitted").get<int>()) + " zone cells fitted of " +
             std::to_string(s.at("cells").at("valid").get<int>()) + " (errors from " + s.at("errors").at("source").get<std::string>() +
-            "); kappa " + text(we.at("kappa")) + " +- " + text(we.at("kappa_err")) + " (sys " + text(we.at("kappa_sys")) +
-            "), alpha " + text(we.at("alpha")) + ", alpha_W " + text(we.at("alpha_W")) + " +- " + text(we.at("alpha_W_err")));
-  for (const auto& c : s.at("checks"))
-    log::info("  check " + c.at("name").get<std::string>() + ": " + text(c.at("value")) + " (tolerance " +
-              text(c.at("tolerance")) + ") " + c.at("status").get<std::string>());
+            "); kappa " + with_errors(we, "kappa") + ", alpha " + with_errors(we, "alpha") + ", alpha_W " + with_errors(we, "alpha_W"));
+  for (const auto& c : s.at("checks")) {
+    const auto tol = num(c, "tolerance");
+    log::info("  check " + c.at("name").get<std::string>() + ": " + with_errors(c, "value") + " (tolerance " +
+              (tol ? prose::format_setting(*tol) : std::string("n/a")) + ") " + c.at("status").get<std::string>());
+  }
   for (const auto& w : s.at("time_axis").at("warnings")) log::warn("analysis: " + w.get<std::string>());
 }
 

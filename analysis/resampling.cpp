@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/errors.hpp"
+#include "core/prose_numbers.hpp"
 
 namespace sfs::analysis {
 
@@ -112,15 +113,15 @@ Fields leave_one_out(const Fields& f, std::size_t b) {
 
 Fields window_from(const Fields& f, double t, const std::string& key) {
   if (f.blocks.empty())
-    throw ConfigError(key + " = " + std::to_string(t) + ": these fields have no time blocks, so their window cannot be trimmed");
+    throw ConfigError(key + " = " + prose::format_setting(t) + ": these fields have no time blocks, so their window cannot be trimmed");
   std::vector<double> w(f.blocks.size(), 0.0);
   std::size_t kept = 0;
   for (std::size_t b = 0; b < f.blocks.size(); ++b)
     if (0.5 * (f.blocks[b].t_start + f.blocks[b].t_end) >= t) w[b] = 1.0, ++kept;
   if (kept < 2)
-    throw ConfigError(key + " = " + std::to_string(t) + " leaves " + std::to_string(kept) + " of the " +
-                      std::to_string(f.blocks.size()) + " time blocks (window " + std::to_string(f.t_start) + " to " +
-                      std::to_string(f.t_end) + " t0); at least two are needed for errors");
+    throw ConfigError(key + " = " + prose::format_setting(t) + " leaves " + std::to_string(kept) + " of the " +
+                      std::to_string(f.blocks.size()) + " time blocks (window " + prose::format_setting(f.t_start) + " to " +
+                      prose::format_setting(f.t_end) + " t0); at least two are needed for errors");
   Fields out = combine(f, w, Counts::own);
   out.snapshot = f.snapshot;
   for (std::size_t b = 0; b < f.blocks.size(); ++b)

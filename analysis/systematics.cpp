@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "analysis/resampling.hpp"
+#include "core/prose_numbers.hpp"
 
 namespace sfs::analysis {
 
@@ -17,11 +18,7 @@ std::vector<Variant> systematic_variants(const Preset& p) {
     change(q.analysis);
     out.push_back({source, label, q});
   };
-  const auto text = [](double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%g", v);
-    return std::string(b);
-  };
+  const auto text = [](double v) { return prose::format_setting(v); };  // a variant's setting, as written
   for (double icut : a.I_cut_scan)
     if (icut != a.I_cut) add("I_cut", text(icut), [&](AnalysisParams& q) { q.I_cut = icut; });
   for (double d : {-1.0, 1.0}) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/prose_numbers.hpp"
+
 namespace sfs::analysis {
 
 using nlohmann::json;
@@ -194,15 +196,20 @@ json time_axis(const std::vector<Estimate>& blocks, const std::vector<FieldBlock
                        {"W_mid_mean", mw}, {"W_mid_steady", st.mean}, {"W_mid_block_sd", st.sd},
                        {"transient", st.transient}, {"since", spans[st.first].t_start},
                        {"window_start", spans.front().t_start}, {"analysed_from", analysed_from}};
+      // The steady time is known to a block: quoted at the blocks' mean length, rounded down
+      // so that analysis.window_start set to it keeps that block (window_from keeps the blocks
+      // whose middle is at or after it).
+      const double block = (spans.back().t_end - spans.front().t_start) / static_cast<double>(K);
+      const double settled = prose::round_down_to_error(spans[st.first].t_start, block);
+      const std::string since = prose::format_to_error(settled, block);
       if (st.at_bound)
         warnings.push_back("W at mid-height may not be steady in the window: its transient reaches the half of the blocks "
-                           "that the steady-state rule can cut (from t = " + std::to_string(spans[st.first].t_start) +
-                           " t0); run longer");
+                           "that the steady-state rule can cut (from t = " + since + " t0); run longer");
       else if (st.first > first_analysed)  // by block: the first sample's time lies past analysed_from
         warnings.push_back("the averaging window starts before the flow is steady: W at mid-height settles only from t = " +
-                           std::to_string(spans[st.first].t_start) + " t0 (window from " + std::to_string(analysed_from) +
-                           " t0); start sampling.t_start later, or set analysis.window_start = " +
-                           std::to_string(spans[st.first].t_start) + " to average from there");
+                           since + " t0 (window from " + prose::format_to_error(analysed_from, block) +
+                           " t0); start sampling.t_start later, or set analysis.window_start = " + since +
+                           " to average from there");
     } else {
       out["steady"] = {{"rule", steady_rule},
                        {"W_mid_mean", nullptr}, {"W_mid_steady", nullptr}, {"W_mid_block_sd", nullptr},
@@ -239,7 +246,7 @@ json time_axis(const std::vector<Estimate>& blocks, const std::vector<FieldBlock
                                   {"mu_eff (median over the zone)", rm}})
       if (std::isfinite(r) && r > correlated_blocks)
         warnings.push_back(std::string("time blocks may be too short to be independent: the lag-1 autocorrelation of ") + name +
-                           " is " + std::to_string(r) + " (about -1/K for independent blocks); errors may be understated");
+                           " is " + prose::format_number(r) + " (about -1/K for independent blocks); errors may be understated");
   }
   out["warnings"] = warnings;
   return out;

@@ -11,6 +11,8 @@ add_library(sfs_core
   h5_util.cpp
   log.cpp
   preset.cpp
+  preset_notes.cpp
+  prose_numbers.cpp
   provenance.cpp
   run_folder.cpp
   sha256.cpp

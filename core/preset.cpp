@@ -9,6 +9,7 @@
 
 #include "core/data_dir.hpp"
 #include "core/errors.hpp"
+#include "core/preset_notes.hpp"
 #include "core/strict_json.hpp"
 
 namespace sfs {
@@ -134,9 +135,9 @@ void parse_geometry(StrictReader r, GeometryParams& g) {
     g.cylindrical.rotating = c.choice("rotating", g.cylindrical.rotating, {"disc", "outer"});
     if (!(g.cylindrical.outer_radius > g.cylindrical.split_radius))
       throw ConfigError(config_message(c.key_path("outer_radius"),
-                                       std::to_string(g.cylindrical.outer_radius),
+                                       format_number(g.cylindrical.outer_radius),
                                        "must be larger than geometry.cylindrical.split_radius (" +
-                                           std::to_string(g.cylindrical.split_radius) + ")"));
+                                           format_number(g.cylindrical.split_radius) + ")"));
     c.finish();
   }
   r.finish();
@@ -266,29 +267,30 @@ Preset parse_preset(const json& j) {
   // Combinations that need no engine.
   const auto& s = p.sampling;
   if (!(s.t_end > s.t_start))
-    throw ConfigError(config_message("sampling.t_end", std::to_string(s.t_end),
+    throw ConfigError(config_message("sampling.t_end", format_number(s.t_end),
                                      "must be larger than sampling.t_start (" +
-                                         std::to_string(s.t_start) + ")"));
+                                         format_number(s.t_start) + ")"));
   if (s.t_end > p.run.duration * (1.0 + 1e-12))
-    throw ConfigError(config_message("sampling.t_end", std::to_string(s.t_end),
+    throw ConfigError(config_message("sampling.t_end", format_number(s.t_end),
                                      "averaging window must lie inside the run: must be <= "
-                                     "run.duration (" + std::to_string(p.run.duration) + ")"));
+                                     "run.duration (" + format_number(p.run.duration) + ")"));
   const double sample_interval = static_cast<double>(s.every) * p.integration.dt;
   if (sample_interval > s.t_end - s.t_start)
     throw ConfigError(config_message("sampling.every", std::to_string(s.every),
-                                     "sampling interval every*dt = " + std::to_string(sample_interval) +
+                                     "sampling interval every*dt = " + format_number(sample_interval) +
                                          " exceeds the averaging window t_end - t_start = " +
-                                         std::to_string(s.t_end - s.t_start)));
+                                         format_number(s.t_end - s.t_start)));
   if (p.geometry.type == GeometryType::linear) {
     const double lmin = std::min(p.geometry.linear.length_y, p.geometry.linear.width_x);
     if (s.bin > 0.5 * lmin)
-      throw ConfigError(config_message("sampling.bin", std::to_string(s.bin),
+      throw ConfigError(config_message("sampling.bin", format_number(s.bin),
                                        "must be at most half the smallest cell dimension (" +
-                                           std::to_string(0.5 * lmin) + ")"));
+                                           format_number(0.5 * lmin) + ")"));
   }
   if (p.geometry.box_height <= 2.0 * p.geometry.wall_grain_diameter)
-    throw ConfigError(config_message("geometry.box_height", std::to_string(p.geometry.box_height),
+    throw ConfigError(config_message("geometry.box_height", format_number(p.geometry.box_height),
                                      "must exceed twice geometry.wall_grain_diameter"));
+  check_note_placeholders(p.notes, p.to_json());
   return p;
 }
 

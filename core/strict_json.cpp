@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/prose_numbers.hpp"
 
 namespace sfs {
 
@@ -12,12 +13,7 @@ std::string type_name(const nlohmann::json& v) { return v.type_name(); }
 std::string number_text(double v) { return format_number(v); }
 }  // namespace
 
-std::string format_number(double v, int digits) {
-  std::ostringstream s;
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
+std::string format_number(double v, int digits) { return prose::format_setting(v, digits); }
 
 bool Range::contains(double v) const {
   if (!std::isfinite(v)) return false;

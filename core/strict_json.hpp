@@ -66,7 +66,8 @@ private:
   std::set<std::string, std::less<>> read_;
 };
 
-/// A number as preset messages print it (up to `digits` significant digits).
+/// A number as preset messages print it (up to `digits` significant digits, no padding):
+/// prose::format_setting (core/prose_numbers.hpp), under the name the preset rules use.
 [[nodiscard]] std::string format_number(double v, int digits = 12);
 
 /// The message format shared by every preset rule, so they all read the same:

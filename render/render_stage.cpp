@@ -13,6 +13,7 @@
 #include "core/fields.hpp"
 #include "core/log.hpp"
 #include "core/errors.hpp"
+#include "core/prose_numbers.hpp"
 #include "core/provenance.hpp"
 #include "core/sha256.hpp"
 #include "render/map_figure.hpp"
@@ -214,9 +215,8 @@ std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run) {
       }
       pts.rgb = line.rgb = colours[static_cast<std::size_t>(q)];
       line.line = true, line.size = 2.5f;
-      char label[64];
-      std::snprintf(label, sizeof label, "z = %.1f d, W = %.2f d", w.z[j], w.width[j]);
-      line.label = label;
+      line.label = "z = " + prose::format_setting(w.z[j]) + " d, W = " +
+                   (j < w.width_err.size() ? prose::format_with_error(w.width[j], w.width_err[j]) : prose::format_number(w.width[j])) + " d";
       c.series.push_back(pts), c.series.push_back(line);
     }
     render_xy_chart(dir / "velocity_profiles.png", c, style);
@@ -230,10 +230,8 @@ std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run) {
     c.log_x = c.log_y = true;
     c.x_title = "z [d]";
     c.y_title = "W [d]";
-    char title[160];
-    std::snprintf(title, sizeof title, "α_W = %.3f ± %.3f (flow), α = %.3f ± %.3f (stresses)", num(we["alpha_W"]),
-                  num(we["alpha_W_err"]), num(we["alpha"]), num(we["alpha_err"]));
-    c.title = title;
+    c.title = "α_W = " + prose::format_with_error(num(we["alpha_W"]), num(we["alpha_W_err"])) + " (flow), α = " +
+              prose::format_with_error(num(we["alpha"]), num(we["alpha_err"])) + " (stresses)";
     Series pts, law;
     const double floor_top = 0.5 * p.geometry.wall_grain_diameter;
     for (std::size_t j = 0; j < w.z.size(); ++j) pts.x.push_back(w.z[j] - floor_top), pts.y.push_back(w.width[j]);
@@ -287,9 +285,7 @@ std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run) {
                                      "co-linear with the strain rate within the check's tolerance (per block)."});
     if (ip.x.size() >= 2) {
       const auto& e = t.at("I_cut_exponent");
-      char title[160];
-      std::snprintf(title, sizeof title, "I_cut ∝ t^β: β = %.2f ± %.2f (paper's guess −1)", num(e.at("beta")), num(e.at("beta_err")));
-      ic.title = title;
+      ic.title = "I_cut ∝ t^β: β = " + prose::format_with_error(num(e.at("beta")), num(e.at("beta_err"))) + " (paper's guess −1)";
       ip.label = "per block";
       ic.series = {ip};
       render_xy_chart(dir / "time_I_cut.png", ic, style);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "analysis/analyze.hpp"
+#include "core/prose_numbers.hpp"
 #include "render/xy_chart.hpp"
 
 namespace sfs::render {
@@ -76,9 +77,8 @@ std::vector<FigureEntry> render_sweep_figures(const std::filesystem::path& dir, 
       curve.x.push_back(I), curve.y.push_back(law.at(I));
     }
     curve.line = true, curve.size = 3.5f, curve.rgb = {0, 0, 0};
-    char label[160];
-    std::snprintf(label, sizeof label, "μ(I): μ_s = %.3f, μ_2 = %.3f, I_0 = %.2g", law.mu_s, law.mu_2, law.I_0);
-    curve.label = label;
+    curve.label = "μ(I): μ_s = " + prose::format_with_error(law.mu_s, law.mu_s_err) + ", μ_2 = " +
+                  prose::format_with_error(law.mu_2, law.mu_2_err) + ", I_0 = " + prose::format_with_error(law.I_0, law.I_0_err);
     mi.series.push_back(curve);
   }
   render_xy_chart(figs / "sweep_width.png", w, style);

@@ -197,9 +197,9 @@ std::string render_comparison_html(const json& c) {
       wp.at("compared").get<int>() == 0
           ? "No height was fitted in both runs."
           : std::string(wp.at("equal").get<bool>() ? "W(z) is equal" : "W(z) is not equal") + " within " +
-                format_number(wp.at("tolerance").get<double>() * 100.0, 2) + " % at " + wp.at("within").dump() + " of " +
+                format_setting(wp.at("tolerance").get<double>() * 100.0) + " % at " + wp.at("within").dump() + " of " +
                 wp.at("compared").dump() + " heights fitted in both runs (largest difference " +
-                format_number(wp.at("max_relative_difference").get<double>() * 100.0, 2) +
+                format_number(wp.at("max_relative_difference").get<double>() * 100.0) +
                 " %): the paper's test of rate independence when the runs differ only in their driving rate.";
   json figures = json::array();
   for (const auto& f : c.at("figures"))

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 
 #include "core/paper.hpp"
@@ -19,27 +18,25 @@ bool differs(double ours, double paper) { return std::fabs(ours - paper) > 1e-9 
 std::vector<Departure> departures_from_paper(const Preset& p) {
   std::vector<Departure> out;
   const auto add = [&](std::string key, double ours, std::string paper, std::string effect) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", ours);  // preset values as written, no padding
-    out.push_back({std::move(key), buf, std::move(paper), std::move(effect)});
+    out.push_back({std::move(key), format_setting(ours), std::move(paper), std::move(effect)});  // as written
   };
   const auto& m = p.material;
   if (differs(m.kn, paper::kn)) {
     const double ratio = paper::kn / m.kn;
-    add("material.kn", m.kn, format_number(paper::kn),
-        ratio > 1 ? "contacts " + format_number(ratio, 2) +
+    add("material.kn", m.kn, format_setting(paper::kn),
+        ratio > 1 ? "contacts " + format_setting(ratio, 3) +
                         "x softer: larger overlaps and a longer collision time, which allow a larger time step"
                   : "contacts stiffer than the paper's");
   }
   if (differs(m.gamma_n, paper::gamma_n))
-    add("material.gamma_n", m.gamma_n, format_number(paper::gamma_n),
+    add("material.gamma_n", m.gamma_n, format_setting(paper::gamma_n),
         "normal damping; scaled as kn^(3/5) it keeps the paper's restitution at every impact speed");
   if (differs(m.gamma_t, paper::gamma_t)) add("material.gamma_t", m.gamma_t, "0", "tangential damping, absent in the paper");
   if (differs(m.kt_over_kn, paper::kt_over_kn)) add("material.kt_over_kn", m.kt_over_kn, "2/7", "tangential stiffness ratio");
   if (differs(m.friction, paper::friction)) add("material.friction", m.friction, "0.5", "microscopic friction coefficient");
   if (differs(m.polydispersity, paper::polydispersity))
     add("material.polydispersity", m.polydispersity, "0 (mono-disperse)", "polydisperse grains");
-  if (differs(p.integration.dt, paper::dt)) add("integration.dt", p.integration.dt, format_number(paper::dt), "time step");
+  if (differs(p.integration.dt, paper::dt)) add("integration.dt", p.integration.dt, format_setting(paper::dt), "time step");
   const auto grains = static_cast<double>(p.geometry.grains);
   if (grains < paper::grains_min || grains > paper::grains_max)
     add("geometry.grains", grains, "80000-100000", "a smaller packing: lower filling height, fewer cells in the zone");
@@ -51,14 +48,14 @@ std::vector<Departure> departures_from_paper(const Preset& p) {
   if (p.geometry.type == GeometryType::linear) {
     const auto& g = p.geometry.linear;
     if (differs(g.length_y, paper::linear_length_y))
-      add("geometry.linear.length_y", g.length_y, format_number(paper::linear_length_y), "periodic length along the split");
+      add("geometry.linear.length_y", g.length_y, format_setting(paper::linear_length_y), "periodic length along the split");
     if (differs(g.width_x, paper::linear_width_x))
-      add("geometry.linear.width_x", g.width_x, format_number(paper::linear_width_x),
+      add("geometry.linear.width_x", g.width_x, format_setting(paper::linear_width_x),
           "a narrower cell: side walls closer to the shear zone");
     const double v = std::fabs(p.driving.velocity);
     if (v > paper::linear_velocity * (1 + 1e-9) || v < paper::linear_velocity_min * (1 - 1e-9))
       add("driving.velocity", p.driving.velocity, "0.005-0.05",
-          v > paper::linear_velocity ? format_number(v / paper::linear_velocity, 2) +
+          v > paper::linear_velocity ? format_setting(v / paper::linear_velocity, 3) +
                                            "x faster driving: higher inertial numbers, a more fluidized cell"
                                      : "slower driving than the paper's range");
     if (s.t_end < paper::linear_t_start)

@@ -115,16 +115,15 @@ std::vector<ComparisonRow> compare_with_paper(const json& s, double sigmas) {
     if (const json* c = check_named(s, "alpha_matches_alpha_W"); c && r.verdict != "not applicable") {
       r.ours_err.reset(), r.ours_sys.reset();  // the value is already in combined errors
       r.deviation = r.ours;
-      r.comment = "α − α_W = " + format_value_error(*c, "difference", "difference_err") + " (stat) ± " +
-                  format_json_value(c->at("difference_sys"), 2) + " (sys); agreement within " +
-                  format_number(c->at("tolerance").get<double>(), 2) + " combined errors";
+      r.comment = "α − α_W = " + format_stat_sys(*c, "difference") + "; agreement within " +
+                  format_setting(c->at("tolerance").get<double>()) + " combined errors";
     }
     rows.push_back(r);
   }
   const std::string rms = "rms deviation of the fit over the zone; tolerance ";
   const auto tol = [&](const char* name) {
     const json* c = check_named(s, name);
-    return c ? format_number(c->at("tolerance").get<double>(), 2) : std::string("n/a");
+    return c ? format_setting(c->at("tolerance").get<double>()) : std::string("n/a");
   };
   rows.push_back(from_check(s, "sigma12_over_sigma33_zero", "σ12/σ33 vanishes", "rms |σ12/σ33|", "≈ 0", rms + tol("sigma12_over_sigma33_zero")));
   rows.push_back(from_check(s, "sigma13_over_sigma33_zero", "σ13/σ33 vanishes", "rms |σ13/σ33|", "≈ 0", rms + tol("sigma13_over_sigma33_zero")));

@@ -10,6 +10,7 @@
 #include "core/errors.hpp"
 #include "core/fields.hpp"
 #include "core/log.hpp"
+#include "core/preset_notes.hpp"
 #include "core/provenance.hpp"
 #include "core/sha256.hpp"
 #include "report/departures.hpp"
@@ -138,12 +139,18 @@ json shear_zone_check(const json& sz, const Preset& p) {
   // still clear of the side walls (the erf is not cut off).
   const bool resolved = *span >= 2.0, clear = *w < 0.5 * room;
   c["value"] = *span, c["pass"] = resolved && clear, c["status"] = resolved && clear ? "pass" : "fail";
+  // The span and W with their statistical errors where there are some; the room (from the
+  // fitted centre) to three significant digits.
+  const auto with_error = [&](double v, const char* err) {
+    const auto e = number_at(sz, err);
+    return e ? format_with_error(v, *e) : format_number(v);
+  };
   if (!resolved)
-    c["reason"] = "the profile at mid-height spans " + format_number(*span, 3) + " d, a slip plane rather than a zone";
+    c["reason"] = "the profile at mid-height spans " + with_error(*span, "span_10_90_err") + " d, a slip plane rather than a zone";
   else if (room <= 0.0)
     c["reason"] = "the zone's fitted centre at mid-height lies outside the cell";
   else if (!clear)
-    c["reason"] = "W at mid-height, " + format_number(*w, 3) + " d, is above half the " + format_number(room, 3) +
+    c["reason"] = "W at mid-height, " + with_error(*w, "width_mid_err") + " d, is above half the " + format_number(room) +
                   " d between the zone's centre and the nearer side wall or axis: the profile is cut off";
   if (const auto y = number_at(sz, "span_10_90_sys"); y) c["value_sys"] = *y;
   // Decisive as to the condition that decides it: the span against 2 d while the profile is
@@ -203,11 +210,6 @@ json fit_table(const json& fits) {
   return rows;
 }
 
-std::string with_errors(const json& o, const std::string& k, int digits = 2) {
-  const auto v = number_at(o, k), e = number_at(o, k + "_err");
-  if (!v) return "n/a";
-  return (e ? format_with_error(*v, *e) : format_number(*v, digits));
-}
 
 /// W(z) at every fitted height, with its errors (heights the erf fit did not take are left out).
 json width_profile(const json& s) {
@@ -225,7 +227,16 @@ json width_profile(const json& s) {
 /// Results that change how the comparison reads, stated beside the departures.
 json flow_notes(const Preset& p, const json& s) {
   json notes = json::array();
-  for (const auto& n : p.notes) notes.push_back(n);
+  // The preset's notes with this run's values; a note written for another value is left out
+  // and said to be (core/preset_notes.hpp).
+  const RenderedNotes own = render_notes(p.notes, p.to_json());
+  for (const auto& n : own.notes) notes.push_back(n);
+  if (!own.left_out.empty()) {
+    std::string list;
+    for (const auto& l : own.left_out) list += (list.empty() ? "" : "; ") + l;
+    notes.push_back(std::to_string(own.left_out.size()) + (own.left_out.size() == 1 ? " of the preset's notes was" : " of the preset's notes were") +
+                    " left out: written for " + list + ".");
+  }
   if (const std::string changed = changes_from_bundled_note(p); !changed.empty()) notes.push_back(changed);
   if (s.at("errors").at("source") == "cells")
     notes.push_back("The error bars of this run come from the scatter of the cells about the fits, which treats "
@@ -254,7 +265,7 @@ json flow_notes(const Preset& p, const json& s) {
                        : gap < -2.0 ? "μ_eff follows the inertial number more closely than θ: a rate-dependent, μ(I)-like flow, unlike the paper's"
                                     : "neither θ nor the inertial number explains μ_eff decisively better than the other";
     notes.push_back("Over the zone's interior (" + std::to_string(in.at("cells").get<int>()) + " cells), the R² of quadratic fits of μ_eff is " +
-                    with_errors(in, "theta") + " against θ and " + with_errors(in, "inertial_number") +
+                    format_stat_sys(in, "theta") + " against θ and " + format_stat_sys(in, "inertial_number") +
                     " against log I: " + what + ". Whether the flow is quasi-static is the paper's own test, rate "
                     "independence: the same cell at another driving rate gives the same W(z) (sfsreport report --compare).");
   }
@@ -292,8 +303,8 @@ std::string changes_from_bundled_note(const Preset& p) {
     list += (list.empty() ? "" : ", ") + k + " = " + mine.at(at).dump() + " (bundled: " + bundled.at(at).dump() + ")";
   }
   return "This run's preset differs from the bundled preset '" + p.name + "' of this build: " + list +
-         ". The preset's description and notes were written for the bundled settings and may quote a value "
-         "that differs here.";
+         ". The preset's description was written for the bundled settings and may quote a value that differs "
+         "here; its notes quote this run's values, or are left out where they were written for another.";
 }
 
 json build_report(const Preset& p, const RunFolder& run) {

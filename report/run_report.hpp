@@ -34,8 +34,8 @@ inline constexpr int report_schema_version = 2;
 
 /// Where a run's preset differs from the bundled preset of its name in this build (a `--set`,
 /// a file that keeps a bundled name, or a bundled preset retuned since the run), as a note
-/// that says so: the preset's description and notes were written for the bundled settings
-/// and may quote a value that differs. The seed is not compared (realisations differ by it).
+/// that says so: the preset's description was written for the bundled settings and may
+/// quote a value that differs (its notes quote the run's, core/preset_notes.hpp). The seed is not compared (realisations differ by it).
 /// Empty when the name is not bundled or nothing differs but the prose and the seed.
 [[nodiscard]] std::string changes_from_bundled_note(const Preset& p);
 

@@ -105,7 +105,7 @@ json build_sweep(const fs::path& dir, const std::vector<std::string>& keys, cons
   // paper's test, as in report --compare).
   const std::size_t ref = order.front();
   std::string collapse = "W(z) against member " + std::to_string(ref + 1) + " (" + named(ref) + "), " +
-                         "within " + format_number(100.0 * reports[ref].at("preset").at("analysis").at("tolerances").at("width_equal").get<double>()) +
+                         "within " + format_setting(100.0 * reports[ref].at("preset").at("analysis").at("tolerances").at("width_equal").get<double>()) +
                          " %: ";
   bool first_row = true;
   for (const std::size_t k : order) {
@@ -116,7 +116,7 @@ json build_sweep(const fs::path& dir, const std::vector<std::string>& keys, cons
     collapse += std::string(first_row ? "" : "; ") + named(k) + ": " + w.at("within").dump() + " of " +
                 w.at("compared").dump() + " heights" +
                 (w.at("max_relative_difference").is_number()
-                     ? " (largest difference " + format_number(100.0 * w.at("max_relative_difference").get<double>(), 2) + " %)"
+                     ? " (largest difference " + format_number(100.0 * w.at("max_relative_difference").get<double>()) + " %)"
                      : std::string());
     first_row = false;
   }
@@ -204,7 +204,7 @@ std::string render_sweep_html(const json& s) {
                     {"width_vs_reference",
                      m.at("width_against_reference").at("within").dump() + "/" + m.at("width_against_reference").at("compared").dump() +
                          (m.at("width_against_reference").at("max_relative_difference").is_number()
-                              ? " (≤ " + format_number(100.0 * m.at("width_against_reference").at("max_relative_difference").get<double>(), 2) + " %)"
+                              ? " (≤ " + format_number(100.0 * m.at("width_against_reference").at("max_relative_difference").get<double>()) + " %)"
                               : std::string())}});
   }
   json figures = json::array();

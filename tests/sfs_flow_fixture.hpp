@@ -131,6 +131,21 @@ inline Fields sfs_flow_fields(const SfsFlow& s, const Preset& p) {
   return f;
 }
 
+/// `s.blocks` blocks of the flow whose zone grows through the first `growing` of them (W0 = 4 d,
+/// then 0.8 d more a block) and stays at 8 d after: a run whose window opened before the flow
+/// was steady. The whole window's fields are left as sfs_flow_fields makes them.
+inline Fields growing_zone_fields(const SfsFlow& s, const Preset& p, std::size_t growing) {
+  Fields f = sfs_flow_fields(s, p);
+  for (std::size_t b = 0; b < f.blocks.size(); ++b) {
+    SfsFlow g = s;
+    g.blocks = 0, g.W0 = b < growing ? 4.0 + 0.8 * static_cast<double>(b) : 8.0;
+    const auto fb = sfs_flow_fields(g, p);
+    for (const auto& [name, a] : fb.arrays)
+      if (name != "grain_samples") f.blocks[b].arrays.at(name) = a;
+  }
+  return f;
+}
+
 /// A preset for synthetic fields: a bundled one with the analysis looking at every sheared
 /// cell (I_cut low, the flow's own driving).
 inline Preset sfs_flow_preset(const std::string& name = "quick", std::vector<std::string> extra = {}) {

@@ -4,6 +4,8 @@
 // time blocks against noise of known variance.
 #include <gtest/gtest.h>
 
+#include <regex>
+
 #include <algorithm>
 
 #include <random>
@@ -230,14 +232,7 @@ TEST(Analyze, TimeAxisSeesAGrowingZone) {
   const Preset p = test::sfs_flow_preset();
   test::SfsFlow s;
   s.blocks = 10;
-  auto f = test::sfs_flow_fields(s, p);
-  for (std::size_t b = 0; b < f.blocks.size(); ++b) {
-    test::SfsFlow g = s;
-    g.blocks = 0, g.W0 = b < 5 ? 4.0 + 0.8 * static_cast<double>(b) : 8.0;  // grows, then steady
-    const auto fb = test::sfs_flow_fields(g, p);
-    for (const auto& [name, a] : fb.arrays)
-      if (name != "grain_samples") f.blocks[b].arrays.at(name) = a;
-  }
+  auto f = test::growing_zone_fields(s, p, 5);  // grows, then steady
   const auto r = analysis::analyze_fields(f, p);
   const auto& t = r.summary.at("time_axis");
   ASSERT_EQ(t.at("series").size(), 10u);
@@ -248,6 +243,51 @@ TEST(Analyze, TimeAxisSeesAGrowingZone) {
   // The growth fills half the window, as far as the steady-state rule looks: it says so.
   ASSERT_FALSE(t.at("warnings").empty());
   EXPECT_NE(t.at("warnings").dump().find("may not be steady"), std::string::npos) << t.at("warnings").dump();
+}
+
+TEST(Analyze, WarningsQuoteTheSteadyTimeToItsBlockSoThatItCanBeTypedBack) {
+  // A zone that grows for 4 of 10 blocks, whose sample times have no short decimal form
+  // (each a third of t0 late): the warning quotes the steady time to the blocks' length,
+  // rounded down, and that value set as analysis.window_start drops just the unsteady blocks.
+  Preset p = test::sfs_flow_preset();
+  test::SfsFlow s;
+  s.blocks = 10;
+  auto f = test::growing_zone_fields(s, p, 4);
+  for (auto& b : f.blocks) b.t_start += 1.0 / 3.0, b.t_end += 1.0 / 3.0;
+  f = analysis::window_from(f, f.blocks.front().t_start, "test");
+  const auto whole = analysis::analyze_fields(f, p);
+  const auto& t = whole.summary.at("time_axis");
+  const std::string text = t.at("warnings").dump();
+  const std::smatch m = [&] {
+    std::smatch found;
+    static const std::regex settles("settles only from t = ([-0-9.e+]+) t0 \\(window from ([-0-9.e+]+) t0\\).*window_start = ([-0-9.e+]+) ");
+    EXPECT_TRUE(std::regex_search(text, found, settles)) << text;
+    return found;
+  }();
+  ASSERT_EQ(m.size(), 4u) << text;
+  const double since = t.at("steady").at("since").get<double>(), quoted = std::stod(m[1].str());
+  EXPECT_EQ(since, f.blocks[4].t_start);
+  const double block = (f.blocks.back().t_end - f.blocks.front().t_start) / 10.0;
+  EXPECT_LE(quoted, since);
+  EXPECT_GT(quoted, since - block / 10.0);
+  EXPECT_EQ(m[1].str(), m[3].str());
+  // To the blocks' length (their two significant digits): no more decimals than that.
+  const auto decimals = [](const std::string& x) { const auto dot = x.find('.'); return dot == std::string::npos ? 0 : static_cast<int>(x.size() - dot - 1); };
+  EXPECT_LE(decimals(m[1].str()), std::max(0, 1 - static_cast<int>(std::floor(std::log10(block))))) << m[1].str();
+  EXPECT_LE(decimals(m[2].str()), std::max(0, 1 - static_cast<int>(std::floor(std::log10(block))))) << m[2].str();
+  // No number in any warning carries six or more significant digits (std::to_string's).
+  static const std::regex number("[0-9]+\\.[0-9]+");
+  for (std::sregex_iterator it(text.begin(), text.end(), number), end; it != end; ++it) {
+    std::string digits = it->str();
+    digits.erase(std::remove(digits.begin(), digits.end(), '.'), digits.end());
+    digits.erase(0, digits.find_first_not_of('0'));
+    EXPECT_LT(digits.size(), 6u) << it->str() << " in " << text;
+  }
+  // Typed back, the quoted time keeps the steady blocks and drops the others.
+  p.analysis.window_start = std::stod(m[3].str());
+  const auto late = analysis::analyze_fields(f, p);
+  EXPECT_DOUBLE_EQ(late.summary.at("errors").at("blocks").get<double>(), 6.0);
+  EXPECT_EQ(late.summary.at("time_axis").at("warnings").dump().find("settles"), std::string::npos);
 }
 
 TEST(Analyze, SteadyStartFindsTransientsNotNoise) {
@@ -317,14 +357,7 @@ TEST(Analyze, WindowStartDropsTheBlocksBeforeSteadyFlow) {
   Preset p = test::sfs_flow_preset();
   test::SfsFlow s;
   s.blocks = 10;
-  auto f = test::sfs_flow_fields(s, p);
-  for (std::size_t b = 0; b < f.blocks.size(); ++b) {
-    test::SfsFlow g = s;
-    g.blocks = 0, g.W0 = b < 4 ? 4.0 + 0.8 * static_cast<double>(b) : 8.0;
-    const auto fb = test::sfs_flow_fields(g, p);
-    for (const auto& [name, a] : fb.arrays)
-      if (name != "grain_samples") f.blocks[b].arrays.at(name) = a;
-  }
+  auto f = test::growing_zone_fields(s, p, 4);
   // The whole window's fields as sfsreport writes them: the blocks' means.
   f = analysis::window_from(f, f.blocks.front().t_start, "test");
   const auto whole = analysis::analyze_fields(f, p);

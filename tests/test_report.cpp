@@ -5,19 +5,23 @@
 // headless Chromium loading index.html, and `report --compare`.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <regex>
 #include <set>
 
 #include "analysis/analyze.hpp"
+#include "analysis/resampling.hpp"
 #include "browser_probe.hpp"
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/fields.hpp"
+#include "core/prose_numbers.hpp"
 #include "core/run_folder.hpp"
 #include "core/sha256.hpp"
 #include "render/offscreen_window.hpp"
@@ -50,13 +54,11 @@ sfs::Preset small_preset(double velocity = 0.5) {
 
 /// A run folder as simulate would leave it (fields.h5 with a run block in its
 /// provenance), then analysed, rendered and reported by the real stages.
-void make_run(const fs::path& dir, const sfs::Preset& p, const sfs::test::SfsFlow& flow) {
+void make_run_from_fields(const fs::path& dir, const sfs::Preset& p, sfs::Fields f) {
   if (!sfs::render::OffscreenWindow::glx_backend()) ::unsetenv("DISPLAY");
   sfs::RunFolder run(dir);
   run.create();
   sfs::write_text_atomic(run.preset(), p.to_json().dump(2));
-  auto f = sfs::test::sfs_flow_fields(flow, p);
-  f.t_start = p.sampling.t_start, f.t_end = p.sampling.t_end;
   f.provenance = {{"tool", "sfsreport"}, {"engine", "synthetic fields (tests/sfs_flow_fixture.hpp)"}, {"seed", p.seed},
                   {"started", "2026-01-01T00:00:00Z"},
                   {"run", {{"grains", 1000}, {"wall_grains", 100}, {"settle_steps", 10}, {"settle_time", 1.0},
@@ -66,6 +68,12 @@ void make_run(const fs::path& dir, const sfs::Preset& p, const sfs::test::SfsFlo
   sfs::analysis::analyze_stage(p, run);
   (void)sfs::render::render_stage(p, run);
   sfs::report::report_stage(p, run);
+}
+
+void make_run(const fs::path& dir, const sfs::Preset& p, const sfs::test::SfsFlow& flow) {
+  auto f = sfs::test::sfs_flow_fields(flow, p);
+  f.t_start = p.sampling.t_start, f.t_end = p.sampling.t_end;
+  make_run_from_fields(dir, p, std::move(f));
 }
 
 class Report : public ::testing::Test {
@@ -201,6 +209,64 @@ TEST_F(Report, HostileTextFromThePresetAndTheManifestIsEscaped) {
   ASSERT_TRUE(probe.ran) << probe.log;
   EXPECT_TRUE(probe.console.empty()) << probe.console.front();
   EXPECT_TRUE(probe.broken.empty()) << probe.broken.front();
+}
+
+TEST_F(Report, PresetNotesQuoteTheRunsValuesOrAreLeftOutSayingWhy) {
+  TempDir tmp;
+  copy_to(tmp / "run");
+  sfs::RunFolder r(tmp / "run");
+  auto p = small_preset();
+  p.notes = {"The zone is I > {analysis.I_cut}.", "Derived for I_cut = {analysis.I_cut=0.5}: a stale derivation.",
+             "Side walls: {geometry.side_walls=" + p.geometry.side_walls + "}."};
+  sfs::report::report_stage(p, r);
+  const json notes = json::parse(sfs::read_text(r.report_json())).at("notes");
+  const std::string all = notes.dump();
+  EXPECT_NE(all.find("The zone is I > " + sfs::prose::format_setting(p.analysis.I_cut) + "."), std::string::npos) << all;
+  EXPECT_NE(all.find("Side walls: " + p.geometry.side_walls + "."), std::string::npos) << all;
+  EXPECT_EQ(all.find("stale derivation"), std::string::npos) << all;
+  EXPECT_NE(all.find("1 of the preset's notes was left out: written for analysis.I_cut = 0.5 (this run: " +
+                     sfs::prose::format_setting(p.analysis.I_cut) + ")"),
+            std::string::npos)
+      << all;
+  EXPECT_EQ(all.find("{analysis"), std::string::npos) << all;
+  const std::string html = sfs::read_text(r.index_html());
+  EXPECT_NE(html.find("The zone is I &gt; " + sfs::prose::format_setting(p.analysis.I_cut) + "."), std::string::npos);
+}
+
+TEST(ReportProse, NumbersInItCarryNoUnroundedDigits) {
+  // Notes, warnings, checks' reasons, the comparison's comments and the departures' effects:
+  // every number is rounded to its error or to three significant digits, or is a setting as
+  // written; none carries std::to_string's six decimals ("18.800000", "0.395836"). The run's
+  // zone grows for 4 of its 10 blocks, whose times have no short decimal form (a third of t0
+  // late), so that the time axis warns, quoting times and autocorrelations.
+  const auto p = small_preset();
+  sfs::test::SfsFlow s;
+  s.blocks = 10;
+  auto f = sfs::test::growing_zone_fields(s, p, 4);
+  for (auto& b : f.blocks) b.t_start += 1.0 / 3.0, b.t_end += 1.0 / 3.0;
+  f = sfs::analysis::window_from(f, f.blocks.front().t_start, "test");
+  TempDir tmp;
+  make_run_from_fields(tmp / "run", p, std::move(f));
+  const json r = json::parse(sfs::read_text(sfs::RunFolder(tmp / "run").report_json()));
+  ASSERT_FALSE(r.at("time_axis").at("warnings").empty());
+  std::vector<std::string> prose;
+  for (const auto& n : r.at("notes")) prose.push_back(n);
+  for (const auto& w : r.at("time_axis").at("warnings")) prose.push_back(w);
+  for (const auto& c : r.at("checks"))
+    if (c.contains("reason") && c.at("reason").is_string()) prose.push_back(c.at("reason"));
+  for (const auto& c : r.at("paper_comparison")) prose.push_back(c.at("comment"));
+  for (const auto& d : r.at("departures")) prose.push_back(d.at("effect"));
+  ASSERT_GT(prose.size(), 10u);
+  static const std::regex number("[0-9]+\\.[0-9]+");
+  std::size_t numbers = 0;
+  for (const auto& text : prose)
+    for (std::sregex_iterator it(text.begin(), text.end(), number), end; it != end; ++it, ++numbers) {
+      std::string digits = it->str();
+      digits.erase(std::remove(digits.begin(), digits.end(), '.'), digits.end());
+      digits.erase(0, digits.find_first_not_of('0'));
+      EXPECT_LT(digits.size(), 6u) << it->str() << " in: " << text;
+    }
+  EXPECT_GT(numbers, 5u);
 }
 
 TEST_F(Report, AMissingFigureStopsTheReportAndLeavesTheOldOneIntact) {
