@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include "app/ensemble.hpp"
+#include "app/folder_session.hpp"
 #include "app/stages.hpp"
 #include "app/sweep.hpp"
 #include "core/atomic_file.hpp"
@@ -16,7 +17,7 @@
 #include "core/log.hpp"
 #include "core/preset.hpp"
 #include "core/provenance.hpp"
-#include "core/run_lock.hpp"
+#include "core/folder_kind.hpp"
 #include "lammps/export.hpp"
 #include "lammps/import.hpp"
 #include "sim/preset_checks.hpp"
@@ -52,20 +53,6 @@ void write_run_preset(const RunFolder& run, const Preset& p) {
   run.create();
   write_text_atomic(run.preset(), p.to_json().dump(2) + "\n");
 }
-
-/// A command's hold on its run folder: the lock (one writer at a time), the killed
-/// writers' temporaries cleared away, and the log opened. Children started for the same
-/// folder inherit the lock (SFS_LOCK_HELD).
-struct FolderSession {
-  RunLock lock;
-  FolderSession(const RunFolder& run, const std::string& command) : lock(run.dir()) {
-    ::setenv("SFS_LOCK_HELD", lock.child_environment().substr(std::string("SFS_LOCK_HELD=").size()).c_str(), 1);
-    remove_stale_temporaries(run.dir());
-    run.create();
-    log::open_file(run.log());
-    log::info("sfsreport " + version_string() + ": " + command + " in " + run.dir().string());
-  }
-};
 
 int run(int argc, char** argv) {
   CLI::App app{"sfsreport: DEM split-bottom shear flows, coarse-grained stresses, the shear-free-sheet "
@@ -179,9 +166,9 @@ int run(int argc, char** argv) {
     for (const auto& v : vary_specs) vary.push_back(app::parse_variation(v));
     const json base = load_preset_json(preset_args.preset, preset_args.overrides);
     (void)sim::validated_preset(base);  // the base itself must be valid
-    check_output_folder(sweep_dir, stage.force, /*members=*/true);
+    check_output_folder(sweep_dir, FolderKind::sweep, stage.force);
     RunFolder folder(sweep_dir);
-    FolderSession session(folder, "sweep");
+    app::FolderSession session(folder, FolderKind::sweep, "sweep");
     write_text_atomic(folder.preset(), sim::validated_preset(base).to_json().dump(2) + "\n");
     sweep_jobs.threads = threads;
     app::run_sweep(sweep_dir, base, vary, stage, sweep_jobs, same_strain);
@@ -189,9 +176,9 @@ int run(int argc, char** argv) {
   }
   if (build->parsed() && ensemble.realisations > 1) {
     const Preset p = effective_preset(preset_args);
-    check_output_folder(out_dir, stage.force, /*members=*/true);
+    check_output_folder(out_dir, FolderKind::ensemble, stage.force);
     RunFolder folder(out_dir);
-    FolderSession session(folder, "build --realisations " + std::to_string(ensemble.realisations));
+    app::FolderSession session(folder, FolderKind::ensemble, "build --realisations " + std::to_string(ensemble.realisations));
     write_run_preset(folder, p);
     ensemble.threads = threads;
     app::run_ensemble(out_dir, p, stage, ensemble);
@@ -199,9 +186,9 @@ int run(int argc, char** argv) {
   }
   if (build->parsed() || simulate->parsed()) {
     const Preset p = effective_preset(preset_args);
-    check_output_folder(out_dir, stage.force);
+    check_output_folder(out_dir, FolderKind::run, stage.force);
     RunFolder folder(out_dir);
-    FolderSession session(folder, build->parsed() ? "build" : "simulate");
+    app::FolderSession session(folder, FolderKind::run, build->parsed() ? "build" : "simulate");
     log::info("preset '" + p.name + "', seed " + std::to_string(p.seed));
     // preset.json is written once fields.h5 is (run_simulate): until then the folder's
     // preset goes on describing the folder's fields.
@@ -217,18 +204,21 @@ int run(int argc, char** argv) {
     for (const auto& run : compare)
       if (!std::filesystem::exists(std::filesystem::path(run) / "report.json"))
         throw RuntimeError("report --compare: " + run + "/report.json is missing; run `sfsreport report " + run + "` first");
-    check_output_folder(compare_out, stage.force);
+    for (const auto& run : compare) require_folder_kind(run, FolderKind::run, "report --compare");
+    check_output_apart_from_inputs(compare_out, {compare[0], compare[1]}, "report --compare");
+    check_output_folder(compare_out, FolderKind::comparison, stage.force);
     RunFolder out(compare_out);
-    FolderSession session(out, "report --compare " + compare[0] + " " + compare[1]);
+    app::FolderSession session(out, FolderKind::comparison, "report --compare " + compare[0] + " " + compare[1]);
     app::run_compare(compare[0], compare[1], compare_out);
     return 0;
   }
   if (report->parsed() && run_dir.empty()) throw ConfigError("report: give a run folder, or --compare RUN_A RUN_B");
   if (analyze->parsed() || render->parsed() || report->parsed()) {
     RunFolder folder(run_dir);
-    const Preset p = run_folder_preset(folder, run_overrides);
     const char* name = analyze->parsed() ? "analyze" : render->parsed() ? "render" : "report";
-    FolderSession session(folder, name);
+    require_folder_kind(folder.dir(), FolderKind::run, name);
+    const Preset p = run_folder_preset(folder, run_overrides);
+    app::FolderSession session(folder, FolderKind::run, name);
     if (analyze->parsed()) app::run_analyze(folder, p, stage);
     if (render->parsed()) app::run_render(folder, p, stage);
     if (report->parsed()) app::run_report(folder, p, stage);
@@ -261,9 +251,12 @@ int run(int argc, char** argv) {
         if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
       export_dir = "runs/" + safe + "-lammps";
     }
-    check_output_folder(export_dir, false);
+    check_output_folder(export_dir, FolderKind::run, false);
+    // (A --from folder that does not exist is named by the missing packing, below.)
+    if (!export_from.empty() && std::filesystem::exists(export_from))
+      require_folder_kind(export_from, FolderKind::run, "lammps export --from");
     RunFolder folder(export_dir);
-    FolderSession session(folder, "lammps export");
+    app::FolderSession session(folder, FolderKind::run, "lammps export");
     write_run_preset(folder, p);
     (void)lammps::lammps_export(p, folder, export_from.empty() ? std::nullopt : std::optional<std::filesystem::path>(export_from));
     log::info("run it: cd " + export_dir + " && mpirun -np N lmp -in deck.in; then: sfsreport lammps import " + export_dir);
@@ -271,8 +264,9 @@ int run(int argc, char** argv) {
   }
   if (limport->parsed()) {
     RunFolder folder(run_dir);
+    require_folder_kind(folder.dir(), FolderKind::run, "lammps import");
     const Preset p = run_folder_preset(folder, {});
-    FolderSession session(folder, "lammps import");
+    app::FolderSession session(folder, FolderKind::run, "lammps import");
     (void)lammps::lammps_import(p, folder);
     return 0;
   }

@@ -7,6 +7,7 @@ add_library(sfs_core
   child_process.cpp
   run_lock.cpp
   fields.cpp
+  folder_kind.cpp
   h5_util.cpp
   log.cpp
   preset.cpp

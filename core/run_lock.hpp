@@ -24,13 +24,4 @@ private:
   int fd_ = -1;
 };
 
-/// Checks an output folder before anything is written to it: not empty, not the root, and
-/// either new, empty, or an sfsreport run folder (run.log with preset.json, .stamps or the
-/// checkpoints of an interrupted simulation);
-/// `force` allows a folder of other files. `members` (sweep, --realisations) also allows a
-/// folder whose only entries are sfsreport run folders named as its members (member-K,
-/// realisation-K; not links), e.g. finished runs copied in for --reuse-fields.
-/// Throws ConfigError naming the folder.
-void check_output_folder(const std::filesystem::path& dir, bool force, bool members = false);
-
 }  // namespace sfs

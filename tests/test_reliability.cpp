@@ -19,8 +19,10 @@
 #include "core/child_process.hpp"
 #include "core/errors.hpp"
 #include "core/fields.hpp"
+#include "core/folder_kind.hpp"
 #include "core/run_lock.hpp"
 #include "core/sha256.hpp"
+#include "reliability_fixture.hpp"
 #include "sfs_flow_fixture.hpp"
 #include "test_util.hpp"
 
@@ -28,62 +30,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-/// Runs the sfsreport binary with argv (no shell), optionally with the file size limited to
-/// `fsize` bytes (a full disk: writes beyond it fail with EFBIG); its exit code and output.
-sfs::test::CommandResult run_binary(const std::vector<std::string>& args, long fsize = -1,
-                                    const std::vector<std::string>& env = {}, const fs::path& cwd = {}) {
-  const fs::path out = fs::temp_directory_path() / ("sfs_rel_out_" + std::to_string(::getpid()));
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) ::_exit(126);
-    if (fsize >= 0) {
-      const rlimit lim{static_cast<rlim_t>(fsize), static_cast<rlim_t>(fsize)};
-      ::setrlimit(RLIMIT_FSIZE, &lim);
-      std::signal(SIGXFSZ, SIG_IGN);
-    }
-    const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(fd, 1), ::dup2(fd, 2);
-    ::setenv("SFS_PRESETS_DIR", SFS_SOURCE_DIR "/presets", 1);
-    for (const auto& kv : env) ::putenv(const_cast<char*>(kv.c_str()));
-    std::vector<char*> argv = {const_cast<char*>(SFS_BINARY)};
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(SFS_BINARY, argv.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  sfs::test::CommandResult r{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), {}};
-  std::error_code ec;
-  if (fs::exists(out)) r.output = sfs::read_text(out), fs::remove(out, ec);
-  return r;
-}
-
-/// One small built run folder shared by the tests (each works on its own copy).
-class Reliability : public ::testing::Test {
-protected:
-  static void SetUpTestSuite() {
-    dir_ = std::make_unique<sfs::test::TempDir>();
-    const auto r = run_binary({"--quiet", "build", "-p", "ci", "--set", "run.duration=3", "--set", "sampling.t_end=3", "--set",
-                               "run.checkpoint_every=4000", "--set", "render.width=400", "--set", "render.height=300", "--set",
-                               "render.font_size=12", "-o", (dir_->path() / "good").string()});
-    // Reported by every test: a failure in SetUpTestSuite would read as "skipped".
-    if (r.exit_code != 0) setup_error_ = "building the shared run folder failed: " + r.output;
-  }
-  static void TearDownTestSuite() { dir_.reset(); }
-  void SetUp() override { ASSERT_TRUE(setup_error_.empty()) << setup_error_; }
-  static inline std::string setup_error_;
-  /// A fresh copy of the good run folder.
-  static fs::path copy(const std::string& name) {
-    const fs::path to = dir_->path() / name;
-    fs::remove_all(to);
-    fs::copy(dir_->path() / "good", to, fs::copy_options::recursive);
-    fs::remove(to / ".lock");
-    return to;
-  }
-  static inline std::unique_ptr<sfs::test::TempDir> dir_;
-};
+using sfs::test::Reliability;
+using sfs::test::run_binary;
 
 /// Flips one byte in the middle of a chunk of an HDF5 dataset (its data, not its metadata).
 void flip_byte_in_dataset(const fs::path& file, const std::string& dataset) {
@@ -315,19 +263,20 @@ TEST_F(Reliability, UnsafeOutputFoldersAreRefused) {
   const fs::path assembled = dir_->path() / "assembled";
   fs::create_directories(assembled);
   fs::rename(copy("member"), assembled / "member-1");
-  EXPECT_NO_THROW(sfs::check_output_folder(assembled, false, /*members=*/true));
-  // Only where members are expected (sweep, --realisations): not as a build's own folder.
-  EXPECT_THROW(sfs::check_output_folder(assembled, false), sfs::ConfigError);
+  EXPECT_NO_THROW(sfs::check_output_folder(assembled, sfs::FolderKind::sweep, false));
+  // Only where members are expected (a sweep): not as a build's own folder, nor an ensemble's.
+  EXPECT_THROW(sfs::check_output_folder(assembled, sfs::FolderKind::run, false), sfs::ConfigError);
+  EXPECT_THROW(sfs::check_output_folder(assembled, sfs::FolderKind::ensemble, false), sfs::ConfigError);
   // A run folder under another name, or a link to one, is not a member.
   fs::create_directory_symlink(assembled / "member-1", assembled / "member-2");
-  EXPECT_THROW(sfs::check_output_folder(assembled, false, true), sfs::ConfigError);
+  EXPECT_THROW(sfs::check_output_folder(assembled, sfs::FolderKind::sweep, false), sfs::ConfigError);
   fs::remove(assembled / "member-2");
   fs::rename(copy("member"), assembled / "runs-of-mine");
-  EXPECT_THROW(sfs::check_output_folder(assembled, false, true), sfs::ConfigError);
+  EXPECT_THROW(sfs::check_output_folder(assembled, sfs::FolderKind::sweep, false), sfs::ConfigError);
   fs::remove_all(assembled / "runs-of-mine");
   fs::create_directories(assembled / "notes");
   sfs::write_text_atomic(assembled / "notes" / "todo.txt", "mine");
-  EXPECT_THROW(sfs::check_output_folder(assembled, false, true), sfs::ConfigError);
+  EXPECT_THROW(sfs::check_output_folder(assembled, sfs::FolderKind::sweep, false), sfs::ConfigError);
 }
 
 TEST_F(Reliability, HostilePresetsGetExitTwo) {

@@ -1,0 +1,223 @@
+#include "core/folder_kind.hpp"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.hpp"
+#include "core/errors.hpp"
+#include "core/provenance.hpp"
+
+namespace sfs {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr FolderKind recorded_kinds[] = {FolderKind::run, FolderKind::sweep, FolderKind::ensemble, FolderKind::comparison};
+
+/// The first line of a regular file, read no further than 4 KiB (a folder being looked at may
+/// hold anything: a FIFO, a link to /dev/zero); empty when there is none.
+std::string first_line(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return "";
+  std::ifstream in(file, std::ios::binary);
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return head.substr(0, head.find('\n'));
+}
+
+/// The command an sfsreport run.log begins with: a command's first line is
+/// "TIME INFO  sfsreport VERSION (git REV): COMMAND in DIR", a member's "member K of N of DIR:
+/// ..." ("member"). Empty when the log is not sfsreport's.
+std::string first_logged_command(const fs::path& log) {
+  const std::string line = first_line(log);
+  if (line.starts_with("member ")) return "member";
+  const auto at = line.find(" INFO  sfsreport ");
+  if (at == std::string::npos) return "";
+  const auto colon = line.find("): ", at);
+  return colon == std::string::npos ? std::string("sfsreport") : line.substr(colon + 3);
+}
+
+bool holds(const fs::path& p) {
+  std::error_code ec;
+  return fs::exists(p, ec);
+}
+
+/// A folder an earlier revision took for a run folder: preset.json beside run.log, .stamps or
+/// fields.h5 (a run's own files, copied without its log), or sfsreport's own log beside
+/// checkpoints/ (an interrupted simulation, before preset.json).
+bool holds_a_run(const fs::path& dir, const std::string& logged) {
+  std::error_code ec;
+  return (holds(dir / "preset.json") && (holds(dir / "run.log") || holds(dir / ".stamps") || holds(dir / "fields.h5"))) ||
+         (!logged.empty() && fs::is_directory(dir / "checkpoints", ec));
+}
+
+/// The index K of a member folder's name "PREFIX-K", or empty.
+bool is_member_name(const std::string& name, std::string_view prefix) {
+  if (!name.starts_with(prefix) || name.size() == prefix.size()) return false;
+  return name.find_first_not_of("0123456789", prefix.size()) == std::string::npos;
+}
+
+/// A member run folder of a sweep or an ensemble (named PREFIX-K, a real folder, not a link, a
+/// run folder whose log sfsreport began): finished runs copied in to be members.
+bool is_member_folder(const fs::directory_entry& e, std::string_view prefix) {
+  std::error_code ec;
+  return is_member_name(e.path().filename().string(), prefix) && !e.is_symlink(ec) && e.is_directory(ec) &&
+         read_folder_kind(e.path()) == FolderKind::run && !first_logged_command(e.path() / "run.log").empty();
+}
+
+/// What a refused or failed sfsreport start leaves: the lock, its log, an empty figures/.
+bool is_leftover(const fs::directory_entry& e) {
+  std::error_code ec;
+  const std::string name = e.path().filename().string();
+  if (name == ".lock") return true;
+  if (name == "run.log") return !first_logged_command(e.path()).empty();
+  return name == "figures" && e.is_directory(ec) && !e.is_symlink(ec) && fs::is_empty(e.path(), ec);
+}
+
+/// The kind a folder of an earlier revision (no record) has, from what it holds.
+FolderKind derived_kind(const fs::path& dir) {
+  std::error_code ec;
+  std::size_t leftovers = 0, entries = 0, sweep_members = 0, ensemble_members = 0;
+  for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
+    ++entries;
+    if (is_leftover(*it)) ++leftovers;
+    else if (is_member_folder(*it, "member-")) ++sweep_members;
+    else if (is_member_folder(*it, "realisation-")) ++ensemble_members;
+  }
+  if (ec) return FolderKind::foreign;  // unreadable: nothing to write into
+  if (entries == leftovers) return FolderKind::absent;
+  const std::string logged = first_logged_command(dir / "run.log");
+  if (holds(dir / "sweep.json") || logged.starts_with("sweep")) return FolderKind::sweep;
+  if (holds(dir / "ensemble.json") || logged.starts_with("build --realisations")) return FolderKind::ensemble;
+  if (holds(dir / "compare.json") || logged.starts_with("report --compare")) return FolderKind::comparison;
+  if (holds_a_run(dir, logged)) return FolderKind::run;
+  // Finished runs copied in as members, before the sweep or ensemble first ran there.
+  const std::size_t others = entries - leftovers;
+  if (sweep_members == others) return FolderKind::sweep;
+  if (ensemble_members == others) return FolderKind::ensemble;
+  return FolderKind::foreign;
+}
+
+/// The recorded kind; absent when there is no record, foreign when it is unreadable or names a
+/// kind this revision does not know (a later revision's: nothing here may write into it).
+FolderKind recorded_kind(const fs::path& dir) {
+  const fs::path file = dir / folder_kind_file;
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(file, ec))) return FolderKind::absent;
+  if (fs::is_symlink(fs::symlink_status(file, ec)) || !fs::is_regular_file(file, ec) || fs::file_size(file, ec) > 65536)
+    return FolderKind::foreign;
+  try {
+    const json j = json::parse(read_text(file));
+    const std::string kind = j.at("kind").get<std::string>();
+    for (const auto k : recorded_kinds)
+      if (kind == to_string(k) && j.value("format", "") == "sfsreport-folder") return k;
+  } catch (const std::exception&) {
+  }
+  return FolderKind::foreign;
+}
+
+std::string made_by(FolderKind k) {
+  switch (k) {
+    case FolderKind::run: return "a run folder";
+    case FolderKind::sweep: return "a sweep folder (made by `sfsreport sweep`)";
+    case FolderKind::ensemble: return "an ensemble folder (made by `sfsreport build --realisations`)";
+    case FolderKind::comparison: return "a comparison folder (made by `sfsreport report --compare`)";
+    case FolderKind::foreign: return "not an sfsreport folder";
+    case FolderKind::absent: return "empty";
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string to_string(FolderKind k) {
+  switch (k) {
+    case FolderKind::absent: return "new";
+    case FolderKind::foreign: return "not an sfsreport folder";
+    case FolderKind::run: return "run";
+    case FolderKind::sweep: return "sweep";
+    case FolderKind::ensemble: return "ensemble";
+    case FolderKind::comparison: return "comparison";
+  }
+  return "not an sfsreport folder";
+}
+
+FolderKind read_folder_kind(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return FolderKind::absent;
+  if (!fs::is_directory(dir, ec)) return FolderKind::foreign;
+  const FolderKind recorded = recorded_kind(dir);
+  return recorded != FolderKind::absent ? recorded : derived_kind(dir);
+}
+
+void record_folder_kind(const fs::path& dir, FolderKind kind) {
+  if (kind == FolderKind::absent || kind == FolderKind::foreign)
+    throw RuntimeError("record_folder_kind: '" + to_string(kind) + "' is not a kind a folder records");
+  const FolderKind now = recorded_kind(dir);
+  if (now == kind) return;
+  if (now != FolderKind::absent)
+    throw RuntimeError("'" + dir.string() + "' records that it is " + made_by(now) + "; it is not made " + made_by(kind));
+  const json record = {{"format", "sfsreport-folder"}, {"schema_version", 1}, {"kind", to_string(kind)},
+                       {"provenance", provenance()}};
+  write_text_atomic(dir / folder_kind_file, record.dump(2) + "\n");
+}
+
+void require_folder_kind(const fs::path& dir, FolderKind kind, const std::string& command) {
+  const FolderKind k = read_folder_kind(dir);
+  if (k == kind) return;
+  std::error_code ec;
+  const std::string what = !fs::exists(dir, ec) ? "it does not exist" : "it is " + made_by(k);
+  throw ConfigError(command + ": '" + dir.string() + "' is not " + made_by(kind) + ": " + what);
+}
+
+void check_output_folder(const fs::path& dir, FolderKind kind, bool force) {
+  if (dir.empty() || dir.string().find_first_not_of(' ') == std::string::npos)
+    throw ConfigError("output folder: an empty name is not a folder (give -o DIR)");
+  const fs::path abs = fs::absolute(dir).lexically_normal();
+  if (abs == abs.root_path() || abs.relative_path().empty())
+    throw ConfigError("output folder '" + dir.string() + "' is the file system's root: give a folder of its own");
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return;
+  if (!fs::is_directory(dir, ec)) throw ConfigError("output folder '" + dir.string() + "' exists and is not a folder");
+  const FolderKind k = read_folder_kind(dir);
+  if (k == kind || k == FolderKind::absent) return;
+  if (k != FolderKind::foreign)
+    throw ConfigError("output folder '" + dir.string() + "' is " + made_by(k) + ", and this command makes " + made_by(kind) +
+                      ": choose another folder (--force does not change what a folder is)");
+  if (force) return;
+  std::string first;
+  for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec))
+    if (!is_leftover(*it)) {
+      first = it->path().filename().string();
+      break;
+    }
+  throw ConfigError("output folder '" + dir.string() + "' holds other files (" + first +
+                    ", ...) and is not an sfsreport folder: choose another folder, or add --force to write into it");
+}
+
+void check_output_apart_from_inputs(const fs::path& out, const std::vector<fs::path>& inputs, const std::string& command) {
+  // Compared as absolute, normalised paths with links resolved as far as they exist.
+  const auto norm = [](const fs::path& p) {
+    std::error_code ec;
+    fs::path c = fs::weakly_canonical(fs::absolute(p), ec);
+    c = (ec ? fs::absolute(p) : c).lexically_normal();
+    return c.has_filename() ? c : c.parent_path();  // "runs/a/" is "runs/a"
+  };
+  const auto within = [](const fs::path& inner, const fs::path& outer) {
+    const auto rel = inner.lexically_relative(outer);
+    return !rel.empty() && *rel.begin() != "..";
+  };
+  const fs::path o = norm(out);
+  for (const auto& in : inputs) {
+    const fs::path i = norm(in);
+    if (within(o, i) || within(i, o))
+      throw ConfigError(command + ": the output folder '" + out.string() + "' " +
+                        (o == i ? "is" : within(o, i) ? "lies inside" : "holds") + " the input folder '" + in.string() +
+                        "': give an output folder apart from the inputs (-o)");
+  }
+}
+
+}  // namespace sfs
