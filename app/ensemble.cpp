@@ -18,7 +18,8 @@ void run_ensemble(const fs::path& dir, const Preset& preset, const StageOptions&
     report_members.push_back({folder, p.seed});
   }
   log::info("ensemble: " + std::to_string(o.realisations) + " realisations of preset '" + preset.name + "'");
-  build_members(dir, members, stage, {o.jobs, o.threads});
+  // Held while the members' reports are read.
+  const auto member_locks = build_members(dir, members, stage, {o.jobs, o.threads});
   report::ensemble_report_stage(dir, report_members, o.error_model_factor);
   log::info("report: " + fs::absolute(dir / "index.html").lexically_normal().string());
 }

@@ -18,6 +18,7 @@
 #include "core/preset.hpp"
 #include "core/provenance.hpp"
 #include "core/folder_kind.hpp"
+#include "core/run_lock.hpp"
 #include "lammps/export.hpp"
 #include "lammps/import.hpp"
 #include "sim/preset_checks.hpp"
@@ -189,6 +190,7 @@ int run(int argc, char** argv) {
     check_output_folder(out_dir, FolderKind::run, stage.force);
     RunFolder folder(out_dir);
     app::FolderSession session(folder, FolderKind::run, build->parsed() ? "build" : "simulate");
+    stage.lock = &session.lock;
     log::info("preset '" + p.name + "', seed " + std::to_string(p.seed));
     // preset.json is written once fields.h5 is (run_simulate): until then the folder's
     // preset goes on describing the folder's fields.
@@ -207,6 +209,8 @@ int run(int argc, char** argv) {
     for (const auto& run : compare) require_folder_kind(run, FolderKind::run, "report --compare");
     check_output_apart_from_inputs(compare_out, {compare[0], compare[1]}, "report --compare");
     check_output_folder(compare_out, FolderKind::comparison, stage.force);
+    // The runs are read under their own (shared) locks: never while a writer replaces them.
+    const RunLock read_a(compare[0], RunLock::Mode::shared), read_b(compare[1], RunLock::Mode::shared);
     RunFolder out(compare_out);
     app::FolderSession session(out, FolderKind::comparison, "report --compare " + compare[0] + " " + compare[1]);
     app::run_compare(compare[0], compare[1], compare_out);
@@ -219,6 +223,7 @@ int run(int argc, char** argv) {
     require_folder_kind(folder.dir(), FolderKind::run, name);
     const Preset p = run_folder_preset(folder, run_overrides);
     app::FolderSession session(folder, FolderKind::run, name);
+    stage.lock = &session.lock;
     if (analyze->parsed()) app::run_analyze(folder, p, stage);
     if (render->parsed()) app::run_render(folder, p, stage);
     if (report->parsed()) app::run_report(folder, p, stage);
@@ -255,6 +260,11 @@ int run(int argc, char** argv) {
     // (A --from folder that does not exist is named by the missing packing, below.)
     if (!export_from.empty() && std::filesystem::exists(export_from))
       require_folder_kind(export_from, FolderKind::run, "lammps export --from");
+    // The packing of another run folder is read under that folder's (shared) lock.
+    std::optional<RunLock> read_from;
+    std::error_code ec;
+    if (!export_from.empty() && std::filesystem::exists(export_from) && !std::filesystem::equivalent(export_from, export_dir, ec))
+      read_from.emplace(export_from, RunLock::Mode::shared);
     RunFolder folder(export_dir);
     app::FolderSession session(folder, FolderKind::run, "lammps export");
     write_run_preset(folder, p);

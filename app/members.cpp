@@ -1,14 +1,17 @@
 #include "app/members.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <deque>
 #include <map>
 #include <sys/wait.h>
 #include <thread>
 
+#include "app/signal_forwarding.hpp"
 #include "core/atomic_file.hpp"
 #include "core/child_process.hpp"
 #include "core/errors.hpp"
+#include "core/folder_kind.hpp"
 #include "core/log.hpp"
 #include "core/run_folder.hpp"
 
@@ -16,48 +19,78 @@ namespace sfs::app {
 
 namespace fs = std::filesystem;
 
-void build_members(const fs::path& dir, const std::vector<Member>& members, const StageOptions& stage, const MemberOptions& o) {
+namespace {
+
+/// Takes a member folder for this build: a real folder (not a link), new or a run folder,
+/// locked, the temporaries of a killed writer cleared. Its log is begun with the member's
+/// line, which marks it a member of this build before its own build starts.
+RunLock open_member(const fs::path& dir, const Member& m, int index, int count) {
+  const fs::path folder = dir / m.folder;
+  std::error_code ec;
+  if (fs::is_symlink(folder, ec))
+    throw ConfigError("member folder '" + folder.string() + "' is a symbolic link: a member is a folder of its own");
+  check_output_folder(folder, FolderKind::run, false);
+  RunLock lock(folder);
+  check_output_folder(folder, FolderKind::run, false);  // again, now that nobody else may change it
+  remove_stale_temporaries(folder);
+  const RunFolder run(folder);
+  if (!fs::exists(run.log()))
+    write_text_atomic(run.log(), "member " + std::to_string(index + 1) + " of " + std::to_string(count) + " of " + dir.string() +
+                                     ": " + m.label + "\n");
+  return lock;
+}
+
+}  // namespace
+
+std::vector<RunLock> build_members(const fs::path& dir, const std::vector<Member>& members, const StageOptions& stage,
+                                   const MemberOptions& o) {
   const int n = static_cast<int>(members.size());
-  if (n == 0) return;
+  std::vector<RunLock> locks;
+  if (n == 0) return locks;
   const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const int jobs = std::clamp(o.jobs > 0 ? o.jobs : cores, 1, n);
   const int threads = o.threads > 0 ? o.threads : std::max(1, cores / jobs);
   log::info(std::to_string(n) + " run folders, " + std::to_string(jobs) + " side by side with " + std::to_string(threads) +
             " thread(s) each");
   std::deque<int> todo;
+  const fs::path presets = dir / ".member-presets";
   for (int i = 0; i < n; ++i) {
     const auto& m = members[static_cast<std::size_t>(i)];
-    RunFolder run(dir / m.folder);
-    run.create();
-    write_text_atomic(run.preset(), m.preset.to_json().dump(2) + "\n");
-    if (!fs::exists(run.log()))  // marks it a run folder of this build before its own build starts
-      write_text_atomic(run.log(), "member " + std::to_string(i + 1) + " of " + std::to_string(n) + " of " + dir.string() +
-                                       ": " + m.label + "\n");
+    locks.push_back(open_member(dir, m, i, n));
+    write_text_atomic(presets / (m.folder.filename().string() + ".json"), m.preset.to_json().dump(2) + "\n");
     todo.push_back(i);
   }
   const std::string self = self_executable();
   std::map<pid_t, int> running;
   std::vector<std::string> failed;
   int done = 0;
+  SignalForwarding signals;
   while (!todo.empty() || !running.empty()) {
-    while (!todo.empty() && static_cast<int>(running.size()) < jobs) {
+    while (!todo.empty() && static_cast<int>(running.size()) < jobs && signals.received() == 0) {
       const int i = todo.front();
       todo.pop_front();
       const auto& m = members[static_cast<std::size_t>(i)];
       const fs::path folder = dir / m.folder;
       std::vector<std::string> argv = {self, "--quiet", "--threads", std::to_string(threads), "build",
-                                       "-p", (folder / "preset.json").string(), "-o", folder.string()};
+                                       "-p", (presets / (m.folder.filename().string() + ".json")).string(), "-o", folder.string()};
       if (stage.force) argv.push_back("--force");
       if (stage.resume) argv.push_back("--resume");
       if (stage.reuse_fields) argv.push_back("--reuse-fields");
-      running[spawn(argv).pid] = i;
+      const RunLock& lock = locks[static_cast<std::size_t>(i)];
+      const SpawnOptions child{.env = {lock.child_environment()}, .keep_fds = {lock.descriptor()}, .die_with_parent = true};
+      running[signals.start([&] { return spawn(argv, child).pid; })] = i;
       log::info(m.folder.string() + " (" + m.label + "): started");
     }
+    if (running.empty()) break;  // stopped by a signal before the rest started
     int status = 0;
     const pid_t pid = ::waitpid(-1, &status, 0);
-    if (pid < 0) break;
+    if (pid < 0) {
+      if (errno == EINTR) continue;  // a signal: passed on to the members, which now end
+      break;
+    }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
+    signals.remove(pid);
     const auto& m = members[static_cast<std::size_t>(it->second)];
     running.erase(it);
     ++done;
@@ -70,12 +103,18 @@ void build_members(const fs::path& dir, const std::vector<Member>& members, cons
       log::info(m.folder.string() + ": done [" + std::to_string(done) + " of " + std::to_string(n) + "]");
     }
   }
+  if (signals.received() != 0) {
+    log::warn("stopped by signal " + std::to_string(signals.received()) + " with " + std::to_string(done) + " of " +
+              std::to_string(n) + " members done; the running ones were stopped too (continue with --resume)");
+    signals.finish();
+  }
   if (!failed.empty()) {
     std::string list;
     for (const auto& f : failed) list += (list.empty() ? "" : "; ") + f;
     // The first failure's own message, so the cause is on the terminal too.
     throw RuntimeError(std::to_string(failed.size()) + " of " + std::to_string(n) + " run folders failed: " + list);
   }
+  return locks;
 }
 
 }  // namespace sfs::app

@@ -129,7 +129,9 @@ void run_render(const RunFolder& run, const Preset& preset, const StageOptions& 
       const std::vector<std::string> argv = {"xvfb-run", "-a", "-n", std::to_string(100 + (::getpid() + 37 * attempt) % 800),
                                              "-s", "-screen 0 1280x1024x24 -noreset",
                                              "env", "SFS_GL_BACKEND=glx", self, "-q", "render", run.dir().string(), "--force"};
-      ok = run_process(argv) == 0;
+      SpawnOptions child;
+      if (o.lock) child.env = {o.lock->child_environment()}, child.keep_fds = {o.lock->descriptor()};
+      ok = run_process(argv, child) == 0;
       if (!ok) log::warn("render under Xvfb failed (display attempt " + std::to_string(attempt + 1) + ")" +
                          (attempt < 2 ? "; trying another display" : ""));
     }

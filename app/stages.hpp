@@ -6,6 +6,7 @@
 
 #include "core/preset.hpp"
 #include "core/run_folder.hpp"
+#include "core/run_lock.hpp"
 
 namespace sfs::app {
 
@@ -17,6 +18,9 @@ struct StageOptions {
   /// provenance keeps that revision). The stamp alone would re-simulate after any rebuild,
   /// because it keys on the tool's version.
   bool reuse_fields = false;
+  /// The folder's lock, handed to a child process started for the same folder (render's
+  /// Xvfb fallback); null: the child locks for itself.
+  const RunLock* lock = nullptr;
 };
 
 void run_simulate(const RunFolder& run, const Preset& preset, const StageOptions& o);

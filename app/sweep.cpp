@@ -153,7 +153,8 @@ void run_sweep(const fs::path& dir, const json& base, const std::vector<Variatio
     figure_members.push_back({dir / folder, label});
   }
   log::info("sweep: " + std::to_string(members.size()) + " members");
-  build_members(dir, members, stage, o);
+  // Held while the members' results are read.
+  const auto member_locks = build_members(dir, members, stage, o);
   // The mu(I) law over every member's zone cells.
   std::vector<double> inertial, mu;
   for (const auto& m : members) {

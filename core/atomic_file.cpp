@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/errors.hpp"
+#include "core/folder_kind.hpp"
 
 namespace sfs {
 
@@ -39,6 +40,13 @@ void AtomicFile::commit() {
   committed_ = true;
 }
 
+bool is_folder_of_its_own(const fs::path& dir) {
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(dir / ".lock", ec)) || fs::exists(fs::symlink_status(dir / folder_kind_file, ec))) return true;
+  const FolderKind k = read_folder_kind(dir);
+  return k != FolderKind::absent && k != FolderKind::foreign;
+}
+
 bool is_temporary_name(const fs::path& p) {
   const std::string n = p.filename().string();
   const auto at = n.rfind(".tmp.");
@@ -51,8 +59,17 @@ void remove_stale_temporaries(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return;
   std::vector<fs::path> stale;
-  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
-    if (is_temporary_name(it->path())) stale.push_back(it->path());
+  // Links are not followed (the iterator's default), and a nested folder of its own (a
+  // sweep's member, any folder with a lock or a recorded kind) is another writer's: the
+  // cleanup stays in this folder's own files.
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (is_temporary_name(it->path())) {
+      stale.push_back(it->path());
+      it.disable_recursion_pending();
+    } else if (it->is_directory(ec) && !it->is_symlink(ec) && is_folder_of_its_own(it->path())) {
+      it.disable_recursion_pending();
+    }
+  }
   for (const auto& p : stale) fs::remove_all(p, ec);
 }
 

@@ -30,9 +30,14 @@ private:
 /// Whether a file name is one of AtomicFile's temporaries (".NAME.tmp.PID").
 [[nodiscard]] bool is_temporary_name(const std::filesystem::path& p);
 
-/// Removes the temporaries a killed writer left in dir and its sub-folders; the caller must
-/// hold the folder's lock (run_lock.hpp), so that no live writer owns them.
+/// Removes the temporaries a killed writer left in dir and its own sub-folders, never in a
+/// nested folder of its own (is_folder_of_its_own: a sweep's member has its own writer); the
+/// caller must hold the folder's lock (run_lock.hpp), so that no live writer owns them.
 void remove_stale_temporaries(const std::filesystem::path& dir);
+
+/// Whether a folder is an sfsreport folder of its own (it has a lock or a kind: a run, sweep,
+/// ensemble or comparison folder), and so has its own writer.
+[[nodiscard]] bool is_folder_of_its_own(const std::filesystem::path& dir);
 
 /// Writes text to path atomically.
 void write_text_atomic(const std::filesystem::path& path, std::string_view text);

@@ -1,6 +1,8 @@
 #pragma once
-// Child processes started from an argument vector (posix_spawn): nothing a user or a file
-// supplies ever passes through a shell, so a folder named `x'; rm -rf ~; '` is just a name.
+// Child processes started from an argument vector: nothing a user or a file supplies ever
+// passes through a shell, so a folder named `x'; rm -rf ~; '` is just a name. A child dies
+// with the thread that started it (PR_SET_PDEATHSIG): a build killed with SIGKILL leaves no
+// member or render running on without it (docs/design.md §13).
 #include <string>
 #include <sys/types.h>
 #include <vector>
@@ -12,16 +14,24 @@ struct Child {
   pid_t pid = -1;
 };
 
-/// Starts argv[0] (searched on PATH when it has no '/') with argv; env entries "K=V" are
-/// added to (or replace those of) this process's environment. Throws RuntimeError when the
-/// program cannot be started.
-[[nodiscard]] Child spawn(const std::vector<std::string>& argv, const std::vector<std::string>& env = {});
+struct SpawnOptions {
+  /// "K=V" entries added to (or replacing those of) this process's environment.
+  std::vector<std::string> env;
+  /// Descriptors the child keeps open (e.g. a folder's lock, RunLock::descriptor()).
+  std::vector<int> keep_fds;
+  /// SIGTERM to the child when the thread that started it ends.
+  bool die_with_parent = true;
+};
+
+/// Starts argv[0] (searched on PATH when it has no '/') with argv. Throws RuntimeError when
+/// the program cannot be started.
+[[nodiscard]] Child spawn(const std::vector<std::string>& argv, const SpawnOptions& options = {});
 
 /// Waits for the child; its exit code (128 + signal when killed).
 int wait_for(Child c);
 
 /// spawn then wait_for.
-int run_process(const std::vector<std::string>& argv, const std::vector<std::string>& env = {});
+int run_process(const std::vector<std::string>& argv, const SpawnOptions& options = {});
 
 /// Whether a program is on PATH (no shell involved).
 [[nodiscard]] bool on_path(const std::string& program);

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "core/errors.hpp"
@@ -14,37 +15,75 @@ namespace sfs {
 namespace fs = std::filesystem;
 
 namespace {
-std::string canonical_text(const fs::path& dir) {
-  std::error_code ec;
-  const auto c = fs::weakly_canonical(fs::absolute(dir), ec);
-  return (ec ? fs::absolute(dir) : c).string();
+
+constexpr const char* lock_fd_variable = "SFS_LOCK_FD";
+
+/// The descriptor SFS_LOCK_FD names, when it is the open file of dir's .lock that holds its
+/// exclusive flock; else -1. The variable is removed, and the descriptor closed on exec again,
+/// so that only a lock passed on explicitly reaches a grandchild.
+int inherited_descriptor(const fs::path& lock) {
+  const char* text = std::getenv(lock_fd_variable);
+  if (!text) return -1;
+  char* end = nullptr;
+  const long fd = std::strtol(text, &end, 10);
+  ::unsetenv(lock_fd_variable);
+  if (end == text || *end != '\0' || fd < 3 || fd > 1 << 20) return -1;
+  struct stat held{}, here{};
+  if (::fstat(static_cast<int>(fd), &held) != 0 || ::lstat(lock.c_str(), &here) != 0 || !S_ISREG(here.st_mode) ||
+      held.st_dev != here.st_dev || held.st_ino != here.st_ino)
+    return -1;
+  // Succeeds for the open file that holds the lock (a no-op), or when nobody holds it (then
+  // it is ours by right); fails when another open file of .lock holds it.
+  if (::flock(static_cast<int>(fd), LOCK_EX | LOCK_NB) != 0) return -1;
+  ::fcntl(static_cast<int>(fd), F_SETFD, FD_CLOEXEC);
+  return static_cast<int>(fd);
 }
+
 }  // namespace
 
-RunLock::RunLock(const fs::path& dir) : dir_(dir) {
-  const char* held = std::getenv("SFS_LOCK_HELD");
-  if (held && canonical_text(dir) == held) return;  // the parent holds it for us
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw RuntimeError("cannot create run folder '" + dir.string() + "': " + ec.message());
+RunLock::RunLock(const fs::path& dir, Mode mode) : dir_(dir) {
   const fs::path lock = dir / ".lock";
-  fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  std::error_code ec;
+  if (mode == Mode::exclusive) {
+    fd_ = inherited_descriptor(lock);
+    if (fd_ >= 0) {
+      inherited_ = true;
+      return;
+    }
+    fs::create_directories(dir, ec);
+    if (ec) throw RuntimeError("cannot create folder '" + dir.string() + "': " + ec.message());
+  }
+  // Never through a link: .lock is opened (and created) in this folder only.
+  fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (fd_ < 0 && errno == ELOOP)
+    throw ConfigError("'" + lock.string() + "' is a symbolic link: sfsreport writes no file of a folder through a link");
+  if (fd_ < 0 && mode == Mode::shared && (errno == EACCES || errno == EROFS)) {
+    // A folder this user may not write: read-only for every sfsreport of this user too, so
+    // there is no writer to exclude; read its lock when it has one.
+    fd_ = ::open(lock.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+    if (fd_ < 0) return;
+  }
   if (fd_ < 0) throw RuntimeError("cannot open the lock file '" + lock.string() + "': " + std::strerror(errno));
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+  if (::flock(fd_, (mode == Mode::shared ? LOCK_SH : LOCK_EX) | LOCK_NB) != 0) {
     const int e = errno;
     ::close(fd_);
     fd_ = -1;
     if (e == EWOULDBLOCK)
-      throw RuntimeError("run folder '" + dir.string() + "' is in use by another sfsreport process; wait for it to finish, "
-                         "or write to another folder");
-    throw RuntimeError("cannot lock run folder '" + dir.string() + "': " + std::strerror(e));
+      throw RuntimeError("folder '" + dir.string() + "' is in use by another sfsreport process; wait for it to finish" +
+                         (mode == Mode::shared ? std::string() : ", or write to another folder"));
+    throw RuntimeError("cannot lock folder '" + dir.string() + "': " + std::strerror(e));
   }
 }
 
-RunLock::~RunLock() {
-  if (fd_ >= 0) ::close(fd_);  // closing releases the flock
+RunLock::RunLock(RunLock&& other) noexcept : dir_(std::move(other.dir_)), fd_(other.fd_), inherited_(other.inherited_) {
+  other.fd_ = -1;
 }
 
-std::string RunLock::child_environment() const { return "SFS_LOCK_HELD=" + canonical_text(dir_); }
+RunLock::~RunLock() {
+  // Closing releases the flock, unless a child still holds the same open file.
+  if (fd_ >= 0) ::close(fd_);
+}
+
+std::string RunLock::child_environment() const { return std::string(lock_fd_variable) + "=" + std::to_string(fd_); }
 
 }  // namespace sfs

@@ -22,11 +22,15 @@ namespace sfs::test {
 
 namespace fs = std::filesystem;
 
-/// Runs the sfsreport binary with argv (no shell), optionally with the file size limited to
-/// `fsize` bytes (a full disk: writes beyond it fail with EFBIG); its exit code and output.
-inline CommandResult run_binary(const std::vector<std::string>& args, long fsize = -1, const std::vector<std::string>& env = {},
-                                const fs::path& cwd = {}) {
-  const fs::path out = fs::temp_directory_path() / ("sfs_rel_out_" + std::to_string(::getpid()));
+/// Where a started binary's output goes: one file per test process.
+inline fs::path binary_output_file() { return fs::temp_directory_path() / ("sfs_rel_out_" + std::to_string(::getpid())); }
+
+/// Starts the sfsreport binary with argv (no shell), optionally with the file size limited to
+/// `fsize` bytes (a full disk: writes beyond it fail with EFBIG); its pid. Its output goes to
+/// binary_output_file().
+inline pid_t start_binary(const std::vector<std::string>& args, long fsize = -1, const std::vector<std::string>& env = {},
+                          const fs::path& cwd = {}) {
+  const fs::path out = binary_output_file();
   const pid_t pid = ::fork();
   if (pid == 0) {
     if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) ::_exit(126);
@@ -45,12 +49,24 @@ inline CommandResult run_binary(const std::vector<std::string>& args, long fsize
     ::execv(SFS_BINARY, argv.data());
     ::_exit(127);
   }
+  return pid;
+}
+
+/// Waits for a started binary: its exit code (128 + signal when killed) and output.
+inline CommandResult finish_binary(pid_t pid) {
   int status = 0;
   ::waitpid(pid, &status, 0);
   CommandResult r{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), {}};
+  const fs::path out = binary_output_file();
   std::error_code ec;
   if (fs::exists(out)) r.output = sfs::read_text(out), fs::remove(out, ec);
   return r;
+}
+
+/// Runs the sfsreport binary (start_binary, then finish_binary).
+inline CommandResult run_binary(const std::vector<std::string>& args, long fsize = -1, const std::vector<std::string>& env = {},
+                                const fs::path& cwd = {}) {
+  return finish_binary(start_binary(args, fsize, env, cwd));
 }
 
 /// The preset of the shared run folder: `ci`, 3 t0, small figures.

@@ -1,14 +1,19 @@
-// Reliability of folders (README, "Reliability"): what a folder is (its kind), and which
-// command may write into it.
+// Reliability of folders (README, "Reliability"): what a folder is (its kind) and which
+// command may write into it, locks on nested folders and their forgery, and member processes
+// that end with their parent.
 #include <gtest/gtest.h>
 
+#include <csignal>
+#include <fcntl.h>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/folder_kind.hpp"
 #include "core/provenance.hpp"
+#include "core/run_lock.hpp"
 #include "core/sha256.hpp"
 #include "reliability_fixture.hpp"
 #include "test_util.hpp"
@@ -127,4 +132,137 @@ TEST_F(FolderKinds, AComparisonIsWrittenApartFromTheRunsItCompares) {
   const auto r = run_binary({"--quiet", "report", "--compare", cmp.string(), a.string(), "-o", (dir_->path() / "c2").string()});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("is a comparison folder"), std::string::npos) << r.output;
+}
+
+TEST_F(FolderKinds, ACommandOnAParentTouchesNoMemberWithoutItsLock) {
+  // The case: a sweep started on a folder deleted the live temporaries of a member
+  // that another process was building, and rewrote the member's preset.json under it.
+  const fs::path sweep = legacy_parent("nested", "sweep", "member-", "sweep.json");
+  const fs::path member = sweep / "member-1";
+  const sfs::RunLock building(member);  // another process's build of member-1
+  const std::vector<fs::path> live = {member / ".fields.h5.tmp.4242", member / "figures" / ".map_theta.png.tmp.4242",
+                                      sweep / "member-2" / ".analysis.h5.tmp.4243"};
+  for (const auto& t : live) sfs::write_text_atomic(t, "a live writer's");
+  const fs::path stale = sweep / ".sweep.json.tmp.99999";  // the parent's own, of a killed sweep
+  sfs::write_text_atomic(stale, "half a report");
+  const std::string preset = sfs::sha256_file(member / "preset.json");
+  const auto r = run_binary(sfs::test::with_small_ci("sweep", {"-o", sweep.string(), "--vary", "seed=7,8"}));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("in use by another sfsreport process"), std::string::npos) << r.output;
+  for (const auto& t : live) EXPECT_TRUE(fs::exists(t)) << t;
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_EQ(sfs::sha256_file(member / "preset.json"), preset);
+  EXPECT_EQ(sfs::read_text(sweep / "index.html"), "the sweep page");
+
+  // The same for an ensemble's realisation.
+  const fs::path ensemble = legacy_parent("nested-ensemble", "build --realisations 2", "realisation-", "ensemble.json");
+  const sfs::RunLock building_2(ensemble / "realisation-2");
+  sfs::write_text_atomic(ensemble / "realisation-2" / ".report.json.tmp.4244", "a live writer's");
+  const auto e = run_binary(sfs::test::with_small_ci("build", {"-o", ensemble.string(), "--realisations", "2"}));
+  EXPECT_EQ(e.exit_code, 1) << e.output;
+  EXPECT_TRUE(fs::exists(ensemble / "realisation-2" / ".report.json.tmp.4244"));
+
+  // Reading another run folder takes its lock too: no comparison of, or deck from, a run
+  // that a writer is replacing (and no output folder is begun).
+  const fs::path other = copy("other");
+  const sfs::RunLock writing(other);
+  const auto c = run_binary({"--quiet", "report", "--compare", (sweep / "member-2").string(), other.string(), "-o",
+                             (dir_->path() / "cmp-busy").string()});
+  EXPECT_EQ(c.exit_code, 1) << c.output;
+  EXPECT_NE(c.output.find("in use by another sfsreport process"), std::string::npos) << c.output;
+  EXPECT_FALSE(fs::exists(dir_->path() / "cmp-busy"));
+  const auto x = run_binary({"--quiet", "lammps", "export", "-p", (other / "preset.json").string(), "-o", (dir_->path() / "deck").string(),
+                             "--from", other.string()});
+  EXPECT_EQ(x.exit_code, 1) << x.output;
+  EXPECT_FALSE(fs::exists(dir_->path() / "deck"));
+}
+
+TEST_F(Reliability, TheLockIsNotForgedFromTheEnvironment) {
+  const fs::path run = copy("forged");
+  const sfs::RunLock held(run);
+  const auto refused = [&](const std::string& env, const std::string& why) {
+    const auto r = run_binary({"--quiet", "report", run.string()}, -1, {env});
+    EXPECT_EQ(r.exit_code, 1) << why << ": " << r.output;
+    EXPECT_NE(r.output.find("in use by another sfsreport process"), std::string::npos) << why << ": " << r.output;
+  };
+  // The case: SFS_LOCK_HELD, which any process could set, let a second writer in.
+  std::error_code ec;
+  refused("SFS_LOCK_HELD=" + fs::weakly_canonical(run, ec).string(), "SFS_LOCK_HELD");
+  // A descriptor of the folder's .lock that does not hold the lock (no O_CLOEXEC: inherited).
+  const int unlocked = ::open((run / ".lock").c_str(), O_RDWR);
+  ASSERT_GE(unlocked, 0);
+  refused("SFS_LOCK_FD=" + std::to_string(unlocked), "an unlocked descriptor of .lock");
+  // A descriptor that holds the lock of another folder.
+  const fs::path other = copy("forged-other");
+  const sfs::RunLock other_held(other);
+  const int other_fd = ::dup(other_held.descriptor());
+  refused("SFS_LOCK_FD=" + std::to_string(other_fd), "another folder's lock");
+  for (const char* junk : {"SFS_LOCK_FD=1", "SFS_LOCK_FD=x", "SFS_LOCK_FD=99999"}) refused(junk, junk);
+  ::close(unlocked), ::close(other_fd);
+}
+
+namespace {
+
+/// The pids of the processes whose command line names `folder` (a sweep's members).
+std::vector<pid_t> processes_naming(const std::string& folder) {
+  std::vector<pid_t> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/proc", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmd;
+    try {
+      cmd = sfs::read_text(e.path() / "cmdline");
+    } catch (const std::exception&) {
+      continue;
+    }
+    if (cmd.find(folder) != std::string::npos) out.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return out;
+}
+
+/// Whether every member's lock can be taken within `seconds`: no member process is left.
+bool members_stop(const fs::path& sweep, int seconds) {
+  for (int t = 0; t < 10 * seconds; ++t) {
+    try {
+      const sfs::RunLock a(sweep / "member-1"), b(sweep / "member-2");
+      return true;
+    } catch (const sfs::RuntimeError&) {
+      ::usleep(100000);
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST(ReliabilityMembers, KillingASweepStopsItsMembers) {
+  sfs::test::TempDir tmp;
+  // A sweep whose members each run for a minute or more: killed as soon as both build.
+  for (const int sig : {SIGKILL, SIGTERM}) {
+    const fs::path sweep = tmp / ("sweep-" + std::to_string(sig));
+    const pid_t parent = sfs::test::start_binary({"--quiet", "sweep", "-p", "ci", "--set", "run.duration=600", "--set",
+                                                  "sampling.t_end=600", "--vary", "seed=1,2", "--jobs", "2", "-o", sweep.string()});
+    bool started = false;
+    for (int t = 0; t < 600 && !started; ++t) {
+      ::usleep(100000);
+      started = true;
+      for (const char* m : {"member-1", "member-2"}) {
+        std::string log;
+        try {
+          log = sfs::read_text(sweep / m / "run.log");
+        } catch (const std::exception&) {
+        }
+        started = started && log.find(": build in ") != std::string::npos;
+      }
+    }
+    ASSERT_TRUE(started) << "the members did not start: " << sfs::read_text(sweep / "run.log");
+    ::kill(parent, sig);
+    const auto r = sfs::test::finish_binary(parent);
+    EXPECT_EQ(r.exit_code, 128 + sig) << r.output;
+    const bool stopped = members_stop(sweep, 15);
+    EXPECT_TRUE(stopped) << "signal " << sig << ": a member kept running without its parent";
+    for (const pid_t orphan : processes_naming(sweep.string())) ::kill(orphan, SIGKILL);  // none, when it passes
+    if (!stopped) (void)members_stop(sweep, 15);
+  }
 }
