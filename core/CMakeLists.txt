@@ -8,6 +8,7 @@ add_library(sfs_core
   data_dir.cpp
   run_lock.cpp
   fields.cpp
+  folder_kind.cpp
   h5_util.cpp
   log.cpp
   preset.cpp
