@@ -19,6 +19,7 @@
 #include "core/folder_kind.hpp"
 #include "core/run_lock.hpp"
 #include "lammps/export.hpp"
+#include "report/run_index.hpp"
 #include "lammps/import.hpp"
 #include "sim/preset_checks.hpp"
 
@@ -129,6 +130,12 @@ int run(int argc, char** argv) {
   report->add_option("--compare", compare, "two run folders to compare in one report")->expected(2);
   report->add_option("-o,--output", compare_out, "folder of the comparison report (with --compare)")->capture_default_str();
 
+  auto* index = app.add_subcommand("index", "DIR/index.html + index.json: every run folder, sweep and ensemble below DIR");
+  std::string index_dir;
+  index->add_option("dir", index_dir, "folder holding run folders (runs/, CI's artifacts)")->required();
+  bool index_force = false;
+  index->add_flag("--force", index_force, "replace an index.html or index.json that sfsreport index did not write");
+
   auto* presets = app.add_subcommand("presets", "list, show or validate presets");
   presets->require_subcommand(1);
   presets->add_subcommand("list", "bundled presets");
@@ -230,6 +237,10 @@ int run(int argc, char** argv) {
     if (report->parsed()) app::run_report(folder, p, stage);
     // The overrides become the folder's preset only once the stage has made its outputs.
     if (!run_overrides.empty()) write_run_preset(folder, p);
+    return 0;
+  }
+  if (index->parsed()) {
+    report::index_stage(index_dir, index_force);
     return 0;
   }
   if (presets->parsed()) {

@@ -1,5 +1,5 @@
 # sfs::report — report.json, index.html from templates/ (kainjow-mustache), run comparison.
-set(SFS_TEMPLATE_FILES report.html.mustache compare.html.mustache ensemble.html.mustache sweep.html.mustache style.css)
+set(SFS_TEMPLATE_FILES report.html.mustache compare.html.mustache ensemble.html.mustache sweep.html.mustache index.html.mustache style.css)
 set(_embedded "${CMAKE_CURRENT_BINARY_DIR}/generated/report/embedded_templates.cpp")
 set(_template_paths "")
 foreach(f IN LISTS SFS_TEMPLATE_FILES)
@@ -16,7 +16,7 @@ add_custom_command(OUTPUT "${_embedded}"
 find_path(KAINJOW_MUSTACHE_INCLUDE_DIR kainjow/mustache.hpp REQUIRED)
 
 add_library(sfs_report compare_report.cpp departures.cpp ensemble_report.cpp sweep_report.cpp format.cpp html.cpp paper_comparison.cpp
-            report_view.cpp run_report.cpp "${_embedded}")
+            report_view.cpp run_index.cpp run_report.cpp "${_embedded}")
 add_library(sfs::report ALIAS sfs_report)
 target_include_directories(sfs_report SYSTEM PRIVATE "${KAINJOW_MUSTACHE_INCLUDE_DIR}")
 target_link_libraries(sfs_report PUBLIC sfs::core PRIVATE sfs::analysis sfs::warnings)

@@ -59,10 +59,8 @@ json build_ensemble(const fs::path& dir, const std::vector<EnsembleMember>& memb
         row[k] = o.contains(k) ? o.at(k) : json(nullptr);
       }
     }
-    int passed = 0, applicable = 0;
-    for (const auto& c : r.at("checks"))
-      if (c.at("status") != "not applicable") ++applicable, passed += c.at("status") == "pass";
-    row["checks_passed"] = passed, row["checks_applicable"] = applicable;
+    const CheckTally checks = tally_checks(r.at("checks"));
+    row["checks_passed"] = checks.passed, row["checks_applicable"] = checks.applicable;
     rows.push_back(row);
     reports.push_back(r);
   }
@@ -133,9 +131,9 @@ std::string render_ensemble_html(const json& e) {
   const auto& m = e.at("error_model");
   const std::string verdict =
       std::string(m.at("pass").get<bool>() ? "passes" : "fails") + ": the median block error over the realisations' standard deviation is " +
-      format_json_value(m.at("kappa").at("block_error_over_sd"), 2) + " for κ and " +
-      format_json_value(m.at("alpha_W").at("block_error_over_sd"), 2) + " for α_W (tolerance: within a factor " +
-      format_json_value(m.at("factor"), 2) + " of one)";
+      format_json_value(m.at("kappa").at("block_error_over_sd")) + " for κ and " +
+      format_json_value(m.at("alpha_W").at("block_error_over_sd")) + " for α_W (tolerance: within a factor " +
+      format_setting(m.at("factor").get<double>()) + " of one)";
   const json view = {{"title", e.at("title")},
                      {"description", e.at("description")},
                      {"version", e.at("provenance").at("version")},

@@ -128,9 +128,7 @@ std::string render_report_html(const json& r) {
   json notes = json::array();
   for (const auto& t : r.at("notes")) notes.push_back({{"text", t}});
 
-  int passed = 0, applicable = 0;
-  for (const auto& c : r.at("checks"))
-    if (c.at("status") != "not applicable") ++applicable, passed += c.at("status") == "pass";
+  const auto [passed, applicable] = tally_checks(r.at("checks"));
   const auto& t = r.at("time_axis");
   std::string steady = "n/a", icut_exp = "n/a", lag = "n/a";
   if (t.contains("steady") && t.at("steady").at("since").is_number())

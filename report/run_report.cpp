@@ -278,6 +278,13 @@ json flow_notes(const Preset& p, const json& s) {
 
 }  // namespace
 
+CheckTally tally_checks(const json& checks) {
+  CheckTally t;
+  for (const auto& c : checks)
+    if (c.at("status") != "not applicable") ++t.applicable, t.passed += c.at("status") == "pass";
+  return t;
+}
+
 std::string changes_from_bundled_note(const Preset& p) {
   // The bundled file itself, never a file of that name in the working folder.
   const fs::path bundled_file = fs::path(presets_dir()) / (p.name + ".json");
@@ -400,11 +407,9 @@ void report_stage(const Preset& p, const RunFolder& run) {
   // Both are made before either is written, so a failure leaves the old pair intact.
   write_text_atomic(run.report_json(), report.dump(2) + "\n");
   write_text_atomic(run.index_html(), html);
-  int passed = 0, applicable = 0;
-  for (const auto& c : report.at("checks"))
-    if (c.at("status") != "not applicable") ++applicable, passed += c.at("status") == "pass";
-  log::info("report: " + std::to_string(report.at("figures").size()) + " figures, " + std::to_string(passed) + "/" +
-            std::to_string(applicable) + " checks pass -> " + run.index_html().string());
+  const CheckTally checks = tally_checks(report.at("checks"));
+  log::info("report: " + std::to_string(report.at("figures").size()) + " figures, " + std::to_string(checks.passed) + "/" +
+            std::to_string(checks.applicable) + " checks pass -> " + run.index_html().string());
 }
 
 }  // namespace sfs::report

@@ -26,6 +26,14 @@ inline constexpr int report_schema_version = 2;
 [[nodiscard]] nlohmann::json read_run_report(const std::filesystem::path& path, const std::string& who,
                                              const std::string& missing_hint);
 
+/// A report's checks counted: those that pass, and those applicable (run: every check but
+/// the ones "not applicable" to the cell).
+struct CheckTally {
+  int passed = 0;
+  int applicable = 0;
+};
+[[nodiscard]] CheckTally tally_checks(const nlohmann::json& checks);
+
 /// The report's own check, shear_zone_developed, from the analysis's shear_zone: the
 /// profile at mid-height is resolved (10-90 % span of at least 2 d) and its width W is below
 /// half the room between the zone's fitted centre and the side wall, or in the cylinder the

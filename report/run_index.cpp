@@ -1,0 +1,310 @@
+#include "report/run_index.hpp"
+
+#include <algorithm>
+#include <cctype>
+
+#include "core/atomic_file.hpp"
+#include "core/errors.hpp"
+#include "core/folder_kind.hpp"
+#include "core/log.hpp"
+#include "core/provenance.hpp"
+#include "report/format.hpp"
+#include "report/html.hpp"
+#include "report/run_report.hpp"
+
+namespace sfs::report {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+/// Files an index reads are sfsreport's, of a few MiB at most; a larger one, or one that is
+/// not a regular file (a FIFO, a device), is not read.
+constexpr std::uintmax_t max_read_bytes = 64u << 20;
+
+json read_json_file(const fs::path& path, const std::string& format) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw RuntimeError(path.filename().string() + " is missing or not a file");
+  if (fs::file_size(path, ec) > max_read_bytes) throw RuntimeError(path.filename().string() + " is larger than 64 MiB");
+  json j = json::parse(read_text(path), nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) throw RuntimeError(path.filename().string() + " is not valid JSON");
+  if (!j.is_object() || j.value("format", "") != format)
+    throw RuntimeError(path.filename().string() + " is not an sfsreport " + format.substr(format.find('-') + 1) + " file");
+  return j;
+}
+
+/// j at a JSON pointer when it is there, else null.
+json at(const json& j, const char* pointer) {
+  const json::json_pointer p(pointer);
+  return j.contains(p) ? j.at(p) : json(nullptr);
+}
+
+json string_or_null(const json& v) { return v.is_string() ? v : json(nullptr); }
+
+/// {value, err, sys} of obj[key], obj[key_err], obj[key_sys] (nulls where missing).
+json triple(const json& obj, const std::string& key) {
+  const auto num = [&](const std::string& k) { return number_at(obj, k) ? json(*number_at(obj, k)) : json(nullptr); };
+  return {{"value", num(key)}, {"err", num(key + "_err")}, {"sys", num(key + "_sys")}};
+}
+
+json empty_row(const std::string& path, FolderKind kind) {
+  return {{"path", path},          {"kind", to_string(kind)}, {"link", nullptr},          {"state", "reported"},
+          {"reason", nullptr},     {"preset", nullptr},       {"cell", nullptr},          {"date", nullptr},
+          {"revision", nullptr},   {"simulated_by", nullptr}, {"members", nullptr},       {"kappa", triple({}, "")},
+          {"alpha", triple({}, "")}, {"alpha_W", triple({}, "")}, {"checks_passed", nullptr}, {"checks_run", nullptr}};
+}
+
+/// A run folder's row from its report.json.
+void fill_run(json& row, const fs::path& dir) {
+  const fs::path file = dir / "report.json";
+  std::error_code ec;
+  if (!fs::exists(file, ec)) {
+    row["state"] = "not reported";
+    row["reason"] = "no report.json: the build has not reached the report stage (running, interrupted or failed)";
+    // The preset's name, where the run has written its preset.
+    try {
+      row["preset"] = string_or_null(at(json::parse(read_text(dir / "preset.json")), "/name"));
+    } catch (const std::exception&) {
+    }
+    return;
+  }
+  const json r = read_run_report(file, "index", "");
+  for (const auto& [key, type] : {std::pair<const char*, json::value_t>{"preset_name", json::value_t::string},
+                                  {"width_exponent", json::value_t::object}, {"checks", json::value_t::array}})
+    if (!r.contains(key) || r.at(key).type() != type)
+      throw RuntimeError("its report.json does not have the shape sfsreport writes (" + std::string(key) + ")");
+  row["preset"] = string_or_null(at(r, "/preset_name"));
+  row["cell"] = string_or_null(at(r, "/geometry"));
+  row["date"] = string_or_null(at(r, "/provenance/finished"));
+  row["revision"] = string_or_null(at(r, "/provenance/git_revision"));
+  row["simulated_by"] = string_or_null(at(r, "/provenance/stages/simulate/git_revision"));
+  const json we = at(r, "/width_exponent");
+  for (const char* k : {"kappa", "alpha", "alpha_W"}) row[k] = triple(we, k);
+  const CheckTally t = tally_checks(r.at("checks"));
+  row["checks_passed"] = t.passed, row["checks_run"] = t.applicable;
+}
+
+/// An ensemble's row: the ensemble's means with their standard errors, the realisations' checks
+/// together.
+void fill_ensemble(json& row, const fs::path& dir) {
+  const json e = read_json_file(dir / "ensemble.json", "sfsreport-ensemble");
+  row["preset"] = string_or_null(at(e, "/preset_name"));
+  row["cell"] = string_or_null(at(e, "/geometry"));
+  row["date"] = string_or_null(at(e, "/provenance/time"));
+  row["revision"] = string_or_null(at(e, "/provenance/git_revision"));
+  const json members = at(e, "/realisations");
+  if (members.is_array()) row["members"] = members.size();
+  for (const char* k : {"kappa", "alpha", "alpha_W"}) {
+    const json s = at(e, (std::string("/ensemble/") + k).c_str());
+    row[k] = {{"value", number_at(s, "mean") ? json(*number_at(s, "mean")) : json(nullptr)},
+              {"err", number_at(s, "sem") ? json(*number_at(s, "sem")) : json(nullptr)}, {"sys", nullptr}};
+  }
+  if (members.is_array()) {
+    int passed = 0, run = 0;
+    for (const auto& m : members) {
+      const auto p = number_at(m, "checks_passed"), a = number_at(m, "checks_applicable");
+      if (p && a) passed += static_cast<int>(*p), run += static_cast<int>(*a);
+    }
+    row["checks_passed"] = passed, row["checks_run"] = run;
+  }
+}
+
+/// A sweep's row: its members' numbers differ by design, so they stay on its own page.
+void fill_sweep(json& row, const fs::path& dir) {
+  const json s = read_json_file(dir / "sweep.json", "sfsreport-sweep");
+  row["preset"] = string_or_null(at(s, "/preset_name"));
+  row["date"] = string_or_null(at(s, "/provenance/time"));
+  row["revision"] = string_or_null(at(s, "/provenance/git_revision"));
+  const json members = at(s, "/members");
+  if (members.is_array()) row["members"] = members.size();
+  // The cell from the base preset the sweep recorded (preset.json beside sweep.json).
+  try {
+    row["cell"] = string_or_null(at(json::parse(read_text(dir / "preset.json")), "/geometry/type"));
+  } catch (const std::exception&) {
+  }
+}
+
+struct Walk {
+  fs::path root;
+  json rows = json::array();
+  json skipped = json::array();
+};
+
+std::string relative_path_of(const fs::path& p, const fs::path& root) { return p.lexically_relative(root).generic_string(); }
+
+/// Walks dir's sub-folders; returns whether any folder at or below dir was indexed.
+bool walk(Walk& w, const fs::path& dir) {
+  std::vector<fs::path> subs;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const auto& e = *it;
+    std::error_code e2;
+    if (e.path().filename().string().starts_with(".")) continue;  // .git, .stamps, .member-presets
+    if (e.is_symlink(e2)) {
+      if (fs::is_directory(e.path(), e2)) w.skipped.push_back({{"path", relative_path_of(e.path(), w.root)}, {"kind", "link"}});
+      continue;
+    }
+    if (e.is_directory(e2)) subs.push_back(e.path());
+  }
+  std::sort(subs.begin(), subs.end());
+  bool found = false;
+  for (const auto& sub : subs) {
+    const FolderKind kind = read_folder_kind(sub);
+    const std::string path = relative_path_of(sub, w.root);
+    if (kind == FolderKind::run || kind == FolderKind::sweep || kind == FolderKind::ensemble) {
+      json row = empty_row(path, kind);
+      try {
+        if (kind == FolderKind::run) fill_run(row, sub);
+        if (kind == FolderKind::sweep) fill_sweep(row, sub);
+        if (kind == FolderKind::ensemble) fill_ensemble(row, sub);
+      } catch (const nlohmann::json::exception& e) {  // well-formed JSON of the wrong shape
+        row = empty_row(path, kind);
+        row["state"] = "unreadable";
+        row["reason"] = std::string("its ") + (kind == FolderKind::run ? "report.json" : kind == FolderKind::sweep ? "sweep.json" : "ensemble.json") +
+                        " does not have the shape sfsreport writes (" + e.what() + ")";
+      } catch (const std::exception& e) {
+        row = empty_row(path, kind);
+        row["state"] = "unreadable";
+        row["reason"] = e.what();
+      }
+      std::error_code e2;
+      if (fs::is_regular_file(sub / "index.html", e2)) row["link"] = path + "/index.html";
+      w.rows.push_back(row);
+      found = true;
+    } else if (kind == FolderKind::comparison) {
+      w.skipped.push_back({{"path", path}, {"kind", to_string(kind)}});
+    } else {
+      // A folder that groups indexed folders is no skipped one; one that holds none is skipped
+      // as a whole (what its walk found to skip is within it).
+      const std::size_t before = w.skipped.size();
+      if (walk(w, sub)) {
+        found = true;
+      } else {
+        w.skipped.erase(w.skipped.begin() + static_cast<std::ptrdiff_t>(before), w.skipped.end());
+        w.skipped.push_back({{"path", path}, {"kind", kind == FolderKind::absent ? std::string("empty") : to_string(kind)}});
+      }
+    }
+  }
+  return found;
+}
+
+/// "a/b c/index.html" as an href: each byte outside the unreserved set and "/" percent-encoded,
+/// so that no folder name can make the link an absolute URL, a script or a fragment.
+std::string href(const std::string& path) {
+  static const char* hex = "0123456789ABCDEF";
+  std::string out;
+  for (const unsigned char c : path) {
+    if (std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~' || c == '/') {
+      out += static_cast<char>(c);
+    } else {
+      out += '%';
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  return out;
+}
+
+std::string text(const json& v) { return v.is_string() ? v.get<std::string>() : v.is_null() ? std::string("—") : v.dump(); }
+
+std::string value_text(const json& t) {
+  return format_stat_sys(number_at(t, "value"), number_at(t, "err"), number_at(t, "sys"));
+}
+
+bool written_by_index(const fs::path& dir) {
+  try {
+    return read_json_file(dir / "index.json", "sfsreport-index").is_object();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+json build_index(const fs::path& dir) {
+  Walk w;
+  w.root = dir;
+  (void)walk(w, dir);
+  json counts = {{"run", 0}, {"sweep", 0}, {"ensemble", 0}};
+  for (const auto& r : w.rows) counts[r.at("kind").get<std::string>()] = counts[r.at("kind").get<std::string>()].get<int>() + 1;
+  fs::path named = fs::absolute(dir).lexically_normal();
+  if (named.filename().empty()) named = named.parent_path();  // "runs/"
+  const std::string name = named.filename().string();
+  return {{"format", "sfsreport-index"},
+          {"schema_version", index_schema_version},
+          {"title", "sfsreport index: " + (name.empty() ? dir.string() : name)},
+          {"rows", w.rows},
+          {"counts", counts},
+          {"skipped", {{"count", w.skipped.size()}, {"folders", w.skipped}}},
+          {"provenance", provenance()}};
+}
+
+std::string render_index_html(const json& index) {
+  json rows = json::array();
+  for (const auto& r : index.at("rows")) {
+    const std::string kind = r.at("kind");
+    std::string what = kind;
+    if (r.at("members").is_number()) what += " of " + r.at("members").dump() + (kind == "sweep" ? " members" : " realisations");
+    const bool has_checks = r.at("checks_passed").is_number() && r.at("checks_run").is_number();
+    std::string revision = text(r.at("revision"));
+    if (r.at("simulated_by").is_string() && r.at("simulated_by") != r.at("revision"))
+      revision += " (simulated by " + r.at("simulated_by").get<std::string>() + ")";
+    rows.push_back({{"path", r.at("path")},
+                    {"has_link", r.at("link").is_string()},
+                    {"link", r.at("link").is_string() ? href(r.at("link").get<std::string>()) : std::string()},
+                    {"what", what},
+                    {"preset", text(r.at("preset"))},
+                    {"cell", text(r.at("cell"))},
+                    {"date", text(r.at("date"))},
+                    {"revision", revision},
+                    {"kappa", kind == "sweep" ? std::string("per member") : value_text(r.at("kappa"))},
+                    {"alpha", kind == "sweep" ? std::string("per member") : value_text(r.at("alpha"))},
+                    {"alpha_W", kind == "sweep" ? std::string("per member") : value_text(r.at("alpha_W"))},
+                    {"checks", has_checks ? r.at("checks_passed").dump() + " of " + r.at("checks_run").dump() : std::string("—")},
+                    {"state", r.at("state")},
+                    {"reason", text(r.at("reason"))},
+                    {"has_reason", r.at("reason").is_string()},
+                    {"state_class", r.at("state") == "reported" ? "pass" : "fail"}});
+  }
+  json skipped = json::array();
+  for (const auto& s : index.at("skipped").at("folders")) skipped.push_back({{"path", s.at("path")}, {"kind", s.at("kind")}});
+  const auto& c = index.at("counts");
+  const std::string summary = c.at("run").dump() + " run folders, " + c.at("sweep").dump() + " sweeps and " +
+                              c.at("ensemble").dump() + " ensembles; " + index.at("skipped").at("count").dump() +
+                              " other folders skipped.";
+  const json view = {{"title", index.at("title")},
+                     {"version", index.at("provenance").at("version")},
+                     {"git_revision", index.at("provenance").at("git_revision")},
+                     {"finished", index.at("provenance").at("time")},
+                     {"summary", summary},
+                     {"has_rows", !rows.empty()},
+                     {"rows", rows},
+                     {"has_skipped", !skipped.empty()},
+                     {"skipped", skipped}};
+  return render_html("index.html.mustache", view);
+}
+
+void index_stage(const fs::path& dir, bool force) {
+  std::error_code ec;
+  if (dir.empty()) throw ConfigError("index: give the folder to index");
+  if (!fs::is_directory(dir, ec)) throw ConfigError("index: " + dir.string() + " is not a folder");
+  const FolderKind kind = read_folder_kind(dir);
+  if (kind != FolderKind::absent && kind != FolderKind::foreign)
+    throw ConfigError("index: " + dir.string() + " is itself a " + to_string(kind) +
+                      " folder, whose index.html is its own page; index the folder that holds it");
+  if (!force && !written_by_index(dir))
+    for (const char* f : {"index.html", "index.json"})
+      if (fs::exists(dir / f, ec))
+        throw ConfigError("index: " + (dir / f).string() + " was not written by `sfsreport index`; --force replaces it");
+  const json index = build_index(dir);
+  // Both are made before either is written, so a failure leaves the old pair intact.
+  const std::string html = render_index_html(index);
+  write_text_atomic(dir / "index.json", index.dump(2) + "\n");
+  write_text_atomic(dir / "index.html", html);
+  const auto& c = index.at("counts");
+  log::info("index: " + c.at("run").dump() + " runs, " + c.at("sweep").dump() + " sweeps, " + c.at("ensemble").dump() +
+            " ensembles, " + index.at("skipped").at("count").dump() + " folders skipped -> " + (dir / "index.html").string());
+}
+
+}  // namespace sfs::report
