@@ -7,12 +7,10 @@
 #include <numbers>
 #include <set>
 
+#include "core/data_dir.hpp"
 #include "core/errors.hpp"
+#include "core/preset_notes.hpp"
 #include "core/strict_json.hpp"
-
-#ifndef SFS_PRESETS_DIR
-#define SFS_PRESETS_DIR "presets"
-#endif
 
 namespace sfs {
 
@@ -149,9 +147,9 @@ void parse_geometry(StrictReader r, GeometryParams& g) {
     g.cylindrical.rotating = c.choice("rotating", g.cylindrical.rotating, {"disc", "outer"});
     if (!(g.cylindrical.outer_radius > g.cylindrical.split_radius))
       throw ConfigError(config_message(c.key_path("outer_radius"),
-                                       std::to_string(g.cylindrical.outer_radius),
+                                       format_number(g.cylindrical.outer_radius),
                                        "must be larger than geometry.cylindrical.split_radius (" +
-                                           std::to_string(g.cylindrical.split_radius) + ")"));
+                                           format_number(g.cylindrical.split_radius) + ")"));
     g.cylindrical.sector = c.number("sector", g.cylindrical.sector, Range::half_open(0.0, 360.0 + 1e-9));
     if (!sector_divides_full_turn(g.cylindrical.sector))
       throw ConfigError(config_message(c.key_path("sector"), format_number(g.cylindrical.sector),
@@ -290,29 +288,30 @@ Preset parse_preset(const json& j) {
   // Combinations that need no engine.
   const auto& s = p.sampling;
   if (!(s.t_end > s.t_start))
-    throw ConfigError(config_message("sampling.t_end", std::to_string(s.t_end),
+    throw ConfigError(config_message("sampling.t_end", format_number(s.t_end),
                                      "must be larger than sampling.t_start (" +
-                                         std::to_string(s.t_start) + ")"));
+                                         format_number(s.t_start) + ")"));
   if (s.t_end > p.run.duration * (1.0 + 1e-12))
-    throw ConfigError(config_message("sampling.t_end", std::to_string(s.t_end),
+    throw ConfigError(config_message("sampling.t_end", format_number(s.t_end),
                                      "averaging window must lie inside the run: must be <= "
-                                     "run.duration (" + std::to_string(p.run.duration) + ")"));
+                                     "run.duration (" + format_number(p.run.duration) + ")"));
   const double sample_interval = static_cast<double>(s.every) * p.integration.dt;
   if (sample_interval > s.t_end - s.t_start)
     throw ConfigError(config_message("sampling.every", std::to_string(s.every),
-                                     "sampling interval every*dt = " + std::to_string(sample_interval) +
+                                     "sampling interval every*dt = " + format_number(sample_interval) +
                                          " exceeds the averaging window t_end - t_start = " +
-                                         std::to_string(s.t_end - s.t_start)));
+                                         format_number(s.t_end - s.t_start)));
   if (p.geometry.type == GeometryType::linear) {
     const double lmin = std::min(p.geometry.linear.length_y, p.geometry.linear.width_x);
     if (s.bin > 0.5 * lmin)
-      throw ConfigError(config_message("sampling.bin", std::to_string(s.bin),
+      throw ConfigError(config_message("sampling.bin", format_number(s.bin),
                                        "must be at most half the smallest cell dimension (" +
-                                           std::to_string(0.5 * lmin) + ")"));
+                                           format_number(0.5 * lmin) + ")"));
   }
   if (p.geometry.box_height <= 2.0 * p.geometry.wall_grain_diameter)
-    throw ConfigError(config_message("geometry.box_height", std::to_string(p.geometry.box_height),
+    throw ConfigError(config_message("geometry.box_height", format_number(p.geometry.box_height),
                                      "must exceed twice geometry.wall_grain_diameter"));
+  check_note_placeholders(p.notes, p.to_json());
   return p;
 }
 
@@ -407,13 +406,20 @@ std::vector<std::string> differing_keys(const json& a, const json& b) {
 
 std::string presets_dir() {
   if (const char* env = std::getenv("SFS_PRESETS_DIR"); env && *env) return env;
-  return SFS_PRESETS_DIR;
+  return (data_dir() / "presets").string();
 }
 
 std::vector<std::string> bundled_presets() {
-  std::vector<std::string> names;
+  const fs::path dir = presets_dir();
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(presets_dir(), ec))
+  if (!fs::is_directory(dir, ec)) {
+    const bool from_env = std::getenv("SFS_PRESETS_DIR") && *std::getenv("SFS_PRESETS_DIR");
+    throw ConfigError("the bundled presets' folder " + dir.string() + " is missing" +
+                      (from_env ? std::string(" (SFS_PRESETS_DIR names it)")
+                                : std::string(": sfsreport looks for its data beside its executable; rebuild, reinstall, or set SFS_PRESETS_DIR")));
+  }
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir, ec))
     if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
   std::sort(names.begin(), names.end());
   return names;
@@ -431,7 +437,11 @@ json load_preset_json(const std::string& name_or_path, const std::vector<std::st
       path = bundled;
     } else {
       std::string known;
-      for (const auto& n : bundled_presets()) known += (known.empty() ? "" : ", ") + n;
+      try {
+        for (const auto& n : bundled_presets()) known += (known.empty() ? "" : ", ") + n;
+      } catch (const ConfigError& e) {
+        throw ConfigError("preset '" + name_or_path + "' is not a file, and " + e.what());
+      }
       throw ConfigError("preset '" + name_or_path + "' is neither a file nor a bundled preset (" +
                         known + ")");
     }

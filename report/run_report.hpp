@@ -26,6 +26,14 @@ inline constexpr int report_schema_version = 2;
 [[nodiscard]] nlohmann::json read_run_report(const std::filesystem::path& path, const std::string& who,
                                              const std::string& missing_hint);
 
+/// A report's checks counted: those that pass, and those applicable (run: every check but
+/// the ones "not applicable" to the cell).
+struct CheckTally {
+  int passed = 0;
+  int applicable = 0;
+};
+[[nodiscard]] CheckTally tally_checks(const nlohmann::json& checks);
+
 /// The report's own check, shear_zone_developed, from the analysis's shear_zone: the
 /// profile at mid-height is resolved (10-90 % span of at least 2 d) and its width W is below
 /// half the room between the zone's fitted centre and the side wall, or in the cylinder the
@@ -34,8 +42,8 @@ inline constexpr int report_schema_version = 2;
 
 /// Where a run's preset differs from the bundled preset of its name in this build (a `--set`,
 /// a file that keeps a bundled name, or a bundled preset retuned since the run), as a note
-/// that says so: the preset's description and notes were written for the bundled settings
-/// and may quote a value that differs. The seed is not compared (realisations differ by it).
+/// that says so: the preset's description was written for the bundled settings and may
+/// quote a value that differs (its notes quote the run's, core/preset_notes.hpp). The seed is not compared (realisations differ by it).
 /// Empty when the name is not bundled or nothing differs but the prose and the seed.
 [[nodiscard]] std::string changes_from_bundled_note(const Preset& p);
 

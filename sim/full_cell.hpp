@@ -1,5 +1,5 @@
 #pragma once
-// The full cell of a sector cell (docs/design.md §16): every grain and its copies turned by each
+// The full cell of a sector cell (docs/design.md §17): every grain and its copies turned by each
 // multiple of the sector angle. LAMMPS has no angular periodic boundary, so `lammps export`
 // writes a sector preset's cell whole.
 #include "sim/particles.hpp"

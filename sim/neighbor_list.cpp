@@ -68,7 +68,7 @@ void NeighborList::carry_history(const Particles& p, const Domain& d, std::span<
   // frame after this build's folds. A fold by m sector angles rotates the springs a grain owns
   // by m; a spring oriented for the higher id q' of a pair seen from q' through image s (its
   // partner at R(s) x) is, in the lower id's frame after the folds k, -R(k_lower - s) of it
-  // (docs/design.md §16). Without a seam every rotation is the identity: xi or -xi.
+  // (docs/design.md §17). Without a seam every rotation is the identity: xi or -xi.
   struct Entry {
     std::int64_t a, b;
     double xi[3];

@@ -37,7 +37,7 @@ void check_preset(const Preset& p) {
                                          num(3.0 * cutoff) + ")"));
 
   // A sector narrows toward the axis: grains there would meet their own images. The inner
-  // wall keeps them out (docs/design.md §16); its grains, jittered radially, must lie where
+  // wall keeps them out (docs/design.md §17); its grains, jittered radially, must lie where
   // a grain's two images are more than two cutoffs apart.
   if (p.geometry.type == GeometryType::cylindrical && p.geometry.cylindrical.sector < 360.0) {
     const auto& c = p.geometry.cylindrical;

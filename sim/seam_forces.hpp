@@ -1,5 +1,5 @@
 #pragma once
-// The forces of the pairs across a sector's seam (docs/design.md §16), after the interior
+// The forces of the pairs across a sector's seam (docs/design.md §17), after the interior
 // pairs' force loop. Each pair is the interior pair of its owner i and the image of its
 // partner j (sim/sector.hpp): the partner's position, velocity and angular velocity are
 // rotated by the pair's image into i's frame, the law runs on them exactly as in the force

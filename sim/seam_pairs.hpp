@@ -1,5 +1,5 @@
 #pragma once
-// The pairs across a sector's seam (docs/design.md §16): a grain near one face and the image
+// The pairs across a sector's seam (docs/design.md §17): a grain near one face and the image
 // of a grain near the other. They are found at each neighbour-list build, kept in a list of
 // their own and all tested at every force evaluation (sim/seam_forces.hpp): they are few, the
 // grains of the two faces, and the vectorised loop over the interior pairs stays as it is.

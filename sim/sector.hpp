@@ -1,6 +1,6 @@
 #pragma once
 // The angular periodic boundary of a cylindrical sector (MercuryDPM's AngledPeriodicBoundary;
-// docs/design.md §16): the cell is the sector 0 <= phi < angle about the z axis, and a grain
+// docs/design.md §17): the cell is the sector 0 <= phi < angle about the z axis, and a grain
 // that leaves through one face re-enters through the other with its position, velocity and
 // angular velocity rotated by the sector angle. This is the one home of that rule: the
 // neighbour list, the seam pairs' forces, the sampler and the LAMMPS bridge call it.

@@ -31,7 +31,7 @@ endfunction()
 # Pure functions and file formats: seconds.
 sfs_test_executable(sfs_unit_tests unit
   SOURCES test_preset.cpp test_fields.cpp test_atomic.cpp test_hertz.cpp test_pair_kernels.cpp test_fits_and_basis.cpp
-          test_analyze.cpp
+          test_analyze.cpp test_prose_numbers.cpp test_preset_notes.cpp
   LIBS sfs::core sfs::sim sfs::exact_fp sfs::analysis)
 target_include_directories(sfs_unit_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 
@@ -56,7 +56,7 @@ sfs_test_executable(sfs_lammps_tests lammps
 
 # The command line end to end: realisations, reliability.
 sfs_test_executable(sfs_cli_tests cli
-  SOURCES test_ensemble.cpp test_reliability.cpp
+  SOURCES test_ensemble.cpp test_index.cpp test_reliability.cpp test_reliability_folders.cpp
   LIBS sfs::core sfs::sim sfs::exact_fp sfs::analysis)
 target_include_directories(sfs_cli_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 
@@ -88,6 +88,14 @@ target_link_libraries(sfs_report_tests PRIVATE ${OSMESA_LIBRARY} sfs_app_stages 
 add_dependencies(sfs_report_tests sfsreport)
 vtk_module_autoinit(TARGETS sfs_report_tests MODULES ${VTK_LIBRARIES})
 sfs_discover(sfs_report_tests report)
+
+# The installed tree and the Debian package: `cmake --install` and cpack of this build.
+sfs_test_executable(sfs_install_tests install SOURCES test_install.cpp LIBS sfs::core)
+target_compile_definitions(sfs_install_tests PRIVATE SFS_BUILD_DIR="${CMAKE_BINARY_DIR}" SFS_CMAKE="${CMAKE_COMMAND}")
+add_dependencies(sfs_install_tests sfs_data)
+if(TARGET sfs_man_page)
+  add_dependencies(sfs_install_tests sfs_man_page)
+endif()
 
 # Slow validation runs (label slow; CI runs them, `ctest -LE slow` leaves them out).
 sfs_test_executable(sfs_slow_tests slow SOURCES test_error_model.cpp LIBS sfs::core)

@@ -1,4 +1,4 @@
-// The angular periodic boundary of a cylindrical sector (sim/sector.hpp, docs/design.md §16):
+// The angular periodic boundary of a cylindrical sector (sim/sector.hpp, docs/design.md §17):
 // a pair across the seam is the interior pair of its owner and its partner's image, a grain
 // carried through the seam keeps its springs and its motion, a sector cell gives the same
 // bits on any thread count and through a checkpoint, and presets that cannot work are refused.
