@@ -2,6 +2,8 @@
 // where the note quotes it, and the note left out where it was written for another value.
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include "core/errors.hpp"
 #include "core/preset.hpp"
 #include "core/preset_notes.hpp"
@@ -63,13 +65,13 @@ TEST(PresetNotes, ANoteWrittenForAValueIsLeftOutWhenTheRunHasAnother) {
 }
 
 TEST(PresetNotes, TheBundledPresetsNotesFollowASet) {
-  for (const char* name : {"linear", "cylindrical"}) {
+  const std::map<std::string, std::string> i_cut = {{"linear", "1.03e-3"}, {"cylindrical", "3.1e-4"}, {"cylindrical-small", "6e-4"}};
+  for (const auto& [name, value] : i_cut) {
     const auto bundled = sfs::parse_preset(sfs::load_preset_json(name, {}));
     const auto own = sfs::render_notes(bundled.notes, bundled.to_json());
     EXPECT_EQ(own.notes.size(), bundled.notes.size()) << name;
     EXPECT_TRUE(own.left_out.empty()) << name;
-    EXPECT_NE(joined(own.notes).find("I > " + std::string(name == std::string("linear") ? "1.03e-3" : "6e-4")), std::string::npos)
-        << joined(own.notes);
+    EXPECT_NE(joined(own.notes).find("I > " + value), std::string::npos) << joined(own.notes);
     for (const auto& n : own.notes) EXPECT_EQ(n.find('{'), std::string::npos) << n;
     // The case: --set analysis.I_cut, and no note still quotes the bundled I_cut.
     const auto set = sfs::parse_preset(sfs::load_preset_json(name, {"analysis.I_cut=0.002"}));
