@@ -526,6 +526,10 @@ std::string System::load(const std::filesystem::path& path) {
   } catch (const RuntimeError&) {
     throw RuntimeError("cannot read checkpoint '" + path.string() + "'");
   }
+  if (file.size() >= sizeof magic && std::equal(magic, magic + 7, file.data()) && file[7] != magic[7])
+    throw RuntimeError("checkpoint '" + path.string() + "' is of another checkpoint version (" + std::string(1, file[7]) +
+                       ") than this sfsreport reads (" + std::string(1, magic[7]) +
+                       "): it was made by another revision; start the run again without --resume");
   if (file.size() < 2 * sizeof magic + digest_chars || !std::equal(magic, magic + 8, file.data()))
     throw RuntimeError("'" + path.string() + "' is not an sfsreport checkpoint (version 5)");
   if (!std::equal(magic, magic + 8, file.data() + file.size() - sizeof magic))

@@ -8,10 +8,12 @@
 #include <map>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <omp.h>
 
+#include "core/atomic_file.hpp"
 #include "core/preset.hpp"
 #include "sim/cell_builder.hpp"
 #include "sim/force_loop.hpp"
@@ -186,6 +188,26 @@ TEST(System, TruncatedCheckpointIsRejected) {
     FAIL() << "a truncated checkpoint was accepted";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("c.ckpt"), std::string::npos) << e.what();
+  }
+}
+
+TEST(System, CheckpointOfAnotherVersionIsRefusedSayingSo) {
+  // A version-4 checkpoint (before the seam pairs of sectors) is read as nothing else.
+  const auto p = ci();
+  System a = sfs::sim::build_cell(p);
+  a.setup();
+  sfs::test::TempDir dir;
+  a.save(dir / "c.ckpt", "{}");
+  std::string bytes = sfs::read_text(dir / "c.ckpt");
+  bytes[7] = '4';
+  { std::ofstream(dir / "c.ckpt", std::ios::binary) << bytes; }
+  System b(sfs::sim::system_config(p));
+  try {
+    (void)b.load(dir / "c.ckpt");
+    FAIL() << "a checkpoint of version 4 was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("another checkpoint version (4)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("without --resume"), std::string::npos) << e.what();
   }
 }
 
