@@ -194,6 +194,31 @@ void System::setup() {
   seam_forces<false>();
 }
 
+const std::vector<std::uint32_t>& System::plane_candidates() {
+  auto& c = plane_candidates_;
+  const auto same = [](const PlaneWall& a, const PlaneWall& b) {
+    return a.axis == b.axis && a.position == b.position && a.side == b.side;
+  };
+  const bool fresh = c.build == nl_.builds() && c.planes.size() == planes_.size() &&
+                     std::equal(planes_.begin(), planes_.end(), c.planes.begin(), same);
+  if (fresh) return c.grains;
+  // A grain farther than R + skin from every plane at a build moves less than skin/2 before
+  // the next one (NeighborList::update_for), so it cannot reach a plane meanwhile.
+  c.grains.clear();
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (p_.part[i] != 0) continue;
+    const double pos[3] = {p_.x[i], p_.y[i], p_.z[i]};
+    for (const PlaneWall& w : planes_)
+      if (w.side * (pos[w.axis] - w.position) < p_.radius[i] + c_.skin) {
+        c.grains.push_back(static_cast<std::uint32_t>(i));
+        break;
+      }
+  }
+  c.build = nl_.builds();
+  c.planes = planes_;
+  return c.grains;
+}
+
 template <bool Update>
 void System::seam_forces() {
   const bool keep = scratch_.keep_pair_results;
@@ -216,9 +241,9 @@ void System::plane_forces() {
     plane_hist_.resize(3 * nplane * static_cast<std::size_t>(max_id + 1), 0.0);
   }
   // Serial and in grain order: few grains touch a plane, and the reaction sums stay
-  // the same bits for any thread count.
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    if (p_.part[i] != 0) continue;
+  // the same bits for any thread count. Only the grains near a plane are looked at (the
+  // others cannot touch one before the next build, and their springs are zero).
+  for (const std::uint32_t i : plane_candidates()) {
     const double pos[3] = {p_.x[i], p_.y[i], p_.z[i]};
     for (std::size_t k = 0; k < nplane; ++k) {
       const PlaneWall& w = planes_[k];
@@ -546,6 +571,7 @@ std::string System::load(const std::filesystem::path& path) {
   checkpoint_fields(r, *this, s);
   if (in.peek() != std::char_traits<char>::eof()) r.fail();
   nl_.restore(std::move(s), p_);
+  plane_candidates_ = {};  // they were for the grains before the load
   update_kicks();
   // The force loop's caches describe the list it last ran on, keyed by filter count, which
   // the restored list may repeat: start them afresh.

@@ -203,6 +203,14 @@ private:
   std::vector<WallMotion> walls_;
   std::vector<PlaneWall> planes_;
   std::vector<double> plane_hist_;    ///< 3 per (grain id, plane): tangential history
+  /// The grains that can touch a plane wall before the next neighbour-list build (within R +
+  /// skin of one at the last build, in grain order), and the build and planes they are for.
+  struct PlaneCandidates {
+    std::vector<std::uint32_t> grains;
+    std::int64_t build = -1;
+    std::vector<PlaneWall> planes;
+  } plane_candidates_;
+  const std::vector<std::uint32_t>& plane_candidates();
   std::vector<Vec3> plane_reaction_;  ///< force of the grains on each plane, last step
   std::vector<PlaneContact> plane_contacts_;  ///< the last evaluation's, when kept
   std::vector<SeamContact> seam_contacts_;    ///< likewise
