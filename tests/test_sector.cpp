@@ -17,12 +17,15 @@
 #include "sim/preset_checks.hpp"
 #include "sim/sampler.hpp"
 #include "sim/system.hpp"
+#include "system_compare.hpp"
 #include "test_util.hpp"
 
 namespace {
 
 using sfs::sim::Sector;
 using sfs::sim::System;
+using sfs::test::identical;
+using sfs::test::Threads;
 using sfs::sim::SystemConfig;
 using sfs::sim::WallMotion;
 
@@ -325,38 +328,6 @@ sfs::Preset small_sector(std::vector<std::string> more = {}) {
                                   "driving.omega=0.2"};
   set.insert(set.end(), more.begin(), more.end());
   return sfs::sim::validated_preset(sfs::load_preset_json("cylindrical-small", set));
-}
-
-class Threads {
-public:
-  explicit Threads(int n) : before_(omp_get_max_threads()) { omp_set_num_threads(n); }
-  ~Threads() { omp_set_num_threads(before_); }
-  Threads(const Threads&) = delete;
-  Threads& operator=(const Threads&) = delete;
-
-private:
-  int before_;
-};
-
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
-
-::testing::AssertionResult identical(const System& a, const System& b) {
-  const auto& p = a.particles();
-  const auto& q = b.particles();
-  if (p.id != q.id) return ::testing::AssertionFailure() << "grain order differs";
-  const std::vector<const std::vector<double>*> pa = {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz, &p.x0, &p.y0};
-  const std::vector<const std::vector<double>*> qa = {&q.x, &q.y, &q.z, &q.vx, &q.vy, &q.vz, &q.wx, &q.wy, &q.wz, &q.fx, &q.fy, &q.fz, &q.tx, &q.ty, &q.tz, &q.x0, &q.y0};
-  for (std::size_t k = 0; k < pa.size(); ++k)
-    if (!same_bits(*pa[k], *qa[k])) return ::testing::AssertionFailure() << "array " << k << " differs";
-  if (!same_bits(a.neighbors().current_history(), b.neighbors().current_history()))
-    return ::testing::AssertionFailure() << "tangential history differs";
-  const auto& sa = a.neighbors().seam;
-  const auto& sb = b.neighbors().seam;
-  if (sa.owner != sb.owner || sa.partner != sb.partner || sa.image != sb.image || !same_bits(sa.history, sb.history))
-    return ::testing::AssertionFailure() << "seam pairs differ";
-  return ::testing::AssertionSuccess();
 }
 
 /// The small sector poured, settled for a while and then driven, on one thread, saved.

@@ -19,44 +19,19 @@
 #include "sim/force_loop.hpp"
 #include "sim/preset_checks.hpp"
 #include "sim/simulation.hpp"
+#include "system_compare.hpp"
 #include "test_util.hpp"
 
 namespace {
 
 using sfs::sim::System;
+using sfs::test::identical;
+using sfs::test::same_bits;
+using sfs::test::Threads;
 
 sfs::Preset ci(std::vector<std::string> overrides = {}) {
   return sfs::sim::validated_preset(sfs::load_preset_json("ci", overrides));
 }
-
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
-
-::testing::AssertionResult identical(const System& a, const System& b) {
-  const auto& p = a.particles();
-  const auto& q = b.particles();
-  if (p.id != q.id) return ::testing::AssertionFailure() << "grain order differs";
-  const std::vector<const std::vector<double>*> pa = {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz};
-  const std::vector<const std::vector<double>*> qa = {&q.x, &q.y, &q.z, &q.vx, &q.vy, &q.vz, &q.wx, &q.wy, &q.wz, &q.fx, &q.fy, &q.fz, &q.tx, &q.ty, &q.tz};
-  for (std::size_t k = 0; k < pa.size(); ++k)
-    if (!same_bits(*pa[k], *qa[k])) return ::testing::AssertionFailure() << "array " << k << " differs";
-  if (!same_bits(a.neighbors().current_history(), b.neighbors().current_history()))
-    return ::testing::AssertionFailure() << "tangential history differs";
-  return ::testing::AssertionSuccess();
-}
-
-/// The OpenMP thread count for a scope.
-class Threads {
-public:
-  explicit Threads(int n) : before_(omp_get_max_threads()) { omp_set_num_threads(n); }
-  ~Threads() { omp_set_num_threads(before_); }
-  Threads(const Threads&) = delete;
-  Threads& operator=(const Threads&) = delete;
-
-private:
-  int before_;
-};
 
 /// Poured ci cell, run n steps with the given thread count.
 System run_with_threads(int threads, int steps) {

@@ -9,37 +9,13 @@
 #include "sim/cell_builder.hpp"
 #include "sim/preset_checks.hpp"
 #include "sim/team_governor.hpp"
+#include "system_compare.hpp"
 
 namespace {
 
 using sfs::sim::System;
-
-class Threads {
-public:
-  explicit Threads(int n) : before_(omp_get_max_threads()) { omp_set_num_threads(n); }
-  ~Threads() { omp_set_num_threads(before_); }
-  Threads(const Threads&) = delete;
-  Threads& operator=(const Threads&) = delete;
-
-private:
-  int before_;
-};
-
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
-
-::testing::AssertionResult identical(const System& a, const System& b) {
-  const auto& p = a.particles();
-  const auto& q = b.particles();
-  if (p.id != q.id) return ::testing::AssertionFailure() << "grain order differs";
-  for (const auto m : {&sfs::sim::Particles::x, &sfs::sim::Particles::vx, &sfs::sim::Particles::wz, &sfs::sim::Particles::fy,
-                       &sfs::sim::Particles::tx})
-    if (!same_bits(p.*m, q.*m)) return ::testing::AssertionFailure() << "a state array differs";
-  if (!same_bits(a.neighbors().current_history(), b.neighbors().current_history()))
-    return ::testing::AssertionFailure() << "tangential history differs";
-  return ::testing::AssertionSuccess();
-}
+using sfs::test::identical;
+using sfs::test::Threads;
 
 /// The ci cell poured and run into a pile on one thread.
 System pile() {
