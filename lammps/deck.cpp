@@ -19,6 +19,14 @@ std::string one_line(std::string s) {
   return s;
 }
 
+/// The atoms dump's columns of each flat wall's per-atom contact output (lammps_fix_wall).
+std::string plane_columns(const System& s) {
+  std::string out;
+  for (std::size_t k = 0; k < s.planes().size(); ++k)
+    for (int c = 1; c <= lammps_plane_contact_columns; ++c) out += " f_" + lammps_plane_fix_id(k) + "[" + std::to_string(c) + "]";
+  return out;
+}
+
 }  // namespace
 
 std::string lammps_deck(const Preset& p, const System& s, bool settled, const LammpsDeckFiles& files, const std::string& note) {
@@ -86,7 +94,7 @@ std::string lammps_deck(const Preset& p, const System& s, bool settled, const La
   // (damping) against the engine's; dump_modify delay skips the frames before the window.
   o << "shell           mkdir dumps\n"
     << "dump            atoms all custom " << steps.every << " " << files.atoms_dump
-    << " id type radius mass x y z vx vy vz fx fy fz omegax omegay omegaz tqx tqy tqz\n"
+    << " id type radius mass x y z vx vy vz fx fy fz omegax omegay omegaz tqx tqy tqz" << plane_columns(s) << "\n"
     << "dump_modify     atoms sort id format float %.17g delay " << first_dump << "\n"
     << "dump            contacts all local " << steps.every << " " << files.contacts_dump << " c_"
     << lammps_contact_ids_compute << "[1] c_" << lammps_contact_ids_compute << "[2] c_" << lammps_contact_force_compute

@@ -9,7 +9,8 @@
 // preparation.settle_ke, and writes settled.data) or an already settled packing. It then
 // drives the walls and dumps, at every sampling.every-th step of the averaging window,
 // what `lammps import` needs:
-//   dumps/atoms.dump     id type radius mass x y z vx vy vz fx fy fz omega tq (per atom)
+//   dumps/atoms.dump     id type radius mass x y z vx vy vz fx fy fz omega tq (per atom), and
+//                        each flat wall's contact output f_planeK[1..7] (lammps/io.hpp)
 //   dumps/contacts.dump  patom1 patom2 |F_n| F_t (compute property/local + pair/local:
 //                        the normal force magnitude and pair gran's tangential force,
 //                        p1..p3 of pair->single(), touching pairs only)

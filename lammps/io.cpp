@@ -39,8 +39,10 @@ std::string lammps_fix_wall(const HertzMindlinParams& law, const PlaneWall& w) {
   static const char* dims[3] = {"x", "y", "z"};
   for (int c = 0; c < 3; ++c)
     if (w.velocity[c] != 0.0) out += std::string(" shear ") + dims[c] + " " + g17(w.velocity[c]);
-  return out;
+  return out + " contacts";
 }
+
+std::string lammps_plane_fix_id(std::size_t k) { return "plane" + std::to_string(k); }
 
 std::string lammps_fix_move(const WallMotion& m) {
   switch (m.kind) {
@@ -74,7 +76,7 @@ std::string lammps_cell_commands(const System& s, const std::string& data_file, 
     o << "neigh_modify    exclude group walls walls   # glued wall grains never interact\n"
       << "fix             freeze walls freeze\n";
   for (std::size_t k = 0; k < s.planes().size(); ++k)
-    o << "fix             plane" << k << " free " << lammps_fix_wall(s.config().law, s.planes()[k]) << "\n";
+    o << "fix             " << lammps_plane_fix_id(k) << " free " << lammps_fix_wall(s.config().law, s.planes()[k]) << "\n";
   o << "fix             integrate free nve/sphere\n"
     << "fix             gravity free gravity " << s.config().gravity << " vector 0 0 -1\n"
     << "timestep        " << s.config().dt << "\n";

@@ -18,8 +18,15 @@ namespace sfs::lammps {
 /// 1/sqrt(d/4) (= 2 for d = 1). gamma_t = 0 is passed with dampflag 0.
 [[nodiscard]] std::string lammps_pair_style(const sim::HertzMindlinParams& law);
 
-/// The `fix ... wall/gran ...` arguments (after the group) of a plane wall.
+/// The `fix ... wall/gran ...` arguments (after the group) of a plane wall, with the fix's
+/// per-atom contact output (`contacts`: whether the grain touches the wall, the wall's force on
+/// it and the contact point), which `lammps import` reads from the atoms dump.
 [[nodiscard]] std::string lammps_fix_wall(const sim::HertzMindlinParams& law, const sim::PlaneWall& w);
+/// The ID of plane wall k's fix (lammps_cell_commands), and the columns of its per-atom contact
+/// output that the deck dumps: 1 touching (0 or 1), 2-4 the wall's force on the grain, 5-7 the
+/// contact point (LAMMPS 2021's fix wall/gran ... contacts).
+[[nodiscard]] std::string lammps_plane_fix_id(std::size_t k);
+inline constexpr int lammps_plane_contact_columns = 7;
 
 /// The `fix move` arguments (after "move") of a wall motion, e.g. "linear 0 -0.25 0".
 [[nodiscard]] std::string lammps_fix_move(const sim::WallMotion& m);
