@@ -361,7 +361,7 @@ void check_fields_belong(const Fields& f, const Preset& p, const RunFolder& run)
 }
 }  // namespace
 
-void analyze_stage(const Preset& p, const RunFolder& run) {
+void analyze_stage(const Preset& p, const RunFolder& run, const std::filesystem::path& out) {
   const Fields f = read_fields(run.fields());
   check_fields_belong(f, p, run);
   const auto r = analyze_fields(f, p);
@@ -372,8 +372,8 @@ void analyze_stage(const Preset& p, const RunFolder& run) {
   prov["analysis_settings"] = p.to_json()["analysis"];
   prov["fields_provenance"] = f.provenance;
   const json doc = {{"preset", p.to_json()}, {"provenance", prov}, {"summary", r.summary}};
-  write_text_atomic(run.dir() / "analysis.json", doc.dump(2) + "\n");
-  write_analysis(run.analysis(), r, prov);
+  write_text_atomic(out / "analysis.json", doc.dump(2) + "\n");
+  write_analysis(out / "analysis.h5", r, prov);
   const auto& s = r.summary;
   const auto text = [](const json& v) { return v.is_number() ? std::to_string(v.get<double>()) : std::string("null"); };
   const auto& we = s.at("width_exponent");

@@ -53,8 +53,9 @@ struct AnalysisResult {
 /// Writes analysis.h5 (maps, their errors, the width profile; summary JSON as an attribute) atomically.
 void write_analysis(const std::filesystem::path& path, const AnalysisResult& r, const nlohmann::json& provenance);
 
-/// The stage: reads run.fields(), writes run.analysis() and DIR/analysis.json.
-void analyze_stage(const Preset& p, const RunFolder& run);
+/// The stage: reads run.fields(), writes analysis.h5 and analysis.json into `out` (the run
+/// folder itself, or its staging folder: core/output_set.hpp).
+void analyze_stage(const Preset& p, const RunFolder& run, const std::filesystem::path& out);
 
 struct WidthProfile {
   std::vector<double> z, width, width_err, centre, centre_err;

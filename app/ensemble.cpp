@@ -1,6 +1,7 @@
 #include "app/ensemble.hpp"
 
 #include "core/log.hpp"
+#include "core/output_set.hpp"
 #include "report/ensemble_report.hpp"
 
 namespace sfs::app {
@@ -20,7 +21,9 @@ void run_ensemble(const fs::path& dir, const Preset& preset, const StageOptions&
   log::info("ensemble: " + std::to_string(o.realisations) + " realisations of preset '" + preset.name + "'");
   // Held while the members' reports are read.
   const auto member_locks = build_members(dir, members, stage, {o.jobs, o.threads});
-  report::ensemble_report_stage(dir, report_members, o.error_model_factor);
+  OutputSet set(dir, "ensemble");  // ensemble.json and index.html: one set (core/output_set.hpp)
+  report::ensemble_report_stage(dir, set.staging(), report_members, o.error_model_factor);
+  set.commit();
   log::info("report: " + fs::absolute(dir / "index.html").lexically_normal().string());
 }
 

@@ -1,6 +1,6 @@
 #include "app/folder_session.hpp"
 
-#include "core/atomic_file.hpp"
+#include "core/output_set.hpp"
 #include "core/log.hpp"
 #include "core/provenance.hpp"
 
@@ -11,9 +11,10 @@ FolderSession::FolderSession(const RunFolder& folder, FolderKind kind, const std
   // checked before locking, to refuse without creating anything), then record it.
   check_output_folder(folder.dir(), kind, /*force=*/true);
   record_folder_kind(folder.dir(), kind);
-  // A lock handed down by the parent comes with the folder already cleared by it (and the
-  // parent's own work in progress there, which is not a killed writer's).
-  if (!lock.inherited()) remove_stale_temporaries(folder.dir());
+  // A killed command's half-made commit finished, its temporaries removed; a lock handed down
+  // by the parent comes with the folder already recovered by it (and with the parent's own
+  // work in progress there, which is not a killed writer's).
+  if (!lock.inherited()) recover_folder(folder.dir());
   folder.create();
   log::open_file(folder.log());
   log::info("sfsreport " + version_string() + ": " + command + " in " + folder.dir().string());

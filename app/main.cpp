@@ -10,6 +10,7 @@
 
 #include "app/ensemble.hpp"
 #include "app/folder_session.hpp"
+#include "app/lammps_export_command.hpp"
 #include "app/stages.hpp"
 #include "app/sweep.hpp"
 #include "core/atomic_file.hpp"
@@ -19,7 +20,6 @@
 #include "core/provenance.hpp"
 #include "core/folder_kind.hpp"
 #include "core/run_lock.hpp"
-#include "lammps/export.hpp"
 #include "lammps/import.hpp"
 #include "sim/preset_checks.hpp"
 
@@ -42,6 +42,18 @@ void add_preset_args(CLI::App* cmd, PresetArgs& a) {
 /// The effective preset of a new run, or of an existing run folder plus overrides.
 Preset effective_preset(const PresetArgs& a) {
   return sim::validated_preset(load_preset_json(a.preset, a.overrides));
+}
+
+/// analyze, render and report take no simulation key: the folder's preset must go on
+/// describing the fields.h5 it holds, which only simulate (or build, or lammps import) makes.
+void refuse_simulation_keys(const std::vector<std::string>& overrides, const std::string& command) {
+  for (const auto& o : overrides) {
+    const std::string key = o.substr(0, o.find('='));
+    if (is_simulation_key(key))
+      throw ConfigError(command + ": --set " + o + ": '" + key + "' is a simulation key, and this folder's fields.h5 was " +
+                        "simulated with its own value; " + command + " takes analysis and render keys only (simulate " +
+                        "again into a new folder: sfsreport build -p PRESET --set " + o + " -o NEW_FOLDER)");
+  }
 }
 
 Preset run_folder_preset(const RunFolder& run, const std::vector<std::string>& overrides) {
@@ -221,14 +233,16 @@ int run(int argc, char** argv) {
     RunFolder folder(run_dir);
     const char* name = analyze->parsed() ? "analyze" : render->parsed() ? "render" : "report";
     require_folder_kind(folder.dir(), FolderKind::run, name);
+    refuse_simulation_keys(run_overrides, name);
     const Preset p = run_folder_preset(folder, run_overrides);
     app::FolderSession session(folder, FolderKind::run, name);
     stage.lock = &session.lock;
+    // The overrides become the folder's preset with the outputs they made, in one set.
+    stage.overrides = run_overrides;
+    stage.record_preset = !run_overrides.empty();
     if (analyze->parsed()) app::run_analyze(folder, p, stage);
     if (render->parsed()) app::run_render(folder, p, stage);
     if (report->parsed()) app::run_report(folder, p, stage);
-    // The overrides become the folder's preset only once the stage has made its outputs.
-    if (!run_overrides.empty()) write_run_preset(folder, p);
     return 0;
   }
   if (presets->parsed()) {
@@ -267,8 +281,7 @@ int run(int argc, char** argv) {
       read_from.emplace(export_from, RunLock::Mode::shared);
     RunFolder folder(export_dir);
     app::FolderSession session(folder, FolderKind::run, "lammps export");
-    write_run_preset(folder, p);
-    (void)lammps::lammps_export(p, folder, export_from.empty() ? std::nullopt : std::optional<std::filesystem::path>(export_from));
+    app::run_lammps_export(folder, p, export_from.empty() ? std::nullopt : std::optional<std::filesystem::path>(export_from));
     log::info("run it: cd " + export_dir + " && mpirun -np N lmp -in deck.in; then: sfsreport lammps import " + export_dir);
     return 0;
   }

@@ -13,6 +13,7 @@
 #include "core/errors.hpp"
 #include "core/folder_kind.hpp"
 #include "core/log.hpp"
+#include "core/output_set.hpp"
 #include "core/run_folder.hpp"
 
 namespace sfs::app {
@@ -22,7 +23,7 @@ namespace fs = std::filesystem;
 namespace {
 
 /// Takes a member folder for this build: a real folder (not a link), new or a run folder,
-/// locked, the temporaries of a killed writer cleared. Its log is begun with the member's
+/// locked, what a killed writer left recovered (core/output_set.hpp). Its log is begun with the member's
 /// line, which marks it a member of this build before its own build starts.
 RunLock open_member(const fs::path& dir, const Member& m, int index, int count) {
   const fs::path folder = dir / m.folder;
@@ -32,7 +33,7 @@ RunLock open_member(const fs::path& dir, const Member& m, int index, int count) 
   check_output_folder(folder, FolderKind::run, false);
   RunLock lock(folder);
   check_output_folder(folder, FolderKind::run, false);  // again, now that nobody else may change it
-  remove_stale_temporaries(folder);
+  recover_folder(folder);
   const RunFolder run(folder);
   if (!fs::exists(run.log()))
     write_text_atomic(run.log(), "member " + std::to_string(index + 1) + " of " + std::to_string(count) + " of " + dir.string() +

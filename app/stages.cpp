@@ -1,8 +1,10 @@
 #include "app/stages.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <vector>
 #include <unistd.h>
 
 #include "core/child_process.hpp"
@@ -10,6 +12,7 @@
 #include "core/errors.hpp"
 #include "core/fields.hpp"
 #include "core/log.hpp"
+#include "core/output_set.hpp"
 #include "analysis/analyze.hpp"
 #include "render/offscreen_window.hpp"
 #include "render/render_stage.hpp"
@@ -21,6 +24,7 @@ namespace sfs::app {
 
 namespace {
 
+namespace fs = std::filesystem;
 using nlohmann::json;
 
 json part(const json& preset, std::initializer_list<const char*> keys) {
@@ -29,19 +33,38 @@ json part(const json& preset, std::initializer_list<const char*> keys) {
   return out;
 }
 
-/// Runs body unless the stage is up to date; the stamp is cleared first so a stage
-/// that fails half-way is never taken as done.
-void staged(const RunFolder& run, const StageInputs& in, const StageOptions& o,
-            const std::function<void()>& body) {
+void write_preset(const fs::path& path, const Preset& p) { write_text_atomic(path, p.to_json().dump(2) + "\n"); }
+
+/// Runs body unless the stage is up to date; the stamp is cleared first so a stage that fails
+/// half-way is never taken as done. The body writes the stage's outputs into a staging folder,
+/// which becomes the folder's outputs as one set (core/output_set.hpp), with the preset when
+/// `preset` is given (the effective preset that made them); a stage that is up to date gets
+/// just that preset.
+void staged(const RunFolder& run, const StageInputs& in, const StageOptions& o, const std::function<void(const fs::path&)>& body,
+            const Preset* preset = nullptr) {
   if (!o.force && stage_up_to_date(run, in)) {
     log::info(in.stage + ": up to date, skipped (use --force to re-run)");
+    if (preset) write_preset(run.preset(), *preset);
     return;
   }
   clear_stage(run, in.stage);
   log::info(in.stage + ": running");
-  body();
+  OutputSet set(run.dir(), in.stage);
+  body(set.staging());
+  if (preset) write_preset(set.staging() / "preset.json", *preset);
+  set.commit();
   record_stage(run, in);
   log::info(in.stage + ": done");
+}
+
+/// Every file of figures/ (the figures a report shows), for the report's stamp.
+std::vector<fs::path> figure_files(const RunFolder& run) {
+  std::vector<fs::path> out = {run.figures() / "manifest.json"};
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(run.figures(), ec))
+    if (e.is_regular_file(ec) && !is_temporary_name(e.path()) && e.path().filename() != "manifest.json") out.push_back(e.path());
+  std::sort(out.begin() + 1, out.end());
+  return out;
 }
 
 /// --reuse-fields: whether the folder holds a finished simulation of this preset's simulation
@@ -90,25 +113,25 @@ void run_simulate(const RunFolder& run, const Preset& preset, const StageOptions
   StageInputs in{"simulate", simulation_part(j), {}, {run.fields()}};
   if (o.reuse_fields && !o.force && !stage_up_to_date(run, in) && reusable_fields(run, in.preset_part)) {
     record_stage(run, in);
-  } else {
-    staged(run, in, o, [&] { sim::simulate_to_fields(preset, run, {o.resume, -1}); });
+    write_preset(run.preset(), preset);  // the same simulation keys: it describes fields.h5
+    return;
   }
-  // The folder's preset now describes its fields.h5.
-  write_text_atomic(run.preset(), preset.to_json().dump(2) + "\n");
+  // The folder's preset goes with the fields.h5 it describes, in one set.
+  staged(run, in, o, [&](const fs::path& out) { sim::simulate_to_fields(preset, run, {o.resume, -1}, out); }, &preset);
 }
 
 void run_analyze(const RunFolder& run, const Preset& preset, const StageOptions& o) {
   StageInputs in{"analyze", part(preset.to_json(), {"analysis", "driving", "geometry", "material"}),
                  {run.fields()}, {run.analysis(), run.dir() / "analysis.json"}};
-  staged(run, in, o, [&] { analysis::analyze_stage(preset, run); });
+  staged(run, in, o, [&](const fs::path& out) { analysis::analyze_stage(preset, run, out); }, o.record_preset ? &preset : nullptr);
 }
 
 void run_render(const RunFolder& run, const Preset& preset, const StageOptions& o) {
   StageInputs in{"render", part(preset.to_json(), {"render", "analysis"}),
                  {run.fields(), run.analysis()}, {run.figures()}};
-  staged(run, in, o, [&] {
+  staged(run, in, o, [&](const fs::path& out) {
     if (render::OffscreenWindow::glx_backend() || render::OffscreenWindow::osmesa_available()) {
-      (void)render::render_stage(preset, run);
+      (void)render::render_stage(preset, run, out / "figures");
       return;
     }
     // The fallback: no OSMesa context here, so run this stage again under Xvfb with VTK's
@@ -126,9 +149,11 @@ void run_render(const RunFolder& run, const Preset& preset, const StageOptions& 
     // ("bad X server connection"; 1 run in 3 on a loaded 2-core machine, 0 in 25 with it).
     // Up to three tries all the same, on other displays, for a server that fails to start.
     for (int attempt = 0; attempt < 3 && !ok; ++attempt) {
-      const std::vector<std::string> argv = {"xvfb-run", "-a", "-n", std::to_string(100 + (::getpid() + 37 * attempt) % 800),
+      std::vector<std::string> argv = {"xvfb-run", "-a", "-n", std::to_string(100 + (::getpid() + 37 * attempt) % 800),
                                              "-s", "-screen 0 1280x1024x24 -noreset",
                                              "env", "SFS_GL_BACKEND=glx", self, "-q", "render", run.dir().string(), "--force"};
+      // The child renders with this command's preset (and commits its own figures).
+      for (const auto& s : o.overrides) argv.insert(argv.end(), {"--set", s});
       SpawnOptions child;
       if (o.lock) child.env = {o.lock->child_environment()}, child.keep_fds = {o.lock->descriptor()};
       ok = run_process(argv, child) == 0;
@@ -136,17 +161,22 @@ void run_render(const RunFolder& run, const Preset& preset, const StageOptions& 
                          (attempt < 2 ? "; trying another display" : ""));
     }
     if (!ok) throw RuntimeError("render: the Xvfb fallback failed three times (see run.log)");
-  });
+  }, o.record_preset ? &preset : nullptr);
 }
 
 void run_report(const RunFolder& run, const Preset& preset, const StageOptions& o) {
-  StageInputs in{"report", preset.to_json(), {run.fields(), run.analysis(), run.figures() / "manifest.json"},
-                 {run.report_json(), run.index_html()}};
-  staged(run, in, o, [&] { report::report_stage(preset, run); });
+  // The figures it shows are its inputs too, not only the manifest: a stamp of these is
+  // never taken for a folder whose figures changed since.
+  std::vector<fs::path> inputs = {run.fields(), run.analysis()};
+  for (const auto& f : figure_files(run)) inputs.push_back(f);
+  StageInputs in{"report", preset.to_json(), inputs, {run.report_json(), run.index_html()}};
+  staged(run, in, o, [&](const fs::path& out) { report::report_stage(preset, run, out); }, o.record_preset ? &preset : nullptr);
 }
 
 void run_compare(const std::filesystem::path& a, const std::filesystem::path& b, const std::filesystem::path& out) {
-  report::compare_stage(a, b, out);
+  OutputSet set(out, "compare");  // compare.json, index.html and figures/: one set
+  report::compare_stage(a, b, set.staging());
+  set.commit();
 }
 
 void run_build(const RunFolder& run, const Preset& preset, const StageOptions& o) {

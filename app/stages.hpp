@@ -3,6 +3,7 @@
 // simulate -> fields.h5 -> analyze -> analysis.h5 -> render -> figures/ -> report.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/preset.hpp"
 #include "core/run_folder.hpp"
@@ -21,6 +22,10 @@ struct StageOptions {
   /// The folder's lock, handed to a child process started for the same folder (render's
   /// Xvfb fallback); null: the child locks for itself.
   const RunLock* lock = nullptr;
+  /// analyze, render, report: the stage's --set overrides (analysis and render keys only), and
+  /// whether the effective preset they make is to become the folder's, with the outputs.
+  std::vector<std::string> overrides;
+  bool record_preset = false;
 };
 
 void run_simulate(const RunFolder& run, const Preset& preset, const StageOptions& o);

@@ -9,6 +9,7 @@
 #include "analysis/mu_of_i.hpp"
 #include "core/errors.hpp"
 #include "core/log.hpp"
+#include "core/output_set.hpp"
 #include "render/sweep_figures.hpp"
 #include "report/sweep_report.hpp"
 #include "sim/preset_checks.hpp"
@@ -163,7 +164,9 @@ void run_sweep(const fs::path& dir, const json& base, const std::vector<Variatio
       if (a.cells.fitted[k] == 1.0) inertial.push_back(a.cells.inertial[k]), mu.push_back(a.cells.ratio[analysis::mu_eff_ratio][k]);
   }
   const auto law = analysis::fit_mu_of_i(inertial, mu);
-  const auto figs = render::render_sweep_figures(dir, figure_members, law, members.front().preset);
+  // The figures, sweep.json and index.html: one set (core/output_set.hpp).
+  OutputSet set(dir, "sweep");
+  const auto figs = render::render_sweep_figures(set.staging(), figure_members, law, members.front().preset);
   std::vector<report::SweepFigure> figures;
   for (const auto& f : figs) figures.push_back({f.file, f.caption});
   std::vector<std::string> keys;
@@ -171,7 +174,8 @@ void run_sweep(const fs::path& dir, const json& base, const std::vector<Variatio
   if (same_strain)
     for (const char* k : same_strain_keys)
       if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
-  report::sweep_report_stage(dir, keys, entries, law, figures);
+  report::sweep_report_stage(dir, set.staging(), keys, entries, law, figures);
+  set.commit();
   log::info("report: " + fs::absolute(dir / "index.html").lexically_normal().string());
 }
 

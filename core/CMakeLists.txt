@@ -10,6 +10,7 @@ add_library(sfs_core
   folder_kind.cpp
   h5_util.cpp
   log.cpp
+  output_set.cpp
   preset.cpp
   provenance.cpp
   run_folder.cpp

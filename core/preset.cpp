@@ -357,11 +357,21 @@ void apply_override(json& j, const std::string& assignment) {
   }
 }
 
+namespace {
+constexpr const char* simulation_keys[] = {"seed", "geometry", "material", "integration", "preparation", "driving", "run", "sampling"};
+}  // namespace
+
 json simulation_part(const json& effective) {
   json out = json::object();
-  for (const char* k : {"seed", "geometry", "material", "integration", "preparation", "driving", "run", "sampling"})
-    out[k] = effective.contains(k) ? effective.at(k) : json(nullptr);
+  for (const char* k : simulation_keys) out[k] = effective.contains(k) ? effective.at(k) : json(nullptr);
   return out;
+}
+
+bool is_simulation_key(std::string_view key_path) {
+  const auto top = key_path.substr(0, key_path.find('.'));
+  for (const char* k : simulation_keys)
+    if (top == k) return true;
+  return false;
 }
 
 namespace {

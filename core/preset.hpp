@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/paper.hpp"
@@ -185,6 +186,8 @@ void apply_override(nlohmann::json& j, const std::string& assignment);
 /// and so fields.h5: seed, geometry, material, integration, preparation, driving, run,
 /// sampling. The one list of them (stage stamps, resume identity, stage consistency).
 [[nodiscard]] nlohmann::json simulation_part(const nlohmann::json& effective);
+/// Whether a dotted key path ("run.duration", "seed") lies in simulation_part.
+[[nodiscard]] bool is_simulation_key(std::string_view key_path);
 
 /// The dotted key paths at which two JSON trees differ ("driving.velocity", ...).
 [[nodiscard]] std::vector<std::string> differing_keys(const nlohmann::json& a, const nlohmann::json& b);

@@ -39,7 +39,7 @@ double num(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : s
 
 }  // namespace
 
-std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run) {
+std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run, const std::filesystem::path& figures_dir) {
   const auto t_start = std::chrono::steady_clock::now();
   const Fields f = analysis::analysed_window(read_fields(run.fields()), p);
   const auto a = analysis::read_analysis(run.analysis());
@@ -51,7 +51,7 @@ std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run) {
   const std::string analysis_hash = sha256_file(run.analysis());
   const auto& C = a.cells;
   const bool linear = f.grid.geometry == GeometryType::linear;
-  const auto dir = run.figures();
+  const auto& dir = figures_dir;
   std::filesystem::create_directories(dir);
   const ChartStyle style = ChartStyle::of(p.render);
   std::vector<FigureEntry> figs;

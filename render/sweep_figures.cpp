@@ -24,10 +24,10 @@ std::array<unsigned char, 3> colour(std::size_t k) {
 }
 }  // namespace
 
-std::vector<FigureEntry> render_sweep_figures(const std::filesystem::path& dir, const std::vector<SweepMember>& members,
+std::vector<FigureEntry> render_sweep_figures(const std::filesystem::path& out, const std::vector<SweepMember>& members,
                                               const analysis::MuOfI& law, const Preset& p) {
   const ChartStyle style = ChartStyle::of(p.render);
-  const auto figs = dir / "figures";
+  const auto figs = out / "figures";
   std::filesystem::create_directories(figs);
   XYChart w, mi, mt;
   w.x_title = "z − z0 [d]", w.y_title = "W [d]", w.log_x = w.log_y = true;

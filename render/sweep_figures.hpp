@@ -17,8 +17,9 @@ struct SweepMember {
   std::string label;             ///< its varied values, for the legend
 };
 
-/// Writes the figures into dir/figures and returns them (file and caption).
-std::vector<FigureEntry> render_sweep_figures(const std::filesystem::path& dir, const std::vector<SweepMember>& members,
+/// Writes the figures into out/figures (out: the sweep folder, or its staging folder) and
+/// returns them (file and caption).
+std::vector<FigureEntry> render_sweep_figures(const std::filesystem::path& out, const std::vector<SweepMember>& members,
                                               const analysis::MuOfI& law, const Preset& style_preset);
 
 }  // namespace sfs::render

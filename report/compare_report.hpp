@@ -23,7 +23,8 @@ inline constexpr int compare_schema_version = 2;
 /// (every compared height within). The paper's test of rate independence.
 [[nodiscard]] nlohmann::json compare_width_profiles(const nlohmann::json& report_a, const nlohmann::json& report_b);
 
-/// Writes OUT/compare.json, OUT/index.html and OUT/figures/{a,b}/; each file atomically.
+/// Writes compare.json, index.html and figures/{a,b}/ into out (the comparison folder, or its
+/// staging folder: core/output_set.hpp); each file atomically.
 void compare_stage(const std::filesystem::path& run_a, const std::filesystem::path& run_b,
                    const std::filesystem::path& out);
 

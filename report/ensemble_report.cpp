@@ -150,11 +150,11 @@ std::string render_ensemble_html(const json& e) {
 
 }  // namespace
 
-void ensemble_report_stage(const fs::path& dir, const std::vector<EnsembleMember>& members, double factor) {
+void ensemble_report_stage(const fs::path& dir, const fs::path& out, const std::vector<EnsembleMember>& members, double factor) {
   const json e = build_ensemble(dir, members, factor);
   const std::string html = render_ensemble_html(e);
-  write_text_atomic(dir / "ensemble.json", e.dump(2) + "\n");
-  write_text_atomic(dir / "index.html", html);
+  write_text_atomic(out / "ensemble.json", e.dump(2) + "\n");
+  write_text_atomic(out / "index.html", html);
   const auto& m = e.at("error_model");
   log::info("ensemble: " + std::to_string(members.size()) + " realisations; error model " +
             (m.at("pass").get<bool>() ? "passes" : "fails") + " (block error / sd: kappa " +

@@ -23,7 +23,9 @@ struct EnsembleMember {
 [[nodiscard]] nlohmann::json build_ensemble(const std::filesystem::path& dir, const std::vector<EnsembleMember>& members,
                                             double factor);
 
-/// Writes DIR/ensemble.json and DIR/index.html atomically.
-void ensemble_report_stage(const std::filesystem::path& dir, const std::vector<EnsembleMember>& members, double factor);
+/// Reads the realisations' reports in dir, writes ensemble.json and index.html into out (dir
+/// itself, or its staging folder: core/output_set.hpp).
+void ensemble_report_stage(const std::filesystem::path& dir, const std::filesystem::path& out, const std::vector<EnsembleMember>& members,
+                           double factor);
 
 }  // namespace sfs::report

@@ -383,12 +383,11 @@ json build_report(const Preset& p, const RunFolder& run) {
           {"preset", p.to_json()}};
 }
 
-void report_stage(const Preset& p, const RunFolder& run) {
+void report_stage(const Preset& p, const RunFolder& run, const fs::path& out) {
   const json report = build_report(p, run);
   const std::string html = render_report_html(report);
-  // Both are made before either is written, so a failure leaves the old pair intact.
-  write_text_atomic(run.report_json(), report.dump(2) + "\n");
-  write_text_atomic(run.index_html(), html);
+  write_text_atomic(out / "report.json", report.dump(2) + "\n");
+  write_text_atomic(out / "index.html", html);
   int passed = 0, applicable = 0;
   for (const auto& c : report.at("checks"))
     if (c.at("status") != "not applicable") ++applicable, passed += c.at("status") == "pass";

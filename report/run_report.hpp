@@ -42,7 +42,8 @@ inline constexpr int report_schema_version = 2;
 /// index.html's text for a report built by build_report.
 [[nodiscard]] std::string render_report_html(const nlohmann::json& report);
 
-/// The stage: writes run.report_json() and run.index_html(), each atomically.
-void report_stage(const Preset& p, const RunFolder& run);
+/// The stage: writes report.json and index.html into `out` (the run folder itself, or its
+/// staging folder: core/output_set.hpp).
+void report_stage(const Preset& p, const RunFolder& run, const std::filesystem::path& out);
 
 }  // namespace sfs::report

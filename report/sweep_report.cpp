@@ -31,7 +31,7 @@ double num(const json& t, const char* k) { return t.contains(k) && t.at(k).is_nu
 
 }  // namespace
 
-json build_sweep(const fs::path& dir, const std::vector<std::string>& keys, const std::vector<SweepEntry>& members,
+json build_sweep(const fs::path& dir, const fs::path& figures_dir, const std::vector<std::string>& keys, const std::vector<SweepEntry>& members,
                  const analysis::MuOfI& law, const std::vector<SweepFigure>& figures) {
   if (members.empty()) throw RuntimeError("sweep: no members");
   json rows = json::array();
@@ -156,7 +156,7 @@ json build_sweep(const fs::path& dir, const std::vector<std::string>& keys, cons
                   "differenced here.";
   json figs = json::array();
   for (const auto& f : figures) {
-    const fs::path path = dir / "figures" / f.file;
+    const fs::path path = figures_dir / f.file;
     figs.push_back({{"path", "figures/" + f.file}, {"caption", f.caption}, {"sha256", sha256_file(path)}, {"bytes", fs::file_size(path)}});
   }
   json varied = json::array();
@@ -229,12 +229,12 @@ std::string render_sweep_html(const json& s) {
 
 }  // namespace
 
-void sweep_report_stage(const fs::path& dir, const std::vector<std::string>& keys, const std::vector<SweepEntry>& members,
+void sweep_report_stage(const fs::path& dir, const fs::path& out, const std::vector<std::string>& keys, const std::vector<SweepEntry>& members,
                         const analysis::MuOfI& law, const std::vector<SweepFigure>& figures) {
-  const json s = build_sweep(dir, keys, members, law, figures);
+  const json s = build_sweep(dir, out / "figures", keys, members, law, figures);
   const std::string html = render_sweep_html(s);
-  write_text_atomic(dir / "sweep.json", s.dump(2) + "\n");
-  write_text_atomic(dir / "index.html", html);
+  write_text_atomic(out / "sweep.json", s.dump(2) + "\n");
+  write_text_atomic(out / "index.html", html);
   log::info("sweep: " + std::to_string(members.size()) + " members; " + s.at("crossover").at("statement").get<std::string>() + " -> " +
             (dir / "index.html").string());
 }

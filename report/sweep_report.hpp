@@ -27,12 +27,14 @@ struct SweepFigure {
   std::string file, caption;  ///< relative to the sweep's figures/
 };
 
-[[nodiscard]] nlohmann::json build_sweep(const std::filesystem::path& dir, const std::vector<std::string>& keys,
-                                         const std::vector<SweepEntry>& members, const analysis::MuOfI& law,
-                                         const std::vector<SweepFigure>& figures);
+/// sweep.json's content: the members' reports in dir, the figures in figures_dir.
+[[nodiscard]] nlohmann::json build_sweep(const std::filesystem::path& dir, const std::filesystem::path& figures_dir,
+                                         const std::vector<std::string>& keys, const std::vector<SweepEntry>& members,
+                                         const analysis::MuOfI& law, const std::vector<SweepFigure>& figures);
 
-/// Writes DIR/sweep.json and DIR/index.html atomically.
-void sweep_report_stage(const std::filesystem::path& dir, const std::vector<std::string>& keys,
+/// Reads the members' reports in dir, writes sweep.json and index.html into out (dir itself,
+/// or its staging folder: core/output_set.hpp).
+void sweep_report_stage(const std::filesystem::path& dir, const std::filesystem::path& out, const std::vector<std::string>& keys,
                         const std::vector<SweepEntry>& members, const analysis::MuOfI& law, const std::vector<SweepFigure>& figures);
 
 }  // namespace sfs::report

@@ -16,7 +16,7 @@ namespace sfs::sim {
 
 using nlohmann::json;
 
-void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOptions& o) {
+void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOptions& o, const std::filesystem::path& out) {
   std::unique_ptr<cg::CoarseGrainer> grainer;
   double top = 0.0;
   std::vector<cg::GrainPoint> grains;
@@ -76,10 +76,10 @@ void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOpt
   prov["finished"] = utc_now();
   prov["run"] = summary.run_record();
   f.provenance = prov;
-  write_text_atomic(run.dir() / "simulation.json",
+  write_text_atomic(out / "simulation.json",
                     json{{"preset", p.to_json()}, {"provenance", prov}, {"summary", summary.to_json()}}.dump(2) +
                         "\n");
-  write_fields(run.fields(), f);
+  write_fields(out / "fields.h5", f);
   log::info("fields: " + std::to_string(grainer->samples()) + " samples on a " +
             std::to_string(f.grid.nx()) + " x " + std::to_string(f.grid.nz()) + " grid -> " +
             run.fields().string());

@@ -16,7 +16,8 @@ struct SimulateOptions {
   std::int64_t stop_at_step = -1;  ///< for tests: emulate an interruption
 };
 
-/// Runs the preset and writes run.fields() and DIR/simulation.json atomically.
-void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOptions& o);
+/// Runs the preset (checkpoints in run.checkpoints()) and writes fields.h5 and simulation.json
+/// into `out` (the run folder itself, or its staging folder: core/output_set.hpp).
+void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOptions& o, const std::filesystem::path& out);
 
 }  // namespace sfs::sim

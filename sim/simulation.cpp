@@ -188,18 +188,23 @@ json identity(const Preset& p, bool settled_only) {
 }
 
 void check_identity(const json& meta, const Preset& p, bool settled_only, const fs::path& path) {
-  if (!meta.contains("simulation"))
-    throw RuntimeError("cannot resume from " + path.string() + ": it does not record the settings it was made with "
-                       "(an older sfsreport); start again without --resume");
+  check_checkpoint_settings(meta, p, settled_only, path, "cannot resume from", "start again without --resume");
+}
+
+}  // namespace
+
+void check_checkpoint_settings(const json& meta, const Preset& p, bool settled_only, const fs::path& path,
+                               const std::string& action, const std::string& otherwise) {
+  if (!meta.is_object() || !meta.contains("simulation"))
+    throw RuntimeError(action + " " + path.string() + ": it does not record the settings it was made with (an older sfsreport); " +
+                       otherwise);
   const auto diff = differing_keys(meta.at("simulation"), identity(p, settled_only));
   if (diff.empty()) return;
   std::string keys;
   for (const auto& k : diff) keys += (keys.empty() ? "" : ", ") + k;
-  throw RuntimeError("cannot resume from " + path.string() + ": it is of another run (" + keys +
-                     " differ from the preset); start again without --resume, or use the preset it was made with");
+  throw RuntimeError(action + " " + path.string() + ": it is of another run (" + keys + " differ from the preset); " + otherwise +
+                     ", or use the preset it was made with");
 }
-
-}  // namespace
 
 SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
   SimulationSummary summary;

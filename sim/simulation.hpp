@@ -59,6 +59,14 @@ struct SamplingSteps {
 /// within preparation.max_settle_time.
 void settle(System& s, const Preset& p, SimulationSummary& summary);
 
+/// A checkpoint's metadata (System::load) must record the settings of `p` it depends on: the
+/// whole simulation part for a drive checkpoint, the settling part (seed, cell, contacts, time
+/// step, preparation) for a settled packing (settled_only). Else RuntimeError "ACTION PATH: it
+/// is of another run (KEYS differ from the preset); OTHERWISE, or use the preset it was made
+/// with" (--resume; lammps export's packing).
+void check_checkpoint_settings(const nlohmann::json& metadata, const Preset& p, bool settled_only, const std::filesystem::path& path,
+                               const std::string& action, const std::string& otherwise);
+
 /// Runs the preset (settling included, unless resuming) and returns its summary. The
 /// final state is saved as final.ckpt beside the other checkpoints.
 SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o);

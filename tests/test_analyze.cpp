@@ -209,7 +209,7 @@ TEST(Analyze, StageWritesAnalysisFilesThatReadBack) {
   test::SfsFlow s;
   s.blocks = 5, s.mu_noise = 0.01;
   write_fields(run.fields(), test::sfs_flow_fields(s, p));
-  analysis::analyze_stage(p, run);
+  analysis::analyze_stage(p, run, run.dir());
   ASSERT_TRUE(std::filesystem::exists(run.analysis()));
   const auto j = json::parse(read_text(run.dir() / "analysis.json"));
   for (const auto& c : j["summary"]["checks"])

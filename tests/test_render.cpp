@@ -253,10 +253,10 @@ TEST(Render, StageWritesEveryFigureDeterministically) {
   auto fields = sfs::test::synthetic_fields(14, 11);
   fields.preset = p.to_json();  // made for this preset, as analyze checks
   sfs::write_fields(run.fields(), fields);
-  sfs::analysis::analyze_stage(p, run);
+  sfs::analysis::analyze_stage(p, run, run.dir());
   auto small = p;
   small.render.width = 400, small.render.height = 300, small.render.font_size = 12;
-  const auto figs = sfs::render::render_stage(small, run);
+  const auto figs = sfs::render::render_stage(small, run, run.figures());
   EXPECT_GE(figs.size(), 17u);
   std::map<std::string, std::string> first;
   for (const auto& f : figs) {
@@ -266,7 +266,7 @@ TEST(Render, StageWritesEveryFigureDeterministically) {
   }
   EXPECT_TRUE(std::filesystem::exists(run.figures() / "cross_section.vti"));
   EXPECT_TRUE(std::filesystem::exists(run.figures() / "manifest.json"));
-  (void)sfs::render::render_stage(small, run);
+  (void)sfs::render::render_stage(small, run, run.figures());
   for (const auto& [file, hash] : first) EXPECT_EQ(sfs::sha256_file(run.figures() / file), hash) << file;
 }
 
@@ -316,7 +316,7 @@ TEST(Render, FallsBackToXvfbWhenOsmesaIsUnavailable) {
   auto fields = sfs::test::synthetic_fields(14, 11);
   fields.preset = p.to_json();
   sfs::write_fields(run.fields(), fields);
-  sfs::analysis::analyze_stage(p, run);
+  sfs::analysis::analyze_stage(p, run, run.dir());
   const auto r = sfs::test::run_sfsreport("render " + dir.path().string(), "SFS_OSMESA_DISABLE=1");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(std::filesystem::exists(run.figures() / "map_velocity.png"));

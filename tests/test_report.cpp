@@ -63,9 +63,9 @@ void make_run(const fs::path& dir, const sfs::Preset& p, const sfs::test::SfsFlo
                            {"drive_steps", 20}, {"drive_time", 2.0}, {"wall_seconds", 0.5},
                            {"grain_steps_per_second", 60000.0}, {"resumed", false}}}};
   sfs::write_fields(run.fields(), f);
-  sfs::analysis::analyze_stage(p, run);
-  (void)sfs::render::render_stage(p, run);
-  sfs::report::report_stage(p, run);
+  sfs::analysis::analyze_stage(p, run, run.dir());
+  (void)sfs::render::render_stage(p, run, run.figures());
+  sfs::report::report_stage(p, run, run.dir());
 }
 
 class Report : public ::testing::Test {
@@ -185,7 +185,7 @@ TEST_F(Report, HostileTextFromThePresetAndTheManifestIsEscaped) {
   json m = json::parse(sfs::read_text(r.figures() / "manifest.json"));
   m["figures"][0]["caption"] = "</figcaption><script>console.error('caption')</script>";
   sfs::write_text_atomic(r.figures() / "manifest.json", m.dump());
-  sfs::report::report_stage(p, r);
+  sfs::report::report_stage(p, r, r.dir());
   if (jsonschema_available()) {
     EXPECT_EQ(validate("report.schema.json", r.report_json()), 0);
   }
@@ -210,7 +210,7 @@ TEST_F(Report, AMissingFigureStopsTheReportAndLeavesTheOldOneIntact) {
   const std::string before_json = sfs::read_text(r.report_json()), before_html = sfs::read_text(r.index_html());
   fs::remove(r.figures() / "ratio_s23_vs_theta.png");
   try {
-    sfs::report::report_stage(small_preset(), r);
+    sfs::report::report_stage(small_preset(), r, r.dir());
     FAIL() << "no error for a missing figure";
   } catch (const sfs::RuntimeError& e) {
     EXPECT_NE(std::string(e.what()).find("ratio_s23_vs_theta.png"), std::string::npos) << e.what();
@@ -218,7 +218,7 @@ TEST_F(Report, AMissingFigureStopsTheReportAndLeavesTheOldOneIntact) {
   EXPECT_EQ(sfs::read_text(r.report_json()), before_json);
   EXPECT_EQ(sfs::read_text(r.index_html()), before_html);
   fs::remove(r.figures() / "manifest.json");
-  EXPECT_THROW(sfs::report::report_stage(small_preset(), r), sfs::RuntimeError);
+  EXPECT_THROW(sfs::report::report_stage(small_preset(), r, r.dir()), sfs::RuntimeError);
 }
 
 TEST_F(Report, OpensInHeadlessChromiumWithEveryImageAndNoConsoleError) {

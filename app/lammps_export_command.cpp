@@ -1,0 +1,32 @@
+#include "app/lammps_export_command.hpp"
+
+#include "core/atomic_file.hpp"
+#include "core/errors.hpp"
+#include "core/log.hpp"
+#include "core/output_set.hpp"
+#include "lammps/export.hpp"
+
+namespace sfs::app {
+
+namespace fs = std::filesystem;
+
+void run_lammps_export(const RunFolder& folder, const Preset& p, const std::optional<fs::path>& from) {
+  std::error_code ec;
+  const bool has_results = fs::exists(folder.fields(), ec) || fs::exists(folder.dir() / "dumps", ec);
+  const bool keep_preset = has_results && fs::exists(folder.preset(), ec);
+  if (keep_preset) {
+    const auto diff = differing_keys(simulation_part(parse_preset(folder.read_preset()).to_json()), simulation_part(p.to_json()));
+    if (!diff.empty()) {
+      std::string keys;
+      for (const auto& k : diff) keys += (keys.empty() ? "" : ", ") + k;
+      throw ConfigError("lammps export: " + folder.dir().string() + " holds the fields.h5 or dumps of a run with other simulation " +
+                        "settings (" + keys + "); export into a new folder");
+    }
+  }
+  OutputSet set(folder.dir(), "export");
+  if (!keep_preset) write_text_atomic(set.staging() / "preset.json", p.to_json().dump(2) + "\n");
+  (void)lammps::lammps_export(p, folder, from, set.staging());
+  set.commit();
+}
+
+}  // namespace sfs::app

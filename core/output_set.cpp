@@ -1,0 +1,105 @@
+#include "core/output_set.hpp"
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+#include <vector>
+
+#include "core/atomic_file.hpp"
+#include "core/errors.hpp"
+#include "core/log.hpp"
+
+namespace sfs {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr const char* commit_record = ".sfsreport-commit.json";
+
+/// Moves staging/name onto dir/name. Repeatable after a kill at any point: a folder's old
+/// copy is first moved aside into the staging folder (as .replaced-NAME), then the new one
+/// renamed in; once staging/name is gone the move is done.
+void move_into_place(const fs::path& dir, const fs::path& staging, const std::string& name) {
+  const fs::path from = staging / name, to = dir / name, aside = staging / (".replaced-" + name);
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(from, ec))) return;  // moved already
+  const auto target = fs::symlink_status(to, ec);
+  const bool folder = fs::is_directory(fs::symlink_status(from, ec));
+  if (fs::exists(target) && (folder || fs::is_directory(target))) {
+    // rename() replaces a file at once, but not a folder that holds files.
+    fs::remove_all(aside, ec);
+    fs::rename(to, aside, ec);
+    if (ec) throw RuntimeError("cannot move '" + to.string() + "' aside for the new one: " + ec.message());
+  }
+  fs::rename(from, to, ec);
+  if (ec) throw RuntimeError("cannot move '" + from.string() + "' into place as '" + to.string() + "': " + ec.message());
+}
+
+void finish(const fs::path& dir, const fs::path& staging, const std::vector<std::string>& names) {
+  for (const auto& n : names) move_into_place(dir, staging, n);
+  std::error_code ec;
+  fs::remove(dir / commit_record, ec);
+  fs::remove_all(staging, ec);
+}
+
+}  // namespace
+
+OutputSet::OutputSet(fs::path dir, std::string stage) : dir_(std::move(dir)), stage_(std::move(stage)) {
+  staging_ = dir_ / ("." + stage_ + ".tmp." + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::remove_all(staging_, ec);  // this process's own, of a commit that failed before
+  fs::create_directories(staging_, ec);
+  if (ec) throw RuntimeError("cannot create the staging folder '" + staging_.string() + "': " + ec.message());
+}
+
+OutputSet::~OutputSet() {
+  if (committed_) return;
+  std::error_code ec;
+  if (!fs::exists(dir_ / commit_record, ec)) fs::remove_all(staging_, ec);  // a failed commit's are the next command's to finish
+}
+
+void OutputSet::commit() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(staging_, ec))
+    if (!is_temporary_name(e.path())) names.push_back(e.path().filename().string());
+  if (ec) throw RuntimeError("cannot read the staging folder '" + staging_.string() + "': " + ec.message());
+  std::sort(names.begin(), names.end());
+  // The commit point: from here the set is taken in whole, by this command or the next.
+  write_text_atomic(dir_ / commit_record,
+                    json{{"stage", stage_}, {"staging", staging_.filename().string()}, {"names", names}}.dump(2) + "\n");
+  finish(dir_, staging_, names);
+  committed_ = true;
+}
+
+void recover_folder(const fs::path& dir) {
+  const fs::path record = dir / commit_record;
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(record, ec))) {
+    json r;
+    try {
+      r = json::parse(read_text(record));
+    } catch (const std::exception& e) {
+      throw RuntimeError("'" + record.string() + "' (an interrupted commit of a stage's outputs) is unreadable: " + e.what() +
+                         "; remove it and run the stage again");
+    }
+    const std::string staging = r.value("staging", std::string());
+    // Plain names in this folder only: the record is a file in it, and could be edited.
+    const auto plain = [](const std::string& n) { return !n.empty() && n != "." && n != ".." && n.find('/') == std::string::npos; };
+    bool inside = plain(staging) && is_temporary_name(staging);
+    std::vector<std::string> names;
+    for (const auto& n : r.value("names", json::array())) {
+      names.push_back(n.is_string() ? n.get<std::string>() : std::string());
+      inside = inside && plain(names.back());
+    }
+    if (!inside) throw RuntimeError("'" + record.string() + "' names files outside its folder; remove it and run the stage again");
+    log::warn("finishing the commit of " + r.value("stage", std::string("a stage")) + "'s outputs that a killed command left in " +
+              dir.string());
+    finish(dir, dir / staging, names);
+  }
+  remove_stale_temporaries(dir);
+}
+
+}  // namespace sfs

@@ -1,0 +1,192 @@
+// Reliability of outputs (README, "Reliability"): a stage's outputs replaced as one set, the
+// folder's preset.json written only with the fields.h5 it describes, and a LAMMPS deck started
+// only from a packing of its own settings.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include "core/atomic_file.hpp"
+#include "core/preset.hpp"
+#include "core/sha256.hpp"
+#include "reliability_fixture.hpp"
+#include "test_util.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using sfs::test::Reliability;
+using sfs::test::run_binary;
+
+/// Every file under dir (relative name -> SHA-256), temporaries included.
+std::map<std::string, std::string> hashes(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = sfs::sha256_file(e.path());
+  return out;
+}
+
+/// The staging folders (DIR/.STAGE.tmp.PID) a command left in dir.
+std::vector<fs::path> staging_folders(const fs::path& dir) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_directory() && sfs::is_temporary_name(e.path())) out.push_back(e.path());
+  return out;
+}
+
+}  // namespace
+
+TEST_F(Reliability, AStageReplacesItsOutputsAsOneSet) {
+  // The case: analyze with a full disk replaced analysis.json with the new I_cut and
+  // kept the old analysis.h5. Now neither is replaced, nor preset.json, which the --set goes to.
+  const fs::path run = copy("one-set");
+  const auto before = hashes(run);
+  auto r = run_binary({"--quiet", "analyze", run.string(), "--force", "--set", "analysis.I_cut=6e-5"},
+                      static_cast<long>(fs::file_size(run / "analysis.h5") / 3));
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  for (const char* f : {"analysis.json", "analysis.h5", "preset.json"}) EXPECT_EQ(sfs::sha256_file(run / f), before.at(f)) << f;
+
+  // Render with a full disk: no new figure beside old ones, the manifest and figures as they were.
+  const auto figures_before = hashes(run / "figures");
+  r = run_binary({"--quiet", "render", run.string(), "--force", "--set", "render.width=420"}, 20000);
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_EQ(hashes(run / "figures"), figures_before);
+
+  // Render killed with SIGKILL half-way through its figures: the same.
+  const pid_t pid = sfs::test::start_binary({"--quiet", "render", run.string(), "--force", "--set", "render.width=440"});
+  // Half-way: five new figures made (staged, or, were they written in place, in figures/).
+  const auto new_figures = [&] {
+    std::size_t made = 0;
+    std::error_code ec;
+    for (const auto& s : staging_folders(run))
+      for (const auto& e : fs::directory_iterator(s / "figures", ec)) made += e.path().extension() == ".png";
+    for (const auto& [name, sha] : figures_before)
+      made += name.ends_with(".png") && fs::exists(run / "figures" / name) && sfs::sha256_file(run / "figures" / name) != sha;
+    return made;
+  };
+  bool halfway = false;
+  for (int t = 0; t < 600 && !halfway; ++t) ::usleep(20000), halfway = new_figures() >= 5;
+  ::kill(pid, SIGKILL);
+  (void)sfs::test::finish_binary(pid);
+  EXPECT_TRUE(halfway) << "render never had five new figures";
+  EXPECT_EQ(hashes(run / "figures"), figures_before);
+  // The next command removes the killed render's staging folder; the report is still of the
+  // old figures, rightly up to date.
+  r = run_binary({"--quiet", "report", run.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(staging_folders(run).empty());
+
+  // The report's stamp covers the figures it shows, not only the manifest: a figure changed
+  // since (a mixed set of any origin) is not "up to date" but refused, by name.
+  const fs::path mixed = copy("mixed-figures");
+  sfs::write_text_atomic(mixed / "figures" / "map_theta.png", sfs::read_text(mixed / "figures" / "map_s11.png"));
+  r = run_binary({"report", mixed.string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(r.output.find("up to date"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("map_theta.png"), std::string::npos) << r.output;
+}
+
+TEST_F(Reliability, AKilledCommitIsFinishedByTheNextCommand) {
+  // What a command killed between the commit record and its last move leaves: the record,
+  // its staging folder, and (for a folder) the old one moved aside already.
+  const fs::path run = copy("half-commit");
+  const fs::path staging = run / ".render.tmp.99999";
+  fs::create_directories(staging);
+  fs::copy(run / "figures", staging / "figures", fs::copy_options::recursive);
+  sfs::write_text_atomic(staging / "figures" / "note.txt", "of the new set");
+  fs::rename(run / "figures", staging / ".replaced-figures");
+  sfs::write_text_atomic(staging / "analysis.json", "{\"the new\": \"analysis.json\"}\n");
+  sfs::write_text_atomic(run / ".sfsreport-commit.json",
+                         json{{"stage", "render"}, {"staging", ".render.tmp.99999"}, {"names", {"analysis.json", "figures"}}}.dump());
+  const auto r = run_binary({"--quiet", "report", run.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(sfs::read_text(run / "figures" / "note.txt"), "of the new set");
+  EXPECT_EQ(sfs::read_text(run / "analysis.json"), "{\"the new\": \"analysis.json\"}\n");
+  EXPECT_FALSE(fs::exists(staging));
+  EXPECT_FALSE(fs::exists(run / ".sfsreport-commit.json"));
+  // A record that names files outside its folder is refused, and nothing is moved.
+  sfs::write_text_atomic(run / ".sfsreport-commit.json",
+                         json{{"stage", "x"}, {"staging", ".x.tmp.1"}, {"names", {"../outside"}}}.dump());
+  const auto bad = run_binary({"--quiet", "report", run.string()});
+  EXPECT_EQ(bad.exit_code, 1) << bad.output;
+  EXPECT_NE(bad.output.find("outside its folder"), std::string::npos) << bad.output;
+}
+
+TEST_F(Reliability, OnlyTheCommandThatWritesFieldsWritesPresetJson) {
+  const fs::path run = copy("preset-writers");
+  const auto before = hashes(run);
+  const auto unchanged = [&](const std::string& why) {
+    for (const char* f : {"preset.json", "report.json", "index.html", "analysis.h5", "figures/manifest.json"})
+      EXPECT_EQ(sfs::sha256_file(run / f), before.at(f)) << why << ": " << f;
+  };
+  // The cases, and others of the kind: a simulation key given to analyze, render or
+  // report is refused (exit 2, the key named), even at its current value.
+  for (const auto& [command, set] : std::vector<std::pair<std::string, std::string>>{
+           {"report", "seed=99"}, {"render", "run.duration=6"}, {"analyze", "sampling.every=100"},
+           {"report", "material.kn=30000"}, {"analyze", "geometry={\"grains\": 400}"}, {"report", "seed=7"}}) {
+    const auto r = run_binary({command, run.string(), "--set", set});
+    EXPECT_EQ(r.exit_code, 2) << command << " --set " << set << ": " << r.output;
+    const std::string named = set.substr(0, set.find('=')).insert(0, 1, '\'') + "' is a simulation key";
+    EXPECT_NE(r.output.find(named), std::string::npos) << r.output;
+    unchanged(command + " --set " + set);
+  }
+  EXPECT_EQ(run_binary({"--quiet", "analyze", run.string(), "--force"}).exit_code, 0) << "the folder still analyses";
+  // An analysis key goes to preset.json with the analysis it made, the simulation keys as they were.
+  ASSERT_EQ(run_binary({"--quiet", "analyze", run.string(), "--set", "analysis.I_cut=6e-5"}).exit_code, 0);
+  const json p = json::parse(sfs::read_text(run / "preset.json"));
+  EXPECT_EQ(p.at("analysis").at("I_cut"), 6e-5);
+  EXPECT_EQ(sfs::simulation_part(p), sfs::simulation_part(json::parse(sfs::read_text(copy("reference") / "preset.json"))));
+
+  // A sweep re-run with --reuse-fields and a new value rewrote member-K/preset.json, then
+  // refused the member. Now the member's own build refuses, and its preset is kept.
+  const fs::path sweep = dir_->path() / "reuse-sweep";
+  fs::create_directories(sweep);
+  fs::rename(copy("reuse-member"), sweep / "member-1");
+  const std::string member_preset = sfs::sha256_file(sweep / "member-1" / "preset.json");
+  auto r = run_binary(sfs::test::with_small_ci("sweep", {"-o", sweep.string(), "--vary", "seed=9", "--reuse-fields"}));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(sfs::sha256_file(sweep / "member-1" / "preset.json"), member_preset);
+  EXPECT_NE(sfs::read_text(sweep / "member-1" / "run.log").find("other simulation settings (seed)"), std::string::npos);
+
+  // `lammps export -o EXISTING_RUN --set seed=9` rewrote preset.json over seed 7's fields.
+  const fs::path deck = copy("deck-over-run");
+  const std::string deck_preset = sfs::sha256_file(deck / "preset.json");
+  std::vector<std::string> x = {"--quiet", "lammps", "export", "-p", (deck / "preset.json").string(), "-o", deck.string()};
+  x.insert(x.end(), {"--set", "seed=9"});
+  r = run_binary(x);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("(seed)"), std::string::npos) << r.output;
+  EXPECT_EQ(sfs::sha256_file(deck / "preset.json"), deck_preset);
+  EXPECT_FALSE(fs::exists(deck / "deck.in"));
+  // With the run's own settings the deck is written from its packing, and preset.json kept.
+  x.resize(x.size() - 2);
+  r = run_binary(x);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(deck / "deck.in"));
+  EXPECT_EQ(sfs::sha256_file(deck / "preset.json"), deck_preset);
+}
+
+TEST_F(Reliability, ADeckStartsOnlyFromAPackingOfItsSettings) {
+  const fs::path run = copy("packing");
+  // The cases: the deck said seed 3 over seed 7's packing; material.kn changed the same way.
+  for (const std::string set : {"seed=3", "material.kn=30000", "preparation.settle_ke=5e-5", "geometry.wall_jitter=0.2",
+                                "integration.dt=2e-4"}) {
+    const fs::path out = dir_->path() / ("deck-" + set.substr(0, set.find('=')));
+    const auto r = run_binary({"--quiet", "lammps", "export", "-p", (run / "preset.json").string(), "--set", set, "-o", out.string(),
+                               "--from", run.string()});
+    EXPECT_EQ(r.exit_code, 1) << set << ": " << r.output;
+    EXPECT_NE(r.output.find("it is of another run (" + set.substr(0, set.find('=')) + " differ"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out / "deck.in")) << set;
+    EXPECT_FALSE(fs::exists(out / "preset.json")) << set;
+  }
+  // What the settled packing does not depend on may change: the drive, the run, the sampling.
+  const fs::path driven = dir_->path() / "deck-driven";
+  const auto r = run_binary({"--quiet", "lammps", "export", "-p", (run / "preset.json").string(), "--set", "driving.velocity=0.3",
+                             "-o", driven.string(), "--from", run.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(driven / "deck.in"));
+}
