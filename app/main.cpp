@@ -19,6 +19,7 @@
 #include "core/preset.hpp"
 #include "core/provenance.hpp"
 #include "core/folder_kind.hpp"
+#include "core/folder_links.hpp"
 #include "core/run_lock.hpp"
 #include "lammps/import.hpp"
 #include "sim/preset_checks.hpp"
@@ -233,6 +234,7 @@ int run(int argc, char** argv) {
     RunFolder folder(run_dir);
     const char* name = analyze->parsed() ? "analyze" : render->parsed() ? "render" : "report";
     require_folder_kind(folder.dir(), FolderKind::run, name);
+    refuse_links_in(folder.dir());  // (again under the lock) before its preset is read
     refuse_simulation_keys(run_overrides, name);
     const Preset p = run_folder_preset(folder, run_overrides);
     app::FolderSession session(folder, FolderKind::run, name);
@@ -288,6 +290,7 @@ int run(int argc, char** argv) {
   if (limport->parsed()) {
     RunFolder folder(run_dir);
     require_folder_kind(folder.dir(), FolderKind::run, "lammps import");
+    refuse_links_in(folder.dir());
     const Preset p = run_folder_preset(folder, {});
     app::FolderSession session(folder, FolderKind::run, "lammps import");
     (void)lammps::lammps_import(p, folder);

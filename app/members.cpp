@@ -12,6 +12,7 @@
 #include "core/child_process.hpp"
 #include "core/errors.hpp"
 #include "core/folder_kind.hpp"
+#include "core/folder_links.hpp"
 #include "core/log.hpp"
 #include "core/output_set.hpp"
 #include "core/run_folder.hpp"
@@ -33,6 +34,7 @@ RunLock open_member(const fs::path& dir, const Member& m, int index, int count) 
   check_output_folder(folder, FolderKind::run, false);
   RunLock lock(folder);
   check_output_folder(folder, FolderKind::run, false);  // again, now that nobody else may change it
+  refuse_links_in(folder);
   recover_folder(folder);
   const RunFolder run(folder);
   if (!fs::exists(run.log()))

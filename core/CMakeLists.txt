@@ -8,6 +8,7 @@ add_library(sfs_core
   run_lock.cpp
   fields.cpp
   folder_kind.cpp
+  folder_links.cpp
   h5_util.cpp
   log.cpp
   output_set.cpp

@@ -21,7 +21,12 @@ AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
   name += ".tmp.";
   name += std::to_string(::getpid());
   temp_ = target_.parent_path() / name;
-  if (!target_.parent_path().empty()) fs::create_directories(target_.parent_path());
+  std::error_code ec;
+  if (!target_.parent_path().empty()) fs::create_directories(target_.parent_path(), ec);
+  if (ec) throw RuntimeError("cannot create the folder of '" + target_.string() + "': " + ec.message());
+  // A file or link already there under this process's temporary name is no writer's: it goes,
+  // so that the write cannot follow a link planted at that name.
+  fs::remove_all(temp_, ec);
 }
 
 AtomicFile::~AtomicFile() {

@@ -1,6 +1,6 @@
 // Reliability of folders (README, "Reliability"): what a folder is (its kind) and which
-// command may write into it, locks on nested folders and their forgery, and member processes
-// that end with their parent.
+// command may write into it, locks on nested folders and their forgery, member processes that
+// end with their parent, and links inside a folder.
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -265,4 +265,66 @@ TEST(ReliabilityMembers, KillingASweepStopsItsMembers) {
     for (const pid_t orphan : processes_naming(sweep.string())) ::kill(orphan, SIGKILL);  // none, when it passes
     if (!stopped) (void)members_stop(sweep, 15);
   }
+}
+
+TEST_F(FolderKinds, NothingIsWrittenThroughALinkInsideAFolder) {
+  // Where each link would have led: a folder (or file) of someone else's, checked untouched.
+  const fs::path elsewhere = dir_->path() / "elsewhere";
+  const auto refused = [&](const std::vector<std::string>& args, const fs::path& link, const std::string& why) {
+    const auto r = run_binary(args);
+    EXPECT_EQ(r.exit_code, 2) << why << ": " << r.output;
+    EXPECT_NE(r.output.find(link.string() + "' is a symbolic link"), std::string::npos) << why << ": " << r.output;
+  };
+  const auto fresh_elsewhere = [&] {
+    fs::remove_all(elsewhere);
+    fs::create_directories(elsewhere);
+    sfs::write_text_atomic(elsewhere / "theirs.txt", "theirs");
+  };
+  const auto elsewhere_untouched = [&](const std::string& why) {
+    std::vector<std::string> names;
+    for (const auto& e : fs::recursive_directory_iterator(elsewhere)) names.push_back(e.path().filename().string());
+    EXPECT_EQ(names, std::vector<std::string>{"theirs.txt"}) << why;
+    EXPECT_EQ(sfs::read_text(elsewhere / "theirs.txt"), "theirs") << why;
+  };
+  // The cases: figures/ or checkpoints/ a link to another folder.
+  for (const char* sub : {"figures", "checkpoints", ".stamps"}) {
+    fresh_elsewhere();
+    const fs::path run = copy(std::string("link-") + sub);
+    fs::remove_all(run / sub);
+    fs::create_directory_symlink(elsewhere, run / sub);
+    refused({"--quiet", "render", run.string(), "--force"}, run / sub, sub);
+    refused(sfs::test::with_small_ci("simulate", {"-o", run.string(), "--force"}), run / sub, sub);
+    elsewhere_untouched(sub);
+  }
+  // A file the tool writes or appends to, linked to someone else's file (or to a file that
+  // does not exist yet, which a write would create).
+  for (const char* file : {"run.log", ".lock", "preset.json", "report.json", "figures/manifest.json", "checkpoints/drive.ckpt"}) {
+    fresh_elsewhere();
+    const fs::path run = copy("link-file");
+    fs::remove(run / file);
+    fs::create_symlink(elsewhere / (std::string(file) == ".lock" ? "created.lock" : "theirs.txt"), run / file);
+    refused({"--quiet", "report", run.string(), "--force"}, run / file, file);
+    elsewhere_untouched(file);
+  }
+  // A sweep's member that is a link to a run folder elsewhere: that run is not written.
+  const fs::path sweep = legacy_parent("link-sweep", "sweep", "member-", "sweep.json");
+  const fs::path outside = copy("outside-run");
+  const std::string outside_preset = sfs::sha256_file(outside / "preset.json");
+  fs::remove_all(sweep / "member-2");
+  fs::create_directory_symlink(outside, sweep / "member-2");
+  refused(sfs::test::with_small_ci("sweep", {"-o", sweep.string(), "--vary", "seed=7,8"}), sweep / "member-2", "member-2");
+  EXPECT_EQ(sfs::sha256_file(outside / "preset.json"), outside_preset);
+  EXPECT_FALSE(fs::exists(outside / ".lock"));
+  // A comparison's figures/a, linked into run A.
+  const fs::path a = copy("link-a"), b = copy("link-b"), cmp = dir_->path() / "link-cmp";
+  ASSERT_EQ(run_binary({"--quiet", "report", "--compare", a.string(), b.string(), "-o", cmp.string()}).exit_code, 0);
+  const std::string a_figures = sfs::sha256_file(a / "figures" / "manifest.json");
+  fs::remove_all(cmp / "figures" / "a");
+  fs::create_directory_symlink(a / "figures", cmp / "figures" / "a");
+  refused({"--quiet", "report", "--compare", a.string(), b.string(), "-o", cmp.string()}, cmp / "figures" / "a", "figures/a");
+  EXPECT_EQ(sfs::sha256_file(a / "figures" / "manifest.json"), a_figures);
+  // The folder named on the command line may itself be a link (a run on another disk).
+  const fs::path real = copy("real-run");
+  fs::create_directory_symlink(real, dir_->path() / "linked-run");
+  EXPECT_EQ(run_binary({"--quiet", "report", (dir_->path() / "linked-run").string()}).exit_code, 0);
 }

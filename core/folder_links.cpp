@@ -1,0 +1,59 @@
+#include "core/folder_links.hpp"
+
+#include <string_view>
+
+#include "core/errors.hpp"
+#include "core/folder_kind.hpp"
+
+namespace sfs {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::string_view written_files[] = {
+    "preset.json", "fields.h5",    "analysis.h5",   "analysis.json", "report.json",   "index.html",
+    "run.log",     "simulation.json", "deck.in",    "packing.data",  "compare.json",  "sweep.json",
+    "ensemble.json", ".lock",      ".sfsreport-commit.json"};
+constexpr std::string_view written_folders[] = {"figures", "checkpoints", ".stamps", ".member-presets"};
+
+bool is_member_name(const std::string& name) {
+  for (const std::string_view prefix : {"member-", "realisation-"})
+    if (name.starts_with(prefix) && name.size() > prefix.size() &&
+        name.find_first_not_of("0123456789", prefix.size()) == std::string::npos)
+      return true;
+  return false;
+}
+
+[[noreturn]] void refuse(const fs::path& link) {
+  std::error_code ec;
+  const fs::path to = fs::read_symlink(link, ec);
+  throw ConfigError("'" + link.string() + "' is a symbolic link" + (ec ? std::string() : " (to '" + to.string() + "')") +
+                    ": sfsreport writes nothing through a link inside a folder; replace it with the file or folder itself");
+}
+
+bool is_link(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_symlink(fs::symlink_status(p, ec));
+}
+
+}  // namespace
+
+void refuse_links_in(const fs::path& dir) {
+  for (const auto name : written_files)
+    if (is_link(dir / name)) refuse(dir / name);
+  if (is_link(dir / folder_kind_file)) refuse(dir / folder_kind_file);
+  std::error_code ec;
+  for (const auto name : written_folders) {
+    const fs::path sub = dir / name;
+    if (is_link(sub)) refuse(sub);
+    if (!fs::is_directory(sub, ec)) continue;
+    // The iterator does not follow links: each is met as itself.
+    for (auto it = fs::recursive_directory_iterator(sub, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+      if (it->is_symlink(ec)) refuse(it->path());
+  }
+  for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec))
+    if (is_member_name(it->path().filename().string()) && it->is_symlink(ec)) refuse(it->path());
+}
+
+}  // namespace sfs

@@ -1,0 +1,18 @@
+#pragma once
+// sfsreport writes through no link inside a folder (docs/design.md §13): a figures/ or
+// checkpoints/ that is a symbolic link to another folder would have a render or a simulation
+// write there. The folder named on the command line may itself be a link (runs/ on another
+// disk); nothing the tool writes inside it may be.
+#include <filesystem>
+
+namespace sfs {
+
+/// Throws ConfigError naming the first symbolic link among the paths sfsreport writes in dir:
+/// its files (preset.json, fields.h5, analysis.h5, analysis.json, report.json, index.html,
+/// run.log, simulation.json, deck.in, packing.data, compare.json, sweep.json, ensemble.json,
+/// .lock and the tool's own records), its folders figures/, checkpoints/, .stamps/ and
+/// .member-presets/ and everything in them, and its member folders (member-K,
+/// realisation-K). Called under the folder's lock, before anything is written.
+void refuse_links_in(const std::filesystem::path& dir);
+
+}  // namespace sfs
