@@ -11,6 +11,7 @@
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/h5_util.hpp"
+#include "core/json_text.hpp"
 #include "core/log.hpp"
 #include "core/paper.hpp"
 #include "core/provenance.hpp"
@@ -406,6 +407,8 @@ AnalysisFile read_analysis(const std::filesystem::path& path) {
                          std::to_string(analysis_schema_version) + " (re-run `sfsreport analyze --force`)");
     a.summary = json::parse(h5::get_string(file, "summary"));
     a.provenance = json::parse(h5::get_string(file, "provenance"));
+    if (!a.summary.is_object() || !a.provenance.is_object())
+      throw RuntimeError("analysis file '" + name + "' has a summary or provenance attribute that is not a JSON object");
     auto grid = file.openGroup("grid");
     a.x = read_doubles(grid, "x"), a.z = read_doubles(grid, "z");
     auto cells = file.openGroup("cells");
@@ -432,7 +435,7 @@ AnalysisFile read_analysis(const std::filesystem::path& path) {
   } catch (const H5::Exception& e) {
     throw RuntimeError("analysis file '" + name + "' cannot be read: " + e.getDetailMsg());
   } catch (const json::exception& e) {
-    throw RuntimeError("analysis file '" + name + "' has a corrupt summary: " + e.what());
+    throw RuntimeError("analysis file '" + name + "' has a corrupt summary: " + json_error_text(e));
   }
   return a;
 }

@@ -2,6 +2,7 @@
 // the work is done by the libraries. Exit codes: 0 success, 1 runtime failure,
 // 2 usage or configuration error (README).
 #include <CLI/CLI.hpp>
+#include <H5Cpp.h>
 #include <cctype>
 #include <cstdlib>
 #include <iostream>
@@ -20,6 +21,7 @@
 #include "core/provenance.hpp"
 #include "core/folder_kind.hpp"
 #include "core/folder_links.hpp"
+#include "core/json_text.hpp"
 #include "core/run_lock.hpp"
 #include "lammps/import.hpp"
 #include "sim/preset_checks.hpp"
@@ -233,7 +235,8 @@ int run(int argc, char** argv) {
   if (analyze->parsed() || render->parsed() || report->parsed()) {
     RunFolder folder(run_dir);
     const char* name = analyze->parsed() ? "analyze" : render->parsed() ? "render" : "report";
-    require_folder_kind(folder.dir(), FolderKind::run, name);
+    // (A folder with nothing of a run yet is named by its missing preset.json, exit 1.)
+    if (read_folder_kind(folder.dir()) != FolderKind::absent) require_folder_kind(folder.dir(), FolderKind::run, name);
     refuse_links_in(folder.dir());  // (again under the lock) before its preset is read
     refuse_simulation_keys(run_overrides, name);
     const Preset p = run_folder_preset(folder, run_overrides);
@@ -274,13 +277,13 @@ int run(int argc, char** argv) {
     }
     check_output_folder(export_dir, FolderKind::run, false);
     // (A --from folder that does not exist is named by the missing packing, below.)
-    if (!export_from.empty() && std::filesystem::exists(export_from))
-      require_folder_kind(export_from, FolderKind::run, "lammps export --from");
-    // The packing of another run folder is read under that folder's (shared) lock.
     std::optional<RunLock> read_from;
-    std::error_code ec;
-    if (!export_from.empty() && std::filesystem::exists(export_from) && !std::filesystem::equivalent(export_from, export_dir, ec))
-      read_from.emplace(export_from, RunLock::Mode::shared);
+    if (!export_from.empty() && std::filesystem::exists(export_from)) {
+      require_folder_kind(export_from, FolderKind::run, "lammps export --from");
+      check_output_apart_from_inputs(export_dir, {export_from},
+                                     "lammps export (a deck starts from its own folder's packing without --from)");
+      read_from.emplace(export_from, RunLock::Mode::shared);  // the packing is read under the run's (shared) lock
+    }
     RunFolder folder(export_dir);
     app::FolderSession session(folder, FolderKind::run, "lammps export");
     app::run_lammps_export(folder, p, export_from.empty() ? std::nullopt : std::optional<std::filesystem::path>(export_from));
@@ -289,7 +292,7 @@ int run(int argc, char** argv) {
   }
   if (limport->parsed()) {
     RunFolder folder(run_dir);
-    require_folder_kind(folder.dir(), FolderKind::run, "lammps import");
+    if (read_folder_kind(folder.dir()) != FolderKind::absent) require_folder_kind(folder.dir(), FolderKind::run, "lammps import");
     refuse_links_in(folder.dir());
     const Preset p = run_folder_preset(folder, {});
     app::FolderSession session(folder, FolderKind::run, "lammps import");
@@ -309,6 +312,20 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const sfs::NotImplementedError& e) {
     sfs::log::error(e.what());
+    return 1;
+  } catch (const nlohmann::json::exception& e) {
+    // Every JSON a command reads is checked where it is read (core/json_text.hpp); one that
+    // still gets here is this program's fault, said in its own words.
+    sfs::log::error("internal error: unexpected JSON (" + sfs::json_error_text(e) + "); please report it");
+    return 1;
+  } catch (const std::bad_alloc&) {
+    sfs::log::error("out of memory");
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    sfs::log::error("cannot use '" + e.path1().string() + "': " + e.code().message());
+    return 1;
+  } catch (const H5::Exception& e) {  // not a std::exception: every HDF5 reader catches its own
+    sfs::log::error("HDF5: " + e.getDetailMsg());
     return 1;
   } catch (const std::exception& e) {
     sfs::log::error(e.what());

@@ -8,6 +8,7 @@
 #include "analysis/analyze.hpp"
 #include "analysis/mu_of_i.hpp"
 #include "core/errors.hpp"
+#include "core/json_text.hpp"
 #include "core/log.hpp"
 #include "core/output_set.hpp"
 #include "render/sweep_figures.hpp"
@@ -33,6 +34,7 @@ Variation parse_variation(const std::string& spec) {
     try {
       value = parse_json_text(item, "--vary value '" + item + "'");
     } catch (const ConfigError&) {
+      if (!is_utf8(item)) throw ConfigError("--vary '" + utf8_text(spec) + "': a value is given bytes that are not UTF-8 text");
       value = item;  // a bare word
     }
     v.values.push_back(value);

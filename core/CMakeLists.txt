@@ -10,6 +10,7 @@ add_library(sfs_core
   folder_kind.cpp
   folder_links.cpp
   h5_util.cpp
+  json_text.cpp
   log.cpp
   output_set.cpp
   preset.cpp

@@ -90,12 +90,22 @@ void write_text_atomic(const fs::path& path, std::string_view text) {
   file.commit();
 }
 
-std::string read_text(const fs::path& path) {
+std::string read_text(const fs::path& path, std::size_t max_bytes) {
+  std::error_code ec;
+  if (fs::exists(path, ec) && !fs::is_regular_file(path, ec))
+    throw RuntimeError("'" + path.string() + "' is not a regular file (a folder, FIFO or device), so it is not read");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw RuntimeError("cannot read '" + path.string() + "'");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  std::string text;
+  std::vector<char> buf(1 << 16);
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    text.append(buf.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > max_bytes)
+      throw RuntimeError("'" + path.string() + "' is longer than " + std::to_string(max_bytes) + " bytes, the most it may be");
+  }
+  if (in.bad()) throw RuntimeError("cannot read '" + path.string() + "'");
+  return text;
 }
 
 }  // namespace sfs

@@ -2,6 +2,7 @@
 // Outputs are written under a temporary name beside the target and renamed into
 // place only when complete, so a failed or interrupted stage never leaves a
 // half-written file where a good one was (rename is atomic within a filesystem).
+#include <cstdint>
 #include <filesystem>
 #include <string_view>
 
@@ -42,7 +43,9 @@ void remove_stale_temporaries(const std::filesystem::path& dir);
 /// Writes text to path atomically.
 void write_text_atomic(const std::filesystem::path& path, std::string_view text);
 
-/// Reads a whole file; throws RuntimeError naming the file when it cannot.
-[[nodiscard]] std::string read_text(const std::filesystem::path& path);
+/// Reads a whole file; throws RuntimeError naming the file when it cannot, when it is not a
+/// regular file (a FIFO or a device could never end: read through a link too), or when it is
+/// longer than max_bytes (read no further).
+[[nodiscard]] std::string read_text(const std::filesystem::path& path, std::size_t max_bytes = SIZE_MAX);
 
 }  // namespace sfs

@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/h5_util.hpp"
+#include "core/json_text.hpp"
 #include "core/errors.hpp"
 #include "core/units.hpp"
 
@@ -210,6 +211,8 @@ Fields read_fields(const std::filesystem::path& path) {
     f.kernel_width = get_double(file, "kernel_width");
     f.preset = nlohmann::json::parse(get_string(file, "preset"));
     f.provenance = nlohmann::json::parse(get_string(file, "provenance"));
+    if (!f.preset.is_object() || !f.provenance.is_object())
+      throw RuntimeError("its preset or provenance attribute is not a JSON object");
 
     auto grid = file.openGroup("grid");
     f.grid.x = read_vector(grid, "x");
@@ -276,8 +279,7 @@ Fields read_fields(const std::filesystem::path& path) {
   } catch (const H5::Exception& e) {
     throw RuntimeError("fields file '" + name + "' cannot be read: " + e.getDetailMsg());
   } catch (const nlohmann::json::exception& e) {
-    throw RuntimeError("fields file '" + name + "' has a corrupt preset/provenance attribute: " +
-                       e.what());
+    throw RuntimeError("fields file '" + name + "' has a corrupt preset/provenance attribute: " + json_error_text(e));
   } catch (const RuntimeError& e) {
     throw RuntimeError("fields file '" + name + "': " + e.what());
   }

@@ -82,9 +82,11 @@ void recover_folder(const fs::path& dir) {
     try {
       r = json::parse(read_text(record));
     } catch (const std::exception& e) {
-      throw RuntimeError("'" + record.string() + "' (an interrupted commit of a stage's outputs) is unreadable: " + e.what() +
-                         "; remove it and run the stage again");
+      r = e.what();  // not an object: refused below
     }
+    if (!r.is_object() || !r.value("names", json()).is_array())
+      throw RuntimeError("'" + record.string() + "' (the record of a stage's outputs being committed) is unreadable; remove it " +
+                         "and run the stage again");
     const std::string staging = r.value("staging", std::string());
     // Plain names in this folder only: the record is a file in it, and could be edited.
     const auto plain = [](const std::string& n) { return !n.empty() && n != "." && n != ".." && n.find('/') == std::string::npos; };

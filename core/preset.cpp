@@ -7,7 +7,9 @@
 #include <numbers>
 #include <set>
 
+#include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/json_text.hpp"
 #include "core/strict_json.hpp"
 
 #ifndef SFS_PRESETS_DIR
@@ -314,14 +316,15 @@ json parse_json_text(const std::string& text, const std::string& what) {
         throw ConfigError(what + " nests arrays or objects more than " + std::to_string(max_depth) + " deep");
     } else if (c == ']' || c == '}') --depth;
   }
+  return parse_strict_json(text, what);
+}
+
+std::string read_preset_text(const fs::path& path, const std::string& what) {
+  constexpr std::size_t max_preset_bytes = 1 << 20;
   try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    // nlohmann's message without its "[json.exception.parse_error.N] parse error" prefix.
-    std::string m = e.what();
-    const auto at = m.find("parse error");
-    if (at != std::string::npos) m = m.substr(at);
-    throw ConfigError(what + " is not valid JSON: " + m);
+    return read_text(path, max_preset_bytes);
+  } catch (const RuntimeError& e) {
+    throw ConfigError(what + " " + e.what());
   }
 }
 
@@ -335,7 +338,15 @@ void apply_override(json& j, const std::string& assignment) {
   try {
     value = parse_json_text(text, "override '" + assignment + "'");
   } catch (const ConfigError&) {
-    value = text;  // a bare word such as cylindrical
+    // An object or array that does not parse (a key given twice, a number out of range) is an
+    // error, not a word.
+    const auto first = text.find_first_not_of(" \t");
+    if (first != std::string::npos && (text[first] == '{' || text[first] == '[')) throw;
+    // A bare word such as cylindrical: text, which every output file records, so UTF-8.
+    if (!is_utf8(text) || !is_utf8(path))
+      throw ConfigError("override '" + utf8_text(assignment) + "': preset key '" + utf8_text(path) +
+                        "' is given bytes that are not UTF-8 text");
+    value = text;
   }
   json* node = &j;
   std::size_t start = 0;
@@ -425,14 +436,8 @@ json load_preset_json(const std::string& name_or_path, const std::vector<std::st
                         known + ")");
     }
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError("preset file '" + path.string() + "' cannot be read");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  constexpr std::size_t max_preset_bytes = 1 << 20;
-  if (text.size() > max_preset_bytes)
-    throw ConfigError("preset file '" + path.string() + "' is " + std::to_string(text.size()) +
-                      " bytes; a preset is at most 1 MiB");
-  json j = parse_json_text(text, "preset file '" + path.string() + "'");
+  // A -p file and a bundled one (SFS_PRESETS_DIR) are read alike: a regular file, 1 MiB at most.
+  json j = parse_json_text(read_preset_text(path, "preset file"), "preset file '" + path.string() + "'");
   for (const auto& o : overrides) apply_override(j, o);
   return j;
 }

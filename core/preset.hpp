@@ -4,6 +4,7 @@
 // document §8), so a preset file only states its departures. The effective preset (to_json) is complete and is
 // written into every output file.
 #include <cstdint>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -177,6 +178,10 @@ void apply_override(nlohmann::json& j, const std::string& assignment);
 /// Parses JSON text (a preset file, an override's value, a run folder's preset.json);
 /// `what` names it in the ConfigError for malformed, too deeply nested or oversized text.
 [[nodiscard]] nlohmann::json parse_json_text(const std::string& text, const std::string& what);
+
+/// A preset's text: a regular file (not a FIFO, a device or a folder, whatever links lead
+/// there) of at most 1 MiB, read no further; ConfigError "WHAT 'PATH' ..." otherwise.
+[[nodiscard]] std::string read_preset_text(const std::filesystem::path& path, const std::string& what);
 
 /// Reads a preset file (or a bundled preset name) and applies overrides.
 [[nodiscard]] nlohmann::json load_preset_json(const std::string& name_or_path,

@@ -25,7 +25,7 @@ json RunFolder::read_preset() const {
   if (!fs::exists(preset()))
     throw RuntimeError("'" + dir_.string() + "' is not a run folder: it has no preset.json");
   try {
-    return parse_json_text(read_text(preset()), "run preset '" + preset().string() + "'");
+    return parse_json_text(read_preset_text(preset(), "run preset"), "run preset '" + preset().string() + "'");
   } catch (const ConfigError& e) {
     throw RuntimeError(e.what());
   }
@@ -37,10 +37,10 @@ fs::path stamp_path(const RunFolder& run, const std::string& stage) {
   return run.dir() / ".stamps" / (stage + ".json");
 }
 
-std::string input_key(const StageInputs& s) {
+std::string input_key(const RunFolder& run, const StageInputs& s) {
   std::string text = version_string() + "\n" + s.stage + "\n" + s.preset_part.dump() + "\n";
   for (const auto& f : s.files) {
-    text += f.filename().string() + " ";
+    text += f.lexically_relative(run.dir()).string() + " ";  // figures/map_theta.png, not map_theta.png
     text += fs::exists(f) ? sha256_file(f) : std::string("missing");
     text += "\n";
   }
@@ -71,8 +71,10 @@ bool stage_up_to_date(const RunFolder& run, const StageInputs& s) {
   } catch (const std::exception&) {
     return false;
   }
-  if (stamp.value("inputs", "") != input_key(s)) return false;
-  const auto& outs = stamp.value("outputs", json::object());
+  // Any other shape (a hand-edited or foreign stamp) is a stamp of nothing.
+  if (!stamp.is_object() || !stamp.contains("outputs") || !stamp.at("outputs").is_object()) return false;
+  if (stamp.value("inputs", json()) != input_key(run, s)) return false;
+  const auto& outs = stamp.at("outputs");
   for (const auto& o : s.outputs) {
     if (!fs::exists(o)) return false;
     for (const auto& f : output_files(o)) {
@@ -88,7 +90,7 @@ void record_stage(const RunFolder& run, const StageInputs& s) {
   for (const auto& o : s.outputs)
     if (fs::exists(o))
       for (const auto& f : output_files(o)) outs[fs::relative(f, run.dir()).string()] = sha256_file(f);
-  const json stamp = {{"stage", s.stage}, {"inputs", input_key(s)}, {"outputs", outs},
+  const json stamp = {{"stage", s.stage}, {"inputs", input_key(run, s)}, {"outputs", outs},
                       {"time", utc_now()}};
   write_text_atomic(stamp_path(run, s.stage), stamp.dump(2) + "\n");
 }

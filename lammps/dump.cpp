@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 
@@ -12,6 +13,11 @@ namespace sfs::lammps {
 
 DumpReader::DumpReader(std::filesystem::path path, std::string rows_item)
     : path_(std::move(path)), rows_item_(std::move(rows_item)), buf_(1 << 16) {
+  // Checked before it is opened: opening a FIFO blocks until a writer comes.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path_, ec))
+    throw RuntimeError("LAMMPS dump " + path_.string() + " is not a regular file (a FIFO or a device could never end); "
+                       "give the dump LAMMPS wrote");
   gz_ = gzopen(path_.c_str(), "rb");
   if (!gz_) throw RuntimeError("cannot open LAMMPS dump " + path_.string());
   gzbuffer(static_cast<gzFile>(gz_), 1 << 18);
@@ -45,6 +51,10 @@ bool DumpReader::getline(std::string& line) {
       line.pop_back();
       break;
     }
+    if (line.size() > max_line_length) {
+      ++line_;
+      fail("a line longer than " + std::to_string(max_line_length) + " characters: not a LAMMPS text dump");
+    }
   }
   ++line_;
   return true;
@@ -68,11 +78,13 @@ bool DumpReader::next_frame(DumpFrame& f) {
   const auto next = [&](const char* what) {
     if (!getline(line)) fail(std::string("the file ends inside a frame header (") + what + ")");
   };
+  // A whole integer and nothing else: strtoll alone reads "1e18" as 1.
   const auto integer = [&](const std::string& s) -> std::int64_t {
     char* end = nullptr;
     errno = 0;
     const long long v = std::strtoll(s.c_str(), &end, 10);
-    if (errno || end == s.c_str()) fail("not an integer: '" + s.substr(0, 40) + "'");
+    while (end && (*end == ' ' || *end == '\t' || *end == '\r')) ++end;
+    if (errno || end == s.c_str() || *end != '\0') fail("not an integer: '" + s.substr(0, 40) + "'");
     return v;
   };
   expect("ITEM: TIMESTEP");
@@ -81,7 +93,7 @@ bool DumpReader::next_frame(DumpFrame& f) {
   frame_.step = integer(line);
   step_ = frame_.step;
   next("count");
-  expect("ITEM: NUMBER OF");
+  expect("ITEM: NUMBER OF " + rows_item_);
   next("count");
   frame_.rows = integer(line);
   if (frame_.rows < 0) fail("negative row count");
@@ -89,9 +101,15 @@ bool DumpReader::next_frame(DumpFrame& f) {
   expect("ITEM: BOX BOUNDS");
   for (auto& axis : frame_.box) {
     next("box bounds");
-    char* end = nullptr;
-    axis[0] = std::strtod(line.c_str(), &end);
-    axis[1] = std::strtod(end, nullptr);
+    const char* p = line.c_str();
+    for (double& bound : axis) {
+      char* end = nullptr;
+      bound = std::strtod(p, &end);
+      if (end == p || !std::isfinite(bound)) fail("box bounds '" + line.substr(0, 60) + "' are not two finite numbers");
+      p = end;
+    }
+    while (*p == ' ' || *p == '\t' || *p == '\r') ++p;
+    if (*p != '\0' || !(axis[0] < axis[1])) fail("box bounds '" + line.substr(0, 60) + "' are not two increasing numbers");
   }
   next("columns");
   expect("ITEM: " + rows_item_);
@@ -129,6 +147,8 @@ void DumpReader::read_row(std::vector<double>& values) {
     values[k] = std::strtod(p, &end);
     if (end == p) fail("row has " + std::to_string(k) + " of " + std::to_string(values.size()) + " numbers: '" +
                        line.substr(0, 60) + "'");
+    if (!std::isfinite(values[k]))
+      fail("column " + frame_.columns[k] + " is not a finite number ('" + std::string(p, static_cast<std::size_t>(end - p)) + "')");
     p = end;
   }
   while (*p == ' ' || *p == '\t' || *p == '\r') ++p;

@@ -1,7 +1,10 @@
 #pragma once
 // Streaming reader of LAMMPS text dumps (dump custom / dump local), plain or gzip
 // (zlib reads both), one frame at a time, so memory is bounded by one frame however
-// long the dump is. Every error names the file, the step and the line.
+// long the dump is. Every error names the file, the step and the line. A dump is trusted
+// for nothing: only a regular file is opened (a FIFO or /dev/zero would never end), a line
+// is at most max_line_length characters, a count or step is a whole integer ("1e18" is not
+// 1), a box bound and every value of a row a finite number.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -19,6 +22,9 @@ struct DumpFrame {
 
 class DumpReader {
 public:
+  /// The longest line a dump of sfsreport's deck can have is a few hundred characters.
+  static constexpr std::size_t max_line_length = 1 << 16;
+
   /// rows_item: "ATOMS" (dump custom) or "ENTRIES" (dump local).
   DumpReader(std::filesystem::path path, std::string rows_item);
   ~DumpReader();
@@ -32,17 +38,19 @@ public:
   /// and the missing column.
   [[nodiscard]] std::size_t column(const std::string& name) const;
   /// Reads the next row of the current frame into values (one per column). A row cut
-  /// short, a non-number, or the end of file inside a frame is a RuntimeError.
+  /// short, a value that is not a finite number, or the end of file inside a frame is a
+  /// RuntimeError.
   void read_row(std::vector<double>& values);
   /// Skips the rest of the current frame's rows.
   void skip_rows();
   [[nodiscard]] const std::filesystem::path& path() const { return path_; }
   /// "FILE, step N, line L": where the reader is, for messages.
   [[nodiscard]] std::string where() const;
+  /// A RuntimeError "LAMMPS dump FILE, step N, line L: what".
+  [[noreturn]] void fail(const std::string& what) const;
 
 private:
   bool getline(std::string& line);
-  [[noreturn]] void fail(const std::string& what) const;
 
   std::filesystem::path path_;
   std::string rows_item_;

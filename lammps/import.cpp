@@ -12,11 +12,13 @@
 #include "core/fields.hpp"
 #include "core/log.hpp"
 #include "core/provenance.hpp"
+#include "core/strict_json.hpp"
 #include "sim/cell_builder.hpp"
 #include "cg/coarse_grainer.hpp"
 #include "sim/hertz_mindlin.hpp"
 #include "lammps/deck.hpp"
 #include "lammps/dump.hpp"
+#include "lammps/io.hpp"
 #include "sim/sampler.hpp"
 #include "sim/system.hpp"
 
@@ -51,29 +53,88 @@ struct Atoms {
   std::vector<char> wall;
 };
 
-void read_atoms(DumpReader& in, const DumpFrame& f, double dt, Atoms& a) {
+/// What a frame of the deck's dumps must hold, known from the preset before any of it is
+/// read: the atoms of the cell the deck was written from (free grains, type 1, and glued wall
+/// grains, types 2.., each id with its radius and mass), and where a grain centre may lie.
+struct ExpectedCell {
+  std::int64_t atoms = 0, grains = 0, types = 1;
+  std::vector<double> radius, mass;  ///< by LAMMPS id - 1
+  std::vector<int> type;
+  double lo[3] = {}, hi[3] = {};     ///< a centre's bounds, one skin beyond the engine's domain
+};
+
+ExpectedCell expected_cell(const Preset& p) {
+  const System s = build_cell(p);
+  const auto& q = s.particles();
+  ExpectedCell c;
+  c.atoms = static_cast<std::int64_t>(q.size());
+  c.grains = static_cast<std::int64_t>(s.free_grains());
+  c.types = lammps_atom_types(s);
+  c.radius.assign(q.size(), 0.0), c.mass.assign(q.size(), 0.0), c.type.assign(q.size(), 1);
+  for (std::size_t i = 0; i < q.size(); ++i) {  // ids and types as write_lammps_data writes them
+    const auto id = static_cast<std::size_t>(q.id[i]);
+    c.radius[id] = q.radius[i], c.mass[id] = q.mass[i], c.type[id] = 1 + static_cast<int>(q.part[i]);
+  }
+  // LAMMPS moves a grain back into a periodic box, and checks a fixed boundary, only when it
+  // rebuilds its neighbour lists, i.e. before any grain moved a skin's half: one skin of slack.
+  const Domain& d = s.domain();
+  const double slack = p.integration.skin;
+  for (int a = 0; a < 3; ++a) {
+    const bool periodic = (a == 0 && d.periodic_x) || (a == 1 && d.periodic_y);
+    const double period = a == 0 ? d.lx : d.ly;
+    c.lo[a] = (periodic ? 0.0 : d.lo[a]) - slack;
+    c.hi[a] = (periodic ? period : d.hi[a]) + slack;
+  }
+  return c;
+}
+
+/// A contact dump lists the touching pairs once each: far fewer than this many per atom (a
+/// dense packing has 3 per grain). More is not a dump of sfsreport's deck.
+constexpr std::int64_t max_contacts_per_atom = 16;
+
+/// The LAMMPS id a dumped value names, checked to be a whole number from 1 to the cell's atoms.
+std::int64_t atom_id(const DumpReader& in, double v, const ExpectedCell& cell) {
+  if (!(v >= 1.0 && v <= static_cast<double>(cell.atoms) && v == std::floor(v)))
+    in.fail("atom id " + format_number(v, 17) + " is not one of the preset's cell (1 to " + std::to_string(cell.atoms) + ")");
+  return static_cast<std::int64_t>(v);
+}
+
+bool close_to(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::fabs(b); }
+
+void read_atoms(DumpReader& in, const DumpFrame& f, double dt, const ExpectedCell& cell, Atoms& a) {
   const char* names[] = {"id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz",
                          "fx", "fy", "fz", "omegax", "omegay", "omegaz", "tqx", "tqy", "tqz"};
   std::size_t col[19];
   for (int k = 0; k < 19; ++k) col[k] = in.column(names[k]);
-  const auto n = static_cast<std::size_t>(f.rows);
+  const auto n = static_cast<std::size_t>(f.rows);  // the cell's atoms: checked by the caller
   for (auto* v : {&a.x, &a.y, &a.z, &a.r, &a.m, &a.vx, &a.vy, &a.vz, &a.wx, &a.wy, &a.wz, &a.hx, &a.hy, &a.hz, &a.hwx,
                  &a.hwy, &a.hwz})
     v->resize(n);
   a.wall.resize(n);
-  std::fill(a.index.begin(), a.index.end(), -1);
+  a.index.assign(static_cast<std::size_t>(cell.atoms) + 1, -1);
   std::vector<double> v;
+  std::int64_t grains = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    in.read_row(v);
-    const auto id = static_cast<std::int64_t>(v[col[0]]);
-    if (id < 1) throw RuntimeError("LAMMPS dump " + in.where() + ": atom id " + std::to_string(id) + " < 1");
-    if (static_cast<std::size_t>(id) >= a.index.size()) a.index.resize(static_cast<std::size_t>(id) + 1, -1);
-    if (a.index[static_cast<std::size_t>(id)] >= 0)
-      throw RuntimeError("LAMMPS dump " + in.where() + ": atom id " + std::to_string(id) + " appears twice");
+    in.read_row(v);  // every value finite
+    const auto id = atom_id(in, v[col[0]], cell);
+    const std::string atom = "atom " + std::to_string(id);
+    if (a.index[static_cast<std::size_t>(id)] >= 0) in.fail(atom + " appears twice");
     a.index[static_cast<std::size_t>(id)] = static_cast<std::int64_t>(i);
+    const auto k = static_cast<std::size_t>(id - 1);
     const double m = v[col[3]], r = v[col[2]];
-    if (!(m > 0.0) || !(r > 0.0)) throw RuntimeError("LAMMPS dump " + in.where() + ": atom " + std::to_string(id) + " has no mass or radius");
-    a.wall[i] = static_cast<int>(v[col[1]]) != 1;
+    if (v[col[1]] != cell.type[k])
+      in.fail(atom + " has type " + format_number(v[col[1]], 17) + ", the preset's cell " + std::to_string(cell.type[k]));
+    if (!close_to(r, cell.radius[k]) || !close_to(m, cell.mass[k]))
+      in.fail(atom + " has radius " + format_number(r, 17) + " and mass " + format_number(m, 17) + ", the preset's cell " +
+              format_number(cell.radius[k], 17) + " and " + format_number(cell.mass[k], 17) + " (a dump of another preset?)");
+    for (int c = 0; c < 3; ++c) {
+      const double x = v[col[4 + c]];
+      if (!(x >= cell.lo[c] && x <= cell.hi[c]))
+        in.fail(atom + " lies outside the cell: " + names[4 + c] + " = " + format_number(x, 17) + " is not in [" +
+                format_number(cell.lo[c]) + ", " + format_number(cell.hi[c]) + "]");
+    }
+    a.wall[i] = cell.type[k] != 1;
+    grains += !a.wall[i];
     a.r[i] = r, a.m[i] = m;
     a.x[i] = v[col[4]], a.y[i] = v[col[5]], a.z[i] = v[col[6]];
     a.vx[i] = v[col[7]], a.vy[i] = v[col[8]], a.vz[i] = v[col[9]];
@@ -88,6 +149,8 @@ void read_atoms(DumpReader& in, const DumpFrame& f, double dt, Atoms& a) {
     a.hwy[i] = a.wy[i] - dtirotate * v[col[17]];
     a.hwz[i] = a.wz[i] - dtirotate * v[col[18]];
   }
+  if (grains != cell.grains)
+    in.fail("the frame holds " + std::to_string(grains) + " free grains, the preset " + std::to_string(cell.grains));
 }
 
 /// What LAMMPS's log says of the run (log.lammps beside the deck, when there): its
@@ -123,6 +186,8 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   const HertzMindlin law(cfg.law);
   const Domain& dom = cfg.domain;
   const double mu = cfg.law.mu;
+  // Counts and ids are checked against this before anything of a frame is allocated.
+  const ExpectedCell cell = expected_cell(p);
 
   ImportSummary sum;
   std::unique_ptr<cg::CoarseGrainer> grainer;
@@ -134,6 +199,12 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   std::int64_t last_step = -1, grains_seen = 0, walls_seen = 0;
   log::Progress progress("import  ", steps.count());
   while (atoms_in.next_frame(fa)) {
+    if (fa.step > steps.last || fa.step < 1)
+      atoms_in.fail("step " + std::to_string(fa.step) + " is outside the preset's sampling window (steps to " +
+                    std::to_string(steps.last) + "): a dump of another preset, or of a deck that runs on?");
+    if (fa.rows != cell.atoms)
+      atoms_in.fail("the frame holds " + std::to_string(fa.rows) + " atoms, the preset's cell " + std::to_string(cell.atoms) +
+                    " (a dump of another preset?)");
     if (!contacts_in.next_frame(fc))
       throw RuntimeError("lammps import: " + contacts_path.string() + " ends before step " + std::to_string(fa.step) +
                          " of " + atoms_path.string() + " (truncated run?)");
@@ -144,13 +215,16 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
       throw RuntimeError("lammps import: " + atoms_path.string() + ": step " + std::to_string(fa.step) + " follows step " +
                          std::to_string(last_step) + " (two runs in one dump?)");
     last_step = fa.step;
+    if (fc.rows > max_contacts_per_atom * cell.atoms)
+      contacts_in.fail("the frame lists " + std::to_string(fc.rows) + " contacts, more than " +
+                       std::to_string(max_contacts_per_atom) + " per atom of the preset's cell: not a dump of its deck");
     ++sum.frames_read;
     if (!steps.sampled(fa.step)) {
       atoms_in.skip_rows();
       contacts_in.skip_rows();
       continue;
     }
-    read_atoms(atoms_in, fa, dt, a);
+    read_atoms(atoms_in, fa, dt, cell, a);
     // Grains carry their end-of-step velocities, as the engine's sampler.
     grains.clear();
     double top = 0.0;
@@ -176,11 +250,8 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
     for (std::int64_t k = 0; k < fc.rows; ++k) {
       contacts_in.read_row(row);
       const auto lookup = [&](double id) -> std::size_t {
-        const auto t = static_cast<std::int64_t>(id);
-        if (t < 1 || static_cast<std::size_t>(t) >= a.index.size() || a.index[static_cast<std::size_t>(t)] < 0)
-          throw RuntimeError("lammps import: inconsistent dumps: " + contacts_in.where() + " names atom " +
-                             std::to_string(t) + ", absent from " + atoms_path.string() + " at that step");
-        return static_cast<std::size_t>(a.index[static_cast<std::size_t>(t)]);
+        const auto t = static_cast<std::size_t>(atom_id(contacts_in, id, cell));  // every id is in the frame
+        return static_cast<std::size_t>(a.index[t]);
       };
       const std::size_t i = lookup(row[ci]), j = lookup(row[cj]);
       if (a.wall[i] && a.wall[j]) continue;  // glued wall grains: no contact in the engine (a deck without the exclude)

@@ -13,6 +13,7 @@
 #include "core/fields.hpp"
 #include "core/log.hpp"
 #include "core/errors.hpp"
+#include "core/json_text.hpp"
 #include "core/provenance.hpp"
 #include "core/sha256.hpp"
 #include "render/map_figure.hpp"
@@ -37,9 +38,7 @@ double nan_unless_valid(const analysis::CellMaps& c, std::size_t k, double v) {
 /// A JSON number, or NaN where the analysis could not compute it (null).
 double num(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : std::nan(""); }
 
-}  // namespace
-
-std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run, const std::filesystem::path& figures_dir) {
+std::vector<FigureEntry> render_figures(const Preset& p, const RunFolder& run, const std::filesystem::path& figures_dir) {
   const auto t_start = std::chrono::steady_clock::now();
   const Fields f = analysis::analysed_window(read_fields(run.fields()), p);
   const auto a = analysis::read_analysis(run.analysis());
@@ -80,7 +79,7 @@ std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run, con
   };
 
   // Fig. 2 / Fig. 4: the five ratios against theta.
-  const auto& fits = a.summary["fits"];
+  const auto& fits = a.summary.at("fits");
   const std::string headline = a.summary.at("headline_fit");
   // Ratio r's cells (zone cells in the fits black) and its headline fit.
   const auto ratio_panel = [&](int r) {
@@ -88,8 +87,9 @@ std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run, con
     for (std::size_t k = 0; k < n; ++k)
       if (C.valid[k] == 1.0)
         panel.theta.push_back(C.theta[k]), panel.ratio.push_back(C.ratio[r][k]), panel.zone.push_back(C.fitted[k] == 1.0);
-    const auto& fit = fits[analysis::ratio_names[r]][headline];
-    panel.a = num(fit["a"]), panel.b = num(fit["b"]), panel.c = num(fit["c"]);
+    const auto& fit = fits.at(analysis::ratio_names[r]).at(headline);
+    panel.a = num(fit.value("a", nlohmann::json())), panel.b = num(fit.value("b", nlohmann::json())),
+    panel.c = num(fit.value("c", nlohmann::json()));
     panel.y_title = ratio_titles[r];
     return panel;
   };
@@ -225,7 +225,7 @@ std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run, con
   // W(z) on log axes with the fitted exponent alpha_W, and the alpha the stresses predict.
   {
     const auto& w = a.width;
-    const auto& we = a.summary["width_exponent"];
+    const auto& we = a.summary.at("width_exponent");
     XYChart c;
     c.log_x = c.log_y = true;
     c.x_title = "z [d]";
@@ -337,6 +337,18 @@ std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run, con
   log::info("render: " + std::to_string(figs.size()) + " figures in " + std::to_string(el) + " s (" +
             (OffscreenWindow::glx_backend() ? "GLX on Xvfb" : "OSMesa") + ")");
   return figs;
+}
+
+}  // namespace
+
+std::vector<FigureEntry> render_stage(const Preset& p, const RunFolder& run, const std::filesystem::path& figures_dir) {
+  // The one JSON it reads is analysis.h5's summary and provenance (checked to be objects).
+  try {
+    return render_figures(p, run, figures_dir);
+  } catch (const nlohmann::json::exception& e) {
+    throw RuntimeError("render: the summary in " + run.analysis().string() + " is not one this sfsreport reads (" +
+                       json_error_text(e) + "); re-run `sfsreport analyze --force " + run.dir().string() + "`");
+  }
 }
 
 }  // namespace sfs::render

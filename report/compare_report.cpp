@@ -4,6 +4,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/json_text.hpp"
 #include "core/log.hpp"
 #include "core/provenance.hpp"
 #include "core/sha256.hpp"
@@ -54,7 +55,8 @@ void differing_keys(const json& a, const json& b, const std::string& prefix, jso
 }
 
 json run_summary(const json& r, const fs::path& dir) {
-  return {{"folder", fs::absolute(dir).lexically_normal().string()},
+  // A folder's name may be any bytes; JSON text is UTF-8 (the name is a label here).
+  return {{"folder", utf8_text(fs::absolute(dir).lexically_normal().string())},
           {"preset_name", r.at("preset_name")},
           {"description", r.at("description")},
           {"geometry", r.at("geometry")},
@@ -92,8 +94,9 @@ json compare_width_profiles(const json& A, const json& B) {
           {"equal", both > 0 && within == both}};
 }
 
-json build_comparison(const fs::path& run_a, const fs::path& run_b) {
-  const json A = read_report(run_a), B = read_report(run_b);
+namespace {
+
+json compare_reports(const json& A, const json& B, const fs::path& run_a, const fs::path& run_b) {
   if (A.at("geometry") != B.at("geometry"))
     throw RuntimeError("report --compare: " + run_a.string() + " is a " + A.at("geometry").get<std::string>() + " cell and " +
                        run_b.string() + " a " + B.at("geometry").get<std::string>() + " one; compare runs of one geometry");
@@ -164,6 +167,23 @@ json build_comparison(const fs::path& run_a, const fs::path& run_b) {
           {"checks", checks},
           {"figures", figures},
           {"provenance", prov}};
+}
+
+}  // namespace
+
+json build_comparison(const fs::path& run_a, const fs::path& run_b) {
+  const json A = read_report(run_a), B = read_report(run_b);
+  // Each report is first compared with itself, which reads every key the comparison reads:
+  // a key missing or of another type is then named with its file.
+  for (const auto& [r, dir] : {std::pair{&A, &run_a}, std::pair{&B, &run_b}}) {
+    try {
+      (void)compare_reports(*r, *r, *dir, *dir);
+    } catch (const json::exception& e) {
+      throw RuntimeError("report --compare: " + (*dir / "report.json").string() + ": " + json_error_text(e) +
+                         " (not a report this sfsreport reads: re-run `sfsreport report --force " + dir->string() + "`)");
+    }
+  }
+  return compare_reports(A, B, run_a, run_b);
 }
 
 namespace {

@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/json_text.hpp"
 #include "core/log.hpp"
 #include "core/provenance.hpp"
 #include "report/format.hpp"
@@ -42,6 +43,24 @@ double median(std::vector<double> v) {
 
 json opt(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
+/// The ensemble's row of realisation i (a 0-based index) from its report r.
+json realisation_row(const json& r, std::size_t i, const EnsembleMember& m) {
+  json row = {{"index", i + 1}, {"seed", m.seed}, {"folder", m.folder.string()},
+              {"report", (m.folder / "index.html").string()}};
+  for (const auto& q : quantities) {
+    const json& o = r.at(json::json_pointer(q.object));
+    for (const std::string suffix : {"", "_err", "_sys"}) {
+      const std::string k = q.key + suffix;
+      row[k] = o.contains(k) ? o.at(k) : json(nullptr);
+    }
+  }
+  int passed = 0, applicable = 0;
+  for (const auto& c : r.at("checks"))
+    if (c.at("status") != "not applicable") ++applicable, passed += c.at("status") == "pass";
+  row["checks_passed"] = passed, row["checks_applicable"] = applicable;
+  return row;
+}
+
 }  // namespace
 
 json build_ensemble(const fs::path& dir, const std::vector<EnsembleMember>& members, double factor) {
@@ -49,21 +68,16 @@ json build_ensemble(const fs::path& dir, const std::vector<EnsembleMember>& memb
   json rows = json::array();
   std::vector<json> reports;
   for (std::size_t i = 0; i < members.size(); ++i) {
-    const json r = read_run_report(dir / members[i].folder / "report.json", "ensemble", " (the realisation's build failed?)");
-    json row = {{"index", i + 1}, {"seed", members[i].seed}, {"folder", members[i].folder.string()},
-                {"report", (members[i].folder / "index.html").string()}};
-    for (const auto& q : quantities) {
-      const json& o = r.at(json::json_pointer(q.object));
-      for (const std::string suffix : {"", "_err", "_sys"}) {
-        const std::string k = q.key + suffix;
-        row[k] = o.contains(k) ? o.at(k) : json(nullptr);
-      }
+    const fs::path file = dir / members[i].folder / "report.json";
+    const json r = read_run_report(file, "ensemble", " (the realisation's build failed?)");
+    // Everything the ensemble reads of a report is read here, so that a key missing or of
+    // another type is named with its file.
+    try {
+      rows.push_back(realisation_row(r, i, members[i]));
+      (void)r.at("preset_name").get<std::string>(), (void)r.at("description").get<std::string>(), (void)r.at("geometry");
+    } catch (const json::exception& e) {
+      throw RuntimeError("ensemble: " + file.string() + ": " + json_error_text(e) + " (not a report this sfsreport reads)");
     }
-    int passed = 0, applicable = 0;
-    for (const auto& c : r.at("checks"))
-      if (c.at("status") != "not applicable") ++applicable, passed += c.at("status") == "pass";
-    row["checks_passed"] = passed, row["checks_applicable"] = applicable;
-    rows.push_back(row);
     reports.push_back(r);
   }
   json ensemble = json::object();

@@ -9,6 +9,7 @@
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/fields.hpp"
+#include "core/json_text.hpp"
 #include "core/log.hpp"
 #include "core/provenance.hpp"
 #include "core/sha256.hpp"
@@ -22,6 +23,11 @@ namespace {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
+
+/// o[key] when it is a string, else fallback (o is an object: the readers check).
+std::string text_at(const json& o, const char* key, const std::string& fallback) {
+  return o.contains(key) && o.at(key).is_string() ? o.at(key).get<std::string>() : fallback;
+}
 
 /// Width and height of a PNG from its IHDR chunk (bytes 16-23, big-endian).
 std::pair<int, int> png_size(const fs::path& path) {
@@ -43,10 +49,18 @@ json read_manifest(const RunFolder& run) {
   try {
     m = json::parse(read_text(path));
   } catch (const json::exception& e) {
-    throw RuntimeError("report: " + path.string() + " is not valid JSON: " + e.what());
+    throw RuntimeError("report: " + path.string() + " is not valid JSON: " + json_error_text(e));
   }
-  if (!m.is_object() || m.value("format", "") != "sfsreport-figures" || m.value("schema_version", 0) != 2 ||
-      !m.contains("figures") || !m.at("figures").is_array())
+  // The shape the report reads, so that no entry of another shape reaches it.
+  const auto entries = [&](const char* key) {
+    if (!m.contains(key)) return std::string(key) != "figures";
+    if (!m.at(key).is_array()) return false;
+    for (const auto& e : m.at(key))
+      if (!e.is_object() || (e.contains("caption") && !e.at("caption").is_string())) return false;
+    return true;
+  };
+  if (!m.is_object() || m.value("format", json()) != "sfsreport-figures" || m.value("schema_version", json()) != 2 ||
+      !entries("figures") || !entries("data_files") || (m.contains("provenance") && !m.at("provenance").is_object()))
     throw RuntimeError("report: " + path.string() + " is not an sfsreport figure manifest of schema 2 (re-run `sfsreport render --force`)");
   return m;
 }
@@ -82,7 +96,7 @@ void check_inputs_belong(const RunFolder& run, const Preset& p, const analysis::
   const std::string fields_hash = sha256_file(run.fields()), analysis_hash = sha256_file(run.analysis());
   if (a.provenance.value("fields_sha256", std::string()) != fields_hash)
     throw RuntimeError("report: " + run.analysis().string() + " was made from another fields.h5; re-run `sfsreport analyze`");
-  if (mp.value("analysis_sha256", std::string()) != analysis_hash || mp.value("fields_sha256", std::string()) != fields_hash)
+  if (text_at(mp, "analysis_sha256", "") != analysis_hash || text_at(mp, "fields_sha256", "") != fields_hash)
     throw RuntimeError("report: the figures were drawn from another analysis.h5 or fields.h5; re-run `sfsreport render`");
   const auto diff = differing_keys(a.provenance.value("analysis_settings", json::object()), p.to_json()["analysis"]);
   if (!diff.empty()) {
@@ -111,7 +125,7 @@ json read_run_report(const fs::path& path, const std::string& who, const std::st
   try {
     r = json::parse(read_text(path));
   } catch (const json::exception& e) {
-    throw RuntimeError(who + ": " + path.string() + " is not valid JSON: " + e.what());
+    throw RuntimeError(who + ": " + path.string() + " is not valid JSON: " + json_error_text(e));
   }
   if (!r.is_object() || r.value("format", "") != "sfsreport-report")
     throw RuntimeError(who + ": " + path.string() + " is not an sfsreport report");
@@ -296,7 +310,26 @@ std::string changes_from_bundled_note(const Preset& p) {
          "that differs here.";
 }
 
+namespace {
+
+json report_of(const Preset& p, const RunFolder& run);
+
+}  // namespace
+
 json build_report(const Preset& p, const RunFolder& run) {
+  // Every JSON the report reads but one is checked for its shape where it is read (the
+  // manifest, fields.h5's provenance): what is left to throw is analysis.h5's summary.
+  try {
+    return report_of(p, run);
+  } catch (const json::exception& e) {
+    throw RuntimeError("report: the summary in " + run.analysis().string() + " is not one this sfsreport reads (" +
+                       json_error_text(e) + "); re-run `sfsreport analyze --force " + run.dir().string() + "`");
+  }
+}
+
+namespace {
+
+json report_of(const Preset& p, const RunFolder& run) {
   if (!fs::exists(run.fields()))
     throw RuntimeError("report: " + run.fields().string() + " is missing; run `sfsreport simulate` (or `lammps import`) first");
   if (!fs::exists(run.analysis()))
@@ -336,9 +369,9 @@ json build_report(const Preset& p, const RunFolder& run) {
 
   const json& render_prov = manifest.value("provenance", json::object());
   json prov = provenance();
-  prov["vtk_version"] = render_prov.value("vtk_version", std::string("unknown"));
-  prov["gl_backend"] = render_prov.value("gl_backend", std::string("unknown"));
-  prov["started"] = f.provenance.value("started", f.provenance.value("time", std::string("unknown")));
+  prov["vtk_version"] = text_at(render_prov, "vtk_version", "unknown");
+  prov["gl_backend"] = text_at(render_prov, "gl_backend", "unknown");
+  prov["started"] = text_at(f.provenance, "started", text_at(f.provenance, "time", "unknown"));
   prov["finished"] = prov.at("time");
   prov["seeds"] = {{"preset", p.seed}};
   if (f.provenance.contains("seed")) prov["seeds"]["simulation"] = f.provenance.at("seed");
@@ -382,6 +415,8 @@ json build_report(const Preset& p, const RunFolder& run) {
           {"data_files", data_files},
           {"preset", p.to_json()}};
 }
+
+}  // namespace
 
 void report_stage(const Preset& p, const RunFolder& run, const fs::path& out) {
   const json report = build_report(p, run);

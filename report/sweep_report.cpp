@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/json_text.hpp"
 #include "core/log.hpp"
 #include "core/provenance.hpp"
 #include "core/sha256.hpp"
@@ -29,6 +30,30 @@ json triple(const json& o, const std::string& key) {
 
 double num(const json& t, const char* k) { return t.contains(k) && t.at(k).is_number() ? t.at(k).get<double>() : std::nan(""); }
 
+/// The sweep's row of member i (a 0-based index) from its report r.
+json member_row(const json& r, std::size_t i, const SweepEntry& m) {
+  const auto& we = r.at("width_exponent");
+  const auto& ex = r.at("zone").at("mu_eff_explained_by");
+  const auto& cells = r.at("zone").at("cells");
+  json row = {{"index", i + 1}, {"folder", m.folder.string()}, {"report", (m.folder / "index.html").string()},
+              {"values", m.values},
+              {"kappa", triple(we, "kappa")}, {"alpha", triple(we, "alpha")}, {"alpha_W", triple(we, "alpha_W")},
+              {"width_mid", triple(r.at("shear_zone"), "width_mid")},
+              {"mu_eff_at_theta_0", triple(r.at("mu_eff"), "at_theta_0")},
+              {"r2_theta", triple(ex.at("interior"), "theta")}, {"r2_inertial", triple(ex.at("interior"), "inertial_number")},
+              {"r2_theta_minus_inertial", triple(ex, "interior_theta_minus_inertial")},
+              {"p_prime_over_p", triple(r.at("zone_mean"), "s11")},
+              {"inertial_number_median", triple(r.at("zone_mean"), "inertial_number_median")},
+              {"zone_cells", cells.at("fitted")}};
+  // What mu_eff follows, decisively: theta, I, or neither (the difference of the two R^2
+  // against twice its combined error).
+  const double d = num(row.at("r2_theta_minus_inertial"), "value");
+  const double e = std::hypot(std::isfinite(num(row.at("r2_theta_minus_inertial"), "err")) ? num(row.at("r2_theta_minus_inertial"), "err") : 0.0,
+                              std::isfinite(num(row.at("r2_theta_minus_inertial"), "sys")) ? num(row.at("r2_theta_minus_inertial"), "sys") : 0.0);
+  row["mu_eff_follows"] = !std::isfinite(d) ? "unknown" : (e > 0 && d > 2 * e) ? "theta" : (e > 0 && d < -2 * e) ? "inertial number" : "neither decisively";
+  return row;
+}
+
 }  // namespace
 
 json build_sweep(const fs::path& dir, const fs::path& figures_dir, const std::vector<std::string>& keys, const std::vector<SweepEntry>& members,
@@ -37,28 +62,18 @@ json build_sweep(const fs::path& dir, const fs::path& figures_dir, const std::ve
   json rows = json::array();
   std::vector<json> reports;
   for (std::size_t i = 0; i < members.size(); ++i) {
-    const json r = read_run_report(dir / members[i].folder / "report.json", "sweep", " (the member's build failed?)");
+    const fs::path file = dir / members[i].folder / "report.json";
+    const json r = read_run_report(file, "sweep", " (the member's build failed?)");
     reports.push_back(r);
-    const auto& we = r.at("width_exponent");
-    const auto& ex = r.at("zone").at("mu_eff_explained_by");
-    const auto& cells = r.at("zone").at("cells");
-    json row = {{"index", i + 1}, {"folder", members[i].folder.string()}, {"report", (members[i].folder / "index.html").string()},
-                {"values", members[i].values},
-                {"kappa", triple(we, "kappa")}, {"alpha", triple(we, "alpha")}, {"alpha_W", triple(we, "alpha_W")},
-                {"width_mid", triple(r.at("shear_zone"), "width_mid")},
-                {"mu_eff_at_theta_0", triple(r.at("mu_eff"), "at_theta_0")},
-                {"r2_theta", triple(ex.at("interior"), "theta")}, {"r2_inertial", triple(ex.at("interior"), "inertial_number")},
-                {"r2_theta_minus_inertial", triple(ex, "interior_theta_minus_inertial")},
-                {"p_prime_over_p", triple(r.at("zone_mean"), "s11")},
-                {"inertial_number_median", triple(r.at("zone_mean"), "inertial_number_median")},
-                {"zone_cells", cells.at("fitted")}};
-    // What mu_eff follows, decisively: theta, I, or neither (the difference of the two R^2
-    // against twice its combined error).
-    const double d = num(row.at("r2_theta_minus_inertial"), "value");
-    const double e = std::hypot(std::isfinite(num(row.at("r2_theta_minus_inertial"), "err")) ? num(row.at("r2_theta_minus_inertial"), "err") : 0.0,
-                                std::isfinite(num(row.at("r2_theta_minus_inertial"), "sys")) ? num(row.at("r2_theta_minus_inertial"), "sys") : 0.0);
-    row["mu_eff_follows"] = !std::isfinite(d) ? "unknown" : (e > 0 && d > 2 * e) ? "theta" : (e > 0 && d < -2 * e) ? "inertial number" : "neither decisively";
-    rows.push_back(row);
+    // Everything the sweep reads of a report is read here, so that a key missing or of
+    // another type is named with its file.
+    try {
+      rows.push_back(member_row(r, i, members[i]));
+      (void)compare_width_profiles(r, r);
+      (void)r.at("preset_name").get<std::string>(), (void)r.at("description").get<std::string>(), (void)r.at("geometry");
+    } catch (const json::exception& e) {
+      throw RuntimeError("sweep: " + file.string() + ": " + json_error_text(e) + " (not a report this sfsreport reads)");
+    }
   }
   // The crossover along the first varied key, members ordered by its value.
   std::vector<std::size_t> order(rows.size());

@@ -2,16 +2,51 @@
 
 #include <algorithm>
 #include <sstream>
+#include <vector>
 
 #include "core/errors.hpp"
 #include "core/strict_json.hpp"
 #include "sim/cell_geometry.hpp"
 #include "sim/hertz_mindlin.hpp"
+#include "sim/simulation.hpp"
 
 namespace sfs::sim {
 
 namespace {
+
 std::string num(double v) { return format_number(v, 6); }
+
+/// analysis.window_start keeps the time blocks whose middle is at or after it (analysis's
+/// window_from), and the analysis needs two: checked here from the sampling plan, with the
+/// block spans the sampler will record (the driven times of each block's first and last
+/// samples, step x dt), so that a build does not simulate for hours and then fail at analyze.
+void check_window_start(const Preset& p) {
+  const double start = p.analysis.window_start;
+  if (!(start > p.sampling.t_start)) return;  // the whole window: nothing is dropped
+  const SamplingSteps steps = sampling_steps(p);
+  const std::int64_t n = steps.count();
+  if (n <= 0) return;  // no sample at all: refused by the sampling rules
+  const std::int64_t blocks = std::clamp<std::int64_t>(p.sampling.blocks, 1, n);
+  const std::int64_t first = (std::max<std::int64_t>(steps.first, 1) + steps.every - 1) / steps.every * steps.every;
+  const double dt = p.integration.dt;
+  std::vector<double> middles;
+  for (std::int64_t b = 0; b < blocks; ++b) {  // sample i lies in block floor(i K / n)
+    const std::int64_t i0 = (b * n + blocks - 1) / blocks, i1 = ((b + 1) * n + blocks - 1) / blocks - 1;
+    middles.push_back(0.5 * (static_cast<double>(first + i0 * steps.every) * dt + static_cast<double>(first + i1 * steps.every) * dt));
+  }
+  const auto kept = std::count_if(middles.begin(), middles.end(), [&](double m) { return m >= start; });
+  if (kept >= 2) return;
+  if (blocks < 2)
+    throw ConfigError(config_message("analysis.window_start", num(start),
+                                     "the sampling window has " + std::to_string(blocks) + " time block, and trimming it needs "
+                                     "two to remain: set sampling.blocks, or leave analysis.window_start at 0"));
+  throw ConfigError(config_message(
+      "analysis.window_start", num(start),
+      "keeps " + std::to_string(kept) + " of the " + std::to_string(blocks) + " time blocks of the sampling window (blocks " +
+          "whose middle lies at or after it are kept; at least two are needed for errors): must be at most " +
+          format_number(middles[middles.size() - 2], 17) + ", the middle of the last block but one"));
+}
+
 }  // namespace
 
 void check_preset(const Preset& p) {
@@ -69,6 +104,8 @@ void check_preset(const Preset& p) {
         "the pouring region holds at most " + std::to_string(capacity) +
             " grains (lattice spacing 1.05 d_max up to geometry.box_height = " +
             num(p.geometry.box_height) + "): raise geometry.box_height or lower geometry.grains"));
+
+  check_window_start(p);
 }
 
 Preset validated_preset(const nlohmann::json& j) {

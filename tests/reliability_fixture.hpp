@@ -63,6 +63,26 @@ inline CommandResult finish_binary(pid_t pid) {
   return r;
 }
 
+/// Runs the sfsreport binary, killed (SIGKILL, exit 137) if it runs longer than `seconds`: for
+/// inputs that could hang a reader.
+inline CommandResult run_binary_within(double seconds, const std::vector<std::string>& args, const std::vector<std::string>& env = {}) {
+  const pid_t pid = start_binary(args, -1, env);
+  for (double t = 0; t < seconds; t += 0.05) {
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      CommandResult r{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), {}};
+      std::error_code ec;
+      if (fs::exists(binary_output_file())) r.output = sfs::read_text(binary_output_file()), fs::remove(binary_output_file(), ec);
+      return r;
+    }
+    ::usleep(50000);
+  }
+  ::kill(pid, SIGKILL);
+  CommandResult r = finish_binary(pid);
+  r.output = "(killed after " + std::to_string(seconds) + " s) " + r.output;
+  return r;
+}
+
 /// Runs the sfsreport binary (start_binary, then finish_binary).
 inline CommandResult run_binary(const std::vector<std::string>& args, long fsize = -1, const std::vector<std::string>& env = {},
                                 const fs::path& cwd = {}) {

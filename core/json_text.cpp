@@ -1,0 +1,159 @@
+#include "core/json_text.hpp"
+
+#include <vector>
+
+#include "core/errors.hpp"
+
+namespace sfs {
+
+using nlohmann::json;
+
+namespace {
+
+/// Builds the document as nlohmann's own DOM parser does, keeping the path of keys it is in.
+class StrictDom : public nlohmann::json_sax<json> {
+public:
+  json root;
+  std::string error;  ///< set when the parse stopped
+
+  bool null() override { return add(nullptr); }
+  bool boolean(bool v) override { return add(v); }
+  bool number_integer(number_integer_t v) override { return add(v); }
+  bool number_unsigned(number_unsigned_t v) override { return add(v); }
+  bool number_float(number_float_t v, const string_t&) override { return add(v); }
+  bool string(string_t& v) override { return add(v); }
+  bool binary(binary_t& v) override { return add(json::binary(v)); }
+  bool start_object(std::size_t) override { return open(json::object()); }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return open(json::array()); }
+  bool end_array() override { return close(); }
+  bool key(string_t& k) override {
+    Level& top = levels_.back();
+    top.key = k;
+    if (top.node->contains(k)) {
+      error = "key '" + path() + "' appears twice (a JSON reader keeps only the last; give it once)";
+      return false;
+    }
+    return true;
+  }
+  bool parse_error(std::size_t position, const std::string& token, const nlohmann::detail::exception& e) override {
+    const std::string where = levels_.empty() ? std::string() : "key '" + path() + "': ";
+    if (e.id == 406)  // nlohmann's "number overflow"
+      error = where + "the number " + token + " is beyond the range of a double";
+    else
+      error = where + "not valid JSON at byte " + std::to_string(position) + ": " + json_error_text(e);
+    return false;
+  }
+
+private:
+  struct Level {
+    json* node;
+    std::string key;  ///< the object's current key
+  };
+  std::vector<Level> levels_;
+
+  /// "a.b[2].c": the keys and indices down to the value being read.
+  [[nodiscard]] std::string path() const {
+    std::string p;
+    for (const auto& l : levels_) {
+      if (l.node->is_array()) {
+        p += '[';
+        p += std::to_string(l.node->size());
+        p += ']';
+      } else {
+        if (!p.empty()) p += '.';
+        p += l.key;
+      }
+    }
+    return p.empty() ? "(top level)" : p;
+  }
+  json* place(json&& v) {
+    if (levels_.empty()) {
+      root = std::move(v);
+      return &root;
+    }
+    json& top = *levels_.back().node;
+    if (top.is_array()) {
+      top.push_back(std::move(v));
+      return &top.back();
+    }
+    json& slot = top[levels_.back().key];
+    slot = std::move(v);
+    return &slot;
+  }
+  bool add(json&& v) {
+    (void)place(std::move(v));
+    return true;
+  }
+  bool open(json&& container) {
+    json* node = place(std::move(container));
+    levels_.push_back({node, {}});
+    return true;
+  }
+  bool close() {
+    levels_.pop_back();
+    return true;
+  }
+};
+
+}  // namespace
+
+json parse_strict_json(const std::string& text, const std::string& what) {
+  StrictDom dom;
+  const bool ok = json::sax_parse(text, &dom, json::input_format_t::json, /*strict=*/true);
+  if (!ok || !dom.error.empty())
+    throw ConfigError(what + ": " + (dom.error.empty() ? std::string("not valid JSON") : dom.error));
+  return std::move(dom.root);
+}
+
+std::string json_error_text(const json::exception& e) {
+  std::string m = e.what();
+  if (m.starts_with("[json.exception.")) {
+    const auto close = m.find("] ");
+    if (close != std::string::npos) m = m.substr(close + 2);
+  }
+  return m;
+}
+
+namespace {
+/// The length of the valid UTF-8 sequence at s[i], or 0.
+std::size_t utf8_length(std::string_view s, std::size_t i) {
+  const auto c = static_cast<unsigned char>(s[i]);
+  std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+  if (n == 0 || i + n > s.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k)
+    if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return 0;
+  // Overlong forms, surrogates and code points beyond U+10FFFF are not UTF-8 either.
+  const auto c1 = static_cast<unsigned char>(n > 1 ? s[i + 1] : 0);
+  if ((n == 2 && c < 0xC2) || (n == 3 && c == 0xE0 && c1 < 0xA0) || (n == 3 && c == 0xED && c1 >= 0xA0) ||
+      (n == 4 && c == 0xF0 && c1 < 0x90) || (n == 4 && (c > 0xF4 || (c == 0xF4 && c1 >= 0x90))))
+    return 0;
+  return n;
+}
+}  // namespace
+
+bool is_utf8(std::string_view s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto n = utf8_length(s, i);
+    if (n == 0) return false;
+    i += n;
+  }
+  return true;
+}
+
+std::string utf8_text(std::string_view s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size();) {
+    const auto n = utf8_length(s, i);
+    if (n == 0) {
+      out += "\xEF\xBF\xBD";
+      ++i;
+    } else {
+      out.append(s.substr(i, n));
+      i += n;
+    }
+  }
+  return out;
+}
+
+}  // namespace sfs

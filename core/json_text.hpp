@@ -1,0 +1,26 @@
+#pragma once
+// JSON text in and out, without a library exception reaching the user (docs/design.md §13):
+// a strict parser whose every error names the key it was reading (a number that overflows a
+// double included) and that refuses a key given twice in one object (a JSON reader would keep
+// the last one silently); nlohmann's exception messages in the tool's words; and text made
+// valid UTF-8 before it goes into a JSON file (a folder's name may be any bytes).
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+
+namespace sfs {
+
+/// Parses text strictly. `what` names it in the ConfigError: "WHAT: key 'a.b[2]': ...".
+[[nodiscard]] nlohmann::json parse_strict_json(const std::string& text, const std::string& what);
+
+/// A json::exception's message without nlohmann's "[json.exception.KIND.N] " prefix ("key
+/// 'path' not found", "type must be number, but is string"); the caller names the file.
+[[nodiscard]] std::string json_error_text(const nlohmann::json::exception& e);
+
+/// Whether s is valid UTF-8 (what a JSON string must be).
+[[nodiscard]] bool is_utf8(std::string_view s);
+/// s with every byte that is not part of valid UTF-8 replaced by U+FFFD: for text that is a
+/// label in an output (a folder's name), not data.
+[[nodiscard]] std::string utf8_text(std::string_view s);
+
+}  // namespace sfs

@@ -1,0 +1,232 @@
+// Reliability against hostile inputs (README, "Reliability"): no library exception reaches the
+// user, presets read strictly and alike from every place, and settings checked before a run.
+#include <H5Cpp.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sys/stat.h>
+
+#include "core/atomic_file.hpp"
+#include "core/h5_util.hpp"
+#include "core/strict_json.hpp"
+#include "reliability_fixture.hpp"
+#include "test_util.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using sfs::test::CommandResult;
+using sfs::test::Reliability;
+using sfs::test::run_binary;
+
+/// No raw library text in a command's output: nlohmann's exception names, a bare bad_alloc.
+void expect_own_words(const CommandResult& r, const std::string& why) {
+  for (const char* raw : {"json.exception", "bad_alloc", "basic_string", "std::"})
+    EXPECT_EQ(r.output.find(raw), std::string::npos) << why << ": " << r.output;
+}
+
+/// `presets validate FILE` of a preset text written to dir.
+CommandResult validate_text(const fs::path& dir, const std::string& name, const std::string& text) {
+  const fs::path f = dir / (name + ".json");
+  sfs::write_text_atomic(f, text);
+  return run_binary({"presets", "validate", f.string()});
+}
+
+/// Rewrites a string attribute of an HDF5 file (an analysis.h5's summary, a fields.h5's provenance).
+void set_attribute(const fs::path& file, const std::string& name, const std::string& value) {
+  H5::H5File f(file.string(), H5F_ACC_RDWR);
+  f.removeAttr(name);
+  sfs::h5::put_string(f, name, value);
+}
+
+}  // namespace
+
+TEST_F(Reliability, NoLibraryExceptionReachesTheUser) {
+  const fs::path tmp = dir_->path();
+  // The case: a number that overflows a double, named by its key, exit 2; and others
+  // of the kind, in arrays and nested objects, in a preset file and a run folder's preset.
+  for (const auto& [text, key] : std::vector<std::pair<std::string, std::string>>{
+           {"{\"seed\": 1e999}", "seed"},
+           {"{\"run\": {\"duration\": -1e400}}", "run.duration"},
+           {"{\"analysis\": {\"I_cut_scan\": [1e-5, 2e999]}}", "analysis.I_cut_scan[1]"},
+           {"{\"analysis\": {\"tolerances\": {\"zero_ratio\": 1e309}}}", "analysis.tolerances.zero_ratio"}}) {
+    const auto r = validate_text(tmp, "overflow", text);
+    EXPECT_EQ(r.exit_code, 2) << text << ": " << r.output;
+    EXPECT_NE(r.output.find("key '" + key + "'"), std::string::npos) << text << ": " << r.output;
+    expect_own_words(r, text);
+  }
+  const fs::path run = copy("raw");
+  json p = json::parse(sfs::read_text(run / "preset.json"));
+  std::string text = p.dump();
+  text.replace(text.find("\"seed\":7"), 8, "\"seed\":1e999");
+  sfs::write_text_atomic(run / "preset.json", text);
+  auto r = run_binary({"report", run.string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("key 'seed'"), std::string::npos) << r.output;
+  expect_own_words(r, "run preset");
+
+  // The case: report --compare on a folder whose name is not UTF-8 (its name is a
+  // label in compare.json, with the bytes that are not UTF-8 replaced).
+  const fs::path latin1 = copy("r\xe9sultat-\xff");
+  const fs::path other = copy("other");
+  r = run_binary({"report", "--compare", latin1.string(), other.string(), "-o", (tmp / "cmp-latin1").string()});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  expect_own_words(r, "non-UTF-8 folder");
+  EXPECT_NE(json::parse(sfs::read_text(tmp / "cmp-latin1" / "compare.json")).at("runs").at("a").at("folder").get<std::string>().find("\xEF\xBF\xBD"),
+            std::string::npos);
+
+  // The case: a report.json entry without "path"; and a key of another type. The
+  // comparison names the file and what is wrong.
+  for (const auto& [edit, said] : std::vector<std::pair<std::string, std::string>>{
+           {"/figures/0/path", "'path'"}, {"/checks/0/status", "'status'"}, {"/preset_name", "type must be string"}}) {
+    const fs::path b = copy("broken-report");
+    json rep = json::parse(sfs::read_text(b / "report.json"));
+    if (edit == "/figures/0/path") rep["figures"][0].erase("path");
+    else if (edit == "/checks/0/status") rep["checks"][0].erase("status");
+    else rep["preset_name"] = 42;
+    sfs::write_text_atomic(b / "report.json", rep.dump());
+    r = run_binary({"report", "--compare", other.string(), b.string(), "-o", (tmp / "cmp-broken").string()});
+    EXPECT_EQ(r.exit_code, 1) << edit << ": " << r.output;
+    EXPECT_NE(r.output.find((b / "report.json").string()), std::string::npos) << edit << ": " << r.output;
+    EXPECT_NE(r.output.find(said), std::string::npos) << edit << ": " << r.output;
+    expect_own_words(r, edit);
+  }
+
+  // Other files a command reads: a manifest whose provenance is not an object; an analysis.h5
+  // whose summary lacks its fits; a fields.h5 whose provenance is an array; a stamp that is
+  // an array (a stamp of nothing: the stage runs).
+  const fs::path m = copy("manifest-shape");
+  json manifest = json::parse(sfs::read_text(m / "figures" / "manifest.json"));
+  manifest["provenance"] = "drawn by hand";
+  sfs::write_text_atomic(m / "figures" / "manifest.json", manifest.dump());
+  r = run_binary({"report", m.string(), "--force"});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("manifest.json"), std::string::npos) << r.output;
+  expect_own_words(r, "manifest provenance");
+
+  const fs::path a = copy("summary-shape");
+  {
+    H5::H5File f((a / "analysis.h5").string(), H5F_ACC_RDONLY);
+    json s = json::parse(sfs::h5::get_string(f, "summary"));
+    s.erase("fits");
+    f.close();
+    set_attribute(a / "analysis.h5", "summary", s.dump());
+  }
+  r = run_binary({"render", a.string(), "--force"});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("analysis.h5"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("'fits'"), std::string::npos) << r.output;
+  expect_own_words(r, "summary without fits");
+
+  const fs::path f = copy("provenance-shape");
+  set_attribute(f / "fields.h5", "provenance", "[]");
+  r = run_binary(sfs::test::with_small_ci("simulate", {"-o", f.string(), "--reuse-fields"}));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("provenance attribute is not a JSON object"), std::string::npos) << r.output;
+  expect_own_words(r, "fields provenance");
+
+  const fs::path s = copy("stamp-shape");
+  sfs::write_text_atomic(s / ".stamps" / "report.json", "[1, 2]");
+  r = run_binary({"--quiet", "report", s.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  expect_own_words(r, "stamp");
+
+  // Text that is not UTF-8 given to a preset key, as a bare word or a varied value.
+  r = run_binary(sfs::test::with_small_ci("build", {"--set", "name=r\xe9sultat", "-o", (tmp / "latin1-name").string()}));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("preset key 'name'"), std::string::npos) << r.output;
+  expect_own_words(r, "--set name");
+  r = run_binary(sfs::test::with_small_ci("sweep", {"--vary", "description=a,\xff", "-o", (tmp / "latin1-sweep").string()}));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  expect_own_words(r, "--vary");
+  EXPECT_FALSE(fs::exists(tmp / "latin1-name"));
+}
+
+TEST(ReliabilityPresets, AKeyGivenTwiceIsRefused) {
+  sfs::test::TempDir tmp;
+  for (const auto& [text, key] : std::vector<std::pair<std::string, std::string>>{
+           {"{\"seed\": 1, \"seed\": 2}", "seed"},
+           {"{\"run\": {\"duration\": 3, \"thermo_every\": 10, \"duration\": 4}}", "run.duration"},
+           {"{\"analysis\": {\"tolerances\": {\"zero_ratio\": 0.1, \"zero_ratio\": 0.2}}}", "analysis.tolerances.zero_ratio"},
+           {"{\"geometry\": {\"type\": \"linear\"}, \"geometry\": {\"type\": \"cylindrical\"}}", "geometry"}}) {
+    const auto r = validate_text(tmp.path(), "twice", text);
+    EXPECT_EQ(r.exit_code, 2) << text << ": " << r.output;
+    EXPECT_NE(r.output.find("key '" + key + "' appears twice"), std::string::npos) << text << ": " << r.output;
+  }
+  // In an override's object, and in a run folder's preset.json.
+  auto r = run_binary({"presets", "show", "ci", "--set", "analysis={\"I_cut\": 1e-4, \"I_cut\": 2e-4}"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("key 'I_cut' appears twice"), std::string::npos) << r.output;
+  const fs::path run = tmp / "run";
+  fs::create_directories(run);
+  sfs::write_text_atomic(run / "preset.json", "{\"name\": \"ci\", \"seed\": 7, \"seed\": 8}");
+  sfs::write_text_atomic(run / "fields.h5", "");
+  r = run_binary({"analyze", run.string()});
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("key 'seed' appears twice"), std::string::npos) << r.output;
+}
+
+TEST(ReliabilityPresets, EveryPresetIsReadWithTheSameLimits) {
+  sfs::test::TempDir presets;
+  // The case: a preset found through SFS_PRESETS_DIR was read without -p's limit.
+  // A bundled name read whole as a FIFO, a link to /dev/zero or a file over 1 MiB could hang
+  // or exhaust the reader; each is refused at once, as the same file given to -p is.
+  sfs::write_text_atomic(presets / "big.json", "{\"description\": \"" + std::string(1100000, 'x') + "\"}");
+  fs::create_symlink("/dev/zero", presets / "zero.json");
+  ASSERT_EQ(::mkfifo((presets / "fifo.json").c_str(), 0644), 0);
+  fs::create_directories(presets / "folder.json");
+  const std::vector<std::string> env = {"SFS_PRESETS_DIR=" + presets.path().string()};
+  for (const char* name : {"big", "zero", "fifo", "folder"}) {
+    for (const auto& args : {std::vector<std::string>{"presets", "validate", name}, std::vector<std::string>{"presets", "show", name},
+                             std::vector<std::string>{"presets", "validate", (presets / (std::string(name) + ".json")).string()}}) {
+      const auto r = sfs::test::run_binary_within(20, args, env);
+      EXPECT_EQ(r.exit_code, 2) << name << " " << args.back() << ": " << r.output;
+      EXPECT_NE(r.output.find(name), std::string::npos) << r.output;
+    }
+  }
+  const auto list = sfs::test::run_binary_within(20, {"presets", "list"}, env);
+  EXPECT_LT(list.exit_code, 100) << list.output;  // it ends: with a message naming the first bad preset
+  // A run folder's preset.json that is a FIFO, and a report.json that is one, hang nothing.
+  const fs::path run = presets / "run-fifo";
+  fs::create_directories(run);
+  ASSERT_EQ(::mkfifo((run / "preset.json").c_str(), 0644), 0);
+  sfs::write_text_atomic(run / "fields.h5", "");
+  const auto r = sfs::test::run_binary_within(20, {"report", run.string()}, env);
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_LT(r.exit_code, 100) << r.output;
+}
+
+TEST_F(Reliability, TheAnalysisWindowIsCheckedAtValidation) {
+  // The case: a build simulated for its full time and failed only at analyze.
+  const fs::path out = dir_->path() / "late-window";
+  auto r = run_binary(sfs::test::with_small_ci("build", {"--set", "analysis.window_start=2.99", "-o", out.string()}));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("analysis.window_start"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  // Beyond the run, and beyond a one-block window; its limit is the analysis's own: the middle
+  // of the last block but one, which analyze takes, and the smallest step beyond it, which
+  // validation refuses.
+  for (const auto& sets : {std::vector<std::string>{"--set", "analysis.window_start=1000"},
+                           std::vector<std::string>{"--set", "sampling.blocks=1", "--set", "analysis.window_start=2.5"}}) {
+    auto args = sfs::test::with_small_ci("simulate", {"-o", out.string()});
+    args.insert(args.end(), sets.begin(), sets.end());
+    r = run_binary(args);
+    EXPECT_EQ(r.exit_code, 2) << sets.back() << ": " << r.output;
+    EXPECT_NE(r.output.find("analysis.window_start"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  r = run_binary(sfs::test::with_small_ci("simulate", {"--set", "analysis.window_start=2.99", "-o", out.string()}));
+  const auto at = r.output.find("must be at most ");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const double limit = std::stod(r.output.substr(at + 16));
+  const fs::path run = copy("window");
+  r = run_binary({"--quiet", "analyze", run.string(), "--set", "analysis.window_start=" + sfs::format_number(limit, 17)});
+  EXPECT_EQ(r.exit_code, 0) << "the limit validation gives is one analyze takes: " << r.output;
+  r = run_binary({"analyze", run.string(), "--set", "analysis.window_start=" + sfs::format_number(std::nextafter(limit, 1e9), 17)});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("analysis.window_start"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("analyze: running"), std::string::npos) << "refused before the stage ran: " << r.output;
+}

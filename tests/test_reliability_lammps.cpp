@@ -1,0 +1,226 @@
+// Reliability of `lammps import` (README, "Reliability"): a dump is trusted for nothing. The
+// dumps here are written by the test, from the packing `lammps export` wrote for a small ci
+// preset (its grains at rest, no contacts), so that every frame is valid but for the one
+// defect each case puts in; the valid set imports, so each refusal is the defect's.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+#include <sys/stat.h>
+
+#include "core/atomic_file.hpp"
+#include "core/sha256.hpp"
+#include "reliability_fixture.hpp"
+#include "test_util.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string g17(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+/// A deck folder of the small ci preset and dumps of its sampled steps, as text to edit.
+struct Deck {
+  fs::path dir;
+  long atoms = 0;
+  std::vector<long> steps;            ///< the sampled steps
+  std::string box;                    ///< the three bound lines of packing.data
+  std::vector<std::string> rows;      ///< one atom row each (id ... tqz), at rest
+  std::string atom_columns, contact_columns;
+
+  /// The atoms dump: one frame per sampled step.
+  [[nodiscard]] std::string atoms_dump() const {
+    std::string t;
+    for (const long s : steps) {
+      t += "ITEM: TIMESTEP\n" + std::to_string(s) + "\nITEM: NUMBER OF ATOMS\n" + std::to_string(atoms) +
+           "\nITEM: BOX BOUNDS ff pp ff\n" + box + "ITEM: ATOMS " + atom_columns + "\n";
+      for (const auto& r : rows) t += r + "\n";
+    }
+    return t;
+  }
+  /// The contacts dump: no contact (grains at rest on a poured lattice do not touch).
+  [[nodiscard]] std::string contacts_dump() const {
+    std::string t;
+    for (const long s : steps)
+      t += "ITEM: TIMESTEP\n" + std::to_string(s) + "\nITEM: NUMBER OF ENTRIES\n0\nITEM: BOX BOUNDS ff pp ff\n" + box +
+           "ITEM: ENTRIES " + contact_columns + "\n";
+    return t;
+  }
+  /// The line (1-based) of row k (0-based) of the atoms dump's frame f.
+  [[nodiscard]] long atom_line(std::size_t f, long k) const { return static_cast<long>(f) * (9 + atoms) + 10 + k; }
+  void write(const std::string& atoms_text, const std::string& contacts_text) const {
+    fs::create_directories(dir / "dumps");
+    fs::remove(dir / "dumps" / "atoms.dump");
+    sfs::write_text_atomic(dir / "dumps" / "atoms.dump", atoms_text);
+    sfs::write_text_atomic(dir / "dumps" / "contacts.dump", contacts_text);
+  }
+};
+
+/// The columns of a `dump NAME ...` line of deck.in, after its file name.
+std::string dump_columns(const std::string& deck, const std::string& name) {
+  const auto at = deck.find("dump            " + name + " ");
+  std::istringstream line(deck.substr(at, deck.find('\n', at) - at));
+  std::string w, cols;
+  for (int k = 0; k < 6 && line >> w; ++k) {
+  }
+  while (line >> w) cols += (cols.empty() ? "" : " ") + w;
+  return cols;
+}
+
+Deck make_deck(const fs::path& dir) {
+  Deck d;
+  d.dir = dir;
+  std::vector<std::string> args = {"--quiet", "lammps", "export"};
+  const auto preset = sfs::test::small_ci_preset();
+  args.insert(args.end(), preset.begin(), preset.end());
+  args.insert(args.end(), {"-o", dir.string()});
+  const auto e = sfs::test::run_binary(args);
+  if (e.exit_code != 0) throw std::runtime_error("lammps export failed: " + e.output);
+  const std::string deck = sfs::read_text(dir / "deck.in");
+  d.atom_columns = dump_columns(deck, "atoms");
+  d.contact_columns = dump_columns(deck, "contacts");
+  // The sampled steps, as the engine and the deck take them (sim::sampling_steps).
+  const json p = json::parse(sfs::read_text(dir / "preset.json"));
+  const double dt = p.at("integration").at("dt");
+  const long every = p.at("sampling").at("every");
+  const long first = static_cast<long>(std::ceil(p.at("sampling").at("t_start").get<double>() / dt - 1e-9));
+  const long last = static_cast<long>(std::floor(p.at("sampling").at("t_end").get<double>() / dt + 1e-9));
+  for (long s = (std::max(first, 1L) + every - 1) / every * every; s <= last; s += every) d.steps.push_back(s);
+  // packing.data: "N atoms", the box, then "Atoms # sphere" rows "id type diameter density x y z".
+  std::ifstream in(dir / "packing.data");
+  for (std::string line; std::getline(in, line);) {
+    if (line.find(" atoms") != std::string::npos && d.atoms == 0) d.atoms = std::stol(line);
+    if (line.find("lo ") != std::string::npos && line.find("hi") != std::string::npos) {
+      std::istringstream b(line);
+      double lo = 0, hi = 0;
+      b >> lo >> hi;
+      d.box += g17(lo) + " " + g17(hi) + "\n";
+    }
+    if (line.starts_with("Atoms")) {
+      std::getline(in, line);  // blank
+      for (long k = 0; k < d.atoms && std::getline(in, line); ++k) {
+        std::istringstream a(line);
+        long id = 0, type = 0;
+        double dia = 0, rho = 0, x = 0, y = 0, z = 0;
+        a >> id >> type >> dia >> rho >> x >> y >> z;
+        const double r = 0.5 * dia, m = rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+        d.rows.push_back(std::to_string(id) + " " + std::to_string(type) + " " + g17(r) + " " + g17(m) + " " + g17(x) + " " +
+                         g17(y) + " " + g17(z) + " 0 0 0 0 0 0 0 0 0 0 0 0");
+      }
+      break;
+    }
+  }
+  return d;
+}
+
+/// Replaces the n-th (0-based) occurrence of `what` in t.
+std::string replace_nth(std::string t, const std::string& what, const std::string& with, int n = 0) {
+  std::size_t at = 0;
+  for (int k = 0; k <= n; ++k) at = t.find(what, k == 0 ? 0 : at + 1);
+  if (at == std::string::npos) throw std::runtime_error("no '" + what + "' to replace");
+  return t.replace(at, what.size(), with);
+}
+
+/// Row k of frame f of an atoms dump with column c (0-based) set to `value`.
+std::string with_value(const Deck& d, std::string t, std::size_t f, long k, int c, const std::string& value) {
+  std::istringstream row(d.rows[static_cast<std::size_t>(k)]);
+  std::vector<std::string> cols;
+  for (std::string w; row >> w;) cols.push_back(w);
+  cols[static_cast<std::size_t>(c)] = value;
+  std::string edited;
+  for (const auto& w : cols) edited += (edited.empty() ? "" : " ") + w;
+  // The row's text in frame f: find the frame, then the row within it.
+  const std::string head = "ITEM: TIMESTEP\n" + std::to_string(d.steps[f]) + "\n";
+  const auto frame = t.find(head);
+  const auto at = t.find("\n" + d.rows[static_cast<std::size_t>(k)] + "\n", frame);
+  return t.replace(at + 1, d.rows[static_cast<std::size_t>(k)].size(), edited);
+}
+
+}  // namespace
+
+TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
+  sfs::test::TempDir tmp;
+  const Deck d = make_deck(tmp / "deck");
+  ASSERT_GT(d.atoms, 100);
+  ASSERT_EQ(d.rows.size(), static_cast<std::size_t>(d.atoms));
+  ASSERT_GE(d.steps.size(), 3u);
+  const std::string atoms = d.atoms_dump(), contacts = d.contacts_dump();
+  const auto import = [&] { return sfs::test::run_binary_within(60, {"lammps", "import", d.dir.string()}); };
+  // The valid dumps import: what each case below breaks is all that is wrong.
+  d.write(atoms, contacts);
+  auto r = import();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string fields = sfs::sha256_file(d.dir / "fields.h5");
+  const std::string n = std::to_string(d.atoms), s0 = std::to_string(d.steps[0]), s1 = std::to_string(d.steps[1]);
+  struct Case {
+    std::string why, atoms_text, contacts_text;
+    std::vector<std::string> said;  ///< the file, the step, the line and the defect, named
+  };
+  const std::vector<Case> cases = {
+      // The cases.
+      {"a header count of 10^8 atoms", replace_nth(atoms, "ATOMS\n" + n + "\n", "ATOMS\n100000000\n"), contacts,
+       {"atoms.dump", "step " + s0, "line 9", "holds 100000000 atoms, the preset's cell " + n}},
+      {"an atom id above the preset's count", with_value(d, atoms, 0, d.atoms - 1, 0, std::to_string(d.atoms + 5)), contacts,
+       {"atoms.dump", "step " + s0, "line " + std::to_string(d.atom_line(0, d.atoms - 1)), "atom id " + std::to_string(d.atoms + 5)}},
+      {"a position that is not a number", with_value(d, atoms, 1, 3, 4, "nan"), contacts,
+       {"atoms.dump", "step " + s1, "line " + std::to_string(d.atom_line(1, 3)), "column x is not a finite number"}},
+      {"a position far outside the cell", with_value(d, atoms, 1, 3, 6, "1e300"), contacts,
+       {"atoms.dump", "step " + s1, "line " + std::to_string(d.atom_line(1, 3)), "outside the cell"}},
+      {"a force that is infinite", with_value(d, atoms, 1, 7, 10, "inf"), contacts,
+       {"atoms.dump", "step " + s1, "line " + std::to_string(d.atom_line(1, 7)), "column fx is not a finite number"}},
+      {"a count written as 1e18", replace_nth(atoms, "ATOMS\n" + n + "\n", "ATOMS\n1e18\n"), contacts,
+       {"atoms.dump", "step " + s0, "line 4", "not an integer: '1e18'"}},
+      // Of the same kinds.
+      {"a velocity that is not a number", with_value(d, atoms, 0, 2, 8, "-nan"), contacts,
+       {"atoms.dump", "line " + std::to_string(d.atom_line(0, 2)), "column vy"}},
+      {"an atom of another type", with_value(d, atoms, 0, 0, 1, "99"), contacts, {"atoms.dump", "has type 99"}},
+      {"a grain of another size", with_value(d, atoms, 1, 5, 2, "3.5"), contacts, {"atoms.dump", "step " + s1, "radius 3.5"}},
+      {"an atom id that is not whole", with_value(d, atoms, 0, 4, 0, "4.5"), contacts, {"atoms.dump", "atom id 4.5"}},
+      {"a step beyond the window", atoms + replace_nth(atoms.substr(0, atoms.find("ITEM: TIMESTEP", 1)), s0, "99999999"),
+       contacts, {"atoms.dump", "step 99999999", "outside the preset's sampling window"}},
+      {"a box bound that is not a number", replace_nth(atoms, "ITEM: BOX BOUNDS ff pp ff\n", "ITEM: BOX BOUNDS ff pp ff\nnan "), contacts,
+       {"atoms.dump", "box bounds"}},
+      {"a contact count of 10^12", atoms, replace_nth(contacts, "ENTRIES\n0\n", "ENTRIES\n1000000000000\n"),
+       {"contacts.dump", "step " + s0, "1000000000000 contacts"}},
+      {"a contact naming atom 0", atoms,
+       replace_nth(contacts, "ENTRIES\n0\n", "ENTRIES\n1\n").replace(contacts.find(d.contact_columns) + d.contact_columns.size() + 1, 0,
+                                                                     "0 1 1 0 0 0\n"),
+       {"contacts.dump", "atom id 0"}},
+      {"a step count of 12abc", replace_nth(atoms, "TIMESTEP\n" + s0 + "\n", "TIMESTEP\n" + s0 + "abc\n"), contacts,
+       {"atoms.dump", "not an integer"}},
+  };
+  for (const auto& c : cases) {
+    d.write(c.atoms_text, c.contacts_text);
+    r = import();
+    EXPECT_EQ(r.exit_code, 1) << c.why << ": " << r.output;
+    for (const auto& s : c.said) EXPECT_NE(r.output.find(s), std::string::npos) << c.why << ": '" << s << "' in " << r.output;
+    for (const char* raw : {"bad_alloc", "json.exception"}) EXPECT_EQ(r.output.find(raw), std::string::npos) << c.why;
+    EXPECT_EQ(sfs::sha256_file(d.dir / "fields.h5"), fields) << c.why << ": fields.h5 was replaced";
+  }
+  // The case: a dump that never ends hangs nothing. A link to /dev/zero, a FIFO with no
+  // writer, a file of one endless line.
+  for (const std::string kind : {"zero", "fifo", "endless"}) {
+    d.write(atoms, contacts);
+    const fs::path dump = d.dir / "dumps" / "atoms.dump";
+    fs::remove(dump);
+    if (kind == "zero") fs::create_symlink("/dev/zero", dump);
+    if (kind == "fifo") {
+      ASSERT_EQ(::mkfifo(dump.c_str(), 0644), 0);
+    }
+    if (kind == "endless") sfs::write_text_atomic(dump, std::string(3 << 20, '7'));
+    r = import();
+    EXPECT_EQ(r.exit_code, 1) << kind << ": " << r.output;
+    EXPECT_NE(r.output.find("atoms.dump"), std::string::npos) << kind << ": " << r.output;
+    EXPECT_EQ(sfs::sha256_file(d.dir / "fields.h5"), fields) << kind;
+  }
+}
