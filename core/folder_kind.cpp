@@ -180,6 +180,19 @@ void check_output_folder(const fs::path& dir, FolderKind kind, bool force) {
   if (abs == abs.root_path() || abs.relative_path().empty())
     throw ConfigError("output folder '" + dir.string() + "' is the file system's root: give a folder of its own");
   std::error_code ec;
+  // Inside a folder's own subfolders (a run's figures/, checkpoints/, ...), which a stage
+  // replaces or removes as a whole, an output folder would go with them: refused, --force or not.
+  fs::path resolved = fs::weakly_canonical(abs, ec);
+  if (ec) resolved = abs;
+  for (fs::path p = resolved; p.has_relative_path() && p != p.parent_path(); p = p.parent_path()) {
+    const std::string name = p.filename().string();
+    const bool own = name == "figures" || name == "checkpoints" || name == ".stamps" || name == "dumps" ||
+                     name == ".member-presets" || is_temporary_name(p);
+    const FolderKind parent = own ? read_folder_kind(p.parent_path()) : FolderKind::absent;
+    if (parent != FolderKind::absent && parent != FolderKind::foreign)
+      throw ConfigError("output folder '" + dir.string() + "' lies inside " + name + "/ of " + made_by(parent) + " ('" +
+                        p.parent_path().string() + "'), which its stages replace as a whole: choose a folder of its own");
+  }
   if (!fs::exists(dir, ec)) return;
   if (!fs::is_directory(dir, ec)) throw ConfigError("output folder '" + dir.string() + "' exists and is not a folder");
   const FolderKind k = read_folder_kind(dir);

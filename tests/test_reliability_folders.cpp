@@ -98,6 +98,14 @@ TEST_F(FolderKinds, AFolderRecordsItsKindAndCommandsRefuseAnother) {
   EXPECT_EQ(run_binary(sfs::test::with_small_ci("sweep", {"-o", run.string(), "--vary", "seed=1,2"})).exit_code, 2);
   EXPECT_FALSE(fs::exists(run / "member-1"));
   EXPECT_EQ(sfs::sha256_file(run / "preset.json"), run_preset);
+  // Nor may any folder be made inside a folder's own subfolders, which its stages replace
+  // as a whole (--force or not).
+  for (const fs::path& inside : {run / "figures" / "x", run / "checkpoints", sweep / "figures" / "y"}) {
+    const auto r = run_binary(sfs::test::with_small_ci("build", {"-o", inside.string(), "--force"}));
+    EXPECT_EQ(r.exit_code, 2) << inside << ": " << r.output;
+    EXPECT_NE(r.output.find("lies inside"), std::string::npos) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(run / "figures" / "x"));
 
   // A folder of another program is no kind of sfsreport's (`sfsreport index` lists none).
   const fs::path mine = dir_->path() / "mine";

@@ -56,24 +56,33 @@ TEST_F(Reliability, AStageReplacesItsOutputsAsOneSet) {
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_EQ(hashes(run / "figures"), figures_before);
 
-  // Render killed with SIGKILL half-way through its figures: the same.
-  const pid_t pid = sfs::test::start_binary({"--quiet", "render", run.string(), "--force", "--set", "render.width=440"});
+  // Render killed with SIGKILL half-way through its figures: the same. (Should a loaded machine
+  // let the render finish before the kill, its figures are rightly the folder's: it is tried
+  // again with other figures.)
+  auto before_kill = hashes(run / "figures");
   // Half-way: five new figures made (staged, or, were they written in place, in figures/).
   const auto new_figures = [&] {
     std::size_t made = 0;
     std::error_code ec;
     for (const auto& s : staging_folders(run))
       for (const auto& e : fs::directory_iterator(s / "figures", ec)) made += e.path().extension() == ".png";
-    for (const auto& [name, sha] : figures_before)
+    for (const auto& [name, sha] : before_kill)
       made += name.ends_with(".png") && fs::exists(run / "figures" / name) && sfs::sha256_file(run / "figures" / name) != sha;
     return made;
   };
-  bool halfway = false;
-  for (int t = 0; t < 600 && !halfway; ++t) ::usleep(20000), halfway = new_figures() >= 5;
-  ::kill(pid, SIGKILL);
-  (void)sfs::test::finish_binary(pid);
-  EXPECT_TRUE(halfway) << "render never had five new figures";
-  EXPECT_EQ(hashes(run / "figures"), figures_before);
+  bool killed_halfway = false;
+  for (int attempt = 0; attempt < 3 && !killed_halfway; ++attempt) {
+    before_kill = hashes(run / "figures");
+    const pid_t pid =
+        sfs::test::start_binary({"--quiet", "render", run.string(), "--force", "--set", "render.width=" + std::to_string(440 + 20 * attempt)});
+    bool halfway = false;
+    for (int t = 0; t < 600 && !halfway; ++t) ::usleep(20000), halfway = new_figures() >= 5;
+    ::kill(pid, SIGKILL);
+    if (sfs::test::finish_binary(pid).exit_code == 0) continue;  // it finished first
+    killed_halfway = halfway;
+    EXPECT_EQ(hashes(run / "figures"), before_kill);
+  }
+  EXPECT_TRUE(killed_halfway) << "render was never killed with five new figures made";
   // The next command removes the killed render's staging folder; the report is still of the
   // old figures, rightly up to date.
   r = run_binary({"--quiet", "report", run.string()});
