@@ -30,14 +30,7 @@ Variation parse_variation(const std::string& spec) {
   int depth = 0;
   const auto flush = [&] {
     if (item.empty()) throw ConfigError("--vary '" + spec + "' has an empty value");
-    json value;
-    try {
-      value = parse_json_text(item, "--vary value '" + item + "'");
-    } catch (const ConfigError&) {
-      if (!is_utf8(item)) throw ConfigError("--vary '" + utf8_text(spec) + "': a value is given bytes that are not UTF-8 text");
-      value = item;  // a bare word
-    }
-    v.values.push_back(value);
+    v.values.push_back(parse_override_value(item, "--vary '" + utf8_text(spec) + "'"));
     item.clear();
   };
   for (const char c : spec.substr(eq + 1)) {

@@ -328,26 +328,28 @@ std::string read_preset_text(const fs::path& path, const std::string& what) {
   }
 }
 
-void apply_override(json& j, const std::string& assignment) {
-  const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw ConfigError("override '" + assignment + "' must have the form key.path=value");
-  const auto path = assignment.substr(0, eq);
-  const auto text = assignment.substr(eq + 1);
-  json value;
+json parse_override_value(const std::string& text, const std::string& what) {
   try {
-    value = parse_json_text(text, "override '" + assignment + "'");
+    return parse_json_text(text, what);
   } catch (const ConfigError&) {
     // An object or array that does not parse (a key given twice, a number out of range) is an
     // error, not a word.
     const auto first = text.find_first_not_of(" \t");
     if (first != std::string::npos && (text[first] == '{' || text[first] == '[')) throw;
     // A bare word such as cylindrical: text, which every output file records, so UTF-8.
-    if (!is_utf8(text) || !is_utf8(path))
-      throw ConfigError("override '" + utf8_text(assignment) + "': preset key '" + utf8_text(path) +
-                        "' is given bytes that are not UTF-8 text");
-    value = text;
+    if (!is_utf8(text)) throw ConfigError(what + " is given bytes that are not UTF-8 text");
+    return text;
   }
+}
+
+void apply_override(json& j, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("override '" + assignment + "' must have the form key.path=value");
+  const auto path = assignment.substr(0, eq);
+  const auto text = assignment.substr(eq + 1);
+  if (!is_utf8(path)) throw ConfigError("override '" + utf8_text(assignment) + "': its key is not UTF-8 text");
+  const json value = parse_override_value(text, "override '" + utf8_text(assignment) + "': preset key '" + path + "'");
   json* node = &j;
   std::size_t start = 0;
   while (true) {

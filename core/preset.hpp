@@ -175,6 +175,11 @@ struct Preset {
 /// validated by parse_preset like any file, so a misspelt key is still rejected.
 void apply_override(nlohmann::json& j, const std::string& assignment);
 
+/// The value of an override or a --vary item: JSON when it parses, else the text itself as a
+/// bare word (cylindrical), which must be UTF-8; text that starts as an object or array must
+/// parse. ConfigError "WHAT ..." otherwise.
+[[nodiscard]] nlohmann::json parse_override_value(const std::string& text, const std::string& what);
+
 /// Parses JSON text (a preset file, an override's value, a run folder's preset.json);
 /// `what` names it in the ConfigError for malformed, too deeply nested or oversized text.
 [[nodiscard]] nlohmann::json parse_json_text(const std::string& text, const std::string& what);
