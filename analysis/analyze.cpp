@@ -11,6 +11,7 @@
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/h5_util.hpp"
+#include "core/json_text.hpp"
 #include "core/log.hpp"
 #include "core/paper.hpp"
 #include "core/prose_numbers.hpp"
@@ -362,7 +363,7 @@ void check_fields_belong(const Fields& f, const Preset& p, const RunFolder& run)
 }
 }  // namespace
 
-void analyze_stage(const Preset& p, const RunFolder& run) {
+void analyze_stage(const Preset& p, const RunFolder& run, const std::filesystem::path& out) {
   const Fields f = read_fields(run.fields());
   check_fields_belong(f, p, run);
   const auto r = analyze_fields(f, p);
@@ -373,8 +374,8 @@ void analyze_stage(const Preset& p, const RunFolder& run) {
   prov["analysis_settings"] = p.to_json()["analysis"];
   prov["fields_provenance"] = f.provenance;
   const json doc = {{"preset", p.to_json()}, {"provenance", prov}, {"summary", r.summary}};
-  write_text_atomic(run.dir() / "analysis.json", doc.dump(2) + "\n");
-  write_analysis(run.analysis(), r, prov);
+  write_text_atomic(out / "analysis.json", doc.dump(2) + "\n");
+  write_analysis(out / "analysis.h5", r, prov);
   const auto& s = r.summary;
   const auto num = [](const json& o, const std::string& k) {
     return o.contains(k) && o.at(k).is_number() ? std::optional<double>(o.at(k).get<double>()) : std::nullopt;
@@ -413,6 +414,8 @@ AnalysisFile read_analysis(const std::filesystem::path& path) {
                          std::to_string(analysis_schema_version) + " (re-run `sfsreport analyze --force`)");
     a.summary = json::parse(h5::get_string(file, "summary"));
     a.provenance = json::parse(h5::get_string(file, "provenance"));
+    if (!a.summary.is_object() || !a.provenance.is_object())
+      throw RuntimeError("analysis file '" + name + "' has a summary or provenance attribute that is not a JSON object");
     auto grid = file.openGroup("grid");
     a.x = read_doubles(grid, "x"), a.z = read_doubles(grid, "z");
     auto cells = file.openGroup("cells");
@@ -439,7 +442,7 @@ AnalysisFile read_analysis(const std::filesystem::path& path) {
   } catch (const H5::Exception& e) {
     throw RuntimeError("analysis file '" + name + "' cannot be read: " + e.getDetailMsg());
   } catch (const json::exception& e) {
-    throw RuntimeError("analysis file '" + name + "' has a corrupt summary: " + e.what());
+    throw RuntimeError("analysis file '" + name + "' has a corrupt summary: " + json_error_text(e));
   }
   return a;
 }

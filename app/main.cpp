@@ -2,6 +2,7 @@
 // the work is done by the libraries. Exit codes: 0 success, 1 runtime failure,
 // 2 usage or configuration error (README).
 #include <CLI/CLI.hpp>
+#include <H5Cpp.h>
 #include <cctype>
 #include <cstdlib>
 #include <iostream>
@@ -9,6 +10,7 @@
 
 #include "app/ensemble.hpp"
 #include "app/folder_session.hpp"
+#include "app/lammps_export_command.hpp"
 #include "app/stages.hpp"
 #include "app/sweep.hpp"
 #include "core/atomic_file.hpp"
@@ -17,8 +19,9 @@
 #include "core/preset.hpp"
 #include "core/provenance.hpp"
 #include "core/folder_kind.hpp"
+#include "core/folder_links.hpp"
+#include "core/json_text.hpp"
 #include "core/run_lock.hpp"
-#include "lammps/export.hpp"
 #include "report/run_index.hpp"
 #include "lammps/import.hpp"
 #include "sim/preset_checks.hpp"
@@ -42,6 +45,18 @@ void add_preset_args(CLI::App* cmd, PresetArgs& a) {
 /// The effective preset of a new run, or of an existing run folder plus overrides.
 Preset effective_preset(const PresetArgs& a) {
   return sim::validated_preset(load_preset_json(a.preset, a.overrides));
+}
+
+/// analyze, render and report take no simulation key: the folder's preset must go on
+/// describing the fields.h5 it holds, which only simulate (or build, or lammps import) makes.
+void refuse_simulation_keys(const std::vector<std::string>& overrides, const std::string& command) {
+  for (const auto& o : overrides) {
+    const std::string key = o.substr(0, o.find('='));
+    if (is_simulation_key(key))
+      throw ConfigError(command + ": --set " + o + ": '" + key + "' is a simulation key, and this folder's fields.h5 was " +
+                        "simulated with its own value; " + command + " takes analysis and render keys only (simulate " +
+                        "again into a new folder: sfsreport build -p PRESET --set " + o + " -o NEW_FOLDER)");
+  }
 }
 
 Preset run_folder_preset(const RunFolder& run, const std::vector<std::string>& overrides) {
@@ -228,15 +243,19 @@ int run(int argc, char** argv) {
   if (analyze->parsed() || render->parsed() || report->parsed()) {
     RunFolder folder(run_dir);
     const char* name = analyze->parsed() ? "analyze" : render->parsed() ? "render" : "report";
-    require_folder_kind(folder.dir(), FolderKind::run, name);
+    // (A folder with nothing of a run yet is named by its missing preset.json, exit 1.)
+    if (read_folder_kind(folder.dir()) != FolderKind::absent) require_folder_kind(folder.dir(), FolderKind::run, name);
+    refuse_links_in(folder.dir());  // (again under the lock) before its preset is read
+    refuse_simulation_keys(run_overrides, name);
     const Preset p = run_folder_preset(folder, run_overrides);
     app::FolderSession session(folder, FolderKind::run, name);
     stage.lock = &session.lock;
+    // The overrides become the folder's preset with the outputs they made, in one set.
+    stage.overrides = run_overrides;
+    stage.record_preset = !run_overrides.empty();
     if (analyze->parsed()) app::run_analyze(folder, p, stage);
     if (render->parsed()) app::run_render(folder, p, stage);
     if (report->parsed()) app::run_report(folder, p, stage);
-    // The overrides become the folder's preset only once the stage has made its outputs.
-    if (!run_overrides.empty()) write_run_preset(folder, p);
     return 0;
   }
   if (index->parsed()) {
@@ -270,23 +289,23 @@ int run(int argc, char** argv) {
     }
     check_output_folder(export_dir, FolderKind::run, false);
     // (A --from folder that does not exist is named by the missing packing, below.)
-    if (!export_from.empty() && std::filesystem::exists(export_from))
-      require_folder_kind(export_from, FolderKind::run, "lammps export --from");
-    // The packing of another run folder is read under that folder's (shared) lock.
     std::optional<RunLock> read_from;
-    std::error_code ec;
-    if (!export_from.empty() && std::filesystem::exists(export_from) && !std::filesystem::equivalent(export_from, export_dir, ec))
-      read_from.emplace(export_from, RunLock::Mode::shared);
+    if (!export_from.empty() && std::filesystem::exists(export_from)) {
+      require_folder_kind(export_from, FolderKind::run, "lammps export --from");
+      check_output_apart_from_inputs(export_dir, {export_from},
+                                     "lammps export (a deck starts from its own folder's packing without --from)");
+      read_from.emplace(export_from, RunLock::Mode::shared);  // the packing is read under the run's (shared) lock
+    }
     RunFolder folder(export_dir);
     app::FolderSession session(folder, FolderKind::run, "lammps export");
-    write_run_preset(folder, lammps::exported_preset(p));  // a sector's full cell: what LAMMPS runs
-    (void)lammps::lammps_export(p, folder, export_from.empty() ? std::nullopt : std::optional<std::filesystem::path>(export_from));
+    app::run_lammps_export(folder, p, export_from.empty() ? std::nullopt : std::optional<std::filesystem::path>(export_from));
     log::info("run it: cd " + export_dir + " && mpirun -np N lmp -in deck.in; then: sfsreport lammps import " + export_dir);
     return 0;
   }
   if (limport->parsed()) {
     RunFolder folder(run_dir);
-    require_folder_kind(folder.dir(), FolderKind::run, "lammps import");
+    if (read_folder_kind(folder.dir()) != FolderKind::absent) require_folder_kind(folder.dir(), FolderKind::run, "lammps import");
+    refuse_links_in(folder.dir());
     const Preset p = run_folder_preset(folder, {});
     app::FolderSession session(folder, FolderKind::run, "lammps import");
     (void)lammps::lammps_import(p, folder);
@@ -305,6 +324,20 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const sfs::NotImplementedError& e) {
     sfs::log::error(e.what());
+    return 1;
+  } catch (const nlohmann::json::exception& e) {
+    // Every JSON a command reads is checked where it is read (core/json_text.hpp); one that
+    // still gets here is this program's fault, said in its own words.
+    sfs::log::error("internal error: unexpected JSON (" + sfs::json_error_text(e) + "); please report it");
+    return 1;
+  } catch (const std::bad_alloc&) {
+    sfs::log::error("out of memory");
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    sfs::log::error("cannot use '" + e.path1().string() + "': " + e.code().message());
+    return 1;
+  } catch (const H5::Exception& e) {  // not a std::exception: every HDF5 reader catches its own
+    sfs::log::error("HDF5: " + e.getDetailMsg());
     return 1;
   } catch (const std::exception& e) {
     sfs::log::error(e.what());

@@ -9,8 +9,11 @@ add_library(sfs_core
   run_lock.cpp
   fields.cpp
   folder_kind.cpp
+  folder_links.cpp
   h5_util.cpp
+  json_text.cpp
   log.cpp
+  output_set.cpp
   preset.cpp
   preset_notes.cpp
   prose_numbers.cpp

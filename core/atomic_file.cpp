@@ -21,7 +21,12 @@ AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
   name += ".tmp.";
   name += std::to_string(::getpid());
   temp_ = target_.parent_path() / name;
-  if (!target_.parent_path().empty()) fs::create_directories(target_.parent_path());
+  std::error_code ec;
+  if (!target_.parent_path().empty()) fs::create_directories(target_.parent_path(), ec);
+  if (ec) throw RuntimeError("cannot create the folder of '" + target_.string() + "': " + ec.message());
+  // A file or link already there under this process's temporary name is no writer's: it goes,
+  // so that the write cannot follow a link planted at that name.
+  fs::remove_all(temp_, ec);
 }
 
 AtomicFile::~AtomicFile() {
@@ -85,12 +90,22 @@ void write_text_atomic(const fs::path& path, std::string_view text) {
   file.commit();
 }
 
-std::string read_text(const fs::path& path) {
+std::string read_text(const fs::path& path, std::size_t max_bytes) {
+  std::error_code ec;
+  if (fs::exists(path, ec) && !fs::is_regular_file(path, ec))
+    throw RuntimeError("'" + path.string() + "' is not a regular file (a folder, FIFO or device), so it is not read");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw RuntimeError("cannot read '" + path.string() + "'");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  std::string text;
+  std::vector<char> buf(1 << 16);
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    text.append(buf.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > max_bytes)
+      throw RuntimeError("'" + path.string() + "' is longer than " + std::to_string(max_bytes) + " bytes, the most it may be");
+  }
+  if (in.bad()) throw RuntimeError("cannot read '" + path.string() + "'");
+  return text;
 }
 
 }  // namespace sfs

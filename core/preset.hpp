@@ -4,8 +4,10 @@
 // document §8), so a preset file only states its departures. The effective preset (to_json) is complete and is
 // written into every output file.
 #include <cstdint>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/paper.hpp"
@@ -184,9 +186,18 @@ struct Preset {
 /// validated by parse_preset like any file, so a misspelt key is still rejected.
 void apply_override(nlohmann::json& j, const std::string& assignment);
 
+/// The value of an override or a --vary item: JSON when it parses, else the text itself as a
+/// bare word (cylindrical), which must be UTF-8; text that starts as an object or array must
+/// parse. ConfigError "WHAT ..." otherwise.
+[[nodiscard]] nlohmann::json parse_override_value(const std::string& text, const std::string& what);
+
 /// Parses JSON text (a preset file, an override's value, a run folder's preset.json);
 /// `what` names it in the ConfigError for malformed, too deeply nested or oversized text.
 [[nodiscard]] nlohmann::json parse_json_text(const std::string& text, const std::string& what);
+
+/// A preset's text: a regular file (not a FIFO, a device or a folder, whatever links lead
+/// there) of at most 1 MiB, read no further; ConfigError "WHAT 'PATH' ..." otherwise.
+[[nodiscard]] std::string read_preset_text(const std::filesystem::path& path, const std::string& what);
 
 /// Reads a preset file (or a bundled preset name) and applies overrides.
 [[nodiscard]] nlohmann::json load_preset_json(const std::string& name_or_path,
@@ -196,6 +207,8 @@ void apply_override(nlohmann::json& j, const std::string& assignment);
 /// and so fields.h5: seed, geometry, material, integration, preparation, driving, run,
 /// sampling. The one list of them (stage stamps, resume identity, stage consistency).
 [[nodiscard]] nlohmann::json simulation_part(const nlohmann::json& effective);
+/// Whether a dotted key path ("run.duration", "seed") lies in simulation_part.
+[[nodiscard]] bool is_simulation_key(std::string_view key_path);
 
 /// The dotted key paths at which two JSON trees differ ("driving.velocity", ...).
 [[nodiscard]] std::vector<std::string> differing_keys(const nlohmann::json& a, const nlohmann::json& b);

@@ -8,6 +8,7 @@
 #include "sim/full_cell.hpp"
 #include "lammps/deck.hpp"
 #include "lammps/io.hpp"
+#include "sim/simulation.hpp"
 
 namespace sfs::lammps {
 
@@ -53,7 +54,7 @@ std::string full_cell_note(const Preset& p) {
          "), and preset.json here is that cell's";
 }
 
-ExportResult lammps_export(const Preset& p, const RunFolder& out, const std::optional<fs::path>& from) {
+ExportResult lammps_export(const Preset& p, const RunFolder& out, const std::optional<fs::path>& from, const fs::path& write_to) {
   ExportResult r;
   fs::path ckpt = out.checkpoints() / "settled.ckpt";
   if (from) {
@@ -62,10 +63,10 @@ ExportResult lammps_export(const Preset& p, const RunFolder& out, const std::opt
       throw RuntimeError("lammps export: " + ckpt.string() + " is missing; run `sfsreport simulate` into " + from->string() +
                          " first, or export without --from to let LAMMPS settle the packing");
   }
-  out.create();
   System s(system_config(p));
   if (fs::exists(ckpt)) {
-    (void)s.load(ckpt);
+    check_checkpoint_settings(nlohmann::json::parse(s.load(ckpt)), p, /*settled_only=*/true, ckpt,
+                              "lammps export: cannot start the deck from", "export into a new folder without --from (the deck then settles its own packing)");
     if (s.free_grains() != static_cast<std::size_t>(p.geometry.grains))
       throw RuntimeError("lammps export: " + ckpt.string() + " holds " + std::to_string(s.free_grains()) +
                          " grains, the preset " + std::to_string(p.geometry.grains) + " (a packing of another preset?)");
@@ -88,8 +89,8 @@ ExportResult lammps_export(const Preset& p, const RunFolder& out, const std::opt
     s = full_cell_system(s, full);
     log::info("lammps export: " + note);
   }
-  write_lammps_data(s, out.dir() / "packing.data");
-  write_text_atomic(out.dir() / "deck.in", lammps_deck(full, s, r.settled, {}, note));
+  write_lammps_data(s, write_to / "packing.data");
+  write_text_atomic(write_to / "deck.in", lammps_deck(full, s, r.settled, {}, note));
   log::info("lammps export: deck.in and packing.data (" +
             (r.settled ? "the settled packing of " + ckpt.string() : std::string("the poured cell; the deck settles it")) +
             ") in " + out.dir().string());

@@ -65,9 +65,9 @@ void make_run_from_fields(const fs::path& dir, const sfs::Preset& p, sfs::Fields
                            {"drive_steps", 20}, {"drive_time", 2.0}, {"wall_seconds", 0.5},
                            {"grain_steps_per_second", 60000.0}, {"resumed", false}}}};
   sfs::write_fields(run.fields(), f);
-  sfs::analysis::analyze_stage(p, run);
-  (void)sfs::render::render_stage(p, run);
-  sfs::report::report_stage(p, run);
+  sfs::analysis::analyze_stage(p, run, run.dir());
+  (void)sfs::render::render_stage(p, run, run.figures());
+  sfs::report::report_stage(p, run, run.dir());
 }
 
 void make_run(const fs::path& dir, const sfs::Preset& p, const sfs::test::SfsFlow& flow) {
@@ -193,7 +193,7 @@ TEST_F(Report, HostileTextFromThePresetAndTheManifestIsEscaped) {
   json m = json::parse(sfs::read_text(r.figures() / "manifest.json"));
   m["figures"][0]["caption"] = "</figcaption><script>console.error('caption')</script>";
   sfs::write_text_atomic(r.figures() / "manifest.json", m.dump());
-  sfs::report::report_stage(p, r);
+  sfs::report::report_stage(p, r, r.dir());
   if (jsonschema_available()) {
     EXPECT_EQ(validate("report.schema.json", r.report_json()), 0);
   }
@@ -218,7 +218,7 @@ TEST_F(Report, PresetNotesQuoteTheRunsValuesOrAreLeftOutSayingWhy) {
   auto p = small_preset();
   p.notes = {"The zone is I > {analysis.I_cut}.", "Derived for I_cut = {analysis.I_cut=0.5}: a stale derivation.",
              "Side walls: {geometry.side_walls=" + p.geometry.side_walls + "}."};
-  sfs::report::report_stage(p, r);
+  sfs::report::report_stage(p, r, r.dir());
   const json notes = json::parse(sfs::read_text(r.report_json())).at("notes");
   const std::string all = notes.dump();
   EXPECT_NE(all.find("The zone is I > " + sfs::prose::format_setting(p.analysis.I_cut) + "."), std::string::npos) << all;
@@ -276,7 +276,7 @@ TEST_F(Report, AMissingFigureStopsTheReportAndLeavesTheOldOneIntact) {
   const std::string before_json = sfs::read_text(r.report_json()), before_html = sfs::read_text(r.index_html());
   fs::remove(r.figures() / "ratio_s23_vs_theta.png");
   try {
-    sfs::report::report_stage(small_preset(), r);
+    sfs::report::report_stage(small_preset(), r, r.dir());
     FAIL() << "no error for a missing figure";
   } catch (const sfs::RuntimeError& e) {
     EXPECT_NE(std::string(e.what()).find("ratio_s23_vs_theta.png"), std::string::npos) << e.what();
@@ -284,7 +284,7 @@ TEST_F(Report, AMissingFigureStopsTheReportAndLeavesTheOldOneIntact) {
   EXPECT_EQ(sfs::read_text(r.report_json()), before_json);
   EXPECT_EQ(sfs::read_text(r.index_html()), before_html);
   fs::remove(r.figures() / "manifest.json");
-  EXPECT_THROW(sfs::report::report_stage(small_preset(), r), sfs::RuntimeError);
+  EXPECT_THROW(sfs::report::report_stage(small_preset(), r, r.dir()), sfs::RuntimeError);
 }
 
 TEST_F(Report, OpensInHeadlessChromiumWithEveryImageAndNoConsoleError) {
