@@ -91,7 +91,8 @@ sfs_discover(sfs_report_tests report)
 
 # The installed tree and the Debian package: `cmake --install` and cpack of this build.
 sfs_test_executable(sfs_install_tests install SOURCES test_install.cpp LIBS sfs::core)
-target_compile_definitions(sfs_install_tests PRIVATE SFS_BUILD_DIR="${CMAKE_BINARY_DIR}" SFS_CMAKE="${CMAKE_COMMAND}")
+target_compile_definitions(sfs_install_tests PRIVATE SFS_BUILD_DIR="${CMAKE_BINARY_DIR}" SFS_CMAKE="${CMAKE_COMMAND}"
+                           SFS_MAN_PAGE_BUILT=$<BOOL:${SFS_MAN_PAGE}>)
 add_dependencies(sfs_install_tests sfs_data)
 if(TARGET sfs_man_page)
   add_dependencies(sfs_install_tests sfs_man_page)

@@ -71,7 +71,7 @@ TEST(Install, AnInstalledTreeMovedElsewhereBuildsAReportThatValidates) {
   EXPECT_EQ(file_names(share / "templates"), file_names(fs::path(SFS_SOURCE_DIR) / "templates"));
   for (const char* doc : {"README.md", "docs/design.md", "docs/validation.md", "bench/README.md", "scripts/validate_json.py"})
     EXPECT_TRUE(fs::is_regular_file(share / doc)) << doc;
-  EXPECT_TRUE(fs::is_regular_file(tmp / "prefix" / "share" / "man" / "man1" / "sfsreport.1.gz"));
+  EXPECT_EQ(fs::is_regular_file(tmp / "prefix" / "share" / "man" / "man1" / "sfsreport.1.gz"), SFS_MAN_PAGE_BUILT != 0);
 
   // Moved as a whole (the prefix it was installed to is gone), run from an unrelated folder.
   fs::create_directories(tmp / "moved");
@@ -128,6 +128,7 @@ TEST(Install, TheInstalledBinaryNamesNoSourceOrBuildPath) {
 }
 
 TEST(Package, TheDebianPackageDeclaresItsDependenciesAndHoldsBinaryDataAndManPage) {
+  if (!SFS_MAN_PAGE_BUILT) GTEST_SKIP() << "configured with SFS_MAN_PAGE=OFF: a package without its man page is not checked";
   for (const char* tool : {"cpack", "dpkg-deb", "dpkg-shlibdeps", "file", "objdump", "apt-cache"})
     if (run_command(std::string("command -v ") + tool).exit_code != 0) GTEST_SKIP() << tool << " missing (scripts/install-deps.sh)";
   TempDir tmp;
