@@ -65,7 +65,8 @@ json Preset::to_json() const {
           {"outer_radius", g.cylindrical.outer_radius},
           {"rotating", g.cylindrical.rotating},
           {"sector", g.cylindrical.sector},
-          {"inner_radius", g.cylindrical.inner_radius}}}}},
+          {"inner_radius", g.cylindrical.inner_radius},
+          {"tiled_from", g.cylindrical.tiled_from}}}}},
       {"material",
        {{"diameter", material.diameter},
         {"polydispersity", material.polydispersity},
@@ -161,6 +162,20 @@ void parse_geometry(StrictReader r, GeometryParams& g) {
       throw ConfigError(config_message(c.key_path("inner_radius"), format_number(g.cylindrical.inner_radius),
                                        "must be smaller than geometry.cylindrical.split_radius (" +
                                            format_number(g.cylindrical.split_radius) + ")"));
+    g.cylindrical.tiled_from = c.number("tiled_from", g.cylindrical.tiled_from, Range::half_open(0.0, 360.0));
+    if (g.cylindrical.tiled_from > 0.0) {
+      const auto& cyl = g.cylindrical;
+      if (!sector_divides_full_turn(cyl.tiled_from))
+        throw ConfigError(config_message(c.key_path("tiled_from"), format_number(cyl.tiled_from), "must divide 360 degrees (or be 0)"));
+      if (cyl.sector != 360.0)
+        throw ConfigError(config_message(c.key_path("tiled_from"), format_number(cyl.tiled_from),
+                                         "builds the full cell from a sector's copies: geometry.cylindrical.sector must be 360"));
+      const auto copies = static_cast<std::int64_t>(std::llround(360.0 / cyl.tiled_from));
+      if (g.grains % copies != 0)
+        throw ConfigError(config_message("geometry.grains", std::to_string(g.grains),
+                                         "must be a multiple of the " + std::to_string(copies) +
+                                             " copies of the sector geometry.cylindrical.tiled_from = " + format_number(cyl.tiled_from)));
+    }
     c.finish();
   }
   r.finish();

@@ -54,6 +54,9 @@ struct CylindricalGeometry {
                                  ///< angular periodic faces [degrees]; must divide 360
   double inner_radius = 0.0;     ///< an inner wall of glued grains turning with the disc at this
                                  ///< radius [d]; 0: none (a sector needs one, sim::check_preset)
+  double tiled_from = 0.0;       ///< the cell is built as the turned copies of the cell of this
+                                 ///< sector [degrees] (how `lammps export` writes a sector's full
+                                 ///< cell, which LAMMPS runs); 0: built as itself
   [[nodiscard]] bool has_inner_wall() const { return inner_radius > 0.0; }
   /// The sector in radians, 2 pi over the copies that tile the full cell (sim::Sector's).
   [[nodiscard]] double sector_angle() const;

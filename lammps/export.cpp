@@ -37,6 +37,7 @@ Preset exported_preset(const Preset& p) {
   Preset full = p;
   const auto copies = static_cast<std::int64_t>(std::llround(360.0 / p.geometry.cylindrical.sector));
   full.geometry.cylindrical.sector = 360.0;
+  full.geometry.cylindrical.tiled_from = p.geometry.cylindrical.sector;  // build_cell makes what the export writes
   full.geometry.grains = p.geometry.grains * copies;
   full.description = p.description + " [exported by sfsreport lammps export as its full 360-degree cell: the " +
                      format_number(p.geometry.cylindrical.sector) + "-degree sector and its " + std::to_string(copies - 1) +
@@ -79,10 +80,8 @@ ExportResult lammps_export(const Preset& p, const RunFolder& out, const std::opt
     s = build_cell(p);
     set_driving(s, p);  // the deck's wall motions; the grains stay at rest while LAMMPS settles them
   }
-  // Grains on a flat wall (fix wall/gran) would be missing from the contact dump that
-  // import reads; no preset builds one, and the export refuses rather than lose them.
-  if (!s.planes().empty())
-    throw RuntimeError("lammps export: this cell has flat walls, whose contacts the LAMMPS dumps do not carry");
+  // Flat walls are fix wall/gran, whose own per-atom contact output the atoms dump carries
+  // (lammps/io.hpp), so that import has their contacts too.
   const Preset full = exported_preset(p);
   const std::string note = full_cell_note(p);
   if (!note.empty()) {

@@ -51,6 +51,9 @@ struct Atoms {
   std::vector<double> vx, vy, vz, wx, wy, wz;  // end of step, as dumped
   std::vector<double> hx, hy, hz, hwx, hwy, hwz;  // half step: what the step's forces saw
   std::vector<char> wall;
+  /// Per atom and flat wall (atom i, wall k at 7 i K + 7 k): the wall fix's contact output,
+  /// touching (0 or 1), the wall's force on the atom and the contact point (lammps/io.hpp).
+  std::vector<double> plane;
 };
 
 /// What a frame of the deck's dumps must hold, known from the preset before any of it is
@@ -101,7 +104,7 @@ std::int64_t atom_id(const DumpReader& in, double v, const ExpectedCell& cell) {
 
 bool close_to(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::fabs(b); }
 
-void read_atoms(DumpReader& in, const DumpFrame& f, double dt, const ExpectedCell& cell, Atoms& a) {
+void read_atoms(DumpReader& in, const DumpFrame& f, double dt, const ExpectedCell& cell, std::size_t planes, Atoms& a) {
   const char* names[] = {"id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz",
                          "fx", "fy", "fz", "omegax", "omegay", "omegaz", "tqx", "tqy", "tqz"};
   std::size_t col[19];
@@ -112,6 +115,13 @@ void read_atoms(DumpReader& in, const DumpFrame& f, double dt, const ExpectedCel
     v->resize(n);
   a.wall.resize(n);
   a.index.assign(static_cast<std::size_t>(cell.atoms) + 1, -1);
+  // Each flat wall's contact columns (a deck of a cell with flat walls dumps them).
+  constexpr auto per_plane = static_cast<std::size_t>(lammps_plane_contact_columns);
+  std::vector<std::size_t> plane_col(planes * per_plane);
+  for (std::size_t k = 0; k < planes; ++k)
+    for (std::size_t c = 0; c < per_plane; ++c)
+      plane_col[k * per_plane + c] = in.column("f_" + lammps_plane_fix_id(k) + "[" + std::to_string(c + 1) + "]");
+  a.plane.resize(n * planes * per_plane);
   std::vector<double> v;
   std::int64_t grains = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -148,9 +158,39 @@ void read_atoms(DumpReader& in, const DumpFrame& f, double dt, const ExpectedCel
     a.hwx[i] = a.wx[i] - dtirotate * v[col[16]];
     a.hwy[i] = a.wy[i] - dtirotate * v[col[17]];
     a.hwz[i] = a.wz[i] - dtirotate * v[col[18]];
+    for (std::size_t q = 0; q < plane_col.size(); ++q) a.plane[i * planes * per_plane + q] = v[plane_col[q]];
   }
   if (grains != cell.grains)
     in.fail("the frame holds " + std::to_string(grains) + " free grains, the preset " + std::to_string(cell.grains));
+}
+
+/// The flat walls' contacts of a frame (read by read_atoms), as the engine's sampler makes them
+/// (sim/sampler.cpp): a branch from the grain's centre to its contact point on the wall, with
+/// the wall's force on the grain, in atom order. Each value is checked: a touching flag of 0 or
+/// 1, a contact point on the wall, a grain within its radius of it.
+void add_plane_contacts(const DumpReader& in, const DumpFrame& f, const std::vector<PlaneWall>& planes, const Atoms& a,
+                        std::vector<cg::ContactSegment>& segs) {
+  constexpr auto per_plane = static_cast<std::size_t>(lammps_plane_contact_columns);
+  const std::size_t n = a.x.size(), np = planes.size();
+  for (std::size_t i = 0; i < n && np > 0; ++i)
+    for (std::size_t k = 0; k < np; ++k) {
+      const double* c = &a.plane[(i * np + k) * per_plane];
+      if (c[0] == 0.0) continue;
+      const std::string what = "step " + std::to_string(f.step) + ", wall " + lammps_plane_fix_id(k) + ": ";
+      if (c[0] != 1.0) in.fail(what + "a touching flag of " + format_number(c[0], 17) + " (0 or 1)");
+      if (a.wall[i]) in.fail(what + "a glued wall grain touches a flat wall");
+      const PlaneWall& w = planes[k];
+      const double xi[3] = {a.x[i], a.y[i], a.z[i]}, foot[3] = {c[4], c[5], c[6]};
+      const double h = xi[w.axis] - w.position;
+      if (std::fabs(foot[w.axis] - w.position) > 1e-9 * (1.0 + std::fabs(w.position)) || !(w.side * h < a.r[i]) ||
+          !(w.side * h > 0.0))
+        in.fail(what + "a contact at " + format_number(foot[w.axis], 17) + " of a grain " + format_number(h, 17) +
+                " from the wall (radius " + format_number(a.r[i], 17) + "): not a contact of this cell's wall");
+      double del[3] = {0.0, 0.0, 0.0};
+      del[w.axis] = 2.0 * h;  // to the grain's mirror image, as the engine's sampler
+      const double force[3] = {c[1], c[2], c[3]};
+      segs.push_back(contact_segment(xi, a.r[i], a.r[i], false, true, force, del));
+    }
 }
 
 /// What LAMMPS's log says of the run (log.lammps beside the deck, when there): its
@@ -188,6 +228,10 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   const double mu = cfg.law.mu;
   // Counts and ids are checked against this before anything of a frame is allocated.
   const ExpectedCell cell = expected_cell(p);
+  // The cell's flat walls, as the deck ran them (sim/cell_builder.hpp makes them with the driving).
+  System plane_cell(system_config(p));
+  set_driving(plane_cell, p);
+  const std::vector<PlaneWall> planes = plane_cell.planes();
 
   ImportSummary sum;
   std::unique_ptr<cg::CoarseGrainer> grainer;
@@ -224,7 +268,7 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
       contacts_in.skip_rows();
       continue;
     }
-    read_atoms(atoms_in, fa, dt, cell, a);
+    read_atoms(atoms_in, fa, dt, cell, planes.size(), a);
     // Grains carry their end-of-step velocities, as the engine's sampler.
     grains.clear();
     double top = 0.0;
@@ -290,6 +334,7 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
       const double del[3] = {dx, dy, dz}, xi[3] = {a.x[i], a.y[i], a.z[i]};
       segs.push_back(contact_segment(xi, a.r[i], a.r[j], a.wall[i] != 0, a.wall[j] != 0, f, del));
     }
+    add_plane_contacts(atoms_in, fa, planes, a, segs);
     if (!grainer) grainer = std::make_unique<cg::CoarseGrainer>(cg::CoarseGrainer::for_preset(p, top + p.sampling.bin, block_plan(p)));
     grainer->add_sample(grains, segs, static_cast<double>(fa.step) * dt);
     sum.contacts += static_cast<std::int64_t>(segs.size());

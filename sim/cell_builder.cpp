@@ -6,6 +6,7 @@
 #include <random>
 
 #include "sim/cell_geometry.hpp"
+#include "sim/full_cell.hpp"
 
 namespace sfs::sim {
 
@@ -207,6 +208,20 @@ SystemConfig system_config(const Preset& p) {
 }
 
 System build_cell(const Preset& p) {
+  if (p.geometry.type == GeometryType::cylindrical && p.geometry.cylindrical.tiled_from > 0.0) {
+    // The full cell as the turned copies of a sector's cell (sim/full_cell.hpp): the cell
+    // `lammps export` writes for a sector preset, grain for grain.
+    Preset sector = p;
+    auto& c = sector.geometry.cylindrical;
+    c.sector = c.tiled_from, c.tiled_from = 0.0;
+    const Sector tiles(c.sector);
+    sector.geometry.grains = p.geometry.grains / tiles.copies();
+    const System one = build_cell(sector);
+    System s(system_config(p));
+    name_wall_parts(s, p);
+    s.particles() = full_cell_of(one.particles(), tiles);
+    return s;
+  }
   System s(system_config(p));
   std::mt19937_64 rng(p.seed);
   name_wall_parts(s, p);

@@ -96,7 +96,11 @@ std::string engine_then_lammps(const fs::path& d, const std::vector<std::string>
 }
 
 /// Every required field of `theirs` equals `ours` to round-off (printing the level reached).
-void expect_round_off(const sfs::Fields& ours, const sfs::Fields& theirs) {
+/// `copies`: theirs is the full cell of our sector, whose grain counts are that many times ours;
+/// `contact_tolerance`: the contact stress's, relative, where the import's one inexact case
+/// applies (lammps/import.hpp: a sliding contact whose damping lag raised its cap, up to ~1e-5
+/// of its force).
+void expect_round_off(const sfs::Fields& ours, const sfs::Fields& theirs, double copies = 1.0, double contact_tolerance = 1e-9) {
   EXPECT_EQ(theirs.samples, ours.samples);
   ASSERT_EQ(theirs.grid.x, ours.grid.x);
   ASSERT_EQ(theirs.grid.z, ours.grid.z);
@@ -104,8 +108,10 @@ void expect_round_off(const sfs::Fields& ours, const sfs::Fields& theirs) {
     const auto& a = ours.arrays.at(name).values();
     const auto& b = theirs.arrays.at(name).values();
     ASSERT_EQ(a.size(), b.size()) << name;
+    const double per_copy = name == std::string("grain_samples") ? 1.0 / copies : 1.0;  // counts, not densities
     double diff = 0.0, scale = 0.0;
-    for (std::size_t k = 0; k < a.size(); ++k) diff = std::max(diff, std::fabs(a[k] - b[k])), scale = std::max(scale, std::fabs(a[k]));
+    for (std::size_t k = 0; k < a.size(); ++k)
+      diff = std::max(diff, std::fabs(a[k] - per_copy * b[k])), scale = std::max(scale, std::fabs(a[k]));
     std::cout << name << ": max |LAMMPS - engine| " << diff << " (max |value| " << scale << ")\n";
     // Round-off: the two engines differ in summation order (1 ulp per operation), grown
     // through 400 steps of contact dynamics and summed over bins (see the output above
@@ -113,7 +119,7 @@ void expect_round_off(const sfs::Fields& ours, const sfs::Fields& theirs) {
     // 1e-6 relative or more (measured on the linear cell: importing LAMMPS's end-of-step
     // forces as they are gives |d sigma| 4e-5 on |sigma| 10; walls at rest in the data
     // file, 7e-5).
-    EXPECT_LE(diff, 1e-9 * scale) << name;
+    EXPECT_LE(diff, (name == std::string("stress_contact") ? contact_tolerance : 1e-9) * scale) << name;
   }
 }
 
@@ -165,6 +171,62 @@ TEST(LammpsScaleOutCylinder, ImportedFieldsMatchTheEngineToRoundOff) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   expect_round_off(engine_fields(short_preset(small_cylinder), dir / "eng" / "checkpoints" / "settled.ckpt"),
                    sfs::read_fields(dir / "lmp" / "fields.h5"));
+}
+
+TEST(LammpsScaleOutFlatWalls, ImportedFieldsMatchTheEngineToRoundOff) {
+  // The ci cell with the linear preset's walls: flat side walls sliding with their plates
+  // (fix wall/gran ... shear, their contacts read from the fix's per-atom output).
+  if (!sfs::test::have_lammps()) GTEST_SKIP() << "lmp (Debian package lammps) not installed";
+  const std::vector<std::string> flat = {"geometry.side_walls=flat"};
+  TempDir dir;
+  const auto failed = engine_then_lammps(dir.path(), flat);
+  ASSERT_TRUE(failed.empty()) << failed;
+  const auto r = sfs::test::run_sfsreport("lammps import -q " + (dir / "lmp").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // The walls must be touched, or the test would not cover their contacts.
+  const auto dump = sfs::read_text(dir / "lmp" / "dumps" / "atoms.dump");
+  EXPECT_NE(dump.find("f_plane1[7]"), std::string::npos);
+  const sfs::Fields ours = engine_fields(short_preset(flat), dir / "eng" / "checkpoints" / "settled.ckpt");
+  const sfs::Fields theirs = sfs::read_fields(dir / "lmp" / "fields.h5");
+  expect_round_off(ours, theirs);
+  // The stress next to each wall carries the wall's contacts: without them it would be about half.
+  const auto& sc = theirs.arrays.at("stress_contact").values();
+  double edge = 0.0;
+  for (std::size_t iz = 0; iz < theirs.grid.nz(); ++iz) edge += sc[(iz * theirs.grid.nx() + 0) * 6 + 0];
+  EXPECT_GT(edge, 0.0);
+}
+
+TEST(LammpsScaleOutSector, TheFullCellRunByLammpsGivesTheSectorsFields) {
+  // A quarter sector with an inner wall, settled by the engine, exported as its full cell (the
+  // sector and its three turned copies), run by lmp and imported: every copy moves as the
+  // sector does, so the full cell's fields, averaged over the whole ring, are the sector's own,
+  // to round-off (the annuli's volumes, the seam's contacts and the export's copies with them).
+  if (!sfs::test::have_lammps()) GTEST_SKIP() << "lmp (Debian package lammps) not installed";
+  const std::vector<std::string> sector = {"geometry.type=cylindrical", "geometry.cylindrical.split_radius=5",
+                                           "geometry.cylindrical.outer_radius=7.5", "geometry.cylindrical.sector=90",
+                                           "geometry.cylindrical.inner_radius=2.5", "geometry.grains=300",
+                                           "geometry.box_height=24", "driving.omega=0.3"};
+  TempDir dir;
+  const auto failed = engine_then_lammps(dir.path(), sector);
+  ASSERT_TRUE(failed.empty()) << failed;
+  const auto r = sfs::test::run_sfsreport("lammps import -q " + (dir / "lmp").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const sfs::Fields theirs = sfs::read_fields(dir / "lmp" / "fields.h5");
+  EXPECT_DOUBLE_EQ(theirs.grid.extent_y, 2.0 * std::numbers::pi);
+  // This sheared pile has sliding contacts whose damping lag raised their cap, which the import
+  // recovers only to ~1e-5 of their force (it says how many): measured 3e-7 of the largest
+  // stress here. Against the engine's own run of the same full cell the sector agrees to 2e-13.
+  expect_round_off(engine_fields(short_preset(sector), dir / "eng" / "checkpoints" / "settled.ckpt"), theirs, 4.0, 1e-5);
+}
+
+TEST(LammpsExport, EveryBundledPresetExports) {
+  for (const auto& name : sfs::bundled_presets()) {
+    TempDir dir;
+    const auto r = sfs::test::run_sfsreport("lammps export -q -p " + name + " -o " + (dir / "deck").string());
+    EXPECT_EQ(r.exit_code, 0) << name << ": " << r.output;
+    EXPECT_TRUE(fs::exists(dir / "deck" / "deck.in")) << name;
+    EXPECT_TRUE(fs::exists(dir / "deck" / "packing.data")) << name;
+  }
 }
 
 TEST_F(LammpsScaleOut, GzipDumpsGiveTheSameFields) {
@@ -283,6 +345,9 @@ TEST(LammpsExport, SectorPresetIsExportedAsItsFullCellAndSaysSo) {
   const auto preset = nlohmann::json::parse(sfs::read_text(dir / "preset.json"));
   EXPECT_EQ(preset.at("geometry").at("grains").get<int>(), 16000);
   EXPECT_EQ(preset.at("geometry").at("cylindrical").at("sector").get<double>(), 360.0);
+  EXPECT_EQ(preset.at("geometry").at("cylindrical").at("tiled_from").get<double>(), 45.0);
+  // That preset builds, grain for grain, the cell the data file holds (what import checks).
+  const sfs::sim::System full = sfs::sim::build_cell(sfs::parse_preset(preset));
   // The data file: eight copies of the sector's grains, ids unique, every copy turned by 45 degrees.
   const sfs::Preset sector = sfs::sim::validated_preset(sfs::load_preset_json("cylindrical", {"geometry.grains=2000"}));
   const sfs::sim::System cell = sfs::sim::build_cell(sector);
@@ -305,6 +370,8 @@ TEST(LammpsExport, SectorPresetIsExportedAsItsFullCellAndSaysSo) {
     EXPECT_TRUE(at.emplace(id - 1, std::array<double, 3>{x, y, z}).second) << "id " << id << " twice";
   }
   ASSERT_EQ(at.size(), atoms);
+  ASSERT_EQ(full.particles().size(), atoms);
+  for (std::size_t i = 0; i < atoms; ++i) EXPECT_TRUE(at.count(full.particles().id[i])) << "id " << full.particles().id[i];
   const auto n = static_cast<std::int64_t>(cell.particles().size());
   for (std::int64_t i = 0; i < n; i += 97)
     for (int m = 1; m < 8; ++m) {
