@@ -10,6 +10,7 @@
 
 #include "sim/contact.hpp"
 #include "sim/force_loop.hpp"
+#include "sim/grain_extras.hpp"
 #include "sim/particles.hpp"
 #include "sim/seam_pairs.hpp"
 #include "sim/sector.hpp"
@@ -49,13 +50,13 @@ struct SeamPairInput {
   return in;
 }
 
-/// Adds the seam pairs' forces and torques to p.f*, p.t* (after the force loop has written
-/// them) and their statistics to st; advances their springs when Update. A pair that does not
+/// The seam pairs' forces and torques, into out (added to the grains as their forces become
+/// final), and their statistics into st; advances their springs when Update. A pair that does not
 /// touch forgets its spring, as in the force loop. kept (if not null) receives the touching
 /// pairs.
 template <bool Update, ContactLaw Law>
-void add_seam_forces(const Law& law, Particles& p, SeamPairs& seam, const Sector& sec, double dt, ForceStats& st,
-                     std::vector<SeamContact>* kept) {
+void seam_forces(const Law& law, const Particles& p, SeamPairs& seam, const Sector& sec, double dt, ForceStats& st,
+                 GrainExtras& out_forces, std::vector<SeamContact>* kept) {
   if (kept != nullptr) kept->clear();
   for (std::size_t k = 0; k < seam.size(); ++k) {
     double* h = &seam.history[3 * k];
@@ -72,14 +73,14 @@ void add_seam_forces(const Law& law, Particles& p, SeamPairs& seam, const Sector
     law.template kernel<Update>(in.g, in.m, dt, s, out);
     if constexpr (Update) h[0] = s.x, h[1] = s.y, h[2] = s.z;
     const double ri = p.radius[i], rj = p.radius[j];
-    p.fx[i] += out.fx, p.fy[i] += out.fy, p.fz[i] += out.fz;
-    p.tx[i] -= ri * out.tx, p.ty[i] -= ri * out.ty, p.tz[i] -= ri * out.tz;
-    // j's share in j's frame.
+    const double fi[3] = {out.fx, out.fy, out.fz}, lever_i[3] = {ri * out.tx, ri * out.ty, ri * out.tz};
+    out_forces.add(static_cast<std::uint32_t>(i), fi, lever_i);
+    // j's share in j's frame (the opposite force; the same torque's sign, as the force loop's).
     const Sector::Rotation to_j = sec.rotation(-seam.image[k]);
     double f[3] = {out.fx, out.fy, out.fz}, tor[3] = {out.tx, out.ty, out.tz};
     to_j.apply(f), to_j.apply(tor);
-    p.fx[j] -= f[0], p.fy[j] -= f[1], p.fz[j] -= f[2];
-    p.tx[j] -= rj * tor[0], p.ty[j] -= rj * tor[1], p.tz[j] -= rj * tor[2];
+    const double fj[3] = {-f[0], -f[1], -f[2]}, lever_j[3] = {rj * tor[0], rj * tor[1], rj * tor[2]};
+    out_forces.add(static_cast<std::uint32_t>(j), fj, lever_j);
     ++st.contacts;
     st.free_contacts += !wall_i && !wall_j;
     st.max_overlap = std::max(st.max_overlap, out.overlap);

@@ -189,9 +189,9 @@ void System::setup() {
   move_walls(p_, walls_, c_.domain, time(), wall_grains(p_));
   last_sort_ = step_ - c_.sort_every;  // sort at the first build
   rebuild();
-  stats_ = compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, false, scratch_);
-  plane_forces<false>();
-  seam_forces<false>();
+  extra_forces<false>();
+  stats_ = with_extra_stats(compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, false, scratch_));
+  extras_.apply(p_, GrainRange{0, static_cast<std::int64_t>(p_.size())});
 }
 
 const std::vector<std::uint32_t>& System::plane_candidates() {
@@ -220,10 +220,24 @@ const std::vector<std::uint32_t>& System::plane_candidates() {
 }
 
 template <bool Update>
-void System::seam_forces() {
+void System::extra_forces() {
+  // Flat walls first, then the seam pairs: each grain's extras are added in this order, as a
+  // serial pass after the force loop would add them.
+  extras_.clear();
+  extra_stats_ = ForceStats{};
+  plane_forces<Update>();
   const bool keep = scratch_.keep_pair_results;
   if (!keep) seam_contacts_.clear();
-  add_seam_forces<Update>(law_, p_, nl_.seam, c_.domain.sector, c_.dt, stats_, keep ? &seam_contacts_ : nullptr);
+  seam_forces<Update>(law_, p_, nl_.seam, c_.domain.sector, c_.dt, extra_stats_, extras_, keep ? &seam_contacts_ : nullptr);
+  extras_.finish();
+}
+
+ForceStats System::with_extra_stats(ForceStats s) const {
+  s.contacts += extra_stats_.contacts;
+  s.free_contacts += extra_stats_.free_contacts;
+  s.sliding += extra_stats_.sliding;
+  s.max_overlap = std::max(s.max_overlap, extra_stats_.max_overlap);
+  return s;
 }
 
 template <bool Update>
@@ -266,13 +280,13 @@ void System::plane_forces() {
       if constexpr (Update) xi[0] = spring.x, xi[1] = spring.y, xi[2] = spring.z;
       const double f[3] = {out.fx, out.fy, out.fz}, t[3] = {out.tx, out.ty, out.tz};
       const double capped = out.capped;
-      p_.fx[i] += f[0], p_.fy[i] += f[1], p_.fz[i] += f[2];
-      p_.tx[i] -= r * t[0], p_.ty[i] -= r * t[1], p_.tz[i] -= r * t[2];
+      const double lever[3] = {r * t[0], r * t[1], r * t[2]};
+      extras_.add(i, f, lever);
       plane_reaction_[k].x -= f[0], plane_reaction_[k].y -= f[1], plane_reaction_[k].z -= f[2];
       if (keep) plane_contacts_.push_back({i, k, {f[0], f[1], f[2]}});
-      stats_.max_overlap = std::max(stats_.max_overlap, r - w.side * h);
-      ++stats_.contacts;
-      stats_.sliding += capped != 0.0;
+      extra_stats_.max_overlap = std::max(extra_stats_.max_overlap, r - w.side * h);
+      ++extra_stats_.contacts;
+      extra_stats_.sliding += capped != 0.0;
     }
   }
 }
@@ -355,14 +369,16 @@ void System::run(std::int64_t steps) {
       timers_.filter += since(tick);
     }
 
-    // Forces; then, on each thread as soon as its grains' forces are final, their second
-    // half kick and (unless this is the last step) the first half of the next step, in the
-    // force loop's region: a thread that finishes its forces early goes on with its
-    // grains instead of waiting at a barrier. Plane walls and a sector's seam pairs add their
-    // forces serially in between, so with either the rest takes a region of its own.
+    // Forces; then, on each thread as soon as its grains' forces are final, their flat walls'
+    // and seam pairs' forces (evaluated before, in one serial pass), their second half kick and
+    // (unless this is the last step) the first half of the next step, in the force loop's
+    // region: a thread that finishes its forces early goes on with its grains instead of
+    // waiting at a barrier.
     const bool packed = update != NeighborList::Update::rebuild;
     const bool next = left > 1;
+    extra_forces<true>();
     const auto complete = [&](GrainRange r) {
+      extras_.apply(p_, r);
       if (next) {
         drag(r);
         note_moved(first_half(r, true));
@@ -370,16 +386,7 @@ void System::run(std::int64_t steps) {
         complete_step(r);
       }
     };
-    if (planes_.empty() && nl_.seam.size() == 0) {
-      stats_ = compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, true, scratch_, packed, complete);
-    } else {
-      stats_ = compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, true, scratch_, packed);
-      plane_forces<true>();
-      seam_forces<true>();
-      const GrainSplit split = scratch_.balance.split(nl_.active.work, n, omp_get_max_threads());
-#pragma omp parallel
-      complete(split.mine());
-    }
+    stats_ = with_extra_stats(compute_forces(law_, p_, nl_, c_.domain, c_.dt, c_.gravity, true, scratch_, packed, complete));
     timers_.forces += since(tick);
     if (stats_.max_overlap > c_.max_overlap) {
       std::ostringstream s;

@@ -182,10 +182,13 @@ private:
   /// returns their largest displacements since the last build and filter. With
   /// second_half_kick_first, the last step's second half kick comes first, in the same pass.
   NeighborList::Moved first_half(GrainRange r, bool second_half_kick_first = false);
+  /// The flat walls' and the seam pairs' forces of this step into extras_ (and their
+  /// statistics into extra_stats_), before the force loop.
+  template <bool Update>
+  void extra_forces();
   template <bool Update>
   void plane_forces();
-  template <bool Update>
-  void seam_forces();
+  [[nodiscard]] ForceStats with_extra_stats(ForceStats s) const;
   void spatial_sort();
   void check_bounds() const;
   /// The checkpoint's contents after its metadata, one list for writing (IO a writer,
@@ -214,6 +217,8 @@ private:
   std::vector<Vec3> plane_reaction_;  ///< force of the grains on each plane, last step
   std::vector<PlaneContact> plane_contacts_;  ///< the last evaluation's, when kept
   std::vector<SeamContact> seam_contacts_;    ///< likewise
+  GrainExtras extras_;      ///< this step's flat-wall and seam forces, added at each grain's completion
+  ForceStats extra_stats_;  ///< their statistics
   // Per-grain integration factors, 0 for wall grains (so the loops need no branch):
   // dt/2m, dt/(2 I/(m R^2) m R^2) as LAMMPS computes them, and dt.
   std::vector<double> kick_, rkick_, drift_;
