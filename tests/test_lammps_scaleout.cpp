@@ -336,7 +336,8 @@ TEST(LammpsExport, SectorPresetIsExportedAsItsFullCellAndSaysSo) {
   // LAMMPS has no angular periodic boundary: the 45-degree sector of `cylindrical` goes out as its
   // full cell, eight copies of the sector's walls and grains, and preset.json is that cell's.
   TempDir dir;
-  const auto r = sfs::test::run_sfsreport("lammps export -p cylindrical --set geometry.grains=2000 -o " + dir.path().string());
+  // The note is for a user at a terminal: CI=true (as CI sets it) keeps info lines off it, so it is unset here.
+  const auto r = sfs::test::run_sfsreport("lammps export -p cylindrical --set geometry.grains=2000 -o " + dir.path().string(), "env -u CI");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("45-degree sector"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("full 360-degree cell"), std::string::npos) << r.output;
