@@ -59,15 +59,24 @@ void refuse_simulation_keys(const std::vector<std::string>& overrides, const std
   }
 }
 
+/// render and report draw and report analysis.h5 as analyze made it: an override that changes
+/// an analysis key would record a preset that analysis.h5 was not made with.
+void refuse_analysis_changes(const Preset& folder, const Preset& effective, const std::vector<std::string>& overrides,
+                             const std::string& command) {
+  const auto diff = differing_keys(folder.to_json().at("analysis"), effective.to_json().at("analysis"));
+  if (diff.empty()) return;
+  std::string given;
+  for (const auto& o : overrides)
+    if (o.rfind("analysis.", 0) == 0) given += (given.empty() ? "" : " --set ") + o;
+  throw ConfigError(command + ": --set " + given + " changes analysis." + diff.front() + ", and this folder's analysis.h5 was " +
+                    "made with its own value; " + command + " takes render keys only (analyze with it first: sfsreport analyze " +
+                    "DIR --set " + given + ")");
+}
+
 Preset run_folder_preset(const RunFolder& run, const std::vector<std::string>& overrides) {
   auto j = run.read_preset();
   for (const auto& o : overrides) apply_override(j, o);
   return sim::validated_preset(j);
-}
-
-void write_run_preset(const RunFolder& run, const Preset& p) {
-  run.create();
-  write_text_atomic(run.preset(), p.to_json().dump(2) + "\n");
 }
 
 int run(int argc, char** argv) {
@@ -193,7 +202,7 @@ int run(int argc, char** argv) {
     check_output_folder(sweep_dir, FolderKind::sweep, stage.force);
     RunFolder folder(sweep_dir);
     app::FolderSession session(folder, FolderKind::sweep, "sweep");
-    write_text_atomic(folder.preset(), sim::validated_preset(base).to_json().dump(2) + "\n");
+    // The folder's preset.json is written once its members are locked (app/members.hpp).
     sweep_jobs.threads = threads;
     app::run_sweep(sweep_dir, base, vary, stage, sweep_jobs, same_strain);
     return 0;
@@ -203,7 +212,7 @@ int run(int argc, char** argv) {
     check_output_folder(out_dir, FolderKind::ensemble, stage.force);
     RunFolder folder(out_dir);
     app::FolderSession session(folder, FolderKind::ensemble, "build --realisations " + std::to_string(ensemble.realisations));
-    write_run_preset(folder, p);
+    // The folder's preset.json is written once its members are locked (app/members.hpp).
     ensemble.threads = threads;
     app::run_ensemble(out_dir, p, stage, ensemble);
     return 0;
@@ -226,10 +235,12 @@ int run(int argc, char** argv) {
   if (report->parsed() && !compare.empty()) {
     if (!run_dir.empty()) throw ConfigError("report: give either a run folder or --compare RUN_A RUN_B, not both");
     // The output folder (and its log) is made only once both inputs are there.
+    // The kinds of the folders there first: `sfsreport report` is the advice only for a run folder.
+    for (const auto& run : compare)
+      if (std::filesystem::exists(run)) require_folder_kind(run, FolderKind::run, "report --compare");
     for (const auto& run : compare)
       if (!std::filesystem::exists(std::filesystem::path(run) / "report.json"))
         throw RuntimeError("report --compare: " + run + "/report.json is missing; run `sfsreport report " + run + "` first");
-    for (const auto& run : compare) require_folder_kind(run, FolderKind::run, "report --compare");
     check_output_apart_from_inputs(compare_out, {compare[0], compare[1]}, "report --compare");
     check_output_folder(compare_out, FolderKind::comparison, stage.force);
     // The runs are read under their own (shared) locks: never while a writer replaces them.
@@ -247,9 +258,14 @@ int run(int argc, char** argv) {
     if (read_folder_kind(folder.dir()) != FolderKind::absent) require_folder_kind(folder.dir(), FolderKind::run, name);
     refuse_links_in(folder.dir());  // (again under the lock) before its preset is read
     refuse_simulation_keys(run_overrides, name);
-    const Preset p = run_folder_preset(folder, run_overrides);
+    // A folder without a preset is named by it before anything is made in it; the session
+    // then, under the lock, finishes what a killed command left (a stage's outputs half
+    // committed) before the folder's preset is read.
+    if (!std::filesystem::exists(folder.preset())) (void)run_folder_preset(folder, run_overrides);
     app::FolderSession session(folder, FolderKind::run, name);
     stage.lock = &session.lock;
+    const Preset p = run_folder_preset(folder, run_overrides);
+    if (!analyze->parsed()) refuse_analysis_changes(run_folder_preset(folder, {}), p, run_overrides, name);
     // The overrides become the folder's preset with the outputs they made, in one set.
     stage.overrides = run_overrides;
     stage.record_preset = !run_overrides.empty();

@@ -33,9 +33,12 @@ struct MemberOptions {
   int threads = 0;  ///< per member (0: cores / jobs)
 };
 
-/// Builds every member under dir; throws RuntimeError naming the members that failed. Returns
-/// the members' locks, for the caller to hold while it reads their results.
-[[nodiscard]] std::vector<RunLock> build_members(const std::filesystem::path& dir, const std::vector<Member>& members,
-                                                 const StageOptions& stage, const MemberOptions& o);
+/// Builds every member under dir; throws RuntimeError naming the members that failed. The
+/// parent's preset.json (`parent`: the base preset the members were made from) and the members'
+/// presets are written only once every member is locked, so that a refused build writes
+/// nothing. Returns the members' locks, for the caller to hold while it reads their results.
+[[nodiscard]] std::vector<RunLock> build_members(const std::filesystem::path& dir, const Preset& parent,
+                                                 const std::vector<Member>& members, const StageOptions& stage,
+                                                 const MemberOptions& o);
 
 }  // namespace sfs::app

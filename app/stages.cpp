@@ -175,8 +175,9 @@ void run_report(const RunFolder& run, const Preset& preset, const StageOptions& 
 
 void run_compare(const std::filesystem::path& a, const std::filesystem::path& b, const std::filesystem::path& out) {
   OutputSet set(out, "compare");  // compare.json, index.html and figures/: one set
-  report::compare_stage(a, b, set.staging());
+  const std::string summary = report::compare_stage(a, b, set.staging());
   set.commit();
+  log::info("report --compare: " + summary + " -> " + (out / "index.html").string());
 }
 
 void run_build(const RunFolder& run, const Preset& preset, const StageOptions& o) {

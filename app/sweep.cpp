@@ -150,7 +150,7 @@ void run_sweep(const fs::path& dir, const json& base, const std::vector<Variatio
   }
   log::info("sweep: " + std::to_string(members.size()) + " members");
   // Held while the members' results are read.
-  const auto member_locks = build_members(dir, members, stage, o);
+  const auto member_locks = build_members(dir, sim::validated_preset(base), members, stage, o);
   // The mu(I) law over every member's zone cells.
   std::vector<double> inertial, mu;
   for (const auto& m : members) {

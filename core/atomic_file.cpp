@@ -8,6 +8,7 @@
 
 #include "core/errors.hpp"
 #include "core/folder_kind.hpp"
+#include "core/folder_links.hpp"
 
 namespace sfs {
 
@@ -64,14 +65,21 @@ void remove_stale_temporaries(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return;
   std::vector<fs::path> stale;
-  // Links are not followed (the iterator's default), and a nested folder of its own (a
-  // sweep's member, any folder with a lock or a recorded kind) is another writer's: the
-  // cleanup stays in this folder's own files.
+  // Only where the tool writes: the folder itself and its own sub-folders (is_tool_subfolder),
+  // never a user's sub-folder. Links are not followed (the iterator's default), and a nested
+  // folder of its own (a sweep's member, any folder with a lock or a recorded kind) is another
+  // writer's, whatever its name: the cleanup stays in this folder's own files.
+  const auto of_its_own = [&](const fs::directory_entry& e) {
+    std::error_code e2;
+    return e.is_directory(e2) && !e.is_symlink(e2) && is_folder_of_its_own(e.path());
+  };
   for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
-    if (is_temporary_name(it->path())) {
+    if (of_its_own(*it)) {
+      it.disable_recursion_pending();
+    } else if (is_temporary_name(it->path())) {
       stale.push_back(it->path());
       it.disable_recursion_pending();
-    } else if (it->is_directory(ec) && !it->is_symlink(ec) && is_folder_of_its_own(it->path())) {
+    } else if (it.depth() == 0 && !is_tool_subfolder(it->path().filename().string())) {
       it.disable_recursion_pending();
     }
   }

@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/folder_links.hpp"
 #include "core/provenance.hpp"
 
 namespace sfs {
@@ -186,13 +187,18 @@ void check_output_folder(const fs::path& dir, FolderKind kind, bool force) {
   if (ec) resolved = abs;
   for (fs::path p = resolved; p.has_relative_path() && p != p.parent_path(); p = p.parent_path()) {
     const std::string name = p.filename().string();
-    const bool own = name == "figures" || name == "checkpoints" || name == ".stamps" || name == "dumps" ||
-                     name == ".member-presets" || is_temporary_name(p);
+    const bool own = is_tool_subfolder(name) || is_temporary_name(p);
     const FolderKind parent = own ? read_folder_kind(p.parent_path()) : FolderKind::absent;
     if (parent != FolderKind::absent && parent != FolderKind::foreign)
       throw ConfigError("output folder '" + dir.string() + "' lies inside " + name + "/ of " + made_by(parent) + " ('" +
                         p.parent_path().string() + "'), which its stages replace as a whole: choose a folder of its own");
   }
+  // A name of the tool's temporaries (.NAME.tmp.DIGITS) is removed by the next command in the
+  // folder above it: never an output folder, nor inside one.
+  for (fs::path p = abs; p.has_relative_path() && p != p.parent_path(); p = p.parent_path())
+    if (is_temporary_name(p))
+      throw ConfigError("output folder '" + dir.string() + "': '" + p.filename().string() + "' has the form of sfsreport's " +
+                        "temporaries (.NAME.tmp.DIGITS), which a command in the folder above removes: choose another name");
   if (!fs::exists(dir, ec)) return;
   if (!fs::is_directory(dir, ec)) throw ConfigError("output folder '" + dir.string() + "' exists and is not a folder");
   const FolderKind k = read_folder_kind(dir);

@@ -16,6 +16,10 @@ constexpr std::string_view written_files[] = {
     "run.log",     "simulation.json", "deck.in",    "packing.data",  "compare.json",  "sweep.json",
     "ensemble.json", ".lock",      ".sfsreport-commit.json"};
 constexpr std::string_view written_folders[] = {"figures", "checkpoints", ".stamps", ".member-presets"};
+/// LAMMPS writes dumps/ for the deck the tool exports, and `lammps import` reads it: a link
+/// there (to a scratch disk) is the user's choice and is not refused, but it is the run's own
+/// folder all the same.
+constexpr std::string_view lammps_folder = "dumps";
 
 bool is_member_name(const std::string& name) {
   for (const std::string_view prefix : {"member-", "realisation-"})
@@ -38,6 +42,12 @@ bool is_link(const fs::path& p) {
 }
 
 }  // namespace
+
+bool is_tool_subfolder(std::string_view name) {
+  for (const auto f : written_folders)
+    if (name == f) return true;
+  return name == lammps_folder;
+}
 
 void refuse_links_in(const fs::path& dir) {
   for (const auto name : written_files)

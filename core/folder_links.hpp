@@ -4,8 +4,15 @@
 // write there. The folder named on the command line may itself be a link (runs/ on another
 // disk); nothing the tool writes inside it may be.
 #include <filesystem>
+#include <string_view>
 
 namespace sfs {
+
+/// Whether a folder's sub-folder of this name is one the tool writes and replaces as a whole
+/// (figures/, checkpoints/, .stamps/, .member-presets/, and dumps/ of a LAMMPS deck): the one
+/// list that the link check, the cleanup of killed writers' temporaries and the output-folder
+/// check share.
+[[nodiscard]] bool is_tool_subfolder(std::string_view name);
 
 /// Throws ConfigError naming the first symbolic link among the paths sfsreport writes in dir:
 /// its files (preset.json, fields.h5, analysis.h5, analysis.json, report.json, index.html,

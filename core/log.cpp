@@ -4,8 +4,11 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include "core/atomic_file.hpp"
+#include "core/errors.hpp"
 #include "core/provenance.hpp"
 
 namespace sfs::log {
@@ -28,6 +31,18 @@ bool quiet() { return quiet_flag; }
 void open_file(const std::filesystem::path& path) {
   std::lock_guard lock(mutex);
   if (file.is_open()) file.close();
+  // The log is the one file appended in place: a run.log with other hard links would have
+  // the lines appended to a file outside the folder too. It becomes a file of its own first,
+  // its lines copied (the folder's other files are replaced by renames, which a hard link
+  // does not follow).
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) && st.st_nlink > 1) {
+    AtomicFile own(path);
+    std::error_code ec;
+    std::filesystem::copy_file(path, own.temp_path(), std::filesystem::copy_options::overwrite_existing, ec);
+    if (ec) throw RuntimeError("cannot make '" + path.string() + "' (which has other hard links) a file of its own: " + ec.message());
+    own.commit();
+  }
   file.open(path, std::ios::app);
 }
 

@@ -1,6 +1,7 @@
 #include "core/strict_json.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "core/errors.hpp"
@@ -87,6 +88,9 @@ std::int64_t StrictReader::integer(std::string_view key, std::int64_t fallback, 
         std::abs(v->get<double>()) > 9.0e15)
       fail(key, *v, "must be an integer, got " + type_name(*v));
   }
+  // An integer past the signed 64-bit range would wrap on conversion: refused, whatever the rule.
+  if (v->is_number_unsigned() && v->get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+    fail(key, *v, "must be an integer of at most " + std::to_string(std::numeric_limits<std::int64_t>::max()));
   const double x = v->get<double>();
   if (!rule.contains(x)) fail(key, *v, rule.describe());
   return v->is_number_integer() ? v->get<std::int64_t>() : static_cast<std::int64_t>(x);

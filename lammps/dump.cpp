@@ -63,15 +63,19 @@ bool DumpReader::getline(std::string& line) {
 bool DumpReader::next_frame(DumpFrame& f) {
   if (rows_left_ > 0) fail(std::to_string(rows_left_) + " rows of the frame left unread");
   std::string line;
-  // Skip blank lines between frames; the end of the file may only come here.
-  do {
+  // Skip blank lines between frames (LAMMPS writes none; a few are tolerated, an endless run of
+  // them is no dump and would never end); the end of the file may only come here.
+  for (int blank = 0;; ++blank) {
+    if (blank > max_blank_lines)
+      fail("more than " + std::to_string(max_blank_lines) + " blank lines between frames: not a LAMMPS text dump");
     if (!getline(line)) {
       int err = Z_OK;
       gzerror(static_cast<gzFile>(gz_), &err);
       if (err == Z_BUF_ERROR) fail("the gzip stream is truncated");
       return false;
     }
-  } while (line.find_first_not_of(" \t\r") == std::string::npos);
+    if (line.find_first_not_of(" \t\r") != std::string::npos) break;
+  }
   const auto expect = [&](const std::string& head) {
     if (line.rfind(head, 0) != 0) fail("expected '" + head + "', found '" + line.substr(0, 60) + "'");
   };

@@ -4,7 +4,8 @@
 // long the dump is. Every error names the file, the step and the line. A dump is trusted
 // for nothing: only a regular file is opened (a FIFO or /dev/zero would never end), a line
 // is at most max_line_length characters, a count or step is a whole integer ("1e18" is not
-// 1), a box bound and every value of a row a finite number.
+// 1), a box bound and every value of a row a finite number, and at most max_blank_lines blank
+// lines lie between frames.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -24,6 +25,8 @@ class DumpReader {
 public:
   /// The longest line a dump of sfsreport's deck can have is a few hundred characters.
   static constexpr std::size_t max_line_length = 1 << 16;
+  /// LAMMPS writes no blank line between frames; more than this many is no dump of it.
+  static constexpr int max_blank_lines = 1000;
 
   /// rows_item: "ATOMS" (dump custom) or "ENTRIES" (dump local).
   DumpReader(std::filesystem::path path, std::string rows_item);

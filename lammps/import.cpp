@@ -5,6 +5,7 @@
 #include <fstream>
 #include <filesystem>
 #include <memory>
+#include <unordered_set>
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +14,7 @@
 #include "core/log.hpp"
 #include "core/provenance.hpp"
 #include "core/strict_json.hpp"
+#include "core/units.hpp"
 #include "sim/cell_builder.hpp"
 #include "cg/coarse_grainer.hpp"
 #include "sim/hertz_mindlin.hpp"
@@ -104,6 +106,26 @@ std::int64_t atom_id(const DumpReader& in, double v, const ExpectedCell& cell) {
 
 bool close_to(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::fabs(b); }
 
+/// A grain of a stable run moves less than its radius in one time step: by its velocity, by the
+/// kick of its force, by its spin at its surface, and by the kick of its torque. A dumped value
+/// past that is no state of a run of this deck, whatever made it, and would make the fields
+/// meaningless (a force of 1e300 gives stresses of 1e295): it is refused, named.
+struct StepBound {
+  double speed, force, spin, torque;
+};
+
+StepBound step_bound(double r, double m, double dt) {
+  const double inertia = units::sphere_inertia_factor * m * r * r;
+  return {r / dt, r * m / (dt * dt), 1.0 / dt, inertia / (dt * dt)};
+}
+
+void check_bound(const DumpReader& in, const std::string& what, const std::string& name, const double (&v)[3], double bound) {
+  const double size = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  if (!(size <= bound))
+    in.fail(what + ": |" + name + "| = " + format_number(size, 6) + " would move a grain by more than its radius in one time " +
+            "step (at most " + format_number(bound, 6) + "): not a state of a run of this deck");
+}
+
 void read_atoms(DumpReader& in, const DumpFrame& f, double dt, const ExpectedCell& cell, std::size_t planes, Atoms& a) {
   const char* names[] = {"id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz",
                          "fx", "fy", "fz", "omegax", "omegay", "omegaz", "tqx", "tqy", "tqz"};
@@ -143,6 +165,11 @@ void read_atoms(DumpReader& in, const DumpFrame& f, double dt, const ExpectedCel
         in.fail(atom + " lies outside the cell: " + names[4 + c] + " = " + format_number(x, 17) + " is not in [" +
                 format_number(cell.lo[c]) + ", " + format_number(cell.hi[c]) + "]");
     }
+    const StepBound b = step_bound(r, m, dt);
+    check_bound(in, atom, "v", {v[col[7]], v[col[8]], v[col[9]]}, b.speed);
+    check_bound(in, atom, "f", {v[col[10]], v[col[11]], v[col[12]]}, b.force);
+    check_bound(in, atom, "omega", {v[col[13]], v[col[14]], v[col[15]]}, b.spin);
+    check_bound(in, atom, "tq", {v[col[16]], v[col[17]], v[col[18]]}, b.torque);
     a.wall[i] = cell.type[k] != 1;
     grains += !a.wall[i];
     a.r[i] = r, a.m[i] = m;
@@ -169,7 +196,7 @@ void read_atoms(DumpReader& in, const DumpFrame& f, double dt, const ExpectedCel
 /// the wall's force on the grain, in atom order. Each value is checked: a touching flag of 0 or
 /// 1, a contact point on the wall, a grain within its radius of it.
 void add_plane_contacts(const DumpReader& in, const DumpFrame& f, const std::vector<PlaneWall>& planes, const Atoms& a,
-                        std::vector<cg::ContactSegment>& segs) {
+                        double dt, std::vector<cg::ContactSegment>& segs) {
   constexpr auto per_plane = static_cast<std::size_t>(lammps_plane_contact_columns);
   const std::size_t n = a.x.size(), np = planes.size();
   for (std::size_t i = 0; i < n && np > 0; ++i)
@@ -189,6 +216,7 @@ void add_plane_contacts(const DumpReader& in, const DumpFrame& f, const std::vec
       double del[3] = {0.0, 0.0, 0.0};
       del[w.axis] = 2.0 * h;  // to the grain's mirror image, as the engine's sampler
       const double force[3] = {c[1], c[2], c[3]};
+      check_bound(in, what + "atom " + std::to_string(i + 1), "the wall's force", force, step_bound(a.r[i], a.m[i], dt).force);
       segs.push_back(contact_segment(xi, a.r[i], a.r[i], false, true, force, del));
     }
 }
@@ -238,6 +266,7 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   Atoms a;
   std::vector<cg::GrainPoint> grains;
   std::vector<cg::ContactSegment> segs;
+  std::unordered_set<std::uint64_t> listed;  // a frame's contacts, each pair of ids once
   std::vector<double> row;
   DumpFrame fa, fc;
   std::int64_t last_step = -1, grains_seen = 0, walls_seen = 0;
@@ -291,6 +320,7 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
     const std::size_t c2 = contacts_in.column(std::string("c_") + lammps_contact_force_compute + "[3]");
     const std::size_t c3 = contacts_in.column(std::string("c_") + lammps_contact_force_compute + "[4]");
     segs.clear();
+    listed.clear();
     for (std::int64_t k = 0; k < fc.rows; ++k) {
       contacts_in.read_row(row);
       const auto lookup = [&](double id) -> std::size_t {
@@ -298,6 +328,18 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
         return static_cast<std::size_t>(a.index[t]);
       };
       const std::size_t i = lookup(row[ci]), j = lookup(row[cj]);
+      const auto id_i = static_cast<std::uint64_t>(row[ci]), id_j = static_cast<std::uint64_t>(row[cj]);
+      if (id_i == id_j) contacts_in.fail("atom " + std::to_string(id_i) + " is listed in contact with itself");
+      if (!listed.insert(std::min(id_i, id_j) << 32 | std::max(id_i, id_j)).second)
+        contacts_in.fail("the contact of atoms " + std::to_string(std::min(id_i, id_j)) + " and " + std::to_string(std::max(id_i, id_j)) +
+                         " is listed twice in step " + std::to_string(fc.step) + " (it would count twice in the stress)");
+      {
+        // The contact's force moves neither of its grains by more than its radius in a step.
+        const double bound = std::min(step_bound(a.r[i], a.m[i], dt).force, step_bound(a.r[j], a.m[j], dt).force);
+        const std::string pair = "the contact of atoms " + std::to_string(id_i) + " and " + std::to_string(id_j);
+        check_bound(contacts_in, pair, "its normal force", {row[cf], 0.0, 0.0}, bound);
+        check_bound(contacts_in, pair, "its tangential force", {row[c1], row[c2], row[c3]}, bound);
+      }
       if (a.wall[i] && a.wall[j]) continue;  // glued wall grains: no contact in the engine (a deck without the exclude)
       const double dx = dom.wrap_dx(a.x[i] - a.x[j]), dy = dom.wrap_dy(a.y[i] - a.y[j]), dz = a.z[i] - a.z[j];
       const double rsq = dx * dx + dy * dy + dz * dz;
@@ -334,7 +376,7 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
       const double del[3] = {dx, dy, dz}, xi[3] = {a.x[i], a.y[i], a.z[i]};
       segs.push_back(contact_segment(xi, a.r[i], a.r[j], a.wall[i] != 0, a.wall[j] != 0, f, del));
     }
-    add_plane_contacts(atoms_in, fa, planes, a, segs);
+    add_plane_contacts(atoms_in, fa, planes, a, dt, segs);
     if (!grainer) grainer = std::make_unique<cg::CoarseGrainer>(cg::CoarseGrainer::for_preset(p, top + p.sampling.bin, block_plan(p)));
     grainer->add_sample(grains, segs, static_cast<double>(fa.step) * dt);
     sum.contacts += static_cast<std::int64_t>(segs.size());

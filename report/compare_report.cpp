@@ -260,7 +260,7 @@ std::string render_comparison_html(const json& c) {
 
 }  // namespace
 
-void compare_stage(const fs::path& run_a, const fs::path& run_b, const fs::path& out) {
+std::string compare_stage(const fs::path& run_a, const fs::path& run_b, const fs::path& out) {
   const json c = build_comparison(run_a, run_b);
   const std::string html = render_comparison_html(c);
   // The figures are copied (atomically, each) before the pages that link them.
@@ -275,8 +275,7 @@ void compare_stage(const fs::path& run_a, const fs::path& run_b, const fs::path&
     }
   write_text_atomic(out / "compare.json", c.dump(2) + "\n");
   write_text_atomic(out / "index.html", html);
-  log::info("report --compare: " + c.at("summary").at("consistent").dump() + " of " + c.at("summary").at("compared").dump() +
-            " quantities consistent -> " + (out / "index.html").string());
+  return c.at("summary").at("consistent").dump() + " of " + c.at("summary").at("compared").dump() + " quantities consistent";
 }
 
 }  // namespace sfs::report

@@ -24,8 +24,9 @@ inline constexpr int compare_schema_version = 2;
 [[nodiscard]] nlohmann::json compare_width_profiles(const nlohmann::json& report_a, const nlohmann::json& report_b);
 
 /// Writes compare.json, index.html and figures/{a,b}/ into out (the comparison folder, or its
-/// staging folder: core/output_set.hpp); each file atomically.
-void compare_stage(const std::filesystem::path& run_a, const std::filesystem::path& run_b,
-                   const std::filesystem::path& out);
+/// staging folder: core/output_set.hpp); each file atomically. Returns the summary line ("17 of
+/// 18 quantities consistent"), for the caller to log with the folder's final path.
+[[nodiscard]] std::string compare_stage(const std::filesystem::path& run_a, const std::filesystem::path& run_b,
+                                        const std::filesystem::path& out);
 
 }  // namespace sfs::report

@@ -6,8 +6,10 @@
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/folder_kind.hpp"
+#include "core/json_text.hpp"
 #include "core/log.hpp"
 #include "core/provenance.hpp"
+#include "core/run_lock.hpp"
 #include "report/format.hpp"
 #include "report/html.hpp"
 #include "report/run_report.hpp"
@@ -125,13 +127,19 @@ void fill_sweep(json& row, const fs::path& dir) {
   }
 }
 
+std::string raw_relative_path(const fs::path& p, const fs::path& root) { return p.lexically_relative(root).generic_string(); }
+
+std::string href(const std::string& path);
+
 struct Walk {
   fs::path root;
   json rows = json::array();
   json skipped = json::array();
 };
 
-std::string relative_path_of(const fs::path& p, const fs::path& root) { return p.lexically_relative(root).generic_string(); }
+/// A folder's path below the root as JSON text: a name that is not UTF-8 (a file system's names
+/// are bytes) is shown with replacement characters; its link keeps the bytes (href).
+std::string relative_path_of(const fs::path& p, const fs::path& root) { return utf8_text(raw_relative_path(p, root)); }
 
 /// Walks dir's sub-folders; returns whether any folder at or below dir was indexed.
 bool walk(Walk& w, const fs::path& dir) {
@@ -155,6 +163,9 @@ bool walk(Walk& w, const fs::path& dir) {
     if (kind == FolderKind::run || kind == FolderKind::sweep || kind == FolderKind::ensemble) {
       json row = empty_row(path, kind);
       try {
+        // Read under the folder's shared lock, as every reader of another folder: never while
+        // a build replaces its files (an index over a running build shows that row unreadable).
+        const RunLock reading(sub, RunLock::Mode::shared);
         if (kind == FolderKind::run) fill_run(row, sub);
         if (kind == FolderKind::sweep) fill_sweep(row, sub);
         if (kind == FolderKind::ensemble) fill_ensemble(row, sub);
@@ -169,7 +180,7 @@ bool walk(Walk& w, const fs::path& dir) {
         row["reason"] = e.what();
       }
       std::error_code e2;
-      if (fs::is_regular_file(sub / "index.html", e2)) row["link"] = path + "/index.html";
+      if (fs::is_regular_file(sub / "index.html", e2)) row["link"] = href(raw_relative_path(sub, w.root) + "/index.html");
       w.rows.push_back(row);
       found = true;
     } else if (kind == FolderKind::comparison) {
@@ -233,7 +244,7 @@ json build_index(const fs::path& dir) {
   const std::string name = named.filename().string();
   return {{"format", "sfsreport-index"},
           {"schema_version", index_schema_version},
-          {"title", "sfsreport index: " + (name.empty() ? dir.string() : name)},
+          {"title", utf8_text("sfsreport index: " + (name.empty() ? dir.string() : name))},
           {"rows", w.rows},
           {"counts", counts},
           {"skipped", {{"count", w.skipped.size()}, {"folders", w.skipped}}},
@@ -252,7 +263,7 @@ std::string render_index_html(const json& index) {
       revision += " (simulated by " + r.at("simulated_by").get<std::string>() + ")";
     rows.push_back({{"path", r.at("path")},
                     {"has_link", r.at("link").is_string()},
-                    {"link", r.at("link").is_string() ? href(r.at("link").get<std::string>()) : std::string()},
+                    {"link", r.at("link").is_string() ? r.at("link").get<std::string>() : std::string()},  // href'd by walk
                     {"what", what},
                     {"preset", text(r.at("preset"))},
                     {"cell", text(r.at("cell"))},

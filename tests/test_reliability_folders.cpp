@@ -154,21 +154,51 @@ TEST_F(FolderKinds, ACommandOnAParentTouchesNoMemberWithoutItsLock) {
   const fs::path stale = sweep / ".sweep.json.tmp.99999";  // the parent's own, of a killed sweep
   sfs::write_text_atomic(stale, "half a report");
   const std::string preset = sfs::sha256_file(member / "preset.json");
+  const std::string parent_preset = sfs::sha256_file(sweep / "preset.json");
   const auto r = run_binary(sfs::test::with_small_ci("sweep", {"-o", sweep.string(), "--vary", "seed=7,8"}));
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("in use by another sfsreport process"), std::string::npos) << r.output;
   for (const auto& t : live) EXPECT_TRUE(fs::exists(t)) << t;
   EXPECT_FALSE(fs::exists(stale));
   EXPECT_EQ(sfs::sha256_file(member / "preset.json"), preset);
+  // The refused sweep wrote nothing of its own either (the review's case): not the parent's
+  // preset.json, not its members' presets.
+  EXPECT_EQ(sfs::sha256_file(sweep / "preset.json"), parent_preset);
+  EXPECT_FALSE(fs::exists(sweep / ".member-presets"));
   EXPECT_EQ(sfs::read_text(sweep / "index.html"), "the sweep page");
 
   // The same for an ensemble's realisation.
   const fs::path ensemble = legacy_parent("nested-ensemble", "build --realisations 2", "realisation-", "ensemble.json");
   const sfs::RunLock building_2(ensemble / "realisation-2");
   sfs::write_text_atomic(ensemble / "realisation-2" / ".report.json.tmp.4244", "a live writer's");
+  const std::string ensemble_preset = sfs::sha256_file(ensemble / "preset.json");
   const auto e = run_binary(sfs::test::with_small_ci("build", {"-o", ensemble.string(), "--realisations", "2"}));
   EXPECT_EQ(e.exit_code, 1) << e.output;
   EXPECT_TRUE(fs::exists(ensemble / "realisation-2" / ".report.json.tmp.4244"));
+  EXPECT_EQ(sfs::sha256_file(ensemble / "preset.json"), ensemble_preset);
+
+  // A nested run folder is no temporary, whatever its name, and a user's own sub-folder is not
+  // the tool's: a command on the parent leaves both alone, and still clears its own sub-folders
+  // (the review's cases). Nor does the tool make such a folder: an output folder of the
+  // temporaries' form is refused.
+  const fs::path host = copy("host");
+  const fs::path nested = host / ".a.tmp.1";
+  fs::rename(copy("nested-run"), nested);
+  const sfs::RunLock nested_writer(nested);
+  sfs::write_text_atomic(host / "notes" / ".draft.tmp.42", "the user's");
+  const fs::path killed_render = host / "figures" / ".map_theta.png.tmp.99999";
+  sfs::write_text_atomic(killed_render, "a killed render's");
+  const auto h = run_binary({"--quiet", "report", host.string(), "--force"});
+  EXPECT_EQ(h.exit_code, 0) << h.output;
+  EXPECT_TRUE(fs::exists(nested / "fields.h5"));
+  EXPECT_TRUE(fs::exists(host / "notes" / ".draft.tmp.42"));
+  EXPECT_FALSE(fs::exists(killed_render));
+  for (const fs::path& out : {dir_->path() / ".b.tmp.7", dir_->path() / ".c.tmp.8" / "run"}) {
+    const auto t = run_binary(sfs::test::with_small_ci("simulate", {"-o", out.string()}));
+    EXPECT_EQ(t.exit_code, 2) << out << ": " << t.output;
+    EXPECT_NE(t.output.find("has the form of sfsreport's temporaries"), std::string::npos) << t.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
 
   // Reading another run folder takes its lock too: no comparison of, or deck from, a run
   // that a writer is replacing (and no output folder is begun).
@@ -314,6 +344,16 @@ TEST_F(FolderKinds, NothingIsWrittenThroughALinkInsideAFolder) {
     refused({"--quiet", "report", run.string(), "--force"}, run / file, file);
     elsewhere_untouched(file);
   }
+  // run.log, the one file appended in place, a hard link to someone else's file (the review's
+  // case): the log becomes a file of its own, theirs is untouched.
+  fresh_elsewhere();
+  const fs::path hard = copy("hard-log");
+  fs::remove(hard / "run.log");
+  fs::create_hard_link(elsewhere / "theirs.txt", hard / "run.log");
+  EXPECT_EQ(run_binary({"--quiet", "report", hard.string(), "--force"}).exit_code, 0);
+  elsewhere_untouched("a hard-linked run.log");
+  EXPECT_EQ(fs::hard_link_count(hard / "run.log"), 1u);
+  EXPECT_NE(sfs::read_text(hard / "run.log").find("report"), std::string::npos);
   // A sweep's member that is a link to a run folder elsewhere: that run is not written.
   const fs::path sweep = legacy_parent("link-sweep", "sweep", "member-", "sweep.json");
   const fs::path outside = copy("outside-run");

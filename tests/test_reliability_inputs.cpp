@@ -52,7 +52,12 @@ TEST_F(Reliability, NoLibraryExceptionReachesTheUser) {
            {"{\"seed\": 1e999}", "seed"},
            {"{\"run\": {\"duration\": -1e400}}", "run.duration"},
            {"{\"analysis\": {\"I_cut_scan\": [1e-5, 2e999]}}", "analysis.I_cut_scan[1]"},
-           {"{\"analysis\": {\"tolerances\": {\"zero_ratio\": 1e309}}}", "analysis.tolerances.zero_ratio"}}) {
+           {"{\"analysis\": {\"tolerances\": {\"zero_ratio\": 1e309}}}", "analysis.tolerances.zero_ratio"},
+           // Integers past the signed 64-bit range, which would wrap to negative counts (the review's cases).
+           {"{\"run\": {\"thermo_every\": 9223372036854775808}}", "run.thermo_every"},
+           {"{\"run\": {\"checkpoint_every\": 18446744073709551615}}", "run.checkpoint_every"},
+           {"{\"sampling\": {\"every\": 18446744073709551614}}", "sampling.every"},
+           {"{\"analysis\": {\"min_samples\": 9223372036854775809}}", "analysis.min_samples"}}) {
     const auto r = validate_text(tmp, "overflow", text);
     EXPECT_EQ(r.exit_code, 2) << text << ": " << r.output;
     EXPECT_NE(r.output.find("key '" + key + "'"), std::string::npos) << text << ": " << r.output;
@@ -77,6 +82,19 @@ TEST_F(Reliability, NoLibraryExceptionReachesTheUser) {
   expect_own_words(r, "non-UTF-8 folder");
   EXPECT_NE(json::parse(sfs::read_text(tmp / "cmp-latin1" / "compare.json")).at("runs").at("a").at("folder").get<std::string>().find("\xEF\xBF\xBD"),
             std::string::npos);
+  // index over such a folder, and over an empty folder of such a name (the review's cases):
+  // the rows' paths are UTF-8 text, the link keeps the bytes, percent-encoded.
+  const fs::path group = tmp / "latin1-group";
+  fs::create_directories(group / "vide-\xfe");
+  fs::rename(latin1, group / latin1.filename());
+  r = run_binary({"index", group.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  expect_own_words(r, "index over non-UTF-8 names");
+  EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+  const json index = json::parse(sfs::read_text(group / "index.json"));
+  ASSERT_EQ(index.at("rows").size(), 1u);
+  EXPECT_NE(index.at("rows").at(0).at("path").get<std::string>().find("\xEF\xBF\xBD"), std::string::npos);
+  EXPECT_EQ(index.at("rows").at(0).at("link"), "r%E9sultat-%FF/index.html");
 
   // The case: a report.json entry without "path"; and a key of another type. The
   // comparison names the file and what is wrong.

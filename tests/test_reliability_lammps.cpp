@@ -198,6 +198,29 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
        {"contacts.dump", "atom id 0"}},
       {"a step count of 12abc", replace_nth(atoms, "TIMESTEP\n" + s0 + "\n", "TIMESTEP\n" + s0 + "abc\n"), contacts,
        {"atoms.dump", "not an integer"}},
+      // The review's cases: finite values no run of the deck can have (a force of 1e300 made
+      // stresses of 1e295), a contact counted twice, an endless run of blank lines.
+      {"a force far beyond any step's", with_value(d, atoms, 1, 7, 10, "1e300"), contacts,
+       {"atoms.dump", "step " + s1, "line " + std::to_string(d.atom_line(1, 7)), "|f| = ", "more than its radius in one time step"}},
+      {"a velocity far beyond any step's", with_value(d, atoms, 0, 2, 8, "1e200"), contacts,
+       {"atoms.dump", "step " + s0, "line " + std::to_string(d.atom_line(0, 2)), "|v| = "}},
+      {"a spin far beyond any step's", with_value(d, atoms, 1, 4, 13, "1e300"), contacts, {"atoms.dump", "step " + s1, "|omega| = "}},
+      {"a torque far beyond any step's", with_value(d, atoms, 0, 6, 17, "-1e250"), contacts, {"atoms.dump", "step " + s0, "|tq| = "}},
+      {"a contact listed twice", atoms,
+       replace_nth(contacts, "ENTRIES\n0\n", "ENTRIES\n2\n").replace(contacts.find(d.contact_columns) + d.contact_columns.size() + 1, 0,
+                                                                     "1 2 0.5 0 0 0\n2 1 0.5 0 0 0\n"),
+       {"contacts.dump", "step " + s0, "the contact of atoms 1 and 2 is listed twice"}},
+      {"a grain in contact with itself", atoms,
+       replace_nth(contacts, "ENTRIES\n0\n", "ENTRIES\n1\n").replace(contacts.find(d.contact_columns) + d.contact_columns.size() + 1, 0,
+                                                                     "3 3 0.5 0 0 0\n"),
+       {"contacts.dump", "atom 3 is listed in contact with itself"}},
+      {"a contact force far beyond any step's", atoms,
+       replace_nth(contacts, "ENTRIES\n0\n", "ENTRIES\n1\n").replace(contacts.find(d.contact_columns) + d.contact_columns.size() + 1, 0,
+                                                                     "1 2 1e300 0 0 0\n"),
+       {"contacts.dump", "step " + s0, "the contact of atoms 1 and 2", "|its normal force| = "}},
+      {"an endless run of blank lines between frames",
+       replace_nth(atoms, "ITEM: TIMESTEP\n" + s1 + "\n", std::string(5000, '\n') + "ITEM: TIMESTEP\n" + s1 + "\n"), contacts,
+       {"atoms.dump", "more than 1000 blank lines between frames"}},
   };
   for (const auto& c : cases) {
     d.write(c.atoms_text, c.contacts_text);
@@ -223,4 +246,8 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
     EXPECT_NE(r.output.find("atoms.dump"), std::string::npos) << kind << ": " << r.output;
     EXPECT_EQ(sfs::sha256_file(d.dir / "fields.h5"), fields) << kind;
   }
+  // A few blank lines between frames are no defect.
+  d.write(replace_nth(atoms, "ITEM: TIMESTEP\n" + s1 + "\n", "\n\n \nITEM: TIMESTEP\n" + s1 + "\n"), contacts);
+  r = import();
+  EXPECT_EQ(r.exit_code, 0) << r.output;
 }

@@ -117,6 +117,24 @@ TEST_F(Reliability, AKilledCommitIsFinishedByTheNextCommand) {
   EXPECT_EQ(sfs::read_text(run / "analysis.json"), "{\"the new\": \"analysis.json\"}\n");
   EXPECT_FALSE(fs::exists(staging));
   EXPECT_FALSE(fs::exists(run / ".sfsreport-commit.json"));
+  // The review's case: a simulate killed after fields.h5 moved in and before preset.json did.
+  // The next command finishes the commit before it reads the preset, so that it compares the
+  // new fields with their own preset, and works the first time.
+  const fs::path sim = copy("half-simulate");
+  const fs::path sim_staging = sim / ".simulate.tmp.4242";
+  fs::create_directories(sim_staging);
+  // (The earlier preset, of another seed: fields.h5 is not of it; the staged one is fields.h5's.)
+  json earlier = json::parse(sfs::read_text(sim / "preset.json"));
+  const json own_seed = earlier.at("seed");
+  fs::copy_file(sim / "preset.json", sim_staging / "preset.json");
+  earlier["seed"] = own_seed.get<std::uint64_t>() + 1;
+  sfs::write_text_atomic(sim / "preset.json", earlier.dump(2) + "\n");
+  sfs::write_text_atomic(sim / ".sfsreport-commit.json",
+                         json{{"stage", "simulate"}, {"staging", ".simulate.tmp.4242"}, {"names", {"preset.json"}}}.dump());
+  const auto a = run_binary({"--quiet", "analyze", sim.string(), "--force"});
+  EXPECT_EQ(a.exit_code, 0) << a.output;
+  EXPECT_EQ(json::parse(sfs::read_text(sim / "preset.json")).at("seed"), own_seed);
+  EXPECT_FALSE(fs::exists(sim_staging));
   // A record that names files outside its folder is refused, and nothing is moved.
   sfs::write_text_atomic(run / ".sfsreport-commit.json",
                          json{{"stage", "x"}, {"staging", ".x.tmp.1"}, {"names", {"../outside"}}}.dump());
@@ -143,6 +161,19 @@ TEST_F(Reliability, OnlyTheCommandThatWritesFieldsWritesPresetJson) {
     EXPECT_NE(r.output.find(named), std::string::npos) << r.output;
     unchanged(command + " --set " + set);
   }
+  // The review's cases: an analysis key given to render or report would record a preset that
+  // analysis.h5 was not made with; refused the same way (exit 2, the key named).
+  for (const auto& [command, set] : std::vector<std::pair<std::string, std::string>>{
+           {"render", "analysis.I_cut=1e-3"}, {"report", "analysis.wall_margin=2.5"},
+           {"render", "analysis.I_cut_scan=[1e-5,2e-5]"}}) {
+    const auto r = run_binary({command, run.string(), "--set", set});
+    EXPECT_EQ(r.exit_code, 2) << command << " --set " << set << ": " << r.output;
+    EXPECT_NE(r.output.find("changes " + set.substr(0, set.find('='))), std::string::npos) << r.output;
+    unchanged(command + " --set " + set);
+  }
+  // A render key is a render's own.
+  EXPECT_EQ(run_binary({"--quiet", "render", run.string(), "--set", "render.width=420"}).exit_code, 0);
+  EXPECT_EQ(sfs::sha256_file(run / "analysis.h5"), before.at("analysis.h5"));
   EXPECT_EQ(run_binary({"--quiet", "analyze", run.string(), "--force"}).exit_code, 0) << "the folder still analyses";
   // An analysis key goes to preset.json with the analysis it made, the simulation keys as they were.
   ASSERT_EQ(run_binary({"--quiet", "analyze", run.string(), "--set", "analysis.I_cut=6e-5"}).exit_code, 0);
