@@ -59,6 +59,18 @@ void refuse_simulation_keys(const std::vector<std::string>& overrides, const std
   }
 }
 
+/// A preset's name, description and notes say what simulation it is: in a run folder they are
+/// those of the preset that made fields.h5, and a later stage may not rename it.
+void refuse_description_keys(const std::vector<std::string>& overrides, const std::string& command) {
+  for (const auto& o : overrides) {
+    const std::string key = o.substr(0, o.find('='));
+    const std::string top = key.substr(0, key.find_first_of(".["));
+    if (top == "name" || top == "description" || top == "notes")
+      throw ConfigError(command + ": --set " + o + ": '" + key + "' describes the simulation, and this folder's preset is " +
+                        "the one that made its fields.h5; " + command + " takes analysis and render keys only");
+  }
+}
+
 /// render and report draw and report analysis.h5 as analyze made it: an override that changes
 /// an analysis key would record a preset that analysis.h5 was not made with.
 void refuse_analysis_changes(const Preset& folder, const Preset& effective, const std::vector<std::string>& overrides,
@@ -258,6 +270,7 @@ int run(int argc, char** argv) {
     if (read_folder_kind(folder.dir()) != FolderKind::absent) require_folder_kind(folder.dir(), FolderKind::run, name);
     refuse_links_in(folder.dir());  // (again under the lock) before its preset is read
     refuse_simulation_keys(run_overrides, name);
+    refuse_description_keys(run_overrides, name);
     // A folder without a preset is named by it before anything is made in it; the session
     // then, under the lock, finishes what a killed command left (a stage's outputs half
     // committed) before the folder's preset is read.

@@ -74,10 +74,14 @@ void remove_stale_temporaries(const fs::path& dir) {
     return e.is_directory(e2) && !e.is_symlink(e2) && is_folder_of_its_own(e.path());
   };
   for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    std::error_code e2;
+    const bool folder = it->is_directory(e2) && !it->is_symlink(e2);
     if (of_its_own(*it)) {
       it.disable_recursion_pending();
     } else if (is_temporary_name(it->path())) {
-      stale.push_back(it->path());
+      // A file (or link) of a temporary's name is a killed writer's; a folder only when it is
+      // a staging folder the tool made (a user may name a folder so).
+      if (!folder || fs::exists(fs::symlink_status(it->path() / staging_marker, e2))) stale.push_back(it->path());
       it.disable_recursion_pending();
     } else if (it.depth() == 0 && !is_tool_subfolder(it->path().filename().string())) {
       it.disable_recursion_pending();

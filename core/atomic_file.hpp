@@ -31,8 +31,13 @@ private:
 /// Whether a file name is one of AtomicFile's temporaries (".NAME.tmp.PID").
 [[nodiscard]] bool is_temporary_name(const std::filesystem::path& p);
 
+/// The file in every staging folder the tool makes (core/output_set.hpp): only a folder of a
+/// temporary's name that holds it is the tool's to remove.
+inline constexpr const char* staging_marker = ".sfsreport-staging.tmp.0";
+
 /// Removes the temporaries a killed writer left in dir and the tool's own sub-folders of it
-/// (is_tool_subfolder; a user's sub-folder is left alone), never a nested folder of its own
+/// (is_tool_subfolder; a user's sub-folder is left alone): files of a temporary's name, and
+/// folders of one that hold the staging marker; never a nested folder of its own
 /// (is_folder_of_its_own: a sweep's member has its own writer), whatever its name; the
 /// caller must hold the folder's lock (run_lock.hpp), so that no live writer owns them.
 void remove_stale_temporaries(const std::filesystem::path& dir);

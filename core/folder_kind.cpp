@@ -194,11 +194,12 @@ void check_output_folder(const fs::path& dir, FolderKind kind, bool force) {
                         p.parent_path().string() + "'), which its stages replace as a whole: choose a folder of its own");
   }
   // A name of the tool's temporaries (.NAME.tmp.DIGITS) is removed by the next command in the
-  // folder above it: never an output folder, nor inside one.
-  for (fs::path p = abs; p.has_relative_path() && p != p.parent_path(); p = p.parent_path())
-    if (is_temporary_name(p))
-      throw ConfigError("output folder '" + dir.string() + "': '" + p.filename().string() + "' has the form of sfsreport's " +
-                        "temporaries (.NAME.tmp.DIGITS), which a command in the folder above removes: choose another name");
+  // folder above it: never an output folder, nor inside one, as named or through links.
+  for (const fs::path& named : {abs, resolved})
+    for (fs::path p = named; p.has_relative_path() && p != p.parent_path(); p = p.parent_path())
+      if (is_temporary_name(p))
+        throw ConfigError("output folder '" + dir.string() + "': '" + p.filename().string() + "' has the form of sfsreport's " +
+                          "temporaries (.NAME.tmp.DIGITS), which a command in the folder above removes: choose another name");
   if (!fs::exists(dir, ec)) return;
   if (!fs::is_directory(dir, ec)) throw ConfigError("output folder '" + dir.string() + "' exists and is not a folder");
   const FolderKind k = read_folder_kind(dir);

@@ -36,7 +36,11 @@ void open_file(const std::filesystem::path& path) {
   // its lines copied (the folder's other files are replaced by renames, which a hard link
   // does not follow).
   struct stat st {};
-  if (::lstat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) && st.st_nlink > 1) {
+  const bool there = ::lstat(path.c_str(), &st) == 0;
+  if (there && !S_ISREG(st.st_mode))  // a FIFO would block every command, a folder lose the log
+    throw ConfigError("'" + path.string() + "' is not a regular file (a folder, FIFO or device): sfsreport appends its log " +
+                      "to a file of its own there; remove it");
+  if (there && st.st_nlink > 1) {
     AtomicFile own(path);
     std::error_code ec;
     std::filesystem::copy_file(path, own.temp_path(), std::filesystem::copy_options::overwrite_existing, ec);

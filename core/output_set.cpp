@@ -52,6 +52,9 @@ OutputSet::OutputSet(fs::path dir, std::string stage) : dir_(std::move(dir)), st
   fs::remove_all(staging_, ec);  // this process's own, of a commit that failed before
   fs::create_directories(staging_, ec);
   if (ec) throw RuntimeError("cannot create the staging folder '" + staging_.string() + "': " + ec.message());
+  // What marks it the tool's own (remove_stale_temporaries removes no other folder); a
+  // temporary's name, so that the commit never moves it in.
+  write_text_atomic(staging_ / staging_marker, "sfsreport staging folder of " + stage_ + "\n");
 }
 
 OutputSet::~OutputSet() {

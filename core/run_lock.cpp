@@ -32,8 +32,15 @@ int inherited_descriptor(const fs::path& lock) {
   if (::fstat(static_cast<int>(fd), &held) != 0 || ::lstat(lock.c_str(), &here) != 0 || !S_ISREG(here.st_mode) ||
       held.st_dev != here.st_dev || held.st_ino != here.st_ino)
     return -1;
-  // Succeeds for the open file that holds the lock (a no-op), or when nobody holds it (then
-  // it is ours by right); fails when another open file of .lock holds it.
+  // Handed down only if .lock is held already: a fresh open of it must fail to take it. (A
+  // descriptor opened by anyone on a lock nobody holds would pass the flock below, and the
+  // command would skip the folder's recovery as a child does.) Then the flock succeeds only
+  // for the open file that holds the lock (a no-op), and fails for any other.
+  const int probe = ::open(lock.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  if (probe < 0) return -1;
+  const bool locked = ::flock(probe, LOCK_EX | LOCK_NB) != 0;
+  ::close(probe);  // (releases it where it took it)
+  if (!locked) return -1;
   if (::flock(static_cast<int>(fd), LOCK_EX | LOCK_NB) != 0) return -1;
   ::fcntl(static_cast<int>(fd), F_SETFD, FD_CLOEXEC);
   return static_cast<int>(fd);

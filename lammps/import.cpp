@@ -122,7 +122,7 @@ StepBound step_bound(double r, double m, double dt) {
 void check_bound(const DumpReader& in, const std::string& what, const std::string& name, const double (&v)[3], double bound) {
   const double size = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
   if (!(size <= bound))
-    in.fail(what + ": |" + name + "| = " + format_number(size, 6) + " would move a grain by more than its radius in one time " +
+    in.fail(what + ": |" + name + "| = " + (std::isfinite(size) ? format_number(size, 6) : std::string("beyond a double's range")) + " would move a grain by more than its radius in one time " +
             "step (at most " + format_number(bound, 6) + "): not a state of a run of this deck");
 }
 

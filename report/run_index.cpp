@@ -172,12 +172,12 @@ bool walk(Walk& w, const fs::path& dir) {
       } catch (const nlohmann::json::exception& e) {  // well-formed JSON of the wrong shape
         row = empty_row(path, kind);
         row["state"] = "unreadable";
-        row["reason"] = std::string("its ") + (kind == FolderKind::run ? "report.json" : kind == FolderKind::sweep ? "sweep.json" : "ensemble.json") +
-                        " does not have the shape sfsreport writes (" + e.what() + ")";
+        row["reason"] = utf8_text(std::string("its ") + (kind == FolderKind::run ? "report.json" : kind == FolderKind::sweep ? "sweep.json" : "ensemble.json") +
+                                  " does not have the shape sfsreport writes (" + e.what() + ")");
       } catch (const std::exception& e) {
         row = empty_row(path, kind);
         row["state"] = "unreadable";
-        row["reason"] = e.what();
+        row["reason"] = utf8_text(e.what());  // it may quote the folder's name, of any bytes
       }
       std::error_code e2;
       if (fs::is_regular_file(sub / "index.html", e2)) row["link"] = href(raw_relative_path(sub, w.root) + "/index.html");

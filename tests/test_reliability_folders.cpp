@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "core/atomic_file.hpp"
@@ -188,16 +189,23 @@ TEST_F(FolderKinds, ACommandOnAParentTouchesNoMemberWithoutItsLock) {
   sfs::write_text_atomic(host / "notes" / ".draft.tmp.42", "the user's");
   const fs::path killed_render = host / "figures" / ".map_theta.png.tmp.99999";
   sfs::write_text_atomic(killed_render, "a killed render's");
+  sfs::write_text_atomic(host / ".notes.tmp.42" / "mine.txt", "a user's folder of that name");  // (the second review's)
   const auto h = run_binary({"--quiet", "report", host.string(), "--force"});
   EXPECT_EQ(h.exit_code, 0) << h.output;
+  EXPECT_TRUE(fs::exists(host / ".notes.tmp.42" / "mine.txt"));
   EXPECT_TRUE(fs::exists(nested / "fields.h5"));
   EXPECT_TRUE(fs::exists(host / "notes" / ".draft.tmp.42"));
   EXPECT_FALSE(fs::exists(killed_render));
-  for (const fs::path& out : {dir_->path() / ".b.tmp.7", dir_->path() / ".c.tmp.8" / "run"}) {
+  fs::create_directories(dir_->path() / "target" / ".z.tmp.5");
+  fs::create_directory_symlink(dir_->path() / "target" / ".z.tmp.5", dir_->path() / "to-temporary");  // named through a link
+  for (const fs::path& out : {dir_->path() / ".b.tmp.7", dir_->path() / ".c.tmp.8" / "run", dir_->path() / "to-temporary"}) {
     const auto t = run_binary(sfs::test::with_small_ci("simulate", {"-o", out.string()}));
     EXPECT_EQ(t.exit_code, 2) << out << ": " << t.output;
     EXPECT_NE(t.output.find("has the form of sfsreport's temporaries"), std::string::npos) << t.output;
-    EXPECT_FALSE(fs::exists(out));
+    EXPECT_TRUE(fs::is_empty(dir_->path() / "target" / ".z.tmp.5"));
+    if (out.filename() != "to-temporary") {
+      EXPECT_FALSE(fs::exists(out));
+    }
   }
 
   // Reading another run folder takes its lock too: no comparison of, or deck from, a run
@@ -237,6 +245,22 @@ TEST_F(Reliability, TheLockIsNotForgedFromTheEnvironment) {
   refused("SFS_LOCK_FD=" + std::to_string(other_fd), "another folder's lock");
   for (const char* junk : {"SFS_LOCK_FD=1", "SFS_LOCK_FD=x", "SFS_LOCK_FD=99999"}) refused(junk, junk);
   ::close(unlocked), ::close(other_fd);
+  // The second review's case: a descriptor of a .lock that nobody holds is no lock handed down
+  // either. Taken for one, the command skipped the folder's recovery, and its own commit went
+  // over a killed command's pending one. It takes the lock itself and finishes that commit.
+  const fs::path free_run = copy("forged-free");
+  const fs::path staging = free_run / ".render.tmp.99998";
+  fs::create_directories(staging);
+  sfs::write_text_atomic(staging / "note.txt", "of the killed command's set");
+  sfs::write_text_atomic(free_run / ".sfsreport-commit.json",
+                         nlohmann::json{{"stage", "render"}, {"staging", ".render.tmp.99998"}, {"names", {"note.txt"}}}.dump());
+  const int free_fd = ::open((free_run / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(free_fd, 0);
+  const auto f = run_binary({"--quiet", "report", free_run.string()}, -1, {"SFS_LOCK_FD=" + std::to_string(free_fd)});
+  ::close(free_fd);
+  EXPECT_EQ(f.exit_code, 0) << f.output;
+  EXPECT_EQ(sfs::read_text(free_run / "note.txt"), "of the killed command's set");
+  EXPECT_FALSE(fs::exists(free_run / ".sfsreport-commit.json"));
 }
 
 namespace {
@@ -354,6 +378,20 @@ TEST_F(FolderKinds, NothingIsWrittenThroughALinkInsideAFolder) {
   elsewhere_untouched("a hard-linked run.log");
   EXPECT_EQ(fs::hard_link_count(hard / "run.log"), 1u);
   EXPECT_NE(sfs::read_text(hard / "run.log").find("report"), std::string::npos);
+  // A run.log that is a FIFO (which would block every command) or a folder (which would lose
+  // the log) is refused, named (the second review's cases).
+  for (const char* kind : {"fifo", "folder"}) {
+    const fs::path odd = copy(std::string("odd-log-") + kind);
+    fs::remove(odd / "run.log");
+    if (kind == std::string("fifo")) {
+      ASSERT_EQ(::mkfifo((odd / "run.log").c_str(), 0644), 0);
+    } else {
+      fs::create_directory(odd / "run.log");
+    }
+    const auto r = sfs::test::run_binary_within(30, {"--quiet", "report", odd.string(), "--force"});
+    EXPECT_EQ(r.exit_code, 2) << kind << ": " << r.output;
+    EXPECT_NE(r.output.find("run.log' is not a regular file"), std::string::npos) << kind << ": " << r.output;
+  }
   // A sweep's member that is a link to a run folder elsewhere: that run is not written.
   const fs::path sweep = legacy_parent("link-sweep", "sweep", "member-", "sweep.json");
   const fs::path outside = copy("outside-run");

@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/h5_util.hpp"
+#include "core/run_lock.hpp"
 #include "core/strict_json.hpp"
 #include "reliability_fixture.hpp"
 #include "test_util.hpp"
@@ -95,6 +96,21 @@ TEST_F(Reliability, NoLibraryExceptionReachesTheUser) {
   ASSERT_EQ(index.at("rows").size(), 1u);
   EXPECT_NE(index.at("rows").at(0).at("path").get<std::string>().find("\xEF\xBF\xBD"), std::string::npos);
   EXPECT_EQ(index.at("rows").at(0).at("link"), "r%E9sultat-%FF/index.html");
+  // A row of such a name that is unreadable (its report.json broken; a run being built): its
+  // reason, which quotes the name, is UTF-8 text too (the second review's cases).
+  const fs::path broken = group / "cass\xe9";
+  fs::rename(copy("broken"), broken);
+  sfs::write_text_atomic(broken / "report.json", "{ not json");
+  const fs::path busy = group / "occup\xe9";
+  fs::rename(copy("busy"), busy);
+  const sfs::RunLock building(busy);
+  r = run_binary({"index", group.string(), "--force"});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+  int unreadable = 0;
+  const json again = json::parse(sfs::read_text(group / "index.json"));
+  for (const auto& row : again.at("rows")) unreadable += row.at("state") == "unreadable";
+  EXPECT_EQ(unreadable, 2) << again.dump(2);
 
   // The case: a report.json entry without "path"; and a key of another type. The
   // comparison names the file and what is wrong.

@@ -171,6 +171,14 @@ TEST_F(Reliability, OnlyTheCommandThatWritesFieldsWritesPresetJson) {
     EXPECT_NE(r.output.find("changes " + set.substr(0, set.find('='))), std::string::npos) << r.output;
     unchanged(command + " --set " + set);
   }
+  // Nor may they rename the simulation (the second review's cases).
+  for (const auto& [command, set] : std::vector<std::pair<std::string, std::string>>{
+           {"report", "name=hacked"}, {"render", "description=another run"}, {"analyze", "notes=[\"a note\"]"}}) {
+    const auto r = run_binary({command, run.string(), "--set", set});
+    EXPECT_EQ(r.exit_code, 2) << command << " --set " << set << ": " << r.output;
+    EXPECT_NE(r.output.find("describes the simulation"), std::string::npos) << r.output;
+    unchanged(command + " --set " + set);
+  }
   // A render key is a render's own.
   EXPECT_EQ(run_binary({"--quiet", "render", run.string(), "--set", "render.width=420"}).exit_code, 0);
   EXPECT_EQ(sfs::sha256_file(run / "analysis.h5"), before.at("analysis.h5"));

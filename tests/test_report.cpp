@@ -337,7 +337,7 @@ TEST(ReportCompare, TwoDrivingRatesSideBySideWithTheirDifferences) {
   fb.alpha = 0.3;
   make_run(tmp / "a", small_preset(0.5), sfs::test::SfsFlow{});
   make_run(tmp / "b", small_preset(0.25), fb);
-  sfs::report::compare_stage(tmp / "a", tmp / "b", tmp / "cmp");
+  (void)sfs::report::compare_stage(tmp / "a", tmp / "b", tmp / "cmp");
   const json c = json::parse(sfs::read_text(tmp / "cmp" / "compare.json"));
   if (jsonschema_available()) {
     EXPECT_EQ(validate("compare.schema.json", tmp / "cmp" / "compare.json"), 0);
