@@ -71,18 +71,24 @@ void refuse_description_keys(const std::vector<std::string>& overrides, const st
   }
 }
 
-/// render and report draw and report analysis.h5 as analyze made it: an override that changes
-/// an analysis key would record a preset that analysis.h5 was not made with.
-void refuse_analysis_changes(const Preset& folder, const Preset& effective, const std::vector<std::string>& overrides,
-                             const std::string& command) {
-  const auto diff = differing_keys(folder.to_json().at("analysis"), effective.to_json().at("analysis"));
-  if (diff.empty()) return;
-  std::string given;
-  for (const auto& o : overrides)
-    if (o.rfind("analysis.", 0) == 0) given += (given.empty() ? "" : " --set ") + o;
-  throw ConfigError(command + ": --set " + given + " changes analysis." + diff.front() + ", and this folder's analysis.h5 was " +
-                    "made with its own value; " + command + " takes render keys only (analyze with it first: sfsreport analyze " +
-                    "DIR --set " + given + ")");
+/// render draws analysis.h5 as analyze made it, and report shows the figures as render drew
+/// them: an override that changes an earlier stage's key (analysis for render; analysis and
+/// render for report) would record a preset that those outputs were not made with.
+void refuse_earlier_stage_changes(const Preset& folder, const Preset& effective, const std::vector<std::string>& overrides,
+                                  const std::string& command) {
+  const std::vector<std::pair<std::string, std::string>> earlier =
+      command == "report" ? std::vector<std::pair<std::string, std::string>>{{"analysis", "analyze"}, {"render", "render"}}
+                          : std::vector<std::pair<std::string, std::string>>{{"analysis", "analyze"}};
+  for (const auto& [section, stage] : earlier) {
+    const auto diff = differing_keys(folder.to_json().at(section), effective.to_json().at(section));
+    if (diff.empty()) continue;
+    std::string given;
+    for (const auto& o : overrides)
+      if (o.rfind(section, 0) == 0) given += (given.empty() ? "" : " --set ") + o;
+    throw ConfigError(command + ": --set " + given + " changes " + section + "." + diff.front() + ", and this folder's " +
+                      (section == "analysis" ? "analysis.h5 was made" : "figures were drawn") + " with its own value; run " +
+                      stage + " with it first: sfsreport " + stage + " DIR --set " + given);
+  }
 }
 
 Preset run_folder_preset(const RunFolder& run, const std::vector<std::string>& overrides) {
@@ -278,7 +284,7 @@ int run(int argc, char** argv) {
     app::FolderSession session(folder, FolderKind::run, name);
     stage.lock = &session.lock;
     const Preset p = run_folder_preset(folder, run_overrides);
-    if (!analyze->parsed()) refuse_analysis_changes(run_folder_preset(folder, {}), p, run_overrides, name);
+    if (!analyze->parsed()) refuse_earlier_stage_changes(run_folder_preset(folder, {}), p, run_overrides, name);
     // The overrides become the folder's preset with the outputs they made, in one set.
     stage.overrides = run_overrides;
     stage.record_preset = !run_overrides.empty();

@@ -81,7 +81,7 @@ void remove_stale_temporaries(const fs::path& dir) {
     } else if (is_temporary_name(it->path())) {
       // A file (or link) of a temporary's name is a killed writer's; a folder only when it is
       // a staging folder the tool made (a user may name a folder so).
-      if (!folder || fs::exists(fs::symlink_status(it->path() / staging_marker, e2))) stale.push_back(it->path());
+      if (!folder || fs::is_regular_file(fs::symlink_status(it->path() / staging_marker, e2))) stale.push_back(it->path());
       it.disable_recursion_pending();
     } else if (it.depth() == 0 && !is_tool_subfolder(it->path().filename().string())) {
       it.disable_recursion_pending();

@@ -11,6 +11,7 @@
 
 #include "core/errors.hpp"
 #include "core/fields.hpp"
+#include "core/json_text.hpp"
 #include "core/log.hpp"
 #include "core/provenance.hpp"
 #include "core/strict_json.hpp"
@@ -225,18 +226,28 @@ void add_plane_contacts(const DumpReader& in, const DumpFrame& f, const std::vec
 /// version, the steps and seconds of each `run`, and the step at which settling halted.
 nlohmann::json read_lammps_log(const fs::path& path) {
   nlohmann::json out = nlohmann::json::object();
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(path, ec))) return out;
+  // Trusted for nothing, as the dumps: a FIFO or a device would never end.
+  if (!fs::is_regular_file(path, ec))
+    throw RuntimeError("lammps import: " + path.string() + " is not a regular file (a FIFO or a device could never end); " +
+                       "remove it or put LAMMPS's log there");
   std::ifstream in(path);
   if (!in) return out;
   double seconds = 0.0;
   std::int64_t steps = 0, procs = 0;
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind("LAMMPS (", 0) == 0 && !out.contains("lammps_version")) out["lammps_version"] = line.substr(8, line.find(')') - 8);
+    if (line.rfind("LAMMPS (", 0) == 0 && !out.contains("lammps_version"))
+      out["lammps_version"] = utf8_text(line.substr(8, line.find(')') - 8));  // a label: any bytes become text
     double t = 0;
     long long np = 0, ns = 0, na = 0;
-    if (std::sscanf(line.c_str(), "Loop time of %lf on %lld procs for %lld steps with %lld atoms", &t, &np, &ns, &na) == 4)
+    if (std::sscanf(line.c_str(), "Loop time of %lf on %lld procs for %lld steps with %lld atoms", &t, &np, &ns, &na) == 4 &&
+        std::isfinite(t) && t >= 0.0 && ns >= 0)
       seconds += t, steps += ns, procs = np;
     long long halt = 0;
-    if (line.rfind("Fix halt condition", 0) == 0 && std::sscanf(line.c_str() + line.find("on step"), "on step %lld", &halt) == 1)
+    const auto on_step = line.find("on step");
+    if (line.rfind("Fix halt condition", 0) == 0 && on_step != std::string::npos &&
+        std::sscanf(line.c_str() + on_step, "on step %lld", &halt) == 1)
       out["settle_steps"] = halt;
   }
   if (steps > 0) out["wall_seconds"] = seconds, out["steps"] = steps, out["processes"] = procs;

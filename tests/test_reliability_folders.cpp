@@ -190,9 +190,13 @@ TEST_F(FolderKinds, ACommandOnAParentTouchesNoMemberWithoutItsLock) {
   const fs::path killed_render = host / "figures" / ".map_theta.png.tmp.99999";
   sfs::write_text_atomic(killed_render, "a killed render's");
   sfs::write_text_atomic(host / ".notes.tmp.42" / "mine.txt", "a user's folder of that name");  // (the second review's)
+  // (the third review's: a marker's name that is no file of the tool's marks nothing)
+  fs::create_directories(host / ".y.tmp.9" / sfs::staging_marker);
+  sfs::write_text_atomic(host / ".y.tmp.9" / "mine.txt", "a user's folder with a folder of the marker's name");
   const auto h = run_binary({"--quiet", "report", host.string(), "--force"});
   EXPECT_EQ(h.exit_code, 0) << h.output;
   EXPECT_TRUE(fs::exists(host / ".notes.tmp.42" / "mine.txt"));
+  EXPECT_TRUE(fs::exists(host / ".y.tmp.9" / "mine.txt"));
   EXPECT_TRUE(fs::exists(nested / "fields.h5"));
   EXPECT_TRUE(fs::exists(host / "notes" / ".draft.tmp.42"));
   EXPECT_FALSE(fs::exists(killed_render));

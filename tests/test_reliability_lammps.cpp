@@ -246,8 +246,20 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
     EXPECT_NE(r.output.find("atoms.dump"), std::string::npos) << kind << ": " << r.output;
     EXPECT_EQ(sfs::sha256_file(d.dir / "fields.h5"), fields) << kind;
   }
+  // LAMMPS's log beside the deck is trusted for nothing either (the third review's cases): a
+  // FIFO there hangs nothing, and a version line of any bytes is text.
+  d.write(atoms, contacts);
+  ASSERT_EQ(::mkfifo((d.dir / "log.lammps").c_str(), 0644), 0);
+  r = import();
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("log.lammps is not a regular file"), std::string::npos) << r.output;
+  EXPECT_EQ(sfs::sha256_file(d.dir / "fields.h5"), fields);
+  fs::remove(d.dir / "log.lammps");
+  sfs::write_text_atomic(d.dir / "log.lammps", "LAMMPS (29 Sep \xff\xfe 2021)\nLoop time of nan on 1 procs for 10 steps with 5 atoms\n"
+                                               "Fix halt condition met\n");
   // A few blank lines between frames are no defect.
   d.write(replace_nth(atoms, "ITEM: TIMESTEP\n" + s1 + "\n", "\n\n \nITEM: TIMESTEP\n" + s1 + "\n"), contacts);
   r = import();
   EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
 }

@@ -165,7 +165,9 @@ TEST_F(Reliability, OnlyTheCommandThatWritesFieldsWritesPresetJson) {
   // analysis.h5 was not made with; refused the same way (exit 2, the key named).
   for (const auto& [command, set] : std::vector<std::pair<std::string, std::string>>{
            {"render", "analysis.I_cut=1e-3"}, {"report", "analysis.wall_margin=2.5"},
-           {"render", "analysis.I_cut_scan=[1e-5,2e-5]"}}) {
+           {"render", "analysis.I_cut_scan=[1e-5,2e-5]"},
+           // (the third review's: report shows figures that render drew with their own keys)
+           {"report", "render.width=800"}}) {
     const auto r = run_binary({command, run.string(), "--set", set});
     EXPECT_EQ(r.exit_code, 2) << command << " --set " << set << ": " << r.output;
     EXPECT_NE(r.output.find("changes " + set.substr(0, set.find('='))), std::string::npos) << r.output;
