@@ -71,15 +71,18 @@ void refuse_description_keys(const std::vector<std::string>& overrides, const st
   }
 }
 
-/// render draws analysis.h5 as analyze made it, and report shows the figures as render drew
-/// them: an override that changes an earlier stage's key (analysis for render; analysis and
-/// render for report) would record a preset that those outputs were not made with.
-void refuse_earlier_stage_changes(const Preset& folder, const Preset& effective, const std::vector<std::string>& overrides,
-                                  const std::string& command) {
-  const std::vector<std::pair<std::string, std::string>> earlier =
-      command == "report" ? std::vector<std::pair<std::string, std::string>>{{"analysis", "analyze"}, {"render", "render"}}
-                          : std::vector<std::pair<std::string, std::string>>{{"analysis", "analyze"}};
-  for (const auto& [section, stage] : earlier) {
+/// Each stage command records in preset.json only the keys of its own stage: render draws
+/// analysis.h5 as analyze made it, report shows the figures as render drew them, and analyze
+/// draws no figure. An override that changes another stage's key (render for analyze; analysis
+/// for render; analysis and render for report) would record a preset that the folder's outputs
+/// were not made with.
+void refuse_other_stage_changes(const Preset& folder, const Preset& effective, const std::vector<std::string>& overrides,
+                                const std::string& command) {
+  using Sections = std::vector<std::pair<std::string, std::string>>;
+  const Sections others = command == "report"    ? Sections{{"analysis", "analyze"}, {"render", "render"}}
+                          : command == "render"  ? Sections{{"analysis", "analyze"}}
+                                                 : Sections{{"render", "render"}};
+  for (const auto& [section, stage] : others) {
     const auto diff = differing_keys(folder.to_json().at(section), effective.to_json().at(section));
     if (diff.empty()) continue;
     std::string given;
@@ -284,7 +287,7 @@ int run(int argc, char** argv) {
     app::FolderSession session(folder, FolderKind::run, name);
     stage.lock = &session.lock;
     const Preset p = run_folder_preset(folder, run_overrides);
-    if (!analyze->parsed()) refuse_earlier_stage_changes(run_folder_preset(folder, {}), p, run_overrides, name);
+    refuse_other_stage_changes(run_folder_preset(folder, {}), p, run_overrides, name);
     // The overrides become the folder's preset with the outputs they made, in one set.
     stage.overrides = run_overrides;
     stage.record_preset = !run_overrides.empty();

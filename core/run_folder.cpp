@@ -75,14 +75,17 @@ bool stage_up_to_date(const RunFolder& run, const StageInputs& s) {
   if (!stamp.is_object() || !stamp.contains("outputs") || !stamp.at("outputs").is_object()) return false;
   if (stamp.value("inputs", json()) != input_key(run, s)) return false;
   const auto& outs = stamp.at("outputs");
+  std::size_t found = 0;
   for (const auto& o : s.outputs) {
     if (!fs::exists(o)) return false;
     for (const auto& f : output_files(o)) {
       const auto rel = fs::relative(f, run.dir()).string();
       if (!outs.contains(rel) || outs[rel] != sha256_file(f)) return false;
+      ++found;
     }
   }
-  return true;
+  // And none of the files it made is gone (a figure deleted from figures/).
+  return found == outs.size();
 }
 
 void record_stage(const RunFolder& run, const StageInputs& s) {

@@ -97,6 +97,13 @@ TEST_F(Reliability, AStageReplacesItsOutputsAsOneSet) {
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_EQ(r.output.find("up to date"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("map_theta.png"), std::string::npos) << r.output;
+  // A figure deleted since is not "up to date" for render either (the third review's case):
+  // `build` draws it again, without --force.
+  const fs::path gone = copy("gone-figure");
+  fs::remove(gone / "figures" / "map_theta.png");
+  r = run_binary({"--quiet", "render", gone.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(gone / "figures" / "map_theta.png"));
 }
 
 TEST_F(Reliability, AKilledCommitIsFinishedByTheNextCommand) {
@@ -167,7 +174,9 @@ TEST_F(Reliability, OnlyTheCommandThatWritesFieldsWritesPresetJson) {
            {"render", "analysis.I_cut=1e-3"}, {"report", "analysis.wall_margin=2.5"},
            {"render", "analysis.I_cut_scan=[1e-5,2e-5]"},
            // (the third review's: report shows figures that render drew with their own keys)
-           {"report", "render.width=800"}}) {
+           {"report", "render.width=800"},
+           // (the fourth review's: analyze draws no figure, so a render key there is recorded over old figures)
+           {"analyze", "render.width=520"}}) {
     const auto r = run_binary({command, run.string(), "--set", set});
     EXPECT_EQ(r.exit_code, 2) << command << " --set " << set << ": " << r.output;
     EXPECT_NE(r.output.find("changes " + set.substr(0, set.find('='))), std::string::npos) << r.output;
