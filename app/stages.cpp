@@ -10,6 +10,7 @@
 #include "core/child_process.hpp"
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/json_text.hpp"
 #include "core/fields.hpp"
 #include "core/log.hpp"
 #include "core/output_set.hpp"
@@ -33,25 +34,62 @@ json part(const json& preset, std::initializer_list<const char*> keys) {
   return out;
 }
 
-void write_preset(const fs::path& path, const Preset& p) { write_text_atomic(path, p.to_json().dump(2) + "\n"); }
+void write_preset(const fs::path& path, const json& p) { write_text_atomic(path, p.dump(2) + "\n"); }
+
+/// The preset a stage records with the outputs it made: the folder's recorded preset with the
+/// stage's own keys (`owned`) taken from the effective preset that made them. Each part of
+/// preset.json so goes on describing the outputs that are there: a stage that did not run
+/// changes none of it, and a stage that failed leaves the keys of the outputs it kept. A
+/// folder without a preset one can read gets the effective preset whole.
+json recorded_preset(const RunFolder& run, const Preset& effective, const std::vector<std::string>& owned) {
+  const json made = effective.to_json();
+  json recorded;
+  try {
+    recorded = parse_preset(read_text(run.preset())).to_json();
+  } catch (const std::exception&) {
+    return made;
+  }
+  for (const auto& k : owned) recorded[k] = made.at(k);
+  return parse_preset(recorded.dump()).to_json();
+}
+
+/// The preset keys whose values describe each stage's outputs.
+std::vector<std::string> owned_keys(const std::string& stage) {
+  if (stage == "simulate") {
+    std::vector<std::string> keys;
+    const json part = simulation_part(json::object());
+    for (const auto& [k, v] : part.items()) keys.push_back(k);
+    return keys;
+  }
+  if (stage == "analyze") return {"analysis"};
+  if (stage == "render") return {"render"};
+  return {"name", "description", "notes"};  // report: the page that shows them
+}
 
 /// Runs body unless the stage is up to date; the stamp is cleared first so a stage that fails
 /// half-way is never taken as done. The body writes the stage's outputs into a staging folder,
-/// which becomes the folder's outputs as one set (core/output_set.hpp), with the preset when
-/// `preset` is given (the effective preset that made them); a stage that is up to date gets
-/// just that preset.
+/// which becomes the folder's outputs as one set (core/output_set.hpp), with preset.json when
+/// `preset` is given (the effective preset that made them; recorded_preset). A stage that is
+/// up to date writes nothing: the folder's preset already describes its outputs.
 void staged(const RunFolder& run, const StageInputs& in, const StageOptions& o, const std::function<void(const fs::path&)>& body,
             const Preset* preset = nullptr) {
   if (!o.force && stage_up_to_date(run, in)) {
     log::info(in.stage + ": up to date, skipped (use --force to re-run)");
-    if (preset) write_preset(run.preset(), *preset);
     return;
   }
+  // A run's folders that a stage replaces hold only its files: checked before hours of work,
+  // and again before the commit (something put there meanwhile).
+  const auto refuse_nested = [&] {
+    for (const auto& out : in.outputs) refuse_nested_entries(out);
+    if (in.stage == "simulate") refuse_nested_entries(run.checkpoints());
+  };
+  refuse_nested();
   clear_stage(run, in.stage);
   log::info(in.stage + ": running");
   OutputSet set(run.dir(), in.stage);
   body(set.staging());
-  if (preset) write_preset(set.staging() / "preset.json", *preset);
+  if (preset) write_preset(set.staging() / "preset.json", recorded_preset(run, *preset, owned_keys(in.stage)));
+  refuse_nested();
   set.commit();
   record_stage(run, in);
   log::info(in.stage + ": done");
@@ -85,7 +123,7 @@ bool reusable_fields(const RunFolder& run, const json& simulation_keys) {
   } catch (const RuntimeError& e) {
     throw ConfigError(std::string("--reuse-fields: ") + e.what() + keep);
   }
-  const std::string engine = f.provenance.value("engine", std::string());
+  const std::string engine = string_value(f.provenance, "engine");
   if (engine != sim::engine_name)
     throw ConfigError("--reuse-fields: " + name + " was not simulated by sfsreport's engine (" +
                       (engine.empty() ? std::string("no engine recorded") : engine) + ")" + keep);
@@ -102,7 +140,7 @@ bool reusable_fields(const RunFolder& run, const json& simulation_keys) {
     throw ConfigError("--reuse-fields: " + name + " was made with other simulation settings (" + keys + ")" + keep);
   }
   log::info("simulate: --reuse-fields: " + name + " has this preset's simulation keys; taken as made (git " +
-            f.provenance.value("git_revision", std::string("unknown")) + ", " + f.provenance.value("finished", std::string("?")) + ")");
+            string_value(f.provenance, "git_revision", "unknown") + ", " + string_value(f.provenance, "finished", "?") + ")");
   return true;
 }
 
@@ -113,11 +151,18 @@ void run_simulate(const RunFolder& run, const Preset& preset, const StageOptions
   StageInputs in{"simulate", simulation_part(j), {}, {run.fields()}};
   if (o.reuse_fields && !o.force && !stage_up_to_date(run, in) && reusable_fields(run, in.preset_part)) {
     record_stage(run, in);
-    write_preset(run.preset(), preset);  // the same simulation keys: it describes fields.h5
+    // The same simulation keys: they describe fields.h5. The folder's other parts stay.
+    write_preset(run.preset(), recorded_preset(run, preset, owned_keys("simulate")));
     return;
   }
   // The folder's preset goes with the fields.h5 it describes, in one set.
-  staged(run, in, o, [&](const fs::path& out) { sim::simulate_to_fields(preset, run, {o.resume, -1}, out); }, &preset);
+  bool simulated = false;
+  staged(run, in, o, [&](const fs::path& out) {
+    sim::simulate_to_fields(preset, run, {o.resume, -1}, out);
+    simulated = fs::exists(out / "fields.h5");
+  }, &preset);
+  // Committed: checkpoints/ is now the finished run's, and the unfinished copy (its links) goes.
+  if (simulated) fs::remove_all(run.unfinished_checkpoints());
 }
 
 void run_analyze(const RunFolder& run, const Preset& preset, const StageOptions& o) {
@@ -181,10 +226,15 @@ void run_compare(const std::filesystem::path& a, const std::filesystem::path& b,
 }
 
 void run_build(const RunFolder& run, const Preset& preset, const StageOptions& o) {
-  run_simulate(run, preset, o);
-  run_analyze(run, preset, o);
-  run_render(run, preset, o);
-  run_report(run, preset, o);
+  // Each stage records its own keys with the outputs it makes (recorded_preset).
+  StageOptions each = o;
+  each.record_preset = true;
+  // Refused before the first stage, not after the simulation: the folders stages replace whole.
+  for (const auto& folder : {run.checkpoints(), run.figures()}) refuse_nested_entries(folder);
+  run_simulate(run, preset, each);
+  run_analyze(run, preset, each);
+  run_render(run, preset, each);
+  run_report(run, preset, each);
   log::info("report: " + std::filesystem::absolute(run.index_html()).lexically_normal().string());
 }
 

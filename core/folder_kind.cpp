@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/json_text.hpp"
 #include "core/folder_links.hpp"
 #include "core/provenance.hpp"
 
@@ -48,11 +49,12 @@ bool holds(const fs::path& p) {
 
 /// A folder an earlier revision took for a run folder: preset.json beside run.log, .stamps or
 /// fields.h5 (a run's own files, copied without its log), or sfsreport's own log beside
-/// checkpoints/ (an interrupted simulation, before preset.json).
+/// checkpoints-unfinished/ or (an earlier revision's) checkpoints/: an interrupted simulation,
+/// before preset.json.
 bool holds_a_run(const fs::path& dir, const std::string& logged) {
   std::error_code ec;
   return (holds(dir / "preset.json") && (holds(dir / "run.log") || holds(dir / ".stamps") || holds(dir / "fields.h5"))) ||
-         (!logged.empty() && fs::is_directory(dir / "checkpoints", ec));
+         (!logged.empty() && (fs::is_directory(dir / "checkpoints-unfinished", ec) || fs::is_directory(dir / "checkpoints", ec)));
 }
 
 /// The index K of a member folder's name "PREFIX-K", or empty.
@@ -114,7 +116,7 @@ FolderKind recorded_kind(const fs::path& dir) {
     const json j = json::parse(read_text(file));
     const std::string kind = j.at("kind").get<std::string>();
     for (const auto k : recorded_kinds)
-      if (kind == to_string(k) && j.value("format", "") == "sfsreport-folder") return k;
+      if (kind == to_string(k) && string_value(j, "format") == "sfsreport-folder") return k;
   } catch (const std::exception&) {
   }
   return FolderKind::foreign;

@@ -15,7 +15,7 @@ constexpr std::string_view written_files[] = {
     "preset.json", "fields.h5",    "analysis.h5",   "analysis.json", "report.json",   "index.html",
     "run.log",     "simulation.json", "deck.in",    "packing.data",  "compare.json",  "sweep.json",
     "ensemble.json", ".lock",      ".sfsreport-commit.json"};
-constexpr std::string_view written_folders[] = {"figures", "checkpoints", ".stamps", ".member-presets"};
+constexpr std::string_view written_folders[] = {"figures", "checkpoints", "checkpoints-unfinished", ".stamps", ".member-presets"};
 /// LAMMPS writes dumps/ for the deck the tool exports, and `lammps import` reads it: a link
 /// there (to a scratch disk) is the user's choice and is not refused, but it is the run's own
 /// folder all the same.

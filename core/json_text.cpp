@@ -156,4 +156,10 @@ std::string utf8_text(std::string_view s) {
   return out;
 }
 
+std::string string_value(const nlohmann::json& j, const char* key, const std::string& fallback) {
+  if (!j.is_object()) return fallback;
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : fallback;
+}
+
 }  // namespace sfs

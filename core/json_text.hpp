@@ -17,6 +17,10 @@ namespace sfs {
 /// 'path' not found", "type must be number, but is string"); the caller names the file.
 [[nodiscard]] std::string json_error_text(const nlohmann::json::exception& e);
 
+/// j[key] when j is an object whose key holds a string, else `fallback`: for reading a file a
+/// user may have edited, where nlohmann's j.value(key, "") throws on a number there.
+[[nodiscard]] std::string string_value(const nlohmann::json& j, const char* key, const std::string& fallback = {});
+
 /// Whether s is valid UTF-8 (what a JSON string must be).
 [[nodiscard]] bool is_utf8(std::string_view s);
 /// s with every byte that is not part of valid UTF-8 replaced by U+FFFD: for text that is a

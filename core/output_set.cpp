@@ -7,6 +7,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/json_text.hpp"
 #include "core/log.hpp"
 
 namespace sfs {
@@ -45,6 +46,19 @@ void finish(const fs::path& dir, const fs::path& staging, const std::vector<std:
 }
 
 }  // namespace
+
+void refuse_nested_entries(const fs::path& folder) {
+  std::error_code ec;
+  if (!fs::is_directory(fs::symlink_status(folder, ec))) return;
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    const auto st = fs::symlink_status(e.path(), ec);
+    if (fs::is_regular_file(st)) continue;
+    throw ConfigError("'" + e.path().string() + "' is " + (fs::is_symlink(st) ? "a link" : fs::is_directory(st) ? "a folder" : "not a file") +
+                       " inside " + folder.filename().string() + "/, which sfsreport replaces as a whole with its own files: " +
+                       "move it out of " + folder.string() + " first");
+  }
+  if (ec) throw RuntimeError("cannot read '" + folder.string() + "': " + ec.message());
+}
 
 OutputSet::OutputSet(fs::path dir, std::string stage) : dir_(std::move(dir)), stage_(std::move(stage)) {
   staging_ = dir_ / ("." + stage_ + ".tmp." + std::to_string(::getpid()));
@@ -90,7 +104,7 @@ void recover_folder(const fs::path& dir) {
     if (!r.is_object() || !r.value("names", json()).is_array())
       throw RuntimeError("'" + record.string() + "' (the record of a stage's outputs being committed) is unreadable; remove it " +
                          "and run the stage again");
-    const std::string staging = r.value("staging", std::string());
+    const std::string staging = string_value(r, "staging");
     // Plain names in this folder only: the record is a file in it, and could be edited.
     const auto plain = [](const std::string& n) { return !n.empty() && n != "." && n != ".." && n.find('/') == std::string::npos; };
     bool inside = plain(staging) && is_temporary_name(staging);
@@ -100,7 +114,7 @@ void recover_folder(const fs::path& dir) {
       inside = inside && plain(names.back());
     }
     if (!inside) throw RuntimeError("'" + record.string() + "' names files outside its folder; remove it and run the stage again");
-    log::warn("finishing the commit of " + r.value("stage", std::string("a stage")) + "'s outputs that a killed command left in " +
+    log::warn("finishing the commit of " + string_value(r, "stage", "a stage") + "'s outputs that a killed command left in " +
               dir.string());
     finish(dir, dir / staging, names);
   }

@@ -36,6 +36,11 @@ private:
   bool committed_ = false;
 };
 
+/// A run folder's folder that a stage replaces as a whole (figures/, checkpoints/) holds only files: a subfolder
+/// or a link there (a run folder copied in, say, under another command's lock) would go with
+/// it. Throws ConfigError naming the entry; a folder that does not exist passes.
+void refuse_nested_entries(const std::filesystem::path& folder);
+
 /// Under dir's lock, before anything reads it: finishes a commit a killed command left half
 /// done, then removes the temporaries killed writers left (remove_stale_temporaries).
 void recover_folder(const std::filesystem::path& dir);

@@ -28,7 +28,12 @@ public:
   [[nodiscard]] std::filesystem::path report_json() const { return dir_ / "report.json"; }
   [[nodiscard]] std::filesystem::path index_html() const { return dir_ / "index.html"; }
   [[nodiscard]] std::filesystem::path log() const { return dir_ / "run.log"; }
+  /// The finished simulation's checkpoints (settled.ckpt, drive.ckpt, final.ckpt), one set
+  /// with the fields.h5 they made.
   [[nodiscard]] std::filesystem::path checkpoints() const { return dir_ / "checkpoints"; }
+  /// The checkpoints of a simulation not yet finished, which --resume continues: apart from
+  /// checkpoints/, so that a simulation killed half-way leaves the finished one's whole.
+  [[nodiscard]] std::filesystem::path unfinished_checkpoints() const { return dir_ / "checkpoints-unfinished"; }
 
   /// Creates the folder (and figures/) if needed.
   void create() const;

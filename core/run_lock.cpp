@@ -32,13 +32,15 @@ int inherited_descriptor(const fs::path& lock) {
   if (::fstat(static_cast<int>(fd), &held) != 0 || ::lstat(lock.c_str(), &here) != 0 || !S_ISREG(here.st_mode) ||
       held.st_dev != here.st_dev || held.st_ino != here.st_ino)
     return -1;
-  // Handed down only if .lock is held already: a fresh open of it must fail to take it. (A
-  // descriptor opened by anyone on a lock nobody holds would pass the flock below, and the
-  // command would skip the folder's recovery as a child does.) Then the flock succeeds only
-  // for the open file that holds the lock (a no-op), and fails for any other.
+  // Handed down only if .lock is held exclusively already: a fresh open of it must fail to
+  // take even a shared lock. (A descriptor opened by anyone on a lock nobody holds, or a
+  // reader's shared one, would pass the flock below, which converts a lack or a shared lock
+  // into a writer's, and the command would skip the folder's recovery as a child does.) Then
+  // the flock succeeds only for the open file that holds the lock (a no-op), and fails for
+  // any other.
   const int probe = ::open(lock.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
   if (probe < 0) return -1;
-  const bool locked = ::flock(probe, LOCK_EX | LOCK_NB) != 0;
+  const bool locked = ::flock(probe, LOCK_SH | LOCK_NB) != 0;
   ::close(probe);  // (releases it where it took it)
   if (!locked) return -1;
   if (::flock(static_cast<int>(fd), LOCK_EX | LOCK_NB) != 0) return -1;

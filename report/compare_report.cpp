@@ -183,13 +183,19 @@ json compare_reports(const json& A, const json& B, const fs::path& run_a, const 
 
 }  // namespace
 
+namespace {
+std::string render_comparison_html(const json& c);
+}  // namespace
+
 json build_comparison(const fs::path& run_a, const fs::path& run_b) {
   const json A = read_report(run_a), B = read_report(run_b);
-  // Each report is first compared with itself, which reads every key the comparison reads:
-  // a key missing or of another type is then named with its file.
+  // Each report is first compared with itself and its page drawn, which reads every key the
+  // comparison and its page read: a key missing or of another type is then named with its
+  // file. (The geometry is read as text only where the two differ.)
   for (const auto& [r, dir] : {std::pair{&A, &run_a}, std::pair{&B, &run_b}}) {
     try {
-      (void)compare_reports(*r, *r, *dir, *dir);
+      (void)r->at("geometry").get<std::string>();
+      (void)render_comparison_html(compare_reports(*r, *r, *dir, *dir));
     } catch (const json::exception& e) {
       throw RuntimeError("report --compare: " + (*dir / "report.json").string() + ": " + json_error_text(e) +
                          " (not a report this sfsreport reads: re-run `sfsreport report --force " + dir->string() + "`)");

@@ -31,7 +31,7 @@ json read_json_file(const fs::path& path, const std::string& format) {
   if (fs::file_size(path, ec) > max_read_bytes) throw RuntimeError(path.filename().string() + " is larger than 64 MiB");
   json j = json::parse(read_text(path), nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded()) throw RuntimeError(path.filename().string() + " is not valid JSON");
-  if (!j.is_object() || j.value("format", "") != format)
+  if (!j.is_object() || string_value(j, "format") != format)
     throw RuntimeError(path.filename().string() + " is not an sfsreport " + format.substr(format.find('-') + 1) + " file");
   return j;
 }

@@ -130,9 +130,9 @@ json read_run_report(const fs::path& path, const std::string& who, const std::st
   } catch (const json::exception& e) {
     throw RuntimeError(who + ": " + path.string() + " is not valid JSON: " + json_error_text(e));
   }
-  if (!r.is_object() || r.value("format", "") != "sfsreport-report")
+  if (!r.is_object() || string_value(r, "format") != "sfsreport-report")
     throw RuntimeError(who + ": " + path.string() + " is not an sfsreport report");
-  if (r.value("schema_version", 0) != report_schema_version)
+  if (r.value("schema_version", json()) != report_schema_version)
     throw RuntimeError(who + ": " + path.string() + " has schema version " + r.value("schema_version", json(0)).dump() +
                        ", this sfsreport reads " + std::to_string(report_schema_version) + " (re-run `sfsreport report --force`)");
   return r;
@@ -184,9 +184,9 @@ namespace {
 
 json run_statistics(const Fields& f, const Preset& p) {
   const json& prov = f.provenance;
-  const json run = prov.value("run", json::object());
+  const json run = prov.is_object() && prov.contains("run") && prov.at("run").is_object() ? prov.at("run") : json::object();
   const auto num = [&](const char* k) { return run.contains(k) && run.at(k).is_number() ? run.at(k) : json(nullptr); };
-  json out = {{"engine", prov.value("engine", std::string("unknown"))},
+  json out = {{"engine", string_value(prov, "engine", "unknown")},
               {"grains", num("grains")},
               {"wall_grains", num("wall_grains")},
               {"settle_steps", num("settle_steps")},
@@ -195,7 +195,7 @@ json run_statistics(const Fields& f, const Preset& p) {
               {"drive_time", num("drive_time")},
               {"wall_seconds", num("wall_seconds")},
               {"grain_steps_per_second", num("grain_steps_per_second")},
-              {"resumed", run.value("resumed", false)},
+              {"resumed", run.contains("resumed") && run.at("resumed").is_boolean() ? run.at("resumed") : json(false)},
               {"dt", p.integration.dt},
               {"window", {f.t_start, f.t_end}},
               {"samples", f.samples},
@@ -417,7 +417,7 @@ json report_of(const Preset& p, const RunFolder& run) {
   for (const auto& e : manifest.at("figures")) {
     auto entry = file_entry(run, e);
     const auto [w, h] = png_size(run.figures() / e.at("file").get<std::string>());
-    entry["caption"] = e.value("caption", std::string());
+    entry["caption"] = string_value(e, "caption");
     entry["width"] = w, entry["height"] = h;
     figures.push_back(entry);
   }

@@ -1,6 +1,7 @@
 #include "sim/simulate_stage.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 
@@ -14,6 +15,7 @@
 
 namespace sfs::sim {
 
+namespace fs = std::filesystem;
 using nlohmann::json;
 
 void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOptions& o, const std::filesystem::path& out) {
@@ -24,7 +26,8 @@ void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOpt
   const auto started = utc_now();
 
   SimulationOptions so;
-  so.checkpoint_dir = run.checkpoints();
+  so.checkpoint_dir = run.unfinished_checkpoints();
+  so.finished_checkpoint_dir = run.checkpoints();
   so.resume = o.resume;
   so.stop_at_step = o.stop_at_step;
   so.sample = [&](const System& s) {
@@ -80,6 +83,15 @@ void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOpt
                     json{{"preset", p.to_json()}, {"provenance", prov}, {"summary", summary.to_json()}}.dump(2) +
                         "\n");
   write_fields(out / "fields.h5", f);
+  // The checkpoints become the finished run's with its fields.h5, in the same set: linked, so
+  // that until the set is committed a resume still finds them where the run wrote them.
+  fs::create_directories(out / "checkpoints");
+  for (const auto& e : fs::directory_iterator(run.unfinished_checkpoints())) {
+    if (!e.is_regular_file() || is_temporary_name(e.path())) continue;
+    std::error_code ec;
+    fs::create_hard_link(e.path(), out / "checkpoints" / e.path().filename(), ec);
+    if (ec) fs::copy_file(e.path(), out / "checkpoints" / e.path().filename());
+  }
   log::info("fields: " + std::to_string(grainer->samples()) + " samples on a " +
             std::to_string(f.grid.nx()) + " x " + std::to_string(f.grid.nz()) + " grid -> " +
             run.fields().string());

@@ -16,7 +16,8 @@ struct SimulateOptions {
   std::int64_t stop_at_step = -1;  ///< for tests: emulate an interruption
 };
 
-/// Runs the preset (checkpoints in run.checkpoints()) and writes fields.h5 and simulation.json
+/// Runs the preset (checkpoints in run.unfinished_checkpoints(); a resume without any there
+/// goes on from run.checkpoints()) and writes fields.h5, simulation.json and checkpoints/
 /// into `out` (the run folder itself, or its staging folder: core/output_set.hpp).
 void simulate_to_fields(const Preset& p, const RunFolder& run, const SimulateOptions& o, const std::filesystem::path& out);
 

@@ -212,6 +212,15 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
   SimulationSummary summary;
   const auto settled_path = o.checkpoint_dir / "settled.ckpt";
   const auto drive_path = o.checkpoint_dir / "drive.ckpt";
+  // A fresh run starts from nothing; a resume of a run whose checkpoints were committed with
+  // its fields.h5 goes on from copies of them, and never writes over the finished run's.
+  if (!o.resume) fs::remove_all(o.checkpoint_dir);
+  if (o.resume && !fs::exists(o.checkpoint_dir) && !o.finished_checkpoint_dir.empty()) {
+    fs::create_directories(o.checkpoint_dir);
+    for (const char* name : {"settled.ckpt", "drive.ckpt"})
+      if (fs::is_regular_file(o.finished_checkpoint_dir / name))
+        fs::copy_file(o.finished_checkpoint_dir / name, o.checkpoint_dir / name);
+  }
   fs::create_directories(o.checkpoint_dir);
 
   System s(system_config(p));

@@ -12,8 +12,11 @@
 namespace sfs::sim {
 
 struct SimulationOptions {
-  std::filesystem::path checkpoint_dir;  ///< settled.ckpt and drive.ckpt live here
+  std::filesystem::path checkpoint_dir;  ///< settled.ckpt and drive.ckpt are written here
   bool resume = false;                   ///< continue from drive.ckpt (or settled.ckpt)
+  /// Where a resume finds a finished run's checkpoints when checkpoint_dir holds none: they
+  /// are copied into checkpoint_dir, and the run goes on there (empty: none).
+  std::filesystem::path finished_checkpoint_dir;
   /// Called after every step of the driven phase whose driven time lies in the
   /// sampling window and whose step is a multiple of sampling.every.
   std::function<void(const System&)> sample;

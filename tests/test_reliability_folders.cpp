@@ -212,6 +212,27 @@ TEST_F(FolderKinds, ACommandOnAParentTouchesNoMemberWithoutItsLock) {
     }
   }
 
+  // A run folder copied into a run's figures/ or checkpoints/, which render and simulate
+  // replace as a whole, under another command's lock (the fourth review's case): refused
+  // before any work, named, and kept. (A link there is refused as every link is, below.)
+  for (const char* sub : {"figures", "checkpoints"}) {
+    const fs::path holder = copy(std::string("holder-") + sub);
+    const fs::path inner = holder / sub / "copied-run";
+    fs::rename(copy(std::string("copied-into-") + sub), inner);
+    const sfs::RunLock reading(inner, sfs::RunLock::Mode::shared);
+    const auto before = sfs::sha256_file(holder / "fields.h5");
+    std::vector<std::vector<std::string>> commands = {sfs::test::with_small_ci("build", {"-o", holder.string(), "--force"})};
+    if (std::string(sub) == "figures") commands.push_back({"--quiet", "render", holder.string(), "--force"});
+    for (const auto& args : commands) {
+      const auto refused = run_binary(args);
+      EXPECT_EQ(refused.exit_code, 2) << sub << ": " << refused.output;
+      EXPECT_NE(refused.output.find("inside " + std::string(sub) + "/, which sfsreport replaces as a whole"), std::string::npos)
+          << refused.output;
+    }
+    EXPECT_TRUE(fs::exists(inner / "fields.h5")) << sub;
+    EXPECT_EQ(sfs::sha256_file(holder / "fields.h5"), before) << sub;
+  }
+
   // Reading another run folder takes its lock too: no comparison of, or deck from, a run
   // that a writer is replacing (and no output folder is begun).
   const fs::path other = copy("other");
@@ -249,6 +270,17 @@ TEST_F(Reliability, TheLockIsNotForgedFromTheEnvironment) {
   refused("SFS_LOCK_FD=" + std::to_string(other_fd), "another folder's lock");
   for (const char* junk : {"SFS_LOCK_FD=1", "SFS_LOCK_FD=x", "SFS_LOCK_FD=99999"}) refused(junk, junk);
   ::close(unlocked), ::close(other_fd);
+  // The fourth review's case: a reader's shared lock of the folder, handed down, is no writer's.
+  // Taken for one, flock converted it into an exclusive lock and the command skipped recovery.
+  const fs::path read_run = copy("forged-shared");
+  {
+    const sfs::RunLock reading(read_run, sfs::RunLock::Mode::shared);
+    const int shared_fd = ::dup(reading.descriptor());
+    const auto s = run_binary({"--quiet", "report", read_run.string()}, -1, {"SFS_LOCK_FD=" + std::to_string(shared_fd)});
+    ::close(shared_fd);
+    EXPECT_EQ(s.exit_code, 1) << s.output;
+    EXPECT_NE(s.output.find("in use by another sfsreport process"), std::string::npos) << s.output;
+  }
   // The second review's case: a descriptor of a .lock that nobody holds is no lock handed down
   // either. Taken for one, the command skipped the folder's recovery, and its own commit went
   // over a killed command's pending one. It takes the lock itself and finishes that commit.

@@ -25,7 +25,7 @@ using sfs::test::run_binary;
 
 /// No raw library text in a command's output: nlohmann's exception names, a bare bad_alloc.
 void expect_own_words(const CommandResult& r, const std::string& why) {
-  for (const char* raw : {"json.exception", "bad_alloc", "basic_string", "std::"})
+  for (const char* raw : {"json.exception", "bad_alloc", "basic_string", "std::", "internal error"})
     EXPECT_EQ(r.output.find(raw), std::string::npos) << why << ": " << r.output;
 }
 
@@ -115,11 +115,15 @@ TEST_F(Reliability, NoLibraryExceptionReachesTheUser) {
   // The case: a report.json entry without "path"; and a key of another type. The
   // comparison names the file and what is wrong.
   for (const auto& [edit, said] : std::vector<std::pair<std::string, std::string>>{
-           {"/figures/0/path", "'path'"}, {"/checks/0/status", "'status'"}, {"/preset_name", "type must be string"}}) {
+           {"/figures/0/path", "'path'"}, {"/checks/0/status", "'status'"}, {"/preset_name", "type must be string"},
+           // (the fourth review's: a format or a schema version of another type was an internal error)
+           {"/format", "is not an sfsreport report"}, {"/schema_version", "has schema version \"2\""}}) {
     const fs::path b = copy("broken-report");
     json rep = json::parse(sfs::read_text(b / "report.json"));
     if (edit == "/figures/0/path") rep["figures"][0].erase("path");
     else if (edit == "/checks/0/status") rep["checks"][0].erase("status");
+    else if (edit == "/format") rep["format"] = 5;
+    else if (edit == "/schema_version") rep["schema_version"] = "2";
     else rep["preset_name"] = 42;
     sfs::write_text_atomic(b / "report.json", rep.dump());
     r = run_binary({"report", "--compare", other.string(), b.string(), "-o", (tmp / "cmp-broken").string()});

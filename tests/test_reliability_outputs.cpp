@@ -21,6 +21,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using sfs::test::Reliability;
 using sfs::test::run_binary;
+using sfs::test::start_binary;
 
 /// Every file under dir (relative name -> SHA-256), temporaries included.
 std::map<std::string, std::string> hashes(const fs::path& dir) {
@@ -227,6 +228,83 @@ TEST_F(Reliability, OnlyTheCommandThatWritesFieldsWritesPresetJson) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(deck / "deck.in"));
   EXPECT_EQ(sfs::sha256_file(deck / "preset.json"), deck_preset);
+}
+
+TEST_F(Reliability, AStageThatDoesNotRunRecordsNoKeys) {
+  // The fourth review's case: `simulate -o EXISTING` with only an analysis key changed skipped
+  // the simulation as up to date and still wrote the key to preset.json, over the analysis.h5
+  // that the old key made. Now a stage records only its own keys, with outputs it made.
+  const fs::path run = copy("skipped-stages");
+  const std::string preset = sfs::sha256_file(run / "preset.json");
+  const auto build = [&](const std::string& command, const std::string& set, long fsize = -1) {
+    return run_binary({"--quiet", command, "-p", (run / "preset.json").string(), "-o", run.string(), "--set", set}, fsize);
+  };
+  for (const char* set : {"analysis.I_cut=6e-5", "render.width=420", "name=renamed", "description=another"}) {
+    EXPECT_EQ(build("simulate", set).exit_code, 0) << set;
+    EXPECT_EQ(sfs::sha256_file(run / "preset.json"), preset) << "simulate --set " << set;
+  }
+  // A build whose analysis fails (a full disk) keeps the analysis keys of the analysis.h5 kept.
+  const json old = json::parse(sfs::read_text(run / "preset.json"));
+  auto r = build("build", "analysis.I_cut=6e-5", static_cast<long>(fs::file_size(run / "analysis.h5") / 3));
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_EQ(sfs::sha256_file(run / "preset.json"), preset);
+  // A build that changes one stage's keys records them, and only them, with that stage's outputs.
+  r = build("build", "render.width=420");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  json now = json::parse(sfs::read_text(run / "preset.json"));
+  EXPECT_EQ(now.at("render").at("width"), 420);
+  EXPECT_EQ(now.at("analysis"), old.at("analysis"));
+  EXPECT_EQ(sfs::simulation_part(now), sfs::simulation_part(old));
+  EXPECT_EQ(now.at("name"), old.at("name"));
+  r = build("build", "name=renamed");  // the report's page shows the name: it records it
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  now = json::parse(sfs::read_text(run / "preset.json"));
+  EXPECT_EQ(now.at("name"), "renamed");
+  EXPECT_EQ(now.at("render").at("width"), 420);
+  EXPECT_EQ(json::parse(sfs::read_text(run / "report.json")).at("preset").at("name"), "renamed");
+}
+
+TEST_F(Reliability, AKilledSimulationLeavesTheFinishedOnesCheckpoints) {
+  // The fourth review's case: `simulate --force --set seed=9` killed half-way wrote seed 9's
+  // settled.ckpt into checkpoints/, beside seed 7's fields.h5 and preset.json. Now a running
+  // simulation writes checkpoints-unfinished/, and checkpoints/ changes only with fields.h5.
+  const fs::path run = copy("killed-simulation");
+  const auto before = hashes(run);
+  const auto seed9 = [&](const std::vector<std::string>& tail) {
+    std::vector<std::string> a = {"--quiet", "simulate", "-p", (run / "preset.json").string(), "-o", run.string(),
+                                  "--force", "--set", "seed=9"};
+    a.insert(a.end(), tail.begin(), tail.end());
+    return a;
+  };
+  const pid_t pid = start_binary(seed9({"--set", "run.duration=500", "--set", "sampling.t_end=500"}));
+  const fs::path settled = run / "checkpoints-unfinished" / "settled.ckpt";
+  for (int i = 0; i < 1200 && !fs::exists(settled); ++i) ::usleep(50000);
+  ASSERT_TRUE(fs::exists(settled)) << "the simulation did not settle within 60 s";
+  ::kill(pid, SIGKILL);
+  (void)sfs::test::finish_binary(pid);
+  for (const auto& [f, h] : before)  // (the simulate stamp goes at its start: the run is redone, not taken as done)
+    if (f != "run.log" && !f.starts_with(".stamps/simulate")) {
+      EXPECT_EQ(sfs::sha256_file(run / f), h) << f;
+    }
+  // The finished run's packing still exports, with its own settings.
+  const fs::path deck = dir_->path() / "killed-simulation-deck";
+  auto r = run_binary({"--quiet", "lammps", "export", "-p", (run / "preset.json").string(), "--from", run.string(), "-o", deck.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  // The killed run resumes from its own settled packing (its drive is shorter now), and its
+  // checkpoints become the folder's with its fields.h5.
+  r = run_binary(seed9({"--set", "run.duration=3", "--set", "sampling.t_end=3", "--resume"}));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(sfs::read_text(run / "run.log").find("resumed from the settled packing"), std::string::npos);
+  EXPECT_FALSE(fs::exists(run / "checkpoints-unfinished"));
+  EXPECT_NE(sfs::sha256_file(run / "checkpoints" / "settled.ckpt"), before.at("checkpoints/settled.ckpt"));
+  EXPECT_EQ(json::parse(sfs::read_text(run / "preset.json")).at("seed"), 9);
+  // A resume of a finished run goes on from copies of its checkpoints, which stay as they are
+  // until the new run is committed over them.
+  const auto finished = hashes(run / "checkpoints");
+  r = run_binary(seed9({"--set", "run.duration=3", "--set", "sampling.t_end=3", "--resume", "--set", "analysis.I_cut=6e-5"}));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(hashes(run / "checkpoints").size(), finished.size());
+  EXPECT_FALSE(fs::exists(run / "checkpoints-unfinished"));
 }
 
 TEST_F(Reliability, ADeckStartsOnlyFromAPackingOfItsSettings) {
