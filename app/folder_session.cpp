@@ -7,7 +7,11 @@
 
 namespace sfs::app {
 
-FolderSession::FolderSession(const RunFolder& folder, FolderKind kind, const std::string& command) : lock(folder.dir()) {
+namespace fs = std::filesystem;
+
+FolderSession::FolderSession(const RunFolder& folder, FolderKind kind, const std::string& command)
+    : dir_(folder.dir()), made_here_(!fs::exists(fs::symlink_status(folder.dir()))), exceptions_(std::uncaught_exceptions()),
+      lock(folder.dir()) {
   // With the lock held, the folder cannot change kind under us: check it again (the caller
   // checked before locking, to refuse without creating anything), then record it.
   check_output_folder(folder.dir(), kind, /*force=*/true);
@@ -20,6 +24,22 @@ FolderSession::FolderSession(const RunFolder& folder, FolderKind kind, const std
   folder.create();
   log::open_file(folder.log());
   log::info("sfsreport " + version_string() + ": " + command + " in " + folder.dir().string());
+}
+
+FolderSession::~FolderSession() {
+  if (!made_here_ || std::uncaught_exceptions() <= exceptions_) return;
+  // Only the session's own records and empty folders: anything else (a checkpoint, a
+  // staging folder, a member) is the failed command's work, kept for a look or a --resume.
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir_, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name == ".lock" || name == folder_kind_file || name == "run.log") continue;
+    if (fs::is_directory(fs::symlink_status(e.path(), ec)) && fs::is_empty(e.path(), ec)) continue;
+    return;
+  }
+  if (ec) return;
+  log::close_file();  // (the error is still said on the terminal)
+  fs::remove_all(dir_, ec);
 }
 
 }  // namespace sfs::app

@@ -66,11 +66,12 @@ std::vector<std::string> owned_keys(const std::string& stage) {
   return {"name", "description", "notes"};  // report: the page that shows them
 }
 
-/// Runs body unless the stage is up to date; the stamp is cleared first so a stage that fails
-/// half-way is never taken as done. The body writes the stage's outputs into a staging folder,
-/// which becomes the folder's outputs as one set (core/output_set.hpp), with preset.json when
-/// `preset` is given (the effective preset that made them; recorded_preset). A stage that is
-/// up to date writes nothing: the folder's preset already describes its outputs.
+/// Runs body unless the stage is up to date. The body writes the stage's outputs into a staging
+/// folder, which becomes the folder's outputs as one set (core/output_set.hpp), with preset.json
+/// when `preset` is given (the effective preset that made them; recorded_preset), and then the
+/// stage's stamp. A stage that fails or is refused (a --resume of another run) leaves the
+/// earlier outputs and their stamp, which still describes them: a failure is never taken as
+/// done, and what was done is not undone. A stage that is up to date writes nothing.
 void staged(const RunFolder& run, const StageInputs& in, const StageOptions& o, const std::function<void(const fs::path&)>& body,
             const Preset* preset = nullptr) {
   if (!o.force && stage_up_to_date(run, in)) {
@@ -84,7 +85,6 @@ void staged(const RunFolder& run, const StageInputs& in, const StageOptions& o, 
     if (in.stage == "simulate") refuse_nested_entries(run.checkpoints());
   };
   refuse_nested();
-  clear_stage(run, in.stage);
   log::info(in.stage + ": running");
   OutputSet set(run.dir(), in.stage);
   body(set.staging());

@@ -34,6 +34,9 @@ private:
 /// The file in every staging folder the tool makes (core/output_set.hpp): only a folder of a
 /// temporary's name that holds it is the tool's to remove.
 inline constexpr const char* staging_marker = ".sfsreport-staging.tmp.0";
+/// The record of a stage's outputs being committed (core/output_set.hpp): while it is there,
+/// the folder holds half of one set beside half of another.
+inline constexpr const char* commit_record_file = ".sfsreport-commit.json";
 
 /// Removes the temporaries a killed writer left in dir and the tool's own sub-folders of it
 /// (is_tool_subfolder; a user's sub-folder is left alone): files of a temporary's name, and

@@ -18,7 +18,9 @@ std::mutex mutex;
 bool quiet_flag = false;
 std::ofstream file;
 
-void emit(const char* tag, const std::string& line, bool to_terminal) {
+void emit(const char* tag, const std::string& raw, bool to_terminal) {
+  // A line may quote input (a folder's name, a key): its control characters are written out.
+  const std::string line = message_text(raw);
   std::lock_guard lock(mutex);
   if (file.is_open()) file << utc_now() << ' ' << tag << ' ' << line << '\n' << std::flush;
   if (to_terminal) std::cerr << line << '\n';

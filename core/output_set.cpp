@@ -17,7 +17,7 @@ using nlohmann::json;
 
 namespace {
 
-constexpr const char* commit_record = ".sfsreport-commit.json";
+constexpr const char* commit_record = commit_record_file;
 
 /// Moves staging/name onto dir/name. Repeatable after a kill at any point: a folder's old
 /// copy is first moved aside into the staging folder (as .replaced-NAME), then the new one

@@ -98,9 +98,4 @@ void record_stage(const RunFolder& run, const StageInputs& s) {
   write_text_atomic(stamp_path(run, s.stage), stamp.dump(2) + "\n");
 }
 
-void clear_stage(const RunFolder& run, const std::string& stage) {
-  std::error_code ec;
-  fs::remove(stamp_path(run, stage), ec);
-}
-
 }  // namespace sfs

@@ -56,7 +56,5 @@ struct StageInputs {
 [[nodiscard]] bool stage_up_to_date(const RunFolder& run, const StageInputs& s);
 /// Records the stamp after a successful stage (atomic).
 void record_stage(const RunFolder& run, const StageInputs& s);
-/// Removes a stage's stamp (before it runs, so a crash leaves it out of date).
-void clear_stage(const RunFolder& run, const std::string& stage);
 
 }  // namespace sfs

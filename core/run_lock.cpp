@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 
 namespace sfs {
@@ -81,6 +82,15 @@ RunLock::RunLock(const fs::path& dir, Mode mode) : dir_(dir) {
       throw RuntimeError("folder '" + dir.string() + "' is in use by another sfsreport process; wait for it to finish" +
                          (mode == Mode::shared ? std::string() : ", or write to another folder"));
     throw RuntimeError("cannot lock folder '" + dir.string() + "': " + std::strerror(e));
+  }
+  // A reader may not finish a killed command's commit (that needs the writer's lock), nor
+  // read the half-moved set it left: refused, with what finishes it.
+  struct stat record{};
+  if (mode == Mode::shared && ::lstat((dir / commit_record_file).c_str(), &record) == 0) {
+    ::close(fd_);
+    fd_ = -1;
+    throw RuntimeError("folder '" + dir.string() + "' holds the half-committed outputs of a killed command; run `sfsreport report " +
+                       dir.string() + "` (any command that writes the folder finishes the commit), then read it again");
   }
 }
 

@@ -61,20 +61,26 @@ TEST_F(Reliability, FullDiskKeepsTheEarlierFiles) {
   for (const char* name : {"analysis.h5", "fields.h5"}) {
     const std::string before = sfs::sha256_file(run / name);
     const std::string stage = std::string(name) == "fields.h5" ? "simulate" : "analyze";
+    const std::string stamp = sfs::sha256_file(run / ".stamps" / (stage + ".json"));
     std::vector<std::string> args = {"--quiet", stage};
     if (stage == "simulate")
       args.insert(args.end(), {"-p", (run / "preset.json").string(), "-o", run.string(), "--force"});
     else
       args.insert(args.end(), {run.string(), "--force"});
-    // Room for the log and the stamps' clearing, not for a whole HDF5 file.
+    // Room for the log, not for a whole HDF5 file.
     const auto r = run_binary(args, static_cast<long>(fs::file_size(run / name) / 3));
     EXPECT_NE(r.exit_code, 0) << name << ": " << r.output;
     EXPECT_LT(r.exit_code, 128) << name << " crashed: " << r.output;
     EXPECT_EQ(sfs::sha256_file(run / name), before) << name << " was replaced";
-    EXPECT_FALSE(fs::exists(run / ".stamps" / (stage + ".json"))) << "a failed " << stage << " left its stamp";
+    // The earlier stamp stays, and still describes the earlier files: a failure is not taken
+    // as done, and what was done is not undone.
+    EXPECT_EQ(sfs::sha256_file(run / ".stamps" / (stage + ".json")), stamp) << "a failed " << stage << " changed its stamp";
   }
-  // And the folder still reports, from the intact files, once the stages run again.
-  EXPECT_EQ(run_binary({"--quiet", "analyze", run.string()}).exit_code, 0);
+  // And the folder still reports, from the intact files, as up to date.
+  const auto again = run_binary({"--quiet", "analyze", run.string()});
+  EXPECT_EQ(again.exit_code, 0) << again.output;
+  const std::string log = sfs::read_text(run / "run.log");
+  EXPECT_NE(log.find("analyze: up to date", log.rfind("sfsreport ")), std::string::npos) << log.substr(log.rfind("sfsreport "));
 }
 
 TEST_F(Reliability, SecondWriterIsRefused) {
@@ -119,11 +125,14 @@ TEST_F(Reliability, StagesRefuseInputsOfAnotherRun) {
 TEST_F(Reliability, ResumeOfAnotherRunIsRefused) {
   const auto run = copy("resume");
   ASSERT_TRUE(fs::exists(run / "checkpoints" / "drive.ckpt"));
+  const std::string stamp = sfs::sha256_file(run / ".stamps" / "simulate.json");
   const auto r = run_binary({"simulate", "-p", "ci", "--set", "run.duration=3", "--set", "sampling.t_end=3", "--set",
                              "run.checkpoint_every=4000", "--set", "driving.velocity=0.3", "-o", run.string(), "--resume", "--force"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("it is of another run"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("driving.velocity"), std::string::npos) << r.output;
+  // The refused resume undid nothing (the fourth review's case): the finished run's stamp stays.
+  EXPECT_EQ(sfs::sha256_file(run / ".stamps" / "simulate.json"), stamp);
 }
 
 TEST_F(Reliability, InterruptedBuildResumesWithoutForce) {

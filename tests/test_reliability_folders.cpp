@@ -248,6 +248,31 @@ TEST_F(FolderKinds, ACommandOnAParentTouchesNoMemberWithoutItsLock) {
   EXPECT_FALSE(fs::exists(dir_->path() / "deck"));
 }
 
+TEST_F(FolderKinds, ARefusedCommandLeavesNoFolderItMade) {
+  // The fourth review's cases: a sweep with an invalid --vary, or an export whose packing is
+  // of another seed, refused in a new folder, left it recorded (a sweep, a run), which later
+  // commands then refused to use as another kind.
+  const fs::path run = copy("packing");
+  const fs::path sweep = dir_->path() / "new-sweep", deck = dir_->path() / "new-deck", built = dir_->path() / "new-run";
+  auto r = run_binary(sfs::test::with_small_ci("sweep", {"-o", sweep.string(), "--vary", "bogus.key=1,2"}));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown key 'bogus'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(sweep));
+  r = run_binary({"--quiet", "lammps", "export", "-p", (run / "preset.json").string(), "--from", run.string(), "-o", deck.string(),
+                  "--set", "seed=99"});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_FALSE(fs::exists(deck));
+  // The folder is then free for any kind.
+  r = run_binary(sfs::test::with_small_ci("build", {"-o", deck.string()}));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  // A folder that was there before stays, the user's files in it too.
+  fs::create_directories(built);
+  sfs::write_text_atomic(built / "notes.txt", "mine");
+  r = run_binary(sfs::test::with_small_ci("sweep", {"-o", built.string(), "--force", "--vary", "bogus.key=1,2"}));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(sfs::read_text(built / "notes.txt"), "mine");
+}
+
 TEST_F(Reliability, TheLockIsNotForgedFromTheEnvironment) {
   const fs::path run = copy("forged");
   const sfs::RunLock held(run);

@@ -64,6 +64,17 @@ TEST_F(Reliability, NoLibraryExceptionReachesTheUser) {
     EXPECT_NE(r.output.find("key '" + key + "'"), std::string::npos) << text << ": " << r.output;
     expect_own_words(r, text);
   }
+  // A key or value with a NUL ended the message there (the fourth review's case), and an escape
+  // sequence reached the terminal: both are written out, and the message goes on to its end.
+  for (const auto& [text, shown] : std::vector<std::pair<std::string, std::string>>{
+           {"{\"se\\u0000ed\": 5}", "'se\\x00ed'"}, {"{\"se\\u001b[31med\": 5}", "'se\\x1b[31med'"},
+           {"{\"run\": {\"dura\\u0007tion\": 5}}", "'run.dura\\x07tion'"}}) {
+    const auto r = validate_text(tmp, "control", text);
+    EXPECT_EQ(r.exit_code, 2) << text << ": " << r.output;
+    EXPECT_NE(r.output.find("unknown key " + shown), std::string::npos) << text << ": " << r.output;
+    EXPECT_NE(r.output.find("(allowed here: "), std::string::npos) << text << ": " << r.output;
+    for (const char c : {'\0', '\x1b', '\x07'}) EXPECT_EQ(r.output.find(c), std::string::npos) << text << ": " << r.output;
+  }
   const fs::path run = copy("raw");
   json p = json::parse(sfs::read_text(run / "preset.json"));
   std::string text = p.dump();

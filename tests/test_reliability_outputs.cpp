@@ -119,6 +119,19 @@ TEST_F(Reliability, AKilledCommitIsFinishedByTheNextCommand) {
   sfs::write_text_atomic(staging / "analysis.json", "{\"the new\": \"analysis.json\"}\n");
   sfs::write_text_atomic(run / ".sfsreport-commit.json",
                          json{{"stage", "render"}, {"staging", ".render.tmp.99999"}, {"names", {"analysis.json", "figures"}}}.dump());
+  // A reader (which holds a shared lock, and may not finish it) refuses the half-moved set,
+  // saying what finishes it (the fourth review's case), and moves nothing.
+  const fs::path other = copy("half-commit-other");
+  for (const auto& args : {std::vector<std::string>{"--quiet", "report", "--compare", run.string(), other.string(), "-o",
+                                                    (dir_->path() / "half-cmp").string()},
+                           std::vector<std::string>{"--quiet", "lammps", "export", "-p", (other / "preset.json").string(), "--from",
+                                                    run.string(), "-o", (dir_->path() / "half-deck").string()}}) {
+    const auto refused = run_binary(args);
+    EXPECT_EQ(refused.exit_code, 1) << args[2] << ": " << refused.output;
+    EXPECT_NE(refused.output.find("half-committed outputs of a killed command"), std::string::npos) << refused.output;
+    EXPECT_TRUE(fs::exists(run / ".sfsreport-commit.json"));
+  }
+  EXPECT_FALSE(fs::exists(dir_->path() / "half-cmp"));
   const auto r = run_binary({"--quiet", "report", run.string()});
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(sfs::read_text(run / "figures" / "note.txt"), "of the new set");
@@ -282,10 +295,15 @@ TEST_F(Reliability, AKilledSimulationLeavesTheFinishedOnesCheckpoints) {
   ASSERT_TRUE(fs::exists(settled)) << "the simulation did not settle within 60 s";
   ::kill(pid, SIGKILL);
   (void)sfs::test::finish_binary(pid);
-  for (const auto& [f, h] : before)  // (the simulate stamp goes at its start: the run is redone, not taken as done)
-    if (f != "run.log" && !f.starts_with(".stamps/simulate")) {
+  for (const auto& [f, h] : before)  // (the stamps too: they still describe the finished run)
+    if (f != "run.log") {
       EXPECT_EQ(sfs::sha256_file(run / f), h) << f;
     }
+  // The finished run is still up to date with its own settings: the killed one undid nothing.
+  auto same = run_binary({"--quiet", "simulate", "-p", (run / "preset.json").string(), "-o", run.string()});
+  EXPECT_EQ(same.exit_code, 0) << same.output;
+  EXPECT_EQ(sfs::sha256_file(run / "fields.h5"), before.at("fields.h5"));
+  EXPECT_NE(sfs::read_text(run / "run.log").rfind("simulate: up to date"), std::string::npos);
   // The finished run's packing still exports, with its own settings.
   const fs::path deck = dir_->path() / "killed-simulation-deck";
   auto r = run_binary({"--quiet", "lammps", "export", "-p", (run / "preset.json").string(), "--from", run.string(), "-o", deck.string()});
