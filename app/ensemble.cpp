@@ -20,8 +20,10 @@ void run_ensemble(const fs::path& dir, const Preset& preset, const StageOptions&
   }
   log::info("ensemble: " + std::to_string(o.realisations) + " realisations of preset '" + preset.name + "'");
   // Held while the members' reports are read.
-  const auto member_locks = build_members(dir, preset, members, stage, {o.jobs, o.threads});
-  OutputSet set(dir, "ensemble");  // ensemble.json and index.html: one set (core/output_set.hpp)
+  // ensemble.json and index.html, with the presets the members were built from: one set
+  // (core/output_set.hpp).
+  OutputSet set(dir, "ensemble");
+  const auto member_locks = build_members(dir, preset, members, stage, {o.jobs, o.threads}, set.staging());
   report::ensemble_report_stage(dir, set.staging(), report_members, o.error_model_factor);
   set.commit();
   log::info("report: " + fs::absolute(dir / "index.html").lexically_normal().string());

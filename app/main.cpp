@@ -255,6 +255,10 @@ int run(int argc, char** argv) {
   }
   if (report->parsed() && !compare.empty()) {
     if (!run_dir.empty()) throw ConfigError("report: give either a run folder or --compare RUN_A RUN_B, not both");
+    // A comparison reads the two reports as they are: a key given would change nothing.
+    if (!run_overrides.empty())
+      throw ConfigError("report --compare: --set " + run_overrides.front() + ": a comparison takes no preset key (it compares " +
+                        "the two runs' reports as they are); run `sfsreport report RUN --set ...` on a run first");
     // The output folder (and its log) is made only once both inputs are there.
     // The kinds of the folders there first: `sfsreport report` is the advice only for a run folder.
     for (const auto& run : compare)

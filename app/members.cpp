@@ -46,7 +46,7 @@ RunLock open_member(const fs::path& dir, const Member& m, int index, int count) 
 }  // namespace
 
 std::vector<RunLock> build_members(const fs::path& dir, const Preset& parent, const std::vector<Member>& members,
-                                   const StageOptions& stage, const MemberOptions& o) {
+                                   const StageOptions& stage, const MemberOptions& o, const fs::path& staging) {
   const int n = static_cast<int>(members.size());
   std::vector<RunLock> locks;
   if (n == 0) return locks;
@@ -56,9 +56,9 @@ std::vector<RunLock> build_members(const fs::path& dir, const Preset& parent, co
   log::info(std::to_string(n) + " run folders, " + std::to_string(jobs) + " side by side with " + std::to_string(threads) +
             " thread(s) each");
   std::deque<int> todo;
-  const fs::path presets = dir / ".member-presets";
+  const fs::path presets = staging / ".member-presets";
   for (int i = 0; i < n; ++i) locks.push_back(open_member(dir, members[static_cast<std::size_t>(i)], i, n));
-  write_text_atomic(RunFolder(dir).preset(), parent.to_json().dump(2) + "\n");
+  write_text_atomic(staging / "preset.json", parent.to_json().dump(2) + "\n");
   for (int i = 0; i < n; ++i) {
     const auto& m = members[static_cast<std::size_t>(i)];
     write_text_atomic(presets / (m.folder.filename().string() + ".json"), m.preset.to_json().dump(2) + "\n");

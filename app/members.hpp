@@ -35,10 +35,12 @@ struct MemberOptions {
 
 /// Builds every member under dir; throws RuntimeError naming the members that failed. The
 /// parent's preset.json (`parent`: the base preset the members were made from) and the members'
-/// presets are written only once every member is locked, so that a refused build writes
-/// nothing. Returns the members' locks, for the caller to hold while it reads their results.
+/// presets (.member-presets/, which the members are built from) are written into `staging`, the
+/// parent's output set (core/output_set.hpp), once every member is locked: they become the
+/// parent's with its report, and a refused or failed build changes neither. Returns the
+/// members' locks, for the caller to hold while it reads their results.
 [[nodiscard]] std::vector<RunLock> build_members(const std::filesystem::path& dir, const Preset& parent,
                                                  const std::vector<Member>& members, const StageOptions& stage,
-                                                 const MemberOptions& o);
+                                                 const MemberOptions& o, const std::filesystem::path& staging);
 
 }  // namespace sfs::app

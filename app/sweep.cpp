@@ -150,7 +150,10 @@ void run_sweep(const fs::path& dir, const json& base, const std::vector<Variatio
   }
   log::info("sweep: " + std::to_string(members.size()) + " members");
   // Held while the members' results are read.
-  const auto member_locks = build_members(dir, sim::validated_preset(base), members, stage, o);
+  // The figures, sweep.json and index.html, with the presets the members were built from: one
+  // set (core/output_set.hpp).
+  OutputSet set(dir, "sweep");
+  const auto member_locks = build_members(dir, sim::validated_preset(base), members, stage, o, set.staging());
   // The mu(I) law over every member's zone cells.
   std::vector<double> inertial, mu;
   for (const auto& m : members) {
@@ -159,8 +162,6 @@ void run_sweep(const fs::path& dir, const json& base, const std::vector<Variatio
       if (a.cells.fitted[k] == 1.0) inertial.push_back(a.cells.inertial[k]), mu.push_back(a.cells.ratio[analysis::mu_eff_ratio][k]);
   }
   const auto law = analysis::fit_mu_of_i(inertial, mu);
-  // The figures, sweep.json and index.html: one set (core/output_set.hpp).
-  OutputSet set(dir, "sweep");
   const auto figs = render::render_sweep_figures(set.staging(), figure_members, law, members.front().preset);
   std::vector<report::SweepFigure> figures;
   for (const auto& f : figs) figures.push_back({f.file, f.caption});

@@ -61,6 +61,18 @@ bool is_temporary_name(const fs::path& p) {
   return !pid.empty() && pid.find_first_not_of("0123456789") == std::string::npos;
 }
 
+namespace {
+/// A staging folder killed before its marker was in: empty, or holding only the marker's own
+/// temporaries (write_text_atomic's). Nothing of anyone's is lost with it.
+bool half_made_staging(const fs::path& folder) {
+  const std::string marker_temp = "." + std::string(staging_marker) + ".tmp.";
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(folder, ec))
+    if (!e.is_regular_file(ec) || e.is_symlink(ec) || !e.path().filename().string().starts_with(marker_temp)) return false;
+  return !ec;
+}
+}  // namespace
+
 void remove_stale_temporaries(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return;
@@ -81,7 +93,8 @@ void remove_stale_temporaries(const fs::path& dir) {
     } else if (is_temporary_name(it->path())) {
       // A file (or link) of a temporary's name is a killed writer's; a folder only when it is
       // a staging folder the tool made (a user may name a folder so).
-      if (!folder || fs::is_regular_file(fs::symlink_status(it->path() / staging_marker, e2))) stale.push_back(it->path());
+      if (!folder || fs::is_regular_file(fs::symlink_status(it->path() / staging_marker, e2)) || half_made_staging(it->path()))
+        stale.push_back(it->path());
       it.disable_recursion_pending();
     } else if (it.depth() == 0 && !is_tool_subfolder(it->path().filename().string())) {
       it.disable_recursion_pending();

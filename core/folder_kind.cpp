@@ -176,15 +176,11 @@ void require_folder_kind(const fs::path& dir, FolderKind kind, const std::string
   throw ConfigError(command + ": '" + dir.string() + "' is not " + made_by(kind) + ": " + what);
 }
 
-void check_output_folder(const fs::path& dir, FolderKind kind, bool force) {
-  if (dir.empty() || dir.string().find_first_not_of(' ') == std::string::npos)
-    throw ConfigError("output folder: an empty name is not a folder (give -o DIR)");
-  const fs::path abs = fs::absolute(dir).lexically_normal();
-  if (abs == abs.root_path() || abs.relative_path().empty())
-    throw ConfigError("output folder '" + dir.string() + "' is the file system's root: give a folder of its own");
-  std::error_code ec;
+void refuse_inside_tool_subfolder(const fs::path& dir) {
   // Inside a folder's own subfolders (a run's figures/, checkpoints/, ...), which a stage
-  // replaces or removes as a whole, an output folder would go with them: refused, --force or not.
+  // replaces or removes as a whole, an output would go with them: refused, --force or not.
+  std::error_code ec;
+  const fs::path abs = fs::absolute(dir).lexically_normal();
   fs::path resolved = fs::weakly_canonical(abs, ec);
   if (ec) resolved = abs;
   for (fs::path p = resolved; p.has_relative_path() && p != p.parent_path(); p = p.parent_path()) {
@@ -195,6 +191,18 @@ void check_output_folder(const fs::path& dir, FolderKind kind, bool force) {
       throw ConfigError("output folder '" + dir.string() + "' lies inside " + name + "/ of " + made_by(parent) + " ('" +
                         p.parent_path().string() + "'), which its stages replace as a whole: choose a folder of its own");
   }
+}
+
+void check_output_folder(const fs::path& dir, FolderKind kind, bool force) {
+  if (dir.empty() || dir.string().find_first_not_of(' ') == std::string::npos)
+    throw ConfigError("output folder: an empty name is not a folder (give -o DIR)");
+  const fs::path abs = fs::absolute(dir).lexically_normal();
+  if (abs == abs.root_path() || abs.relative_path().empty())
+    throw ConfigError("output folder '" + dir.string() + "' is the file system's root: give a folder of its own");
+  std::error_code ec;
+  refuse_inside_tool_subfolder(dir);
+  fs::path resolved = fs::weakly_canonical(abs, ec);
+  if (ec) resolved = abs;
   // A name of the tool's temporaries (.NAME.tmp.DIGITS) is removed by the next command in the
   // folder above it: never an output folder, nor inside one, as named or through links.
   for (const fs::path& named : {abs, resolved})

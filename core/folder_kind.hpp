@@ -50,6 +50,10 @@ void require_folder_kind(const std::filesystem::path& dir, FolderKind kind, cons
 /// whatever `force` says (a build would turn a sweep into a run); `force` allows a foreign
 /// folder. Throws ConfigError naming the folder.
 void check_output_folder(const std::filesystem::path& dir, FolderKind kind, bool force);
+/// Refuses (ConfigError) a folder that lies inside a sfsreport folder's own subfolders
+/// (figures/, checkpoints/, .stamps/, ...: is_tool_subfolder), which its stages replace as a
+/// whole, as named or through links: no command writes an output there.
+void refuse_inside_tool_subfolder(const std::filesystem::path& dir);
 
 /// An output folder that is one of a command's input folders, lies inside one, or holds one,
 /// is refused (ConfigError naming both): `report --compare A B -o A` would replace A's page.

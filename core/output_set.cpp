@@ -19,6 +19,27 @@ namespace {
 
 constexpr const char* commit_record = commit_record_file;
 
+/// Every name a stage's set may hold (a run's stages, lammps export, a sweep's, an ensemble's
+/// and a comparison's pages): a record naming anything else (.lock, run.log, .stamps, a nested
+/// run folder) is no commit of the tool's, and is refused rather than finished.
+constexpr std::string_view committed_names[] = {
+    "preset.json", "fields.h5",   "simulation.json", "checkpoints", "analysis.json", "analysis.h5",  "figures",         "report.json",
+    "index.html",  "deck.in",     "packing.data",    "compare.json", "sweep.json",   "ensemble.json", ".member-presets"};
+
+bool committed_name(const std::string& n) {
+  return std::find(std::begin(committed_names), std::end(committed_names), n) != std::end(committed_names);
+}
+
+/// Whether p, or anything under it, is a symbolic link (a staged output holds none).
+bool holds_a_link(const fs::path& p) {
+  std::error_code ec;
+  if (fs::is_symlink(fs::symlink_status(p, ec))) return true;
+  if (!fs::is_directory(fs::symlink_status(p, ec))) return false;
+  for (auto it = fs::recursive_directory_iterator(p, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+    if (it->is_symlink(ec)) return true;
+  return static_cast<bool>(ec);
+}
+
 /// Moves staging/name onto dir/name. Repeatable after a kill at any point: a folder's old
 /// copy is first moved aside into the staging folder (as .replaced-NAME), then the new one
 /// renamed in; once staging/name is gone the move is done.
@@ -83,6 +104,8 @@ void OutputSet::commit() {
   for (const auto& e : fs::directory_iterator(staging_, ec))
     if (!is_temporary_name(e.path())) names.push_back(e.path().filename().string());
   if (ec) throw RuntimeError("cannot read the staging folder '" + staging_.string() + "': " + ec.message());
+  for (const auto& n : names)  // (what recover_folder accepts: a new output is added to committed_names)
+    if (!committed_name(n)) throw RuntimeError(stage_ + ": '" + n + "' is not an output a stage commits (core/output_set.cpp)");
   std::sort(names.begin(), names.end());
   // The commit point: from here the set is taken in whole, by this command or the next.
   write_text_atomic(dir_ / commit_record,
@@ -114,6 +137,22 @@ void recover_folder(const fs::path& dir) {
       inside = inside && plain(names.back());
     }
     if (!inside) throw RuntimeError("'" + record.string() + "' names files outside its folder; remove it and run the stage again");
+    // Only a staging folder the tool made (its marker in it), and only outputs a stage makes,
+    // with no link among them: a hand-made record cannot move .lock, run.log or a nested run.
+    const fs::path from = dir / staging;
+    if (fs::exists(fs::symlink_status(from, ec))) {
+      if (fs::is_symlink(fs::symlink_status(from, ec)) || !fs::is_regular_file(fs::symlink_status(from / staging_marker, ec)))
+        throw RuntimeError("'" + record.string() + "' names '" + staging + "', which is no staging folder of sfsreport's; remove " +
+                           "the record and run the stage again");
+      for (const auto& n : names) {
+        if (!committed_name(n))
+          throw RuntimeError("'" + record.string() + "' names '" + n + "', which no stage commits; remove the record and run the " +
+                             "stage again");
+        if (holds_a_link(from / n))
+          throw RuntimeError("'" + record.string() + "': its staged '" + n + "' is or holds a link, which sfsreport never stages; " +
+                             "remove the record and run the stage again");
+      }
+    }
     log::warn("finishing the commit of " + string_value(r, "stage", "a stage") + "'s outputs that a killed command left in " +
               dir.string());
     finish(dir, dir / staging, names);

@@ -300,6 +300,7 @@ void index_stage(const fs::path& dir, bool force) {
   std::error_code ec;
   if (dir.empty()) throw ConfigError("index: give the folder to index");
   if (!fs::is_directory(dir, ec)) throw ConfigError("index: " + dir.string() + " is not a folder");
+  refuse_inside_tool_subfolder(dir);  // (a run's figures/: its stages replace it whole)
   const FolderKind kind = read_folder_kind(dir);
   if (kind != FolderKind::absent && kind != FolderKind::foreign)
     throw ConfigError("index: " + dir.string() + " is itself a " + to_string(kind) +

@@ -215,13 +215,23 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
   // A fresh run starts from nothing; a resume of a run whose checkpoints were committed with
   // its fields.h5 goes on from copies of them, and never writes over the finished run's.
   if (!o.resume) fs::remove_all(o.checkpoint_dir);
+  bool copied = false;  // the copies go again if the resume is refused: they were never the run's
   if (o.resume && !fs::exists(o.checkpoint_dir) && !o.finished_checkpoint_dir.empty()) {
     fs::create_directories(o.checkpoint_dir);
+    copied = true;
     for (const char* name : {"settled.ckpt", "drive.ckpt"})
       if (fs::is_regular_file(o.finished_checkpoint_dir / name))
         fs::copy_file(o.finished_checkpoint_dir / name, o.checkpoint_dir / name);
   }
   fs::create_directories(o.checkpoint_dir);
+  struct CopiesGoIfRefused {
+    const fs::path& dir;
+    bool armed;
+    ~CopiesGoIfRefused() {
+      std::error_code ec;
+      if (armed) fs::remove_all(dir, ec);
+    }
+  } copies{o.checkpoint_dir, copied};
 
   System s(system_config(p));
   bool driving_started = false;
@@ -254,6 +264,7 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
                              .dump());
     log::info("settled packing saved to " + settled_path.string());
   }
+  copies.armed = false;  // taken: from here they are the resumed run's checkpoints
   summary.grains = static_cast<std::int64_t>(s.free_grains());
   summary.wall_grains = static_cast<std::int64_t>(s.particles().size()) - summary.grains;
 

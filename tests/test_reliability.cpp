@@ -131,8 +131,10 @@ TEST_F(Reliability, ResumeOfAnotherRunIsRefused) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("it is of another run"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("driving.velocity"), std::string::npos) << r.output;
-  // The refused resume undid nothing (the fourth review's case): the finished run's stamp stays.
+  // The refused resume undid nothing (the fourth review's case): the finished run's stamp stays;
+  // and it left no copies of the finished run's checkpoints behind (the fifth review's).
   EXPECT_EQ(sfs::sha256_file(run / ".stamps" / "simulate.json"), stamp);
+  EXPECT_FALSE(fs::exists(run / "checkpoints-unfinished"));
 }
 
 TEST_F(Reliability, InterruptedBuildResumesWithoutForce) {

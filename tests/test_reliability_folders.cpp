@@ -107,6 +107,13 @@ TEST_F(FolderKinds, AFolderRecordsItsKindAndCommandsRefuseAnother) {
     EXPECT_NE(r.output.find("lies inside"), std::string::npos) << r.output;
   }
   EXPECT_FALSE(fs::exists(run / "figures" / "x"));
+  // Nor does `index` write its page there (the fifth review's cases).
+  for (const fs::path& inside : {run / "figures", run / "checkpoints", run / ".stamps", run / "figures" / ".." / "checkpoints"}) {
+    const auto r = run_binary({"--quiet", "index", inside.string()});
+    EXPECT_EQ(r.exit_code, 2) << inside << ": " << r.output;
+    EXPECT_NE(r.output.find("lies inside"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(inside / "index.json")) << inside;
+  }
 
   // A folder of another program is no kind of sfsreport's (`sfsreport index` lists none).
   const fs::path mine = dir_->path() / "mine";
@@ -129,6 +136,14 @@ TEST_F(FolderKinds, AComparisonIsWrittenApartFromTheRunsItCompares) {
   EXPECT_EQ(sfs::read_text(a / "index.html"), page);
   EXPECT_FALSE(fs::exists(a / "compare.json"));
   EXPECT_FALSE(fs::exists(a / "cmp"));
+  // A key given to a comparison is refused, not ignored (the fifth review's case).
+  for (const char* set : {"seed=3", "bogus.key=5", "render.width=-5"}) {
+    const auto r = run_binary({"--quiet", "report", "--compare", a.string(), b.string(), "-o", (dir_->path() / "cmp-set").string(),
+                               "--set", set});
+    EXPECT_EQ(r.exit_code, 2) << set << ": " << r.output;
+    EXPECT_NE(r.output.find("--set " + std::string(set) + ": a comparison takes no preset key"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir_->path() / "cmp-set"));
+  }
   // A comparison folder is one: made again in place, and no run writes into it.
   const fs::path cmp = dir_->path() / "cmp";
   ASSERT_EQ(run_binary({"--quiet", "report", "--compare", a.string(), b.string(), "-o", cmp.string()}).exit_code, 0);
@@ -312,15 +327,16 @@ TEST_F(Reliability, TheLockIsNotForgedFromTheEnvironment) {
   const fs::path free_run = copy("forged-free");
   const fs::path staging = free_run / ".render.tmp.99998";
   fs::create_directories(staging);
-  sfs::write_text_atomic(staging / "note.txt", "of the killed command's set");
+  sfs::write_text_atomic(staging / sfs::staging_marker, "sfsreport staging folder of render\n");
+  sfs::write_text_atomic(staging / "analysis.json", "of the killed command's set");
   sfs::write_text_atomic(free_run / ".sfsreport-commit.json",
-                         nlohmann::json{{"stage", "render"}, {"staging", ".render.tmp.99998"}, {"names", {"note.txt"}}}.dump());
+                         nlohmann::json{{"stage", "render"}, {"staging", ".render.tmp.99998"}, {"names", {"analysis.json"}}}.dump());
   const int free_fd = ::open((free_run / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
   ASSERT_GE(free_fd, 0);
   const auto f = run_binary({"--quiet", "report", free_run.string()}, -1, {"SFS_LOCK_FD=" + std::to_string(free_fd)});
   ::close(free_fd);
   EXPECT_EQ(f.exit_code, 0) << f.output;
-  EXPECT_EQ(sfs::read_text(free_run / "note.txt"), "of the killed command's set");
+  EXPECT_EQ(sfs::read_text(free_run / "analysis.json"), "of the killed command's set");
   EXPECT_FALSE(fs::exists(free_run / ".sfsreport-commit.json"));
 }
 

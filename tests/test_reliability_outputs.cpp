@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/preset.hpp"
+#include "core/run_lock.hpp"
 #include "core/sha256.hpp"
 #include "reliability_fixture.hpp"
 #include "test_util.hpp"
@@ -113,6 +114,7 @@ TEST_F(Reliability, AKilledCommitIsFinishedByTheNextCommand) {
   const fs::path run = copy("half-commit");
   const fs::path staging = run / ".render.tmp.99999";
   fs::create_directories(staging);
+  sfs::write_text_atomic(staging / sfs::staging_marker, "sfsreport staging folder of render\n");
   fs::copy(run / "figures", staging / "figures", fs::copy_options::recursive);
   sfs::write_text_atomic(staging / "figures" / "note.txt", "of the new set");
   fs::rename(run / "figures", staging / ".replaced-figures");
@@ -144,6 +146,7 @@ TEST_F(Reliability, AKilledCommitIsFinishedByTheNextCommand) {
   const fs::path sim = copy("half-simulate");
   const fs::path sim_staging = sim / ".simulate.tmp.4242";
   fs::create_directories(sim_staging);
+  sfs::write_text_atomic(sim_staging / sfs::staging_marker, "sfsreport staging folder of simulate\n");
   // (The earlier preset, of another seed: fields.h5 is not of it; the staged one is fields.h5's.)
   json earlier = json::parse(sfs::read_text(sim / "preset.json"));
   const json own_seed = earlier.at("seed");
@@ -162,6 +165,53 @@ TEST_F(Reliability, AKilledCommitIsFinishedByTheNextCommand) {
   const auto bad = run_binary({"--quiet", "report", run.string()});
   EXPECT_EQ(bad.exit_code, 1) << bad.output;
   EXPECT_NE(bad.output.find("outside its folder"), std::string::npos) << bad.output;
+
+  // The fifth review's cases: a record is finished only when it names a staging folder the
+  // tool made and outputs a stage makes, none a link. A nested run under its lock, .lock,
+  // run.log, .stamps, a user's folder of a temporary's name: refused, named, untouched.
+  const fs::path host = copy("forged-record");
+  fs::rename(copy("forged-record-nested"), host / "sub");
+  const sfs::RunLock nested(host / "sub");
+  const fs::path marked = host / ".render.tmp.99";
+  fs::create_directories(marked / "sub");
+  sfs::write_text_atomic(marked / sfs::staging_marker, "sfsreport staging folder of render\n");
+  for (const char* name : {"sub", ".lock", "run.log", ".stamps", ".sfsreport-folder.json"}) {
+    if (std::string(name) != "sub") sfs::write_text_atomic(marked / name, "hi");
+    sfs::write_text_atomic(host / ".sfsreport-commit.json",
+                           json{{"stage", "render"}, {"staging", ".render.tmp.99"}, {"names", {name}}}.dump());
+    const auto forged = run_binary({"--quiet", "report", host.string()});
+    EXPECT_EQ(forged.exit_code, 1) << name << ": " << forged.output;
+    EXPECT_NE(forged.output.find("which no stage commits"), std::string::npos) << name << ": " << forged.output;
+  }
+  EXPECT_TRUE(fs::exists(host / "sub" / "fields.h5"));
+  EXPECT_NE(sfs::read_text(host / "run.log"), "hi");
+  EXPECT_TRUE(fs::is_directory(host / ".stamps"));
+  // A folder of a temporary's name without the marker is the user's, not a staging folder.
+  const fs::path users = host / ".user.tmp.5";
+  sfs::write_text_atomic(users / "analysis.json", "the user's");
+  sfs::write_text_atomic(host / ".sfsreport-commit.json",
+                         json{{"stage", "analyze"}, {"staging", ".user.tmp.5"}, {"names", {"analysis.json"}}}.dump());
+  auto u = run_binary({"--quiet", "report", host.string()});
+  EXPECT_EQ(u.exit_code, 1) << u.output;
+  EXPECT_NE(u.output.find("no staging folder of sfsreport's"), std::string::npos) << u.output;
+  EXPECT_EQ(sfs::read_text(users / "analysis.json"), "the user's");
+  // A staged output that is a link is never put in place.
+  fs::create_directory_symlink(dir_->path(), marked / "figures");
+  sfs::write_text_atomic(host / ".sfsreport-commit.json",
+                         json{{"stage", "render"}, {"staging", ".render.tmp.99"}, {"names", {"figures"}}}.dump());
+  u = run_binary({"--quiet", "report", host.string()});
+  EXPECT_EQ(u.exit_code, 1) << u.output;
+  EXPECT_NE(u.output.find("is or holds a link"), std::string::npos) << u.output;
+  EXPECT_FALSE(fs::is_symlink(host / "figures"));
+  // A staging folder killed before its marker was in (empty, or only the marker's temporary)
+  // is the tool's, and goes with the next command.
+  fs::remove(host / ".sfsreport-commit.json");
+  fs::remove_all(marked);
+  fs::remove_all(users);
+  sfs::write_text_atomic(host / ".report.tmp.77" / (std::string(".") + sfs::staging_marker + ".tmp.77"), "half a marker");
+  u = run_binary({"--quiet", "report", host.string()});
+  EXPECT_EQ(u.exit_code, 0) << u.output;
+  EXPECT_FALSE(fs::exists(host / ".report.tmp.77"));
 }
 
 TEST_F(Reliability, OnlyTheCommandThatWritesFieldsWritesPresetJson) {
@@ -224,6 +274,10 @@ TEST_F(Reliability, OnlyTheCommandThatWritesFieldsWritesPresetJson) {
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_EQ(sfs::sha256_file(sweep / "member-1" / "preset.json"), member_preset);
   EXPECT_NE(sfs::read_text(sweep / "member-1" / "run.log").find("other simulation settings (seed)"), std::string::npos);
+  // Nor does the failed sweep record its presets (the fifth review's case): they are its own
+  // outputs, with its report, in one set.
+  EXPECT_FALSE(fs::exists(sweep / "preset.json"));
+  EXPECT_FALSE(fs::exists(sweep / ".member-presets"));
 
   // `lammps export -o EXISTING_RUN --set seed=9` rewrote preset.json over seed 7's fields.
   const fs::path deck = copy("deck-over-run");
