@@ -1,5 +1,7 @@
 #include "core/run_folder.hpp"
 
+#include <set>
+
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/preset.hpp"
@@ -86,6 +88,29 @@ bool stage_up_to_date(const RunFolder& run, const StageInputs& s) {
   }
   // And none of the files it made is gone (a figure deleted from figures/).
   return found == outs.size();
+}
+
+std::vector<std::string> changed_outputs(const RunFolder& run, const std::string& stage, const std::vector<fs::path>& outputs) {
+  std::vector<std::string> changed;
+  json stamp;
+  try {
+    stamp = json::parse(read_text(stamp_path(run, stage)));
+  } catch (const std::exception&) {
+    return changed;
+  }
+  if (!stamp.is_object() || !stamp.contains("outputs") || !stamp.at("outputs").is_object()) return changed;
+  const auto& outs = stamp.at("outputs");
+  std::set<std::string> seen;
+  for (const auto& o : outputs)
+    if (fs::exists(o))
+      for (const auto& f : output_files(o)) {
+        const auto rel = fs::relative(f, run.dir()).string();
+        seen.insert(rel);
+        if (!outs.contains(rel) || outs.at(rel) != sha256_file(f)) changed.push_back(rel);
+      }
+  for (const auto& [rel, hash] : outs.items())
+    if (!seen.contains(rel)) changed.push_back(rel + " (gone)");
+  return changed;
 }
 
 void record_stage(const RunFolder& run, const StageInputs& s) {

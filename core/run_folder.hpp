@@ -54,6 +54,12 @@ struct StageInputs {
 
 /// True when the stage's stamp matches its inputs and outputs are intact.
 [[nodiscard]] bool stage_up_to_date(const RunFolder& run, const StageInputs& s);
+/// The files of `outputs` (relative to the run folder) that differ from what the stage's stamp
+/// recorded it made, or that it made and are gone; empty without a readable stamp (a folder
+/// from elsewhere). Unlike stage_up_to_date it ignores the tool's version: an output edited
+/// by hand since its stage wrote it is named, whichever revision wrote it.
+[[nodiscard]] std::vector<std::string> changed_outputs(const RunFolder& run, const std::string& stage,
+                                                       const std::vector<std::filesystem::path>& outputs);
 /// Records the stamp after a successful stage (atomic).
 void record_stage(const RunFolder& run, const StageInputs& s);
 

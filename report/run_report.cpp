@@ -393,6 +393,13 @@ json report_of(const Preset& p, const RunFolder& run) {
     throw RuntimeError("report: " + run.analysis().string() + " is missing; run `sfsreport analyze " + run.dir().string() + "` first");
   const Fields f = analysis::analysed_window(read_fields(run.fields()), p);
   const analysis::AnalysisFile a = analysis::read_analysis(run.analysis());
+  // The figures as render drew them: a manifest or figure edited since (a hand-emptied list
+  // of figures would make a page without them) is refused, named.
+  const auto edited = changed_outputs(run, "render", {run.figures()});
+  if (!edited.empty())
+    throw RuntimeError("report: " + (run.dir() / edited.front()).string() + " is not as render made it" +
+                       (edited.size() > 1 ? " (and " + std::to_string(edited.size() - 1) + " more)" : std::string()) +
+                       "; re-run `sfsreport render " + run.dir().string() + " --force`");
   const json manifest = read_manifest(run);
   check_inputs_belong(run, p, a, manifest);
   const json& s = a.summary;

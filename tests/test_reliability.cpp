@@ -242,10 +242,24 @@ TEST_F(Reliability, ManifestPathsOutsideTheFolderAreRefused) {
     json m = json::parse(sfs::read_text(run / "figures" / "manifest.json"));
     m["figures"].push_back({{"file", bad}, {"caption", "hostile"}, {"sha256", std::string(64, '0')}});
     sfs::write_text_atomic(run / "figures" / "manifest.json", m.dump());
-    const auto r = run_binary({"report", run.string(), "--force"});
+    // A manifest edited since render wrote it is named as such (the fifth review's case: a
+    // hand-emptied list of figures made a page without them).
+    auto r = run_binary({"report", run.string(), "--force"});
+    EXPECT_EQ(r.exit_code, 1) << bad << ": " << r.output;
+    EXPECT_NE(r.output.find("figures/manifest.json is not as render made it"), std::string::npos) << bad << ": " << r.output;
+    // In a folder without render's stamp (copied without .stamps/), each entry is checked.
+    fs::remove(run / ".stamps" / "render.json");
+    r = run_binary({"report", run.string(), "--force"});
     EXPECT_EQ(r.exit_code, 1) << bad << ": " << r.output;
     EXPECT_NE(r.output.find("not a plain file name inside figures/"), std::string::npos) << bad << ": " << r.output;
   }
+  const auto emptied = copy("manifest-emptied");
+  json m = json::parse(sfs::read_text(emptied / "figures" / "manifest.json"));
+  m["figures"] = json::array();
+  sfs::write_text_atomic(emptied / "figures" / "manifest.json", m.dump());
+  const auto r = run_binary({"report", emptied.string(), "--force"});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("is not as render made it"), std::string::npos) << r.output;
 }
 
 TEST_F(Reliability, UnsafeOutputFoldersAreRefused) {

@@ -134,7 +134,8 @@ TEST_F(Reliability, AKilledCommitIsFinishedByTheNextCommand) {
     EXPECT_TRUE(fs::exists(run / ".sfsreport-commit.json"));
   }
   EXPECT_FALSE(fs::exists(dir_->path() / "half-cmp"));
-  const auto r = run_binary({"--quiet", "report", run.string()});
+  // (simulate, up to date: the next writer finishes the commit and runs no stage over it.)
+  const auto r = run_binary({"--quiet", "simulate", "-p", (run / "preset.json").string(), "-o", run.string()});
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(sfs::read_text(run / "figures" / "note.txt"), "of the new set");
   EXPECT_EQ(sfs::read_text(run / "analysis.json"), "{\"the new\": \"analysis.json\"}\n");
