@@ -100,6 +100,13 @@ Preset run_folder_preset(const RunFolder& run, const std::vector<std::string>& o
   return sim::validated_preset(j);
 }
 
+/// A command on a run folder that is not there is a usage error (exit 2), named.
+void refuse_missing_run_folder(const std::filesystem::path& dir, const std::string& command) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    throw ConfigError(command + ": '" + dir.string() + "' is not a folder: give a run folder (made by `sfsreport build`)");
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"sfsreport: DEM split-bottom shear flows, coarse-grained stresses, the shear-free-sheet "
                "analysis of Depken et al. (2007), figures and reports"};
@@ -279,6 +286,7 @@ int run(int argc, char** argv) {
   if (analyze->parsed() || render->parsed() || report->parsed()) {
     RunFolder folder(run_dir);
     const char* name = analyze->parsed() ? "analyze" : render->parsed() ? "render" : "report";
+    refuse_missing_run_folder(folder.dir(), name);
     // (A folder with nothing of a run yet is named by its missing preset.json, exit 1.)
     if (read_folder_kind(folder.dir()) != FolderKind::absent) require_folder_kind(folder.dir(), FolderKind::run, name);
     refuse_links_in(folder.dir());  // (again under the lock) before its preset is read
@@ -346,6 +354,7 @@ int run(int argc, char** argv) {
   }
   if (limport->parsed()) {
     RunFolder folder(run_dir);
+    refuse_missing_run_folder(folder.dir(), "lammps import");
     if (read_folder_kind(folder.dir()) != FolderKind::absent) require_folder_kind(folder.dir(), FolderKind::run, "lammps import");
     refuse_links_in(folder.dir());
     const Preset p = run_folder_preset(folder, {});

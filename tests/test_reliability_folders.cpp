@@ -280,6 +280,13 @@ TEST_F(FolderKinds, ARefusedCommandLeavesNoFolderItMade) {
   // The folder is then free for any kind.
   r = run_binary(sfs::test::with_small_ci("build", {"-o", deck.string()}));
   EXPECT_EQ(r.exit_code, 0) << r.output;
+  // A run folder that is not there is a usage error (exit 2, the fifth review's), and is not made.
+  for (const char* command : {"analyze", "render", "report"}) {
+    const auto missing = run_binary({"--quiet", command, (dir_->path() / "no-such-run").string()});
+    EXPECT_EQ(missing.exit_code, 2) << command << ": " << missing.output;
+    EXPECT_NE(missing.output.find("is not a folder: give a run folder"), std::string::npos) << missing.output;
+  }
+  EXPECT_FALSE(fs::exists(dir_->path() / "no-such-run"));
   // A folder that was there before stays, the user's files in it too.
   fs::create_directories(built);
   sfs::write_text_atomic(built / "notes.txt", "mine");
