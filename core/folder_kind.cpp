@@ -113,10 +113,11 @@ FolderKind recorded_kind(const fs::path& dir) {
   if (fs::is_symlink(fs::symlink_status(file, ec)) || !fs::is_regular_file(file, ec) || fs::file_size(file, ec) > 65536)
     return FolderKind::foreign;
   try {
-    const json j = json::parse(read_text(file));
+    // Strictly: a key given twice is no record of this tool's (a reader would keep the last).
+    const json j = parse_strict_json(read_text(file), file.string());
     const std::string kind = j.at("kind").get<std::string>();
     for (const auto k : recorded_kinds)
-      if (kind == to_string(k) && string_value(j, "format") == "sfsreport-folder") return k;
+      if (kind == to_string(k) && string_value(j, "format") == "sfsreport-folder" && j.value("schema_version", json()) == 1) return k;
   } catch (const std::exception&) {
   }
   return FolderKind::foreign;
@@ -156,13 +157,22 @@ FolderKind read_folder_kind(const fs::path& dir) {
   return recorded != FolderKind::absent ? recorded : derived_kind(dir);
 }
 
+/// Why a folder is foreign when it has a kind record: that record, named.
+std::string foreign_record_text(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(dir / folder_kind_file, ec))) return "";
+  return " (its kind record '" + (dir / folder_kind_file).string() + "' is unreadable or of another sfsreport: a file of format " +
+         "sfsreport-folder, schema 1, naming run, sweep, ensemble or comparison once)";
+}
+
 void record_folder_kind(const fs::path& dir, FolderKind kind) {
   if (kind == FolderKind::absent || kind == FolderKind::foreign)
     throw RuntimeError("record_folder_kind: '" + to_string(kind) + "' is not a kind a folder records");
   const FolderKind now = recorded_kind(dir);
   if (now == kind) return;
   if (now != FolderKind::absent)
-    throw RuntimeError("'" + dir.string() + "' records that it is " + made_by(now) + "; it is not made " + made_by(kind));
+    throw RuntimeError("'" + dir.string() + "' records that it is " + made_by(now) +
+                       (now == FolderKind::foreign ? foreign_record_text(dir) : std::string()) + "; it is not made " + made_by(kind));
   const json record = {{"format", "sfsreport-folder"}, {"schema_version", 1}, {"kind", to_string(kind)},
                        {"provenance", provenance()}};
   write_text_atomic(dir / folder_kind_file, record.dump(2) + "\n");
@@ -172,7 +182,8 @@ void require_folder_kind(const fs::path& dir, FolderKind kind, const std::string
   const FolderKind k = read_folder_kind(dir);
   if (k == kind) return;
   std::error_code ec;
-  const std::string what = !fs::exists(dir, ec) ? "it does not exist" : "it is " + made_by(k);
+  const std::string what = !fs::exists(dir, ec) ? "it does not exist"
+                                                : "it is " + made_by(k) + (k == FolderKind::foreign ? foreign_record_text(dir) : "");
   throw ConfigError(command + ": '" + dir.string() + "' is not " + made_by(kind) + ": " + what);
 }
 
@@ -225,7 +236,8 @@ void check_output_folder(const fs::path& dir, FolderKind kind, bool force) {
       break;
     }
   throw ConfigError("output folder '" + dir.string() + "' holds other files (" + first +
-                    ", ...) and is not an sfsreport folder: choose another folder, or add --force to write into it");
+                    ", ...) and is not an sfsreport folder" + foreign_record_text(dir) +
+                    ": choose another folder, or add --force to write into it");
 }
 
 void check_output_apart_from_inputs(const fs::path& out, const std::vector<fs::path>& inputs, const std::string& command) {

@@ -107,6 +107,17 @@ TEST_F(FolderKinds, AFolderRecordsItsKindAndCommandsRefuseAnother) {
     EXPECT_NE(r.output.find("lies inside"), std::string::npos) << r.output;
   }
   EXPECT_FALSE(fs::exists(run / "figures" / "x"));
+  // A kind record that is unreadable, names its kind twice or is of another schema makes the
+  // folder no kind of this tool's, and the refusal names the record (the fifth review's cases).
+  for (const char* record : {"{\"format\":\"sfsreport-folder\",\"schema_version\":1,\"kind\":\"run\",\"kind\":\"sweep\"}",
+                             "{\"format\":\"sfsreport-folder\",\"schema_version\":99,\"kind\":\"run\"}", "{not json"}) {
+    const fs::path odd = copy("odd-record");
+    sfs::write_text_atomic(odd / sfs::folder_kind_file, record);
+    const auto r = run_binary({"--quiet", "analyze", odd.string()});
+    EXPECT_EQ(r.exit_code, 2) << record << ": " << r.output;
+    EXPECT_NE(r.output.find("its kind record '" + (odd / sfs::folder_kind_file).string() + "' is unreadable"), std::string::npos)
+        << r.output;
+  }
   // Nor does `index` write its page there (the fifth review's cases).
   for (const fs::path& inside : {run / "figures", run / "checkpoints", run / ".stamps", run / "figures" / ".." / "checkpoints"}) {
     const auto r = run_binary({"--quiet", "index", inside.string()});
