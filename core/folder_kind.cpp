@@ -187,14 +187,19 @@ void require_folder_kind(const fs::path& dir, FolderKind kind, const std::string
   throw ConfigError(command + ": '" + dir.string() + "' is not " + made_by(kind) + ": " + what);
 }
 
+namespace {
+/// An absolute, normal path with its links resolved as far as they exist.
+fs::path resolved_path(const fs::path& abs) {
+  std::error_code ec;
+  const fs::path resolved = fs::weakly_canonical(abs, ec);
+  return ec ? abs : resolved;
+}
+}  // namespace
+
 void refuse_inside_tool_subfolder(const fs::path& dir) {
   // Inside a folder's own subfolders (a run's figures/, checkpoints/, ...), which a stage
   // replaces or removes as a whole, an output would go with them: refused, --force or not.
-  std::error_code ec;
-  const fs::path abs = fs::absolute(dir).lexically_normal();
-  fs::path resolved = fs::weakly_canonical(abs, ec);
-  if (ec) resolved = abs;
-  for (fs::path p = resolved; p.has_relative_path() && p != p.parent_path(); p = p.parent_path()) {
+  for (fs::path p = resolved_path(fs::absolute(dir).lexically_normal()); p.has_relative_path() && p != p.parent_path(); p = p.parent_path()) {
     const std::string name = p.filename().string();
     const bool own = is_tool_subfolder(name) || is_temporary_name(p);
     const FolderKind parent = own ? read_folder_kind(p.parent_path()) : FolderKind::absent;
@@ -212,8 +217,7 @@ void check_output_folder(const fs::path& dir, FolderKind kind, bool force) {
     throw ConfigError("output folder '" + dir.string() + "' is the file system's root: give a folder of its own");
   std::error_code ec;
   refuse_inside_tool_subfolder(dir);
-  fs::path resolved = fs::weakly_canonical(abs, ec);
-  if (ec) resolved = abs;
+  const fs::path resolved = resolved_path(abs);
   // A name of the tool's temporaries (.NAME.tmp.DIGITS) is removed by the next command in the
   // folder above it: never an output folder, nor inside one, as named or through links.
   for (const fs::path& named : {abs, resolved})

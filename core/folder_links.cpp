@@ -1,5 +1,7 @@
 #include "core/folder_links.hpp"
 
+#include <initializer_list>
+#include <span>
 #include <string_view>
 
 #include "core/errors.hpp"
@@ -11,11 +13,21 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::string_view written_files[] = {
-    "preset.json", "fields.h5",    "analysis.h5",   "analysis.json", "report.json",   "index.html",
-    "run.log",     "simulation.json", "deck.in",    "packing.data",  "compare.json",  "sweep.json",
-    "ensemble.json", ".lock",      ".sfsreport-commit.json"};
-constexpr std::string_view written_folders[] = {"figures", "checkpoints", "checkpoints-unfinished", ".stamps", ".member-presets"};
+/// A stage's outputs: what an output set commits (core/output_set.hpp), files and folders.
+constexpr std::string_view committed_files[] = {"preset.json",     "fields.h5", "analysis.h5",  "analysis.json", "report.json",
+                                                "index.html",      "simulation.json", "deck.in", "packing.data",  "compare.json",
+                                                "sweep.json",      "ensemble.json"};
+constexpr std::string_view committed_folders[] = {"figures", "checkpoints", ".member-presets"};
+/// The tool's own records beside them, written in place.
+constexpr std::string_view record_files[] = {"run.log", ".lock", ".sfsreport-commit.json"};
+constexpr std::string_view record_folders[] = {"checkpoints-unfinished", ".stamps"};
+
+bool listed(std::string_view name, std::initializer_list<std::span<const std::string_view>> lists) {
+  for (const auto list : lists)
+    for (const auto n : list)
+      if (n == name) return true;
+  return false;
+}
 /// LAMMPS writes dumps/ for the deck the tool exports, and `lammps import` reads it: a link
 /// there (to a scratch disk) is the user's choice and is not refused, but it is the run's own
 /// folder all the same.
@@ -43,25 +55,26 @@ bool is_link(const fs::path& p) {
 
 }  // namespace
 
-bool is_tool_subfolder(std::string_view name) {
-  for (const auto f : written_folders)
-    if (name == f) return true;
-  return name == lammps_folder;
-}
+bool is_tool_subfolder(std::string_view name) { return listed(name, {committed_folders, record_folders}) || name == lammps_folder; }
+
+bool is_committed_output(std::string_view name) { return listed(name, {committed_files, committed_folders}); }
 
 void refuse_links_in(const fs::path& dir) {
-  for (const auto name : written_files)
-    if (is_link(dir / name)) refuse(dir / name);
+  using Names = std::span<const std::string_view>;
+  for (const Names list : {Names(committed_files), Names(record_files)})
+    for (const auto name : list)
+      if (is_link(dir / name)) refuse(dir / name);
   if (is_link(dir / folder_kind_file)) refuse(dir / folder_kind_file);
   std::error_code ec;
-  for (const auto name : written_folders) {
-    const fs::path sub = dir / name;
-    if (is_link(sub)) refuse(sub);
-    if (!fs::is_directory(sub, ec)) continue;
-    // The iterator does not follow links: each is met as itself.
-    for (auto it = fs::recursive_directory_iterator(sub, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
-      if (it->is_symlink(ec)) refuse(it->path());
-  }
+  for (const Names list : {Names(committed_folders), Names(record_folders)})
+    for (const auto name : list) {
+      const fs::path sub = dir / name;
+      if (is_link(sub)) refuse(sub);
+      if (!fs::is_directory(sub, ec)) continue;
+      // The iterator does not follow links: each is met as itself.
+      for (auto it = fs::recursive_directory_iterator(sub, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+        if (it->is_symlink(ec)) refuse(it->path());
+    }
   for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec))
     if (is_member_name(it->path().filename().string()) && it->is_symlink(ec)) refuse(it->path());
 }

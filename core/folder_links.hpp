@@ -14,6 +14,11 @@ namespace sfs {
 /// check share.
 [[nodiscard]] bool is_tool_subfolder(std::string_view name);
 
+/// Whether a name is one of a stage's outputs, which an output set commits (core/output_set.hpp):
+/// the tool's files in a folder but its records (run.log, .lock, the commit record, .stamps/,
+/// checkpoints-unfinished/). One list with the link check's.
+[[nodiscard]] bool is_committed_output(std::string_view name);
+
 /// Throws ConfigError naming the first symbolic link among the paths sfsreport writes in dir:
 /// its files (preset.json, fields.h5, analysis.h5, analysis.json, report.json, index.html,
 /// run.log, simulation.json, deck.in, packing.data, compare.json, sweep.json, ensemble.json,

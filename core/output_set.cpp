@@ -7,6 +7,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/folder_links.hpp"
 #include "core/json_text.hpp"
 #include "core/log.hpp"
 
@@ -18,17 +19,6 @@ using nlohmann::json;
 namespace {
 
 constexpr const char* commit_record = commit_record_file;
-
-/// Every name a stage's set may hold (a run's stages, lammps export, a sweep's, an ensemble's
-/// and a comparison's pages): a record naming anything else (.lock, run.log, .stamps, a nested
-/// run folder) is no commit of the tool's, and is refused rather than finished.
-constexpr std::string_view committed_names[] = {
-    "preset.json", "fields.h5",   "simulation.json", "checkpoints", "analysis.json", "analysis.h5",  "figures",         "report.json",
-    "index.html",  "deck.in",     "packing.data",    "compare.json", "sweep.json",   "ensemble.json", ".member-presets"};
-
-bool committed_name(const std::string& n) {
-  return std::find(std::begin(committed_names), std::end(committed_names), n) != std::end(committed_names);
-}
 
 /// Whether p, or anything under it, is a symbolic link (a staged output holds none).
 bool holds_a_link(const fs::path& p) {
@@ -104,8 +94,8 @@ void OutputSet::commit() {
   for (const auto& e : fs::directory_iterator(staging_, ec))
     if (!is_temporary_name(e.path())) names.push_back(e.path().filename().string());
   if (ec) throw RuntimeError("cannot read the staging folder '" + staging_.string() + "': " + ec.message());
-  for (const auto& n : names)  // (what recover_folder accepts: a new output is added to committed_names)
-    if (!committed_name(n)) throw RuntimeError(stage_ + ": '" + n + "' is not an output a stage commits (core/output_set.cpp)");
+  for (const auto& n : names)  // (what recover_folder accepts: a new output is added to core/folder_links.cpp)
+    if (!is_committed_output(n)) throw RuntimeError(stage_ + ": '" + n + "' is not an output a stage commits (core/folder_links.cpp)");
   std::sort(names.begin(), names.end());
   // The commit point: from here the set is taken in whole, by this command or the next.
   write_text_atomic(dir_ / commit_record,
@@ -145,7 +135,7 @@ void recover_folder(const fs::path& dir) {
         throw RuntimeError("'" + record.string() + "' names '" + staging + "', which is no staging folder of sfsreport's; remove " +
                            "the record and run the stage again");
       for (const auto& n : names) {
-        if (!committed_name(n))
+        if (!is_committed_output(n))
           throw RuntimeError("'" + record.string() + "' names '" + n + "', which no stage commits; remove the record and run the " +
                              "stage again");
         if (holds_a_link(from / n))

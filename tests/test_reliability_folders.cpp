@@ -288,6 +288,14 @@ TEST_F(FolderKinds, ARefusedCommandLeavesNoFolderItMade) {
                   "--set", "seed=99"});
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_FALSE(fs::exists(deck));
+  // A comparison refused over a report of the wrong shape leaves no comparison folder either.
+  const fs::path broken = copy("broken-shape"), cmp = dir_->path() / "new-cmp";
+  json rep = json::parse(sfs::read_text(broken / "report.json"));
+  rep["checks"] = 5;
+  sfs::write_text_atomic(broken / "report.json", rep.dump());
+  r = run_binary({"--quiet", "report", "--compare", run.string(), broken.string(), "-o", cmp.string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_FALSE(fs::exists(cmp));
   // The folder is then free for any kind.
   r = run_binary(sfs::test::with_small_ci("build", {"-o", deck.string()}));
   EXPECT_EQ(r.exit_code, 0) << r.output;
