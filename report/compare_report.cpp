@@ -11,6 +11,7 @@
 #include "core/sha256.hpp"
 #include "report/format.hpp"
 #include "report/html.hpp"
+#include "report/report_currency.hpp"
 #include "report/run_report.hpp"
 
 namespace sfs::report {
@@ -21,7 +22,7 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 json read_report(const fs::path& run) {
-  return read_run_report(run / "report.json", "report --compare", "; run `sfsreport report " + run.string() + "` first");
+  return read_current_run_report(run, "report --compare", "; run `sfsreport report " + run.string() + "` first");
 }
 
 /// One compared quantity: B - A, the combined error, and the verdict.

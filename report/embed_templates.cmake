@@ -1,13 +1,19 @@
 # Writes OUT: a C++ file holding every file of FILES (under DIR) as a raw string, so
-# the sfsreport binary carries its templates and never looks for them at run time.
-# Run as `cmake -DOUT=... -DDIR=... -DFILES=a,b -P embed_templates.cmake`.
+# the sfsreport binary carries its templates (and the schemas it checks what it reads
+# against) and never looks for them at run time. FUNCTION names the lookup function
+# (embedded_template by default) and HEADER the header that declares it.
+# Run as `cmake -DOUT=... -DDIR=... -DFILES=a,b [-DFUNCTION=f -DHEADER=h] -P embed_templates.cmake`.
 string(REPLACE "," ";" FILES "${FILES}")
-set(body "// Generated from templates/ by report/embed_templates.cmake; do not edit.\n")
-string(APPEND body "#include \"report/templates.hpp\"\n\n#include <array>\n#include <utility>\n\n")
+if(NOT FUNCTION)
+  set(FUNCTION embedded_template)
+  set(HEADER report/templates.hpp)
+endif()
+set(body "// Generated from ${DIR} by report/embed_templates.cmake; do not edit.\n")
+string(APPEND body "#include \"${HEADER}\"\n\n#include <array>\n#include <stdexcept>\n#include <string>\n#include <utility>\n\n")
 string(APPEND body "namespace sfs::report {\n\nnamespace {\n\n")
 string(APPEND body "constexpr std::array<std::pair<std::string_view, std::string_view>, ")
 list(LENGTH FILES n)
-string(APPEND body "${n}> templates = {{\n")
+string(APPEND body "${n}> files = {{\n")
 foreach(f IN LISTS FILES)
   file(READ "${DIR}/${f}" text)
   if(text MATCHES "\\)sfs_tpl\"")
@@ -16,9 +22,9 @@ foreach(f IN LISTS FILES)
   string(APPEND body "    {\"${f}\", R\"sfs_tpl(${text})sfs_tpl\"},\n")
 endforeach()
 string(APPEND body "}};\n\n}  // namespace\n\n")
-string(APPEND body "std::string_view embedded_template(std::string_view name) {\n")
-string(APPEND body "  for (const auto& [n, t] : templates)\n    if (n == name) return t;\n")
-string(APPEND body "  throw std::out_of_range(\"no embedded template \" + std::string(name));\n}\n\n")
+string(APPEND body "std::string_view ${FUNCTION}(std::string_view name) {\n")
+string(APPEND body "  for (const auto& [n, t] : files)\n    if (n == name) return t;\n")
+string(APPEND body "  throw std::out_of_range(\"no embedded file \" + std::string(name));\n}\n\n")
 string(APPEND body "}  // namespace sfs::report\n")
 file(WRITE "${OUT}.tmp" "${body}")
 file(RENAME "${OUT}.tmp" "${OUT}")

@@ -8,8 +8,10 @@
 #include "core/json_text.hpp"
 #include "core/log.hpp"
 #include "core/provenance.hpp"
+#include "core/sha256.hpp"
 #include "report/format.hpp"
 #include "report/html.hpp"
+#include "report/report_currency.hpp"
 #include "report/run_report.hpp"
 
 namespace sfs::report {
@@ -67,11 +69,12 @@ json build_ensemble(const fs::path& dir, const std::vector<EnsembleMember>& memb
   std::vector<json> reports;
   for (std::size_t i = 0; i < members.size(); ++i) {
     const fs::path file = dir / members[i].folder / "report.json";
-    const json r = read_run_report(file, "ensemble", " (the realisation's build failed?)");
+    const json r = read_current_run_report(dir / members[i].folder, "ensemble", " (the realisation's build failed?)");
     // Everything the ensemble reads of a report is read here, so that a key missing or of
     // another type is named with its file.
     try {
       rows.push_back(realisation_row(r, i, members[i]));
+      rows.back()["report_sha256"] = sha256_file(file);
       (void)r.at("preset_name").get<std::string>(), (void)r.at("description").get<std::string>(), (void)r.at("geometry");
     } catch (const json::exception& e) {
       throw RuntimeError("ensemble: " + file.string() + ": " + json_error_text(e) + " (not a report this sfsreport reads)");

@@ -10,8 +10,11 @@
 #include "core/log.hpp"
 #include "core/provenance.hpp"
 #include "core/run_lock.hpp"
+#include "core/sha256.hpp"
 #include "report/format.hpp"
 #include "report/html.hpp"
+#include "report/report_currency.hpp"
+#include "report/schema_check.hpp"
 #include "report/run_report.hpp"
 
 namespace sfs::report {
@@ -33,6 +36,9 @@ json read_json_file(const fs::path& path, const std::string& format) {
   if (j.is_discarded()) throw RuntimeError(path.filename().string() + " is not valid JSON");
   if (!j.is_object() || string_value(j, "format") != format)
     throw RuntimeError(path.filename().string() + " is not an sfsreport " + format.substr(format.find('-') + 1) + " file");
+  const std::string schema = format.substr(format.find('-') + 1) + ".schema.json";
+  if (const std::string departure = schema_departure(j, schema); !departure.empty())
+    throw RuntimeError(path.filename().string() + " does not have the shape sfsreport writes, at " + departure);
   return j;
 }
 
@@ -57,6 +63,36 @@ json empty_row(const std::string& path, FolderKind kind) {
           {"alpha", triple({}, "")}, {"alpha_W", triple({}, "")}, {"checks_passed", nullptr}, {"checks_run", nullptr}};
 }
 
+/// Why a sweep's or an ensemble's summary no longer describes its members (a member re-run or
+/// re-reported since); empty when it does. Each member is read under its own shared lock.
+std::string members_out_of_date(const fs::path& dir, const json& members) {
+  if (!members.is_array()) return {};
+  for (const auto& m : members) {
+    const std::string folder = string_value(m, "folder"), hash = string_value(m, "report_sha256");
+    const fs::path rel(folder);
+    if (folder.empty() || rel.is_absolute() || rel.has_parent_path() || folder == "." || folder == "..")
+      return "a member's folder is not a folder inside it";
+    if (hash.empty()) return "it records no hash of member " + folder + "'s report.json (made by an older sfsreport)";
+    const fs::path member = dir / rel, file = member / "report.json";
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) return "member " + folder + " has no report.json";
+    const RunLock reading(member, RunLock::Mode::shared);
+    if (sha256_file(file) != hash) return "member " + folder + "'s report.json has changed since";
+    if (const std::string why = report_out_of_date(member, read_run_report(file, "index", "")); !why.empty())
+      return "member " + folder + ": " + why;
+  }
+  return {};
+}
+
+/// Marks the row out of date, its numbers withdrawn, when `why` says so.
+void mark_out_of_date(json& row, const std::string& why, const std::string& remedy) {
+  if (why.empty()) return;
+  row["state"] = "out of date";
+  row["reason"] = utf8_text(why + "; " + remedy);
+  for (const char* k : {"kappa", "alpha", "alpha_W"}) row[k] = triple({}, "");
+  row["checks_passed"] = nullptr, row["checks_run"] = nullptr;
+}
+
 /// A run folder's row from its report.json.
 void fill_run(json& row, const fs::path& dir) {
   const fs::path file = dir / "report.json";
@@ -72,6 +108,12 @@ void fill_run(json& row, const fs::path& dir) {
     return;
   }
   const json r = read_run_report(file, "index", "");
+  // A report that no longer describes the folder's files is not shown as its numbers.
+  if (const std::string why = report_out_of_date(dir, r); !why.empty()) {
+    row["preset"] = string_or_null(at(r, "/preset_name"));
+    mark_out_of_date(row, why, "run `sfsreport report` on the folder to make it current");
+    return;
+  }
   for (const auto& [key, type] : {std::pair<const char*, json::value_t>{"preset_name", json::value_t::string},
                                   {"width_exponent", json::value_t::object}, {"checks", json::value_t::array}})
     if (!r.contains(key) || r.at(key).type() != type)
@@ -110,6 +152,7 @@ void fill_ensemble(json& row, const fs::path& dir) {
     }
     row["checks_passed"] = passed, row["checks_run"] = run;
   }
+  mark_out_of_date(row, members_out_of_date(dir, members), "build the ensemble again to make it current");
 }
 
 /// A sweep's row: its members' numbers differ by design, so they stay on its own page.
@@ -125,6 +168,7 @@ void fill_sweep(json& row, const fs::path& dir) {
     row["cell"] = string_or_null(at(json::parse(read_text(dir / "preset.json")), "/geometry/type"));
   } catch (const std::exception&) {
   }
+  mark_out_of_date(row, members_out_of_date(dir, members), "run the sweep again to make it current");
 }
 
 std::string raw_relative_path(const fs::path& p, const fs::path& root) { return p.lexically_relative(root).generic_string(); }

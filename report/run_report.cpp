@@ -17,6 +17,7 @@
 #include "report/departures.hpp"
 #include "report/format.hpp"
 #include "report/paper_comparison.hpp"
+#include "report/schema_check.hpp"
 
 namespace sfs::report {
 
@@ -135,6 +136,10 @@ json read_run_report(const fs::path& path, const std::string& who, const std::st
   if (r.value("schema_version", json()) != report_schema_version)
     throw RuntimeError(who + ": " + path.string() + " has schema version " + r.value("schema_version", json(0)).dump() +
                        ", this sfsreport reads " + std::to_string(report_schema_version) + " (re-run `sfsreport report --force`)");
+  // Its whole shape before any of it is read: a departure is named by its key.
+  if (const std::string departure = schema_departure(r, "report.schema.json"); !departure.empty())
+    throw RuntimeError(who + ": " + path.string() + " does not have the shape sfsreport writes, at " + departure +
+                       " (edited by hand? re-run `sfsreport report --force " + path.parent_path().string() + "`)");
   return r;
 }
 

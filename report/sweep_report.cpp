@@ -12,6 +12,7 @@
 #include "report/compare_report.hpp"
 #include "report/format.hpp"
 #include "report/html.hpp"
+#include "report/report_currency.hpp"
 #include "report/run_report.hpp"
 
 namespace sfs::report {
@@ -63,12 +64,13 @@ json build_sweep(const fs::path& dir, const fs::path& figures_dir, const std::ve
   std::vector<json> reports;
   for (std::size_t i = 0; i < members.size(); ++i) {
     const fs::path file = dir / members[i].folder / "report.json";
-    const json r = read_run_report(file, "sweep", " (the member's build failed?)");
+    const json r = read_current_run_report(dir / members[i].folder, "sweep", " (the member's build failed?)");
     reports.push_back(r);
     // Everything the sweep reads of a report is read here, so that a key missing or of
     // another type is named with its file.
     try {
       rows.push_back(member_row(r, i, members[i]));
+      rows.back()["report_sha256"] = sha256_file(file);
       (void)compare_width_profiles(r, r);
       (void)r.at("preset_name").get<std::string>(), (void)r.at("description").get<std::string>(), (void)r.at("geometry");
     } catch (const json::exception& e) {

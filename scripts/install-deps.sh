@@ -8,8 +8,8 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   # numerics and I/O
   libeigen3-dev libhdf5-dev nlohmann-json3-dev libssl-dev zlib1g-dev
-  # command line and templates
-  libcli11-dev libkainjow-mustache-dev
+  # command line, templates, and the schema check of what the tool reads back (header-only)
+  libcli11-dev libkainjow-mustache-dev libvalijson-dev
   # rendering: VTK 9.1 (GLX build) driven off-screen through OSMesa
   libvtk9-dev libosmesa6-dev fonts-dejavu-core
   # the rendering fallback where no OSMesa context can be made

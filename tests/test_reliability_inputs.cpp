@@ -124,9 +124,15 @@ TEST_F(Reliability, NoLibraryExceptionReachesTheUser) {
   EXPECT_EQ(unreadable, 2) << again.dump(2);
 
   // The case: a report.json entry without "path"; and a key of another type. The
-  // comparison names the file and what is wrong.
+  // comparison names the file and the key (the report is checked against its schema first).
   for (const auto& [edit, said] : std::vector<std::pair<std::string, std::string>>{
-           {"/figures/0/path", "'path'"}, {"/checks/0/status", "'status'"}, {"/preset_name", "type must be string"},
+           {"/figures/0/path", "key 'figures[0]' (object): Missing required property 'path'"},
+           {"/checks/0/status", "key 'checks[0]' (object): Missing required property 'status'"},
+           {"/preset_name", "key 'preset_name' (number)"},
+           // (the fifth review's: "cannot use at() with number" named no key)
+           {"/width_profile/0", "key 'width_profile[0]' (number)"},
+           {"/width_exponent/kappa", "key 'width_exponent.kappa' (string)"},
+           {"/extra", "the top level (object)"},
            // (the fourth review's: a format or a schema version of another type was an internal error)
            {"/format", "is not an sfsreport report"}, {"/schema_version", "has schema version \"2\""}}) {
     const fs::path b = copy("broken-report");
@@ -135,6 +141,9 @@ TEST_F(Reliability, NoLibraryExceptionReachesTheUser) {
     else if (edit == "/checks/0/status") rep["checks"][0].erase("status");
     else if (edit == "/format") rep["format"] = 5;
     else if (edit == "/schema_version") rep["schema_version"] = "2";
+    else if (edit == "/width_profile/0") rep["width_profile"][0] = 3;
+    else if (edit == "/width_exponent/kappa") rep["width_exponent"]["kappa"] = "2.5";
+    else if (edit == "/extra") rep["a_key_sfsreport_does_not_write"] = 1;
     else rep["preset_name"] = 42;
     sfs::write_text_atomic(b / "report.json", rep.dump());
     r = run_binary({"report", "--compare", other.string(), b.string(), "-o", (tmp / "cmp-broken").string()});

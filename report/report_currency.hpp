@@ -1,0 +1,27 @@
+#pragma once
+// Whether a run folder's report.json still describes the files beside it. report.json
+// records the hashes of what it was made from: fields.h5 and analysis.h5 (the render
+// stage's provenance, which the report checked against both when it was made) and every
+// figure it shows. A later `simulate --force`, `analyze --force` or `render --force`
+// replaces those files without touching report.json, and a reader of report.json alone
+// (report --compare, a sweep or ensemble report, index) would take the old numbers for the
+// folder's. The stage stamps cannot decide this: they key on the tool's version, and reports
+// made by other revisions must stay readable.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace sfs::report {
+
+/// Empty when `report` (the parsed DIR/report.json) was made from DIR's current fields.h5,
+/// analysis.h5 and figures; otherwise what changed, e.g. "fields.h5 has changed since
+/// report.json was made".
+[[nodiscard]] std::string report_out_of_date(const std::filesystem::path& dir, const nlohmann::json& report);
+
+/// read_run_report(dir / "report.json", ...) that also refuses a report that no longer
+/// describes the folder: a RuntimeError names the file, what changed, and the command that
+/// makes it current.
+[[nodiscard]] nlohmann::json read_current_run_report(const std::filesystem::path& dir, const std::string& who,
+                                                     const std::string& missing_hint);
+
+}  // namespace sfs::report

@@ -1,0 +1,132 @@
+// Reliability of readers (README, "Reliability"): a report.json that no longer describes the
+// files beside it (fields.h5, analysis.h5 or a figure replaced since) is not compared, summed
+// into a sweep or an ensemble, or indexed as the folder's numbers; nor is a sweep's summary
+// whose members were re-reported since.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/atomic_file.hpp"
+#include "reliability_fixture.hpp"
+#include "test_util.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using sfs::test::Reliability;
+using sfs::test::run_binary;
+
+/// The index row of `path` (relative to the indexed root) in ROOT/index.json.
+json index_row(const fs::path& root, const std::string& path) {
+  const json index = json::parse(sfs::read_text(root / "index.json"));
+  for (const auto& r : index.at("rows"))
+    if (r.at("path") == path) return r;
+  return json();
+}
+
+}  // namespace
+
+TEST_F(Reliability, AReportThatNoLongerDescribesItsFolderIsNotReadAsCurrent) {
+  const fs::path root = dir_->path() / "currency";
+  fs::create_directories(root);
+  const fs::path partner = root / "partner";
+  fs::rename(copy("partner"), partner);
+
+  // Each way a stage replaces what report.json was made from, without the report: the
+  // review's (new fields under the old report), and others of the kind.
+  struct Case {
+    std::string name;
+    std::vector<std::string> command;  ///< after the folder
+    std::string changed;               ///< the file the refusal names
+  };
+  const std::vector<Case> cases = {
+      {"new-fields", {"simulate", "--force", "--set", "seed=8"}, "fields.h5"},
+      {"new-analysis", {"analyze", "--set", "analysis.I_cut=6e-5"}, "analysis.h5"},
+      {"new-figures", {"render", "--set", "render.width=420"}, "figures/"},
+  };
+  for (const auto& c : cases) {
+    const fs::path run = root / c.name;
+    fs::rename(copy(c.name), run);
+    std::vector<std::string> argv = {"--quiet", c.command.front(), run.string()};
+    argv.insert(argv.end(), c.command.begin() + 1, c.command.end());
+    if (c.name == "new-fields")  // the small ci preset's simulation keys, with the new seed
+      argv = sfs::test::with_small_ci("simulate", {"-o", run.string(), "--force", "--set", "seed=8"});
+    ASSERT_EQ(run_binary(argv).exit_code, 0) << c.name << ": " << sfs::read_text(run / "run.log");
+
+    const fs::path out = root / ("compare-" + c.name);
+    auto r = run_binary({"--quiet", "report", "--compare", run.string(), partner.string(), "-o", out.string()});
+    EXPECT_EQ(r.exit_code, 1) << c.name << ": " << r.output;
+    EXPECT_NE(r.output.find("report.json is out of date: " + c.changed), std::string::npos) << c.name << ": " << r.output;
+    EXPECT_FALSE(fs::exists(out)) << c.name;
+    // The other side as well.
+    r = run_binary({"--quiet", "report", "--compare", partner.string(), run.string(), "-o", out.string()});
+    EXPECT_EQ(r.exit_code, 1) << c.name << ": " << r.output;
+    EXPECT_FALSE(fs::exists(out)) << c.name;
+  }
+  // A figure removed by hand, and one edited by hand.
+  const fs::path hand = root / "hand-edited";
+  fs::rename(copy("hand-edited"), hand);
+  const json listed = json::parse(sfs::read_text(hand / "report.json")).at("figures");
+  ASSERT_GE(listed.size(), 2u);
+  fs::remove(hand / listed.at(0).at("path").get<std::string>());
+  sfs::write_text_atomic(hand / listed.at(1).at("path").get<std::string>(), "not the figure");
+
+  // The index shows each of them out of date, with what changed, and not their numbers.
+  ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
+  for (const auto& [path, changed] : std::vector<std::pair<std::string, std::string>>{
+           {"new-fields", "fields.h5 has changed"}, {"new-analysis", "analysis.h5 has changed"},
+           {"new-figures", "figures/"}, {"hand-edited", "is missing"}}) {
+    const json row = index_row(root, path);
+    ASSERT_TRUE(row.is_object()) << path;
+    EXPECT_EQ(row.at("state"), "out of date") << path;
+    EXPECT_NE(row.at("reason").get<std::string>().find(changed), std::string::npos) << path << ": " << row.dump();
+    EXPECT_TRUE(row.at("kappa").at("value").is_null()) << path;
+    EXPECT_TRUE(row.at("checks_passed").is_null()) << path;
+  }
+  EXPECT_EQ(index_row(root, "partner").at("state"), "reported");
+
+  // Its figures drawn again and `report` make a folder current again, and then it compares.
+  ASSERT_EQ(run_binary({"--quiet", "render", (root / "new-analysis").string()}).exit_code, 0);
+  ASSERT_EQ(run_binary({"--quiet", "report", (root / "new-analysis").string()}).exit_code, 0);
+  const auto r = run_binary({"--quiet", "report", "--compare", (root / "new-analysis").string(), partner.string(), "-o",
+                             (root / "compare-current").string()});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+TEST_F(Reliability, ASweepWhoseMembersWereReReportedIsNotIndexedAsCurrent) {
+  const fs::path root = dir_->path() / "sweep-currency";
+  const fs::path sweep = root / "sweep";
+  fs::create_directories(sweep);
+  fs::rename(copy("sweep-member"), sweep / "member-1");
+  // A one-member sweep over the shared run's own seed: its fields are taken as they are.
+  auto r = run_binary(sfs::test::with_small_ci("sweep", {"-o", sweep.string(), "--vary", "seed=7", "--reuse-fields"}));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
+  EXPECT_EQ(index_row(root, "sweep").at("state"), "reported") << index_row(root, "sweep").dump();
+
+  // The member analysed and reported again with another I_cut: the sweep's rows are its old numbers.
+  const fs::path member = sweep / "member-1";
+  ASSERT_EQ(run_binary({"--quiet", "analyze", member.string(), "--set", "analysis.I_cut=6e-5"}).exit_code, 0);
+  ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
+  json row = index_row(root, "sweep");
+  EXPECT_EQ(row.at("state"), "out of date") << row.dump();
+  EXPECT_NE(row.at("reason").get<std::string>().find("member-1: analysis.h5 has changed"), std::string::npos) << row.dump();
+  ASSERT_EQ(run_binary({"--quiet", "render", member.string()}).exit_code, 0);
+  ASSERT_EQ(run_binary({"--quiet", "report", member.string()}).exit_code, 0);
+  ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
+  row = index_row(root, "sweep");
+  EXPECT_EQ(row.at("state"), "out of date") << row.dump();
+  EXPECT_NE(row.at("reason").get<std::string>().find("member-1's report.json has changed since"), std::string::npos) << row.dump();
+
+  // A sweep.json of another shape is shown unreadable, with the key named.
+  json summary = json::parse(sfs::read_text(sweep / "sweep.json"));
+  summary["members"][0]["values"] = 5;
+  sfs::write_text_atomic(sweep / "sweep.json", summary.dump());
+  ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
+  row = index_row(root, "sweep");
+  EXPECT_EQ(row.at("state"), "unreadable") << row.dump();
+  EXPECT_NE(row.at("reason").get<std::string>().find("key 'members[0].values' (number)"), std::string::npos) << row.dump();
+}
