@@ -1,6 +1,7 @@
 #include "sim/preset_checks.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <vector>
 
@@ -48,6 +49,31 @@ void check_window_start(const Preset& p) {
           format_number(middles[middles.size() - 2], 17) + ", the middle of the last block but one"));
 }
 
+/// One key of a product that a size check bounds: its value, the size it has in a run of
+/// this tool's scale, and its power in the product (negative in a denominator).
+struct Factor {
+  std::string key;
+  double value;
+  double typical;
+  double power;
+};
+
+/// The key that makes the product too large: the one furthest above its typical size, on a
+/// log scale and weighted by its power. A size check names it, not the key it happens to
+/// compute the product from: `width_x = 1e300` is the width's fault, not the box height's.
+const Factor& culprit(const std::vector<Factor>& factors) {
+  const auto excess = [](const Factor& f) { return f.power * std::log(std::max(f.value, 1e-300) / f.typical); };
+  return *std::max_element(factors.begin(), factors.end(), [&](const Factor& a, const Factor& b) { return excess(a) < excess(b); });
+}
+
+/// "KEY = VALUE × ..." of every factor: the message shows what the product is made of.
+std::string product_of(const std::vector<Factor>& factors) {
+  std::string text;
+  for (const auto& f : factors)
+    text += (text.empty() ? "" : ", ") + f.key + " = " + num(f.value);
+  return text;
+}
+
 }  // namespace
 
 void check_preset(const Preset& p) {
@@ -62,6 +88,22 @@ void check_preset(const Preset& p) {
         "must be <= t_c/20 = " + num(tc / 20.0) + " (Hertz collision time t_c = " + num(tc) +
             " t0 for material.kn = " + num(m.kn) + " at integration.overlap_scale = " +
             num(p.integration.overlap_scale) + ")"));
+
+  // The driven walls must move by a small part of a grain per step: the time step resolves a
+  // collision (t_c/20 above), and a plate that moves further in one step than an overlap
+  // grows in it pushes grains through each other. 1 % of the smallest grain is far above any
+  // preset's drive (the paper's fastest, V = 0.5 at dt = 3.1e-4, is 1.6e-4 d per step).
+  const double max_step = 0.01 * dmin;
+  const bool linear_cell = p.geometry.type == GeometryType::linear;
+  const double wall_speed = linear_cell ? 0.5 * std::fabs(p.driving.velocity)
+                                        : std::fabs(p.driving.omega) * p.geometry.cylindrical.outer_radius;
+  if (!(wall_speed * p.integration.dt <= max_step)) {
+    const double largest = max_step / p.integration.dt / (linear_cell ? 0.5 : p.geometry.cylindrical.outer_radius);
+    throw ConfigError(config_message(
+        linear_cell ? "driving.velocity" : "driving.omega", num(linear_cell ? p.driving.velocity : p.driving.omega),
+        "moves the driven wall by " + num(wall_speed * p.integration.dt) + " d per step at integration.dt = " + num(p.integration.dt) +
+            ", more than 1 % of the smallest grain (" + num(max_step) + " d): its magnitude must be at most " + num(largest)));
+  }
 
   // Largest contact distance R_i + R_j (a wall grain may be the larger one) plus the skin.
   const double cutoff =
@@ -89,29 +131,46 @@ void check_preset(const Preset& p) {
   // Sizes that would not fit in memory (or overflow a step count) are refused here, before
   // anything is allocated: the pouring lattice, the box the engine's cells cover, the
   // sampler's grid, the number of steps.
+  // Each refusal names the key that makes the size too large (culprit), with the others.
+  const bool linear = p.geometry.type == GeometryType::linear;
   const double s = 1.05 * max_grain_diameter(p);
-  const double floor_area = p.geometry.type == GeometryType::linear
-                                ? p.geometry.linear.length_y * p.geometry.linear.width_x
-                                : 4.0 * p.geometry.cylindrical.outer_radius * p.geometry.cylindrical.outer_radius;
+  const double floor_area = linear ? p.geometry.linear.length_y * p.geometry.linear.width_x
+                                   : 4.0 * p.geometry.cylindrical.outer_radius * p.geometry.cylindrical.outer_radius;
+  const Factor width = linear ? Factor{"geometry.linear.width_x", p.geometry.linear.width_x, 10.0, 1.0}
+                              : Factor{"geometry.cylindrical.outer_radius", p.geometry.cylindrical.outer_radius, 10.0, 2.0};
+  const Factor height{"geometry.box_height", p.geometry.box_height, 10.0, 1.0};
   const double sites = floor_area * p.geometry.box_height / (s * s * s);
   constexpr double max_sites = 2.0e8;  // 2e8 sites: ~5 GB for the lattice alone
-  if (sites > max_sites)
-    throw ConfigError(config_message("geometry.box_height", num(p.geometry.box_height),
-                                     "the pouring region would hold ~" + num(sites) + " lattice sites, more than " +
-                                         num(max_sites) + " fit in memory: lower geometry.box_height or the cell's size"));
-  const double bins = (p.geometry.type == GeometryType::linear ? p.geometry.linear.width_x : p.geometry.cylindrical.outer_radius) *
-                          (p.geometry.box_height + 2.0) / (p.sampling.bin * p.sampling.bin);
+  if (sites > max_sites) {
+    std::vector<Factor> f = {width, height, {"material.diameter", p.material.diameter, 1.0, -3.0}};
+    if (linear) f.insert(f.begin() + 1, Factor{"geometry.linear.length_y", p.geometry.linear.length_y, 10.0, 1.0});
+    const Factor& key = culprit(f);
+    throw ConfigError(config_message(key.key, num(key.value),
+                                     "the pouring region would hold ~" + num(sites) + " lattice sites (" + product_of(f) +
+                                         "), more than " + num(max_sites) + " fit in memory"));
+  }
+  const double bins = (linear ? p.geometry.linear.width_x : p.geometry.cylindrical.outer_radius) * (p.geometry.box_height + 2.0) /
+                      (p.sampling.bin * p.sampling.bin);
   constexpr double max_bins = 1.0e7;
-  if (bins * static_cast<double>(p.sampling.blocks) > max_bins * 20.0 || bins > max_bins)
-    throw ConfigError(config_message("sampling.bin", num(p.sampling.bin),
-                                     "the cross-section grid would have ~" + num(bins) + " bins (x " +
-                                         std::to_string(p.sampling.blocks) + " time blocks): coarser bins, fewer blocks or a smaller cell"));
+  if (bins * static_cast<double>(p.sampling.blocks) > max_bins * 20.0 || bins > max_bins) {
+    const std::vector<Factor> f = {{width.key, width.value, 10.0, 1.0}, height, {"sampling.bin", p.sampling.bin, 1.0, -2.0},
+                                   {"sampling.blocks", static_cast<double>(p.sampling.blocks), 20.0, 1.0}};
+    const Factor& key = culprit(f);
+    throw ConfigError(config_message(key.key, num(key.value),
+                                     "the cross-section grid would have ~" + num(bins) + " bins in " + std::to_string(p.sampling.blocks) +
+                                         " time blocks (" + product_of(f) + "), more than " + num(max_bins) + " bins or " +
+                                         num(max_bins * 20.0) + " bins x blocks fit in memory"));
+  }
   const double steps = (p.run.duration + p.preparation.max_settle_time) / p.integration.dt;
   constexpr double max_steps = 1.0e15;  // far from int64's 9.2e18, and from any run that ends
-  if (steps > max_steps)
-    throw ConfigError(config_message("run.duration", num(p.run.duration),
-                                     "with integration.dt = " + num(p.integration.dt) + " this is ~" + num(steps) +
-                                         " steps, more than " + num(max_steps)));
+  if (steps > max_steps) {
+    const std::vector<Factor> f = {{"run.duration", p.run.duration, 1000.0, 1.0},
+                                   {"preparation.max_settle_time", p.preparation.max_settle_time, 1000.0, 1.0},
+                                   {"integration.dt", p.integration.dt, 1e-4, -1.0}};
+    const Factor& key = culprit(f);
+    throw ConfigError(config_message(key.key, num(key.value),
+                                     "the run would take ~" + num(steps) + " steps (" + product_of(f) + "), more than " + num(max_steps)));
+  }
 
   const auto capacity = static_cast<std::int64_t>(pour_sites(p).size());
   if (p.geometry.grains > capacity)

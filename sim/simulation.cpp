@@ -204,8 +204,10 @@ void check_checkpoint_settings(const json& meta, const Preset& p, bool settled_o
   if (diff.empty()) return;
   std::string keys;
   for (const auto& k : diff) keys += (keys.empty() ? "" : ", ") + k;
-  throw RuntimeError(action + " " + path.string() + ": it is of another run (" + keys + " differ from the preset); " + otherwise +
-                     ", or use the preset it was made with");
+  // The preset given contradicts the folder's run: bad input (exit 2), as a --reuse-fields of
+  // other settings is, not a failure while running.
+  throw ConfigError(action + " " + path.string() + ": it is of another run (" + keys + " differ from the preset); " + otherwise +
+                    ", or use the preset it was made with");
 }
 
 SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {

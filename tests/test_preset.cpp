@@ -123,13 +123,38 @@ INSTANTIATE_TEST_SUITE_P(
         RuleCase{"sampling.bin=2", "sampling.bin=4", "sampling.bin", "half the smallest cell"},
         RuleCase{"geometry.linear.length_y=6", "geometry.linear.length_y=2", "geometry.linear.length_y", "3 neighbour cutoffs"},
         RuleCase{"geometry.cylindrical.outer_radius=30", "geometry.cylindrical.outer_radius=20", "geometry.cylindrical.outer_radius", "larger than"},
-        RuleCase{"geometry.box_height=20", "geometry.box_height=1.5", "geometry.box_height", "twice"}),
+        RuleCase{"geometry.box_height=20", "geometry.box_height=1.5", "geometry.box_height", "twice"},
+        // sizes that would not fit in memory or in a step count: the key that makes them is
+        // named, not the one the size is computed from (the fifth review's width_x = 1e300)
+        RuleCase{"geometry.linear.width_x=14", "geometry.linear.width_x=1e+300", "geometry.linear.width_x", "lattice sites"},
+        RuleCase{"geometry.linear.length_y=6", "geometry.linear.length_y=1e+12", "geometry.linear.length_y", "lattice sites"},
+        RuleCase{"geometry.box_height=20", "geometry.box_height=1e+9", "geometry.box_height", "lattice sites"},
+        RuleCase{"run.duration=6", "run.duration=1e+14", "run.duration", "steps"},
+        RuleCase{"integration.dt=1e-4", "integration.dt=1e-16", "integration.dt", "steps"},
+        RuleCase{"preparation.max_settle_time=50", "preparation.max_settle_time=1e+13", "preparation.max_settle_time", "steps"},
+        // a drive that moves the plates through the grains (the fifth review's velocity = 1e30)
+        RuleCase{"driving.velocity=0.3", "driving.velocity=1e+30", "driving.velocity", "per step"},
+        RuleCase{"driving.velocity=-0.3", "driving.velocity=-200", "driving.velocity", "per step"}),
     [](const ::testing::TestParamInfo<RuleCase>& param_info) {
       std::string n = std::to_string(param_info.index) + "_" + param_info.param.bad;
       for (auto& ch : n)
         if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
       return n.substr(0, 60);
     });
+
+TEST(Preset, ACylindersDriveIsBoundedAtItsOuterWall) {
+  // The wall furthest from the axis moves fastest: omega R_o dt is what is bounded.
+  auto j = sfs::load_preset_json("cylindrical", {});
+  EXPECT_NO_THROW((void)sfs::sim::validated_preset(j));
+  sfs::apply_override(j, "driving.omega=1e9");
+  try {
+    (void)sfs::sim::validated_preset(j);
+    ADD_FAILURE() << "omega = 1e9 was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'driving.omega'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("per step"), std::string::npos) << e.what();
+  }
+}
 
 TEST(Preset, OverrideCreatesNestedObjectsAndParsesJsonValues) {
   json j = json::object();

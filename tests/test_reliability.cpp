@@ -128,7 +128,7 @@ TEST_F(Reliability, ResumeOfAnotherRunIsRefused) {
   const std::string stamp = sfs::sha256_file(run / ".stamps" / "simulate.json");
   const auto r = run_binary({"simulate", "-p", "ci", "--set", "run.duration=3", "--set", "sampling.t_end=3", "--set",
                              "run.checkpoint_every=4000", "--set", "driving.velocity=0.3", "-o", run.string(), "--resume", "--force"});
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, 2) << "the preset given contradicts the folder's run: bad input";
   EXPECT_NE(r.output.find("it is of another run"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("driving.velocity"), std::string::npos) << r.output;
   // The refused resume undid nothing (the fourth review's case): the finished run's stamp stays;

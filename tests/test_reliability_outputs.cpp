@@ -388,7 +388,7 @@ TEST_F(Reliability, ADeckStartsOnlyFromAPackingOfItsSettings) {
     const fs::path out = dir_->path() / ("deck-" + set.substr(0, set.find('=')));
     const auto r = run_binary({"--quiet", "lammps", "export", "-p", (run / "preset.json").string(), "--set", set, "-o", out.string(),
                                "--from", run.string()});
-    EXPECT_EQ(r.exit_code, 1) << set << ": " << r.output;
+    EXPECT_EQ(r.exit_code, 2) << set << ": " << r.output;
     EXPECT_NE(r.output.find("it is of another run (" + set.substr(0, set.find('=')) + " differ"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(out / "deck.in")) << set;
     EXPECT_FALSE(fs::exists(out / "preset.json")) << set;
