@@ -286,7 +286,7 @@ TEST_F(FolderKinds, ARefusedCommandLeavesNoFolderItMade) {
   EXPECT_FALSE(fs::exists(sweep));
   r = run_binary({"--quiet", "lammps", "export", "-p", (run / "preset.json").string(), "--from", run.string(), "-o", deck.string(),
                   "--set", "seed=99"});
-  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.output;  // the preset given contradicts the packing: bad input
   EXPECT_FALSE(fs::exists(deck));
   // A comparison refused over a report of the wrong shape leaves no comparison folder either.
   const fs::path broken = copy("broken-shape"), cmp = dir_->path() / "new-cmp";
