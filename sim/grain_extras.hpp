@@ -22,6 +22,8 @@ public:
   void add(std::uint32_t i, const double f[3], const double lever[3]) {
     e_.push_back({i, {f[0], f[1], f[2]}, {lever[0], lever[1], lever[2]}});
   }
+  /// Appends o's extras after this one's, in their order.
+  void append(const GrainExtras& o) { e_.insert(e_.end(), o.e_.begin(), o.e_.end()); }
   /// Once every extra of the step is in: each grain's in the order they came.
   void finish() {
     std::stable_sort(e_.begin(), e_.end(), [](const Extra& a, const Extra& b) { return a.grain < b.grain; });

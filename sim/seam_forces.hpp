@@ -4,8 +4,12 @@
 // partner j (sim/sector.hpp): the partner's position, velocity and angular velocity are
 // rotated by the pair's image into i's frame, the law runs on them exactly as in the force
 // loop, and j's share (the opposite force and its torque) is rotated back into j's frame.
-// One pass in pair order: the sums are the same bits on any thread count.
+// The pairs are split into one contiguous chunk per thread, each into its own buffers, which
+// are then joined in chunk order: the extras come out in pair order, as from one serial pass,
+// and the sums are the same bits on any thread count.
 #include <algorithm>
+#include <cstdint>
+#include <omp.h>
 #include <vector>
 
 #include "sim/contact.hpp"
@@ -50,15 +54,27 @@ struct SeamPairInput {
   return in;
 }
 
-/// The seam pairs' forces and torques, into out (added to the grains as their forces become
-/// final), and their statistics into st; advances their springs when Update. A pair that does not
-/// touch forgets its spring, as in the force loop. kept (if not null) receives the touching
-/// pairs.
+/// The fewest seam pairs per thread of the pass: a parallel region costs a few microseconds,
+/// about as much as 50 pairs, so a seam of a few pairs stays on one thread.
+inline constexpr std::size_t seam_pairs_per_thread = 48;
+
+/// One thread's buffers of the seam pass, kept from step to step (nothing is allocated once
+/// they have grown); each on its own cache lines, as its thread appends to it.
+struct alignas(64) SeamPart {
+  ForceStats st;
+  GrainExtras extras;
+  std::vector<SeamContact> kept;
+};
+
+/// Seam pairs k in [begin, end) into part: their forces and torques, statistics and (when
+/// keep) touching pairs; advances their springs when Update.
 template <bool Update, ContactLaw Law>
-void seam_forces(const Law& law, const Particles& p, SeamPairs& seam, const Sector& sec, double dt, ForceStats& st,
-                 GrainExtras& out_forces, std::vector<SeamContact>* kept) {
-  if (kept != nullptr) kept->clear();
-  for (std::size_t k = 0; k < seam.size(); ++k) {
+void seam_chunk(const Law& law, const Particles& p, SeamPairs& seam, const Sector& sec, double dt, std::size_t begin,
+                std::size_t end, bool keep, SeamPart& part) {
+  ForceStats st;
+  part.extras.clear();
+  part.kept.clear();
+  for (std::size_t k = begin; k < end; ++k) {
     double* h = &seam.history[3 * k];
     SeamPairInput in = seam_pair_input(p, seam, sec, k);
     if (!in.touching) {
@@ -74,19 +90,55 @@ void seam_forces(const Law& law, const Particles& p, SeamPairs& seam, const Sect
     if constexpr (Update) h[0] = s.x, h[1] = s.y, h[2] = s.z;
     const double ri = p.radius[i], rj = p.radius[j];
     const double fi[3] = {out.fx, out.fy, out.fz}, lever_i[3] = {ri * out.tx, ri * out.ty, ri * out.tz};
-    out_forces.add(static_cast<std::uint32_t>(i), fi, lever_i);
+    part.extras.add(static_cast<std::uint32_t>(i), fi, lever_i);
     // j's share in j's frame (the opposite force; the same torque's sign, as the force loop's).
     const Sector::Rotation to_j = sec.rotation(-seam.image[k]);
     double f[3] = {out.fx, out.fy, out.fz}, tor[3] = {out.tx, out.ty, out.tz};
     to_j.apply(f), to_j.apply(tor);
     const double fj[3] = {-f[0], -f[1], -f[2]}, lever_j[3] = {rj * tor[0], rj * tor[1], rj * tor[2]};
-    out_forces.add(static_cast<std::uint32_t>(j), fj, lever_j);
+    part.extras.add(static_cast<std::uint32_t>(j), fj, lever_j);
     ++st.contacts;
     st.free_contacts += !wall_i && !wall_j;
     st.max_overlap = std::max(st.max_overlap, out.overlap);
     st.sliding += out.capped != 0.0;
-    if (kept != nullptr)
-      kept->push_back({static_cast<std::uint32_t>(k), {out.fx, out.fy, out.fz}, {in.g.dx, in.g.dy, in.g.dz}});
+    if (keep) part.kept.push_back({static_cast<std::uint32_t>(k), {out.fx, out.fy, out.fz}, {in.g.dx, in.g.dy, in.g.dz}});
+  }
+  part.st = st;
+}
+
+/// The seam pairs' forces and torques, into out (added to the grains as their forces become
+/// final), and their statistics into st; advances their springs when Update. A pair that does not
+/// touch forgets its spring, as in the force loop. kept (if not null) receives the touching
+/// pairs. parts holds the threads' buffers between calls.
+template <bool Update, ContactLaw Law>
+void seam_forces(const Law& law, const Particles& p, SeamPairs& seam, const Sector& sec, double dt, ForceStats& st,
+                 GrainExtras& out_forces, std::vector<SeamContact>* kept, std::vector<SeamPart>& parts) {
+  if (kept != nullptr) kept->clear();
+  const std::size_t n = seam.size();
+  if (n == 0) return;
+  const int team =
+      static_cast<int>(std::clamp<std::size_t>(n / seam_pairs_per_thread, 1, static_cast<std::size_t>(omp_get_max_threads())));
+  if (parts.size() < static_cast<std::size_t>(team)) parts.resize(static_cast<std::size_t>(team));
+  const bool keep = kept != nullptr;
+  const auto nt = static_cast<std::size_t>(team);
+  if (team == 1) {
+    seam_chunk<Update>(law, p, seam, sec, dt, 0, n, keep, parts[0]);
+  } else {
+#pragma omp parallel num_threads(team)
+    {
+      const auto t = static_cast<std::size_t>(omp_get_thread_num());
+      if (t < nt) seam_chunk<Update>(law, p, seam, sec, dt, n * t / nt, n * (t + 1) / nt, keep, parts[t]);
+    }
+  }
+  // Joined in chunk order: pair order, whatever the team.
+  for (std::size_t t = 0; t < nt; ++t) {
+    const SeamPart& part = parts[t];
+    out_forces.append(part.extras);
+    st.contacts += part.st.contacts;
+    st.free_contacts += part.st.free_contacts;
+    st.sliding += part.st.sliding;
+    st.max_overlap = std::max(st.max_overlap, part.st.max_overlap);
+    if (keep) kept->insert(kept->end(), part.kept.begin(), part.kept.end());
   }
 }
 

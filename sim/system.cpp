@@ -221,14 +221,15 @@ const std::vector<std::uint32_t>& System::plane_candidates() {
 
 template <bool Update>
 void System::extra_forces() {
-  // Flat walls first, then the seam pairs: each grain's extras are added in this order, as a
-  // serial pass after the force loop would add them.
+  // Flat walls first, then the seam pairs (in parallel, joined in pair order): each grain's
+  // extras are added in this order, as a serial pass after the force loop would add them.
   extras_.clear();
   extra_stats_ = ForceStats{};
   plane_forces<Update>();
   const bool keep = scratch_.keep_pair_results;
   if (!keep) seam_contacts_.clear();
-  seam_forces<Update>(law_, p_, nl_.seam, c_.domain.sector, c_.dt, extra_stats_, extras_, keep ? &seam_contacts_ : nullptr);
+  seam_forces<Update>(law_, p_, nl_.seam, c_.domain.sector, c_.dt, extra_stats_, extras_, keep ? &seam_contacts_ : nullptr,
+                      seam_parts_);
   extras_.finish();
 }
 

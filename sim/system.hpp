@@ -218,6 +218,7 @@ private:
   std::vector<PlaneContact> plane_contacts_;  ///< the last evaluation's, when kept
   std::vector<SeamContact> seam_contacts_;    ///< likewise
   GrainExtras extras_;      ///< this step's flat-wall and seam forces, added at each grain's completion
+  std::vector<SeamPart> seam_parts_;  ///< the seam pass's per-thread buffers (sim/seam_forces.hpp)
   ForceStats extra_stats_;  ///< their statistics
   // Per-grain integration factors, 0 for wall grains (so the loops need no branch):
   // dt/2m, dt/(2 I/(m R^2) m R^2) as LAMMPS computes them, and dt.

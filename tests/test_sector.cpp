@@ -371,7 +371,8 @@ TEST(Sector, SectorCellGivesTheSameBitsOnOneTwoAndThreeThreads) {
     return s;
   };
   const System one = continue_with(1);
-  EXPECT_GT(one.neighbors().seam.size(), 20u);
+  // Enough seam pairs that three threads share the seam pass (sim/seam_forces.hpp).
+  EXPECT_GE(one.neighbors().seam.size(), 3 * sfs::sim::seam_pairs_per_thread);
   EXPECT_GT(one.seam_contacts().size() + 0u, 0u);
   EXPECT_GT(one.last_stats().contacts, 800);  // a settled, sheared pile
   EXPECT_TRUE(identical(one, continue_with(2)));
