@@ -82,7 +82,8 @@ void staged(const RunFolder& run, const StageInputs& in, const StageOptions& o, 
   // and again before the commit (something put there meanwhile).
   const auto refuse_nested = [&] {
     for (const auto& out : in.outputs) refuse_nested_entries(out);
-    if (in.stage == "simulate") refuse_nested_entries(run.checkpoints());
+    if (in.stage == "simulate")
+      for (const auto& folder : {run.checkpoints(), run.unfinished_checkpoints()}) refuse_nested_entries(folder);
   };
   refuse_nested();
   log::info(in.stage + ": running");
@@ -230,7 +231,7 @@ void run_build(const RunFolder& run, const Preset& preset, const StageOptions& o
   StageOptions each = o;
   each.record_preset = true;
   // Refused before the first stage, not after the simulation: the folders stages replace whole.
-  for (const auto& folder : {run.checkpoints(), run.figures()}) refuse_nested_entries(folder);
+  for (const auto& folder : {run.checkpoints(), run.unfinished_checkpoints(), run.figures()}) refuse_nested_entries(folder);
   run_simulate(run, preset, each);
   run_analyze(run, preset, each);
   run_render(run, preset, each);

@@ -9,6 +9,7 @@
 
 #include "core/errors.hpp"
 #include "core/log.hpp"
+#include "core/output_set.hpp"
 #include "sim/cell_builder.hpp"
 #include "sim/team_governor.hpp"
 
@@ -216,6 +217,9 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
   const auto drive_path = o.checkpoint_dir / "drive.ckpt";
   // A fresh run starts from nothing; a resume of a run whose checkpoints were committed with
   // its fields.h5 goes on from copies of them, and never writes over the finished run's.
+  // The folder holds only the run's checkpoint files: anything else (a folder, a link: a
+  // nested run folder put there) is refused, never removed with it.
+  refuse_nested_entries(o.checkpoint_dir);
   if (!o.resume) fs::remove_all(o.checkpoint_dir);
   bool copied = false;  // the copies go again if the resume is refused: they were never the run's
   if (o.resume && !fs::exists(o.checkpoint_dir) && !o.finished_checkpoint_dir.empty()) {

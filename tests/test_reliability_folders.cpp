@@ -241,14 +241,18 @@ TEST_F(FolderKinds, ACommandOnAParentTouchesNoMemberWithoutItsLock) {
   // A run folder copied into a run's figures/ or checkpoints/, which render and simulate
   // replace as a whole, under another command's lock (the fourth review's case): refused
   // before any work, named, and kept. (A link there is refused as every link is, below.)
-  for (const char* sub : {"figures", "checkpoints"}) {
+  // The sixth review's: checkpoints-unfinished/, which a fresh simulation removes, the same way.
+  for (const char* sub : {"figures", "checkpoints", "checkpoints-unfinished"}) {
     const fs::path holder = copy(std::string("holder-") + sub);
+    fs::create_directories(holder / sub);
     const fs::path inner = holder / sub / "copied-run";
     fs::rename(copy(std::string("copied-into-") + sub), inner);
     const sfs::RunLock reading(inner, sfs::RunLock::Mode::shared);
     const auto before = sfs::sha256_file(holder / "fields.h5");
     std::vector<std::vector<std::string>> commands = {sfs::test::with_small_ci("build", {"-o", holder.string(), "--force"})};
     if (std::string(sub) == "figures") commands.push_back({"--quiet", "render", holder.string(), "--force"});
+    if (std::string(sub) != "figures")
+      commands.push_back(sfs::test::with_small_ci("simulate", {"-o", holder.string(), "--force", "--set", "seed=9"}));
     for (const auto& args : commands) {
       const auto refused = run_binary(args);
       EXPECT_EQ(refused.exit_code, 2) << sub << ": " << refused.output;
