@@ -140,7 +140,9 @@ void check_preset(const Preset& p) {
                               : Factor{"geometry.cylindrical.outer_radius", p.geometry.cylindrical.outer_radius, 10.0, 2.0};
   const Factor height{"geometry.box_height", p.geometry.box_height, 10.0, 1.0};
   const double sites = floor_area * p.geometry.box_height / (s * s * s);
-  constexpr double max_sites = 2.0e8;  // 2e8 sites: ~5 GB for the lattice alone
+  // 2e7 sites: ~0.5 GB for the lattice alone, 70 times the largest bundled preset's (a cell
+  // that size would not settle in a day here), and counted by validation in under a second.
+  constexpr double max_sites = 2.0e7;
   if (sites > max_sites) {
     std::vector<Factor> f = {width, height, {"material.diameter", p.material.diameter, 1.0, -3.0}};
     if (linear) f.insert(f.begin() + 1, Factor{"geometry.linear.length_y", p.geometry.linear.length_y, 10.0, 1.0});
@@ -172,7 +174,7 @@ void check_preset(const Preset& p) {
                                      "the run would take ~" + num(steps) + " steps (" + product_of(f) + "), more than " + num(max_steps)));
   }
 
-  const auto capacity = static_cast<std::int64_t>(pour_sites(p).size());
+  const std::int64_t capacity = pour_site_count(p);
   if (p.geometry.grains > capacity)
     throw ConfigError(config_message(
         "geometry.grains", std::to_string(p.geometry.grains),

@@ -6,6 +6,7 @@
 
 #include "core/errors.hpp"
 #include "core/preset.hpp"
+#include "sim/cell_geometry.hpp"
 #include "sim/preset_checks.hpp"
 #include "test_util.hpp"
 
@@ -141,6 +142,26 @@ INSTANTIATE_TEST_SUITE_P(
         if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
       return n.substr(0, 60);
     });
+
+TEST(Preset, AHugeCellIsRefusedWithoutBuildingIt) {
+  // The sixth review's: a 3000 d x 3000 d floor was "valid" after 33 s and 6.4 GB, the pour
+  // lattice built to count its sites. Now it is counted, bounded, and the width named.
+  auto j = ci_json();
+  sfs::apply_override(j, "geometry.linear.width_x=3000");
+  sfs::apply_override(j, "geometry.linear.length_y=3000");
+  try {
+    (void)sfs::sim::validated_preset(j);
+    ADD_FAILURE() << "a 3000 x 3000 cell was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'geometry.linear.width_x'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lattice sites"), std::string::npos) << e.what();
+  }
+  // The bundled presets' lattices are counted as they are built.
+  for (const auto& n : sfs::bundled_presets()) {
+    const auto p = sfs::sim::validated_preset(sfs::load_preset_json(n, {}));
+    EXPECT_EQ(sfs::sim::pour_site_count(p), static_cast<std::int64_t>(sfs::sim::pour_sites(p).size())) << n;
+  }
+}
 
 TEST(Preset, ACylindersDriveIsBoundedAtItsOuterWall) {
   // The wall furthest from the axis moves fastest: omega R_o dt is what is bounded.
