@@ -17,10 +17,13 @@ FolderSession::FolderSession(const RunFolder& folder, FolderKind kind, const std
   check_output_folder(folder.dir(), kind, /*force=*/true);
   refuse_links_in(folder.dir());  // before anything is written, the kind's record first
   record_folder_kind(folder.dir(), kind);
-  // A killed command's half-made commit finished, its temporaries removed; a lock handed down
-  // by the parent comes with the folder already recovered by it (and with the parent's own
-  // work in progress there, which is not a killed writer's).
-  if (!lock.inherited()) recover_folder(folder.dir());
+  // A killed command's half-made commit finished, its temporaries removed. A lock handed down
+  // by the parent comes with the parent's own work in progress there (its staging folder),
+  // which is not a killed writer's temporaries; but a commit record is never the parent's
+  // (it commits after its child returns), so one is finished all the same: a descriptor
+  // handed over by whoever locked the folder cannot skip it.
+  if (lock.inherited()) finish_killed_commit(folder.dir());
+  else recover_folder(folder.dir());
   folder.create();
   log::open_file(folder.log());
   log::info("sfsreport " + version_string() + ": " + command + " in " + folder.dir().string());

@@ -104,7 +104,7 @@ void OutputSet::commit() {
   committed_ = true;
 }
 
-void recover_folder(const fs::path& dir) {
+void finish_killed_commit(const fs::path& dir) {
   const fs::path record = dir / commit_record;
   std::error_code ec;
   if (fs::exists(fs::symlink_status(record, ec))) {
@@ -147,6 +147,10 @@ void recover_folder(const fs::path& dir) {
               dir.string());
     finish(dir, dir / staging, names);
   }
+}
+
+void recover_folder(const fs::path& dir) {
+  finish_killed_commit(dir);
   remove_stale_temporaries(dir);
 }
 

@@ -41,6 +41,10 @@ private:
 /// it. Throws ConfigError naming the entry; a folder that does not exist passes.
 void refuse_nested_entries(const std::filesystem::path& folder);
 
+/// Under dir's lock: finishes the commit a killed command left half done (its record names the
+/// staging folder and the outputs to move), if there is one.
+void finish_killed_commit(const std::filesystem::path& dir);
+
 /// Under dir's lock, before anything reads it: finishes a commit a killed command left half
 /// done, then removes the temporaries killed writers left (remove_stale_temporaries).
 void recover_folder(const std::filesystem::path& dir);

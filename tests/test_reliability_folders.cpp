@@ -2,6 +2,7 @@
 // command may write into it, locks on nested folders and their forgery, member processes that
 // end with their parent, and links inside a folder.
 #include <gtest/gtest.h>
+#include <sys/file.h>
 
 #include <csignal>
 #include <fcntl.h>
@@ -368,6 +369,27 @@ TEST_F(Reliability, TheLockIsNotForgedFromTheEnvironment) {
   EXPECT_EQ(f.exit_code, 0) << f.output;
   EXPECT_EQ(sfs::read_text(free_run / "analysis.json"), "of the killed command's set");
   EXPECT_FALSE(fs::exists(free_run / ".sfsreport-commit.json"));
+
+  // The sixth review's case: a descriptor that holds the lock exclusively, taken by whoever
+  // hands it over (not a parent sfsreport), passes as one handed down; the command then
+  // skipped the pending commit and its own went over it. A handed-down lock still finishes a
+  // pending commit (a parent's is never pending while its child runs).
+  const fs::path self_run = copy("forged-self-locked");
+  const fs::path self_staging = self_run / ".render.tmp.99997";
+  fs::create_directories(self_staging);
+  sfs::write_text_atomic(self_staging / sfs::staging_marker, "sfsreport staging folder of render\n");
+  sfs::write_text_atomic(self_staging / "analysis.json", "of the killed command's set");
+  sfs::write_text_atomic(self_run / ".sfsreport-commit.json",
+                         nlohmann::json{{"stage", "render"}, {"staging", ".render.tmp.99997"}, {"names", {"analysis.json"}}}.dump());
+  const int self_fd = ::open((self_run / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(self_fd, 0);
+  ASSERT_EQ(::flock(self_fd, LOCK_EX | LOCK_NB), 0);
+  const auto g = run_binary({"--quiet", "report", self_run.string()}, -1, {"SFS_LOCK_FD=" + std::to_string(self_fd)});
+  ::close(self_fd);
+  EXPECT_EQ(g.exit_code, 0) << g.output;
+  EXPECT_EQ(sfs::read_text(self_run / "analysis.json"), "of the killed command's set");
+  EXPECT_FALSE(fs::exists(self_run / ".sfsreport-commit.json"));
+  EXPECT_FALSE(fs::exists(self_staging));
 }
 
 namespace {
