@@ -3,6 +3,7 @@
 #include <system_error>
 
 #include "core/errors.hpp"
+#include "core/run_folder.hpp"
 #include "core/sha256.hpp"
 #include "report/run_report.hpp"
 
@@ -31,13 +32,21 @@ std::string differs(const fs::path& file, const std::string& shown, const std::s
 }  // namespace
 
 std::string report_out_of_date(const fs::path& dir, const json& report) {
+  // report.json itself as `report` wrote it (its stamp records its hash; a folder without
+  // stamps, copied from elsewhere, cannot say).
+  const RunFolder run(dir);
+  if (const auto changed = changed_outputs(run, "report", {run.report_json(), run.index_html()}); !changed.empty())
+    return changed.front() + " has been changed since `sfsreport report` wrote it";
   // The render stage recorded both hashes, and the report refused to be made unless they
   // were the files' (check_inputs_belong in run_report.cpp).
   for (const auto& [name, pointer] : {std::pair{"fields.h5", "/provenance/stages/render/fields_sha256"},
                                       std::pair{"analysis.h5", "/provenance/stages/render/analysis_sha256"}})
     if (auto why = differs(dir / name, name, recorded(report, pointer)); !why.empty()) return why;
   if (!report.contains("figures") || !report.at("figures").is_array()) return "report.json lists no figures";
-  for (const auto& f : report.at("figures")) {
+  json shown = report.at("figures");
+  if (report.contains("data_files") && report.at("data_files").is_array())
+    for (const auto& f : report.at("data_files")) shown.push_back(f);
+  for (const auto& f : shown) {
     const std::string path = f.is_object() ? recorded(f, "/path") : std::string();
     // Only a file inside figures/ is looked at (the report wrote "figures/NAME").
     const fs::path rel(path);

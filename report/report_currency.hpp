@@ -2,7 +2,7 @@
 // Whether a run folder's report.json still describes the files beside it. report.json
 // records the hashes of what it was made from: fields.h5 and analysis.h5 (the render
 // stage's provenance, which the report checked against both when it was made) and every
-// figure it shows. A later `simulate --force`, `analyze --force` or `render --force`
+// figure and data file it shows; its own hash is in the report stage's stamp. A later `simulate --force`, `analyze --force` or `render --force`
 // replaces those files without touching report.json, and a reader of report.json alone
 // (report --compare, a sweep or ensemble report, index) would take the old numbers for the
 // folder's. The stage stamps cannot decide this: they key on the tool's version, and reports

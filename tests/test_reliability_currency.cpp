@@ -74,11 +74,34 @@ TEST_F(Reliability, AReportThatNoLongerDescribesItsFolderIsNotReadAsCurrent) {
   fs::remove(hand / listed.at(0).at("path").get<std::string>());
   sfs::write_text_atomic(hand / listed.at(1).at("path").get<std::string>(), "not the figure");
 
+  // The sixth review's: a number edited in report.json (its hash is in the report's stamp),
+  // and a data file the report lists replaced.
+  const fs::path forged = root / "forged-number";
+  fs::rename(copy("forged-number"), forged);
+  json forged_report = json::parse(sfs::read_text(forged / "report.json"));
+  forged_report["width_exponent"]["kappa"] = 123.456;
+  sfs::write_text_atomic(forged / "report.json", forged_report.dump(2) + "\n");
+  const fs::path data = root / "new-data-file";
+  fs::rename(copy("new-data-file"), data);
+  const json data_files = json::parse(sfs::read_text(data / "report.json")).at("data_files");
+  ASSERT_FALSE(data_files.empty());
+  sfs::write_text_atomic(data / data_files.at(0).at("path").get<std::string>(), "another snapshot");
+  for (const auto& [run, said] : std::vector<std::pair<fs::path, std::string>>{
+           {forged, "report.json has been changed since `sfsreport report` wrote it"},
+           {data, data_files.at(0).at("path").get<std::string>() + " has changed"}}) {
+    const fs::path out = root / "compare-forged";
+    const auto r = run_binary({"--quiet", "report", "--compare", run.string(), partner.string(), "-o", out.string()});
+    EXPECT_EQ(r.exit_code, 1) << run << ": " << r.output;
+    EXPECT_NE(r.output.find(said), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+
   // The index shows each of them out of date, with what changed, and not their numbers.
   ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
   for (const auto& [path, changed] : std::vector<std::pair<std::string, std::string>>{
            {"new-fields", "fields.h5 has changed"}, {"new-analysis", "analysis.h5 has changed"},
-           {"new-figures", "figures/"}, {"hand-edited", "is missing"}}) {
+           {"new-figures", "figures/"}, {"hand-edited", "is missing"}, {"forged-number", "report.json has been changed"},
+           {"new-data-file", "has changed"}}) {
     const json row = index_row(root, path);
     ASSERT_TRUE(row.is_object()) << path;
     EXPECT_EQ(row.at("state"), "out of date") << path;
