@@ -52,13 +52,17 @@ private:
   };
   std::vector<Level> levels_;
 
-  /// "a.b[2].c": the keys and indices down to the value being read.
+  /// "a.b[2].c": the keys and indices down to the value being read. An array above the
+  /// innermost level holds that value's container as its last element; the innermost one
+  /// receives the value next.
   [[nodiscard]] std::string path() const {
     std::string p;
-    for (const auto& l : levels_) {
+    for (std::size_t k = 0; k < levels_.size(); ++k) {
+      const Level& l = levels_[k];
       if (l.node->is_array()) {
+        const std::size_t size = l.node->size();
         p += '[';
-        p += std::to_string(l.node->size());
+        p += std::to_string(k + 1 < levels_.size() && size > 0 ? size - 1 : size);
         p += ']';
       } else {
         if (!p.empty()) p += '.';
@@ -86,6 +90,12 @@ private:
     return true;
   }
   bool open(json&& container) {
+    // Deeper than any file of the tool's needs: refused where it happens, named (a value's
+    // destructor recurses, so a file of a million '[' would overflow the stack).
+    if (levels_.size() >= max_json_depth) {
+      error = "key '" + path() + "': nests arrays or objects more than " + std::to_string(max_json_depth) + " deep";
+      return false;
+    }
     json* node = place(std::move(container));
     levels_.push_back({node, {}});
     return true;

@@ -10,7 +10,12 @@
 
 namespace sfs {
 
-/// Parses text strictly. `what` names it in the ConfigError: "WHAT: key 'a.b[2]': ...".
+/// The deepest nesting of arrays and objects the strict parser reads.
+inline constexpr std::size_t max_json_depth = 32;
+
+/// Parses text strictly. `what` names it in the ConfigError: "WHAT: key 'a.b[2]': ...",
+/// nesting deeper than max_json_depth included (nlohmann's SAX parser does not recurse, and the
+/// document is never built deeper).
 [[nodiscard]] nlohmann::json parse_strict_json(const std::string& text, const std::string& what);
 
 /// A json::exception's message without nlohmann's "[json.exception.KIND.N] " prefix ("key

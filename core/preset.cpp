@@ -333,24 +333,7 @@ Preset parse_preset(const json& j) {
 }
 
 json parse_json_text(const std::string& text, const std::string& what) {
-  // Nesting deeper than any preset needs is refused before parsing: a JSON value's
-  // destructor recurses, so a file of a million '[' would overflow the stack.
-  constexpr int max_depth = 32;
-  int depth = 0;
-  bool in_string = false, escaped = false;
-  for (const char c : text) {
-    if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
-      continue;
-    }
-    if (c == '"') in_string = true;
-    else if (c == '[' || c == '{') {
-      if (++depth > max_depth)
-        throw ConfigError(what + " nests arrays or objects more than " + std::to_string(max_depth) + " deep");
-    } else if (c == ']' || c == '}') --depth;
-  }
+  // Nesting deeper than any preset needs is refused by the strict parser, naming the key.
   return parse_strict_json(text, what);
 }
 

@@ -24,13 +24,11 @@ void RunFolder::create() const {
 }
 
 json RunFolder::read_preset() const {
+  // A run's preset.json is a preset like any other: one of a bad shape is bad input (exit 2,
+  // the key named), as `-p FILE` would be.
   if (!fs::exists(preset()))
-    throw RuntimeError("'" + dir_.string() + "' is not a run folder: it has no preset.json");
-  try {
-    return parse_json_text(read_preset_text(preset(), "run preset"), "run preset '" + preset().string() + "'");
-  } catch (const ConfigError& e) {
-    throw RuntimeError(e.what());
-  }
+    throw ConfigError("'" + dir_.string() + "' is not a run folder: it has no preset.json");
+  return parse_json_text(read_preset_text(preset(), "run preset"), "run preset '" + preset().string() + "'");
 }
 
 namespace {

@@ -37,7 +37,8 @@ public:
 
   /// Creates the folder (and figures/) if needed.
   void create() const;
-  /// Reads DIR/preset.json; throws RuntimeError naming the file when missing or corrupt.
+  /// Reads DIR/preset.json strictly; throws ConfigError (bad input) naming the file, and the
+  /// key where one is at fault, when it is missing or of a bad shape.
   [[nodiscard]] nlohmann::json read_preset() const;
 
 private:

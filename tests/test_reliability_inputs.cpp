@@ -81,9 +81,16 @@ TEST_F(Reliability, NoLibraryExceptionReachesTheUser) {
   text.replace(text.find("\"seed\":7"), 8, "\"seed\":1e999");
   sfs::write_text_atomic(run / "preset.json", text);
   auto r = run_binary({"report", run.string()});
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.exit_code, 2) << "a run's preset of a bad shape is bad input, as any preset: " << r.output;
   EXPECT_NE(r.output.find("key 'seed'"), std::string::npos) << r.output;
   expect_own_words(r, "run preset");
+  // (the sixth review's: a key given twice in a run's preset.json, for analyze)
+  text = p.dump();
+  text.replace(text.find("\"seed\":7"), 8, "\"seed\":7,\"seed\":8");
+  sfs::write_text_atomic(run / "preset.json", text);
+  r = run_binary({"analyze", run.string(), "--force"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("'seed'"), std::string::npos) << r.output;
 
   // The case: report --compare on a folder whose name is not UTF-8 (its name is a
   // label in compare.json, with the bytes that are not UTF-8 replaced).
@@ -223,8 +230,29 @@ TEST(ReliabilityPresets, AKeyGivenTwiceIsRefused) {
   sfs::write_text_atomic(run / "preset.json", "{\"name\": \"ci\", \"seed\": 7, \"seed\": 8}");
   sfs::write_text_atomic(run / "fields.h5", "");
   r = run_binary({"analyze", run.string()});
-  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("key 'seed' appears twice"), std::string::npos) << r.output;
+}
+
+TEST(ReliabilityPresets, NestingTooDeepIsRefusedNamingTheKey) {
+  // The sixth review's: the nesting refusal named no key. And a value inside nested arrays is
+  // named at its own index (the path counted one past it).
+  sfs::test::TempDir tmp;
+  const auto deep = [](const std::string& open, const std::string& close, int n) {
+    std::string s;
+    for (int k = 0; k < n; ++k) s += open;
+    s += "1";
+    for (int k = 0; k < n; ++k) s += close;
+    return s;
+  };
+  for (const auto& [text, key] : std::vector<std::pair<std::string, std::string>>{
+           {"{\"notes\": " + deep("[", "]", 5000) + "}", "key 'notes[0][0][0]"},
+           {"{\"geometry\": {\"linear\": " + deep("{\"x\": ", "}", 40) + "}}", "key 'geometry.linear.x.x.x"},
+           {"{\"analysis\": {\"I_cut_scan\": [1e-5, [2, 1e999]]}}", "key 'analysis.I_cut_scan[1][1]'"}}) {
+    const auto r = validate_text(tmp.path(), "deep", text);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(key), std::string::npos) << r.output;
+  }
 }
 
 TEST(ReliabilityPresets, EveryPresetIsReadWithTheSameLimits) {
