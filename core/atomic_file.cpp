@@ -1,6 +1,7 @@
 #include "core/atomic_file.hpp"
 
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <unistd.h>
@@ -103,16 +104,31 @@ void remove_stale_temporaries(const fs::path& dir) {
   for (const auto& p : stale) fs::remove_all(p, ec);
 }
 
+namespace {
+void write_temporary(const AtomicFile& file, std::string_view text) {
+  std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
+  if (!out) throw RuntimeError("cannot write '" + file.temp_path().string() + "'");
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.flush();
+  if (!out) throw RuntimeError("error while writing '" + file.temp_path().string() + "'");
+}
+}  // namespace
+
 void write_text_atomic(const fs::path& path, std::string_view text) {
   AtomicFile file(path);
-  {
-    std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
-    if (!out) throw RuntimeError("cannot write '" + file.temp_path().string() + "'");
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.flush();
-    if (!out) throw RuntimeError("error while writing '" + file.temp_path().string() + "'");
-  }
+  write_temporary(file, text);
   file.commit();
+}
+
+void write_texts_atomic(const std::vector<std::pair<fs::path, std::string_view>>& files) {
+  // Every temporary written before any is renamed: a full disk fails before the first rename
+  // and leaves the earlier files, all of them (the renames need no space).
+  std::vector<std::unique_ptr<AtomicFile>> temps;
+  for (const auto& [path, text] : files) {
+    temps.push_back(std::make_unique<AtomicFile>(path));
+    write_temporary(*temps.back(), text);
+  }
+  for (auto& t : temps) t->commit();
 }
 
 std::string read_text(const fs::path& path, std::size_t max_bytes) {

@@ -3,6 +3,8 @@
 // place only when complete, so a failed or interrupted stage never leaves a
 // half-written file where a good one was (rename is atomic within a filesystem).
 #include <cstdint>
+#include <utility>
+#include <vector>
 #include <filesystem>
 #include <string_view>
 
@@ -51,6 +53,11 @@ void remove_stale_temporaries(const std::filesystem::path& dir);
 
 /// Writes text to path atomically.
 void write_text_atomic(const std::filesystem::path& path, std::string_view text);
+
+/// Writes files that belong together (index.json and its index.html): every one is written
+/// in full under its temporary name before any replaces its target, so that a failed write
+/// leaves all the earlier files.
+void write_texts_atomic(const std::vector<std::pair<std::filesystem::path, std::string_view>>& files);
 
 /// Reads a whole file; throws RuntimeError naming the file when it cannot, when it is not a
 /// regular file (a FIFO or a device could never end: read through a link too), or when it is

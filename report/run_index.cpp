@@ -354,10 +354,10 @@ void index_stage(const fs::path& dir, bool force) {
       if (fs::exists(dir / f, ec))
         throw ConfigError("index: " + (dir / f).string() + " was not written by `sfsreport index`; --force replaces it");
   const json index = build_index(dir);
-  // Both are made before either is written, so a failure leaves the old pair intact.
-  const std::string html = render_index_html(index);
-  write_text_atomic(dir / "index.json", index.dump(2) + "\n");
-  write_text_atomic(dir / "index.html", html);
+  // Both are made and written in full before either replaces the old one, so a failure
+  // (a full disk) leaves the old pair intact.
+  const std::string html = render_index_html(index), text = index.dump(2) + "\n";
+  write_texts_atomic({{dir / "index.json", text}, {dir / "index.html", html}});
   const auto& c = index.at("counts");
   log::info("index: " + c.at("run").dump() + " runs, " + c.at("sweep").dump() + " sweeps, " + c.at("ensemble").dump() +
             " ensembles, " + index.at("skipped").at("count").dump() + " folders skipped -> " + (dir / "index.html").string());

@@ -400,3 +400,32 @@ TEST_F(Reliability, ADeckStartsOnlyFromAPackingOfItsSettings) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(driven / "deck.in"));
 }
+
+TEST_F(Reliability, AnIndexReplacesItsPairAsOne) {
+  // The sixth review's case: index.json and index.html were written one after the other, and
+  // a full disk left a new index.json beside the old index.html.
+  const fs::path root = dir_->path() / "index-pair";
+  fs::create_directories(root);
+  fs::rename(copy("indexed-1"), root / "a");
+  ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
+  const std::string json_before = sfs::sha256_file(root / "index.json"), html_before = sfs::sha256_file(root / "index.html");
+  fs::rename(copy("indexed-2"), root / "b");
+  // The new pair's sizes, from an index of a copy: a limit that lets the smaller new file be
+  // written in full and not the larger one is the review's case; a tiny one fails the first.
+  const fs::path twin = dir_->path() / "index-pair-twin";
+  fs::copy(root, twin, fs::copy_options::recursive);
+  ASSERT_EQ(run_binary({"--quiet", "index", twin.string(), "--force"}).exit_code, 0);
+  const auto json_size = static_cast<long>(fs::file_size(twin / "index.json"));
+  const auto html_size = static_cast<long>(fs::file_size(twin / "index.html"));
+  ASSERT_NE(json_size, html_size);
+  for (const long limit : {64L, std::min(json_size, html_size) + 16}) {
+    const auto r = run_binary({"--quiet", "index", root.string()}, limit);
+    EXPECT_NE(r.exit_code, 0) << limit << ": " << r.output;
+    EXPECT_EQ(sfs::sha256_file(root / "index.json"), json_before) << limit;
+    EXPECT_EQ(sfs::sha256_file(root / "index.html"), html_before) << limit;
+    EXPECT_TRUE(staging_folders(root).empty());
+    for (const auto& e : fs::directory_iterator(root)) EXPECT_FALSE(sfs::is_temporary_name(e.path())) << e.path();
+  }
+  ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
+  EXPECT_EQ(json::parse(sfs::read_text(root / "index.json")).at("rows").size(), 2u);
+}
