@@ -47,6 +47,12 @@ Preset effective_preset(const PresetArgs& a) {
   return sim::validated_preset(load_preset_json(a.preset, a.overrides));
 }
 
+/// What a stage command may change of a folder's preset: analyze its analysis keys, render its
+/// render keys, report none (it shows the analysis and the figures as they were made).
+std::string keys_taken(const std::string& command) {
+  return command == "analyze" ? "analysis keys only" : command == "render" ? "render keys only" : "no key that changes the folder";
+}
+
 /// analyze, render and report take no simulation key: the folder's preset must go on
 /// describing the fields.h5 it holds, which only simulate (or build, or lammps import) makes.
 void refuse_simulation_keys(const std::vector<std::string>& overrides, const std::string& command) {
@@ -54,7 +60,7 @@ void refuse_simulation_keys(const std::vector<std::string>& overrides, const std
     const std::string key = o.substr(0, o.find('='));
     if (is_simulation_key(key))
       throw ConfigError(command + ": --set " + o + ": '" + key + "' is a simulation key, and this folder's fields.h5 was " +
-                        "simulated with its own value; " + command + " takes analysis and render keys only (simulate " +
+                        "simulated with its own value; " + command + " takes " + keys_taken(command) + " (simulate " +
                         "again into a new folder: sfsreport build -p PRESET --set " + o + " -o NEW_FOLDER)");
   }
 }
@@ -67,7 +73,7 @@ void refuse_description_keys(const std::vector<std::string>& overrides, const st
     const std::string top = key.substr(0, key.find_first_of(".["));
     if (top == "name" || top == "description" || top == "notes")
       throw ConfigError(command + ": --set " + o + ": '" + key + "' describes the simulation, and this folder's preset is " +
-                        "the one that made its fields.h5; " + command + " takes analysis and render keys only");
+                        "the one that made its fields.h5; " + command + " takes " + keys_taken(command));
   }
 }
 

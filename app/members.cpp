@@ -67,7 +67,7 @@ std::vector<RunLock> build_members(const fs::path& dir, const Preset& parent, co
   const std::string self = self_executable();
   std::map<pid_t, int> running;
   std::vector<std::string> failed;
-  int done = 0;
+  int done = 0, succeeded = 0;
   SignalForwarding signals;
   while (!todo.empty() || !running.empty()) {
     while (!todo.empty() && static_cast<int>(running.size()) < jobs && signals.received() == 0) {
@@ -104,12 +104,13 @@ std::vector<RunLock> build_members(const fs::path& dir, const Preset& parent, co
                        (dir / m.folder / "run.log").string() + ")");
       log::warn(m.folder.string() + ": failed with exit code " + std::to_string(rc));
     } else {
+      ++succeeded;
       log::info(m.folder.string() + ": done [" + std::to_string(done) + " of " + std::to_string(n) + "]");
     }
   }
   if (signals.received() != 0) {
-    log::warn("stopped by signal " + std::to_string(signals.received()) + " with " + std::to_string(done) + " of " +
-              std::to_string(n) + " members done; the running ones were stopped too (continue with --resume)");
+    log::warn("stopped by signal " + std::to_string(signals.received()) + " with " + std::to_string(succeeded) + " of " +
+              std::to_string(n) + " members finished; the running ones were stopped too (continue with --resume)");
     signals.finish();
   }
   if (!failed.empty()) {
