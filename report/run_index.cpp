@@ -267,11 +267,13 @@ std::string value_text(const json& t) {
   return format_stat_sys(number_at(t, "value"), number_at(t, "err"), number_at(t, "sys"));
 }
 
-bool written_by_index(const fs::path& dir) {
+/// Empty when DIR/index.json is an index this tool wrote (of its schema); else why not.
+std::string not_written_by_index(const fs::path& dir) {
   try {
-    return read_json_file(dir / "index.json", "sfsreport-index").is_object();
-  } catch (const std::exception&) {
-    return false;
+    (void)read_json_file(dir / "index.json", "sfsreport-index");
+    return {};
+  } catch (const std::exception& e) {
+    return e.what();
   }
 }
 
@@ -349,10 +351,11 @@ void index_stage(const fs::path& dir, bool force) {
   if (kind != FolderKind::absent && kind != FolderKind::foreign)
     throw ConfigError("index: " + dir.string() + " is itself a " + to_string(kind) +
                       " folder, whose index.html is its own page; index the folder that holds it");
-  if (!force && !written_by_index(dir))
+  if (const std::string why = force ? std::string() : not_written_by_index(dir); !why.empty())
     for (const char* f : {"index.html", "index.json"})
       if (fs::exists(dir / f, ec))
-        throw ConfigError("index: " + (dir / f).string() + " was not written by `sfsreport index`; --force replaces it");
+        throw ConfigError("index: " + (dir / f).string() + " was not written by `sfsreport index` (" + why +
+                          "); --force replaces it");
   const json index = build_index(dir);
   // Both are made and written in full before either replaces the old one, so a failure
   // (a full disk) leaves the old pair intact.

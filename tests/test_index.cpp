@@ -193,6 +193,14 @@ void SfsreportFoldersAreRefusedAndForeignPagesKept() {
   const auto again = run_sfsreport("index " + mine.string());
   EXPECT_EQ(again.exit_code, 0) << again.output;
   EXPECT_EQ(json::parse(sfs::read_text(mine / "index.json")).at("counts").at("run"), 1);
+  // An index.json edited into another shape is no longer the tool's, and the refusal says
+  // where it departs (the sixth review's case named no key).
+  json edited = json::parse(sfs::read_text(mine / "index.json"));
+  edited["counts"]["run"] = "many";
+  sfs::write_text_atomic(mine / "index.json", edited.dump());
+  const auto foreign = run_sfsreport("index " + mine.string());
+  EXPECT_EQ(foreign.exit_code, 2) << foreign.output;
+  EXPECT_NE(foreign.output.find("key 'counts.run' (string)"), std::string::npos) << foreign.output;
 }
 
 }  // namespace
