@@ -106,6 +106,10 @@ TEST_F(Reliability, StagesRefuseInputsOfAnotherRun) {
   auto r = run_binary({"analyze", run.string(), "--force"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("driving.velocity"), std::string::npos) << r.output;
+  // It names the finished run's checkpoint it read, not the copy it removes again (the sixth
+  // review's).
+  EXPECT_NE(r.output.find((run / "checkpoints" / "drive.ckpt").string()), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("checkpoints-unfinished"), std::string::npos) << r.output;
   sfs::write_text_atomic(run / "preset.json", preset_before);
   // A fields.h5 newer than the analysis (simulate ran again, analyze did not): render refuses.
   auto f = sfs::read_fields(run / "fields.h5");
