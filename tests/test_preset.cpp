@@ -17,16 +17,25 @@ namespace {
 
 json ci_json() { return sfs::load_preset_json(std::string(SFS_SOURCE_DIR) + "/presets/ci.json", {}); }
 
-/// Applies one override to the ci preset and validates it; returns the error text ("" if valid).
-std::string verdict(const std::string& assignment) {
-  auto j = ci_json();
+/// Validates a preset; returns the error text ("" if valid).
+std::string refusal(const json& j) {
   try {
-    sfs::apply_override(j, assignment);
     (void)sfs::sim::validated_preset(j);
   } catch (const ConfigError& e) {
     return e.what();
   }
   return "";
+}
+
+/// Applies one override to the ci preset and validates it; returns the error text ("" if valid).
+std::string verdict(const std::string& assignment) {
+  auto j = ci_json();
+  try {
+    sfs::apply_override(j, assignment);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return refusal(j);
 }
 
 }  // namespace
@@ -149,13 +158,9 @@ TEST(Preset, AHugeCellIsRefusedWithoutBuildingIt) {
   auto j = ci_json();
   sfs::apply_override(j, "geometry.linear.width_x=3000");
   sfs::apply_override(j, "geometry.linear.length_y=3000");
-  try {
-    (void)sfs::sim::validated_preset(j);
-    ADD_FAILURE() << "a 3000 x 3000 cell was accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("'geometry.linear.width_x'"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("lattice sites"), std::string::npos) << e.what();
-  }
+  const std::string msg = refusal(j);
+  EXPECT_NE(msg.find("'geometry.linear.width_x'"), std::string::npos) << "a 3000 x 3000 cell: " << msg;
+  EXPECT_NE(msg.find("lattice sites"), std::string::npos) << msg;
   // The bundled presets' lattices are counted as they are built.
   for (const auto& n : sfs::bundled_presets()) {
     const auto p = sfs::sim::validated_preset(sfs::load_preset_json(n, {}));
@@ -168,13 +173,9 @@ TEST(Preset, ACylindersDriveIsBoundedAtItsOuterWall) {
   auto j = sfs::load_preset_json("cylindrical", {});
   EXPECT_NO_THROW((void)sfs::sim::validated_preset(j));
   sfs::apply_override(j, "driving.omega=1e9");
-  try {
-    (void)sfs::sim::validated_preset(j);
-    ADD_FAILURE() << "omega = 1e9 was accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("'driving.omega'"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("per step"), std::string::npos) << e.what();
-  }
+  const std::string msg = refusal(j);
+  EXPECT_NE(msg.find("'driving.omega'"), std::string::npos) << "omega = 1e9: " << msg;
+  EXPECT_NE(msg.find("per step"), std::string::npos) << msg;
 }
 
 TEST(Preset, OverrideCreatesNestedObjectsAndParsesJsonValues) {

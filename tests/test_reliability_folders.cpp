@@ -355,13 +355,16 @@ TEST_F(Reliability, TheLockIsNotForgedFromTheEnvironment) {
   // The second review's case: a descriptor of a .lock that nobody holds is no lock handed down
   // either. Taken for one, the command skipped the folder's recovery, and its own commit went
   // over a killed command's pending one. It takes the lock itself and finishes that commit.
+  // A killed command's pending commit of render's staging folder NAME, moving analysis.json.
+  const auto plant_pending_commit = [](const fs::path& folder, const std::string& name) {
+    fs::create_directories(folder / name);
+    sfs::write_text_atomic(folder / name / sfs::staging_marker, "sfsreport staging folder of render\n");
+    sfs::write_text_atomic(folder / name / "analysis.json", "of the killed command's set");
+    sfs::write_text_atomic(folder / ".sfsreport-commit.json",
+                           nlohmann::json{{"stage", "render"}, {"staging", name}, {"names", {"analysis.json"}}}.dump());
+  };
   const fs::path free_run = copy("forged-free");
-  const fs::path staging = free_run / ".render.tmp.99998";
-  fs::create_directories(staging);
-  sfs::write_text_atomic(staging / sfs::staging_marker, "sfsreport staging folder of render\n");
-  sfs::write_text_atomic(staging / "analysis.json", "of the killed command's set");
-  sfs::write_text_atomic(free_run / ".sfsreport-commit.json",
-                         nlohmann::json{{"stage", "render"}, {"staging", ".render.tmp.99998"}, {"names", {"analysis.json"}}}.dump());
+  plant_pending_commit(free_run, ".render.tmp.99998");
   const int free_fd = ::open((free_run / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
   ASSERT_GE(free_fd, 0);
   const auto f = run_binary({"--quiet", "report", free_run.string()}, -1, {"SFS_LOCK_FD=" + std::to_string(free_fd)});
@@ -376,11 +379,7 @@ TEST_F(Reliability, TheLockIsNotForgedFromTheEnvironment) {
   // pending commit (a parent's is never pending while its child runs).
   const fs::path self_run = copy("forged-self-locked");
   const fs::path self_staging = self_run / ".render.tmp.99997";
-  fs::create_directories(self_staging);
-  sfs::write_text_atomic(self_staging / sfs::staging_marker, "sfsreport staging folder of render\n");
-  sfs::write_text_atomic(self_staging / "analysis.json", "of the killed command's set");
-  sfs::write_text_atomic(self_run / ".sfsreport-commit.json",
-                         nlohmann::json{{"stage", "render"}, {"staging", ".render.tmp.99997"}, {"names", {"analysis.json"}}}.dump());
+  plant_pending_commit(self_run, self_staging.filename().string());
   const int self_fd = ::open((self_run / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
   ASSERT_GE(self_fd, 0);
   ASSERT_EQ(::flock(self_fd, LOCK_EX | LOCK_NB), 0);
