@@ -258,10 +258,12 @@ TEST(Cli, PresetsListShowValidate) {
   EXPECT_EQ(sfs::test::run_sfsreport("presets validate ci quick").exit_code, 0);
 }
 
-TEST(Cli, RunStagesOnAFolderWithoutPresetFailAtRuntime) {
+TEST(Cli, RunStagesOnAFolderWithoutPresetAreBadInput) {
+  // A folder that is no run folder given to a stage is bad input (exit 2), as a folder that
+  // does not exist is, and as a run's preset.json of a bad shape is.
   sfs::test::TempDir dir;
   const auto r = sfs::test::run_sfsreport("analyze " + dir.path().string());
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("preset.json"), std::string::npos) << r.output;
 }
 

@@ -106,10 +106,6 @@ TEST_F(Reliability, StagesRefuseInputsOfAnotherRun) {
   auto r = run_binary({"analyze", run.string(), "--force"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("driving.velocity"), std::string::npos) << r.output;
-  // It names the finished run's checkpoint it read, not the copy it removes again (the sixth
-  // review's).
-  EXPECT_NE(r.output.find((run / "checkpoints" / "drive.ckpt").string()), std::string::npos) << r.output;
-  EXPECT_EQ(r.output.find("checkpoints-unfinished"), std::string::npos) << r.output;
   sfs::write_text_atomic(run / "preset.json", preset_before);
   // A fields.h5 newer than the analysis (simulate ran again, analyze did not): render refuses.
   auto f = sfs::read_fields(run / "fields.h5");
@@ -135,6 +131,10 @@ TEST_F(Reliability, ResumeOfAnotherRunIsRefused) {
   EXPECT_EQ(r.exit_code, 2) << "the preset given contradicts the folder's run: bad input";
   EXPECT_NE(r.output.find("it is of another run"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("driving.velocity"), std::string::npos) << r.output;
+  // It names the finished run's checkpoint it read, not the copy it removes again (the sixth
+  // review's).
+  EXPECT_NE(r.output.find((run / "checkpoints" / "drive.ckpt").string()), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("checkpoints-unfinished"), std::string::npos) << r.output;
   // The refused resume undid nothing (the fourth review's case): the finished run's stamp stays;
   // and it left no copies of the finished run's checkpoints behind (the fifth review's).
   EXPECT_EQ(sfs::sha256_file(run / ".stamps" / "simulate.json"), stamp);
