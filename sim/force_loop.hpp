@@ -82,6 +82,15 @@ struct ForceStats {
   std::int64_t free_contacts = 0;   ///< touching pairs between two free grains
   double max_overlap = 0.0;         ///< largest overlap [d]
   std::int64_t sliding = 0;         ///< contacts at the Coulomb cap
+  /// Adds another part's statistics (counts summed, the largest overlap kept: exact in any
+  /// order, so the threads' parts give the same totals on any thread count).
+  ForceStats& operator+=(const ForceStats& o) {
+    contacts += o.contacts;
+    free_contacts += o.free_contacts;
+    sliding += o.sliding;
+    max_overlap = std::max(max_overlap, o.max_overlap);
+    return *this;
+  }
 };
 
 /// Per-thread "my owners' records of evaluation e are written" flags, each on its own cache
@@ -598,12 +607,7 @@ ForceStats evaluate_forces(const Law& law, Particles& p, NeighborList& nl, const
   }
   s.balance.report(s.busy);
   ForceStats total;
-  for (const ForceStats& t : s.thread_stats) {
-    total.contacts += t.contacts;
-    total.free_contacts += t.free_contacts;
-    total.sliding += t.sliding;
-    total.max_overlap = std::max(total.max_overlap, t.max_overlap);
-  }
+  for (const ForceStats& t : s.thread_stats) total += t;
   return total;
 }
 

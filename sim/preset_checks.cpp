@@ -94,13 +94,13 @@ void check_preset(const Preset& p) {
   // grows in it pushes grains through each other. 1 % of the smallest grain is far above any
   // preset's drive (the paper's fastest, V = 0.5 at dt = 3.1e-4, is 1.6e-4 d per step).
   const double max_step = 0.01 * dmin;
-  const bool linear_cell = p.geometry.type == GeometryType::linear;
-  const double wall_speed = linear_cell ? 0.5 * std::fabs(p.driving.velocity)
+  const bool linear = p.geometry.type == GeometryType::linear;
+  const double wall_speed = linear ? 0.5 * std::fabs(p.driving.velocity)
                                         : std::fabs(p.driving.omega) * p.geometry.cylindrical.outer_radius;
   if (!(wall_speed * p.integration.dt <= max_step)) {
-    const double largest = max_step / p.integration.dt / (linear_cell ? 0.5 : p.geometry.cylindrical.outer_radius);
+    const double largest = max_step / p.integration.dt / (linear ? 0.5 : p.geometry.cylindrical.outer_radius);
     throw ConfigError(config_message(
-        linear_cell ? "driving.velocity" : "driving.omega", num(linear_cell ? p.driving.velocity : p.driving.omega),
+        linear ? "driving.velocity" : "driving.omega", num(linear ? p.driving.velocity : p.driving.omega),
         "moves the driven wall by " + num(wall_speed * p.integration.dt) + " d per step at integration.dt = " + num(p.integration.dt) +
             ", more than 1 % of the smallest grain (" + num(max_step) + " d): its magnitude must be at most " + num(largest)));
   }
@@ -132,7 +132,6 @@ void check_preset(const Preset& p) {
   // anything is allocated: the pouring lattice, the box the engine's cells cover, the
   // sampler's grid, the number of steps.
   // Each refusal names the key that makes the size too large (culprit), with the others.
-  const bool linear = p.geometry.type == GeometryType::linear;
   const double s = 1.05 * max_grain_diameter(p);
   const double floor_area = linear ? p.geometry.linear.length_y * p.geometry.linear.width_x
                                    : 4.0 * p.geometry.cylindrical.outer_radius * p.geometry.cylindrical.outer_radius;

@@ -134,10 +134,7 @@ void seam_forces(const Law& law, const Particles& p, SeamPairs& seam, const Sect
   for (std::size_t t = 0; t < nt; ++t) {
     const SeamPart& part = parts[t];
     out_forces.append(part.extras);
-    st.contacts += part.st.contacts;
-    st.free_contacts += part.st.free_contacts;
-    st.sliding += part.st.sliding;
-    st.max_overlap = std::max(st.max_overlap, part.st.max_overlap);
+    st += part.st;
     if (keep) kept->insert(kept->end(), part.kept.begin(), part.kept.end());
   }
 }

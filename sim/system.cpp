@@ -233,13 +233,7 @@ void System::extra_forces() {
   extras_.finish();
 }
 
-ForceStats System::with_extra_stats(ForceStats s) const {
-  s.contacts += extra_stats_.contacts;
-  s.free_contacts += extra_stats_.free_contacts;
-  s.sliding += extra_stats_.sliding;
-  s.max_overlap = std::max(s.max_overlap, extra_stats_.max_overlap);
-  return s;
-}
+ForceStats System::with_extra_stats(ForceStats s) const { return s += extra_stats_; }
 
 template <bool Update>
 void System::plane_forces() {
