@@ -2,6 +2,7 @@
 
 #include "core/log.hpp"
 #include "core/output_set.hpp"
+#include "report/report_currency.hpp"
 #include "report/ensemble_report.hpp"
 
 namespace sfs::app {
@@ -26,6 +27,7 @@ void run_ensemble(const fs::path& dir, const Preset& preset, const StageOptions&
   const auto member_locks = build_members(dir, preset, members, stage, {o.jobs, o.threads}, set.staging());
   report::ensemble_report_stage(dir, set.staging(), report_members, o.error_model_factor);
   set.commit();
+  report::record_summary(dir, "ensemble.json");  // what the index checks it against (report/report_currency.hpp)
   log::info("report: " + fs::absolute(dir / "index.html").lexically_normal().string());
 }
 

@@ -12,6 +12,7 @@
 #include "core/log.hpp"
 #include "core/output_set.hpp"
 #include "render/sweep_figures.hpp"
+#include "report/report_currency.hpp"
 #include "report/sweep_report.hpp"
 #include "sim/preset_checks.hpp"
 
@@ -172,6 +173,7 @@ void run_sweep(const fs::path& dir, const json& base, const std::vector<Variatio
       if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
   report::sweep_report_stage(dir, set.staging(), keys, entries, law, figures);
   set.commit();
+  report::record_summary(dir, "sweep.json");  // what the index checks it against (report/report_currency.hpp)
   log::info("report: " + fs::absolute(dir / "index.html").lexically_normal().string());
 }
 

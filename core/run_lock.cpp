@@ -83,25 +83,45 @@ RunLock::RunLock(const fs::path& dir, Mode mode) : dir_(dir) {
                          (mode == Mode::shared ? std::string() : ", or write to another folder"));
     throw RuntimeError("cannot lock folder '" + dir.string() + "': " + std::strerror(e));
   }
+  lock_the_folder_itself(mode);
   // A reader may not finish a killed command's commit (that needs the writer's lock), nor
   // read the half-moved set it left: refused, with what finishes it.
   struct stat record{};
   if (mode == Mode::shared && ::lstat((dir / commit_record_file).c_str(), &record) == 0) {
-    ::close(fd_);
-    fd_ = -1;
+    release();
     throw RuntimeError("folder '" + dir.string() + "' holds the half-committed outputs of a killed command; run `sfsreport report " +
                        dir.string() + "` (any command that writes the folder finishes the commit), then read it again");
   }
 }
 
-RunLock::RunLock(RunLock&& other) noexcept : dir_(std::move(other.dir_)), fd_(other.fd_), inherited_(other.inherited_) {
-  other.fd_ = -1;
+void RunLock::lock_the_folder_itself(Mode mode) {
+  dir_fd_ = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir_fd_ < 0) return;  // (a folder this user may enter but not list: .lock decides)
+  if (::flock(dir_fd_, (mode == Mode::shared ? LOCK_SH : LOCK_EX) | LOCK_NB) == 0) return;
+  const int e = errno;
+  ::close(dir_fd_);
+  dir_fd_ = -1;
+  if (e != EWOULDBLOCK) return;  // no flock on directories here (NFS): .lock decides
+  release();
+  throw RuntimeError("folder '" + dir_.string() +
+                     "' is in use by another sfsreport process, which holds the folder itself: its .lock was removed or "
+                     "replaced while that process ran; wait for it to finish" +
+                     (mode == Mode::shared ? std::string() : ", or write to another folder"));
 }
 
-RunLock::~RunLock() {
-  // Closing releases the flock, unless a child still holds the same open file.
+void RunLock::release() {
+  // Closing releases a flock, unless a child still holds the same open file.
+  if (dir_fd_ >= 0) ::close(dir_fd_);
   if (fd_ >= 0) ::close(fd_);
+  dir_fd_ = fd_ = -1;
 }
+
+RunLock::RunLock(RunLock&& other) noexcept
+    : dir_(std::move(other.dir_)), fd_(other.fd_), dir_fd_(other.dir_fd_), inherited_(other.inherited_) {
+  other.fd_ = other.dir_fd_ = -1;
+}
+
+RunLock::~RunLock() { release(); }
 
 std::string RunLock::child_environment() const { return std::string(lock_fd_variable) + "=" + std::to_string(fd_); }
 

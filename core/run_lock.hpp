@@ -11,6 +11,13 @@
 // it in SFS_LOCK_FD. The child takes it only when that descriptor is this folder's .lock (the
 // same file) and holds its flock — flock succeeds on it only for the open file the lock was
 // taken on — so an outside process cannot forge it by setting the variable.
+//
+// The lock is taken on the folder itself as well (a flock on its directory, in the same mode):
+// .lock is a name that a user can delete while a writer holds it, and a second writer would
+// then lock a fresh .lock beside the first. The directory cannot be swapped under a running
+// command that way. Where the file system refuses flock on a directory (NFS emulates flock
+// with byte-range locks, which a directory opened for reading cannot take), .lock alone
+// decides, as before.
 #include <filesystem>
 #include <string>
 
@@ -38,8 +45,14 @@ public:
   [[nodiscard]] std::string child_environment() const;
 
 private:
+  /// Takes the directory's flock after .lock's; throws, releasing both, when another process
+  /// holds it.
+  void lock_the_folder_itself(Mode mode);
+  void release();
+
   std::filesystem::path dir_;
   int fd_ = -1;
+  int dir_fd_ = -1;  ///< the folder's own flock (-1 where the file system has none, or inherited)
   bool inherited_ = false;
 };
 

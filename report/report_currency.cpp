@@ -2,6 +2,7 @@
 
 #include <system_error>
 
+#include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/run_folder.hpp"
 #include "core/sha256.hpp"
@@ -29,14 +30,41 @@ std::string differs(const fs::path& file, const std::string& shown, const std::s
   return {};
 }
 
+/// Why `outputs` are not the files `stage`'s stamp in dir recorded (named by the first that
+/// changed or went); empty when they are. Without a readable stamp: out of date when
+/// `required` (the writer is a revision that stamps), else nothing can be said (a folder
+/// copied from an older revision).
+std::string stamped_outputs_changed(const fs::path& dir, const std::string& stage, const std::vector<fs::path>& outputs,
+                                    bool required, const std::string& writer) {
+  const fs::path stamp = dir / ".stamps" / (stage + ".json");
+  std::error_code ec;
+  bool readable = false;
+  if (!fs::is_symlink(stamp, ec) && fs::is_regular_file(stamp, ec)) try {
+      const json j = json::parse(read_text(stamp));
+      readable = j.is_object() && j.contains("outputs") && j.at("outputs").is_object();
+    } catch (const std::exception&) {
+    }
+  if (!readable)
+    return required ? "its stamp .stamps/" + stage + ".json, which records the hash of " + outputs.front().filename().string() +
+                          ", is missing or unreadable (a command killed after its commit, or the stamp removed)"
+                    : std::string();
+  if (const auto changed = changed_outputs(RunFolder(dir), stage, outputs); !changed.empty())
+    return changed.front() + " has been changed since " + writer + " wrote it";
+  return {};
+}
+
 }  // namespace
 
 std::string report_out_of_date(const fs::path& dir, const json& report) {
   // report.json itself as `report` wrote it (its stamp records its hash; a folder without
   // stamps, copied from elsewhere, cannot say).
+  // A report that records the render stage's hashes was made by a revision that stamps it, so
+  // without a readable stamp it cannot be shown current.
   const RunFolder run(dir);
-  if (const auto changed = changed_outputs(run, "report", {run.report_json(), run.index_html()}); !changed.empty())
-    return changed.front() + " has been changed since `sfsreport report` wrote it";
+  const bool stamped = !recorded(report, "/provenance/stages/render/fields_sha256").empty();
+  if (auto why = stamped_outputs_changed(dir, "report", {run.report_json(), run.index_html()}, stamped, "`sfsreport report`");
+      !why.empty())
+    return why;
   // The render stage recorded both hashes, and the report refused to be made unless they
   // were the files' (check_inputs_belong in run_report.cpp).
   for (const auto& [name, pointer] : {std::pair{"fields.h5", "/provenance/stages/render/fields_sha256"},
@@ -56,6 +84,26 @@ std::string report_out_of_date(const fs::path& dir, const json& report) {
     if (auto why = differs(dir / rel, path, recorded(f, "/sha256")); !why.empty()) return why;
   }
   return {};
+}
+
+namespace {
+
+/// The stamp's stage name of a summary file: "sweep" for sweep.json.
+std::string summary_stage(const std::string& summary_file) { return fs::path(summary_file).stem().string(); }
+
+StageInputs summary_inputs(const fs::path& dir, const std::string& summary_file) {
+  return {summary_stage(summary_file), json::object(), {}, {dir / summary_file, dir / "index.html"}};
+}
+
+}  // namespace
+
+std::string summary_out_of_date(const fs::path& dir, const std::string& summary_file, bool made_here) {
+  return stamped_outputs_changed(dir, summary_stage(summary_file), summary_inputs(dir, summary_file).outputs, made_here,
+                                 "sfsreport");
+}
+
+void record_summary(const fs::path& dir, const std::string& summary_file) {
+  record_stage(RunFolder(dir), summary_inputs(dir, summary_file));
 }
 
 json read_current_run_report(const fs::path& dir, const std::string& who, const std::string& missing_hint) {

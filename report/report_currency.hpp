@@ -24,4 +24,18 @@ namespace sfs::report {
 [[nodiscard]] nlohmann::json read_current_run_report(const std::filesystem::path& dir, const std::string& who,
                                                      const std::string& missing_hint);
 
+/// A sweep's or an ensemble's own summary (sweep.json or ensemble.json, and its index.html)
+/// as the command wrote it: the command records both hashes in the folder's stamp of the same
+/// name (.stamps/sweep.json) once it has committed them. Empty when they are the files the
+/// stamp recorded; otherwise which one changed. `made_here` says whether the summary was made
+/// by a revision that stamps it (it records its members' report hashes): only such a summary
+/// without a stamp (a command killed between its commit and its stamp, or a stamp deleted) is
+/// out of date; an older one cannot say.
+[[nodiscard]] std::string summary_out_of_date(const std::filesystem::path& dir, const std::string& summary_file,
+                                              bool made_here);
+
+/// Records the hashes of dir/summary_file and dir/index.html in the stamp that
+/// summary_out_of_date reads. Under dir's lock, after the summary's commit.
+void record_summary(const std::filesystem::path& dir, const std::string& summary_file);
+
 }  // namespace sfs::report

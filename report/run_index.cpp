@@ -84,6 +84,17 @@ std::string members_out_of_date(const fs::path& dir, const json& members) {
   return {};
 }
 
+/// Why a sweep's or an ensemble's summary file (or its page) is not the one its command wrote,
+/// or its members no longer what it summarised; empty when both are.
+std::string summary_or_members_out_of_date(const fs::path& dir, const std::string& summary_file, const json& members) {
+  // A summary that records its members' report hashes was made by a revision that stamps it.
+  const bool made_here = members.is_array() && std::any_of(members.begin(), members.end(), [](const json& m) {
+                           return !string_value(m, "report_sha256").empty();
+                         });
+  if (std::string why = summary_out_of_date(dir, summary_file, made_here); !why.empty()) return why;
+  return members_out_of_date(dir, members);
+}
+
 /// Marks the row out of date, its numbers withdrawn, when `why` says so.
 void mark_out_of_date(json& row, const std::string& why, const std::string& remedy) {
   if (why.empty()) return;
@@ -152,7 +163,7 @@ void fill_ensemble(json& row, const fs::path& dir) {
     }
     row["checks_passed"] = passed, row["checks_run"] = run;
   }
-  mark_out_of_date(row, members_out_of_date(dir, members), "build the ensemble again to make it current");
+  mark_out_of_date(row, summary_or_members_out_of_date(dir, "ensemble.json", members), "build the ensemble again to make it current");
 }
 
 /// A sweep's row: its members' numbers differ by design, so they stay on its own page.
@@ -168,7 +179,7 @@ void fill_sweep(json& row, const fs::path& dir) {
     row["cell"] = string_or_null(at(json::parse(read_text(dir / "preset.json")), "/geometry/type"));
   } catch (const std::exception&) {
   }
-  mark_out_of_date(row, members_out_of_date(dir, members), "run the sweep again to make it current");
+  mark_out_of_date(row, summary_or_members_out_of_date(dir, "sweep.json", members), "run the sweep again to make it current");
 }
 
 std::string raw_relative_path(const fs::path& p, const fs::path& root) { return p.lexically_relative(root).generic_string(); }

@@ -203,6 +203,39 @@ void SfsreportFoldersAreRefusedAndForeignPagesKept() {
   EXPECT_NE(foreign.output.find("key 'counts.run' (string)"), std::string::npos) << foreign.output;
 }
 
+/// The sixth review's C6, for an ensemble: its ensemble.json edited by hand (the shape kept)
+/// is indexed out of date, as is one whose stamp is gone; the copy as it was is current.
+void AnEnsembleSummaryEditedByHandIsIndexedOutOfDate() {
+  const fs::path mine = Tree::dir_->path() / "edited-ensemble";
+  fs::create_directories(mine);
+  fs::copy(root() / "ens", mine / "ens", fs::copy_options::recursive);
+  const auto ensemble_row = [&] {
+    const auto indexed = run_sfsreport("--quiet index " + mine.string());
+    EXPECT_EQ(indexed.exit_code, 0) << indexed.output;
+    const json idx = json::parse(sfs::read_text(mine / "index.json"));  // kept: the rows outlive no temporary
+    for (const auto& r : idx.at("rows"))
+      if (r.at("path") == "ens") return r;
+    ADD_FAILURE() << "no row of ens in " << sfs::read_text(mine / "index.json");
+    return json::object({{"state", nullptr}, {"reason", ""}, {"kappa", {{"value", nullptr}}}});
+  };
+  EXPECT_EQ(ensemble_row().at("state"), "reported");
+  const fs::path summary = mine / "ens" / "ensemble.json";
+  const std::string text = sfs::read_text(summary);
+  json e = json::parse(text);
+  e["ensemble"]["kappa"]["mean"] = 2.5;
+  sfs::write_text_atomic(summary, e.dump(2) + "\n");
+  json row = ensemble_row();
+  EXPECT_EQ(row.at("state"), "out of date") << row.dump();
+  EXPECT_NE(row.at("reason").get<std::string>().find("ensemble.json has been changed since sfsreport wrote it"), std::string::npos)
+      << row.dump();
+  EXPECT_TRUE(row.at("kappa").at("value").is_null()) << row.dump();
+  sfs::write_text_atomic(summary, text);
+  fs::remove(mine / "ens" / ".stamps" / "ensemble.json");
+  row = ensemble_row();
+  EXPECT_EQ(row.at("state"), "out of date") << row.dump();
+  EXPECT_NE(row.at("reason").get<std::string>().find("is missing or unreadable"), std::string::npos) << row.dump();
+}
+
 }  // namespace
 
 TEST(Index, OverAGroupsRunsFolder) {
@@ -231,6 +264,10 @@ TEST(Index, OverAGroupsRunsFolder) {
   {
     SCOPED_TRACE("SfsreportFoldersAreRefusedAndForeignPagesKept");
     SfsreportFoldersAreRefusedAndForeignPagesKept();
+  }
+  {
+    SCOPED_TRACE("AnEnsembleSummaryEditedByHandIsIndexedOutOfDate");
+    AnEnsembleSummaryEditedByHandIsIndexedOutOfDate();
   }
   if (!sfs::test::jsonschema_available()) GTEST_SKIP() << "python3-jsonschema missing: index.json was not validated";
   if (!sfs::test::chromium_available()) GTEST_SKIP() << "chromium missing: index.html was not opened";

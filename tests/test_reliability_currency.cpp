@@ -81,6 +81,17 @@ TEST_F(Reliability, AReportThatNoLongerDescribesItsFolderIsNotReadAsCurrent) {
   json forged_report = json::parse(sfs::read_text(forged / "report.json"));
   forged_report["width_exponent"]["kappa"] = 123.456;
   sfs::write_text_atomic(forged / "report.json", forged_report.dump(2) + "\n");
+  // The same number edited, and the stamp that records report.json's hash removed, or made
+  // unreadable: a report of this revision without its stamp cannot be shown current.
+  std::vector<fs::path> unstamped;
+  for (const std::string how : {"stamp-removed", "stamp-unreadable"}) {
+    const fs::path run = root / ("forged-" + how);
+    fs::rename(copy("forged-" + how), run);
+    sfs::write_text_atomic(run / "report.json", forged_report.dump(2) + "\n");
+    if (how == "stamp-removed") fs::remove(run / ".stamps" / "report.json");
+    else sfs::write_text_atomic(run / ".stamps" / "report.json", "{\"outputs\": [");
+    unstamped.push_back(run);
+  }
   const fs::path data = root / "new-data-file";
   fs::rename(copy("new-data-file"), data);
   const json data_files = json::parse(sfs::read_text(data / "report.json")).at("data_files");
@@ -88,7 +99,9 @@ TEST_F(Reliability, AReportThatNoLongerDescribesItsFolderIsNotReadAsCurrent) {
   sfs::write_text_atomic(data / data_files.at(0).at("path").get<std::string>(), "another snapshot");
   for (const auto& [run, said] : std::vector<std::pair<fs::path, std::string>>{
            {forged, "report.json has been changed since `sfsreport report` wrote it"},
-           {data, data_files.at(0).at("path").get<std::string>() + " has changed"}}) {
+           {data, data_files.at(0).at("path").get<std::string>() + " has changed"},
+           {unstamped.at(0), "its stamp .stamps/report.json, which records the hash of report.json, is missing"},
+           {unstamped.at(1), "its stamp .stamps/report.json, which records the hash of report.json, is missing or unreadable"}}) {
     const fs::path out = root / "compare-forged";
     const auto r = run_binary({"--quiet", "report", "--compare", run.string(), partner.string(), "-o", out.string()});
     EXPECT_EQ(r.exit_code, 1) << run << ": " << r.output;
@@ -101,7 +114,8 @@ TEST_F(Reliability, AReportThatNoLongerDescribesItsFolderIsNotReadAsCurrent) {
   for (const auto& [path, changed] : std::vector<std::pair<std::string, std::string>>{
            {"new-fields", "fields.h5 has changed"}, {"new-analysis", "analysis.h5 has changed"},
            {"new-figures", "figures/"}, {"hand-edited", "is missing"}, {"forged-number", "report.json has been changed"},
-           {"new-data-file", "has changed"}}) {
+           {"new-data-file", "has changed"}, {"forged-stamp-removed", "is missing or unreadable"},
+           {"forged-stamp-unreadable", "is missing or unreadable"}}) {
     const json row = index_row(root, path);
     ASSERT_TRUE(row.is_object()) << path;
     EXPECT_EQ(row.at("state"), "out of date") << path;
@@ -127,6 +141,37 @@ TEST_F(Reliability, ASweepWhoseMembersWereReReportedIsNotIndexedAsCurrent) {
   // A one-member sweep over the shared run's own seed: its fields are taken as they are.
   auto r = run_binary(sfs::test::with_small_ci("sweep", {"-o", sweep.string(), "--vary", "seed=7", "--reuse-fields"}));
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
+  EXPECT_EQ(index_row(root, "sweep").at("state"), "reported") << index_row(root, "sweep").dump();
+
+  // The sixth review's C6: sweep.json edited by hand (its shape kept), its page edited, its
+  // stamp removed or made unreadable: each indexed out of date, naming what changed.
+  const fs::path summary_file = sweep / "sweep.json", page = sweep / "index.html", stamp = sweep / ".stamps" / "sweep.json";
+  const std::string summary_text = sfs::read_text(summary_file), page_text = sfs::read_text(page),
+                    stamp_text = sfs::read_text(stamp);
+  json edited = json::parse(summary_text);
+  edited["preset_name"] = "not-the-preset";
+  struct Tamper {
+    std::string name;
+    fs::path file;
+    std::string text, said;
+  };
+  for (const auto& t : std::vector<Tamper>{
+           {"summary edited", summary_file, edited.dump(2) + "\n", "sweep.json has been changed since sfsreport wrote it"},
+           {"page edited", page, page_text + "<!-- edited -->", "index.html has been changed since sfsreport wrote it"},
+           {"stamp unreadable", stamp, "[]", "its stamp .stamps/sweep.json, which records the hash of sweep.json, is missing"}}) {
+    sfs::write_text_atomic(t.file, t.text);
+    ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
+    const json row = index_row(root, "sweep");
+    EXPECT_EQ(row.at("state"), "out of date") << t.name << ": " << row.dump();
+    EXPECT_NE(row.value("reason", json("")).dump().find(t.said), std::string::npos) << t.name << ": " << row.dump();
+    EXPECT_TRUE(row.at("checks_passed").is_null()) << t.name;
+    sfs::write_text_atomic(summary_file, summary_text), sfs::write_text_atomic(page, page_text), sfs::write_text_atomic(stamp, stamp_text);
+  }
+  fs::remove(stamp);
+  ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
+  EXPECT_EQ(index_row(root, "sweep").at("state"), "out of date") << index_row(root, "sweep").dump();
+  sfs::write_text_atomic(stamp, stamp_text);
   ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
   EXPECT_EQ(index_row(root, "sweep").at("state"), "reported") << index_row(root, "sweep").dump();
 

@@ -391,6 +391,34 @@ TEST_F(Reliability, TheLockIsNotForgedFromTheEnvironment) {
   EXPECT_FALSE(fs::exists(self_staging));
 }
 
+// The sixth review's 10e: a writer's .lock deleted (or replaced by another file) while it runs
+// let a second writer lock a fresh .lock beside it. The folder itself is locked as well.
+TEST_F(Reliability, TheLockHoldsWhenItsFileIsRemovedOrReplaced) {
+  const fs::path partner = copy("lock-partner");
+  for (const std::string how : {"removed", "replaced"}) {
+    const fs::path run = copy("lock-" + how);
+    const fs::path out = dir_->path() / ("lock-compare-" + how);
+    {
+      const sfs::RunLock held(run);
+      if (how == "removed") fs::remove(run / ".lock");
+      else sfs::write_text_atomic(run / ".lock", "");  // a new file by rename: another inode
+      // A writer, and a reader (report --compare takes a shared lock on each run).
+      const auto w = run_binary({"--quiet", "report", run.string(), "--force"});
+      EXPECT_EQ(w.exit_code, 1) << how << ": " << w.output;
+      EXPECT_NE(w.output.find("its .lock was removed or replaced while that process ran"), std::string::npos) << how << ": " << w.output;
+      const auto r = run_binary({"--quiet", "report", "--compare", run.string(), partner.string(), "-o", out.string()});
+      EXPECT_EQ(r.exit_code, 1) << how << ": " << r.output;
+      EXPECT_NE(r.output.find("in use by another sfsreport process"), std::string::npos) << how << ": " << r.output;
+      EXPECT_FALSE(fs::exists(out)) << how;
+    }
+    // Once the holder is gone, both go ahead.
+    const auto w = run_binary({"--quiet", "report", run.string(), "--force"});
+    EXPECT_EQ(w.exit_code, 0) << how << ": " << w.output;
+    const auto r = run_binary({"--quiet", "report", "--compare", run.string(), partner.string(), "-o", out.string()});
+    EXPECT_EQ(r.exit_code, 0) << how << ": " << r.output;
+  }
+}
+
 namespace {
 
 /// The pids of the processes whose command line names `folder` (a sweep's members).

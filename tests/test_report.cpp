@@ -68,6 +68,9 @@ void make_run_from_fields(const fs::path& dir, const sfs::Preset& p, sfs::Fields
   sfs::analysis::analyze_stage(p, run, run.dir());
   (void)sfs::render::render_stage(p, run, run.figures());
   sfs::report::report_stage(p, run, run.dir());
+  // Stamped as `sfsreport report` stamps it (app/stages.cpp): readers check report.json
+  // against its stamp (report/report_currency.hpp).
+  sfs::record_stage(run, {"report", p.to_json(), {}, {run.report_json(), run.index_html()}});
 }
 
 void make_run(const fs::path& dir, const sfs::Preset& p, const sfs::test::SfsFlow& flow) {
