@@ -45,6 +45,7 @@ include(cmake/Install.cmake)
 include(cmake/Package.cmake)
 if(SFS_BUILD_BENCH)
   add_subdirectory(bench)
+  add_subdirectory(validation)  # tools that take a run apart for docs/validation.md
 endif()
 
 if(SFS_BUILD_TESTS)

@@ -122,7 +122,24 @@ void errors_from_fits(json& j) {
   for (auto& [k, v] : add.items()) j[k] = v;
 }
 
+/// The fits' weights and undetermined cells of a window from its leave-one-block-out
+/// resamples `loo` (none: unweighted, every basis determined).
+PassInputs fit_inputs(const Fields& f, const std::vector<Fields>& loo, const Preset& p) {
+  if (loo.empty()) return {};
+  const Estimate first = estimate(f, p);
+  std::vector<Estimate> reps;
+  for (const auto& g : loo) reps.push_back(estimate(g, p));
+  return pass_inputs(first, map_errors(reps), p);
+}
+
 }  // namespace
+
+PassInputs fit_inputs(const Fields& window, const Preset& p) {
+  std::vector<Fields> loo;
+  if (window.blocks.size() >= 2)
+    for (std::size_t b = 0; b < window.blocks.size(); ++b) loo.push_back(leave_one_out(window, b));
+  return fit_inputs(window, loo, p);
+}
 
 Fields analysed_window(const Fields& f, const Preset& p) {
   if (!(p.analysis.window_start > f.t_start)) return f;
@@ -134,15 +151,10 @@ AnalysisResult analyze_fields(const Fields& whole, const Preset& p) {
   AnalysisResult R;
   const std::size_t K = f.blocks.size();
   const bool blocks = K >= 2;
-  PassInputs in;
   std::vector<Fields> loo;
-  if (blocks) {
+  if (blocks)
     for (std::size_t b = 0; b < K; ++b) loo.push_back(leave_one_out(f, b));
-    const Estimate first = estimate(f, p);
-    std::vector<Estimate> reps;
-    for (const auto& g : loo) reps.push_back(estimate(g, p));
-    in = pass_inputs(first, map_errors(reps), p);
-  }
+  const PassInputs in = fit_inputs(f, loo, p);
   R.nominal = estimate(f, p, in);
   json values = R.nominal.values;
   std::map<std::string, double> stat;

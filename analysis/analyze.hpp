@@ -47,6 +47,12 @@ struct AnalysisResult {
 /// the same window.
 [[nodiscard]] Fields analysed_window(const Fields& f, const Preset& p);
 
+/// What every pass of analyze_fields over `window` (analysed_window's) takes besides the
+/// preset: the fits' per-cell weights and the undetermined cells, from its leave-one-block-out
+/// resamples (fewer than two blocks: none). For tools that re-run estimate() as the analysis
+/// does (validation/kappa_budget.cpp).
+[[nodiscard]] PassInputs fit_inputs(const Fields& window, const Preset& p);
+
 /// The whole analysis of analysed_window(f, p).
 [[nodiscard]] AnalysisResult analyze_fields(const Fields& f, const Preset& p);
 
