@@ -145,12 +145,48 @@ bool reusable_fields(const RunFolder& run, const json& simulation_keys) {
   return true;
 }
 
+/// Whether fields.h5 holds another engine's run (LAMMPS's, from `lammps import`) of this
+/// preset's simulation keys: then it is the folder's simulation, taken as made, whichever
+/// revision imported it; simulating would replace LAMMPS's run by the engine's without a word.
+/// Of other keys: refused (ConfigError), as the engine's fields would be. The engine's own
+/// fields.h5 (or none): false, and the stamps decide.
+bool imported_fields(const RunFolder& run, const json& simulation_keys) {
+  std::error_code ec;
+  if (!fs::is_regular_file(run.fields(), ec)) return false;
+  Fields f;
+  try {
+    f = read_fields(run.fields());
+  } catch (const RuntimeError&) {
+    return false;  // unreadable: the stage simulates over it, as before
+  }
+  const std::string engine = string_value(f.provenance, "engine");
+  if (engine.empty() || engine == sim::engine_name) return false;
+  const std::string name = run.fields().string();
+  const std::string how = "; import the dumps of a deck of this preset again (`sfsreport lammps import`), or give --force to "
+                          "simulate with sfsreport's engine over it";
+  std::vector<std::string> diff;
+  try {
+    diff = differing_keys(simulation_part(parse_preset(f.preset).to_json()), simulation_keys);
+  } catch (const std::exception& e) {
+    throw ConfigError("simulate: " + name + " holds " + engine + "'s run with a preset this sfsreport does not read (" + e.what() +
+                      ")" + how);
+  }
+  if (!diff.empty()) {
+    std::string keys;
+    for (const auto& k : diff) keys += (keys.empty() ? "" : ", ") + k;
+    throw ConfigError("simulate: " + name + " holds " + engine + "'s run of other simulation settings (" + keys + ")" + how);
+  }
+  log::info("simulate: " + name + " holds " + engine + "'s run of this preset's simulation keys (lammps import); taken as made");
+  return true;
+}
+
 }  // namespace
 
 void run_simulate(const RunFolder& run, const Preset& preset, const StageOptions& o) {
   const auto j = preset.to_json();
   StageInputs in{"simulate", simulation_part(j), {}, {run.fields()}};
-  if (o.reuse_fields && !o.force && !stage_up_to_date(run, in) && reusable_fields(run, in.preset_part)) {
+  if (!o.force && !stage_up_to_date(run, in) &&
+      (imported_fields(run, in.preset_part) || (o.reuse_fields && reusable_fields(run, in.preset_part)))) {
     record_stage(run, in);
     // The same simulation keys: they describe fields.h5. The folder's other parts stay.
     write_preset(run.preset(), recorded_preset(run, preset, owned_keys("simulate")));

@@ -404,10 +404,22 @@ TEST(ReportFromLammps, CiPresetRunInLammpsGivesACompleteReport) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_EQ(std::system(("cd '" + run.string() + "' && lmp -in deck.in -log log.lammps -screen none").c_str()), 0)
       << "lmp failed; see " << (run / "log.lammps");
-  for (const char* stage : {"lammps import", "analyze", "render", "report"}) {
-    r = sfs::test::run_sfsreport(std::string(stage) + " -q " + run.string());
-    ASSERT_EQ(r.exit_code, 0) << stage << ": " << r.output;
-  }
+  r = sfs::test::run_sfsreport("lammps import -q " + run.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string imported = sfs::sha256_file(run / "fields.h5");
+  fs::copy(run, tmp / "other-seed", fs::copy_options::recursive);
+  // `build` (the README's way after an import) takes LAMMPS's run as the folder's simulation,
+  // as `analyze`, `render` and `report` would: it simulated over it with the engine before.
+  const std::string same = " --set render.width=400 --set render.height=300 --set render.font_size=12";
+  r = sfs::test::run_sfsreport("build -q -p ci -o " + run.string() + same);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(sfs::sha256_file(run / "fields.h5"), imported);
+  // With other simulation keys it is refused, naming them, and the imported run is kept; the
+  // engine simulates over it only when told (--force).
+  r = sfs::test::run_sfsreport("build -q -p ci -o " + (tmp / "other-seed").string() + same + " --set seed=99");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("run of other simulation settings (seed)"), std::string::npos) << r.output;
+  EXPECT_EQ(sfs::sha256_file(tmp / "other-seed" / "fields.h5"), imported);
   const json rep = json::parse(sfs::read_text(run / "report.json"));
   EXPECT_EQ(rep.at("run").at("engine").get<std::string>().rfind("LAMMPS", 0), 0u);
   EXPECT_EQ(rep.at("run").at("grains"), 500);
