@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
@@ -44,6 +45,56 @@ double median(std::vector<double> v) {
 }
 
 json opt(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+/// The realisations' values v and their reported statistical errors e of one quantity: n,
+/// mean, standard deviation, standard error, the median error and its ratio to the deviation.
+json spread_of(const std::vector<double>& v, const std::vector<double>& e) {
+  const auto n = static_cast<double>(v.size());
+  double mean = 0, sd = std::nan("");
+  for (double x : v) mean += x;
+  mean = v.empty() ? std::nan("") : mean / n;
+  if (v.size() >= 2) {
+    double s2 = 0;
+    for (double x : v) s2 += (x - mean) * (x - mean);
+    sd = std::sqrt(s2 / (n - 1.0));
+  }
+  const double med = median(e);
+  const double ratio = sd > 0 && std::isfinite(med) ? med / sd : std::nan("");
+  return {{"n", v.size()},
+          {"mean", opt(mean)},
+          {"sd", opt(sd)},
+          {"sem", opt(v.size() >= 2 ? sd / std::sqrt(n) : std::nan(""))},
+          {"median_block_error", opt(med)},
+          {"block_error_over_sd", opt(ratio)}};
+}
+
+bool within_factor(const json& spread, double factor) {
+  const json& r = spread.at("block_error_over_sd");
+  return r.is_number() && r.get<double>() <= factor && r.get<double>() >= 1.0 / factor;
+}
+
+/// W(z) height by height over the realisations (their reports' width_profile; heights matched
+/// to 0.01 d): the error model's check at every height, not only at mid-height.
+json width_profile_spread(const std::vector<json>& reports, double factor) {
+  std::map<long, std::pair<std::vector<double>, std::vector<double>>> by_height;
+  for (const auto& r : reports) {
+    if (!r.contains("width_profile") || !r.at("width_profile").is_array()) continue;
+    for (const auto& h : r.at("width_profile")) {
+      if (!h.is_object() || !h.contains("z") || !h.at("z").is_number()) continue;
+      auto& [v, e] = by_height[std::lround(h.at("z").get<double>() * 100.0)];
+      if (h.contains("W") && h.at("W").is_number()) v.push_back(h.at("W"));
+      if (h.contains("W_err") && h.at("W_err").is_number()) e.push_back(h.at("W_err"));
+    }
+  }
+  json rows = json::array();
+  for (const auto& [z, ve] : by_height) {
+    json row = spread_of(ve.first, ve.second);
+    row["z"] = static_cast<double>(z) / 100.0;
+    row["within"] = within_factor(row, factor);
+    rows.push_back(row);
+  }
+  return rows;
+}
 
 /// The ensemble's row of realisation i (a 0-based index) from its report r.
 json realisation_row(const json& r, std::size_t i, const EnsembleMember& m) {
@@ -90,26 +141,20 @@ json build_ensemble(const fs::path& dir, const std::vector<EnsembleMember>& memb
       if (row.at(q.key).is_number()) v.push_back(row.at(q.key));
       if (row.at(std::string(q.key) + "_err").is_number()) e.push_back(row.at(std::string(q.key) + "_err"));
     }
-    const auto n = static_cast<double>(v.size());
-    double mean = 0, sd = std::nan("");
-    for (double x : v) mean += x;
-    mean = v.empty() ? std::nan("") : mean / n;
-    if (v.size() >= 2) {
-      double s2 = 0;
-      for (double x : v) s2 += (x - mean) * (x - mean);
-      sd = std::sqrt(s2 / (n - 1.0));
-    }
-    const double med = median(e);
-    const double ratio = sd > 0 && std::isfinite(med) ? med / sd : std::nan("");
-    ensemble[q.key] = {{"symbol", q.symbol}, {"n", v.size()}, {"mean", opt(mean)}, {"sd", opt(sd)},
-                       {"sem", opt(v.size() >= 2 ? sd / std::sqrt(n) : std::nan(""))},
-                       {"median_block_error", opt(med)}, {"block_error_over_sd", opt(ratio)}};
+    ensemble[q.key] = spread_of(v, e);
+    ensemble[q.key]["symbol"] = q.symbol;
     if (std::string(q.key) == "kappa" || std::string(q.key) == "alpha_W") {
-      const bool within = std::isfinite(ratio) && ratio <= factor && ratio >= 1.0 / factor;
+      const bool within = within_factor(ensemble[q.key], factor);
       model_ok = model_ok && within;
-      model[q.key] = {{"block_error_over_sd", opt(ratio)}, {"within", within}};
+      model[q.key] = {{"block_error_over_sd", ensemble[q.key].at("block_error_over_sd")}, {"within", within}};
     }
   }
+  // W(z) at every height: reported beside the rule, which the fidelity issue may extend to it.
+  const json profile = width_profile_spread(reports, factor);
+  int heights_within = 0;
+  for (const auto& h : profile) heights_within += h.at("within").get<bool>() ? 1 : 0;
+  model["width_heights_within"] = heights_within;
+  model["width_heights"] = profile.size();
   model["factor"] = factor;
   model["pass"] = model_ok && members.size() >= 2;
   model["rule"] = "the median over the realisations of each one's statistical error (from its time blocks) lies within "
@@ -124,6 +169,7 @@ json build_ensemble(const fs::path& dir, const std::vector<EnsembleMember>& memb
           {"geometry", first.at("geometry")},
           {"realisations", rows},
           {"ensemble", ensemble},
+          {"width_profile", profile},
           {"error_model", model},
           {"provenance", provenance()}};
 }
@@ -145,7 +191,16 @@ std::string render_ensemble_html(const json& e) {
                      {"median", format_json_value(s.at("median_block_error"), 2)},
                      {"ratio", format_json_value(s.at("block_error_over_sd"), 2)}});
   }
+  json width_rows = json::array();
+  for (const auto& h : e.at("width_profile"))
+    width_rows.push_back({{"z", format_json_value(h.at("z"), 3)}, {"n", h.at("n").dump()}, {"mean", format_value_error(h, "mean", "sem")},
+                          {"sd", format_json_value(h.at("sd"), 2)}, {"median", format_json_value(h.at("median_block_error"), 2)},
+                          {"ratio", format_json_value(h.at("block_error_over_sd"), 2)}});
   const auto& m = e.at("error_model");
+  const std::string width_summary =
+      m.at("width_heights_within").dump() + " of " + m.at("width_heights").dump() +
+      " heights have their median block error within a factor " + format_setting(m.at("factor").get<double>()) +
+      " of the realisations' standard deviation (shown beside the error model's rule, which is κ's and α_W's).";
   const std::string verdict =
       std::string(m.at("pass").get<bool>() ? "passes" : "fails") + ": the median block error over the realisations' standard deviation is " +
       format_json_value(m.at("kappa").at("block_error_over_sd")) + " for κ and " +
@@ -158,6 +213,8 @@ std::string render_ensemble_html(const json& e) {
                      {"finished", e.at("provenance").at("time")},
                      {"rows", rows},
                      {"stats", stats},
+                     {"width_rows", width_rows},
+                     {"width_summary", width_summary},
                      {"verdict", verdict},
                      {"verdict_class", m.at("pass").get<bool>() ? "pass" : "fail"}};
   return render_html("ensemble.html.mustache", view);

@@ -3,9 +3,12 @@
 // Schema, index.html linking every realisation's report). Caching works per realisation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "core/atomic_file.hpp"
 #include "test_util.hpp"
@@ -34,8 +37,38 @@ TEST(Ensemble, RealisationsOfOnePresetGiveAnEnsembleReport) {
     const json p = json::parse(sfs::read_text(folder / "preset.json"));
     EXPECT_EQ(p.at("seed"), row.at("seed"));
   }
+  // W(z) height by height (the fidelity issue): at each height of the realisations' reports,
+  // their mean, standard deviation and median error, recomputed here from the three reports.
+  std::vector<json> reports;
+  for (int i = 1; i <= 3; ++i) reports.push_back(json::parse(sfs::read_text(out / ("realisation-" + std::to_string(i)) / "report.json")));
+  const json& profile = e.at("width_profile");
+  ASSERT_EQ(profile.size(), reports.front().at("width_profile").size());
+  ASSERT_FALSE(profile.empty());
+  std::size_t checked = 0;
+  for (std::size_t h = 0; h < profile.size(); ++h) {
+    std::vector<double> w, err;
+    for (const auto& report : reports) {
+      const json& at = report.at("width_profile")[h];
+      EXPECT_NEAR(at.at("z").get<double>(), profile[h].at("z").get<double>(), 0.005);
+      if (at.at("W").is_number()) w.push_back(at.at("W"));
+      if (at.at("W_err").is_number()) err.push_back(at.at("W_err"));
+    }
+    ASSERT_EQ(profile[h].at("n").get<std::size_t>(), w.size()) << h;
+    if (w.size() < 3 || err.size() != 3) continue;
+    const double mean = (w[0] + w[1] + w[2]) / 3.0;
+    const double sd = std::sqrt(((w[0] - mean) * (w[0] - mean) + (w[1] - mean) * (w[1] - mean) + (w[2] - mean) * (w[2] - mean)) / 2.0);
+    std::sort(err.begin(), err.end());
+    EXPECT_NEAR(profile[h].at("mean").get<double>(), mean, 1e-12 * std::abs(mean)) << h;
+    EXPECT_NEAR(profile[h].at("sd").get<double>(), sd, 1e-9 * sd + 1e-15) << h;
+    EXPECT_DOUBLE_EQ(profile[h].at("median_block_error").get<double>(), err[1]) << h;
+    EXPECT_NEAR(profile[h].at("block_error_over_sd").get<double>(), err[1] / sd, 1e-9 * err[1] / sd) << h;
+    ++checked;
+  }
+  EXPECT_GT(checked, 0u);
+  EXPECT_EQ(e.at("error_model").at("width_heights").get<std::size_t>(), profile.size());
   const std::string html = sfs::read_text(out / "index.html");
   EXPECT_NE(html.find("realisation-2/index.html"), std::string::npos);
+  EXPECT_NE(html.find("W(z), height by height"), std::string::npos);
   if (sfs::test::jsonschema_available()) {
     const auto v = sfs::test::validate_json("ensemble.schema.json", out / "ensemble.json");
     EXPECT_EQ(v.exit_code, 0) << v.output;
