@@ -424,8 +424,8 @@ AnalysisFile read_analysis(const std::filesystem::path& path) {
     if (h5::get_int(file, "schema_version") != analysis_schema_version)
       throw RuntimeError("analysis file '" + name + "' has another schema version than " +
                          std::to_string(analysis_schema_version) + " (re-run `sfsreport analyze --force`)");
-    a.summary = json::parse(h5::get_string(file, "summary"));
-    a.provenance = json::parse(h5::get_string(file, "provenance"));
+    a.summary = parse_tool_json(h5::get_string(file, "summary"), "analysis file '" + name + "' summary attribute");
+    a.provenance = parse_tool_json(h5::get_string(file, "provenance"), "analysis file '" + name + "' provenance attribute");
     if (!a.summary.is_object() || !a.provenance.is_object())
       throw RuntimeError("analysis file '" + name + "' has a summary or provenance attribute that is not a JSON object");
     auto grid = file.openGroup("grid");

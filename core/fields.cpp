@@ -209,8 +209,8 @@ Fields read_fields(const std::filesystem::path& path) {
                : kernel == "gaussian" ? KernelType::gaussian
                                       : KernelType::heaviside;
     f.kernel_width = get_double(file, "kernel_width");
-    f.preset = nlohmann::json::parse(get_string(file, "preset"));
-    f.provenance = nlohmann::json::parse(get_string(file, "provenance"));
+    f.preset = parse_tool_json(get_string(file, "preset"), "its preset attribute");
+    f.provenance = parse_tool_json(get_string(file, "provenance"), "its provenance attribute");
     if (!f.preset.is_object() || !f.provenance.is_object())
       throw RuntimeError("its preset or provenance attribute is not a JSON object");
 

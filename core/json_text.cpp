@@ -116,6 +116,16 @@ json parse_strict_json(const std::string& text, const std::string& what) {
   return std::move(dom.root);
 }
 
+json parse_tool_json(const std::string& text, const std::string& what, bool allow_exceptions) {
+  const json::parser_callback_t bounded = [&what](int depth, json::parse_event_t event, json&) {
+    if (depth > max_tool_json_depth && (event == json::parse_event_t::object_start || event == json::parse_event_t::array_start))
+      throw RuntimeError(what + " nests arrays or objects more than " + std::to_string(max_tool_json_depth) +
+                         " levels deep: not a file as sfsreport writes it");
+    return true;
+  };
+  return json::parse(text, bounded, allow_exceptions);
+}
+
 std::string json_error_text(const json::exception& e) {
   std::string m = e.what();
   if (m.starts_with("[json.exception.")) {

@@ -18,6 +18,18 @@ inline constexpr std::size_t max_json_depth = 32;
 /// document is never built deeper).
 [[nodiscard]] nlohmann::json parse_strict_json(const std::string& text, const std::string& what);
 
+/// The deepest nesting parse_tool_json reads: the tool's own files (report.json holds a preset,
+/// itself at most max_json_depth deep, a few levels down) never come near it.
+inline constexpr int max_tool_json_depth = 64;
+
+/// Parses a JSON file the tool wrote (a report, a stamp, a record, an HDF5 file's summary or
+/// provenance attribute) as nlohmann::json::parse does, but refuses nesting deeper than
+/// max_tool_json_depth with a RuntimeError naming `what`: a file edited to nest 100000 levels
+/// deep parses (nlohmann's parser does not recurse) and then crashed the command with a stack
+/// overflow wherever it was written out again. allow_exceptions = false: bad JSON gives a
+/// discarded value, as nlohmann's parse(text, nullptr, false) does; too deep still throws.
+[[nodiscard]] nlohmann::json parse_tool_json(const std::string& text, const std::string& what, bool allow_exceptions = true);
+
 /// A json::exception's message without nlohmann's "[json.exception.KIND.N] " prefix ("key
 /// 'path' not found", "type must be number, but is string"); the caller names the file.
 [[nodiscard]] std::string json_error_text(const nlohmann::json::exception& e);

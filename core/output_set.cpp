@@ -110,7 +110,7 @@ void finish_killed_commit(const fs::path& dir) {
   if (fs::exists(fs::symlink_status(record, ec))) {
     json r;
     try {
-      r = json::parse(read_text(record));
+      r = parse_tool_json(read_text(record), record.string());
     } catch (const std::exception& e) {
       r = e.what();  // not an object: refused below
     }

@@ -4,6 +4,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/json_text.hpp"
 #include "core/preset.hpp"
 #include "core/provenance.hpp"
 #include "core/sha256.hpp"
@@ -67,7 +68,7 @@ bool stage_up_to_date(const RunFolder& run, const StageInputs& s) {
   if (!fs::exists(path)) return false;
   json stamp;
   try {
-    stamp = json::parse(read_text(path));
+    stamp = parse_tool_json(read_text(path), path.string());
   } catch (const std::exception&) {
     return false;
   }
@@ -92,7 +93,7 @@ std::vector<std::string> changed_outputs(const RunFolder& run, const std::string
   std::vector<std::string> changed;
   json stamp;
   try {
-    stamp = json::parse(read_text(stamp_path(run, stage)));
+    stamp = parse_tool_json(read_text(stamp_path(run, stage)), stamp_path(run, stage).string());
   } catch (const std::exception&) {
     return changed;
   }

@@ -2,6 +2,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/json_text.hpp"
 #include "core/log.hpp"
 #include "core/strict_json.hpp"
 #include "sim/cell_builder.hpp"
@@ -66,7 +67,7 @@ ExportResult lammps_export(const Preset& p, const RunFolder& out, const std::opt
   }
   System s(system_config(p));
   if (fs::exists(ckpt)) {
-    check_checkpoint_settings(nlohmann::json::parse(s.load(ckpt)), p, /*settled_only=*/true, ckpt,
+    check_checkpoint_settings(parse_tool_json(s.load(ckpt), ckpt.string()), p, /*settled_only=*/true, ckpt,
                               "lammps export: cannot start the deck from", "export into a new folder without --from (the deck then settles its own packing)");
     if (s.free_grains() != static_cast<std::size_t>(p.geometry.grains))
       throw RuntimeError("lammps export: " + ckpt.string() + " holds " + std::to_string(s.free_grains()) +

@@ -4,6 +4,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/json_text.hpp"
 #include "core/run_folder.hpp"
 #include "core/sha256.hpp"
 #include "report/run_report.hpp"
@@ -40,7 +41,7 @@ std::string stamped_outputs_changed(const fs::path& dir, const std::string& stag
   std::error_code ec;
   bool readable = false;
   if (!fs::is_symlink(stamp, ec) && fs::is_regular_file(stamp, ec)) try {
-      const json j = json::parse(read_text(stamp));
+      const json j = parse_tool_json(read_text(stamp), stamp.string());
       readable = j.is_object() && j.contains("outputs") && j.at("outputs").is_object();
     } catch (const std::exception&) {
     }

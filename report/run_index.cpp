@@ -32,7 +32,7 @@ json read_json_file(const fs::path& path, const std::string& format) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw RuntimeError(path.filename().string() + " is missing or not a file");
   if (fs::file_size(path, ec) > max_read_bytes) throw RuntimeError(path.filename().string() + " is larger than 64 MiB");
-  json j = json::parse(read_text(path), nullptr, /*allow_exceptions=*/false);
+  json j = parse_tool_json(read_text(path), path.filename().string(), /*allow_exceptions=*/false);
   if (j.is_discarded()) throw RuntimeError(path.filename().string() + " is not valid JSON");
   if (!j.is_object() || string_value(j, "format") != format)
     throw RuntimeError(path.filename().string() + " is not an sfsreport " + format.substr(format.find('-') + 1) + " file");
@@ -113,7 +113,7 @@ void fill_run(json& row, const fs::path& dir) {
     row["reason"] = "no report.json: the build has not reached the report stage (running, interrupted or failed)";
     // The preset's name, where the run has written its preset.
     try {
-      row["preset"] = string_or_null(at(json::parse(read_text(dir / "preset.json")), "/name"));
+      row["preset"] = string_or_null(at(parse_tool_json(read_text(dir / "preset.json"), "preset.json"), "/name"));
     } catch (const std::exception&) {
     }
     return;
@@ -176,7 +176,7 @@ void fill_sweep(json& row, const fs::path& dir) {
   if (members.is_array()) row["members"] = members.size();
   // The cell from the base preset the sweep recorded (preset.json beside sweep.json).
   try {
-    row["cell"] = string_or_null(at(json::parse(read_text(dir / "preset.json")), "/geometry/type"));
+    row["cell"] = string_or_null(at(parse_tool_json(read_text(dir / "preset.json"), "preset.json"), "/geometry/type"));
   } catch (const std::exception&) {
   }
   mark_out_of_date(row, summary_or_members_out_of_date(dir, "sweep.json", members), "run the sweep again to make it current");

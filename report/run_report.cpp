@@ -49,7 +49,7 @@ json read_manifest(const RunFolder& run) {
     throw RuntimeError("report: " + path.string() + " is missing; run `sfsreport render " + run.dir().string() + "` first");
   json m;
   try {
-    m = json::parse(read_text(path));
+    m = parse_tool_json(read_text(path), "report: " + path.string());
   } catch (const json::exception& e) {
     throw RuntimeError("report: " + path.string() + " is not valid JSON: " + json_error_text(e));
   }
@@ -127,7 +127,7 @@ json read_run_report(const fs::path& path, const std::string& who, const std::st
   if (!fs::exists(path)) throw RuntimeError(who + ": " + path.string() + " is missing" + missing_hint);
   json r;
   try {
-    r = json::parse(read_text(path));
+    r = parse_tool_json(read_text(path), who + ": " + path.string());
   } catch (const json::exception& e) {
     throw RuntimeError(who + ": " + path.string() + " is not valid JSON: " + json_error_text(e));
   }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/json_text.hpp"
 #include "core/log.hpp"
 #include "core/output_set.hpp"
 #include "sim/cell_builder.hpp"
@@ -242,7 +243,7 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
   System s(system_config(p));
   bool driving_started = false;
   if (o.resume && fs::exists(drive_path)) {
-    const auto meta = json::parse(s.load(drive_path));
+    const auto meta = parse_tool_json(s.load(drive_path), drive_path.string());
     check_identity(meta, p, false, copied ? o.finished_checkpoint_dir / drive_path.filename() : drive_path);
     set_driving(s, p);
     if (o.restore_extra) o.restore_extra(meta.value("extra", std::string()));
@@ -252,7 +253,7 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
     driving_started = true;
     log::info("resumed from " + drive_path.string() + " at step " + std::to_string(s.steps()));
   } else if (o.resume && fs::exists(settled_path)) {
-    const auto meta = json::parse(s.load(settled_path));
+    const auto meta = parse_tool_json(s.load(settled_path), settled_path.string());
     check_identity(meta, p, true, copied ? o.finished_checkpoint_dir / settled_path.filename() : settled_path);
     summary.settle_steps = meta.value("settle_steps", std::int64_t{0});
     summary.settle_time = meta.value("settle_time", 0.0);

@@ -11,6 +11,7 @@
 #include "core/atomic_file.hpp"
 #include "core/h5_util.hpp"
 #include "core/run_lock.hpp"
+#include "core/sha256.hpp"
 #include "core/strict_json.hpp"
 #include "reliability_fixture.hpp"
 #include "test_util.hpp"
@@ -208,6 +209,49 @@ TEST_F(Reliability, NoLibraryExceptionReachesTheUser) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   expect_own_words(r, "--vary");
   EXPECT_FALSE(fs::exists(tmp / "latin1-name"));
+}
+
+// The seventh review's: a tool file edited to nest 100000 levels deep parsed (nlohmann's parser
+// does not recurse), then crashed the command with a stack overflow (SIGSEGV, no message)
+// wherever it was written out again. Every JSON the tool reads of its own is refused beyond
+// 64 levels, naming the file (core/json_text.hpp, parse_tool_json).
+TEST_F(Reliability, DeeplyNestedJsonInTheToolsFilesIsRefusedNotACrash) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::string said = "nests arrays or objects more than 64 levels deep";
+  // report.json with a deep value under "preset", its hash put into the report's stamp as a
+  // forger would: report --compare and index.
+  const fs::path other = copy("deep-other"), b = copy("deep-report");
+  std::string text = sfs::read_text(b / "report.json");
+  const auto at = text.find("\"preset\": {");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + std::string("\"preset\": {").size(), "\"deep\": " + deep + ", ");
+  sfs::write_text_atomic(b / "report.json", text);
+  json stamp = json::parse(sfs::read_text(b / ".stamps" / "report.json"));
+  stamp["outputs"]["report.json"] = sfs::sha256_file(b / "report.json");
+  sfs::write_text_atomic(b / ".stamps" / "report.json", stamp.dump());
+  auto r = run_binary({"report", "--compare", other.string(), b.string(), "-o", (dir_->path() / "cmp-deep").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find((b / "report.json").string() + " " + said), std::string::npos) << r.output;
+  expect_own_words(r, "deep report.json");
+  // fields.h5's provenance and preset, analysis.h5's summary and provenance.
+  struct Case {
+    std::string name, file, attribute;
+    std::vector<std::string> command;  ///< after the folder
+  };
+  for (const auto& c : std::vector<Case>{{"deep-fields-provenance", "fields.h5", "provenance", {"analyze", "--force"}},
+                                         {"deep-fields-preset", "fields.h5", "preset", {"analyze", "--force"}},
+                                         {"deep-summary", "analysis.h5", "summary", {"render", "--force"}},
+                                         {"deep-analysis-provenance", "analysis.h5", "provenance", {"report", "--force"}}}) {
+    const fs::path run = copy(c.name);
+    set_attribute(run / c.file, c.attribute, deep);
+    std::vector<std::string> argv = {c.command.front(), run.string()};
+    argv.insert(argv.end(), c.command.begin() + 1, c.command.end());
+    r = run_binary(argv);
+    EXPECT_EQ(r.exit_code, 1) << c.name << ": " << r.output;
+    EXPECT_NE(r.output.find(said), std::string::npos) << c.name << ": " << r.output;
+    EXPECT_NE(r.output.find(c.file), std::string::npos) << c.name << ": " << r.output;
+    expect_own_words(r, c.name);
+  }
 }
 
 TEST(ReliabilityPresets, AKeyGivenTwiceIsRefused) {
