@@ -13,6 +13,7 @@
 #include <vtkRenderWindow.h>
 
 #include "core/errors.hpp"
+#include "render/vtk_messages.hpp"
 
 namespace sfs::render {
 
@@ -48,6 +49,7 @@ struct OffscreenWindow::Impl {
 };
 
 OffscreenWindow::OffscreenWindow(int width, int height) : impl_(std::make_unique<Impl>()) {
+  route_vtk_messages_to_log();
   auto& m = *impl_;
   m.width = width, m.height = height;
   if (glx_backend()) {

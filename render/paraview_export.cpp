@@ -9,10 +9,12 @@
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/units.hpp"
+#include "render/vtk_messages.hpp"
 
 namespace sfs::render {
 
 void write_cross_section_vti(const std::filesystem::path& path, const Fields& f, const ExtraMaps& extra) {
+  route_vtk_messages_to_log();
   const auto nx = static_cast<int>(f.grid.nx()), nz = static_cast<int>(f.grid.nz());
   // Bins are cells, not points: the image has one node more than bins along x and z, its
   // nodes on the bin edges, so ParaView shows each bin's value over the bin instead of

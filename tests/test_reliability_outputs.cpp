@@ -57,6 +57,13 @@ TEST_F(Reliability, AStageReplacesItsOutputsAsOneSet) {
   r = run_binary({"--quiet", "render", run.string(), "--force", "--set", "render.width=420"}, 20000);
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_EQ(hashes(run / "figures"), figures_before);
+  // (The seventh review's 7.22: VTK's own coloured "vtkPNGWriter … Ran out of disk space" line
+  // reached the terminal under --quiet, escape sequences and all, before the tool's message.
+  // It goes to run.log as a warning, the tool's own error to the terminal.)
+  EXPECT_EQ(r.output.find('\x1b'), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("vtkPNGWriter"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("cannot write"), std::string::npos) << r.output;
+  EXPECT_NE(sfs::read_text(run / "run.log").find("VTK: ERROR"), std::string::npos);
 
   // Render killed with SIGKILL half-way through its figures: the same. (Should a loaded machine
   // let the render finish before the kill, its figures are rightly the folder's: it is tried
