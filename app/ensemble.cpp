@@ -23,6 +23,8 @@ void run_ensemble(const fs::path& dir, const Preset& preset, const StageOptions&
   // Held while the members' reports are read.
   // ensemble.json and index.html, with the presets the members were built from: one set
   // (core/output_set.hpp).
+  // Before any realisation is built: the folders the ensemble's set replaces whole.
+  for (const char* whole : {"figures", ".member-presets"}) refuse_nested_entries(dir / whole);
   OutputSet set(dir, "ensemble");
   const auto member_locks = build_members(dir, preset, members, stage, {o.jobs, o.threads}, set.staging());
   report::ensemble_report_stage(dir, set.staging(), report_members, o.error_model_factor);

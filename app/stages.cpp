@@ -256,6 +256,7 @@ void run_report(const RunFolder& run, const Preset& preset, const StageOptions& 
 }
 
 void run_compare(const std::filesystem::path& a, const std::filesystem::path& b, const std::filesystem::path& out) {
+  refuse_nested_entries(out / "figures");  // replaced whole by the set (OutputSet::commit)
   OutputSet set(out, "compare");  // compare.json, index.html and figures/: one set
   const std::string summary = report::compare_stage(a, b, set.staging());
   set.commit();

@@ -153,6 +153,8 @@ void run_sweep(const fs::path& dir, const json& base, const std::vector<Variatio
   // Held while the members' results are read.
   // The figures, sweep.json and index.html, with the presets the members were built from: one
   // set (core/output_set.hpp).
+  // Before any member is built: the folders the sweep's set replaces whole (OutputSet::commit).
+  for (const char* whole : {"figures", ".member-presets"}) refuse_nested_entries(dir / whole);
   OutputSet set(dir, "sweep");
   const auto member_locks = build_members(dir, sim::validated_preset(base), members, stage, o, set.staging());
   // The mu(I) law over every member's zone cells.

@@ -97,6 +97,12 @@ void OutputSet::commit() {
   for (const auto& n : names)  // (what recover_folder accepts: a new output is added to core/folder_links.cpp)
     if (!is_committed_output(n)) throw RuntimeError(stage_ + ": '" + n + "' is not an output a stage commits (core/folder_links.cpp)");
   std::sort(names.begin(), names.end());
+  // A folder of the set replaces the folder's own as a whole, and the old one is removed with
+  // what it holds: a folder or a link put inside it (a run folder, a user's notes) is refused,
+  // never removed, whichever command's set it is (a sweep's, a comparison's figures/, a
+  // sweep's .member-presets/ as much as a run's).
+  for (const auto& n : names)
+    if (fs::is_directory(fs::symlink_status(staging_ / n, ec))) refuse_nested_entries(dir_ / n);
   // The commit point: from here the set is taken in whole, by this command or the next.
   write_text_atomic(dir_ / commit_record,
                     json{{"stage", stage_}, {"staging", staging_.filename().string()}, {"names", names}}.dump(2) + "\n");

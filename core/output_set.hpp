@@ -27,7 +27,9 @@ public:
   /// Where the stage writes: its outputs go here under their final names.
   [[nodiscard]] const std::filesystem::path& staging() const { return staging_; }
   /// Moves everything in the staging folder into dir, as one set. Throws RuntimeError when a
-  /// move fails (the record stays, and the next command finishes it).
+  /// move fails (the record stays, and the next command finishes it); ConfigError, before
+  /// anything moves, when a folder the set replaces holds a folder or a link
+  /// (refuse_nested_entries).
   void commit();
 
 private:

@@ -391,6 +391,47 @@ TEST_F(Reliability, TheLockIsNotForgedFromTheEnvironment) {
   EXPECT_FALSE(fs::exists(self_staging));
 }
 
+// The seventh review's A (high): a sweep, a comparison or an ensemble run again removed
+// whatever was inside its own figures/ or .member-presets/ with the old folder, a locked run
+// folder included. Every set's folders are checked before anything moves (OutputSet::commit),
+// and the parents' commands refuse at once, before building a member.
+TEST_F(Reliability, AParentsSetNeverRemovesAFolderInsideItsOwnFolders) {
+  const fs::path root = dir_->path() / "parent-sets";
+  const fs::path sweep = root / "sweep";
+  fs::create_directories(sweep);
+  fs::rename(copy("set-member"), sweep / "member-1");
+  const auto sweep_args = sfs::test::with_small_ci("sweep", {"-o", sweep.string(), "--vary", "seed=7", "--reuse-fields"});
+  auto r = run_binary(sweep_args);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const fs::path a = copy("set-a"), b = copy("set-b"), cmp = root / "cmp";
+  r = run_binary({"--quiet", "report", "--compare", a.string(), b.string(), "-o", cmp.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  struct Case {
+    fs::path inner;
+    std::vector<std::string> command;
+  };
+  for (const auto& c : std::vector<Case>{
+           {sweep / "figures" / "inner", sweep_args},
+           {sweep / ".member-presets" / "inner", sweep_args},
+           {cmp / "figures" / "inner", {"--quiet", "report", "--compare", b.string(), a.string(), "-o", cmp.string()}}}) {
+    fs::rename(copy("inner-run"), c.inner);
+    sfs::write_text_atomic(c.inner / "notes.txt", "mine");
+    {
+      const sfs::RunLock held(c.inner);  // locked by another process, or not: kept either way
+      r = run_binary(c.command);
+      EXPECT_EQ(r.exit_code, 2) << c.inner << ": " << r.output;
+      EXPECT_NE(r.output.find("is a folder inside"), std::string::npos) << r.output;
+      EXPECT_EQ(sfs::read_text(c.inner / "notes.txt"), "mine") << c.inner;
+    }
+    r = run_binary(c.command);
+    EXPECT_EQ(r.exit_code, 2) << c.inner << ": " << r.output;
+    EXPECT_TRUE(fs::exists(c.inner / "report.json")) << c.inner;
+    fs::remove_all(c.inner);
+  }
+  // Moved out, each runs again.
+  EXPECT_EQ(run_binary(sweep_args).exit_code, 0);
+}
+
 // The sixth review's 10e: a writer's .lock deleted (or replaced by another file) while it runs
 // let a second writer lock a fresh .lock beside it. The folder itself is locked as well.
 TEST_F(Reliability, TheLockHoldsWhenItsFileIsRemovedOrReplaced) {
