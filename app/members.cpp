@@ -81,7 +81,7 @@ std::vector<RunLock> build_members(const fs::path& dir, const Preset& parent, co
       if (stage.resume) argv.push_back("--resume");
       if (stage.reuse_fields) argv.push_back("--reuse-fields");
       const RunLock& lock = locks[static_cast<std::size_t>(i)];
-      const SpawnOptions child{.env = {lock.child_environment()}, .keep_fds = {lock.descriptor()}, .die_with_parent = true};
+      const SpawnOptions child{.env = {lock.child_environment()}, .keep_fds = lock.descriptors(), .die_with_parent = true};
       running[signals.start([&] { return spawn(argv, child).pid; })] = i;
       log::info(m.folder.string() + " (" + m.label + "): started");
     }

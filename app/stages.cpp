@@ -237,7 +237,7 @@ void run_render(const RunFolder& run, const Preset& preset, const StageOptions& 
       // The child renders with this command's preset (and commits its own figures).
       for (const auto& s : o.overrides) argv.insert(argv.end(), {"--set", s});
       SpawnOptions child;
-      if (o.lock) child.env = {o.lock->child_environment()}, child.keep_fds = {o.lock->descriptor()};
+      if (o.lock) child.env = {o.lock->child_environment()}, child.keep_fds = o.lock->descriptors();
       ok = run_process(argv, child) == 0;
       if (!ok) log::warn("render under Xvfb failed (display attempt " + std::to_string(attempt + 1) + ")" +
                          (attempt < 2 ? "; trying another display" : ""));
@@ -256,7 +256,7 @@ void run_report(const RunFolder& run, const Preset& preset, const StageOptions& 
 }
 
 void run_compare(const std::filesystem::path& a, const std::filesystem::path& b, const std::filesystem::path& out) {
-  refuse_nested_entries(out / "figures");  // replaced whole by the set (OutputSet::commit)
+  refuse_nested_entries(out / "figures", {"a", "b"});  // replaced whole by the set (OutputSet::commit), its a/ and b/ its own
   OutputSet set(out, "compare");  // compare.json, index.html and figures/: one set
   const std::string summary = report::compare_stage(a, b, set.staging());
   set.commit();

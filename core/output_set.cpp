@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
+#include <string>
 #include <vector>
 
 #include "core/atomic_file.hpp"
@@ -10,6 +11,7 @@
 #include "core/folder_links.hpp"
 #include "core/json_text.hpp"
 #include "core/log.hpp"
+#include "core/run_lock.hpp"
 
 namespace sfs {
 
@@ -56,14 +58,31 @@ void finish(const fs::path& dir, const fs::path& staging, const std::vector<std:
   fs::remove_all(staging, ec);
 }
 
+/// refuse_nested_entries for a folder about to be replaced by `staged`: the sub-folders the
+/// stage stages itself (a comparison's figures/a/ and figures/b/) are its own, and are looked
+/// into in turn; any other folder or link is refused.
+void refuse_entries_not_staged(const fs::path& folder, const fs::path& staged) {
+  std::vector<std::string> own;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(staged, ec))
+    if (fs::is_directory(fs::symlink_status(e.path(), ec))) own.push_back(e.path().filename().string());
+  refuse_nested_entries(folder, own);
+  for (const auto& name : own) refuse_entries_not_staged(folder / name, staged / name);
+}
+
 }  // namespace
 
-void refuse_nested_entries(const fs::path& folder) {
+void refuse_nested_entries(const fs::path& folder, const std::vector<std::string>& own_subfolders) {
   std::error_code ec;
   if (!fs::is_directory(fs::symlink_status(folder, ec))) return;
   for (const auto& e : fs::directory_iterator(folder, ec)) {
     const auto st = fs::symlink_status(e.path(), ec);
     if (fs::is_regular_file(st)) continue;
+    if (fs::is_directory(st) &&
+        std::find(own_subfolders.begin(), own_subfolders.end(), e.path().filename().string()) != own_subfolders.end()) {
+      refuse_nested_entries(e.path());  // the stage's own sub-folder (a comparison's figures/a/): files only
+      continue;
+    }
     throw ConfigError("'" + e.path().string() + "' is " + (fs::is_symlink(st) ? "a link" : fs::is_directory(st) ? "a folder" : "not a file") +
                        " inside " + folder.filename().string() + "/, which sfsreport replaces as a whole with its own files: " +
                        "move it out of " + folder.string() + " first");
@@ -97,12 +116,15 @@ void OutputSet::commit() {
   for (const auto& n : names)  // (what recover_folder accepts: a new output is added to core/folder_links.cpp)
     if (!is_committed_output(n)) throw RuntimeError(stage_ + ": '" + n + "' is not an output a stage commits (core/folder_links.cpp)");
   std::sort(names.begin(), names.end());
+  // Into the folder this command locked, not one moved in at its path since (the seventh
+  // review's 10.8).
+  RunLock::refuse_if_moved(dir_);
   // A folder of the set replaces the folder's own as a whole, and the old one is removed with
   // what it holds: a folder or a link put inside it (a run folder, a user's notes) is refused,
   // never removed, whichever command's set it is (a sweep's, a comparison's figures/, a
   // sweep's .member-presets/ as much as a run's).
   for (const auto& n : names)
-    if (fs::is_directory(fs::symlink_status(staging_ / n, ec))) refuse_nested_entries(dir_ / n);
+    if (fs::is_directory(fs::symlink_status(staging_ / n, ec))) refuse_entries_not_staged(dir_ / n, staging_ / n);
   // The commit point: from here the set is taken in whole, by this command or the next.
   write_text_atomic(dir_ / commit_record,
                     json{{"stage", stage_}, {"staging", staging_.filename().string()}, {"names", names}}.dump(2) + "\n");

@@ -12,6 +12,7 @@
 // reads the folder (recover_folder), so no reader sees half of one set beside half of another.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace sfs {
 
@@ -41,7 +42,9 @@ private:
 /// A run folder's folder that a stage replaces as a whole (figures/, checkpoints/) holds only files: a subfolder
 /// or a link there (a run folder copied in, say, under another command's lock) would go with
 /// it. Throws ConfigError naming the entry; a folder that does not exist passes.
-void refuse_nested_entries(const std::filesystem::path& folder);
+/// own_subfolders: names of sub-folders the stage makes there itself (a comparison's
+/// figures/a/ and figures/b/), which may hold files only.
+void refuse_nested_entries(const std::filesystem::path& folder, const std::vector<std::string>& own_subfolders = {});
 
 /// Under dir's lock: finishes the commit a killed command left half done (its record names the
 /// staging folder and the outputs to move), if there is one.

@@ -3,6 +3,8 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <map>
+#include <mutex>
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
@@ -10,6 +12,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/folder_kind.hpp"
 
 namespace sfs {
 
@@ -19,34 +22,109 @@ namespace {
 
 constexpr const char* lock_fd_variable = "SFS_LOCK_FD";
 
-/// The descriptor SFS_LOCK_FD names, when it is the open file of dir's .lock that holds its
-/// exclusive flock; else -1. The variable is removed, and the descriptor closed on exec again,
-/// so that only a lock passed on explicitly reaches a grandchild.
-int inherited_descriptor(const fs::path& lock) {
-  const char* text = std::getenv(lock_fd_variable);
-  if (!text) return -1;
-  char* end = nullptr;
-  const long fd = std::strtol(text, &end, 10);
-  ::unsetenv(lock_fd_variable);
-  if (end == text || *end != '\0' || fd < 3 || fd > 1 << 20) return -1;
-  struct stat held{}, here{};
-  if (::fstat(static_cast<int>(fd), &held) != 0 || ::lstat(lock.c_str(), &here) != 0 || !S_ISREG(here.st_mode) ||
-      held.st_dev != here.st_dev || held.st_ino != here.st_ino)
-    return -1;
-  // Handed down only if .lock is held exclusively already: a fresh open of it must fail to
-  // take even a shared lock. (A descriptor opened by anyone on a lock nobody holds, or a
-  // reader's shared one, would pass the flock below, which converts a lack or a shared lock
-  // into a writer's, and the command would skip the folder's recovery as a child does.) Then
-  // the flock succeeds only for the open file that holds the lock (a no-op), and fails for
-  // any other.
-  const int probe = ::open(lock.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
-  if (probe < 0) return -1;
-  const bool locked = ::flock(probe, LOCK_SH | LOCK_NB) != 0;
+/// Who holds a folder's own flock (its directory's): nobody, another open file, or the file
+/// system has none (NFS).
+enum class FolderFlock { free, held, unsupported };
+
+FolderFlock folder_flock(const fs::path& dir) {
+  const int probe = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (probe < 0) return FolderFlock::unsupported;
+  const int r = ::flock(probe, LOCK_SH | LOCK_NB), e = errno;
   ::close(probe);  // (releases it where it took it)
-  if (!locked) return -1;
-  if (::flock(static_cast<int>(fd), LOCK_EX | LOCK_NB) != 0) return -1;
-  ::fcntl(static_cast<int>(fd), F_SETFD, FD_CLOEXEC);
-  return static_cast<int>(fd);
+  return r == 0 ? FolderFlock::free : e == EWOULDBLOCK ? FolderFlock::held : FolderFlock::unsupported;
+}
+
+/// The descriptor named by text ("5"), or -1.
+int named_descriptor(const std::string& text) {
+  char* end = nullptr;
+  const long fd = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || end == text.c_str() || *end != '\0' || fd < 3 || fd > 1 << 20) return -1;
+  struct stat st{};
+  return ::fstat(static_cast<int>(fd), &st) == 0 ? static_cast<int>(fd) : -1;
+}
+
+bool same_file(int fd, const fs::path& path, bool follow) {
+  struct stat held{}, here{};
+  return ::fstat(fd, &held) == 0 && (follow ? ::stat(path.c_str(), &here) : ::lstat(path.c_str(), &here)) == 0 &&
+         held.st_dev == here.st_dev && held.st_ino == here.st_ino;
+}
+
+struct Inherited {
+  int fd = -1;      ///< .lock's open file
+  int dir_fd = -1;  ///< the folder's, when the parent held it
+};
+
+/// The lock SFS_LOCK_FD hands down ("LOCKFD" or "LOCKFD:DIRFD"), when it is this folder's and
+/// held: else none. The variable is removed, and the descriptors closed on exec again, so that
+/// only a lock passed on explicitly reaches a grandchild.
+///  - Where the folder's own flock is held (every sfsreport writer holds it), only its holder
+///    hands the lock down: DIRFD must be the folder's directory and flock must succeed on it,
+///    which it does only for the open file that holds it. A .lock removed and replaced by an
+///    outsider, then handed down with a forged variable, is no lock then (the seventh review's
+///    10.2); and a .lock removed under a parent that holds the folder does not stop its child
+///    (10.19): the folder's lock decides.
+///  - Where nobody holds it, or the file system has no flock on directories, .lock decides, as
+///    before: it must be this folder's .lock, held exclusively already (a fresh open of it
+///    cannot take even a shared lock: a descriptor opened on a lock nobody holds, or a reader's
+///    shared one, would pass the flock below, which converts a lack or a shared lock into a
+///    writer's), and the flock then succeeds only for the open file that holds it.
+Inherited inherited_lock(const fs::path& dir) {
+  const char* variable = std::getenv(lock_fd_variable);
+  if (!variable) return {};
+  const std::string text = variable;
+  ::unsetenv(lock_fd_variable);
+  const auto colon = text.find(':');
+  const int fd = named_descriptor(text.substr(0, colon));
+  const int dir_fd = colon == std::string::npos ? -1 : named_descriptor(text.substr(colon + 1));
+  if (fd < 0) return {};
+  const fs::path lock = dir / ".lock";
+  struct stat st{};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) return {};
+  const FolderFlock folder = folder_flock(dir);
+  if (folder == FolderFlock::held) {
+    if (dir_fd < 0 || !same_file(dir_fd, dir, /*follow=*/true) || ::flock(dir_fd, LOCK_EX | LOCK_NB) != 0) return {};
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) return {};
+    ::fcntl(fd, F_SETFD, FD_CLOEXEC), ::fcntl(dir_fd, F_SETFD, FD_CLOEXEC);
+    return {fd, dir_fd};
+  }
+  if (!same_file(fd, lock, /*follow=*/false)) return {};
+  const int probe = ::open(lock.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  if (probe < 0) return {};
+  const bool locked = ::flock(probe, LOCK_SH | LOCK_NB) != 0;
+  ::close(probe);
+  if (!locked || ::flock(fd, LOCK_EX | LOCK_NB) != 0) return {};
+  ::fcntl(fd, F_SETFD, FD_CLOEXEC);
+  return {fd, -1};
+}
+
+/// Every lock this process holds: the folder's path (absolute, as given) and the identity of
+/// the directory it locked, for refuse_if_moved.
+struct Held {
+  std::string path;
+  dev_t dev = 0;
+  ino_t ino = 0;
+};
+std::mutex held_mutex;
+std::map<std::uint64_t, Held>& held_locks() {
+  static std::map<std::uint64_t, Held> held;
+  return held;
+}
+std::uint64_t next_registration = 1;
+
+std::string key_of(const fs::path& dir) {
+  std::error_code ec;
+  const fs::path a = fs::absolute(dir, ec);
+  return (ec ? dir : a).lexically_normal().string();
+}
+
+/// What makes a folder's half-committed set whole again: a writer of its kind.
+std::string finishing_command(const fs::path& dir) {
+  switch (read_folder_kind(dir)) {
+    case FolderKind::sweep: return "run the sweep again (`sfsreport sweep ... -o " + dir.string() + "`)";
+    case FolderKind::ensemble: return "build the ensemble again (`sfsreport build ... --realisations N -o " + dir.string() + "`)";
+    case FolderKind::comparison: return "run the comparison again (`sfsreport report --compare A B -o " + dir.string() + "`)";
+    default: return "run `sfsreport report " + dir.string() + "` (any command that writes the folder finishes the commit)";
+  }
 }
 
 }  // namespace
@@ -55,9 +133,11 @@ RunLock::RunLock(const fs::path& dir, Mode mode) : dir_(dir) {
   const fs::path lock = dir / ".lock";
   std::error_code ec;
   if (mode == Mode::exclusive) {
-    fd_ = inherited_descriptor(lock);
-    if (fd_ >= 0) {
-      inherited_ = true;
+    const Inherited handed = inherited_lock(dir);
+    if (handed.fd >= 0) {
+      fd_ = handed.fd, dir_fd_ = handed.dir_fd, inherited_ = true;
+      if (dir_fd_ < 0) lock_the_folder_itself(mode);  // nobody held it: this command does now
+      register_held();
       return;
     }
     fs::create_directories(dir, ec);
@@ -84,13 +164,14 @@ RunLock::RunLock(const fs::path& dir, Mode mode) : dir_(dir) {
     throw RuntimeError("cannot lock folder '" + dir.string() + "': " + std::strerror(e));
   }
   lock_the_folder_itself(mode);
+  register_held();
   // A reader may not finish a killed command's commit (that needs the writer's lock), nor
   // read the half-moved set it left: refused, with what finishes it.
   struct stat record{};
   if (mode == Mode::shared && ::lstat((dir / commit_record_file).c_str(), &record) == 0) {
     release();
-    throw RuntimeError("folder '" + dir.string() + "' holds the half-committed outputs of a killed command; run `sfsreport report " +
-                       dir.string() + "` (any command that writes the folder finishes the commit), then read it again");
+    throw RuntimeError("folder '" + dir.string() + "' holds the half-committed outputs of a killed command; " + finishing_command(dir) +
+                       ", then read it again");
   }
 }
 
@@ -109,7 +190,20 @@ void RunLock::lock_the_folder_itself(Mode mode) {
                      (mode == Mode::shared ? std::string() : ", or write to another folder"));
 }
 
+void RunLock::register_held() {
+  struct stat st{};
+  if ((dir_fd_ >= 0 ? ::fstat(dir_fd_, &st) : ::stat(dir_.c_str(), &st)) != 0) return;
+  const std::lock_guard<std::mutex> guard(held_mutex);
+  registration_ = next_registration++;
+  held_locks()[registration_] = {key_of(dir_), st.st_dev, st.st_ino};
+}
+
 void RunLock::release() {
+  if (registration_ != 0) {
+    const std::lock_guard<std::mutex> guard(held_mutex);
+    held_locks().erase(registration_);
+    registration_ = 0;
+  }
   // Closing releases a flock, unless a child still holds the same open file.
   if (dir_fd_ >= 0) ::close(dir_fd_);
   if (fd_ >= 0) ::close(fd_);
@@ -117,12 +211,36 @@ void RunLock::release() {
 }
 
 RunLock::RunLock(RunLock&& other) noexcept
-    : dir_(std::move(other.dir_)), fd_(other.fd_), dir_fd_(other.dir_fd_), inherited_(other.inherited_) {
+    : dir_(std::move(other.dir_)), fd_(other.fd_), dir_fd_(other.dir_fd_), inherited_(other.inherited_),
+      registration_(other.registration_) {
   other.fd_ = other.dir_fd_ = -1;
+  other.registration_ = 0;
 }
 
 RunLock::~RunLock() { release(); }
 
-std::string RunLock::child_environment() const { return std::string(lock_fd_variable) + "=" + std::to_string(fd_); }
+std::vector<int> RunLock::descriptors() const {
+  std::vector<int> out = {fd_};
+  if (dir_fd_ >= 0) out.push_back(dir_fd_);
+  return out;
+}
+
+std::string RunLock::child_environment() const {
+  std::string entry = std::string(lock_fd_variable) + "=" + std::to_string(fd_);
+  if (dir_fd_ >= 0) entry += ':', entry += std::to_string(dir_fd_);
+  return entry;
+}
+
+void RunLock::refuse_if_moved(const fs::path& dir) {
+  const std::string key = key_of(dir);
+  const std::lock_guard<std::mutex> guard(held_mutex);
+  for (const auto& [id, held] : held_locks()) {
+    if (held.path != key) continue;
+    struct stat st{};
+    if (::stat(dir.c_str(), &st) == 0 && st.st_dev == held.dev && st.st_ino == held.ino) return;
+    throw RuntimeError("folder '" + dir.string() + "' was moved or replaced while this command ran: its lock is on the folder that was " +
+                       "there, so nothing is written into the one there now; run the command again");
+  }
+}
 
 }  // namespace sfs

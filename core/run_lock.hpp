@@ -7,10 +7,12 @@
 //
 // A child started for a folder whose lock its parent holds (the render stage's Xvfb
 // fallback, a sweep's member builds) takes the lock over from an inherited file descriptor:
-// the parent keeps the locked descriptor open in the child (SpawnOptions::keep_fds) and names
-// it in SFS_LOCK_FD. The child takes it only when that descriptor is this folder's .lock (the
-// same file) and holds its flock — flock succeeds on it only for the open file the lock was
-// taken on — so an outside process cannot forge it by setting the variable.
+// the parent keeps the locked descriptors open in the child (SpawnOptions::keep_fds) and names
+// them in SFS_LOCK_FD (".lock's:the folder's"). Where the folder's own flock is held, the
+// child takes the lock only from a descriptor of the folder that holds it — flock succeeds on
+// it only for the open file the lock was taken on — so an outside process cannot forge it by
+// setting the variable, even with a .lock of its own put in place of the real one; elsewhere
+// .lock's descriptor must hold .lock's flock in the same way (inherited_lock in run_lock.cpp).
 //
 // The lock is taken on the folder itself as well (a flock on its directory, in the same mode):
 // .lock is a name that a user can delete while a writer holds it, and a second writer would
@@ -19,7 +21,9 @@
 // with byte-range locks, which a directory opened for reading cannot take), .lock alone
 // decides, as before.
 #include <filesystem>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace sfs {
 
@@ -39,21 +43,30 @@ public:
   /// Whether the lock was handed down by the parent process (which then did the folder's
   /// cleanup, and may have work of its own in it).
   [[nodiscard]] bool inherited() const { return inherited_; }
-  /// The locked descriptor a child keeps open to take the lock over, and the environment
-  /// entry that names it (core/child_process.hpp, SpawnOptions).
-  [[nodiscard]] int descriptor() const { return fd_; }
+  /// The locked descriptors (.lock's, and the folder's where it has one) a child keeps open to
+  /// take the lock over, and the environment entry that names them (core/child_process.hpp,
+  /// SpawnOptions).
+  [[nodiscard]] std::vector<int> descriptors() const;
   [[nodiscard]] std::string child_environment() const;
+
+  /// Throws RuntimeError when this process holds a lock on dir (by the same path) and the
+  /// folder now at that path is not the one it locked: it was moved or replaced while the
+  /// command ran. Called before a commit moves anything in (core/output_set.hpp).
+  static void refuse_if_moved(const std::filesystem::path& dir);
 
 private:
   /// Takes the directory's flock after .lock's; throws, releasing both, when another process
   /// holds it.
   void lock_the_folder_itself(Mode mode);
+  /// Records the locked directory's identity for refuse_if_moved.
+  void register_held();
   void release();
 
   std::filesystem::path dir_;
   int fd_ = -1;
   int dir_fd_ = -1;  ///< the folder's own flock (-1 where the file system has none, or inherited)
   bool inherited_ = false;
+  std::uint64_t registration_ = 0;  ///< in the process's list of held locks (0: none)
 };
 
 }  // namespace sfs

@@ -14,6 +14,7 @@
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/folder_kind.hpp"
+#include "core/output_set.hpp"
 #include "core/provenance.hpp"
 #include "core/run_lock.hpp"
 #include "core/sha256.hpp"
@@ -337,7 +338,7 @@ TEST_F(Reliability, TheLockIsNotForgedFromTheEnvironment) {
   // A descriptor that holds the lock of another folder.
   const fs::path other = copy("forged-other");
   const sfs::RunLock other_held(other);
-  const int other_fd = ::dup(other_held.descriptor());
+  const int other_fd = ::dup(other_held.descriptors().front());
   refused("SFS_LOCK_FD=" + std::to_string(other_fd), "another folder's lock");
   for (const char* junk : {"SFS_LOCK_FD=1", "SFS_LOCK_FD=x", "SFS_LOCK_FD=99999"}) refused(junk, junk);
   ::close(unlocked), ::close(other_fd);
@@ -346,7 +347,7 @@ TEST_F(Reliability, TheLockIsNotForgedFromTheEnvironment) {
   const fs::path read_run = copy("forged-shared");
   {
     const sfs::RunLock reading(read_run, sfs::RunLock::Mode::shared);
-    const int shared_fd = ::dup(reading.descriptor());
+    const int shared_fd = ::dup(reading.descriptors().front());
     const auto s = run_binary({"--quiet", "report", read_run.string()}, -1, {"SFS_LOCK_FD=" + std::to_string(shared_fd)});
     ::close(shared_fd);
     EXPECT_EQ(s.exit_code, 1) << s.output;
@@ -413,7 +414,9 @@ TEST_F(Reliability, AParentsSetNeverRemovesAFolderInsideItsOwnFolders) {
   for (const auto& c : std::vector<Case>{
            {sweep / "figures" / "inner", sweep_args},
            {sweep / ".member-presets" / "inner", sweep_args},
-           {cmp / "figures" / "inner", {"--quiet", "report", "--compare", b.string(), a.string(), "-o", cmp.string()}}}) {
+           {cmp / "figures" / "inner", {"--quiet", "report", "--compare", b.string(), a.string(), "-o", cmp.string()}},
+           // (inside the comparison's own figures/a/, which it makes itself)
+           {cmp / "figures" / "a" / "inner", {"--quiet", "report", "--compare", b.string(), a.string(), "-o", cmp.string()}}}) {
     fs::rename(copy("inner-run"), c.inner);
     sfs::write_text_atomic(c.inner / "notes.txt", "mine");
     {
@@ -430,6 +433,61 @@ TEST_F(Reliability, AParentsSetNeverRemovesAFolderInsideItsOwnFolders) {
   }
   // Moved out, each runs again.
   EXPECT_EQ(run_binary(sweep_args).exit_code, 0);
+  EXPECT_EQ(run_binary({"--quiet", "report", "--compare", b.string(), a.string(), "-o", cmp.string()}).exit_code, 0);
+}
+
+// The seventh review's 10.2, 10.10 and 10.19: where the folder's own lock is held, only its
+// holder hands the lock down, whatever is at .lock; and 10.8: a folder moved or replaced under
+// a writer gets nothing of its commit.
+TEST_F(Reliability, TheLockIsHandedDownOnlyByTheFoldersHolder) {
+  const fs::path run = copy("handed");
+  const sfs::RunLock held(run);
+  // An outsider removes .lock, locks one of its own in its place and names it.
+  fs::remove(run / ".lock");
+  const int forged = ::open((run / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(forged, 0);
+  ASSERT_EQ(::flock(forged, LOCK_EX | LOCK_NB), 0);
+  for (const std::string& env : {"SFS_LOCK_FD=" + std::to_string(forged), "SFS_LOCK_FD=" + std::to_string(forged) + ":" + std::to_string(forged)}) {
+    const auto r = run_binary({"--quiet", "report", run.string(), "--force"}, -1, {env});
+    EXPECT_EQ(r.exit_code, 1) << env << ": " << r.output;
+    EXPECT_NE(r.output.find("in use by another sfsreport process"), std::string::npos) << r.output;
+  }
+  // A descriptor of the folder that does not hold its lock is no lock either.
+  const int dir_only = ::open(run.c_str(), O_RDONLY | O_DIRECTORY);
+  ASSERT_GE(dir_only, 0);
+  auto r = run_binary({"--quiet", "report", run.string(), "--force"}, -1,
+                      {"SFS_LOCK_FD=" + std::to_string(forged) + ":" + std::to_string(dir_only)});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  ::close(forged), ::close(dir_only);
+  // The holder's own descriptors, handed down, are its child's lock, though .lock is gone
+  // (10.19: a sweep's member whose .lock was removed failed as "in use").
+  fs::remove(run / ".lock");
+  std::vector<int> passed;
+  for (const int fd : held.descriptors()) passed.push_back(::dup(fd));  // (dup: without close-on-exec)
+  ASSERT_EQ(passed.size(), 2u);
+  r = run_binary({"--quiet", "report", run.string(), "--force"}, -1,
+                 {"SFS_LOCK_FD=" + std::to_string(passed[0]) + ":" + std::to_string(passed[1])});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  for (const int fd : passed) ::close(fd);
+
+  // 10.8: the folder renamed while its writer runs, and another put at its path: the commit
+  // refuses, and neither folder gets the set.
+  const fs::path moved = copy("moved");
+  {
+    const sfs::RunLock writer(moved);
+    fs::rename(moved, dir_->path() / "moved.old");
+    fs::rename(copy("moved-in"), moved);
+    sfs::OutputSet set(moved, "report");
+    sfs::write_text_atomic(set.staging() / "report.json", "{}");
+    try {
+      set.commit();
+      ADD_FAILURE() << "committed into a folder it did not lock";
+    } catch (const sfs::RuntimeError& e) {
+      EXPECT_NE(std::string(e.what()).find("was moved or replaced while this command ran"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_NE(sfs::read_text(moved / "report.json"), "{}");
+  EXPECT_NE(sfs::read_text(dir_->path() / "moved.old" / "report.json"), "{}");
 }
 
 // The sixth review's 10e: a writer's .lock deleted (or replaced by another file) while it runs
