@@ -344,9 +344,10 @@ int run(int argc, char** argv) {
       export_dir = "runs/" + safe + "-lammps";
     }
     check_output_folder(export_dir, FolderKind::run, false);
-    // (A --from folder that does not exist is named by the missing packing, below.)
+    // A --from folder that is not there is bad input, as for analyze, render and report (exit 2).
+    if (!export_from.empty()) refuse_missing_run_folder(export_from, "lammps export --from");
     std::optional<RunLock> read_from;
-    if (!export_from.empty() && std::filesystem::exists(export_from)) {
+    if (!export_from.empty()) {
       require_folder_kind(export_from, FolderKind::run, "lammps export --from");
       check_output_apart_from_inputs(export_dir, {export_from},
                                      "lammps export (a deck starts from its own folder's packing without --from)");

@@ -47,14 +47,15 @@ bool DumpReader::getline(std::string& line) {
       return false;
     }
     line += buf_.data();
-    if (!line.empty() && line.back() == '\n') {
-      line.pop_back();
-      break;
-    }
+    const bool ended = !line.empty() && line.back() == '\n';
+    if (ended) line.pop_back();
+    // Checked for every piece, the last one included: a line that ends in its second buffer
+    // was let through up to twice the bound (the seventh review's 6.21).
     if (line.size() > max_line_length) {
       ++line_;
       fail("a line longer than " + std::to_string(max_line_length) + " characters: not a LAMMPS text dump");
     }
+    if (ended) break;
   }
   ++line_;
   return true;

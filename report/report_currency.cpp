@@ -93,7 +93,8 @@ namespace {
 std::string summary_stage(const std::string& summary_file) { return fs::path(summary_file).stem().string(); }
 
 StageInputs summary_inputs(const fs::path& dir, const std::string& summary_file) {
-  return {summary_stage(summary_file), json::object(), {}, {dir / summary_file, dir / "index.html"}};
+  // The page's figures too (a sweep's sweep_width.png): the page shows them.
+  return {summary_stage(summary_file), json::object(), {}, {dir / summary_file, dir / "index.html", dir / "figures"}};
 }
 
 }  // namespace

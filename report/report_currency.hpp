@@ -24,8 +24,8 @@ namespace sfs::report {
 [[nodiscard]] nlohmann::json read_current_run_report(const std::filesystem::path& dir, const std::string& who,
                                                      const std::string& missing_hint);
 
-/// A sweep's or an ensemble's own summary (sweep.json or ensemble.json, and its index.html)
-/// as the command wrote it: the command records both hashes in the folder's stamp of the same
+/// A sweep's or an ensemble's own summary (sweep.json or ensemble.json, its index.html and the
+/// figures it shows) as the command wrote it: the command records their hashes in the folder's stamp of the same
 /// name (.stamps/sweep.json) once it has committed them. Empty when they are the files the
 /// stamp recorded; otherwise which one changed. `made_here` says whether the summary was made
 /// by a revision that stamps it (it records its members' report hashes): only such a summary

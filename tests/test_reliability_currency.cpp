@@ -168,6 +168,19 @@ TEST_F(Reliability, ASweepWhoseMembersWereReReportedIsNotIndexedAsCurrent) {
     EXPECT_TRUE(row.at("checks_passed").is_null()) << t.name;
     sfs::write_text_atomic(summary_file, summary_text), sfs::write_text_atomic(page, page_text), sfs::write_text_atomic(stamp, stamp_text);
   }
+  // The seventh review's C6.1 and C6.2: one of the sweep's own figures replaced, or removed.
+  const fs::path figure = sweep / "figures" / "sweep_width.png";
+  ASSERT_TRUE(fs::is_regular_file(figure));
+  const std::string figure_bytes = sfs::read_text(figure);
+  for (const bool remove : {false, true}) {
+    if (remove) fs::remove(figure);
+    else sfs::write_text_atomic(figure, "another picture");
+    ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
+    const json row = index_row(root, "sweep");
+    EXPECT_EQ(row.at("state"), "out of date") << remove << ": " << row.dump();
+    EXPECT_NE(row.at("reason").get<std::string>().find("figures/sweep_width.png"), std::string::npos) << row.dump();
+    sfs::write_text_atomic(figure, figure_bytes);
+  }
   fs::remove(stamp);
   ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
   EXPECT_EQ(index_row(root, "sweep").at("state"), "out of date") << index_row(root, "sweep").dump();

@@ -312,6 +312,14 @@ TEST_F(FolderKinds, ARefusedCommandLeavesNoFolderItMade) {
     EXPECT_NE(missing.output.find("is not a folder: give a run folder"), std::string::npos) << missing.output;
   }
   EXPECT_FALSE(fs::exists(dir_->path() / "no-such-run"));
+  // The seventh review's 9.27: a --from folder that is not there too (it was exit 1).
+  std::vector<std::string> export_argv = {"--quiet", "lammps", "export"};
+  for (const auto& a : sfs::test::small_ci_preset()) export_argv.push_back(a);
+  export_argv.insert(export_argv.end(), {"--from", (dir_->path() / "no-such-run").string(), "-o", (dir_->path() / "deck-from-nothing").string()});
+  const auto from_missing = run_binary(export_argv);
+  EXPECT_EQ(from_missing.exit_code, 2) << from_missing.output;
+  EXPECT_NE(from_missing.output.find("lammps export --from: '"), std::string::npos) << from_missing.output;
+  EXPECT_FALSE(fs::exists(dir_->path() / "deck-from-nothing" / "deck.in"));
   // A folder that was there before stays, the user's files in it too.
   fs::create_directories(built);
   sfs::write_text_atomic(built / "notes.txt", "mine");

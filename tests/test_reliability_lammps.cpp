@@ -218,6 +218,9 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
        replace_nth(contacts, "ENTRIES\n0\n", "ENTRIES\n1\n").replace(contacts.find(d.contact_columns) + d.contact_columns.size() + 1, 0,
                                                                      "1 2 1e300 0 0 0\n"),
        {"contacts.dump", "step " + s0, "the contact of atoms 1 and 2", "|its normal force| = "}},
+      // The seventh review's 6.21: a line of 64-128 KiB passed where its second buffer ended it.
+      {"a line of 100000 characters", with_value(d, atoms, 1, 3, 4, "0." + std::string(100000, '0') + "1"), contacts,
+       {"atoms.dump", "step " + s1, "line " + std::to_string(d.atom_line(1, 3)), "a line longer than 65536 characters"}},
       {"an endless run of blank lines between frames",
        replace_nth(atoms, "ITEM: TIMESTEP\n" + s1 + "\n", std::string(5000, '\n') + "ITEM: TIMESTEP\n" + s1 + "\n"), contacts,
        {"atoms.dump", "more than 1000 blank lines between frames"}},
