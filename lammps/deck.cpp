@@ -1,9 +1,11 @@
 #include "lammps/deck.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <iomanip>
 #include <sstream>
 
+#include "core/json_text.hpp"
 #include "core/provenance.hpp"
 #include "lammps/io.hpp"
 
@@ -29,7 +31,23 @@ std::string plane_columns(const System& s) {
 
 }  // namespace
 
-std::string lammps_deck(const Preset& p, const System& s, bool settled, const LammpsDeckFiles& files, const std::string& note) {
+namespace {
+constexpr std::string_view keys_line = "# sfsreport simulation keys: ";
+}  // namespace
+
+nlohmann::json deck_simulation_keys(const std::string& deck_text, const std::string& what) {
+  std::size_t at = 0;
+  while (at < deck_text.size() && deck_text[at] == '#') {
+    const std::size_t end = std::min(deck_text.find('\n', at), deck_text.size());
+    const std::string_view line(deck_text.data() + at, end - at);
+    if (line.starts_with(keys_line)) return parse_tool_json(std::string(line.substr(keys_line.size())), what);
+    at = end + 1;
+  }
+  return nullptr;
+}
+
+std::string lammps_deck(const Preset& p, const System& s, bool settled, const LammpsDeckFiles& files, const std::string& note,
+                        const nlohmann::json& folder_keys) {
   std::ostringstream o;
   o << std::setprecision(17);
   const bool linear = p.geometry.type == GeometryType::linear;
@@ -40,6 +58,7 @@ std::string lammps_deck(const Preset& p, const System& s, bool settled, const La
     << "# preset '" << one_line(p.name) << "': " << one_line(p.description) << "\n"
     << "# seed " << p.seed << " (the poured packing in " << files.data << " was made with it)\n"
     << (note.empty() ? std::string() : "# NOTE: " + one_line(note) + "\n")
+    << (folder_keys.is_null() ? std::string() : std::string(keys_line) + folder_keys.dump() + "\n")
     << "#\n"
     << "# Run from this folder:   mpirun -np N lmp -in deck.in\n"
     << "# then:                   sfsreport lammps import <this folder>\n"

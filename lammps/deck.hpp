@@ -16,6 +16,7 @@
 //                        p1..p3 of pair->single(), touching pairs only)
 // Tangential history cannot travel in a data file: a settled packing starts its drive in
 // LAMMPS with relaxed tangential springs.
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "core/preset.hpp"
@@ -37,8 +38,15 @@ inline constexpr const char* lammps_contact_force_compute = "contact_force";
 /// The deck's text for preset p whose cell (walls, types, domain) is s; `settled`: the
 /// data file holds a settled packing, so the deck skips settling.
 /// `note`, if any, goes into the header (the export of a sector as its full cell says so).
+/// `folder_keys`, if given, are the simulation keys (simulation_part) of the preset the deck's
+/// folder records, written as one header line (deck_simulation_keys reads it back): import
+/// checks them against preset.json, which could have been edited after the export.
 [[nodiscard]] std::string lammps_deck(const Preset& p, const sim::System& s, bool settled, const LammpsDeckFiles& files = {},
-                                      const std::string& note = "");
+                                      const std::string& note = "", const nlohmann::json& folder_keys = nullptr);
+
+/// The simulation keys deck text records (its header line of lammps_deck's folder_keys);
+/// null for a deck without one (an export of an earlier revision).
+[[nodiscard]] nlohmann::json deck_simulation_keys(const std::string& deck_text, const std::string& what);
 
 
 }  // namespace sfs::lammps

@@ -90,7 +90,7 @@ ExportResult lammps_export(const Preset& p, const RunFolder& out, const std::opt
     log::info("lammps export: " + note);
   }
   write_lammps_data(s, write_to / "packing.data");
-  write_text_atomic(write_to / "deck.in", lammps_deck(full, s, r.settled, {}, note));
+  write_text_atomic(write_to / "deck.in", lammps_deck(full, s, r.settled, {}, note, simulation_part(full.to_json())));
   log::info("lammps export: deck.in and packing.data (" +
             (r.settled ? "the settled packing of " + ckpt.string() : std::string("the poured cell; the deck settles it")) +
             ") in " + out.dir().string());

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/fields.hpp"
 #include "core/json_text.hpp"
@@ -257,6 +258,20 @@ nlohmann::json read_lammps_log(const fs::path& path) {
 }  // namespace
 
 ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
+  // The dumps are the run of deck.in: the folder's preset.json must still be the preset it was
+  // exported from (the seventh review's 6.33: a preset.json edited after the export was
+  // recorded in fields.h5 as the run's settings).
+  const fs::path deck = run.dir() / "deck.in";
+  const nlohmann::json deck_keys = deck_simulation_keys(read_text(deck, 16u << 20), deck.string());
+  if (deck_keys.is_null()) {
+    log::warn("lammps import: " + deck.string() + " records no simulation keys (an export of an earlier sfsreport): preset.json is "
+              "taken for the deck's settings unchecked");
+  } else if (const auto diff = differing_keys(deck_keys, simulation_part(p.to_json())); !diff.empty()) {
+    std::string keys;
+    for (const auto& k : diff) keys += (keys.empty() ? "" : ", ") + k;
+    throw ConfigError("lammps import: " + run.preset().string() + " is not the preset " + deck.string() + " was exported from (" + keys +
+                      " differ): the dumps are that deck's run; export the deck again, or restore preset.json");
+  }
   const fs::path atoms_path = find_dump(run, "atoms.dump"), contacts_path = find_dump(run, "contacts.dump");
   DumpReader atoms_in(atoms_path, "ATOMS"), contacts_in(contacts_path, "ENTRIES");
   const auto steps = sampling_steps(p);

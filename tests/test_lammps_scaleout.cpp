@@ -326,10 +326,16 @@ TEST(LammpsExport, DeckOfAnUnsettledPresetSettlesAndNamesEveryDump) {
     EXPECT_NE(deck.find(s), std::string::npos) << s;
   EXPECT_TRUE(fs::exists(dir / "packing.data"));
   EXPECT_TRUE(fs::exists(dir / "preset.json"));
-  // --from a folder without a settled packing is refused, naming it.
-  const auto bad = sfs::test::run_sfsreport("lammps export -q -p ci -o " + (dir / "x").string() + " --from " + (dir / "nowhere").string());
-  EXPECT_EQ(bad.exit_code, 1);
-  EXPECT_NE(bad.output.find("nowhere/checkpoints/settled.ckpt is missing"), std::string::npos) << bad.output;
+  // --from a folder that is not there is refused as bad input, naming it; one without a
+  // settled packing, naming the packing.
+  auto bad = sfs::test::run_sfsreport("lammps export -q -p ci -o " + (dir / "x").string() + " --from " + (dir / "nowhere").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("nowhere' is not a folder"), std::string::npos) << bad.output;
+  fs::create_directories(dir / "unsettled");
+  sfs::write_text_atomic(dir / "unsettled" / "run.log", "sfsreport 0.1.0: simulate in unsettled\n");
+  bad = sfs::test::run_sfsreport("lammps export -q -p ci -o " + (dir / "y").string() + " --from " + (dir / "unsettled").string());
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.output.find("unsettled"), std::string::npos) << bad.output;
 }
 
 TEST(LammpsExport, SectorPresetIsExportedAsItsFullCellAndSaysSo) {

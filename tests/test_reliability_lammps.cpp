@@ -265,4 +265,25 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
   r = import();
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+  // The seventh review's 6.33: preset.json edited after the export (a contact stiffness, a
+  // seed) is not the deck's, and the dumps are the deck's run: refused, the keys named. A key
+  // of the later stages may change (it is not the deck's).
+  d.write(atoms, contacts);
+  const std::string preset_text = sfs::read_text(d.dir / "preset.json");
+  const std::string imported = sfs::sha256_file(d.dir / "fields.h5");
+  for (const auto& [key, value] : std::vector<std::pair<std::string, json>>{{"/material/kn", 40000.0}, {"/seed", 8}}) {
+    json edited = json::parse(preset_text);
+    edited[json::json_pointer(key)] = value;
+    sfs::write_text_atomic(d.dir / "preset.json", edited.dump(2));
+    r = import();
+    EXPECT_EQ(r.exit_code, 2) << key << ": " << r.output;
+    EXPECT_NE(r.output.find("is not the preset " + (d.dir / "deck.in").string() + " was exported from"), std::string::npos) << r.output;
+    EXPECT_EQ(sfs::sha256_file(d.dir / "fields.h5"), imported) << key;
+  }
+  json later = json::parse(preset_text);
+  later["analysis"]["I_cut"] = 6e-5;
+  sfs::write_text_atomic(d.dir / "preset.json", later.dump(2));
+  r = import();
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  sfs::write_text_atomic(d.dir / "preset.json", preset_text);
 }
