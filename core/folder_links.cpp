@@ -16,7 +16,7 @@ namespace {
 /// A stage's outputs: what an output set commits (core/output_set.hpp), files and folders.
 constexpr std::string_view committed_files[] = {"preset.json",     "fields.h5", "analysis.h5",  "analysis.json", "report.json",
                                                 "index.html",      "simulation.json", "deck.in", "packing.data",  "compare.json",
-                                                "sweep.json",      "ensemble.json"};
+                                                "sweep.json",      "ensemble.json",   "index.json"};
 constexpr std::string_view committed_folders[] = {"figures", "checkpoints", ".member-presets"};
 /// The tool's own records beside them, written in place.
 constexpr std::string_view record_files[] = {"run.log", ".lock", ".sfsreport-commit.json"};

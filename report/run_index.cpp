@@ -8,6 +8,7 @@
 #include "core/folder_kind.hpp"
 #include "core/json_text.hpp"
 #include "core/log.hpp"
+#include "core/output_set.hpp"
 #include "core/provenance.hpp"
 #include "core/run_lock.hpp"
 #include "core/sha256.hpp"
@@ -362,16 +363,25 @@ void index_stage(const fs::path& dir, bool force) {
   if (kind != FolderKind::absent && kind != FolderKind::foreign)
     throw ConfigError("index: " + dir.string() + " is itself a " + to_string(kind) +
                       " folder, whose index.html is its own page; index the folder that holds it");
+  // One index writer at a time, as for any folder the tool writes; what a killed one left (a
+  // pair half committed, its staging folder) is finished or removed first.
+  const RunLock writing(dir);
+  recover_folder(dir);
   if (const std::string why = force ? std::string() : not_written_by_index(dir); !why.empty())
     for (const char* f : {"index.html", "index.json"})
       if (fs::exists(dir / f, ec))
         throw ConfigError("index: " + (dir / f).string() + " was not written by `sfsreport index` (" + why +
                           "); --force replaces it");
   const json index = build_index(dir);
-  // Both are made and written in full before either replaces the old one, so a failure
-  // (a full disk) leaves the old pair intact.
+  // The pair is one output set (core/output_set.hpp): both written in full, then committed,
+  // so a full disk leaves the old pair, and a kill between the two renames is finished by the
+  // next command in the folder (the seventh review's 1.17: a new index.json stayed beside the
+  // old index.html until the next index).
   const std::string html = render_index_html(index), text = index.dump(2) + "\n";
-  write_texts_atomic({{dir / "index.json", text}, {dir / "index.html", html}});
+  OutputSet set(dir, "index");
+  write_text_atomic(set.staging() / "index.json", text);
+  write_text_atomic(set.staging() / "index.html", html);
+  set.commit();
   const auto& c = index.at("counts");
   log::info("index: " + c.at("run").dump() + " runs, " + c.at("sweep").dump() + " sweeps, " + c.at("ensemble").dump() +
             " ensembles, " + index.at("skipped").at("count").dump() + " folders skipped -> " + (dir / "index.html").string());

@@ -435,4 +435,24 @@ TEST_F(Reliability, AnIndexReplacesItsPairAsOne) {
   }
   ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
   EXPECT_EQ(json::parse(sfs::read_text(root / "index.json")).at("rows").size(), 2u);
+
+  // The seventh review's 1.17 and 1.18: an index killed between its two renames (its record
+  // written, index.json moved in, index.html not), and one killed before (its staging folder
+  // left): the next command finishes the pair, or removes what was left.
+  const fs::path staged = root / ".index.tmp.99996";
+  fs::create_directories(staged);
+  sfs::write_text_atomic(staged / sfs::staging_marker, "sfsreport staging folder of index\n");
+  // (the killed index's pair: its index.json already in place, its page still staged)
+  sfs::write_text_atomic(staged / "index.html", sfs::read_text(root / "index.html") + "<!-- the killed index's page -->");
+  sfs::write_text_atomic(root / ".sfsreport-commit.json",
+                         json{{"stage", "index"}, {"staging", staged.filename().string()}, {"names", {"index.html", "index.json"}}}.dump());
+  const fs::path left = root / ".index.tmp.99995";
+  fs::create_directories(left);
+  sfs::write_text_atomic(left / sfs::staging_marker, "sfsreport staging folder of index\n");
+  sfs::write_text_atomic(left / "index.json", "{}");
+  ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
+  EXPECT_FALSE(fs::exists(root / ".sfsreport-commit.json"));
+  EXPECT_TRUE(staging_folders(root).empty());
+  EXPECT_EQ(json::parse(sfs::read_text(root / "index.json")).at("rows").size(), 2u);
+  EXPECT_NE(sfs::read_text(root / "index.html").find("a</a>"), std::string::npos);
 }
