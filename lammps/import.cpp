@@ -67,6 +67,11 @@ struct ExpectedCell {
   std::int64_t atoms = 0, grains = 0, types = 1;
   std::vector<double> radius, mass;  ///< by LAMMPS id - 1
   std::vector<int> type;
+  /// A wall grain's height and its coordinate that its part's motion keeps (x in the linear
+  /// cell, whose plates move along y; the radius in the cylinder, whose parts turn about z):
+  /// the preset's own cell, seed and all (NaN for free grains).
+  std::vector<double> wall_z, wall_kept;
+  bool radial = false;
   double lo[3] = {}, hi[3] = {};     ///< a centre's bounds, one skin beyond the engine's domain
 };
 
@@ -78,9 +83,12 @@ ExpectedCell expected_cell(const Preset& p) {
   c.grains = static_cast<std::int64_t>(s.free_grains());
   c.types = lammps_atom_types(s);
   c.radius.assign(q.size(), 0.0), c.mass.assign(q.size(), 0.0), c.type.assign(q.size(), 1);
+  c.wall_z.assign(q.size(), std::nan("")), c.wall_kept.assign(q.size(), std::nan(""));
+  c.radial = p.geometry.type == GeometryType::cylindrical;
   for (std::size_t i = 0; i < q.size(); ++i) {  // ids and types as write_lammps_data writes them
     const auto id = static_cast<std::size_t>(q.id[i]);
     c.radius[id] = q.radius[i], c.mass[id] = q.mass[i], c.type[id] = 1 + static_cast<int>(q.part[i]);
+    if (q.is_wall(i)) c.wall_z[id] = q.z[i], c.wall_kept[id] = c.radial ? std::hypot(q.x[i], q.y[i]) : q.x[i];
   }
   // LAMMPS moves a grain back into a periodic box, and checks a fixed boundary, only when it
   // rebuilds its neighbour lists, i.e. before any grain moved a skin's half: one skin of slack.
@@ -94,6 +102,10 @@ ExpectedCell expected_cell(const Preset& p) {
   }
   return c;
 }
+
+/// How far a dumped wall grain may lie from the preset's cell's [d]: the round-off of a turned
+/// part's radius over a run, far below any packing's differences (wall_jitter, a seed).
+constexpr double wall_tolerance = 1e-6;
 
 /// A contact dump lists the touching pairs once each: far fewer than this many per atom (a
 /// dense packing has 3 per grain). More is not a dump of sfsreport's deck.
@@ -166,6 +178,16 @@ void read_atoms(DumpReader& in, const DumpFrame& f, double dt, const ExpectedCel
       if (!(x >= cell.lo[c] && x <= cell.hi[c]))
         in.fail(atom + " lies outside the cell: " + names[4 + c] + " = " + format_number(x, 17) + " is not in [" +
                 format_number(cell.lo[c]) + ", " + format_number(cell.hi[c]) + "]");
+    }
+    // A wall grain is where the preset's cell has it (the seventh review's 6.32: the dumps of
+    // another seed's run, copied in, were imported as this one's): its parts only translate
+    // along y or turn about z, and the dump keeps 17 digits.
+    if (cell.type[k] != 1) {
+      const double kept = cell.radial ? std::hypot(v[col[4]], v[col[5]]) : v[col[4]];
+      if (std::abs(v[col[6]] - cell.wall_z[k]) > wall_tolerance || std::abs(kept - cell.wall_kept[k]) > wall_tolerance)
+        in.fail(atom + ", a wall grain, is at " + (cell.radial ? "r = " : "x = ") + format_number(kept, 17) + ", z = " +
+                format_number(v[col[6]], 17) + ", where the preset's cell has it at " + format_number(cell.wall_kept[k], 17) + ", " +
+                format_number(cell.wall_z[k], 17) + " (a dump of another seed's or preset's run?)");
     }
     const StepBound b = step_bound(r, m, dt);
     check_bound(in, atom, "v", {v[col[7]], v[col[8]], v[col[9]]}, b.speed);

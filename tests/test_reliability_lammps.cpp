@@ -162,6 +162,17 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string fields = sfs::sha256_file(d.dir / "fields.h5");
   const std::string n = std::to_string(d.atoms), s0 = std::to_string(d.steps[0]), s1 = std::to_string(d.steps[1]);
+  // A wall grain's row and its x and z (the seventh review's 6.32: another seed's packing has
+  // its wall grains elsewhere).
+  long wall = -1;
+  double wall_x = 0, wall_z = 0;
+  for (std::size_t k = 0; k < d.rows.size() && wall < 0; ++k) {
+    std::istringstream row(d.rows[k]);
+    std::string id, type, radius, mass;
+    row >> id >> type >> radius >> mass >> wall_x >> wall_z >> wall_z;  // (x, y, then z)
+    if (type != "1") wall = static_cast<long>(k);
+  }
+  ASSERT_GE(wall, 0);
   struct Case {
     std::string why, atoms_text, contacts_text;
     std::vector<std::string> said;  ///< the file, the step, the line and the defect, named
@@ -218,6 +229,11 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
        replace_nth(contacts, "ENTRIES\n0\n", "ENTRIES\n1\n").replace(contacts.find(d.contact_columns) + d.contact_columns.size() + 1, 0,
                                                                      "1 2 1e300 0 0 0\n"),
        {"contacts.dump", "step " + s0, "the contact of atoms 1 and 2", "|its normal force| = "}},
+      // The seventh review's 6.32: a wall grain where the preset's cell has none.
+      {"a wall grain of another packing's height", with_value(d, atoms, 1, wall, 6, g17(wall_z + 0.05)), contacts,
+       {"atoms.dump", "step " + s1, "line " + std::to_string(d.atom_line(1, wall)), "a wall grain, is at", "another seed's"}},
+      {"a wall grain moved across the split", with_value(d, atoms, 0, wall, 4, g17(wall_x - 0.3)), contacts,
+       {"atoms.dump", "step " + s0, "a wall grain, is at x = "}},
       // The seventh review's 6.21: a line of 64-128 KiB passed where its second buffer ended it.
       {"a line of 100000 characters", with_value(d, atoms, 1, 3, 4, "0." + std::string(100000, '0') + "1"), contacts,
        {"atoms.dump", "step " + s1, "line " + std::to_string(d.atom_line(1, 3)), "a line longer than 65536 characters"}},
