@@ -73,8 +73,13 @@ json summary_checks(const json& s, const Preset& p) {
     const double e = d.total();
     const double dev = d.known() && e > 0 ? std::fabs(d.v) / e : std::nan("");
     const bool pass = std::isfinite(dev) && dev < t.alpha_sigmas;
+    // What the check can tell apart: a difference below tolerance x the combined error passes
+    // whatever its truth (the kappa-precision issue: with 0.12 it could not tell alpha = alpha_W
+    // from alpha = alpha_W / 2).
+    const double detectable = e > 0 ? t.alpha_sigmas * e : std::nan("");
     out.push_back({{"name", "alpha_matches_alpha_W"}, {"value", opt(dev)}, {"value_err", nullptr}, {"value_sys", nullptr},
                    {"difference", opt(d.v)}, {"difference_err", opt(d.stat)}, {"difference_sys", opt(d.sys)},
+                   {"smallest_detectable_difference", opt(detectable)},
                    {"tolerance", t.alpha_sigmas}, {"pass", pass}, {"status", pass ? "pass" : "fail"}, {"decisive", nullptr},
                    {"rule", alpha_rule}});
   } else {

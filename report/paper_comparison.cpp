@@ -117,6 +117,8 @@ std::vector<ComparisonRow> compare_with_paper(const json& s, double sigmas) {
       r.deviation = r.ours;
       r.comment = "α − α_W = " + format_stat_sys(*c, "difference") + "; agreement within " +
                   format_setting(c->at("tolerance").get<double>()) + " combined errors";
+      if (const auto smallest = number_at(*c, "smallest_detectable_difference"); smallest)
+        r.comment += ", so the smallest difference it could detect is " + format_json_value(*smallest, 2);
     }
     rows.push_back(r);
   }

@@ -118,6 +118,14 @@ TEST(Analyze, ChecksPassOnTheSfsFormAndFailWithoutIt) {
     for (std::size_t i = 0; i < f.grid.nx(); ++i) f.at("stress_contact")(k, i, XY) += 0.3 * f.at("stress_contact")(k, i, ZZ);
   const auto bad = analysis::analyze_fields(f, p).summary;
   EXPECT_EQ(check(bad, "sigma12_over_sigma33_zero").at("status"), "fail");
+  // The alpha = alpha_W check states the smallest difference it could detect: its tolerance
+  // times the difference's combined error (the kappa-precision issue, item 5).
+  const json& a = check(good, "alpha_matches_alpha_W");
+  const auto part = [&](const char* k) { return a.at(k).is_number() ? a.at(k).get<double>() : 0.0; };
+  const double combined = std::hypot(part("difference_err"), part("difference_sys"));
+  ASSERT_GT(combined, 0.0) << a.dump();
+  ASSERT_TRUE(a.at("smallest_detectable_difference").is_number()) << a.dump();
+  EXPECT_NEAR(a.at("smallest_detectable_difference").get<double>(), a.at("tolerance").get<double>() * combined, 1e-12 * combined);
 }
 
 TEST(Analyze, BlockErrorsRecoverTheNoiseAndCoverTheTruth) {

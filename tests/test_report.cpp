@@ -139,6 +139,11 @@ TEST_F(Report, IsCompleteAndPointsOnlyAtFilesThatExist) {
     EXPECT_TRUE(c.at("value").is_number()) << c.at("name");
     EXPECT_TRUE(c.at("tolerance").is_number()) << c.at("name");
     EXPECT_NE(html.find(c.at("name").get<std::string>()), std::string::npos) << c.at("name");
+    // The alpha = alpha_W check says what it could have detected, in report.json and the page.
+    if (c.at("name") == "alpha_matches_alpha_W") {
+      ASSERT_TRUE(c.at("smallest_detectable_difference").is_number()) << c.dump();
+      EXPECT_NE(html.find("the smallest difference it could detect is"), std::string::npos);
+    }
   }
   // The comparison with the paper comes before the figures; the departures before both.
   const auto departures = html.find("Departures from the paper"), comparison = html.find("Comparison with the paper"),
