@@ -9,21 +9,39 @@
 
 namespace sfs {
 
-/// m with every control character but a newline or a tab written as \xHH. A message quotes
-/// input (a key, a value, a file's name): a NUL there would end it at what(), and an escape
-/// sequence would steer the user's terminal.
+/// m with every control character but a newline or a tab, and every byte that is not part of
+/// valid UTF-8, written as \xHH. A message quotes input (a key, a value, a file's name): a NUL
+/// there would end it at what(), an escape sequence would steer the user's terminal, and a
+/// stray byte (nlohmann's "last read" of a preset) is no text at all.
 inline std::string message_text(std::string_view m) {
   static constexpr char hex[] = "0123456789abcdef";
+  const auto escaped = [](std::string& out, unsigned char u) {
+    out += "\\x";
+    out += hex[u >> 4];
+    out += hex[u & 15];
+  };
+  // The length of the valid UTF-8 sequence at m[i] (0: none): a byte of no such sequence (a
+  // folder's name, a quoted file's bytes) is written as \xHH too, so that every message is
+  // text a terminal and a JSON log take as it is.
+  const auto sequence = [&](std::size_t i) -> std::size_t {
+    const auto u = static_cast<unsigned char>(m[i]);
+    const std::size_t n = u < 0x80 ? 1 : (u >> 5) == 0x6 ? 2 : (u >> 4) == 0xe ? 3 : (u >> 3) == 0x1e ? 4 : 0;
+    if (n == 0 || i + n > m.size()) return 0;
+    for (std::size_t k = 1; k < n; ++k)
+      if ((static_cast<unsigned char>(m[i + k]) >> 6) != 0x2) return 0;
+    if (n == 2 && u < 0xc2) return 0;  // overlong
+    return n;
+  };
   std::string out;
   out.reserve(m.size());
-  for (const char c : m) {
-    const auto u = static_cast<unsigned char>(c);
-    if ((u < 0x20 && c != '\n' && c != '\t') || u == 0x7f) {
-      out += "\\x";
-      out += hex[u >> 4];
-      out += hex[u & 15];
+  for (std::size_t i = 0; i < m.size();) {
+    const auto u = static_cast<unsigned char>(m[i]);
+    if ((u < 0x20 && m[i] != '\n' && m[i] != '\t') || u == 0x7f) {
+      escaped(out, u), ++i;
+    } else if (const std::size_t n = sequence(i); n == 0) {
+      escaped(out, u), ++i;
     } else {
-      out += c;
+      out.append(m.substr(i, n)), i += n;
     }
   }
   return out;

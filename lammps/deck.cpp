@@ -7,6 +7,7 @@
 
 #include "core/json_text.hpp"
 #include "core/provenance.hpp"
+#include "core/sha256.hpp"
 #include "lammps/io.hpp"
 
 namespace sfs::lammps {
@@ -46,8 +47,54 @@ nlohmann::json deck_simulation_keys(const std::string& deck_text, const std::str
   return nullptr;
 }
 
+namespace {
+
+constexpr std::string_view commands_line = "# sfsreport deck commands sha256: ";
+
+/// The SHA-256 of the deck's command lines (every line that is not a comment, in order).
+std::string commands_sha256(const std::string& deck_text) {
+  std::string commands;
+  std::size_t at = 0;
+  while (at < deck_text.size()) {
+    const std::size_t end = std::min(deck_text.find('\n', at), deck_text.size());
+    if (deck_text[at] != '#') commands.append(deck_text, at, end - at).push_back('\n');
+    at = end + 1;
+  }
+  return sha256_hex(commands);
+}
+
+std::string deck_text(const Preset& p, const System& s, bool settled, const LammpsDeckFiles& files, const std::string& note,
+                      const nlohmann::json& folder_keys);
+
+}  // namespace
+
 std::string lammps_deck(const Preset& p, const System& s, bool settled, const LammpsDeckFiles& files, const std::string& note,
                         const nlohmann::json& folder_keys) {
+  std::string text = deck_text(p, s, settled, files, note, folder_keys);
+  // The commands' hash in the header (a comment, so not hashed itself), after its first line.
+  const std::size_t first = text.find('\n') + 1;
+  text.insert(first, std::string(commands_line) + commands_sha256(text) + "\n");
+  return text;
+}
+
+std::string deck_commands_edited(const std::string& deck_text) {
+  std::size_t at = 0;
+  while (at < deck_text.size() && deck_text[at] == '#') {
+    const std::size_t end = std::min(deck_text.find('\n', at), deck_text.size());
+    const std::string_view line(deck_text.data() + at, end - at);
+    if (line.starts_with(commands_line))
+      return line.substr(commands_line.size()) == commands_sha256(deck_text)
+                 ? std::string()
+                 : "its commands are not those sfsreport exported (edited since: the header records their SHA-256)";
+    at = end + 1;
+  }
+  return {};
+}
+
+namespace {
+
+std::string deck_text(const Preset& p, const System& s, bool settled, const LammpsDeckFiles& files, const std::string& note,
+                      const nlohmann::json& folder_keys) {
   std::ostringstream o;
   o << std::setprecision(17);
   const bool linear = p.geometry.type == GeometryType::linear;
@@ -126,5 +173,7 @@ std::string lammps_deck(const Preset& p, const System& s, bool settled, const La
   o << "write_data      final.data\n";
   return o.str();
 }
+
+}  // namespace
 
 }  // namespace sfs::lammps

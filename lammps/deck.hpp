@@ -44,6 +44,10 @@ inline constexpr const char* lammps_contact_force_compute = "contact_force";
 [[nodiscard]] std::string lammps_deck(const Preset& p, const sim::System& s, bool settled, const LammpsDeckFiles& files = {},
                                       const std::string& note = "", const nlohmann::json& folder_keys = nullptr);
 
+/// Why deck text's commands are not those lammps_deck wrote (its header records their
+/// SHA-256); empty when they are, or for a deck without the record (an earlier revision's).
+[[nodiscard]] std::string deck_commands_edited(const std::string& deck_text);
+
 /// The simulation keys deck text records (its header line of lammps_deck's folder_keys);
 /// null for a deck without one (an export of an earlier revision).
 [[nodiscard]] nlohmann::json deck_simulation_keys(const std::string& deck_text, const std::string& what);

@@ -284,7 +284,13 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   // exported from (the seventh review's 6.33: a preset.json edited after the export was
   // recorded in fields.h5 as the run's settings).
   const fs::path deck = run.dir() / "deck.in";
-  const nlohmann::json deck_keys = deck_simulation_keys(read_text(deck, 16u << 20), deck.string());
+  const std::string deck_in = read_text(deck, 16u << 20);
+  // And the deck ran what was exported: an edited command (a stiffer pair_style) would be
+  // recorded as the preset's physics (the eighth review's 6.44).
+  if (const std::string why = deck_commands_edited(deck_in); !why.empty())
+    throw ConfigError("lammps import: " + deck.string() + ": " + why + "; the dumps are not a run of the folder's preset: export " +
+                      "the deck again and run it");
+  const nlohmann::json deck_keys = deck_simulation_keys(deck_in, deck.string());
   if (deck_keys.is_null()) {
     log::warn("lammps import: " + deck.string() + " records no simulation keys (an export of an earlier sfsreport): preset.json is "
               "taken for the deck's settings unchecked");

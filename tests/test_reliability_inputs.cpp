@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/h5_util.hpp"
+#include "core/json_text.hpp"
 #include "core/run_lock.hpp"
 #include "core/sha256.hpp"
 #include "core/strict_json.hpp"
@@ -209,6 +210,24 @@ TEST_F(Reliability, NoLibraryExceptionReachesTheUser) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   expect_own_words(r, "--vary");
   EXPECT_FALSE(fs::exists(tmp / "latin1-name"));
+}
+
+// The eighth review's 7.6: a run's preset.json with bytes that are not UTF-8 in a note was
+// refused naming the key, but the message quoted the raw byte (nlohmann's "last read"). Every
+// message is text: such a byte is written as \xHH.
+TEST_F(Reliability, MessagesAreTextWhateverTheyQuote) {
+  const fs::path run = copy("stray-bytes");
+  std::string text = sfs::read_text(run / "preset.json");
+  const auto at = text.find("\"notes\": [");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + std::string("\"notes\": [").size(), "\"\xff\xfe\", ");
+  sfs::write_text_atomic(run / "preset.json", text);
+  const auto r = run_binary({"analyze", run.string(), "--force"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("notes[0]"), std::string::npos) << r.output;
+  EXPECT_TRUE(sfs::is_utf8(r.output)) << r.output;
+  EXPECT_NE(r.output.find("\\xff"), std::string::npos) << r.output;
+  expect_own_words(r, "stray bytes");
 }
 
 // The seventh review's: a tool file edited to nest 100000 levels deep parsed (nlohmann's parser

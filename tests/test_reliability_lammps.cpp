@@ -302,4 +302,19 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
   r = import();
   EXPECT_EQ(r.exit_code, 0) << r.output;
   sfs::write_text_atomic(d.dir / "preset.json", preset_text);
+  // The eighth review's 6.44: deck.in's physics edited (a stiffer pair_style), run and imported,
+  // was recorded as the preset's. Its commands' hash is in its header; a comment may change.
+  const std::string deck_text = sfs::read_text(d.dir / "deck.in");
+  const auto pair = deck_text.find("pair_style gran/hertz/history ");
+  ASSERT_NE(pair, std::string::npos);
+  std::string stiffer = deck_text;
+  stiffer.replace(pair, std::string("pair_style gran/hertz/history ").size(), "pair_style gran/hertz/history 2");
+  sfs::write_text_atomic(d.dir / "deck.in", stiffer);
+  const std::string before = sfs::sha256_file(d.dir / "fields.h5");
+  r = import();
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("its commands are not those sfsreport exported"), std::string::npos) << r.output;
+  EXPECT_EQ(sfs::sha256_file(d.dir / "fields.h5"), before);
+  sfs::write_text_atomic(d.dir / "deck.in", deck_text + "# a note of the user's\n");
+  EXPECT_EQ(import().exit_code, 0);
 }
