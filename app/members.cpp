@@ -67,6 +67,7 @@ std::vector<RunLock> build_members(const fs::path& dir, const Preset& parent, co
   const std::string self = self_executable();
   std::map<pid_t, int> running;
   std::vector<std::string> failed;
+  bool all_bad_input = true;  // every failure a member's refusal of its input (exit 2)
   int done = 0, succeeded = 0;
   SignalForwarding signals;
   while (!todo.empty() || !running.empty()) {
@@ -100,6 +101,7 @@ std::vector<RunLock> build_members(const fs::path& dir, const Preset& parent, co
     ++done;
     const int rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
     if (rc != 0) {
+      all_bad_input = all_bad_input && rc == 2;
       failed.push_back(m.folder.string() + " (" + m.label + ", exit " + std::to_string(rc) + ", see " +
                        (dir / m.folder / "run.log").string() + ")");
       log::warn(m.folder.string() + ": failed with exit code " + std::to_string(rc));
@@ -116,8 +118,12 @@ std::vector<RunLock> build_members(const fs::path& dir, const Preset& parent, co
   if (!failed.empty()) {
     std::string list;
     for (const auto& f : failed) list += (list.empty() ? "" : "; ") + f;
-    // The first failure's own message, so the cause is on the terminal too.
-    throw RuntimeError(std::to_string(failed.size()) + " of " + std::to_string(n) + " run folders failed: " + list);
+    // The first failure's own message, so the cause is on the terminal too. When every failed
+    // member refused its input (exit 2: a --reuse-fields of other settings), so does the parent
+    // (the eighth review's 2.16: it exited 1).
+    const std::string what = std::to_string(failed.size()) + " of " + std::to_string(n) + " run folders failed: " + list;
+    if (all_bad_input) throw ConfigError(what);
+    throw RuntimeError(what);
   }
   return locks;
 }

@@ -24,8 +24,17 @@ AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
   name += std::to_string(::getpid());
   temp_ = target_.parent_path() / name;
   std::error_code ec;
-  if (!target_.parent_path().empty()) fs::create_directories(target_.parent_path(), ec);
-  if (ec) throw RuntimeError("cannot create the folder of '" + target_.string() + "': " + ec.message());
+  // The file's own folder is made when missing (a stamp's .stamps/, a staged figures/), never
+  // the folders above it: a run folder moved away while a command writes into it is not made
+  // again, empty, at its old path (the eighth review's 10.16).
+  const fs::path folder = target_.parent_path();
+  if (!folder.empty() && !fs::is_directory(folder, ec)) {
+    if (!folder.parent_path().empty() && !fs::is_directory(folder.parent_path(), ec))
+      throw RuntimeError("cannot write '" + target_.string() + "': the folder '" + folder.parent_path().string() +
+                         "' is not there (moved or removed while this command ran?)");
+    fs::create_directory(folder, ec);
+    if (ec) throw RuntimeError("cannot create the folder of '" + target_.string() + "': " + ec.message());
+  }
   // A file or link already there under this process's temporary name is no writer's: it goes,
   // so that the write cannot follow a link planted at that name.
   fs::remove_all(temp_, ec);
@@ -62,6 +71,15 @@ bool is_temporary_name(const fs::path& p) {
   return !pid.empty() && pid.find_first_not_of("0123456789") == std::string::npos;
 }
 
+bool is_staging_name(const fs::path& p) {
+  const std::string n = p.filename().string();
+  if (!is_temporary_name(p)) return false;
+  const std::string stage = n.substr(1, n.rfind(".tmp.") - 1);
+  for (const char* s : staging_stages)
+    if (stage == s) return true;
+  return false;
+}
+
 namespace {
 /// A staging folder killed before its marker was in: empty, or holding only the marker's own
 /// temporaries (write_text_atomic's). Nothing of anyone's is lost with it.
@@ -94,7 +112,8 @@ void remove_stale_temporaries(const fs::path& dir) {
     } else if (is_temporary_name(it->path())) {
       // A file (or link) of a temporary's name is a killed writer's; a folder only when it is
       // a staging folder the tool made (a user may name a folder so).
-      if (!folder || fs::is_regular_file(fs::symlink_status(it->path() / staging_marker, e2)) || half_made_staging(it->path()))
+      if (!folder || fs::is_regular_file(fs::symlink_status(it->path() / staging_marker, e2)) ||
+          (is_staging_name(it->path()) && half_made_staging(it->path())))
         stale.push_back(it->path());
       it.disable_recursion_pending();
     } else if (it.depth() == 0 && !is_tool_subfolder(it->path().filename().string())) {

@@ -36,6 +36,14 @@ private:
 /// The file in every staging folder the tool makes (core/output_set.hpp): only a folder of a
 /// temporary's name that holds it is the tool's to remove.
 inline constexpr const char* staging_marker = ".sfsreport-staging.tmp.0";
+/// The stages that stage their outputs (core/output_set.hpp): a staging folder is named
+/// `.STAGE.tmp.PID` after one of them, and the cleanup takes a folder of a temporary's name
+/// without the marker (a staging folder killed before its marker was in) only when its name is
+/// one of these: `.empty.tmp.9` is a user's.
+inline constexpr const char* staging_stages[] = {"simulate", "analyze", "render", "report", "sweep",
+                                                 "ensemble", "compare", "export", "index"};
+/// Whether p's name is that of a staging folder: `.STAGE.tmp.PID`, STAGE one of staging_stages.
+[[nodiscard]] bool is_staging_name(const std::filesystem::path& p);
 /// The record of a stage's outputs being committed (core/output_set.hpp): while it is there,
 /// the folder holds half of one set beside half of another.
 inline constexpr const char* commit_record_file = ".sfsreport-commit.json";

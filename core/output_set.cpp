@@ -92,9 +92,13 @@ void refuse_nested_entries(const fs::path& folder, const std::vector<std::string
 
 OutputSet::OutputSet(fs::path dir, std::string stage) : dir_(std::move(dir)), stage_(std::move(stage)) {
   staging_ = dir_ / ("." + stage_ + ".tmp." + std::to_string(::getpid()));
+  if (!is_staging_name(staging_)) throw RuntimeError("OutputSet: '" + stage_ + "' is not one of staging_stages (core/atomic_file.hpp)");
+  // Into the folder this command locked: one moved away since is not made again at its path
+  // (the eighth review's 10.16: a render recreated the moved folder's path, empty).
+  RunLock::refuse_if_moved(dir_);
   std::error_code ec;
   fs::remove_all(staging_, ec);  // this process's own, of a commit that failed before
-  fs::create_directories(staging_, ec);
+  fs::create_directory(staging_, ec);  // (not create_directories: the folder itself must be there)
   if (ec) throw RuntimeError("cannot create the staging folder '" + staging_.string() + "': " + ec.message());
   // What marks it the tool's own (remove_stale_temporaries removes no other folder); a
   // temporary's name, so that the commit never moves it in.

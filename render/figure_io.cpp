@@ -5,6 +5,7 @@
 #include <vtkPNGReader.h>
 #include <vtkSmartPointer.h>
 #include <vtkPNGWriter.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkRenderWindow.h>
 #include <vtkTextProperty.h>
 #include <vtkWindowToImageFilter.h>
@@ -23,19 +24,31 @@ void style_text(vtkTextProperty* t, const ChartStyle& s, int size) {
   t->SetColor(0, 0, 0);
 }
 
+namespace {
+
+/// Encodes writer's input as PNG in memory and writes the bytes with the tool's own atomic
+/// writer: libpng never touches the disk, so a full disk is the tool's one error message
+/// (libpng printed its own "Write Error" lines on stderr, under --quiet too).
+void write_png(vtkPNGWriter* writer, const std::filesystem::path& png) {
+  writer->WriteToMemoryOn();
+  writer->Write();
+  vtkUnsignedCharArray* bytes = writer->GetResult();
+  if (!bytes || bytes->GetNumberOfValues() == 0) throw RuntimeError("cannot encode '" + png.string() + "' as PNG");
+  write_text_atomic(png, std::string_view(reinterpret_cast<const char*>(bytes->GetPointer(0)),
+                                          static_cast<std::size_t>(bytes->GetNumberOfValues())));
+}
+
+}  // namespace
+
 void save_png(vtkRenderWindow* window, const std::filesystem::path& png) {
   vtkNew<vtkWindowToImageFilter> grab;
   grab->SetInput(window);
   grab->ShouldRerenderOff();  // the window was just rendered: no second render
   grab->SetInputBufferTypeToRGB();
   grab->Update();
-  AtomicFile out(png);
   vtkNew<vtkPNGWriter> w;
-  w->SetFileName(out.temp_path().string().c_str());
   w->SetInputConnection(grab->GetOutputPort());
-  w->Write();
-  if (!std::filesystem::exists(out.temp_path())) throw RuntimeError("cannot write '" + png.string() + "'");
-  out.commit();
+  write_png(w, png);
 }
 
 void compose_png(const std::filesystem::path& png, const std::vector<std::filesystem::path>& tiles, int columns) {
@@ -74,13 +87,9 @@ void compose_png(const std::filesystem::path& png, const std::vector<std::filesy
       std::copy(src + static_cast<std::size_t>(y * w) * comps, src + static_cast<std::size_t>((y + 1) * w) * comps,
                 dst + (static_cast<std::size_t>(y0 + y) * static_cast<std::size_t>(w * columns) + static_cast<std::size_t>(x0)) * comps);
   }
-  AtomicFile file(png);
   vtkNew<vtkPNGWriter> writer;
-  writer->SetFileName(file.temp_path().string().c_str());
   writer->SetInputData(out);
-  writer->Write();
-  if (!std::filesystem::exists(file.temp_path())) throw RuntimeError("cannot write '" + png.string() + "'");
-  file.commit();
+  write_png(writer, png);
 }
 
 }  // namespace sfs::render

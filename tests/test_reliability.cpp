@@ -337,6 +337,15 @@ TEST_F(Reliability, KilledWritersLeaveNothingBehind) {
     const auto stamp = sfs::read_text(e.path());
     EXPECT_EQ(stamp.find(".tmp."), std::string::npos) << e.path();
   }
+  // An empty folder of a staging folder's name (killed before its marker was in) is the
+  // tool's; an empty one of another temporary's name is a user's, and stays (the eighth
+  // review's 3.5).
+  for (const fs::path& f : {run / ".analyze.tmp.99998", run / ".empty.tmp.9", run / ".stamps" / ".empty.tmp.9"})
+    fs::create_directories(f);
+  ASSERT_EQ(run_binary({"--quiet", "report", run.string(), "--force"}).exit_code, 0);
+  EXPECT_FALSE(fs::exists(run / ".analyze.tmp.99998"));
+  EXPECT_TRUE(fs::is_directory(run / ".empty.tmp.9"));
+  EXPECT_TRUE(fs::is_directory(run / ".stamps" / ".empty.tmp.9"));
 }
 
 TEST(ReliabilityAnalysis, NanFieldsGiveNullResultsAndFailedChecks) {

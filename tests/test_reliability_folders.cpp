@@ -485,9 +485,9 @@ TEST_F(Reliability, TheLockIsHandedDownOnlyByTheFoldersHolder) {
     const sfs::RunLock writer(moved);
     fs::rename(moved, dir_->path() / "moved.old");
     fs::rename(copy("moved-in"), moved);
-    sfs::OutputSet set(moved, "report");
-    sfs::write_text_atomic(set.staging() / "report.json", "{}");
-    try {
+    try {  // refused when the set is opened (the eighth review's 10.16), or at the latest at its commit
+      sfs::OutputSet set(moved, "report");
+      sfs::write_text_atomic(set.staging() / "report.json", "{}");
       set.commit();
       ADD_FAILURE() << "committed into a folder it did not lock";
     } catch (const sfs::RuntimeError& e) {
@@ -496,6 +496,11 @@ TEST_F(Reliability, TheLockIsHandedDownOnlyByTheFoldersHolder) {
   }
   EXPECT_NE(sfs::read_text(moved / "report.json"), "{}");
   EXPECT_NE(sfs::read_text(dir_->path() / "moved.old" / "report.json"), "{}");
+  // A file written into a folder moved away meanwhile does not make the folder again at its
+  // old path (10.16: a render recreated it, empty).
+  const fs::path gone = dir_->path() / "gone";
+  EXPECT_THROW(sfs::write_text_atomic(gone / ".render.tmp.1" / "figures" / "map.png", "png"), sfs::RuntimeError);
+  EXPECT_FALSE(fs::exists(gone));
 }
 
 // The sixth review's 10e: a writer's .lock deleted (or replaced by another file) while it runs

@@ -62,8 +62,10 @@ TEST_F(Reliability, AStageReplacesItsOutputsAsOneSet) {
   // It goes to run.log as a warning, the tool's own error to the terminal.)
   EXPECT_EQ(r.output.find('\x1b'), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("vtkPNGWriter"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("cannot write"), std::string::npos) << r.output;
-  EXPECT_NE(sfs::read_text(run / "run.log").find("VTK: ERROR"), std::string::npos);
+  // (and the eighth review's 7.1: libpng's own "Write Error" lines; PNGs are encoded in memory
+  // and written by the tool, whose message names the figure)
+  EXPECT_EQ(r.output.find("libpng"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(".png"), std::string::npos) << r.output;
 
   // Render killed with SIGKILL half-way through its figures: the same. (Should a loaded machine
   // let the render finish before the kill, its figures are rightly the folder's: it is tried
@@ -279,7 +281,8 @@ TEST_F(Reliability, OnlyTheCommandThatWritesFieldsWritesPresetJson) {
   fs::rename(copy("reuse-member"), sweep / "member-1");
   const std::string member_preset = sfs::sha256_file(sweep / "member-1" / "preset.json");
   auto r = run_binary(sfs::test::with_small_ci("sweep", {"-o", sweep.string(), "--vary", "seed=9", "--reuse-fields"}));
-  EXPECT_EQ(r.exit_code, 1) << r.output;
+  // (bad input, exit 2, as the member's own refusal: the eighth review's 2.16 found it 1)
+  EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_EQ(sfs::sha256_file(sweep / "member-1" / "preset.json"), member_preset);
   EXPECT_NE(sfs::read_text(sweep / "member-1" / "run.log").find("other simulation settings (seed)"), std::string::npos);
   // Nor does the failed sweep record its presets (the fifth review's case): they are its own
