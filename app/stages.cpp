@@ -81,7 +81,15 @@ void staged(const RunFolder& run, const StageInputs& in, const StageOptions& o, 
   // A run's folders that a stage replaces hold only its files: checked before hours of work,
   // and again before the commit (something put there meanwhile).
   const auto refuse_nested = [&] {
-    for (const auto& out : in.outputs) refuse_nested_entries(out);
+    for (const auto& out : in.outputs) {
+      refuse_nested_entries(out);
+      // A user's file put into a folder the stage replaces whole (figures/notes.txt) would go
+      // with it: refused, as a folder there is (the eighth review's 3.6).
+      if (const auto foreign = files_not_made_by(run, in.stage, out); !foreign.empty())
+        throw ConfigError("'" + (run.dir() / foreign.front()).string() + "' is not a file sfsreport made (the " + in.stage +
+                          " stage's stamp does not list it), inside " + out.filename().string() +
+                          "/, which sfsreport replaces as a whole with its own files: move it out of " + out.string() + " first");
+    }
     if (in.stage == "simulate")
       for (const auto& folder : {run.checkpoints(), run.unfinished_checkpoints()}) refuse_nested_entries(folder);
   };

@@ -112,6 +112,24 @@ std::vector<std::string> changed_outputs(const RunFolder& run, const std::string
   return changed;
 }
 
+std::vector<std::string> files_not_made_by(const RunFolder& run, const std::string& stage, const fs::path& folder) {
+  std::vector<std::string> foreign;
+  json stamp;
+  try {
+    stamp = parse_tool_json(read_text(stamp_path(run, stage)), stamp_path(run, stage).string());
+  } catch (const std::exception&) {
+    return foreign;
+  }
+  if (!stamp.is_object() || !stamp.contains("outputs") || !stamp.at("outputs").is_object()) return foreign;
+  std::error_code ec;
+  if (!fs::is_directory(fs::symlink_status(folder, ec))) return foreign;
+  for (const auto& f : output_files(folder)) {
+    const auto rel = fs::relative(f, run.dir()).string();
+    if (!stamp.at("outputs").contains(rel)) foreign.push_back(rel);
+  }
+  return foreign;
+}
+
 void record_stage(const RunFolder& run, const StageInputs& s) {
   json outs = json::object();
   for (const auto& o : s.outputs)

@@ -61,6 +61,11 @@ struct StageInputs {
 /// by hand since its stage wrote it is named, whichever revision wrote it.
 [[nodiscard]] std::vector<std::string> changed_outputs(const RunFolder& run, const std::string& stage,
                                                        const std::vector<std::filesystem::path>& outputs);
+/// The files under `folder` (a folder the stage replaces whole, figures/) that the stage's
+/// stamp does not list as its outputs: a user's, put there since. Empty without a readable
+/// stamp (a folder copied from elsewhere cannot say).
+[[nodiscard]] std::vector<std::string> files_not_made_by(const RunFolder& run, const std::string& stage,
+                                                         const std::filesystem::path& folder);
 /// Records the stamp after a successful stage (atomic).
 void record_stage(const RunFolder& run, const StageInputs& s);
 

@@ -9,6 +9,7 @@
 #include <vtkRenderWindow.h>
 #include <vtkTextProperty.h>
 #include <vtkWindowToImageFilter.h>
+#include <vtkXMLWriterBase.h>
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
@@ -39,6 +40,12 @@ void write_png(vtkPNGWriter* writer, const std::filesystem::path& png) {
 }
 
 }  // namespace
+
+void write_vtk_xml(vtkXMLWriterBase* writer, const std::filesystem::path& path) {
+  writer->WriteToOutputStringOn();
+  if (writer->Write() != 1) throw RuntimeError("cannot encode '" + path.string() + "'");
+  write_text_atomic(path, writer->GetOutputString());
+}
 
 void save_png(vtkRenderWindow* window, const std::filesystem::path& png) {
   vtkNew<vtkWindowToImageFilter> grab;

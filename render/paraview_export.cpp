@@ -9,6 +9,7 @@
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/units.hpp"
+#include "render/figure_io.hpp"
 #include "render/vtk_messages.hpp"
 
 namespace sfs::render {
@@ -41,13 +42,10 @@ void write_cross_section_vti(const std::filesystem::path& path, const Fields& f,
                          std::to_string(nz) + " x " + std::to_string(nx) + " grid");
     add(name, v, 1);
   }
-  AtomicFile out(path);
   vtkNew<vtkXMLImageDataWriter> w;
-  w->SetFileName(out.temp_path().string().c_str());
   w->SetInputData(img);
   w->SetDataModeToBinary();
-  if (w->Write() != 1) throw RuntimeError("cannot write '" + path.string() + "'");
-  out.commit();
+  write_vtk_xml(w, path);
 }
 
 }  // namespace sfs::render

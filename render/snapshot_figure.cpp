@@ -53,13 +53,10 @@ vtkSmartPointer<vtkPolyData> points(const Snapshot& s, bool cylindrical) {
 }  // namespace
 
 void write_snapshot_vtp(const std::filesystem::path& path, const Snapshot& s) {
-  AtomicFile out(path);
   vtkNew<vtkXMLPolyDataWriter> w;
-  w->SetFileName(out.temp_path().string().c_str());
   w->SetInputData(points(s, false));
   w->SetDataModeToBinary();
-  if (w->Write() != 1) throw RuntimeError("cannot write '" + path.string() + "'");
-  out.commit();
+  write_vtk_xml(w, path);
 }
 
 void render_snapshot(const std::filesystem::path& png, const Snapshot& s, bool cylindrical, double v_scale,

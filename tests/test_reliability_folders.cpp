@@ -439,6 +439,16 @@ TEST_F(Reliability, AParentsSetNeverRemovesAFolderInsideItsOwnFolders) {
     EXPECT_TRUE(fs::exists(c.inner / "report.json")) << c.inner;
     fs::remove_all(c.inner);
   }
+  // The eighth review's 3.6: a user's file in a run's figures/ went with the folder when render
+  // replaced it; it is refused as a folder there is (the render stamp lists the tool's files).
+  const fs::path loose = copy("loose-file");
+  sfs::write_text_atomic(loose / "figures" / "notes.txt", "mine");
+  r = run_binary({"--quiet", "render", loose.string(), "--force"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("figures/notes.txt' is not a file sfsreport made"), std::string::npos) << r.output;
+  EXPECT_EQ(sfs::read_text(loose / "figures" / "notes.txt"), "mine");
+  fs::remove(loose / "figures" / "notes.txt");
+  EXPECT_EQ(run_binary({"--quiet", "render", loose.string(), "--force"}).exit_code, 0);
   // Moved out, each runs again.
   EXPECT_EQ(run_binary(sweep_args).exit_code, 0);
   EXPECT_EQ(run_binary({"--quiet", "report", "--compare", b.string(), a.string(), "-o", cmp.string()}).exit_code, 0);
