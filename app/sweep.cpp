@@ -31,7 +31,7 @@ Variation parse_variation(const std::string& spec) {
   int depth = 0;
   const auto flush = [&] {
     if (item.empty()) throw ConfigError("--vary '" + spec + "' has an empty value");
-    v.values.push_back(parse_override_value(item, "--vary '" + utf8_text(spec) + "'"));
+    v.values.push_back(parse_override_value(item, "--vary '" + spec + "'"));
     item.clear();
   };
   for (const char c : spec.substr(eq + 1)) {

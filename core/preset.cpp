@@ -366,8 +366,8 @@ void apply_override(json& j, const std::string& assignment) {
     throw ConfigError("override '" + assignment + "' must have the form key.path=value");
   const auto path = assignment.substr(0, eq);
   const auto text = assignment.substr(eq + 1);
-  if (!is_utf8(path)) throw ConfigError("override '" + utf8_text(assignment) + "': its key is not UTF-8 text");
-  const json value = parse_override_value(text, "override '" + utf8_text(assignment) + "': preset key '" + path + "'");
+  if (!is_utf8(path)) throw ConfigError("override '" + assignment + "': its key is not UTF-8 text");
+  const json value = parse_override_value(text, "override '" + assignment + "': preset key '" + path + "'");
   json* node = &j;
   std::size_t start = 0;
   while (true) {

@@ -228,6 +228,11 @@ TEST_F(Reliability, MessagesAreTextWhateverTheyQuote) {
   EXPECT_TRUE(sfs::is_utf8(r.output)) << r.output;
   EXPECT_NE(r.output.find("\\xff"), std::string::npos) << r.output;
   expect_own_words(r, "stray bytes");
+  // The ninth review's F5: a --set value of such bytes was quoted as U+FFFD, not \xHH.
+  const auto o = run_binary(sfs::test::with_small_ci("build", {"--set", "name=a\xc3\x28", "-o", (dir_->path() / "stray-set").string()}));
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_TRUE(sfs::is_utf8(o.output)) << o.output;
+  EXPECT_NE(o.output.find("a\\xc3("), std::string::npos) << o.output;
 }
 
 // The seventh review's: a tool file edited to nest 100000 levels deep parsed (nlohmann's parser
