@@ -1,5 +1,6 @@
 #include "core/run_folder.hpp"
 
+#include <optional>
 #include <set>
 
 #include "core/atomic_file.hpp"
@@ -89,16 +90,23 @@ bool stage_up_to_date(const RunFolder& run, const StageInputs& s) {
   return found == outs.size();
 }
 
+std::optional<json> stamp_outputs(const RunFolder& run, const std::string& stage) {
+  const fs::path path = stamp_path(run, stage);
+  std::error_code ec;
+  if (fs::is_symlink(path, ec) || !fs::is_regular_file(path, ec)) return std::nullopt;
+  try {
+    const json stamp = parse_tool_json(read_text(path), path.string());
+    if (stamp.is_object() && stamp.contains("outputs") && stamp.at("outputs").is_object()) return stamp.at("outputs");
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+
 std::vector<std::string> changed_outputs(const RunFolder& run, const std::string& stage, const std::vector<fs::path>& outputs) {
   std::vector<std::string> changed;
-  json stamp;
-  try {
-    stamp = parse_tool_json(read_text(stamp_path(run, stage)), stamp_path(run, stage).string());
-  } catch (const std::exception&) {
-    return changed;
-  }
-  if (!stamp.is_object() || !stamp.contains("outputs") || !stamp.at("outputs").is_object()) return changed;
-  const auto& outs = stamp.at("outputs");
+  const auto recorded = stamp_outputs(run, stage);
+  if (!recorded) return changed;
+  const auto& outs = *recorded;
   std::set<std::string> seen;
   for (const auto& o : outputs)
     if (fs::exists(o))
@@ -114,18 +122,12 @@ std::vector<std::string> changed_outputs(const RunFolder& run, const std::string
 
 std::vector<std::string> files_not_made_by(const RunFolder& run, const std::string& stage, const fs::path& folder) {
   std::vector<std::string> foreign;
-  json stamp;
-  try {
-    stamp = parse_tool_json(read_text(stamp_path(run, stage)), stamp_path(run, stage).string());
-  } catch (const std::exception&) {
-    return foreign;
-  }
-  if (!stamp.is_object() || !stamp.contains("outputs") || !stamp.at("outputs").is_object()) return foreign;
+  const auto recorded = stamp_outputs(run, stage);
   std::error_code ec;
-  if (!fs::is_directory(fs::symlink_status(folder, ec))) return foreign;
+  if (!recorded || !fs::is_directory(fs::symlink_status(folder, ec))) return foreign;
   for (const auto& f : output_files(folder)) {
     const auto rel = fs::relative(f, run.dir()).string();
-    if (!stamp.at("outputs").contains(rel)) foreign.push_back(rel);
+    if (!recorded->contains(rel)) foreign.push_back(rel);
   }
   return foreign;
 }

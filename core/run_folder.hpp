@@ -11,6 +11,7 @@
 // relevant preset part, the input files' contents, the tool version) and every
 // recorded output still exists with the recorded hash.
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -61,6 +62,9 @@ struct StageInputs {
 /// by hand since its stage wrote it is named, whichever revision wrote it.
 [[nodiscard]] std::vector<std::string> changed_outputs(const RunFolder& run, const std::string& stage,
                                                        const std::vector<std::filesystem::path>& outputs);
+/// The outputs (relative path -> SHA-256) the stage's stamp in run records; none when the
+/// stamp is missing, a link, or unreadable (a stamp of nothing).
+[[nodiscard]] std::optional<nlohmann::json> stamp_outputs(const RunFolder& run, const std::string& stage);
 /// The files under `folder` (a folder the stage replaces whole, figures/) that the stage's
 /// stamp does not list as its outputs: a user's, put there since. Empty without a readable
 /// stamp (a folder copied from elsewhere cannot say).

@@ -37,15 +37,7 @@ std::string differs(const fs::path& file, const std::string& shown, const std::s
 /// copied from an older revision).
 std::string stamped_outputs_changed(const fs::path& dir, const std::string& stage, const std::vector<fs::path>& outputs,
                                     bool required, const std::string& writer) {
-  const fs::path stamp = dir / ".stamps" / (stage + ".json");
-  std::error_code ec;
-  bool readable = false;
-  if (!fs::is_symlink(stamp, ec) && fs::is_regular_file(stamp, ec)) try {
-      const json j = parse_tool_json(read_text(stamp), stamp.string());
-      readable = j.is_object() && j.contains("outputs") && j.at("outputs").is_object();
-    } catch (const std::exception&) {
-    }
-  if (!readable)
+  if (!stamp_outputs(RunFolder(dir), stage))
     return required ? "its stamp .stamps/" + stage + ".json, which records the hash of " + outputs.front().filename().string() +
                           ", is missing or unreadable (a command killed after its commit, or the stamp removed)"
                     : std::string();
