@@ -14,6 +14,7 @@
 #include "app/stages.hpp"
 #include "app/sweep.hpp"
 #include "core/atomic_file.hpp"
+#include "core/crash_report.hpp"
 #include "core/errors.hpp"
 #include "core/log.hpp"
 #include "core/preset.hpp"
@@ -24,6 +25,7 @@
 #include "core/run_lock.hpp"
 #include "report/run_index.hpp"
 #include "lammps/import.hpp"
+#include "render/render_environment.hpp"
 #include "sim/preset_checks.hpp"
 
 namespace {
@@ -111,6 +113,16 @@ void refuse_missing_run_folder(const std::filesystem::path& dir, const std::stri
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec))
     throw ConfigError(command + ": '" + dir.string() + "' is not a folder: give a run folder (made by `sfsreport build`)");
+}
+
+/// The command given ("render", "lammps export"), for messages.
+std::string command_name(const CLI::App& app) {
+  std::string name;
+  for (const CLI::App* c = &app; !c->get_subcommands().empty();) {
+    c = c->get_subcommands().front();
+    name += (name.empty() ? "" : " ") + c->get_name();
+  }
+  return name;
 }
 
 int run(int argc, char** argv) {
@@ -227,6 +239,9 @@ int run(int argc, char** argv) {
   const char* ci = std::getenv("CI");
   log::set_quiet(quiet || (ci && std::string(ci) == "true"));
   if (threads > 0) omp_set_num_threads(threads);
+  install_crash_report(command_name(app));
+  // A command that draws checks what VTK and Mesa will read before it does any work.
+  if (build->parsed() || sweep->parsed() || render->parsed()) render::check_render_environment();
 
   if (sweep->parsed()) {
     std::vector<app::Variation> vary;

@@ -250,7 +250,7 @@ void run_render(const RunFolder& run, const Preset& preset, const StageOptions& 
       if (!ok) log::warn("render under Xvfb failed (display attempt " + std::to_string(attempt + 1) + ")" +
                          (attempt < 2 ? "; trying another display" : ""));
     }
-    if (!ok) throw RuntimeError("render: the Xvfb fallback failed three times (see run.log)");
+    if (!ok) throw RuntimeError("render: the Xvfb fallback failed three times (see run.log)" + render::OffscreenWindow::mesa_settings_note());
   }, o.record_preset ? &preset : nullptr);
 }
 

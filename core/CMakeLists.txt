@@ -5,6 +5,7 @@ configure_file(version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/core/versio
 add_library(sfs_core
   atomic_file.cpp
   child_process.cpp
+  crash_report.cpp
   data_dir.cpp
   run_lock.cpp
   fields.cpp

@@ -129,3 +129,12 @@ bool on_path(const std::string& program) { return program.find('/') == std::stri
 std::string self_executable() { return std::filesystem::read_symlink("/proc/self/exe").string(); }
 
 }  // namespace sfs
+
+namespace sfs {
+
+std::string signal_name(int sig) {
+  const char* abbrev = ::sigabbrev_np(sig);
+  return abbrev ? std::string("SIG") + abbrev : "signal " + std::to_string(sig);
+}
+
+}  // namespace sfs

@@ -36,6 +36,9 @@ int run_process(const std::vector<std::string>& argv, const SpawnOptions& option
 /// Whether a program is on PATH (no shell involved).
 [[nodiscard]] bool on_path(const std::string& program);
 
+/// A signal's name ("SIGSEGV"), or "signal N" for one without.
+[[nodiscard]] std::string signal_name(int sig);
+
 /// This executable's own path (/proc/self/exe).
 [[nodiscard]] std::string self_executable();
 

@@ -7,12 +7,20 @@
 #include <vtkNew.h>
 #include <vtkSmartPointer.h>
 
+#include <cerrno>
+#include <csignal>
 #include <cstdlib>
+#include <cstring>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <string>
 #include <vector>
 #include <vtkRenderWindow.h>
 
+#include "core/child_process.hpp"
+#include "core/crash_report.hpp"
 #include "core/errors.hpp"
+#include "render/render_environment.hpp"
 #include "render/vtk_messages.hpp"
 
 namespace sfs::render {
@@ -22,15 +30,56 @@ bool OffscreenWindow::glx_backend() {
   return b && std::string(b) == "glx";
 }
 
-bool OffscreenWindow::osmesa_available() {
-  const char* off = std::getenv("SFS_OSMESA_DISABLE");
-  if (off && std::string(off) == "1") return false;
+namespace {
+
+/// Whether an OSMesa OpenGL 3.2 core context can be made (in this process).
+bool osmesa_context_can_be_made() {
   const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
                          OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 2, 0};
   OSMesaContext c = OSMesaCreateContextAttribs(attribs, nullptr);
   if (!c) return false;
   OSMesaDestroyContext(c);
   return true;
+}
+
+}  // namespace
+
+bool OffscreenWindow::osmesa_available() {
+  const char* off = std::getenv("SFS_OSMESA_DISABLE");
+  if (off && std::string(off) == "1") return false;
+  // Asked in a child process: Mesa crashes on some settings (GALLIUM_DRIVER=bogus dies with
+  // SIGSEGV inside OSMesaCreateContextAttribs), and a crash there must become a message here.
+  // The child only makes and drops a context, then leaves with _exit (no atexit handler, no
+  // stdio flush of the parent's buffers).
+  const pid_t child = ::fork();
+  if (child < 0) throw RuntimeError(std::string("render: cannot start the OSMesa probe: ") + std::strerror(errno));
+  if (child == 0) {
+    drop_crash_report();  // a crash here is the parent's to report, in its words
+    ::_exit(osmesa_context_can_be_made() ? 0 : 1);
+  }
+  int status = 0;
+  for (int waited_ms = 0;; waited_ms += 10) {
+    const pid_t done = ::waitpid(child, &status, WNOHANG);
+    if (done == child) break;
+    if (done < 0 && errno != EINTR) throw RuntimeError(std::string("render: the OSMesa probe was lost: ") + std::strerror(errno));
+    if (waited_ms > 60000) {
+      ::kill(child, SIGKILL), ::waitpid(child, &status, 0);
+      throw RuntimeError("render: Mesa made no OpenGL context in 60 s" + mesa_settings_note());
+    }
+    ::usleep(10000);
+  }
+  if (WIFSIGNALED(status)) {
+    const std::string what = "render: Mesa crashed (" + signal_name(WTERMSIG(status)) + ") while making an OpenGL context";
+    // Mesa's own settings are then the likely cause, and the user's to change.
+    if (!mesa_environment().empty()) throw ConfigError(what + mesa_settings_note());
+    throw RuntimeError(what + " (the Mesa of libosmesa6 may be broken here)");
+  }
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+std::string OffscreenWindow::mesa_settings_note() {
+  const std::string set = mesa_environment();
+  return set.empty() ? std::string() : "; Mesa's settings here: " + set + " (unset them, or name a driver this Mesa has, such as GALLIUM_DRIVER=llvmpipe or softpipe)";
 }
 
 struct OffscreenWindow::Impl {
@@ -66,7 +115,7 @@ OffscreenWindow::OffscreenWindow(int width, int height) : impl_(std::make_unique
                          OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
                          OSMESA_CONTEXT_MINOR_VERSION, 2, 0};
   m.context = OSMesaCreateContextAttribs(attribs, nullptr);
-  if (!m.context) throw RuntimeError("cannot create an OSMesa OpenGL 3.2 core context (libosmesa6)");
+  if (!m.context) throw RuntimeError("cannot create an OSMesa OpenGL 3.2 core context (libosmesa6)" + mesa_settings_note());
   m.buffer.assign(static_cast<std::size_t>(width) * height * 4, 0);
   m.current();
 

@@ -31,7 +31,11 @@ public:
   /// True when SFS_GL_BACKEND=glx.
   [[nodiscard]] static bool glx_backend();
   /// Whether an OSMesa context can be made here (SFS_OSMESA_DISABLE=1 says no, for tests).
+  /// Asked in a child process; a crash there (Mesa's, on settings it does not know) throws,
+  /// naming Mesa's settings (ConfigError when any is set).
   [[nodiscard]] static bool osmesa_available();
+  /// "; Mesa's settings here: ..." when any Mesa variable is set, else empty: for messages.
+  [[nodiscard]] static std::string mesa_settings_note();
 
 private:
   struct Impl;

@@ -56,7 +56,7 @@ sfs_test_executable(sfs_lammps_tests lammps
 
 # The command line end to end: realisations, reliability.
 sfs_test_executable(sfs_cli_tests cli
-  SOURCES test_ensemble.cpp test_index.cpp test_reliability.cpp test_reliability_folders.cpp test_reliability_outputs.cpp test_reliability_currency.cpp test_reliability_inputs.cpp test_reliability_lammps.cpp
+  SOURCES test_ensemble.cpp test_index.cpp test_reliability.cpp test_reliability_folders.cpp test_reliability_outputs.cpp test_reliability_currency.cpp test_reliability_inputs.cpp test_reliability_lammps.cpp test_reliability_environment.cpp
   LIBS sfs::core sfs::sim sfs::exact_fp sfs::analysis)
 target_include_directories(sfs_cli_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 

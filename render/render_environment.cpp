@@ -1,0 +1,63 @@
+#include "render/render_environment.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <string_view>
+#include <vector>
+#include <vtkSMP.h>
+
+#include "core/errors.hpp"
+#include "render/offscreen_window.hpp"
+
+extern char** environ;
+
+namespace sfs::render {
+
+std::string mesa_environment() {
+  // Mesa's own prefixes (its loader, gallium and llvmpipe/softpipe drivers, libGL).
+  static constexpr std::string_view prefixes[] = {"GALLIUM_", "MESA_", "LIBGL_", "LP_", "GALLIVM_", "SOFTPIPE_", "OSMESA_"};
+  std::string out;
+  for (char** e = environ; e && *e; ++e) {
+    const std::string_view entry(*e);
+    if (std::any_of(std::begin(prefixes), std::end(prefixes), [&](std::string_view p) { return entry.starts_with(p); }))
+      out += (out.empty() ? "" : ", ") + std::string(entry);
+  }
+  return out;
+}
+
+namespace {
+
+/// The SMP backends this VTK was built with (vtkSMP.h), in VTK's spelling.
+std::vector<std::string> vtk_smp_backends() {
+  std::vector<std::string> b;
+  if (VTK_SMP_ENABLE_SEQUENTIAL) b.push_back("Sequential");
+  if (VTK_SMP_ENABLE_STDTHREAD) b.push_back("STDThread");
+  if (VTK_SMP_ENABLE_TBB) b.push_back("TBB");
+  if (VTK_SMP_ENABLE_OPENMP) b.push_back("OpenMP");
+  return b;
+}
+
+std::string upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+}  // namespace
+
+void check_render_environment() {
+  if (const char* smp = std::getenv("VTK_SMP_BACKEND_IN_USE")) {
+    const auto backends = vtk_smp_backends();
+    // VTK compares without case; an empty value names none.
+    const bool known = std::any_of(backends.begin(), backends.end(), [&](const std::string& b) { return upper(b) == upper(smp); });
+    if (!known) {
+      std::string list;
+      for (const auto& b : backends) list += (list.empty() ? "" : ", ") + b;
+      throw ConfigError("VTK_SMP_BACKEND_IN_USE='" + std::string(smp) + "' names no SMP backend of this VTK (" + list +
+                        "): unset it, or name one of them");
+    }
+  }
+  if (!OffscreenWindow::glx_backend()) (void)OffscreenWindow::osmesa_available();
+}
+
+}  // namespace sfs::render

@@ -1,0 +1,104 @@
+// Reliability against the environment (README, "Reliability"): settings that VTK and Mesa read
+// behind the tool's back are checked before any work, and a crash anywhere says so, naming the
+// command, and ends by its own signal.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <unistd.h>
+
+#include "core/child_process.hpp"
+#include "core/sha256.hpp"
+#include "reliability_fixture.hpp"
+#include "test_util.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using sfs::test::Reliability;
+using sfs::test::finish_binary;
+using sfs::test::run_binary;
+using sfs::test::start_binary;
+using sfs::test::with_small_ci;
+
+/// Every file under dir (relative name -> SHA-256).
+std::map<std::string, std::string> hashes(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = sfs::sha256_file(e.path());
+  return out;
+}
+
+}  // namespace
+
+TEST_F(Reliability, SettingsVtkDoesNotKnowAreRefusedBeforeAnyWork) {
+  // The seventh review's 7.23: VTK_SMP_BACKEND_IN_USE=bogus made VTK print its own warning on
+  // the terminal under --quiet (and fall back to TBB). A value that names no backend of this
+  // VTK, an empty one included, is refused, named, before the folder is touched.
+  const fs::path run = copy("smp");
+  const auto before = hashes(run);
+  for (const std::string value : {"bogus", "OpenMP", ""}) {
+    const auto r = run_binary({"--quiet", "render", run.string(), "--force"}, -1, {"VTK_SMP_BACKEND_IN_USE=" + value});
+    EXPECT_EQ(r.exit_code, 2) << value << ": " << r.output;
+    EXPECT_NE(r.output.find("VTK_SMP_BACKEND_IN_USE='" + value + "'"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("STDThread"), std::string::npos) << r.output;  // what it may name
+    EXPECT_EQ(r.output.find("WARNING"), std::string::npos) << r.output;
+  }
+  EXPECT_EQ(hashes(run), before);
+  // A build refuses before it simulates: no folder is made.
+  const fs::path fresh = run.parent_path() / "smp-fresh";
+  const auto b = run_binary(with_small_ci("build", {"-o", fresh.string()}), -1, {"VTK_SMP_BACKEND_IN_USE=bogus"});
+  EXPECT_EQ(b.exit_code, 2) << b.output;
+  EXPECT_FALSE(fs::exists(fresh));
+  // VTK names without case: a backend it has, in any case, is taken, and VTK says nothing.
+  const auto ok = run_binary({"--quiet", "render", run.string(), "--force"}, -1, {"VTK_SMP_BACKEND_IN_USE=sequential"});
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_EQ(ok.output, "");
+}
+
+TEST_F(Reliability, AMesaThatCrashesOnItsSettingsIsNamedNotACrash) {
+  // The seventh review's 7.24: GALLIUM_DRIVER=bogus crashed render inside Mesa's
+  // OSMesaCreateContextAttribs (exit 139, no word). Mesa is asked in a child process; its crash
+  // is named with Mesa's settings (exit 2), and the figures stay as they were. (A Mesa that took
+  // the value without crashing would render: exit 0. Debian 12's crashes.)
+  const fs::path run = copy("mesa");
+  const auto before = hashes(run);
+  for (const std::string value : {"bogus", "no-such-driver"}) {
+    const auto r = run_binary({"--quiet", "render", run.string(), "--force"}, -1, {"GALLIUM_DRIVER=" + value});
+    ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 2) << value << ": " << r.exit_code << " " << r.output;
+    if (r.exit_code == 0) continue;
+    EXPECT_NE(r.output.find("Mesa crashed (SIGSEGV)"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("GALLIUM_DRIVER=" + value), std::string::npos) << r.output;
+    EXPECT_EQ(hashes(run), before);
+  }
+  // A build refuses before it simulates.
+  const fs::path fresh = run.parent_path() / "mesa-fresh";
+  const auto b = run_binary(with_small_ci("build", {"-o", fresh.string()}), -1, {"GALLIUM_DRIVER=bogus"});
+  ASSERT_TRUE(b.exit_code == 0 || b.exit_code == 2) << b.output;
+  if (b.exit_code == 2) {
+    EXPECT_FALSE(fs::exists(fresh));
+  }
+}
+
+TEST_F(Reliability, ACrashSaysSoAndEndsByItsSignal) {
+  // A crash (here sent from outside, as a fault inside a library would raise it) names the
+  // command on stderr, even under --quiet, and the process still ends by that signal.
+  for (const int sig : {SIGSEGV, SIGBUS, SIGABRT}) {
+    const fs::path fresh = dir_->path() / ("crash-" + std::to_string(sig));
+    const pid_t pid = start_binary(with_small_ci("build", {"-o", fresh.string()}));
+    for (int i = 0; i < 600 && !fs::exists(fresh / "run.log"); ++i) ::usleep(20000);
+    ASSERT_TRUE(fs::exists(fresh / "run.log"));
+    ::kill(pid, sig);
+    const auto r = finish_binary(pid);
+    EXPECT_EQ(r.exit_code, 128 + sig) << r.output;
+    EXPECT_NE(r.output.find("sfsreport build crashed (" + sfs::signal_name(sig)), std::string::npos) << r.output;
+    // What it left is tidied by the next command, which builds the folder whole.
+    if (sig == SIGSEGV) {
+      const auto again = run_binary(with_small_ci("build", {"-o", fresh.string()}));
+      EXPECT_EQ(again.exit_code, 0) << again.output;
+      EXPECT_TRUE(fs::exists(fresh / "report.json"));
+    }
+  }
+}
