@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <iomanip>
 #include <sstream>
+#include <vector>
 
 #include "core/json_text.hpp"
 #include "core/provenance.hpp"
-#include "core/sha256.hpp"
 #include "lammps/io.hpp"
 
 namespace sfs::lammps {
@@ -47,21 +47,58 @@ nlohmann::json deck_simulation_keys(const std::string& deck_text, const std::str
   return nullptr;
 }
 
-namespace {
-
-constexpr std::string_view commands_line = "# sfsreport deck commands sha256: ";
-
-/// The SHA-256 of the deck's command lines (every line that is not a comment, in order).
-std::string commands_sha256(const std::string& deck_text) {
-  std::string commands;
+std::vector<std::string> deck_commands(const std::string& deck_text) {
+  // As LAMMPS's Input::file reads a deck: a line whose last printable character is '&' goes
+  // on with the next, before anything else; then a '#' starts a comment to the line's end
+  // (a comment line ending in '&' takes the next line with it); words are separated by any
+  // white space. (Quotes, which may hold a '#', appear in no exported command: a deck that
+  // has one compares unequal, which is the safe side.)
+  std::vector<std::string> out;
+  auto finish = [&](std::string line) {
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    std::string words;
+    std::istringstream in(line);
+    for (std::string w; in >> w;) words += (words.empty() ? "" : " ") + w;
+    if (!words.empty()) out.push_back(words);
+  };
+  std::string joined;
   std::size_t at = 0;
   while (at < deck_text.size()) {
     const std::size_t end = std::min(deck_text.find('\n', at), deck_text.size());
-    if (deck_text[at] != '#') commands.append(deck_text, at, end - at).push_back('\n');
+    const std::string line = deck_text.substr(at, end - at);
     at = end + 1;
+    const auto last = line.find_last_not_of(" \t\r\f\v");
+    if (last != std::string::npos && line[last] == '&') {
+      joined += line.substr(0, last) + " ";
+      continue;
+    }
+    finish(joined + line);
+    joined.clear();
   }
-  return sha256_hex(commands);
+  if (!joined.empty()) finish(joined);
+  return out;
 }
+
+std::string deck_commands_differ(const std::string& deck_text, const std::vector<std::string>& exported) {
+  const auto commands = deck_commands(deck_text);
+  std::string closest;
+  std::size_t closest_at = 0;
+  for (const auto& e : exported) {
+    const auto want = deck_commands(e);
+    if (commands == want) return {};
+    std::size_t i = 0;
+    while (i < commands.size() && i < want.size() && commands[i] == want[i]) ++i;
+    if (!closest.empty() && i <= closest_at) continue;
+    closest_at = i;
+    closest = i < commands.size() && i < want.size()
+                  ? "command " + std::to_string(i + 1) + " is '" + commands[i] + "' where the export writes '" + want[i] + "'"
+              : i < commands.size() ? "command " + std::to_string(i + 1) + " ('" + commands[i] + "') is one the export does not write"
+                                    : "it ends after command " + std::to_string(i) + ", before the export's '" + want[i] + "'";
+  }
+  return "its commands are not those sfsreport exports for the folder's preset (" + closest + ")";
+}
+
+namespace {
 
 std::string deck_text(const Preset& p, const System& s, bool settled, const LammpsDeckFiles& files, const std::string& note,
                       const nlohmann::json& folder_keys);
@@ -70,25 +107,7 @@ std::string deck_text(const Preset& p, const System& s, bool settled, const Lamm
 
 std::string lammps_deck(const Preset& p, const System& s, bool settled, const LammpsDeckFiles& files, const std::string& note,
                         const nlohmann::json& folder_keys) {
-  std::string text = deck_text(p, s, settled, files, note, folder_keys);
-  // The commands' hash in the header (a comment, so not hashed itself), after its first line.
-  const std::size_t first = text.find('\n') + 1;
-  text.insert(first, std::string(commands_line) + commands_sha256(text) + "\n");
-  return text;
-}
-
-std::string deck_commands_edited(const std::string& deck_text) {
-  std::size_t at = 0;
-  while (at < deck_text.size() && deck_text[at] == '#') {
-    const std::size_t end = std::min(deck_text.find('\n', at), deck_text.size());
-    const std::string_view line(deck_text.data() + at, end - at);
-    if (line.starts_with(commands_line))
-      return line.substr(commands_line.size()) == commands_sha256(deck_text)
-                 ? std::string()
-                 : "its commands are not those sfsreport exported (edited since: the header records their SHA-256)";
-    at = end + 1;
-  }
-  return {};
+  return deck_text(p, s, settled, files, note, folder_keys);
 }
 
 namespace {

@@ -18,6 +18,7 @@
 // LAMMPS with relaxed tangential springs.
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "core/preset.hpp"
 #include "sim/simulation.hpp"
@@ -44,9 +45,14 @@ inline constexpr const char* lammps_contact_force_compute = "contact_force";
 [[nodiscard]] std::string lammps_deck(const Preset& p, const sim::System& s, bool settled, const LammpsDeckFiles& files = {},
                                       const std::string& note = "", const nlohmann::json& folder_keys = nullptr);
 
-/// Why deck text's commands are not those lammps_deck wrote (its header records their
-/// SHA-256); empty when they are, or for a deck without the record (an earlier revision's).
-[[nodiscard]] std::string deck_commands_edited(const std::string& deck_text);
+/// deck text's commands as LAMMPS reads them: a line ending in '&' joined with the next, then
+/// everything from a '#' on dropped, words separated by one space, empty lines left out.
+[[nodiscard]] std::vector<std::string> deck_commands(const std::string& deck_text);
+
+/// Why deck text's commands (deck_commands) are none of those of `exported` (the decks the
+/// export writes for the folder's preset), naming the first that differs; empty when they are
+/// one's. Comments and spacing may differ: LAMMPS reads them as the same deck.
+[[nodiscard]] std::string deck_commands_differ(const std::string& deck_text, const std::vector<std::string>& exported);
 
 /// The simulation keys deck text records (its header line of lammps_deck's folder_keys);
 /// null for a deck without one (an export of an earlier revision).

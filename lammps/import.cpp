@@ -286,15 +286,24 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   const fs::path deck = run.dir() / "deck.in";
   const std::string deck_in = read_text(deck, 16u << 20);
   // And the deck ran what was exported: an edited command (a stiffer pair_style) would be
-  // recorded as the preset's physics (the eighth review's 6.44).
-  if (const std::string why = deck_commands_edited(deck_in); !why.empty())
+  // recorded as the preset's physics (the eighth review's 6.44). The deck is compared with the
+  // decks the export writes for this preset (from a settled packing or from the poured cell),
+  // command by command as LAMMPS reads them: nothing the deck's header says is trusted for it
+  // (the ninth review's F2, F3: a header's record could be rewritten or deleted with the edit).
+  System exported_cell = build_cell(p);
+  set_driving(exported_cell, p);
+  if (const std::string why = deck_commands_differ(deck_in, {lammps_deck(p, exported_cell, true), lammps_deck(p, exported_cell, false)});
+      !why.empty())
     throw ConfigError("lammps import: " + deck.string() + ": " + why + "; the dumps are not a run of the folder's preset: export " +
                       "the deck again and run it");
+  // The keys a deck's commands do not show (the seed and the pour, whose packing the data file
+  // holds) are those of the folder's preset at the export: its header records them, and a deck
+  // without the record is not taken.
   const nlohmann::json deck_keys = deck_simulation_keys(deck_in, deck.string());
-  if (deck_keys.is_null()) {
-    log::warn("lammps import: " + deck.string() + " records no simulation keys (an export of an earlier sfsreport): preset.json is "
-              "taken for the deck's settings unchecked");
-  } else if (const auto diff = differing_keys(deck_keys, simulation_part(p.to_json())); !diff.empty()) {
+  if (deck_keys.is_null())
+    throw ConfigError("lammps import: " + deck.string() + " records no simulation keys (its '# sfsreport simulation keys:' line " +
+                      "is missing): it is not a deck of this sfsreport's export; export the deck again and run it");
+  if (const auto diff = differing_keys(deck_keys, simulation_part(p.to_json())); !diff.empty()) {
     std::string keys;
     for (const auto& k : diff) keys += (keys.empty() ? "" : ", ") + k;
     throw ConfigError("lammps import: " + run.preset().string() + " is not the preset " + deck.string() + " was exported from (" + keys +

@@ -14,6 +14,7 @@
 #include <sys/stat.h>
 
 #include "core/atomic_file.hpp"
+#include "core/preset.hpp"
 #include "core/sha256.hpp"
 #include "reliability_fixture.hpp"
 #include "test_util.hpp"
@@ -293,7 +294,11 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
     sfs::write_text_atomic(d.dir / "preset.json", edited.dump(2));
     r = import();
     EXPECT_EQ(r.exit_code, 2) << key << ": " << r.output;
-    EXPECT_NE(r.output.find("is not the preset " + (d.dir / "deck.in").string() + " was exported from"), std::string::npos) << r.output;
+    // A stiffness shows in the deck's commands; a seed only in its record of the keys.
+    EXPECT_NE(r.output.find(key == "/seed" ? "is not the preset " + (d.dir / "deck.in").string() + " was exported from"
+                                           : std::string("its commands are not those sfsreport exports for the folder's preset")),
+              std::string::npos)
+        << r.output;
     EXPECT_EQ(sfs::sha256_file(d.dir / "fields.h5"), imported) << key;
   }
   json later = json::parse(preset_text);
@@ -303,18 +308,56 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   sfs::write_text_atomic(d.dir / "preset.json", preset_text);
   // The eighth review's 6.44: deck.in's physics edited (a stiffer pair_style), run and imported,
-  // was recorded as the preset's. Its commands' hash is in its header; a comment may change.
+  // was recorded as the preset's. The ninth review's F2, F3: with the header's records edited
+  // or deleted alongside (a preset.json and a keys line of the stiffer physics), it was still
+  // taken. The deck is now compared with the export's commands for the folder's preset, as
+  // LAMMPS reads them; a deck without its keys record is refused.
   const std::string deck_text = sfs::read_text(d.dir / "deck.in");
   const auto pair = deck_text.find("pair_style gran/hertz/history ");
   ASSERT_NE(pair, std::string::npos);
+  const std::string before = sfs::sha256_file(d.dir / "fields.h5");
+  const auto refused = [&](const std::string& edited_deck, const std::string& why, const std::string& message) {
+    sfs::write_text_atomic(d.dir / "deck.in", edited_deck);
+    r = import();
+    EXPECT_EQ(r.exit_code, 2) << why << ": " << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << why << ": " << r.output;
+    EXPECT_EQ(sfs::sha256_file(d.dir / "fields.h5"), before) << why;
+  };
+  const std::string commands_differ = "its commands are not those sfsreport exports for the folder's preset";
   std::string stiffer = deck_text;
   stiffer.replace(pair, std::string("pair_style gran/hertz/history ").size(), "pair_style gran/hertz/history 2");
-  sfs::write_text_atomic(d.dir / "deck.in", stiffer);
-  const std::string before = sfs::sha256_file(d.dir / "fields.h5");
+  refused(stiffer, "a stiffer pair_style", commands_differ + " (command ");
+  const auto keys_line = deck_text.find("# sfsreport simulation keys: ");
+  ASSERT_NE(keys_line, std::string::npos);
+  const auto keys_end = deck_text.find('\n', keys_line) + 1;
+  {
+    // The keys record rewritten too, and preset.json with it: the commands still say.
+    json stiff = json::parse(preset_text);
+    stiff["material"]["kn"] = stiff["material"]["kn"].get<double>() * 3;
+    sfs::write_text_atomic(d.dir / "preset.json", stiff.dump(2));
+    std::string forged = stiffer;
+    forged.replace(keys_line, keys_end - keys_line, "# sfsreport simulation keys: " + sfs::simulation_part(stiff).dump() + "\n");
+    refused(forged, "a stiffer pair_style with its records forged", commands_differ);
+    sfs::write_text_atomic(d.dir / "preset.json", preset_text);
+  }
+  std::string no_keys = deck_text;
+  no_keys.erase(keys_line, keys_end - keys_line);
+  refused(no_keys, "the keys record deleted", "records no simulation keys");
+  // A comment line ending in '&' takes the next line with it in LAMMPS: a command hidden so.
+  std::string hidden = deck_text;
+  hidden.insert(pair, "# a note &\n");
+  refused(hidden, "a command commented out by a continued comment", commands_differ);
+  std::string extra = deck_text + "pair_coeff * *\n";
+  refused(extra, "a command added at the end", "is one the export does not write");
+  std::string cut = deck_text.substr(0, deck_text.rfind("run "));
+  refused(cut, "the last run cut", "it ends after command");
+  // What LAMMPS reads as the same deck is taken: comments, an inline one included, spacing,
+  // and a command split over two lines with '&'.
+  std::string same = deck_text + "# a note of the user's\n   # an indented one\n\n";
+  same.replace(pair, std::string("pair_style gran/hertz/history ").size(), "pair_style   gran/hertz/history &\n   ");
+  const auto units = same.find("units");
+  same.insert(same.find('\n', units), "   # LJ units, as exported");
+  sfs::write_text_atomic(d.dir / "deck.in", same);
   r = import();
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("its commands are not those sfsreport exported"), std::string::npos) << r.output;
-  EXPECT_EQ(sfs::sha256_file(d.dir / "fields.h5"), before);
-  sfs::write_text_atomic(d.dir / "deck.in", deck_text + "# a note of the user's\n");
-  EXPECT_EQ(import().exit_code, 0);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
 }
