@@ -302,7 +302,8 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   const nlohmann::json deck_keys = deck_simulation_keys(deck_in, deck.string());
   if (deck_keys.is_null())
     throw ConfigError("lammps import: " + deck.string() + " records no simulation keys (its '# sfsreport simulation keys:' line " +
-                      "is missing): it is not a deck of this sfsreport's export; export the deck again and run it");
+                      "is missing, as in a deck of an earlier sfsreport): the seed and the pour its packing was made with cannot be checked " +
+                      "against preset.json; export the deck again and run it");
   if (const auto diff = differing_keys(deck_keys, simulation_part(p.to_json())); !diff.empty()) {
     std::string keys;
     for (const auto& k : diff) keys += (keys.empty() ? "" : ", ") + k;
