@@ -30,6 +30,7 @@ public:
   bool key(string_t& k) override {
     Level& top = levels_.back();
     top.key = k;
+    top.has_value = false;
     if (top.node->contains(k)) {
       error = "key '" + path() + "' appears twice (a JSON reader keeps only the last; give it once)";
       return false;
@@ -37,7 +38,7 @@ public:
     return true;
   }
   bool parse_error(std::size_t position, const std::string& token, const nlohmann::detail::exception& e) override {
-    const std::string where = levels_.empty() ? std::string() : "key '" + path() + "': ";
+    const std::string where = location();
     if (e.id == 406)  // nlohmann's "number overflow"
       error = where + "the number " + token + " is beyond the range of a double";
     else
@@ -49,20 +50,22 @@ private:
   struct Level {
     json* node;
     std::string key;  ///< the object's current key
+    bool has_value = false;  ///< whether that key's value was read (a value, or a container opened)
   };
   std::vector<Level> levels_;
 
   /// "a.b[2].c": the keys and indices down to the value being read. An array above the
   /// innermost level holds that value's container as its last element; the innermost one
   /// receives the value next.
-  [[nodiscard]] std::string path() const {
+  /// (Of the outermost `depth` levels: all by default.)
+  [[nodiscard]] std::string path(std::size_t depth) const {
     std::string p;
-    for (std::size_t k = 0; k < levels_.size(); ++k) {
+    for (std::size_t k = 0; k < depth; ++k) {
       const Level& l = levels_[k];
       if (l.node->is_array()) {
         const std::size_t size = l.node->size();
         p += '[';
-        p += std::to_string(k + 1 < levels_.size() && size > 0 ? size - 1 : size);
+        p += std::to_string(k + 1 < depth && size > 0 ? size - 1 : size);
         p += ']';
       } else {
         if (!p.empty()) p += '.';
@@ -70,6 +73,19 @@ private:
       }
     }
     return p.empty() ? "(top level)" : p;
+  }
+  [[nodiscard]] std::string path() const { return path(levels_.size()); }
+  /// Where the parse stopped, for its message: in a key's value, or after it (a bad next key,
+  /// a missing comma), or in an object before its first key.
+  [[nodiscard]] std::string location() const {
+    if (levels_.empty()) return {};
+    const Level& top = levels_.back();
+    if (top.node->is_object() && top.key.empty()) {
+      if (levels_.size() == 1) return "at the top level: ";
+      return "in '" + path(levels_.size() - 1) + "', before its first key: ";
+    }
+    if (top.node->is_object() && top.has_value) return "after key '" + path() + "': ";
+    return "key '" + path() + "': ";
   }
   json* place(json&& v) {
     if (levels_.empty()) {
@@ -83,6 +99,7 @@ private:
     }
     json& slot = top[levels_.back().key];
     slot = std::move(v);
+    levels_.back().has_value = true;
     return &slot;
   }
   bool add(json&& v) {

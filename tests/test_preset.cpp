@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "core/errors.hpp"
+#include "core/json_text.hpp"
 #include "core/preset.hpp"
 #include "sim/cell_geometry.hpp"
 #include "sim/preset_checks.hpp"
@@ -213,6 +214,32 @@ TEST(Preset, MissingAndMalformedFilesAreNamed) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("not valid JSON"), std::string::npos);
+  }
+}
+
+TEST(Preset, ASyntaxErrorNamesWhereItIsNotTheKeyBefore) {
+  // The ninth review's F5b: a bad key after "grains": 100 was blamed on key 'geometry.grains',
+  // whose value is fine. The message says where the parse stopped: in a key's value, after a
+  // key's value (a bad next key, a missing comma), or in an object before its first key.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"geometry": {"grains": 100,}})", "after key 'geometry.grains'"},
+      {R"({"name": "x" "seed": 1})", "after key 'name'"},
+      {R"({"geometry": {"linear": {"length_y": 10, "\q": 2}}})", "after key 'geometry.linear.length_y'"},
+      {R"({"geometry": {"grains": }})", "key 'geometry.grains': not valid"},
+      {R"({"seed": tru})", "key 'seed': not valid"},
+      {R"({"a": {"b": [1, {"c": 2,}]}})", "after key 'a.b[1].c'"},
+      {R"({"seed": [1, 2,]})", "key 'seed[2]': not valid"},
+      {R"({"geometry": {,}})", "in 'geometry', before its first key"},
+      {R"({,})", "at the top level"},
+      {R"({"seed": 1)", "after key 'seed'"},
+  };
+  for (const auto& [text, where] : cases) {
+    try {
+      (void)sfs::parse_strict_json(text, "preset");
+      ADD_FAILURE() << text << " was read";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(where), std::string::npos) << text << ": " << e.what();
+    }
   }
 }
 
