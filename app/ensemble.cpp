@@ -24,10 +24,17 @@ void run_ensemble(const fs::path& dir, const Preset& preset, const StageOptions&
   // ensemble.json and index.html, with the presets the members were built from: one set
   // (core/output_set.hpp).
   // Before any realisation is built: the folders the ensemble's set replaces whole.
-  for (const char* whole : {"figures", ".member-presets"}) refuse_nested_entries(dir / whole);
+  // And a user's file in its figures/ (the ensemble's stamp lists what it made): before the members
+  // are built, and again before the commit.
+  const auto refuse_foreign = [&] {
+    for (const char* whole : {"figures", ".member-presets"}) refuse_nested_entries(dir / whole);
+    refuse_files_not_made_by(RunFolder(dir), report::summary_stage("ensemble.json"), dir / "figures");
+  };
+  refuse_foreign();
   OutputSet set(dir, "ensemble");
   const auto member_locks = build_members(dir, preset, members, stage, {o.jobs, o.threads}, set.staging());
   report::ensemble_report_stage(dir, set.staging(), report_members, o.error_model_factor);
+  refuse_foreign();
   set.commit();
   report::record_summary(dir, "ensemble.json");  // what the index checks it against (report/report_currency.hpp)
   log::info("report: " + fs::absolute(dir / "index.html").lexically_normal().string());

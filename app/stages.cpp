@@ -1,5 +1,7 @@
 #include "app/stages.hpp"
 
+#include "report/report_currency.hpp"
+
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -85,10 +87,7 @@ void staged(const RunFolder& run, const StageInputs& in, const StageOptions& o, 
       refuse_nested_entries(out);
       // A user's file put into a folder the stage replaces whole (figures/notes.txt) would go
       // with it: refused, as a folder there is (the eighth review's 3.6).
-      if (const auto foreign = files_not_made_by(run, in.stage, out); !foreign.empty())
-        throw ConfigError("'" + (run.dir() / foreign.front()).string() + "' is not a file sfsreport made (the " + in.stage +
-                          " stage's stamp does not list it), inside " + out.filename().string() +
-                          "/, which sfsreport replaces as a whole with its own files: move it out of " + out.string() + " first");
+      refuse_files_not_made_by(run, in.stage, out);
     }
     if (in.stage == "simulate")
       for (const auto& folder : {run.checkpoints(), run.unfinished_checkpoints()}) refuse_nested_entries(folder);
@@ -264,10 +263,19 @@ void run_report(const RunFolder& run, const Preset& preset, const StageOptions& 
 }
 
 void run_compare(const std::filesystem::path& a, const std::filesystem::path& b, const std::filesystem::path& out) {
-  refuse_nested_entries(out / "figures", {"a", "b"});  // replaced whole by the set (OutputSet::commit), its a/ and b/ its own
+  // figures/ is replaced whole by the set (OutputSet::commit): its a/ and b/ are its own, and
+  // a user's file there is refused (the comparison's stamp lists what it made), before the
+  // work and again before the commit.
+  const auto refuse_foreign = [&] {
+    refuse_nested_entries(out / "figures", {"a", "b"});
+    refuse_files_not_made_by(RunFolder(out), report::summary_stage("compare.json"), out / "figures");
+  };
+  refuse_foreign();
   OutputSet set(out, "compare");  // compare.json, index.html and figures/: one set
   const std::string summary = report::compare_stage(a, b, set.staging());
+  refuse_foreign();
   set.commit();
+  report::record_summary(out, "compare.json");  // what it made, for the next comparison here
   log::info("report --compare: " + summary + " -> " + (out / "index.html").string());
 }
 

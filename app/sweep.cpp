@@ -154,7 +154,13 @@ void run_sweep(const fs::path& dir, const json& base, const std::vector<Variatio
   // The figures, sweep.json and index.html, with the presets the members were built from: one
   // set (core/output_set.hpp).
   // Before any member is built: the folders the sweep's set replaces whole (OutputSet::commit).
-  for (const char* whole : {"figures", ".member-presets"}) refuse_nested_entries(dir / whole);
+  // And a user's file in its figures/ (the sweep's stamp lists what it made): before the members
+  // are built, and again before the commit.
+  const auto refuse_foreign = [&] {
+    for (const char* whole : {"figures", ".member-presets"}) refuse_nested_entries(dir / whole);
+    refuse_files_not_made_by(RunFolder(dir), report::summary_stage("sweep.json"), dir / "figures");
+  };
+  refuse_foreign();
   OutputSet set(dir, "sweep");
   const auto member_locks = build_members(dir, sim::validated_preset(base), members, stage, o, set.staging());
   // The mu(I) law over every member's zone cells.
@@ -174,6 +180,7 @@ void run_sweep(const fs::path& dir, const json& base, const std::vector<Variatio
     for (const char* k : same_strain_keys)
       if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
   report::sweep_report_stage(dir, set.staging(), keys, entries, law, figures);
+  refuse_foreign();
   set.commit();
   report::record_summary(dir, "sweep.json");  // what the index checks it against (report/report_currency.hpp)
   log::info("report: " + fs::absolute(dir / "index.html").lexically_normal().string());

@@ -132,6 +132,13 @@ std::vector<std::string> files_not_made_by(const RunFolder& run, const std::stri
   return foreign;
 }
 
+void refuse_files_not_made_by(const RunFolder& run, const std::string& stage, const fs::path& folder) {
+  if (const auto foreign = files_not_made_by(run, stage, folder); !foreign.empty())
+    throw ConfigError("'" + (run.dir() / foreign.front()).string() + "' is not a file sfsreport made (the " + stage +
+                      " stamp does not list it), inside " + folder.filename().string() +
+                      "/, which sfsreport replaces as a whole with its own files: move it out of " + folder.string() + " first");
+}
+
 void record_stage(const RunFolder& run, const StageInputs& s) {
   json outs = json::object();
   for (const auto& o : s.outputs)

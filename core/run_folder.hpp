@@ -70,6 +70,9 @@ struct StageInputs {
 /// stamp (a folder copied from elsewhere cannot say).
 [[nodiscard]] std::vector<std::string> files_not_made_by(const RunFolder& run, const std::string& stage,
                                                          const std::filesystem::path& folder);
+/// Refuses (ConfigError, naming the first) files under `folder` that files_not_made_by finds:
+/// a folder the stage replaces whole would take a user's file with it.
+void refuse_files_not_made_by(const RunFolder& run, const std::string& stage, const std::filesystem::path& folder);
 /// Records the stamp after a successful stage (atomic).
 void record_stage(const RunFolder& run, const StageInputs& s);
 

@@ -79,10 +79,9 @@ std::string report_out_of_date(const fs::path& dir, const json& report) {
   return {};
 }
 
-namespace {
-
-/// The stamp's stage name of a summary file: "sweep" for sweep.json.
 std::string summary_stage(const std::string& summary_file) { return fs::path(summary_file).stem().string(); }
+
+namespace {
 
 StageInputs summary_inputs(const fs::path& dir, const std::string& summary_file) {
   // The page's figures too (a sweep's sweep_width.png): the page shows them.

@@ -34,6 +34,9 @@ namespace sfs::report {
 [[nodiscard]] std::string summary_out_of_date(const std::filesystem::path& dir, const std::string& summary_file,
                                               bool made_here);
 
+/// The stamp's stage name of a summary file: "sweep" for sweep.json.
+[[nodiscard]] std::string summary_stage(const std::string& summary_file);
+
 /// Records the hashes of dir/summary_file and dir/index.html in the stamp that
 /// summary_out_of_date reads. Under dir's lock, after the summary's commit.
 void record_summary(const std::filesystem::path& dir, const std::string& summary_file);

@@ -449,6 +449,20 @@ TEST_F(Reliability, AParentsSetNeverRemovesAFolderInsideItsOwnFolders) {
   EXPECT_EQ(sfs::read_text(loose / "figures" / "notes.txt"), "mine");
   fs::remove(loose / "figures" / "notes.txt");
   EXPECT_EQ(run_binary({"--quiet", "render", loose.string(), "--force"}).exit_code, 0);
+  // And so in a sweep's or a comparison's own figures/ (the ninth review's closing case): its
+  // stamp lists the figures it made, and a file it did not make there is refused, kept.
+  const std::vector<std::pair<fs::path, std::vector<std::string>>> parents = {
+      {sweep / "figures" / "notes.txt", sweep_args},
+      {cmp / "figures" / "notes.txt", {"--quiet", "report", "--compare", b.string(), a.string(), "-o", cmp.string()}},
+      {cmp / "figures" / "a" / "notes.txt", {"--quiet", "report", "--compare", b.string(), a.string(), "-o", cmp.string()}}};
+  for (const auto& [file, command] : parents) {
+    sfs::write_text_atomic(file, "mine");
+    r = run_binary(command);
+    EXPECT_EQ(r.exit_code, 2) << file << ": " << r.output;
+    EXPECT_NE(r.output.find("notes.txt' is not a file sfsreport made"), std::string::npos) << r.output;
+    EXPECT_EQ(sfs::read_text(file), "mine") << file;
+    fs::remove(file);
+  }
   // Moved out, each runs again.
   EXPECT_EQ(run_binary(sweep_args).exit_code, 0);
   EXPECT_EQ(run_binary({"--quiet", "report", "--compare", b.string(), a.string(), "-o", cmp.string()}).exit_code, 0);
