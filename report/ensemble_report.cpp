@@ -143,6 +143,18 @@ json build_ensemble(const fs::path& dir, const std::vector<EnsembleMember>& memb
     }
     ensemble[q.key] = spread_of(v, e);
     ensemble[q.key]["symbol"] = q.symbol;
+    // The mean's systematic error: the mean of the members' systematic budgets, not divided by
+    // √N. A budget is the shift of the value when the analysis' choices (margins, sheet width,
+    // ...) are varied; a choice moves every realisation the same way, so its shift does not
+    // average out over realisations as their noise does (docs/design.md §9.7).
+    std::vector<double> sys;
+    for (const auto& row : rows)
+      if (row.at(std::string(q.key) + "_sys").is_number()) sys.push_back(row.at(std::string(q.key) + "_sys"));
+    double sys_mean = sys.empty() ? std::nan("") : 0.0;
+    for (double x : sys) sys_mean += x / static_cast<double>(sys.size());
+    const json& sem = ensemble[q.key].at("sem");
+    ensemble[q.key]["sys"] = opt(sys_mean);
+    ensemble[q.key]["total_error"] = sem.is_number() ? opt(std::hypot(sem.get<double>(), sys_mean)) : json(nullptr);
     if (std::string(q.key) == "kappa" || std::string(q.key) == "alpha_W") {
       const bool within = within_factor(ensemble[q.key], factor);
       model_ok = model_ok && within;
@@ -187,7 +199,11 @@ std::string render_ensemble_html(const json& e) {
   json stats = json::array();
   for (const auto& q : quantities) {
     const auto& s = e.at("ensemble").at(q.key);
-    stats.push_back({{"symbol", q.symbol}, {"mean", format_value_error(s, "mean", "sem")}, {"sd", format_json_value(s.at("sd"), 2)},
+    // (Ensembles made before the mean's systematic error was recorded have none: shown as "—".)
+    const json combined = {{"mean", s.at("mean")}, {"mean_err", s.at("sem")}, {"mean_sys", s.contains("sys") ? s.at("sys") : json(nullptr)}};
+    stats.push_back({{"symbol", q.symbol}, {"mean", format_stat_sys(combined, "mean")},
+                     {"total", format_json_value(s.contains("total_error") ? s.at("total_error") : json(nullptr), 2)},
+                     {"sd", format_json_value(s.at("sd"), 2)},
                      {"median", format_json_value(s.at("median_block_error"), 2)},
                      {"ratio", format_json_value(s.at("block_error_over_sd"), 2)}});
   }

@@ -66,9 +66,26 @@ TEST(Ensemble, RealisationsOfOnePresetGiveAnEnsembleReport) {
   }
   EXPECT_GT(checked, 0u);
   EXPECT_EQ(e.at("error_model").at("width_heights").get<std::size_t>(), profile.size());
+  // The κ-precision issue's item 3: each quantity's mean with its systematic error, the mean
+  // of the realisations' budgets (not divided by √N), and the total error in quadrature.
+  std::size_t combined = 0;
+  for (const char* q : {"kappa", "alpha", "alpha_W", "alpha_minus_alpha_W"}) {
+    const json& s = e.at("ensemble").at(q);
+    std::vector<double> sys;
+    for (const auto& row : e.at("realisations"))
+      if (row.at(std::string(q) + "_sys").is_number()) sys.push_back(row.at(std::string(q) + "_sys"));
+    if (sys.empty() || !s.at("sem").is_number()) continue;
+    double mean = 0;
+    for (double x : sys) mean += x / static_cast<double>(sys.size());
+    EXPECT_NEAR(s.at("sys").get<double>(), mean, 1e-12 * mean + 1e-15) << q;
+    EXPECT_NEAR(s.at("total_error").get<double>(), std::hypot(s.at("sem").get<double>(), mean), 1e-12) << q;
+    ++combined;
+  }
+  EXPECT_GT(combined, 0u);
   const std::string html = sfs::read_text(out / "index.html");
   EXPECT_NE(html.find("realisation-2/index.html"), std::string::npos);
   EXPECT_NE(html.find("W(z), height by height"), std::string::npos);
+  EXPECT_NE(html.find("mean ± standard error ± systematic"), std::string::npos);
   if (sfs::test::jsonschema_available()) {
     const auto v = sfs::test::validate_json("ensemble.schema.json", out / "ensemble.json");
     EXPECT_EQ(v.exit_code, 0) << v.output;
