@@ -226,6 +226,10 @@ void run_render(const RunFolder& run, const Preset& preset, const StageOptions& 
     // The fallback: no OSMesa context here, so run this stage again under Xvfb with VTK's
     // own GLX window (the GLX shim then forwards to the real libGLX). The child is started
     // from an argument vector: the run folder's name never meets a shell.
+    // With Mesa's own settings given, the Xvfb fallback's GLX is the same Mesa under them: the
+    // settings are named instead (a MESA_GL_VERSION_OVERRIDE=1.0 made each try crash).
+    if (const std::string note = render::OffscreenWindow::mesa_settings_note(); !note.empty())
+      throw ConfigError("render: Mesa made no OpenGL 3.2 context (OSMesa)" + note);
     if (!on_path("xvfb-run"))
       throw RuntimeError("render: no OSMesa context can be made and xvfb-run (package xvfb) is missing");
     log::info("render: OSMesa unavailable; falling back to Xvfb (xvfb-run, SFS_GL_BACKEND=glx)");

@@ -6,6 +6,7 @@ add_library(sfs_core
   atomic_file.cpp
   child_process.cpp
   crash_report.cpp
+  library_output.cpp
   data_dir.cpp
   run_lock.cpp
   fields.cpp

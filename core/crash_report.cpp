@@ -2,6 +2,7 @@
 
 #include <csignal>
 #include <cstring>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include "core/child_process.hpp"
@@ -18,10 +19,13 @@ char message_tail[512];
 char signal_names[sizeof(crash_signals) / sizeof(int)][16];
 // A stack of its own, so that a stack overflow can still be reported.
 alignas(16) char alternate_stack[64 * 1024];
+// A copy of stderr as it was at the start: a library's lines may be captured meanwhile
+// (core/library_output.hpp), a crash's never.
+int report_fd = STDERR_FILENO;
 
 void write_all(const char* text) {
   for (std::size_t left = std::strlen(text); left > 0;) {
-    const ssize_t n = ::write(STDERR_FILENO, text, left);
+    const ssize_t n = ::write(report_fd, text, left);
     if (n <= 0) return;
     text += n, left -= static_cast<std::size_t>(n);
   }
@@ -51,6 +55,7 @@ void install_crash_report(const std::string& command) {
             "the folder finishes or drops what this one left. Please report it, with the folder's run.log.\n");
   for (std::size_t i = 0; i < sizeof(crash_signals) / sizeof(int); ++i)
     copy_text(signal_names[i], sizeof signal_names[i], signal_name(crash_signals[i]));
+  if (const int fd = ::fcntl(STDERR_FILENO, F_DUPFD_CLOEXEC, 3); fd >= 0) report_fd = fd;
   stack_t stack{};
   stack.ss_sp = alternate_stack;
   stack.ss_size = sizeof alternate_stack;

@@ -11,6 +11,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <string>
@@ -20,6 +21,7 @@
 #include "core/child_process.hpp"
 #include "core/crash_report.hpp"
 #include "core/errors.hpp"
+#include "core/library_output.hpp"
 #include "render/render_environment.hpp"
 #include "render/vtk_messages.hpp"
 
@@ -55,6 +57,8 @@ bool OffscreenWindow::osmesa_available() {
   if (child < 0) throw RuntimeError(std::string("render: cannot start the OSMesa probe: ") + std::strerror(errno));
   if (child == 0) {
     drop_crash_report();  // a crash here is the parent's to report, in its words
+    // What Mesa prints here it prints again for the parent's own context, which logs it.
+    if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, STDOUT_FILENO), ::dup2(null, STDERR_FILENO);
     ::_exit(osmesa_context_can_be_made() ? 0 : 1);
   }
   int status = 0;
@@ -114,10 +118,15 @@ OffscreenWindow::OffscreenWindow(int width, int height) : impl_(std::make_unique
   const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 8,
                          OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
                          OSMESA_CONTEXT_MINOR_VERSION, 2, 0};
-  m.context = OSMesaCreateContextAttribs(attribs, nullptr);
-  if (!m.context) throw RuntimeError("cannot create an OSMesa OpenGL 3.2 core context (libosmesa6)" + mesa_settings_note());
   m.buffer.assign(static_cast<std::size_t>(width) * height * 4, 0);
-  m.current();
+  {
+    // Mesa prints its own warnings here (a MESA_EXTENSION_OVERRIDE it cannot
+    // honour): they go through the log, off the terminal under --quiet.
+    const CapturedLibraryOutput mesa_lines("Mesa");
+    m.context = OSMesaCreateContextAttribs(attribs, nullptr);
+    if (m.context) m.current();
+  }
+  if (!m.context) throw RuntimeError("cannot create an OSMesa OpenGL 3.2 core context (libosmesa6)" + mesa_settings_note());
 
   m.window = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
   m.window->SetSize(width, height);

@@ -57,7 +57,10 @@ void check_render_environment() {
                         "): unset it, or name one of them");
     }
   }
-  if (!OffscreenWindow::glx_backend()) (void)OffscreenWindow::osmesa_available();
+  // With Mesa's own settings given, no context is their doing: named before any work (the
+  // Xvfb fallback's GLX would be the same Mesa under them).
+  if (!OffscreenWindow::glx_backend() && !OffscreenWindow::osmesa_available() && !mesa_environment().empty())
+    throw ConfigError("render: Mesa made no OpenGL 3.2 context (OSMesa)" + OffscreenWindow::mesa_settings_note());
 }
 
 }  // namespace sfs::render

@@ -13,8 +13,9 @@ namespace sfs::render {
 [[nodiscard]] std::string mesa_environment();
 
 /// Refuses (ConfigError, exit 2) a VTK_SMP_BACKEND_IN_USE that names no SMP backend of this VTK,
-/// and a Mesa whose context creation crashes (OffscreenWindow::osmesa_available). A Mesa that
-/// only cannot make a context passes: the render stage then falls back to Xvfb.
+/// a Mesa whose context creation crashes (OffscreenWindow::osmesa_available), and one that makes
+/// no context while Mesa's settings are given. Without them, a Mesa that cannot make a context
+/// passes: the render stage then falls back to Xvfb.
 void check_render_environment();
 
 }  // namespace sfs::render

@@ -9,6 +9,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "core/atomic_file.hpp"
 #include "core/child_process.hpp"
 #include "core/sha256.hpp"
 #include "reliability_fixture.hpp"
@@ -73,6 +74,19 @@ TEST_F(Reliability, AMesaThatCrashesOnItsSettingsIsNamedNotACrash) {
     EXPECT_NE(r.output.find("GALLIUM_DRIVER=" + value), std::string::npos) << r.output;
     EXPECT_EQ(hashes(run), before);
   }
+  // A Mesa setting under which no context can be made (without a crash) is named too, and not
+  // tried again under Xvfb, whose GLX is the same Mesa (each of its three tries crashed).
+  const auto v = run_binary({"--quiet", "render", run.string(), "--force"}, -1, {"MESA_GL_VERSION_OVERRIDE=1.0"});
+  EXPECT_EQ(v.exit_code, 2) << v.output;
+  EXPECT_NE(v.output.find("MESA_GL_VERSION_OVERRIDE=1.0"), std::string::npos) << v.output;
+  EXPECT_EQ(v.output.find("crashed"), std::string::npos) << v.output;
+  EXPECT_EQ(hashes(run), before);
+  // What Mesa prints by itself (on stdout: a MESA_EXTENSION_OVERRIDE it cannot honour) goes to
+  // run.log as a warning, off the terminal under --quiet.
+  const auto w = run_binary({"--quiet", "render", run.string(), "--force"}, -1, {"MESA_EXTENSION_OVERRIDE=-GL_ARB_vertex_array_object"});
+  EXPECT_EQ(w.exit_code, 0) << w.output;
+  EXPECT_EQ(w.output, "");
+  EXPECT_NE(sfs::read_text(run / "run.log").find("warning: Mesa: Warning: extension 'GL_ARB_vertex_array_object'"), std::string::npos);
   // A build refuses before it simulates.
   const fs::path fresh = run.parent_path() / "mesa-fresh";
   const auto b = run_binary(with_small_ci("build", {"-o", fresh.string()}), -1, {"GALLIUM_DRIVER=bogus"});
