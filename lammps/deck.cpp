@@ -6,6 +6,7 @@
 #include <sstream>
 #include <vector>
 
+#include "core/errors.hpp"
 #include "core/json_text.hpp"
 #include "core/provenance.hpp"
 #include "lammps/io.hpp"
@@ -41,7 +42,16 @@ nlohmann::json deck_simulation_keys(const std::string& deck_text, const std::str
   while (at < deck_text.size() && deck_text[at] == '#') {
     const std::size_t end = std::min(deck_text.find('\n', at), deck_text.size());
     const std::string_view line(deck_text.data() + at, end - at);
-    if (line.starts_with(keys_line)) return parse_tool_json(std::string(line.substr(keys_line.size())), what);
+    if (line.starts_with(keys_line)) {
+      // A user's edit, not the tool's fault: named as the record it is.
+      try {
+        nlohmann::json keys = parse_tool_json(std::string(line.substr(keys_line.size())), what);
+        if (keys.is_object()) return keys;
+      } catch (const nlohmann::json::exception&) {
+      }
+      throw ConfigError("lammps import: " + what + ": its record of the simulation keys ('" + std::string(keys_line) +
+                        "...') is not the JSON object the export writes (edited since?); export the deck again and run it");
+    }
     at = end + 1;
   }
   return nullptr;
@@ -49,11 +59,25 @@ nlohmann::json deck_simulation_keys(const std::string& deck_text, const std::str
 
 std::vector<std::string> deck_commands(const std::string& deck_text) {
   // As LAMMPS's Input::file reads a deck: a line whose last printable character is '&' goes
-  // on with the next, before anything else; then a '#' starts a comment to the line's end
+  // on with the next from where the '&' was (no space put in), before anything else; then a
+  // '#' starts a comment to the line's end
   // (a comment line ending in '&' takes the next line with it); words are separated by any
   // white space. (Quotes, which may hold a '#', appear in no exported command: a deck that
   // has one compares unequal, which is the safe side.)
   std::vector<std::string> out;
+  // What this reading does not model makes the deck another: LAMMPS reads a line up to a NUL
+  // byte and then goes on with the next (fgets, strlen), and joins every line up to a closing
+  // triple quote into one, comments included. No exported deck holds either, nor any other
+  // control character: a deck that does gets a command no export writes.
+  for (const char c : deck_text)
+    if ((static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t' && c != '\r') || c == 0x7f) {
+      out.push_back("(a control character, byte " + std::to_string(static_cast<unsigned char>(c)) + ")");
+      return out;
+    }
+  if (deck_text.find("\"\"\"") != std::string::npos) {
+    out.push_back("(a triple quote, which LAMMPS reads across lines)");
+    return out;
+  }
   auto finish = [&](std::string line) {
     if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
     std::string words;
@@ -69,7 +93,7 @@ std::vector<std::string> deck_commands(const std::string& deck_text) {
     at = end + 1;
     const auto last = line.find_last_not_of(" \t\r\f\v");
     if (last != std::string::npos && line[last] == '&') {
-      joined += line.substr(0, last) + " ";
+      joined += line.substr(0, last);  // LAMMPS goes on with the next line where the '&' was
       continue;
     }
     finish(joined + line);

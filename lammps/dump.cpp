@@ -77,8 +77,14 @@ bool DumpReader::next_frame(DumpFrame& f) {
     }
     if (line.find_first_not_of(" \t\r") != std::string::npos) break;
   }
-  const auto expect = [&](const std::string& head) {
-    if (line.rfind(head, 0) != 0) fail("expected '" + head + "', found '" + line.substr(0, 60) + "'");
+  // A header line is `head` and nothing else ("ITEM: TIMESTEPX" is not one), or `head`, a
+  // space and its arguments (the box's flags, the columns): what follows is returned.
+  const auto expect = [&](const std::string& head, bool arguments = false) -> std::string {
+    std::string l = line;
+    while (!l.empty() && (l.back() == ' ' || l.back() == '\t' || l.back() == '\r')) l.pop_back();
+    if (l == head) return {};
+    if (arguments && l.rfind(head + " ", 0) == 0) return l.substr(head.size() + 1);
+    fail("expected '" + head + "', found '" + line.substr(0, 60) + "'");
   };
   const auto next = [&](const char* what) {
     if (!getline(line)) fail(std::string("the file ends inside a frame header (") + what + ")");
@@ -103,7 +109,7 @@ bool DumpReader::next_frame(DumpFrame& f) {
   frame_.rows = integer(line);
   if (frame_.rows < 0) fail("negative row count");
   next("box");
-  expect("ITEM: BOX BOUNDS");
+  frame_.box_flags = expect("ITEM: BOX BOUNDS", true);
   for (auto& axis : frame_.box) {
     next("box bounds");
     const char* p = line.c_str();
@@ -117,7 +123,7 @@ bool DumpReader::next_frame(DumpFrame& f) {
     if (*p != '\0' || !(axis[0] < axis[1])) fail("box bounds '" + line.substr(0, 60) + "' are not two increasing numbers");
   }
   next("columns");
-  expect("ITEM: " + rows_item_);
+  (void)expect("ITEM: " + rows_item_, true);
   std::size_t pos = std::string("ITEM: ").size() + rows_item_.size();
   while (pos < line.size()) {
     const auto b = line.find_first_not_of(' ', pos);

@@ -18,6 +18,7 @@ struct DumpFrame {
   std::int64_t step = 0;
   std::int64_t rows = 0;          ///< atoms or entries in the frame
   double box[3][2] = {};          ///< lo, hi per axis
+  std::string box_flags;          ///< the BOX BOUNDS line's boundary flags ("pp pp ff")
   std::vector<std::string> columns;
 };
 

@@ -279,6 +279,30 @@ nlohmann::json read_lammps_log(const fs::path& path) {
 
 }  // namespace
 
+/// A frame's box is the preset's cell as the deck's data file gave it: its boundary flags
+/// ("pp pp ff" for the periodic linear cell), a periodic axis's bounds its period [0, L], a
+/// fixed axis's inside the cell's walls (the data file's box is the grains' extent, clipped to
+/// them). LAMMPS never changes it (no shrink-wrapped boundary).
+void check_box(const DumpReader& in, const DumpFrame& f, const Domain& d) {
+  const bool periodic[3] = {d.periodic_x, d.periodic_y, false};
+  const double period[3] = {d.lx, d.ly, 0.0};
+  std::string flags;
+  for (int a = 0; a < 3; ++a) flags += std::string(a ? " " : "") + (periodic[a] ? "pp" : "ff");
+  if (f.box_flags != flags)
+    in.fail("the box's boundaries are '" + f.box_flags + "', the deck's '" + flags + "': a dump of another cell");
+  static constexpr const char* axis[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    const double lo = f.box[a][0], hi = f.box[a][1];
+    // (A periodic axis's lo and hi in Domain are not its period's: only the period counts.)
+    const double tol = 1e-9 * (periodic[a] ? std::max(1.0, period[a]) : std::max({1.0, std::fabs(d.lo[a]), std::fabs(d.hi[a])}));
+    const bool fits = periodic[a] ? std::fabs(lo) <= tol && std::fabs(hi - period[a]) <= tol : lo >= d.lo[a] - tol && hi <= d.hi[a] + tol;
+    if (!fits)
+      in.fail("the box's " + std::string(axis[a]) + " bounds " + format_number(lo) + " " + format_number(hi) + " are not the preset's cell (" +
+              (periodic[a] ? "its period 0 " + format_number(period[a]) : "inside its walls " + format_number(d.lo[a]) + " " + format_number(d.hi[a])) +
+              "): a dump of another cell");
+  }
+}
+
 ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   // The dumps are the run of deck.in: the folder's preset.json must still be the preset it was
   // exported from (the seventh review's 6.33: a preset.json edited after the export was
@@ -352,6 +376,8 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
       throw RuntimeError("lammps import: " + atoms_path.string() + ": step " + std::to_string(fa.step) + " follows step " +
                          std::to_string(last_step) + " (two runs in one dump?)");
     last_step = fa.step;
+    check_box(atoms_in, fa, dom);
+    check_box(contacts_in, fc, dom);
     if (fc.rows > max_contacts_per_atom * cell.atoms)
       contacts_in.fail("the frame lists " + std::to_string(fc.rows) + " contacts, more than " +
                        std::to_string(max_contacts_per_atom) + " per atom of the preset's cell: not a dump of its deck");
@@ -404,10 +430,23 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
         check_bound(contacts_in, pair, "its normal force", {row[cf], 0.0, 0.0}, bound);
         check_bound(contacts_in, pair, "its tangential force", {row[c1], row[c2], row[c3]}, bound);
       }
-      if (a.wall[i] && a.wall[j]) continue;  // glued wall grains: no contact in the engine (a deck without the exclude)
+      // The deck excludes pairs of glued wall grains (neigh_modify exclude), and its
+      // pair/local lists touching pairs only ("cutoff radius"): a pair of either other kind is
+      // no entry of its dump.
+      if (a.wall[i] && a.wall[j])
+        contacts_in.fail("the contact of atoms " + std::to_string(id_i) + " and " + std::to_string(id_j) +
+                         " joins two wall grains, which the deck excludes: not a dump of its deck");
       const double dx = dom.wrap_dx(a.x[i] - a.x[j]), dy = dom.wrap_dy(a.y[i] - a.y[j]), dz = a.z[i] - a.z[j];
       const double rsq = dx * dx + dy * dy + dz * dz;
-      if (std::sqrt(rsq) >= a.r[i] + a.r[j]) continue;  // "cutoff radius" lists touching pairs; a last-ulp case
+      if (std::sqrt(rsq) >= a.r[i] + a.r[j]) {
+        // Positions are written to the last digit (%.17g): only a pair at contact to round-off
+        // is a pair/local entry with no overlap here.
+        if (std::sqrt(rsq) > (a.r[i] + a.r[j]) * (1.0 + 1e-9))
+          contacts_in.fail("the contact of atoms " + std::to_string(id_i) + " and " + std::to_string(id_j) + ": they are " +
+                           format_number(std::sqrt(rsq)) + " apart, beyond the sum of their radii " + format_number(a.r[i] + a.r[j]) +
+                           " (pair/local lists touching pairs only): not a contact of this step");
+        continue;
+      }
       const double meff = HertzMindlin::effective_mass(a.m[i], a.m[j], a.wall[i] != 0, a.wall[j] != 0);
       // single()'s tangential force used end-of-step velocities: the history it implies.
       const double fs[3] = {row[c1], row[c2], row[c3]};

@@ -147,6 +147,27 @@ std::string with_value(const Deck& d, std::string t, std::size_t f, long k, int 
   return t.replace(at + 1, d.rows[static_cast<std::size_t>(k)].size(), edited);
 }
 
+/// Row k of frame f of an atoms dump with several columns (0-based) set.
+std::string with_values(const Deck& d, std::string t, std::size_t f, long k, const std::vector<std::pair<int, std::string>>& values) {
+  std::istringstream row(d.rows[static_cast<std::size_t>(k)]);
+  std::vector<std::string> cols;
+  for (std::string w; row >> w;) cols.push_back(w);
+  for (const auto& [c, v] : values) cols[static_cast<std::size_t>(c)] = v;
+  std::string edited;
+  for (const auto& w : cols) edited += (edited.empty() ? "" : " ") + w;
+  const auto frame = t.find("ITEM: TIMESTEP\n" + std::to_string(d.steps[f]) + "\n");
+  const auto at = t.find("\n" + d.rows[static_cast<std::size_t>(k)] + "\n", frame);
+  return t.replace(at + 1, d.rows[static_cast<std::size_t>(k)].size(), edited);
+}
+
+/// contacts with `rows` ("i j fn ft1 ft2 ft3" lines) as the first frame's entries.
+std::string with_contacts(const Deck& d, const std::string& contacts, const std::vector<std::string>& rows) {
+  std::string text;
+  for (const auto& r : rows) text += r + "\n";
+  std::string t = replace_nth(contacts, "ENTRIES\n0\n", "ENTRIES\n" + std::to_string(rows.size()) + "\n");
+  return t.insert(t.find(d.contact_columns) + d.contact_columns.size() + 1, text);
+}
+
 }  // namespace
 
 TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
@@ -174,6 +195,25 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
     if (type != "1") wall = static_cast<long>(k);
   }
   ASSERT_GE(wall, 0);
+  // A free grain moved onto that wall grain in the first frame, overlapping it: a pair that
+  // touches, as every listed contact must (the dumps of the poured cell have none).
+  long free_grain = -1;
+  std::string free_id, wall_id;
+  double free_r = 0, wall_r = 0, wall_y = 0;
+  for (std::size_t k = 0; k < d.rows.size(); ++k) {
+    std::istringstream row(d.rows[k]);
+    std::string id, type;
+    double radius = 0, mass = 0, x = 0, y = 0;
+    row >> id >> type >> radius >> mass >> x >> y;
+    if (static_cast<long>(k) == wall) wall_id = id, wall_r = radius, wall_y = y;
+    if (type == "1" && free_grain < 0) free_grain = static_cast<long>(k), free_id = id, free_r = radius;
+  }
+  ASSERT_GE(free_grain, 0);
+  const std::string touching =
+      with_values(d, atoms, 0, free_grain, {{4, g17(wall_x)}, {5, g17(wall_y)}, {6, g17(wall_z + 0.999 * (free_r + wall_r))}});
+  const std::string touching_pair = free_id + " " + wall_id;
+  const std::string low_id = std::to_string(std::min(std::stol(free_id), std::stol(wall_id)));
+  const std::string high_id = std::to_string(std::max(std::stol(free_id), std::stol(wall_id)));
   struct Case {
     std::string why, atoms_text, contacts_text;
     std::vector<std::string> said;  ///< the file, the step, the line and the defect, named
@@ -218,18 +258,31 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
        {"atoms.dump", "step " + s0, "line " + std::to_string(d.atom_line(0, 2)), "|v| = "}},
       {"a spin far beyond any step's", with_value(d, atoms, 1, 4, 13, "1e300"), contacts, {"atoms.dump", "step " + s1, "|omega| = "}},
       {"a torque far beyond any step's", with_value(d, atoms, 0, 6, 17, "-1e250"), contacts, {"atoms.dump", "step " + s0, "|tq| = "}},
-      {"a contact listed twice", atoms,
-       replace_nth(contacts, "ENTRIES\n0\n", "ENTRIES\n2\n").replace(contacts.find(d.contact_columns) + d.contact_columns.size() + 1, 0,
-                                                                     "1 2 0.5 0 0 0\n2 1 0.5 0 0 0\n"),
-       {"contacts.dump", "step " + s0, "the contact of atoms 1 and 2 is listed twice"}},
+      {"a contact listed twice", touching, with_contacts(d, contacts, {touching_pair + " 0.5 0 0 0", wall_id + " " + free_id + " 0.5 0 0 0"}),
+       {"contacts.dump", "step " + s0, "the contact of atoms " + low_id + " and " + high_id + " is listed twice"}},
       {"a grain in contact with itself", atoms,
        replace_nth(contacts, "ENTRIES\n0\n", "ENTRIES\n1\n").replace(contacts.find(d.contact_columns) + d.contact_columns.size() + 1, 0,
                                                                      "3 3 0.5 0 0 0\n"),
        {"contacts.dump", "atom 3 is listed in contact with itself"}},
-      {"a contact force far beyond any step's", atoms,
-       replace_nth(contacts, "ENTRIES\n0\n", "ENTRIES\n1\n").replace(contacts.find(d.contact_columns) + d.contact_columns.size() + 1, 0,
-                                                                     "1 2 1e300 0 0 0\n"),
-       {"contacts.dump", "step " + s0, "the contact of atoms 1 and 2", "|its normal force| = "}},
+      {"a contact force far beyond any step's", touching, with_contacts(d, contacts, {touching_pair + " 1e300 0 0 0"}),
+       {"contacts.dump", "step " + s0, "the contact of atoms " + free_id + " and " + wall_id, "|its normal force| = "}},
+      // The tenth review's D23, D24: a listed pair that does not touch, or joins two wall grains
+      // (which the deck excludes), no entry of the deck's pair/local.
+      {"a contact of grains far apart", atoms, with_contacts(d, contacts, {touching_pair + " 1 0 0 0"}),
+       {"contacts.dump", "step " + s0, "line 10", "the contact of atoms " + free_id + " and " + wall_id + ": they are", "beyond the sum of their radii"}},
+      {"a contact of two wall grains", atoms, with_contacts(d, contacts, {"1 2 1 0 0 0"}),
+       {"contacts.dump", "step " + s0, "joins two wall grains"}},
+      // D19, D22: a frame's box of another cell, a header word with more after it.
+      {"a box of other boundaries", replace_nth(atoms, "ITEM: BOX BOUNDS ff pp ff\n", "ITEM: BOX BOUNDS pp pp ff\n"), contacts,
+       {"atoms.dump", "step " + s0, "the box's boundaries are 'pp pp ff', the deck's 'ff pp ff'"}},
+      {"a box 17 times wider", replace_nth(atoms, "ITEM: BOX BOUNDS ff pp ff\n" + d.box.substr(0, d.box.find('\n') + 1),
+                                           "ITEM: BOX BOUNDS ff pp ff\n-100 100\n"),
+       contacts, {"atoms.dump", "step " + s0, "the box's x bounds -100 100 are not the preset's cell"}},
+      {"a box of another period", atoms,
+       replace_nth(contacts, d.box, d.box.substr(0, d.box.find('\n') + 1) + "0 1000\n" + d.box.substr(d.box.find('\n', d.box.find('\n') + 1) + 1)),
+       {"contacts.dump", "step " + s0, "the box's y bounds 0 1000"}},
+      {"a header word with more after it", replace_nth(atoms, "ITEM: TIMESTEP\n", "ITEM: TIMESTEPX\n"), contacts,
+       {"atoms.dump", "expected 'ITEM: TIMESTEP', found 'ITEM: TIMESTEPX'"}},
       // The seventh review's 6.32: a wall grain where the preset's cell has none.
       {"a wall grain of another packing's height", with_value(d, atoms, 1, wall, 6, g17(wall_z + 0.05)), contacts,
        {"atoms.dump", "step " + s1, "line " + std::to_string(d.atom_line(1, wall)), "a wall grain, is at", "another seed's"}},
@@ -347,6 +400,28 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
   std::string hidden = deck_text;
   hidden.insert(pair, "# a note &\n");
   refused(hidden, "a command commented out by a continued comment", commands_differ);
+  // The tenth review's L1-L3: what LAMMPS reads across lines that a line-by-line reading does
+  // not (a triple quote joins every line up to the next, comments included; a NUL byte ends a
+  // line for fgets, which then goes on with the next), and an '&' that joins with no space.
+  const auto integrate = deck_text.find("fix             integrate");
+  ASSERT_NE(integrate, std::string::npos);
+  std::string quoted = deck_text;
+  quoted.insert(quoted.find('\n', integrate), "   # \"\"\"");
+  quoted.insert(quoted.find('\n', quoted.find("fix             gravity")) + 1, "# \"\"\"\n");
+  refused(quoted, "fix gravity swallowed by a triple-quoted comment", "triple quote");
+  std::string nul = deck_text;
+  nul.insert(nul.find('\n', integrate), std::string("   #\0", 5));
+  refused(nul, "a NUL byte that joins the next line", "control character, byte 0");
+  std::string glued = deck_text;
+  glued.replace(pair, std::string("pair_style gran/hertz/history ").size(), "pair_style gran/hertz/history&\n");
+  refused(glued, "an '&' that glues two words", "is 'pair_style gran/hertz/history");
+  // The records made unreadable: named as the deck's, exit 2, not an internal error.
+  for (const std::string& bad : {std::string("{\"x\":"), sfs::simulation_part(json::parse(preset_text)).dump() + " trailing"}) {
+    std::string broken = deck_text;
+    broken.replace(keys_line, keys_end - keys_line, "# sfsreport simulation keys: " + bad + "\n");
+    refused(broken, "a keys record that is not JSON: " + bad.substr(0, 10), "its record of the simulation keys");
+    EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+  }
   std::string extra = deck_text + "pair_coeff * *\n";
   refused(extra, "a command added at the end", "is one the export does not write");
   std::string cut = deck_text.substr(0, deck_text.rfind("run "));
@@ -355,6 +430,8 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
   // and a command split over two lines with '&'.
   std::string same = deck_text + "# a note of the user's\n   # an indented one\n\n";
   same.replace(pair, std::string("pair_style gran/hertz/history ").size(), "pair_style   gran/hertz/history &\n   ");
+  const auto stiffness = same.find("gran/hertz/history &\n   ") + std::string("gran/hertz/history &\n   ").size() + 2;
+  same.insert(stiffness, "&\n");  // a number split in two, as LAMMPS joins it back
   const auto units = same.find("units");
   same.insert(same.find('\n', units), "   # LJ units, as exported");
   sfs::write_text_atomic(d.dir / "deck.in", same);
