@@ -29,6 +29,7 @@ void run_ensemble(const fs::path& dir, const Preset& preset, const StageOptions&
   const auto refuse_foreign = [&] {
     for (const char* whole : {"figures", ".member-presets"}) refuse_nested_entries(dir / whole);
     refuse_files_not_made_by(RunFolder(dir), report::summary_stage("ensemble.json"), dir / "figures");
+    refuse_files_not_named(dir / ".member-presets", [](const std::string& n) { return is_member_preset_name(n, "realisation"); }, "the realisations' presets (realisation-K.json)");
   };
   refuse_foreign();
   OutputSet set(dir, "ensemble");

@@ -74,6 +74,16 @@ std::vector<std::string> owned_keys(const std::string& stage) {
 /// stage's stamp. A stage that fails or is refused (a --resume of another run) leaves the
 /// earlier outputs and their stamp, which still describes them: a failure is never taken as
 /// done, and what was done is not undone. A stage that is up to date writes nothing.
+/// checkpoints/ and its unfinished copy hold the engine's checkpoints only: a folder, a link or
+/// a user's file there would go when a simulation replaces them (the tenth review's U21).
+void refuse_foreign_checkpoint_entries(const RunFolder& run) {
+  for (const auto& folder : {run.checkpoints(), run.unfinished_checkpoints()}) {
+    refuse_nested_entries(folder);
+    refuse_files_not_named(folder, RunFolder::is_checkpoint_name, std::string("the engine's checkpoints (") + RunFolder::settled_checkpoint +
+                           ", " + RunFolder::drive_checkpoint + ", " + RunFolder::final_checkpoint + ")");
+  }
+}
+
 void staged(const RunFolder& run, const StageInputs& in, const StageOptions& o, const std::function<void(const fs::path&)>& body,
             const Preset* preset = nullptr) {
   if (!o.force && stage_up_to_date(run, in)) {
@@ -89,8 +99,7 @@ void staged(const RunFolder& run, const StageInputs& in, const StageOptions& o, 
       // with it: refused, as a folder there is (the eighth review's 3.6).
       refuse_files_not_made_by(run, in.stage, out);
     }
-    if (in.stage == "simulate")
-      for (const auto& folder : {run.checkpoints(), run.unfinished_checkpoints()}) refuse_nested_entries(folder);
+    if (in.stage == "simulate") refuse_foreign_checkpoint_entries(run);
   };
   refuse_nested();
   log::info(in.stage + ": running");
@@ -288,7 +297,9 @@ void run_build(const RunFolder& run, const Preset& preset, const StageOptions& o
   StageOptions each = o;
   each.record_preset = true;
   // Refused before the first stage, not after the simulation: the folders stages replace whole.
-  for (const auto& folder : {run.checkpoints(), run.unfinished_checkpoints(), run.figures()}) refuse_nested_entries(folder);
+  refuse_foreign_checkpoint_entries(run);
+  refuse_nested_entries(run.figures());
+  refuse_files_not_made_by(run, "render", run.figures());
   run_simulate(run, preset, each);
   run_analyze(run, preset, each);
   run_render(run, preset, each);

@@ -159,6 +159,7 @@ void run_sweep(const fs::path& dir, const json& base, const std::vector<Variatio
   const auto refuse_foreign = [&] {
     for (const char* whole : {"figures", ".member-presets"}) refuse_nested_entries(dir / whole);
     refuse_files_not_made_by(RunFolder(dir), report::summary_stage("sweep.json"), dir / "figures");
+    refuse_files_not_named(dir / ".member-presets", [](const std::string& n) { return is_member_preset_name(n, "member"); }, "the members' presets (member-K.json)");
   };
   refuse_foreign();
   OutputSet set(dir, "sweep");

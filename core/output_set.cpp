@@ -90,6 +90,19 @@ void refuse_nested_entries(const fs::path& folder, const std::vector<std::string
   if (ec) throw RuntimeError("cannot read '" + folder.string() + "': " + ec.message());
 }
 
+void refuse_files_not_named(const fs::path& folder, const std::function<bool(const std::string&)>& ours, const std::string& whose) {
+  std::error_code ec;
+  if (!fs::is_directory(fs::symlink_status(folder, ec))) return;
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    if (!fs::is_regular_file(fs::symlink_status(e.path(), ec)) || is_temporary_name(e.path())) continue;
+    if (!ours(e.path().filename().string()))
+      throw ConfigError("'" + e.path().string() + "' is not a file sfsreport made (not one of " + whose + "), inside " +
+                        folder.filename().string() + "/, which sfsreport replaces as a whole with its own files: move it out of " +
+                        folder.string() + " first");
+  }
+  if (ec) throw RuntimeError("cannot read '" + folder.string() + "': " + ec.message());
+}
+
 OutputSet::OutputSet(fs::path dir, std::string stage) : dir_(std::move(dir)), stage_(std::move(stage)) {
   staging_ = dir_ / ("." + stage_ + ".tmp." + std::to_string(::getpid()));
   if (!is_staging_name(staging_)) throw RuntimeError("OutputSet: '" + stage_ + "' is not one of staging_stages (core/atomic_file.hpp)");

@@ -11,6 +11,7 @@
 // the next command that takes the folder's lock finishes the moves before anything else
 // reads the folder (recover_folder), so no reader sees half of one set beside half of another.
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,13 @@ private:
 /// own_subfolders: names of sub-folders the stage makes there itself (a comparison's
 /// figures/a/ and figures/b/), which may hold files only.
 void refuse_nested_entries(const std::filesystem::path& folder, const std::vector<std::string>& own_subfolders = {});
+
+/// A folder a stage replaces as a whole holds only files of the names it makes (`ours`: a
+/// checkpoint's names, a member's preset): any other file there is a user's, and would go
+/// with the folder. Throws ConfigError naming the first; temporaries pass (the cleanup's), and
+/// so does a folder that does not exist. `whose`: what makes them ("the engine's checkpoints").
+void refuse_files_not_named(const std::filesystem::path& folder, const std::function<bool(const std::string&)>& ours,
+                            const std::string& whose);
 
 /// Under dir's lock: finishes the commit a killed command left half done (its record names the
 /// staging folder and the outputs to move), if there is one.

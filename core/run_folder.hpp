@@ -35,6 +35,14 @@ public:
   /// The checkpoints of a simulation not yet finished, which --resume continues: apart from
   /// checkpoints/, so that a simulation killed half-way leaves the finished one's whole.
   [[nodiscard]] std::filesystem::path unfinished_checkpoints() const { return dir_ / "checkpoints-unfinished"; }
+  /// The engine's checkpoints, the only files of checkpoints/ (and its unfinished copy): the
+  /// settled packing, the drive's latest state, the finished run's.
+  static constexpr const char* settled_checkpoint = "settled.ckpt";
+  static constexpr const char* drive_checkpoint = "drive.ckpt";
+  static constexpr const char* final_checkpoint = "final.ckpt";
+  [[nodiscard]] static bool is_checkpoint_name(const std::string& name) {
+    return name == settled_checkpoint || name == drive_checkpoint || name == final_checkpoint;
+  }
 
   /// Creates the folder (and figures/) if needed.
   void create() const;

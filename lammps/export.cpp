@@ -58,9 +58,9 @@ std::string full_cell_note(const Preset& p) {
 
 ExportResult lammps_export(const Preset& p, const RunFolder& out, const std::optional<fs::path>& from, const fs::path& write_to) {
   ExportResult r;
-  fs::path ckpt = out.checkpoints() / "settled.ckpt";
+  fs::path ckpt = out.checkpoints() / RunFolder::settled_checkpoint;
   if (from) {
-    ckpt = *from / "checkpoints" / "settled.ckpt";
+    ckpt = RunFolder(*from).checkpoints() / RunFolder::settled_checkpoint;
     if (!fs::exists(ckpt))
       throw RuntimeError("lammps export: " + ckpt.string() + " is missing; run `sfsreport simulate` into " + from->string() +
                          " first, or export without --from to let LAMMPS settle the packing");

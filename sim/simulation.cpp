@@ -1,5 +1,7 @@
 #include "sim/simulation.hpp"
 
+#include "core/run_folder.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <initializer_list>
@@ -214,8 +216,8 @@ void check_checkpoint_settings(const json& meta, const Preset& p, bool settled_o
 
 SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
   SimulationSummary summary;
-  const auto settled_path = o.checkpoint_dir / "settled.ckpt";
-  const auto drive_path = o.checkpoint_dir / "drive.ckpt";
+  const auto settled_path = o.checkpoint_dir / RunFolder::settled_checkpoint;
+  const auto drive_path = o.checkpoint_dir / RunFolder::drive_checkpoint;
   // A fresh run starts from nothing; a resume of a run whose checkpoints were committed with
   // its fields.h5 goes on from copies of them, and never writes over the finished run's.
   // The folder holds only the run's checkpoint files: anything else (a folder, a link: a
@@ -226,7 +228,7 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
   if (o.resume && !fs::exists(o.checkpoint_dir) && !o.finished_checkpoint_dir.empty()) {
     fs::create_directories(o.checkpoint_dir);
     copied = true;
-    for (const char* name : {"settled.ckpt", "drive.ckpt"})
+    for (const char* name : {RunFolder::settled_checkpoint, RunFolder::drive_checkpoint})
       if (fs::is_regular_file(o.finished_checkpoint_dir / name))
         fs::copy_file(o.finished_checkpoint_dir / name, o.checkpoint_dir / name);
   }
@@ -344,7 +346,7 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
     log::info(std::to_string(team.single_thread_steps()) + " of the " + std::to_string(team.steps()) +
               " driven steps ran on one thread, which was faster here than the full team of " +
               std::to_string(team.choice().full_team()) + " (a small cell, or another process on the cores)");
-  s.save(o.checkpoint_dir / "final.ckpt", drive_metadata());
+  s.save(o.checkpoint_dir / RunFolder::final_checkpoint, drive_metadata());
   summary.completed = true;
   return summary;
 }

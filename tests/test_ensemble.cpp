@@ -90,6 +90,14 @@ TEST(Ensemble, RealisationsOfOnePresetGiveAnEnsembleReport) {
     const auto v = sfs::test::validate_json("ensemble.schema.json", out / "ensemble.json");
     EXPECT_EQ(v.exit_code, 0) << v.output;
   }
+  // A user's file in the ensemble's .member-presets/ (the realisations' presets) is refused,
+  // kept (the tenth review's U12).
+  sfs::write_text_atomic(out / ".member-presets" / "mine.json", "{}");
+  const auto refused = sfs::test::run_sfsreport(args + " --force");
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("mine.json' is not a file sfsreport made"), std::string::npos) << refused.output;
+  EXPECT_EQ(sfs::read_text(out / ".member-presets" / "mine.json"), "{}");
+  fs::remove(out / ".member-presets" / "mine.json");
   // Built again: every realisation is up to date and skips its stages.
   const auto again = sfs::test::run_sfsreport(args);
   ASSERT_EQ(again.exit_code, 0) << again.output;

@@ -451,15 +451,26 @@ TEST_F(Reliability, AParentsSetNeverRemovesAFolderInsideItsOwnFolders) {
   EXPECT_EQ(run_binary({"--quiet", "render", loose.string(), "--force"}).exit_code, 0);
   // And so in a sweep's or a comparison's own figures/ (the ninth review's closing case): its
   // stamp lists the figures it made, and a file it did not make there is refused, kept.
-  const std::vector<std::pair<fs::path, std::vector<std::string>>> parents = {
+  std::vector<std::pair<fs::path, std::vector<std::string>>> parents = {
       {sweep / "figures" / "notes.txt", sweep_args},
       {cmp / "figures" / "notes.txt", {"--quiet", "report", "--compare", b.string(), a.string(), "-o", cmp.string()}},
       {cmp / "figures" / "a" / "notes.txt", {"--quiet", "report", "--compare", b.string(), a.string(), "-o", cmp.string()}}};
+  // The tenth review's U4, U21: a user's file in a sweep's .member-presets/ (its members'
+  // presets, member-K.json) and in a run's checkpoints/ or its unfinished copy (the engine's
+  // three checkpoints) went with the folder.
+  const fs::path run_for_checkpoints = copy("user-checkpoint");
+  parents.push_back({sweep / ".member-presets" / "mine.json", sweep_args});
+  parents.push_back({sweep / ".member-presets" / "member-01.json", sweep_args});
+  parents.push_back({run_for_checkpoints / "checkpoints" / "notes.txt",
+                     sfs::test::with_small_ci("build", {"-o", run_for_checkpoints.string(), "--force"})});
+  parents.push_back({run_for_checkpoints / "checkpoints-unfinished" / "notes.txt",
+                     sfs::test::with_small_ci("simulate", {"-o", run_for_checkpoints.string(), "--force"})});
   for (const auto& [file, command] : parents) {
+    fs::create_directories(file.parent_path());
     sfs::write_text_atomic(file, "mine");
     r = run_binary(command);
     EXPECT_EQ(r.exit_code, 2) << file << ": " << r.output;
-    EXPECT_NE(r.output.find("notes.txt' is not a file sfsreport made"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(file.filename().string() + "' is not a file sfsreport made"), std::string::npos) << r.output;
     EXPECT_EQ(sfs::read_text(file), "mine") << file;
     fs::remove(file);
   }
