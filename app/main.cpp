@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <H5Cpp.h>
 #include <cctype>
+#include <csignal>
 #include <cstdlib>
 #include <iostream>
 #include <omp.h>
@@ -390,6 +391,9 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file size limit (ulimit -f) reached would end the process by SIGXFSZ without a word;
+  // ignored, the write fails with EFBIG, which the writer names as for a full disk.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     return run(argc, argv);
   } catch (const sfs::ConfigError& e) {

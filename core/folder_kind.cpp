@@ -123,6 +123,19 @@ FolderKind recorded_kind(const fs::path& dir) {
   return FolderKind::foreign;
 }
 
+/// Why what dir holds contradicts its record of `kind` (a record edited, or copied in from a
+/// folder of another kind): another kind's own summary file, or a run's fields.h5 in a parent;
+/// empty when nothing does. The record alone would turn a sweep into a run (the tenth review's
+/// K4.7).
+std::string record_contradiction(const fs::path& dir, FolderKind kind) {
+  const std::pair<const char*, FolderKind> summaries[] = {
+      {"sweep.json", FolderKind::sweep}, {"ensemble.json", FolderKind::ensemble}, {"compare.json", FolderKind::comparison}};
+  for (const auto& [file, owner] : summaries)
+    if (owner != kind && holds(dir / file)) return std::string("it holds ") + file + ", which only a " + to_string(owner) + " folder has";
+  if (kind != FolderKind::run && holds(dir / "fields.h5")) return "it holds fields.h5, which only a run folder has";
+  return "";
+}
+
 std::string made_by(FolderKind k) {
   switch (k) {
     case FolderKind::run: return "a run folder";
@@ -154,13 +167,22 @@ FolderKind read_folder_kind(const fs::path& dir) {
   if (!fs::exists(dir, ec)) return FolderKind::absent;
   if (!fs::is_directory(dir, ec)) return FolderKind::foreign;
   const FolderKind recorded = recorded_kind(dir);
-  return recorded != FolderKind::absent ? recorded : derived_kind(dir);
+  if (recorded == FolderKind::absent) return derived_kind(dir);
+  // A record that what the folder holds contradicts is not taken: the folder is of the kind its
+  // files say, as one without a record (a sweep whose record says "run" is still a sweep).
+  if (recorded != FolderKind::foreign && !record_contradiction(dir, recorded).empty()) return derived_kind(dir);
+  return recorded;
 }
 
 /// Why a folder is foreign when it has a kind record: that record, named.
 std::string foreign_record_text(const fs::path& dir) {
   std::error_code ec;
   if (!fs::exists(fs::symlink_status(dir / folder_kind_file, ec))) return "";
+  const FolderKind recorded = recorded_kind(dir);
+  if (recorded != FolderKind::foreign)
+    if (const std::string why = record_contradiction(dir, recorded); !why.empty())
+      return " (its kind record '" + (dir / folder_kind_file).string() + "' says " + to_string(recorded) + ", but " + why +
+             ": the record is not taken)";
   return " (its kind record '" + (dir / folder_kind_file).string() + "' is unreadable or of another sfsreport: a file of format " +
          "sfsreport-folder, schema 1, naming run, sweep, ensemble or comparison once)";
 }

@@ -76,6 +76,18 @@ TEST_F(Reliability, FullDiskKeepsTheEarlierFiles) {
     // as done, and what was done is not undone.
     EXPECT_EQ(sfs::sha256_file(run / ".stamps" / (stage + ".json")), stamp) << "a failed " << stage << " changed its stamp";
   }
+  // The tenth review's F1: under a shell's `ulimit -f`, which leaves SIGXFSZ at its default
+  // (the runs above ignore it), the limit ended the process by that signal without a word. The
+  // tool ignores it itself: the write fails and is named, the earlier file kept.
+  {
+    const std::string before = sfs::sha256_file(run / "analysis.h5");
+    const auto r = sfs::test::run_command("bash -c 'ulimit -f " + std::to_string(fs::file_size(run / "analysis.h5") / 3 / 1024) +
+                                          "; SFS_PRESETS_DIR=" SFS_SOURCE_DIR "/presets exec " SFS_BINARY " --quiet analyze " +
+                                          run.string() + " --force' 2>&1");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("(disk full?)"), std::string::npos) << r.output;
+    EXPECT_EQ(sfs::sha256_file(run / "analysis.h5"), before);
+  }
   // And the folder still reports, from the intact files, as up to date.
   const auto again = run_binary({"--quiet", "analyze", run.string()});
   EXPECT_EQ(again.exit_code, 0) << again.output;

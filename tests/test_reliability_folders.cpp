@@ -83,6 +83,32 @@ TEST_F(FolderKinds, AFolderRecordsItsKindAndCommandsRefuseAnother) {
     EXPECT_EQ(run_binary(sfs::test::with_small_ci("build", {"-o", sweep.string(), "--realisations", "2"})).exit_code, 2);
     EXPECT_EQ(run_binary({"--quiet", "lammps", "import", sweep.string()}).exit_code, 2);
   }
+  // The tenth review's K4.7: the sweep's record edited to say "run" (or a run's copied in) is
+  // not taken against what the folder holds: it is still a sweep, --force or not; and so for
+  // each summary file under a record of another kind, and a fields.h5 under a parent's record.
+  {
+    const std::string record = sfs::read_text(sweep / sfs::folder_kind_file);
+    std::string as_run = record;
+    as_run.replace(as_run.find("\"sweep\""), 7, "\"run\"");
+    sfs::write_text_atomic(sweep / sfs::folder_kind_file, as_run);
+    EXPECT_EQ(sfs::read_folder_kind(sweep), FolderKind::sweep);
+    for (const bool force : {false, true}) {
+      auto args = sfs::test::with_small_ci("build", {"-o", sweep.string()});
+      if (force) args.push_back("--force");
+      const auto r = run_binary(args);
+      EXPECT_EQ(r.exit_code, 2) << r.output;
+      EXPECT_NE(r.output.find("is a sweep folder"), std::string::npos) << r.output;
+    }
+    sfs::write_text_atomic(sweep / sfs::folder_kind_file, record);
+    const fs::path looks_like_a_run = copy("record-contradicted");
+    sfs::write_text_atomic(looks_like_a_run / "compare.json", "{}");
+    EXPECT_NE(sfs::read_folder_kind(looks_like_a_run), FolderKind::run);
+    fs::remove(looks_like_a_run / "compare.json");
+    std::string as_sweep = sfs::read_text(looks_like_a_run / sfs::folder_kind_file);
+    as_sweep.replace(as_sweep.find("\"run\""), 5, "\"sweep\"");
+    sfs::write_text_atomic(looks_like_a_run / sfs::folder_kind_file, as_sweep);
+    EXPECT_EQ(sfs::read_folder_kind(looks_like_a_run), FolderKind::run);  // its fields.h5 says so
+  }
   EXPECT_EQ(sfs::read_text(sweep / "index.html"), "the sweep page");
   EXPECT_FALSE(fs::exists(sweep / "fields.h5"));
   EXPECT_FALSE(fs::exists(sweep / ".stamps"));
