@@ -57,6 +57,8 @@ bool DumpReader::getline(std::string& line) {
     }
     if (ended) break;
   }
+  // A dump copied through another system may end its lines in CR LF: the same line.
+  if (!line.empty() && line.back() == '\r') line.pop_back();
   ++line_;
   return true;
 }
@@ -165,17 +167,6 @@ void DumpReader::read_row(std::vector<double>& values) {
   while (*p == ' ' || *p == '\t' || *p == '\r') ++p;
   if (*p != '\0') fail("row has more than " + std::to_string(values.size()) + " columns: '" + line.substr(0, 60) + "'");
   --rows_left_;
-}
-
-void DumpReader::skip_rows() {
-  std::string line;
-  while (rows_left_ > 0) {
-    if (!getline(line))
-      fail("truncated: the file ends with " + std::to_string(rows_left_) + " of " + std::to_string(frame_.rows) +
-           " rows of the frame missing");
-    if (line.rfind("ITEM:", 0) == 0) fail("frame has fewer rows than its header says");
-    --rows_left_;
-  }
 }
 
 }  // namespace sfs::lammps

@@ -45,8 +45,6 @@ public:
   /// short, a value that is not a finite number, or the end of file inside a frame is a
   /// RuntimeError.
   void read_row(std::vector<double>& values);
-  /// Skips the rest of the current frame's rows.
-  void skip_rows();
   [[nodiscard]] const std::filesystem::path& path() const { return path_; }
   /// "FILE, step N, line L": where the reader is, for messages.
   [[nodiscard]] std::string where() const;

@@ -363,6 +363,17 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
     if (fa.step > steps.last || fa.step < 1)
       atoms_in.fail("step " + std::to_string(fa.step) + " is outside the preset's sampling window (steps to " +
                     std::to_string(steps.last) + "): a dump of another preset, or of a deck that runs on?");
+    if (fa.step <= last_step)
+      throw RuntimeError("lammps import: " + atoms_path.string() + ": step " + std::to_string(fa.step) + " follows step " +
+                         std::to_string(last_step) + " (two runs in one dump?)");
+    // The deck dumps exactly the sampled steps, in order: a frame of another step, or one after
+    // a gap, is named where it is (not as a truncated run at the end).
+    if (!steps.sampled(fa.step))
+      atoms_in.fail("step " + std::to_string(fa.step) + " is not a step the deck dumps (every " + std::to_string(steps.every) +
+                    " steps of the window): a dump of another preset, or edited?");
+    if (const std::int64_t expected = last_step < 0 ? steps.next_after(0) : steps.next_after(last_step); fa.step != expected)
+      atoms_in.fail("step " + std::to_string(fa.step) + " comes where the deck dumps step " + std::to_string(expected) +
+                    ": the frames between are missing (a spliced or cut dump?)");
     if (fa.rows != cell.atoms)
       atoms_in.fail("the frame holds " + std::to_string(fa.rows) + " atoms, the preset's cell " + std::to_string(cell.atoms) +
                     " (a dump of another preset?)");
@@ -372,9 +383,6 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
     if (fc.step != fa.step)
       throw RuntimeError("lammps import: inconsistent dumps: " + atoms_path.string() + " has step " + std::to_string(fa.step) +
                          " where " + contacts_path.string() + " has step " + std::to_string(fc.step));
-    if (fa.step <= last_step)
-      throw RuntimeError("lammps import: " + atoms_path.string() + ": step " + std::to_string(fa.step) + " follows step " +
-                         std::to_string(last_step) + " (two runs in one dump?)");
     last_step = fa.step;
     check_box(atoms_in, fa, dom);
     check_box(contacts_in, fc, dom);
@@ -382,11 +390,6 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
       contacts_in.fail("the frame lists " + std::to_string(fc.rows) + " contacts, more than " +
                        std::to_string(max_contacts_per_atom) + " per atom of the preset's cell: not a dump of its deck");
     ++sum.frames_read;
-    if (!steps.sampled(fa.step)) {
-      atoms_in.skip_rows();
-      contacts_in.skip_rows();
-      continue;
-    }
     read_atoms(atoms_in, fa, dt, cell, planes.size(), a);
     // Grains carry their end-of-step velocities, as the engine's sampler.
     grains.clear();

@@ -281,6 +281,13 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
       {"a box of another period", atoms,
        replace_nth(contacts, d.box, d.box.substr(0, d.box.find('\n') + 1) + "0 1000\n" + d.box.substr(d.box.find('\n', d.box.find('\n') + 1) + 1)),
        {"contacts.dump", "step " + s0, "the box's y bounds 0 1000"}},
+      // D37, D38: a frame of a step the deck does not dump, named where it is; and CR LF line
+      // ends, a copy's, read as the same lines (below, with the valid dumps).
+      {"a frame of a step the deck does not dump", replace_nth(atoms, "TIMESTEP\n" + s0 + "\n", "TIMESTEP\n" + std::to_string(d.steps[0] + 100) + "\n"),
+       replace_nth(contacts, "TIMESTEP\n" + s0 + "\n", "TIMESTEP\n" + std::to_string(d.steps[0] + 100) + "\n"),
+       {"atoms.dump", "step " + std::to_string(d.steps[0] + 100), "is not a step the deck dumps"}},
+      {"a frame left out", replace_nth(atoms, "ITEM: TIMESTEP\n" + s1 + "\n", "ITEM: TIMESTEP\n" + std::to_string(d.steps[2]) + "\n"),
+       contacts, {"atoms.dump", "step " + std::to_string(d.steps[2]), "comes where the deck dumps step " + s1}},
       {"a header word with more after it", replace_nth(atoms, "ITEM: TIMESTEP\n", "ITEM: TIMESTEPX\n"), contacts,
        {"atoms.dump", "expected 'ITEM: TIMESTEP', found 'ITEM: TIMESTEPX'"}},
       // The seventh review's 6.32: a wall grain where the preset's cell has none.
@@ -334,6 +341,17 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
   d.write(replace_nth(atoms, "ITEM: TIMESTEP\n" + s1 + "\n", "\n\n \nITEM: TIMESTEP\n" + s1 + "\n"), contacts);
   r = import();
   EXPECT_EQ(r.exit_code, 0) << r.output;
+  // Nor are CR LF line ends (a copy through another system): the same lines.
+  {
+    const auto crlf = [](const std::string& t) {
+      std::string out;
+      for (const char c : t) out += c == '\n' ? std::string("\r\n") : std::string(1, c);
+      return out;
+    };
+    d.write(crlf(atoms), crlf(contacts));
+    r = import();
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+  }
   EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
   // The seventh review's 6.33: preset.json edited after the export (a contact stiffness, a
   // seed) is not the deck's, and the dumps are the deck's run: refused, the keys named. A key
