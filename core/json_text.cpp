@@ -30,6 +30,7 @@ public:
   bool key(string_t& k) override {
     Level& top = levels_.back();
     top.key = k;
+    top.has_key = true;
     top.has_value = false;
     if (top.node->contains(k)) {
       error = "key '" + path() + "' appears twice (a JSON reader keeps only the last; give it once)";
@@ -50,6 +51,7 @@ private:
   struct Level {
     json* node;
     std::string key;  ///< the object's current key
+    bool has_key = false;    ///< whether the object has a key yet (one may be "")
     bool has_value = false;  ///< whether that key's value was read (a value, or a container opened)
   };
   std::vector<Level> levels_;
@@ -69,7 +71,7 @@ private:
         p += ']';
       } else {
         if (!p.empty()) p += '.';
-        p += l.key;
+        p += l.key.empty() && l.has_key ? std::string("\"\"") : l.key;  // an empty key, shown
       }
     }
     return p.empty() ? "(top level)" : p;
@@ -80,7 +82,7 @@ private:
   [[nodiscard]] std::string location() const {
     if (levels_.empty()) return {};
     const Level& top = levels_.back();
-    if (top.node->is_object() && top.key.empty()) {
+    if (top.node->is_object() && !top.has_key) {
       if (levels_.size() == 1) return "at the top level: ";
       return "in '" + path(levels_.size() - 1) + "', before its first key: ";
     }

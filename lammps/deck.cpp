@@ -43,14 +43,17 @@ nlohmann::json deck_simulation_keys(const std::string& deck_text, const std::str
     const std::size_t end = std::min(deck_text.find('\n', at), deck_text.size());
     const std::string_view line(deck_text.data() + at, end - at);
     if (line.starts_with(keys_line)) {
-      // A user's edit, not the tool's fault: named as the record it is.
+      // A user's edit, not the tool's fault: named as the record it is. Read strictly, as a
+      // preset is: a key given twice is no record of the export's (a reader keeps the last).
+      std::string why = "not a JSON object";
       try {
-        nlohmann::json keys = parse_tool_json(std::string(line.substr(keys_line.size())), what);
+        nlohmann::json keys = parse_strict_json(std::string(line.substr(keys_line.size())), "the record");
         if (keys.is_object()) return keys;
-      } catch (const nlohmann::json::exception&) {
+      } catch (const ConfigError& e) {
+        why = e.what();
       }
       throw ConfigError("lammps import: " + what + ": its record of the simulation keys ('" + std::string(keys_line) +
-                        "...') is not the JSON object the export writes (edited since?); export the deck again and run it");
+                        "...') is not the JSON object the export writes (" + why + "; edited since?); export the deck again and run it");
     }
     at = end + 1;
   }

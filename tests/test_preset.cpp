@@ -232,6 +232,7 @@ TEST(Preset, ASyntaxErrorNamesWhereItIsNotTheKeyBefore) {
       {R"({"geometry": {,}})", "in 'geometry', before its first key"},
       {R"({,})", "at the top level"},
       {R"({"seed": 1)", "after key 'seed'"},
+      {R"({"": 1 "seed": 7})", R"(after key '""')"},
   };
   for (const auto& [text, where] : cases) {
     try {

@@ -124,6 +124,19 @@ TEST_F(Reliability, AReportThatNoLongerDescribesItsFolderIsNotReadAsCurrent) {
     EXPECT_TRUE(row.at("checks_passed").is_null()) << path;
   }
   EXPECT_EQ(index_row(root, "partner").at("state"), "reported");
+  // Each with the remedy that folder takes (the tenth review's F13: "run `sfsreport report`"
+  // for edited figures, which report refuses).
+  for (const auto& [path, remedy] : std::vector<std::pair<std::string, std::string>>{
+           {"new-fields", "run `sfsreport analyze DIR`, `sfsreport render DIR`, then `sfsreport report DIR`"},
+           {"new-analysis", "run `sfsreport render DIR`, then `sfsreport report DIR`"},
+           {"new-figures", "run `sfsreport render DIR --force`, then `sfsreport report DIR`"},
+           {"forged-number", "run `sfsreport report DIR`"}})
+    EXPECT_NE(index_row(root, path).at("reason").get<std::string>().find(remedy), std::string::npos) << path << ": " << index_row(root, path).dump();
+  // The remedy named for the edited figures makes the folder current.
+  ASSERT_EQ(run_binary({"--quiet", "render", (root / "new-figures").string(), "--force"}).exit_code, 0);
+  ASSERT_EQ(run_binary({"--quiet", "report", (root / "new-figures").string()}).exit_code, 0);
+  ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
+  EXPECT_EQ(index_row(root, "new-figures").at("state"), "reported") << index_row(root, "new-figures").dump();
 
   // Its figures drawn again and `report` make a folder current again, and then it compares.
   ASSERT_EQ(run_binary({"--quiet", "render", (root / "new-analysis").string()}).exit_code, 0);

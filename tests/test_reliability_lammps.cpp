@@ -434,7 +434,10 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
   glued.replace(pair, std::string("pair_style gran/hertz/history ").size(), "pair_style gran/hertz/history&\n");
   refused(glued, "an '&' that glues two words", "is 'pair_style gran/hertz/history");
   // The records made unreadable: named as the deck's, exit 2, not an internal error.
-  for (const std::string& bad : {std::string("{\"x\":"), sfs::simulation_part(json::parse(preset_text)).dump() + " trailing"}) {
+  // (and the tenth review's L22: a key given twice in it, the last one winning)
+  std::string twice = sfs::simulation_part(json::parse(preset_text)).dump();
+  twice.insert(1, "\"seed\": 8, ");
+  for (const std::string& bad : {std::string("{\"x\":"), sfs::simulation_part(json::parse(preset_text)).dump() + " trailing", twice}) {
     std::string broken = deck_text;
     broken.replace(keys_line, keys_end - keys_line, "# sfsreport simulation keys: " + bad + "\n");
     refused(broken, "a keys record that is not JSON: " + bad.substr(0, 10), "its record of the simulation keys");
