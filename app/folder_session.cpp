@@ -22,11 +22,12 @@ FolderSession::FolderSession(const RunFolder& folder, FolderKind kind, const std
   // which is not a killed writer's temporaries; but a commit record is never the parent's
   // (it commits after its child returns), so one is finished all the same: a descriptor
   // handed over by whoever locked the folder cannot skip it.
-  if (lock.inherited()) finish_killed_commit(folder.dir());
-  else recover_folder(folder.dir());
+  // (The log first: what the recovery keeps and why reaches run.log.)
   folder.create();
   log::open_file(folder.log());
   log::info("sfsreport " + version_string() + ": " + command + " in " + folder.dir().string());
+  if (lock.inherited()) finish_killed_commit(folder.dir());
+  else recover_folder(folder.dir());
 }
 
 FolderSession::~FolderSession() {

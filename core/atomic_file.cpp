@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/errors.hpp"
+#include "core/log.hpp"
 #include "core/folder_kind.hpp"
 #include "core/folder_links.hpp"
 
@@ -90,6 +91,31 @@ bool half_made_staging(const fs::path& folder) {
     if (!e.is_regular_file(ec) || e.is_symlink(ec) || !e.path().filename().string().starts_with(marker_temp)) return false;
   return !ec;
 }
+/// Whether a staging folder holds only what a stage stages and a commit moves aside there: files,
+/// folders of a set's outputs (figures/, checkpoints/, .member-presets/, or the old copy of one
+/// as .replaced-NAME) holding files, and a comparison's figures/a/ and b/. A user's folder or a
+/// link put into a killed command's staging folder is not the tool's to remove with it (the
+/// tenth review's N10); a user's file there cannot be told from a stage's, and goes with it.
+bool staging_holds_only_its_outputs(const fs::path& folder) {
+  std::error_code ec;
+  const auto files_only = [&](const fs::path& f, int depth, const auto& self) -> bool {
+    for (const auto& e : fs::directory_iterator(f, ec)) {
+      const auto st = fs::symlink_status(e.path(), ec);
+      if (fs::is_regular_file(st)) continue;
+      const std::string name = e.path().filename().string();
+      if (!fs::is_directory(st) || depth > 0 || (name != "a" && name != "b") || !self(e.path(), depth + 1, self)) return false;
+    }
+    return !ec;
+  };
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    const auto st = fs::symlink_status(e.path(), ec);
+    if (fs::is_regular_file(st)) continue;
+    std::string name = e.path().filename().string();
+    if (name.starts_with(".replaced-")) name = name.substr(std::string(".replaced-").size());
+    if (!fs::is_directory(st) || !is_committed_output(name) || !files_only(e.path(), 0, files_only)) return false;
+  }
+  return !ec;
+}
 }  // namespace
 
 void remove_stale_temporaries(const fs::path& dir) {
@@ -112,8 +138,11 @@ void remove_stale_temporaries(const fs::path& dir) {
     } else if (is_temporary_name(it->path())) {
       // A file (or link) of a temporary's name is a killed writer's; a folder only when it is
       // a staging folder the tool made (a user may name a folder so).
-      if (!folder || fs::is_regular_file(fs::symlink_status(it->path() / staging_marker, e2)) ||
-          (is_staging_name(it->path()) && half_made_staging(it->path())))
+      const bool marked = folder && fs::is_regular_file(fs::symlink_status(it->path() / staging_marker, e2));
+      if (marked && !staging_holds_only_its_outputs(it->path()))
+        log::warn("kept '" + it->path().string() + "', a staging folder a killed command left: it holds a folder or a link that " +
+                  "sfsreport does not stage (a user's?); remove it by hand once what is yours is out of it");
+      else if (!folder || marked || (is_staging_name(it->path()) && half_made_staging(it->path())))
         stale.push_back(it->path());
       it.disable_recursion_pending();
     } else if (it.depth() == 0 && !is_tool_subfolder(it->path().filename().string())) {

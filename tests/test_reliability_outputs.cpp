@@ -222,6 +222,28 @@ TEST_F(Reliability, AKilledCommitIsFinishedByTheNextCommand) {
   u = run_binary({"--quiet", "report", host.string()});
   EXPECT_EQ(u.exit_code, 0) << u.output;
   EXPECT_FALSE(fs::exists(host / ".report.tmp.77"));
+  // The tenth review's N10: a marked staging folder a killed command left, holding a folder or
+  // a link no stage stages (a user's, put there since), is kept with a warning; one holding
+  // only what stages make (files, figures/ and the old copy of one) goes.
+  for (const std::string inner : {"mydir", "link"}) {
+    const fs::path left = host / ".analyze.tmp.55";
+    sfs::write_text_atomic(left / sfs::staging_marker, "sfsreport staging folder of analyze\n");
+    sfs::write_text_atomic(left / "analysis.json", "staged");
+    if (inner == "mydir") sfs::write_text_atomic(left / "mydir" / "mine.txt", "mine");
+    else fs::create_directory_symlink(dir_->path(), left / "link");
+    u = run_binary({"--quiet", "report", host.string()});
+    EXPECT_EQ(u.exit_code, 0) << u.output;
+    EXPECT_TRUE(fs::exists(fs::symlink_status(left / inner))) << inner;
+    EXPECT_NE(sfs::read_text(host / "run.log").find("kept '" + left.string() + "'"), std::string::npos) << inner;
+    fs::remove_all(left);
+  }
+  const fs::path staged_only = host / ".render.tmp.56";
+  sfs::write_text_atomic(staged_only / sfs::staging_marker, "sfsreport staging folder of render\n");
+  sfs::write_text_atomic(staged_only / "figures" / "a.png", "png");
+  sfs::write_text_atomic(staged_only / ".replaced-figures" / "b.png", "png");
+  u = run_binary({"--quiet", "report", host.string()});
+  EXPECT_EQ(u.exit_code, 0) << u.output;
+  EXPECT_FALSE(fs::exists(staged_only));
 }
 
 TEST_F(Reliability, OnlyTheCommandThatWritesFieldsWritesPresetJson) {
