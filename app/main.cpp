@@ -295,6 +295,9 @@ int run(int argc, char** argv) {
     for (const auto& run : compare)
       if (!std::filesystem::exists(std::filesystem::path(run) / "report.json"))
         throw RuntimeError("report --compare: " + run + "/report.json is missing; run `sfsreport report " + run + "` first");
+    // A run compared with itself (by another name, or a link) compares nothing.
+    if (std::error_code ec; std::filesystem::equivalent(compare[0], compare[1], ec))
+      throw ConfigError("report --compare: '" + compare[0] + "' and '" + compare[1] + "' are the same run folder: give two runs");
     check_output_apart_from_inputs(compare_out, {compare[0], compare[1]}, "report --compare");
     check_output_folder(compare_out, FolderKind::comparison, stage.force);
     // The runs are read under their own (shared) locks: never while a writer replaces them.

@@ -373,6 +373,12 @@ void index_stage(const fs::path& dir, bool force) {
   // pair half committed, its staging folder) is finished or removed first.
   const RunLock writing(dir);
   recover_folder(dir);
+  // A link at either name is refused, --force or not: --force replaces a page the tool did not
+  // write, and a link is no page (nothing is written through, nor over, a link in a folder).
+  for (const char* f : {"index.html", "index.json"})
+    if (fs::is_symlink(dir / f, ec))
+      throw ConfigError("index: " + (dir / f).string() + " is a symbolic link; the tool writes no output at a link (remove it, " +
+                        "or index another folder)");
   if (const std::string why = force ? std::string() : not_written_by_index(dir); !why.empty())
     for (const char* f : {"index.html", "index.json"})
       if (fs::exists(dir / f, ec))

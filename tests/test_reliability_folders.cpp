@@ -175,6 +175,16 @@ TEST_F(FolderKinds, AComparisonIsWrittenApartFromTheRunsItCompares) {
   EXPECT_EQ(sfs::read_text(a / "index.html"), page);
   EXPECT_FALSE(fs::exists(a / "compare.json"));
   EXPECT_FALSE(fs::exists(a / "cmp"));
+  // A run compared with itself, by its name, another spelling or a link (the tenth review).
+  fs::create_directory_symlink(a, dir_->path() / "a-link");
+  for (const fs::path& same : {a, fs::path(a.string() + "/."), dir_->path() / "a-link"}) {
+    const fs::path out = dir_->path() / "cmp-self";
+    const auto r = run_binary({"--quiet", "report", "--compare", a.string(), same.string(), "-o", out.string()});
+    EXPECT_EQ(r.exit_code, 2) << same << ": " << r.output;
+    EXPECT_NE(r.output.find("are the same run folder"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  fs::remove(dir_->path() / "a-link");
   // A key given to a comparison is refused, not ignored (the fifth review's case).
   for (const char* set : {"seed=3", "bogus.key=5", "render.width=-5"}) {
     const auto r = run_binary({"--quiet", "report", "--compare", a.string(), b.string(), "-o", (dir_->path() / "cmp-set").string(),

@@ -441,6 +441,23 @@ TEST_F(Reliability, AnIndexReplacesItsPairAsOne) {
   fs::rename(copy("indexed-1"), root / "a");
   ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
   const std::string json_before = sfs::sha256_file(root / "index.json"), html_before = sfs::sha256_file(root / "index.html");
+  // A link at either name is refused, --force or not (the tenth review: --force replaced it).
+  {
+    const fs::path linked = dir_->path() / "index-linked";
+    fs::create_directories(linked);
+    const fs::path target = dir_->path() / "index-link-target.html";
+    sfs::write_text_atomic(target, "someone's page");
+    fs::create_symlink(target, linked / "index.html");
+    for (const bool force : {false, true}) {
+      std::vector<std::string> args = {"--quiet", "index", linked.string()};
+      if (force) args.push_back("--force");
+      const auto r = run_binary(args);
+      EXPECT_EQ(r.exit_code, 2) << r.output;
+      EXPECT_NE(r.output.find("index.html is a symbolic link"), std::string::npos) << r.output;
+      EXPECT_TRUE(fs::is_symlink(linked / "index.html"));
+    }
+    EXPECT_EQ(sfs::read_text(target), "someone's page");
+  }
   fs::rename(copy("indexed-2"), root / "b");
   // The new pair's sizes, from an index of a copy: a limit that lets the smaller new file be
   // written in full and not the larger one is the review's case; a tiny one fails the first.
