@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <fcntl.h>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <sys/resource.h>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "core/atomic_file.hpp"
+#include "core/sha256.hpp"
 #include "test_util.hpp"
 
 namespace sfs::test {
@@ -101,6 +103,15 @@ inline std::vector<std::string> with_small_ci(const std::string& command, const 
   for (const auto& s : small_ci_preset()) a.push_back(s);
   a.insert(a.end(), tail.begin(), tail.end());
   return a;
+}
+
+/// Every file under dir (relative name -> SHA-256), temporaries included: what a refused or
+/// failed command must leave as it was.
+inline std::map<std::string, std::string> file_hashes(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = sfs::sha256_file(e.path());
+  return out;
 }
 
 /// One small built run folder shared by the tests (each works on its own copy).

@@ -19,18 +19,11 @@ namespace {
 
 namespace fs = std::filesystem;
 using sfs::test::Reliability;
+using sfs::test::file_hashes;
 using sfs::test::finish_binary;
 using sfs::test::run_binary;
 using sfs::test::start_binary;
 using sfs::test::with_small_ci;
-
-/// Every file under dir (relative name -> SHA-256).
-std::map<std::string, std::string> hashes(const fs::path& dir) {
-  std::map<std::string, std::string> out;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = sfs::sha256_file(e.path());
-  return out;
-}
 
 }  // namespace
 
@@ -39,7 +32,7 @@ TEST_F(Reliability, SettingsVtkDoesNotKnowAreRefusedBeforeAnyWork) {
   // the terminal under --quiet (and fall back to TBB). A value that names no backend of this
   // VTK, an empty one included, is refused, named, before the folder is touched.
   const fs::path run = copy("smp");
-  const auto before = hashes(run);
+  const auto before = file_hashes(run);
   for (const std::string value : {"bogus", "OpenMP", ""}) {
     const auto r = run_binary({"--quiet", "render", run.string(), "--force"}, -1, {"VTK_SMP_BACKEND_IN_USE=" + value});
     EXPECT_EQ(r.exit_code, 2) << value << ": " << r.output;
@@ -47,7 +40,7 @@ TEST_F(Reliability, SettingsVtkDoesNotKnowAreRefusedBeforeAnyWork) {
     EXPECT_NE(r.output.find("STDThread"), std::string::npos) << r.output;  // what it may name
     EXPECT_EQ(r.output.find("WARNING"), std::string::npos) << r.output;
   }
-  EXPECT_EQ(hashes(run), before);
+  EXPECT_EQ(file_hashes(run), before);
   // A build refuses before it simulates: no folder is made.
   const fs::path fresh = run.parent_path() / "smp-fresh";
   const auto b = run_binary(with_small_ci("build", {"-o", fresh.string()}), -1, {"VTK_SMP_BACKEND_IN_USE=bogus"});
@@ -65,14 +58,14 @@ TEST_F(Reliability, AMesaThatCrashesOnItsSettingsIsNamedNotACrash) {
   // is named with Mesa's settings (exit 2), and the figures stay as they were. (A Mesa that took
   // the value without crashing would render: exit 0. Debian 12's crashes.)
   const fs::path run = copy("mesa");
-  const auto before = hashes(run);
+  const auto before = file_hashes(run);
   for (const std::string value : {"bogus", "no-such-driver"}) {
     const auto r = run_binary({"--quiet", "render", run.string(), "--force"}, -1, {"GALLIUM_DRIVER=" + value});
     ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 2) << value << ": " << r.exit_code << " " << r.output;
     if (r.exit_code == 0) continue;
     EXPECT_NE(r.output.find("Mesa crashed (SIGSEGV)"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("GALLIUM_DRIVER=" + value), std::string::npos) << r.output;
-    EXPECT_EQ(hashes(run), before);
+    EXPECT_EQ(file_hashes(run), before);
   }
   // A Mesa setting under which no context can be made (without a crash) is named too, and not
   // tried again under Xvfb, whose GLX is the same Mesa (each of its three tries crashed).
@@ -80,7 +73,7 @@ TEST_F(Reliability, AMesaThatCrashesOnItsSettingsIsNamedNotACrash) {
   EXPECT_EQ(v.exit_code, 2) << v.output;
   EXPECT_NE(v.output.find("MESA_GL_VERSION_OVERRIDE=1.0"), std::string::npos) << v.output;
   EXPECT_EQ(v.output.find("crashed"), std::string::npos) << v.output;
-  EXPECT_EQ(hashes(run), before);
+  EXPECT_EQ(file_hashes(run), before);
   // What Mesa prints by itself (on stdout: a MESA_EXTENSION_OVERRIDE it cannot honour) goes to
   // run.log as a warning, off the terminal under --quiet.
   const auto w = run_binary({"--quiet", "render", run.string(), "--force"}, -1, {"MESA_EXTENSION_OVERRIDE=-GL_ARB_vertex_array_object"});

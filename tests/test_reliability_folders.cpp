@@ -69,8 +69,8 @@ TEST_F(FolderKinds, AFolderRecordsItsKindAndCommandsRefuseAnother) {
   // not, for a sweep of an earlier revision (kind derived) and a recorded one alike.
   const fs::path sweep = legacy_parent("sweep", "sweep", "member-", "sweep.json");
   EXPECT_EQ(sfs::read_folder_kind(sweep), FolderKind::sweep);
-  for (const bool recorded : {false, true}) {
-    if (recorded) sfs::record_folder_kind(sweep, FolderKind::sweep);
+  // `build -o SWEEP`, --force or not, is refused as a sweep.
+  const auto build_refused_as_a_sweep = [&] {
     for (const bool force : {false, true}) {
       auto args = sfs::test::with_small_ci("build", {"-o", sweep.string()});
       if (force) args.push_back("--force");
@@ -78,6 +78,10 @@ TEST_F(FolderKinds, AFolderRecordsItsKindAndCommandsRefuseAnother) {
       EXPECT_EQ(r.exit_code, 2) << r.output;
       EXPECT_NE(r.output.find("is a sweep folder"), std::string::npos) << r.output;
     }
+  };
+  for (const bool recorded : {false, true}) {
+    if (recorded) sfs::record_folder_kind(sweep, FolderKind::sweep);
+    build_refused_as_a_sweep();
     // Nor may a stage, an ensemble or a comparison write there.
     EXPECT_EQ(run_binary({"--quiet", "analyze", sweep.string()}).exit_code, 2);
     EXPECT_EQ(run_binary(sfs::test::with_small_ci("build", {"-o", sweep.string(), "--realisations", "2"})).exit_code, 2);
@@ -92,13 +96,7 @@ TEST_F(FolderKinds, AFolderRecordsItsKindAndCommandsRefuseAnother) {
     as_run.replace(as_run.find("\"sweep\""), 7, "\"run\"");
     sfs::write_text_atomic(sweep / sfs::folder_kind_file, as_run);
     EXPECT_EQ(sfs::read_folder_kind(sweep), FolderKind::sweep);
-    for (const bool force : {false, true}) {
-      auto args = sfs::test::with_small_ci("build", {"-o", sweep.string()});
-      if (force) args.push_back("--force");
-      const auto r = run_binary(args);
-      EXPECT_EQ(r.exit_code, 2) << r.output;
-      EXPECT_NE(r.output.find("is a sweep folder"), std::string::npos) << r.output;
-    }
+    build_refused_as_a_sweep();
     sfs::write_text_atomic(sweep / sfs::folder_kind_file, record);
     const fs::path looks_like_a_run = copy("record-contradicted");
     sfs::write_text_atomic(looks_like_a_run / "compare.json", "{}");

@@ -21,16 +21,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using sfs::test::Reliability;
+using sfs::test::file_hashes;
 using sfs::test::run_binary;
 using sfs::test::start_binary;
-
-/// Every file under dir (relative name -> SHA-256), temporaries included.
-std::map<std::string, std::string> hashes(const fs::path& dir) {
-  std::map<std::string, std::string> out;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = sfs::sha256_file(e.path());
-  return out;
-}
 
 /// The staging folders (DIR/.STAGE.tmp.PID) a command left in dir.
 std::vector<fs::path> staging_folders(const fs::path& dir) {
@@ -46,17 +39,17 @@ TEST_F(Reliability, AStageReplacesItsOutputsAsOneSet) {
   // The case: analyze with a full disk replaced analysis.json with the new I_cut and
   // kept the old analysis.h5. Now neither is replaced, nor preset.json, which the --set goes to.
   const fs::path run = copy("one-set");
-  const auto before = hashes(run);
+  const auto before = file_hashes(run);
   auto r = run_binary({"--quiet", "analyze", run.string(), "--force", "--set", "analysis.I_cut=6e-5"},
                       static_cast<long>(fs::file_size(run / "analysis.h5") / 3));
   EXPECT_NE(r.exit_code, 0) << r.output;
   for (const char* f : {"analysis.json", "analysis.h5", "preset.json"}) EXPECT_EQ(sfs::sha256_file(run / f), before.at(f)) << f;
 
   // Render with a full disk: no new figure beside old ones, the manifest and figures as they were.
-  const auto figures_before = hashes(run / "figures");
+  const auto figures_before = file_hashes(run / "figures");
   r = run_binary({"--quiet", "render", run.string(), "--force", "--set", "render.width=420"}, 20000);
   EXPECT_NE(r.exit_code, 0) << r.output;
-  EXPECT_EQ(hashes(run / "figures"), figures_before);
+  EXPECT_EQ(file_hashes(run / "figures"), figures_before);
   // (The seventh review's 7.22: VTK's own coloured "vtkPNGWriter … Ran out of disk space" line
   // reached the terminal under --quiet, escape sequences and all, before the tool's message.
   // It goes to run.log as a warning, the tool's own error to the terminal.)
@@ -70,7 +63,7 @@ TEST_F(Reliability, AStageReplacesItsOutputsAsOneSet) {
   // Render killed with SIGKILL half-way through its figures: the same. (Should a loaded machine
   // let the render finish before the kill, its figures are rightly the folder's: it is tried
   // again with other figures.)
-  auto before_kill = hashes(run / "figures");
+  auto before_kill = file_hashes(run / "figures");
   // Half-way: five new figures made (staged, or, were they written in place, in figures/).
   const auto new_figures = [&] {
     std::size_t made = 0;
@@ -83,7 +76,7 @@ TEST_F(Reliability, AStageReplacesItsOutputsAsOneSet) {
   };
   bool killed_halfway = false;
   for (int attempt = 0; attempt < 3 && !killed_halfway; ++attempt) {
-    before_kill = hashes(run / "figures");
+    before_kill = file_hashes(run / "figures");
     const pid_t pid =
         sfs::test::start_binary({"--quiet", "render", run.string(), "--force", "--set", "render.width=" + std::to_string(440 + 20 * attempt)});
     bool halfway = false;
@@ -91,7 +84,7 @@ TEST_F(Reliability, AStageReplacesItsOutputsAsOneSet) {
     ::kill(pid, SIGKILL);
     if (sfs::test::finish_binary(pid).exit_code == 0) continue;  // it finished first
     killed_halfway = halfway;
-    EXPECT_EQ(hashes(run / "figures"), before_kill);
+    EXPECT_EQ(file_hashes(run / "figures"), before_kill);
   }
   EXPECT_TRUE(killed_halfway) << "render was never killed with five new figures made";
   // The next command removes the killed render's staging folder; the report is still of the
@@ -248,7 +241,7 @@ TEST_F(Reliability, AKilledCommitIsFinishedByTheNextCommand) {
 
 TEST_F(Reliability, OnlyTheCommandThatWritesFieldsWritesPresetJson) {
   const fs::path run = copy("preset-writers");
-  const auto before = hashes(run);
+  const auto before = file_hashes(run);
   const auto unchanged = [&](const std::string& why) {
     for (const char* f : {"preset.json", "report.json", "index.html", "analysis.h5", "figures/manifest.json"})
       EXPECT_EQ(sfs::sha256_file(run / f), before.at(f)) << why << ": " << f;
@@ -369,7 +362,7 @@ TEST_F(Reliability, AKilledSimulationLeavesTheFinishedOnesCheckpoints) {
   // settled.ckpt into checkpoints/, beside seed 7's fields.h5 and preset.json. Now a running
   // simulation writes checkpoints-unfinished/, and checkpoints/ changes only with fields.h5.
   const fs::path run = copy("killed-simulation");
-  const auto before = hashes(run);
+  const auto before = file_hashes(run);
   const auto seed9 = [&](const std::vector<std::string>& tail) {
     std::vector<std::string> a = {"--quiet", "simulate", "-p", (run / "preset.json").string(), "-o", run.string(),
                                   "--force", "--set", "seed=9"};
@@ -405,10 +398,10 @@ TEST_F(Reliability, AKilledSimulationLeavesTheFinishedOnesCheckpoints) {
   EXPECT_EQ(json::parse(sfs::read_text(run / "preset.json")).at("seed"), 9);
   // A resume of a finished run goes on from copies of its checkpoints, which stay as they are
   // until the new run is committed over them.
-  const auto finished = hashes(run / "checkpoints");
+  const auto finished = file_hashes(run / "checkpoints");
   r = run_binary(seed9({"--set", "run.duration=3", "--set", "sampling.t_end=3", "--resume", "--set", "analysis.I_cut=6e-5"}));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(hashes(run / "checkpoints").size(), finished.size());
+  EXPECT_EQ(file_hashes(run / "checkpoints").size(), finished.size());
   EXPECT_FALSE(fs::exists(run / "checkpoints-unfinished"));
 }
 
