@@ -241,6 +241,10 @@ int run(int argc, char** argv) {
   log::set_quiet(quiet || (ci && std::string(ci) == "true"));
   if (threads > 0) omp_set_num_threads(threads);
   install_crash_report(command_name(app));
+  // Every OpenMP worker gets its crash stack too, before any work: a worker's stack overflow
+  // (OMP_STACKSIZE=16K) ended the process without a word.
+#pragma omp parallel
+  give_this_thread_a_crash_stack();
   // A command that draws checks what VTK and Mesa will read before it does any work.
   if (build->parsed() || sweep->parsed() || render->parsed()) render::check_render_environment();
 

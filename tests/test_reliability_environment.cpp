@@ -92,7 +92,7 @@ TEST_F(Reliability, AMesaThatCrashesOnItsSettingsIsNamedNotACrash) {
 TEST_F(Reliability, ACrashSaysSoAndEndsByItsSignal) {
   // A crash (here sent from outside, as a fault inside a library would raise it) names the
   // command on stderr, even under --quiet, and the process still ends by that signal.
-  for (const int sig : {SIGSEGV, SIGBUS, SIGABRT}) {
+  for (const int sig : {SIGSEGV, SIGBUS, SIGABRT, SIGXCPU}) {
     const fs::path fresh = dir_->path() / ("crash-" + std::to_string(sig));
     const pid_t pid = start_binary(with_small_ci("build", {"-o", fresh.string()}));
     for (int i = 0; i < 600 && !fs::exists(fresh / "run.log"); ++i) ::usleep(20000);
@@ -100,7 +100,10 @@ TEST_F(Reliability, ACrashSaysSoAndEndsByItsSignal) {
     ::kill(pid, sig);
     const auto r = finish_binary(pid);
     EXPECT_EQ(r.exit_code, 128 + sig) << r.output;
-    EXPECT_NE(r.output.find("sfsreport build crashed (" + sfs::signal_name(sig)), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(sig == SIGXCPU ? "sfsreport build was stopped by its CPU time limit (SIGXCPU"
+                                           : "sfsreport build crashed (" + sfs::signal_name(sig)),
+              std::string::npos)
+        << r.output;
     // What it left is tidied by the next command, which builds the folder whole.
     if (sig == SIGSEGV) {
       const auto again = run_binary(with_small_ci("build", {"-o", fresh.string()}));
@@ -108,4 +111,18 @@ TEST_F(Reliability, ACrashSaysSoAndEndsByItsSignal) {
       EXPECT_TRUE(fs::exists(fresh / "report.json"));
     }
   }
+}
+
+TEST_F(Reliability, AWorkerThreadsStackOverflowIsReportedToo) {
+  // The eleventh review's E3: with OMP_STACKSIZE=16K an OpenMP worker's stack overflowed and
+  // the process died by SIGSEGV without a word (only the main thread had a stack for the
+  // handler). Every worker has one now. (Should the engine ever fit in 16 KiB, the build
+  // succeeds: either way nothing ends silently.)
+  const fs::path fresh = dir_->path() / "small-stacks";
+  auto args = with_small_ci("build", {"-o", fresh.string()});
+  args.insert(args.begin(), {"-j", "2"});
+  const auto r = run_binary(args, -1, {"OMP_STACKSIZE=16K"});
+  if (r.exit_code == 0) return;
+  EXPECT_EQ(r.exit_code, 128 + SIGSEGV) << r.output;
+  EXPECT_NE(r.output.find("sfsreport build crashed (SIGSEGV"), std::string::npos) << r.output;
 }
