@@ -133,6 +133,9 @@ std::string record_contradiction(const fs::path& dir, FolderKind kind) {
   for (const auto& [file, owner] : summaries)
     if (owner != kind && holds(dir / file)) return std::string("it holds ") + file + ", which only a " + to_string(owner) + " folder has";
   if (kind != FolderKind::run && holds(dir / "fields.h5")) return "it holds fields.h5, which only a run folder has";
+  // A parent's own files under a run's record (its sweep.json gone): its members' presets.
+  if (kind == FolderKind::run && holds(dir / ".member-presets"))
+    return "it holds .member-presets/, which only a sweep or an ensemble folder has";
   return "";
 }
 

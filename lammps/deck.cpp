@@ -23,15 +23,27 @@ std::string one_line(std::string s) {
   return s;
 }
 
-/// The atoms dump's columns of each flat wall's per-atom contact output (lammps_fix_wall).
-std::string plane_columns(const System& s) {
+std::string joined(const std::vector<std::string>& words) {
   std::string out;
-  for (std::size_t k = 0; k < s.planes().size(); ++k)
-    for (int c = 1; c <= lammps_plane_contact_columns; ++c) out += " f_" + lammps_plane_fix_id(k) + "[" + std::to_string(c) + "]";
+  for (const auto& w : words) out += " " + w;
   return out;
 }
 
 }  // namespace
+
+std::vector<std::string> lammps_atom_dump_columns(std::size_t planes) {
+  std::vector<std::string> c = {"id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz",
+                                "omegax", "omegay", "omegaz", "tqx", "tqy", "tqz"};
+  // Each flat wall's per-atom contact output (lammps_fix_wall).
+  for (std::size_t k = 0; k < planes; ++k)
+    for (int n = 1; n <= lammps_plane_contact_columns; ++n) c.push_back("f_" + lammps_plane_fix_id(k) + "[" + std::to_string(n) + "]");
+  return c;
+}
+
+std::vector<std::string> lammps_contact_dump_columns() {
+  const std::string ids = std::string("c_") + lammps_contact_ids_compute, force = std::string("c_") + lammps_contact_force_compute;
+  return {ids + "[1]", ids + "[2]", force + "[1]", force + "[2]", force + "[3]", force + "[4]"};
+}
 
 namespace {
 constexpr std::string_view keys_line = "# sfsreport simulation keys: ";
@@ -205,13 +217,10 @@ std::string deck_text(const Preset& p, const System& s, bool settled, const Lamm
   // forces with end-of-step velocities, which would shift a velocity-Verlet trajectory
   // (damping) against the engine's; dump_modify delay skips the frames before the window.
   o << "shell           mkdir dumps\n"
-    << "dump            atoms all custom " << steps.every << " " << files.atoms_dump
-    << " id type radius mass x y z vx vy vz fx fy fz omegax omegay omegaz tqx tqy tqz" << plane_columns(s) << "\n"
+    << "dump            atoms all custom " << steps.every << " " << files.atoms_dump << joined(lammps_atom_dump_columns(s.planes().size()))
+    << "\n"
     << "dump_modify     atoms sort id format float %.17g delay " << first_dump << "\n"
-    << "dump            contacts all local " << steps.every << " " << files.contacts_dump << " c_"
-    << lammps_contact_ids_compute << "[1] c_" << lammps_contact_ids_compute << "[2] c_" << lammps_contact_force_compute
-    << "[1] c_" << lammps_contact_force_compute << "[2] c_" << lammps_contact_force_compute << "[3] c_"
-    << lammps_contact_force_compute << "[4]\n"
+    << "dump            contacts all local " << steps.every << " " << files.contacts_dump << joined(lammps_contact_dump_columns()) << "\n"
     << "dump_modify     contacts format float %.17g delay " << first_dump << "\n"
     << "run             " << last_dump << "\n"
     << "undump          atoms\nundump          contacts\n";

@@ -36,6 +36,11 @@ struct LammpsDeckFiles {
 inline constexpr const char* lammps_contact_ids_compute = "contact_ids";
 inline constexpr const char* lammps_contact_force_compute = "contact_force";
 
+/// The columns of the deck's atoms dump (with `planes` flat walls' contact outputs) and of its
+/// contacts dump, in order: what the deck's dump commands name, and all a dump of it has.
+[[nodiscard]] std::vector<std::string> lammps_atom_dump_columns(std::size_t planes);
+[[nodiscard]] std::vector<std::string> lammps_contact_dump_columns();
+
 /// The deck's text for preset p whose cell (walls, types, domain) is s; `settled`: the
 /// data file holds a settled packing, so the deck skips settling.
 /// `note`, if any, goes into the header (the export of a sector as its full cell says so).

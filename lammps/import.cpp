@@ -303,6 +303,14 @@ void check_box(const DumpReader& in, const DumpFrame& f, const Domain& d) {
   }
 }
 
+/// A frame's columns are those the deck's dump command names, in its order.
+void check_columns(const DumpReader& in, const DumpFrame& f, const std::vector<std::string>& want) {
+  if (f.columns == want) return;
+  std::string listed;
+  for (const auto& c : want) listed += (listed.empty() ? "" : " ") + c;
+  in.fail("the frame's columns are not the deck's dump command's (" + listed + "): a dump of another deck");
+}
+
 ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   // The dumps are the run of deck.in: the folder's preset.json must still be the preset it was
   // exported from (the seventh review's 6.33: a preset.json edited after the export was
@@ -386,6 +394,9 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
     last_step = fa.step;
     check_box(atoms_in, fa, dom);
     check_box(contacts_in, fc, dom);
+    // The columns the deck's dump commands name, no more (the eleventh review's D7).
+    check_columns(atoms_in, fa, lammps_atom_dump_columns(planes.size()));
+    check_columns(contacts_in, fc, lammps_contact_dump_columns());
     if (fc.rows > max_contacts_per_atom * cell.atoms)
       contacts_in.fail("the frame lists " + std::to_string(fc.rows) + " contacts, more than " +
                        std::to_string(max_contacts_per_atom) + " per atom of the preset's cell: not a dump of its deck");

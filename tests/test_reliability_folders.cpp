@@ -97,6 +97,13 @@ TEST_F(FolderKinds, AFolderRecordsItsKindAndCommandsRefuseAnother) {
     sfs::write_text_atomic(sweep / sfs::folder_kind_file, as_run);
     EXPECT_EQ(sfs::read_folder_kind(sweep), FolderKind::sweep);
     build_refused_as_a_sweep();
+    // (the eleventh review's K6: and with its sweep.json gone, by its members' presets)
+    fs::rename(sweep / "sweep.json", sweep / "sweep.json.away");
+    sfs::write_text_atomic(sweep / ".member-presets" / "member-1.json", "{}");
+    EXPECT_EQ(sfs::read_folder_kind(sweep), FolderKind::sweep);
+    build_refused_as_a_sweep();
+    fs::remove_all(sweep / ".member-presets");
+    fs::rename(sweep / "sweep.json.away", sweep / "sweep.json");
     sfs::write_text_atomic(sweep / sfs::folder_kind_file, record);
     const fs::path looks_like_a_run = copy("record-contradicted");
     sfs::write_text_atomic(looks_like_a_run / "compare.json", "{}");

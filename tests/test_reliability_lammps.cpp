@@ -288,6 +288,12 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
        {"atoms.dump", "step " + std::to_string(d.steps[0] + 100), "is not a step the deck dumps"}},
       {"a frame left out", replace_nth(atoms, "ITEM: TIMESTEP\n" + s1 + "\n", "ITEM: TIMESTEP\n" + std::to_string(d.steps[2]) + "\n"),
        contacts, {"atoms.dump", "step " + std::to_string(d.steps[2]), "comes where the deck dumps step " + s1}},
+      // The eleventh review's D7: a column the deck's dump command does not name.
+      {"an extra column", replace_nth(atoms, "ITEM: ATOMS " + d.atom_columns + "\n", "ITEM: ATOMS " + d.atom_columns + " bogus\n"),
+       contacts, {"atoms.dump", "step " + s0, "the frame's columns are not the deck's dump command's"}},
+      {"a contact column renamed", atoms,
+       replace_nth(contacts, "ITEM: ENTRIES " + d.contact_columns + "\n", "ITEM: ENTRIES " + d.contact_columns + "x\n"),
+       {"contacts.dump", "step " + s0, "the frame's columns are not the deck's dump command's"}},
       {"a header word with more after it", replace_nth(atoms, "ITEM: TIMESTEP\n", "ITEM: TIMESTEPX\n"), contacts,
        {"atoms.dump", "expected 'ITEM: TIMESTEP', found 'ITEM: TIMESTEPX'"}},
       // The seventh review's 6.32: a wall grain where the preset's cell has none.
