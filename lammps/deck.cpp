@@ -1,6 +1,7 @@
 #include "lammps/deck.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <algorithm>
 #include <iomanip>
 #include <sstream>
@@ -118,6 +119,24 @@ std::vector<std::string> deck_commands(const std::string& deck_text) {
   return out;
 }
 
+namespace {
+
+/// Where two commands first differ, by byte: two that print alike (a no-break space for a
+/// space) are told apart.
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::size_t k = 0;
+  while (k < a.size() && k < b.size() && a[k] == b[k]) ++k;
+  const auto byte = [](const std::string& s, std::size_t at) {
+    if (at >= s.size()) return std::string("its end");
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(s[at]));
+    return std::string("byte ") + hex;
+  };
+  return ", first different at byte " + std::to_string(k + 1) + ": " + byte(a, k) + " where the export has " + byte(b, k);
+}
+
+}  // namespace
+
 std::string deck_commands_differ(const std::string& deck_text, const std::vector<std::string>& exported) {
   const auto commands = deck_commands(deck_text);
   std::string closest;
@@ -130,7 +149,8 @@ std::string deck_commands_differ(const std::string& deck_text, const std::vector
     if (!closest.empty() && i <= closest_at) continue;
     closest_at = i;
     closest = i < commands.size() && i < want.size()
-                  ? "command " + std::to_string(i + 1) + " is '" + commands[i] + "' where the export writes '" + want[i] + "'"
+                  ? "command " + std::to_string(i + 1) + " is '" + commands[i] + "' where the export writes '" + want[i] + "'" +
+                        first_difference(commands[i], want[i])
               : i < commands.size() ? "command " + std::to_string(i + 1) + " ('" + commands[i] + "') is one the export does not write"
                                     : "it ends after command " + std::to_string(i) + ", before the export's '" + want[i] + "'";
   }

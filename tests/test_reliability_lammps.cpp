@@ -433,6 +433,10 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
   quoted.insert(quoted.find('\n', integrate), "   # \"\"\"");
   quoted.insert(quoted.find('\n', quoted.find("fix             gravity")) + 1, "# \"\"\"\n");
   refused(quoted, "fix gravity swallowed by a triple-quoted comment", "triple quote");
+  // (the eleventh review's L5: a no-break space, which prints as a space, named by its byte)
+  std::string nbsp = deck_text;
+  nbsp.replace(nbsp.find(' ', nbsp.find("fix             gravity") + 3), 1, "\xc2\xa0");
+  refused(nbsp, "a no-break space", "byte 0xC2 where the export has byte 0x20");
   std::string nul = deck_text;
   nul.insert(nul.find('\n', integrate), std::string("   #\0", 5));
   refused(nul, "a NUL byte that joins the next line", "control character, byte 0");
