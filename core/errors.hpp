@@ -9,10 +9,11 @@
 
 namespace sfs {
 
-/// m with every control character but a newline or a tab, and every byte that is not part of
-/// valid UTF-8, written as \xHH. A message quotes input (a key, a value, a file's name): a NUL
-/// there would end it at what(), an escape sequence would steer the user's terminal, and a
-/// stray byte (nlohmann's "last read" of a preset) is no text at all.
+/// m with every control character but a tab, and every byte that is not part of valid UTF-8,
+/// written as \xHH. A message quotes input (a key, a value, a file's name): a NUL there would
+/// end it at what(), an escape sequence would steer the user's terminal, a newline would start
+/// a line of its own that reads as another message ("error: ..."; no message of the tool's
+/// spans lines), and a stray byte (nlohmann's "last read" of a preset) is no text at all.
 inline std::string message_text(std::string_view m) {
   static constexpr char hex[] = "0123456789abcdef";
   const auto escaped = [](std::string& out, unsigned char u) {
@@ -36,7 +37,7 @@ inline std::string message_text(std::string_view m) {
   out.reserve(m.size());
   for (std::size_t i = 0; i < m.size();) {
     const auto u = static_cast<unsigned char>(m[i]);
-    if ((u < 0x20 && m[i] != '\n' && m[i] != '\t') || u == 0x7f) {
+    if ((u < 0x20 && m[i] != '\t') || u == 0x7f) {
       escaped(out, u), ++i;
     } else if (const std::size_t n = sequence(i); n == 0) {
       escaped(out, u), ++i;

@@ -3,6 +3,8 @@
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -233,6 +235,12 @@ TEST_F(Reliability, MessagesAreTextWhateverTheyQuote) {
   EXPECT_EQ(o.exit_code, 2) << o.output;
   EXPECT_TRUE(sfs::is_utf8(o.output)) << o.output;
   EXPECT_NE(o.output.find("a\\xc3("), std::string::npos) << o.output;
+  // The eleventh review's C1: a newline in a quoted name started a line of its own, which can
+  // read as another message ("error: ..."); it is written \x0a, the message one line.
+  const auto n = run_binary({"--quiet", "report", "nx\x1b[31mred\nerror: line2"});
+  EXPECT_EQ(n.exit_code, 2) << n.output;
+  EXPECT_NE(n.output.find("nx\\x1b[31mred\\x0aerror: line2"), std::string::npos) << n.output;
+  EXPECT_EQ(std::count(n.output.begin(), n.output.end(), '\n'), 1) << n.output;
 }
 
 // The seventh review's: a tool file edited to nest 100000 levels deep parsed (nlohmann's parser
