@@ -1,6 +1,7 @@
 #include "app/ensemble.hpp"
 
 #include "core/log.hpp"
+#include "core/folder_links.hpp"
 #include "core/output_set.hpp"
 #include "report/report_currency.hpp"
 #include "report/ensemble_report.hpp"

@@ -128,11 +128,4 @@ std::vector<RunLock> build_members(const fs::path& dir, const Preset& parent, co
   return locks;
 }
 
-bool is_member_preset_name(const std::string& name, const std::string& prefix) {
-  const std::string head = prefix + "-", tail = ".json";
-  if (name.size() <= head.size() + tail.size() || !name.starts_with(head) || !name.ends_with(tail)) return false;
-  const std::string k = name.substr(head.size(), name.size() - head.size() - tail.size());
-  return k.front() != '0' && std::all_of(k.begin(), k.end(), [](char c) { return c >= '0' && c <= '9'; });
-}
-
 }  // namespace sfs::app

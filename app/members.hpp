@@ -43,8 +43,4 @@ struct MemberOptions {
                                                  const std::vector<Member>& members, const StageOptions& stage,
                                                  const MemberOptions& o, const std::filesystem::path& staging);
 
-/// Whether `name` is a member's preset in a parent's .member-presets/: PREFIX-K.json, K a
-/// whole number from 1 ("member" for a sweep, "realisation" for an ensemble).
-[[nodiscard]] bool is_member_preset_name(const std::string& name, const std::string& prefix);
-
 }  // namespace sfs::app

@@ -10,6 +10,7 @@
 #include "core/errors.hpp"
 #include "core/json_text.hpp"
 #include "core/log.hpp"
+#include "core/folder_links.hpp"
 #include "core/output_set.hpp"
 #include "render/sweep_figures.hpp"
 #include "report/report_currency.hpp"

@@ -1,5 +1,7 @@
 #include "core/folder_links.hpp"
 
+#include <algorithm>
+
 #include <initializer_list>
 #include <span>
 #include <string_view>
@@ -58,6 +60,17 @@ bool is_link(const fs::path& p) {
 bool is_tool_subfolder(std::string_view name) { return listed(name, {committed_folders, record_folders}) || name == lammps_folder; }
 
 bool is_committed_output(std::string_view name) { return listed(name, {committed_files, committed_folders}); }
+
+bool is_member_preset_name(const std::string& name, const std::string& prefix) {
+  const std::string head = prefix + "-", tail = ".json";
+  if (name.size() <= head.size() + tail.size() || !name.starts_with(head) || !name.ends_with(tail)) return false;
+  const std::string k = name.substr(head.size(), name.size() - head.size() - tail.size());
+  return k.front() != '0' && std::all_of(k.begin(), k.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+bool is_member_preset_file(const std::string& name) {
+  return is_member_preset_name(name, "member") || is_member_preset_name(name, "realisation");
+}
 
 void refuse_links_in(const fs::path& dir) {
   using Names = std::span<const std::string_view>;

@@ -4,6 +4,7 @@
 // write there. The folder named on the command line may itself be a link (runs/ on another
 // disk); nothing the tool writes inside it may be.
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 namespace sfs {
@@ -18,6 +19,12 @@ namespace sfs {
 /// the tool's files in a folder but its records (run.log, .lock, the commit record, .stamps/,
 /// checkpoints-unfinished/). One list with the link check's.
 [[nodiscard]] bool is_committed_output(std::string_view name);
+
+/// Whether `name` is a member's preset in a parent's .member-presets/: PREFIX-K.json, K a
+/// whole number from 1 ("member" for a sweep, "realisation" for an ensemble).
+[[nodiscard]] bool is_member_preset_name(const std::string& name, const std::string& prefix);
+/// A member's preset of either kind of parent.
+[[nodiscard]] bool is_member_preset_file(const std::string& name);
 
 /// Throws ConfigError naming the first symbolic link among the paths sfsreport writes in dir:
 /// its files (preset.json, fields.h5, analysis.h5, analysis.json, report.json, index.html,

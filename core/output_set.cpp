@@ -11,6 +11,7 @@
 #include "core/folder_links.hpp"
 #include "core/json_text.hpp"
 #include "core/log.hpp"
+#include "core/run_folder.hpp"
 #include "core/run_lock.hpp"
 
 namespace sfs {
@@ -68,6 +69,27 @@ void refuse_entries_not_staged(const fs::path& folder, const fs::path& staged) {
     if (fs::is_directory(fs::symlink_status(e.path(), ec))) own.push_back(e.path().filename().string());
   refuse_nested_entries(folder, own);
   for (const auto& name : own) refuse_entries_not_staged(folder / name, staged / name);
+}
+
+/// A killed commit's folder `name` in dir, about to be replaced by the staged one, holds only the
+/// files of the set (staged) and the outputs the stage's stamp records (the old set's); a
+/// members' presets folder, which no stamp lists, only members' presets. Anything else is a
+/// user's, put there since the kill: refused, named, before anything moves.
+void refuse_files_neither_staged_nor_stamped(const fs::path& dir, const std::string& stage, const std::string& name,
+                                             const fs::path& staging) {
+  std::error_code ec;
+  if (!fs::is_directory(fs::symlink_status(dir / name, ec))) return;
+  const auto stamped = stamp_outputs(RunFolder(dir), stage);
+  for (auto it = fs::recursive_directory_iterator(dir / name, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (!fs::is_regular_file(fs::symlink_status(it->path(), ec)) || is_temporary_name(it->path())) continue;
+    const fs::path rel = fs::relative(it->path(), dir);
+    const bool ours = fs::exists(fs::symlink_status(staging / rel, ec)) ||
+                      (name == ".member-presets" ? is_member_preset_file(it->path().filename().string())
+                                                 : stamped && stamped->contains(rel.string()));
+    if (!ours)
+      throw ConfigError("'" + it->path().string() + "' is not a file sfsreport made, inside " + name + "/, which the commit a " +
+                        "killed command left (finished now) replaces as a whole: move it out of " + (dir / name).string() + " first");
+  }
 }
 
 }  // namespace
@@ -188,6 +210,14 @@ void finish_killed_commit(const fs::path& dir) {
                              "remove the record and run the stage again");
       }
     }
+    // What commit() checked before its record, checked again: since the kill, a user may have
+    // put a file or a folder into a folder the set replaces (the eleventh review's F9, F10).
+    if (fs::exists(fs::symlink_status(from, ec)))
+      for (const auto& n : names)
+        if (fs::is_directory(fs::symlink_status(from / n, ec))) {
+          refuse_entries_not_staged(dir / n, from / n);
+          refuse_files_neither_staged_nor_stamped(dir, string_value(r, "stage"), n, from);
+        }
     log::warn("finishing the commit of " + string_value(r, "stage", "a stage") + "'s outputs that a killed command left in " +
               dir.string());
     finish(dir, dir / staging, names);

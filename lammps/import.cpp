@@ -306,9 +306,11 @@ void check_box(const DumpReader& in, const DumpFrame& f, const Domain& d) {
 /// A frame's columns are those the deck's dump command names, in its order.
 void check_columns(const DumpReader& in, const DumpFrame& f, const std::vector<std::string>& want) {
   if (f.columns == want) return;
-  std::string listed;
-  for (const auto& c : want) listed += (listed.empty() ? "" : " ") + c;
-  in.fail("the frame's columns are not the deck's dump command's (" + listed + "): a dump of another deck");
+  std::size_t k = 0;
+  while (k < f.columns.size() && k < want.size() && f.columns[k] == want[k]) ++k;
+  const std::string which = k < want.size() ? "no column '" + want[k] + "' (column " + std::to_string(k + 1) + " of the deck's)"
+                                            : "an extra column '" + f.columns[k] + "'";
+  in.fail("the frame's columns are not the deck's dump command's: " + which + "; a dump of another deck");
 }
 
 ImportSummary lammps_import(const Preset& p, const RunFolder& run) {

@@ -230,6 +230,31 @@ TEST_F(Reliability, AKilledCommitIsFinishedByTheNextCommand) {
     EXPECT_NE(sfs::read_text(host / "run.log").find("kept '" + left.string() + "'"), std::string::npos) << inner;
     fs::remove_all(left);
   }
+  // The eleventh review's F9: a render killed inside its commit, then a user's file and folder
+  // put into figures/: finishing the commit replaced figures/ with them in it. Refused, kept,
+  // the commit left pending; once they are out, it is finished.
+  {
+    const fs::path killed = copy("killed-in-commit");
+    const fs::path pending = killed / ".render.tmp.99996";
+    sfs::write_text_atomic(pending / sfs::staging_marker, "sfsreport staging folder of render\n");
+    fs::copy(killed / "figures", pending / "figures", fs::copy_options::recursive);
+    sfs::write_text_atomic(killed / ".sfsreport-commit.json",
+                           json{{"stage", "render"}, {"staging", pending.filename().string()}, {"names", {"figures"}}}.dump());
+    for (const std::string mine : {"notes.txt", "mydir"}) {
+      if (mine == "notes.txt") sfs::write_text_atomic(killed / "figures" / mine, "mine");
+      else sfs::write_text_atomic(killed / "figures" / mine / "f", "mine");
+      u = run_binary({"--quiet", "report", killed.string()});
+      EXPECT_EQ(u.exit_code, 2) << mine << ": " << u.output;
+      EXPECT_NE(u.output.find("figures/" + mine + (mine == "mydir" ? "' is a folder" : "' is not a file sfsreport made")), std::string::npos)
+          << u.output;
+      EXPECT_TRUE(fs::exists(killed / "figures" / mine)) << mine;
+      EXPECT_TRUE(fs::exists(killed / ".sfsreport-commit.json"));
+      fs::remove_all(killed / "figures" / mine);
+    }
+    u = run_binary({"--quiet", "report", killed.string()});
+    EXPECT_EQ(u.exit_code, 0) << u.output;
+    EXPECT_FALSE(fs::exists(killed / ".sfsreport-commit.json"));
+  }
   const fs::path staged_only = host / ".render.tmp.56";
   sfs::write_text_atomic(staged_only / sfs::staging_marker, "sfsreport staging folder of render\n");
   sfs::write_text_atomic(staged_only / "figures" / "a.png", "png");
