@@ -3,10 +3,12 @@
 #include "report/report_currency.hpp"
 
 #include <algorithm>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <vector>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "core/child_process.hpp"
@@ -239,28 +241,46 @@ void run_render(const RunFolder& run, const Preset& preset, const StageOptions& 
     // settings are named instead (a MESA_GL_VERSION_OVERRIDE=1.0 made each try crash).
     if (const std::string note = render::OffscreenWindow::mesa_settings_note(); !note.empty())
       throw ConfigError("render: Mesa made no OpenGL 3.2 context (OSMesa)" + note);
-    if (!on_path("xvfb-run"))
-      throw RuntimeError("render: no OSMesa context can be made and xvfb-run (package xvfb) is missing");
-    log::info("render: OSMesa unavailable; falling back to Xvfb (xvfb-run, SFS_GL_BACKEND=glx)");
+    if (!on_path("Xvfb"))
+      throw RuntimeError("render: no OSMesa context can be made and Xvfb (package xvfb) is missing");
+    log::info("render: OSMesa unavailable; falling back to Xvfb (SFS_GL_BACKEND=glx)");
     const std::string self = self_executable();
     bool ok = false;
-    // A display number from our pid: xvfb-run -a reuses :99 at once after a server exits,
-    // and a client can then meet the old socket ("bad X server connection").
-    // -noreset: an X server resets when its last client leaves, and every figure opens and
-    // closes its own connection, so the next figure's XOpenDisplay could land in the reset
-    // ("bad X server connection"; 1 run in 3 on a loaded 2-core machine, 0 in 25 with it).
-    // Up to three tries all the same, on other displays, for a server that fails to start.
+    // The X server is started here, not by xvfb-run: it gets none of this command's
+    // descriptors (the folder's lock, handed to the render child only) and dies with it
+    // (PR_SET_PDEATHSIG). Started by xvfb-run, it inherited the lock and outlived a killed
+    // render, and the folder stayed "in use" until it was killed by hand (the eleventh
+    // review's M2, M3). A display number from our pid; -noreset: an X server resets when its
+    // last client leaves, and every figure opens and closes its own connection, so the next
+    // figure's XOpenDisplay could land in the reset ("bad X server connection"; 1 run in 3 on a
+    // loaded 2-core machine, 0 in 25 with it). Up to three tries, on other displays, for a
+    // server that fails to start.
     for (int attempt = 0; attempt < 3 && !ok; ++attempt) {
-      std::vector<std::string> argv = {"xvfb-run", "-a", "-n", std::to_string(100 + (::getpid() + 37 * attempt) % 800),
-                                             "-s", "-screen 0 1280x1024x24 -noreset",
-                                             "env", "SFS_GL_BACKEND=glx", self, "-q", "render", run.dir().string(), "--force"};
-      // The child renders with this command's preset (and commits its own figures).
-      for (const auto& s : o.overrides) argv.insert(argv.end(), {"--set", s});
-      SpawnOptions child;
-      if (o.lock) child.env = {o.lock->child_environment()}, child.keep_fds = o.lock->descriptors();
-      ok = run_process(argv, child) == 0;
-      if (!ok) log::warn("render under Xvfb failed (display attempt " + std::to_string(attempt + 1) + ")" +
-                         (attempt < 2 ? "; trying another display" : ""));
+      const int display = 100 + (::getpid() + 37 * attempt) % 800;
+      std::string display_name = std::to_string(display);
+      display_name.insert(0, 1, ':');  // (not ":" + to_string(): GCC 12's false -Wrestrict)
+      const Child server = spawn({"Xvfb", display_name, "-screen", "0", "1280x1024x24", "-noreset", "-nolisten", "tcp"});
+      // Ready once its socket is there (10 s at most), unless it ended (the display was taken).
+      const fs::path socket = "/tmp/.X11-unix/X" + std::to_string(display);
+      bool ready = false, ended = false;
+      for (int waited = 0; waited < 1000 && !ready && !ended; ++waited) {
+        int status = 0;
+        ended = ::waitpid(server.pid, &status, WNOHANG) == server.pid;
+        ready = !ended && fs::exists(socket);
+        if (!ready && !ended) ::usleep(10000);
+      }
+      if (ready) {
+        std::vector<std::string> argv = {"env", "DISPLAY=" + display_name, "SFS_GL_BACKEND=glx", self, "-q", "render",
+                                         run.dir().string(), "--force"};
+        // The child renders with this command's preset (and commits its own figures).
+        for (const auto& s : o.overrides) argv.insert(argv.end(), {"--set", s});
+        SpawnOptions child;
+        if (o.lock) child.env = {o.lock->child_environment()}, child.keep_fds = o.lock->descriptors();
+        ok = run_process(argv, child) == 0;
+      }
+      if (!ended) ::kill(server.pid, SIGTERM), (void)wait_for(server);
+      if (!ok) log::warn("render under Xvfb failed (display " + display_name + (ready ? "" : ", whose server did not start") +
+                         ")" + (attempt < 2 ? "; trying another display" : ""));
     }
     if (!ok) throw RuntimeError("render: the Xvfb fallback failed three times (see run.log)" + render::OffscreenWindow::mesa_settings_note());
   }, o.record_preset ? &preset : nullptr);

@@ -9,7 +9,7 @@
 //
 // Backends: SFS_GL_BACKEND=glx uses VTK's own X window (off-screen) on the DISPLAY --
 // the Xvfb fallback, which the render stage picks by itself when no OSMesa context can be
-// made (it re-runs itself under xvfb-run); anything else is OSMesa.
+// made (it re-runs itself on an Xvfb server of its own); anything else is OSMesa.
 #include <memory>
 #include <string>
 

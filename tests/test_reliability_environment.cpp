@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -125,4 +126,31 @@ TEST_F(Reliability, AWorkerThreadsStackOverflowIsReportedToo) {
   if (r.exit_code == 0) return;
   EXPECT_EQ(r.exit_code, 128 + SIGSEGV) << r.output;
   EXPECT_NE(r.output.find("sfsreport build crashed (SIGSEGV"), std::string::npos) << r.output;
+}
+
+TEST_F(Reliability, AKilledRenderOnXvfbLeavesNoServerHoldingTheFolder) {
+  // The eleventh review's M2: on the Xvfb fallback, a render killed with SIGKILL left its X
+  // server (started by xvfb-run, holding the folder's lock descriptors) running, and every later
+  // command on the folder was refused as "in use" until it was killed by hand. The tool starts
+  // the server itself now, with none of its descriptors, and it dies with the tool.
+  if (std::system("command -v Xvfb >/dev/null 2>&1") != 0) GTEST_SKIP() << "Xvfb (package xvfb) not installed";
+  const fs::path run = copy("xvfb-killed");
+  const pid_t pid = start_binary({"render", run.string(), "--force"}, -1, {"SFS_OSMESA_DISABLE=1"});
+  bool on_xvfb = false;
+  for (int i = 0; i < 600 && !on_xvfb; ++i) {
+    ::usleep(20000);
+    on_xvfb = fs::exists(run / "run.log") && sfs::read_text(run / "run.log").find("falling back to Xvfb") != std::string::npos;
+  }
+  ASSERT_TRUE(on_xvfb);
+  ::usleep(1500000);  // the server up, the child rendering
+  ::kill(pid, SIGKILL);
+  (void)finish_binary(pid);
+  // Nothing of it holds the folder: the next command takes the lock (within a few seconds, the
+  // time its children take to see their parent gone).
+  sfs::test::CommandResult r{1, ""};
+  for (int i = 0; i < 50 && r.exit_code != 0; ++i) {
+    r = run_binary({"--quiet", "analyze", run.string()});
+    if (r.exit_code != 0) ::usleep(100000);
+  }
+  EXPECT_EQ(r.exit_code, 0) << r.output;
 }
