@@ -1,7 +1,5 @@
 #include "app/stages.hpp"
 
-#include "report/report_currency.hpp"
-
 #include <algorithm>
 #include <csignal>
 #include <cstdlib>
@@ -20,6 +18,7 @@
 #include "core/output_set.hpp"
 #include "analysis/analyze.hpp"
 #include "render/offscreen_window.hpp"
+#include "report/report_currency.hpp"
 #include "render/render_stage.hpp"
 #include "report/compare_report.hpp"
 #include "report/run_report.hpp"
@@ -237,10 +236,8 @@ void run_render(const RunFolder& run, const Preset& preset, const StageOptions& 
     // The fallback: no OSMesa context here, so run this stage again under Xvfb with VTK's
     // own GLX window (the GLX shim then forwards to the real libGLX). The child is started
     // from an argument vector: the run folder's name never meets a shell.
-    // With Mesa's own settings given, the Xvfb fallback's GLX is the same Mesa under them: the
-    // settings are named instead (a MESA_GL_VERSION_OVERRIDE=1.0 made each try crash).
-    if (const std::string note = render::OffscreenWindow::mesa_settings_note(); !note.empty())
-      throw ConfigError("render: Mesa made no OpenGL 3.2 context (OSMesa)" + note);
+    // (With Mesa's own settings given, no context is refused before any work, by
+    // render::check_render_environment: the fallback's GLX would be the same Mesa.)
     if (!on_path("Xvfb"))
       throw RuntimeError("render: no OSMesa context can be made and Xvfb (package xvfb) is missing");
     log::info("render: OSMesa unavailable; falling back to Xvfb (SFS_GL_BACKEND=glx)");

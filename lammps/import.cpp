@@ -75,8 +75,7 @@ struct ExpectedCell {
   double lo[3] = {}, hi[3] = {};     ///< a centre's bounds, one skin beyond the engine's domain
 };
 
-ExpectedCell expected_cell(const Preset& p) {
-  const System s = build_cell(p);
+ExpectedCell expected_cell(const Preset& p, const System& s) {
   const auto& q = s.particles();
   ExpectedCell c;
   c.atoms = static_cast<std::int64_t>(q.size());
@@ -324,6 +323,8 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   // decks the export writes for this preset (from a settled packing or from the poured cell),
   // command by command as LAMMPS reads them: nothing the deck's header says is trusted for it
   // (the ninth review's F2, F3: a header's record could be rewritten or deleted with the edit).
+  // (The same cell gives the counts, ids and wall grains the dumps are checked against, and the
+  // flat walls as the deck ran them: sim/cell_builder.hpp makes them with the driving.)
   System exported_cell = build_cell(p);
   set_driving(exported_cell, p);
   if (const std::string why = deck_commands_differ(deck_in, {lammps_deck(p, exported_cell, true), lammps_deck(p, exported_cell, false)});
@@ -353,11 +354,11 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   const Domain& dom = cfg.domain;
   const double mu = cfg.law.mu;
   // Counts and ids are checked against this before anything of a frame is allocated.
-  const ExpectedCell cell = expected_cell(p);
+  const ExpectedCell cell = expected_cell(p, exported_cell);
   // The cell's flat walls, as the deck ran them (sim/cell_builder.hpp makes them with the driving).
-  System plane_cell(system_config(p));
-  set_driving(plane_cell, p);
-  const std::vector<PlaneWall> planes = plane_cell.planes();
+  const std::vector<PlaneWall> planes = exported_cell.planes();
+  // The columns the deck's dump commands name, no more (the eleventh review's D7).
+  const std::vector<std::string> atom_columns = lammps_atom_dump_columns(planes.size()), contact_columns = lammps_contact_dump_columns();
 
   ImportSummary sum;
   std::unique_ptr<cg::CoarseGrainer> grainer;
@@ -396,9 +397,8 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
     last_step = fa.step;
     check_box(atoms_in, fa, dom);
     check_box(contacts_in, fc, dom);
-    // The columns the deck's dump commands name, no more (the eleventh review's D7).
-    check_columns(atoms_in, fa, lammps_atom_dump_columns(planes.size()));
-    check_columns(contacts_in, fc, lammps_contact_dump_columns());
+    check_columns(atoms_in, fa, atom_columns);
+    check_columns(contacts_in, fc, contact_columns);
     if (fc.rows > max_contacts_per_atom * cell.atoms)
       contacts_in.fail("the frame lists " + std::to_string(fc.rows) + " contacts, more than " +
                        std::to_string(max_contacts_per_atom) + " per atom of the preset's cell: not a dump of its deck");

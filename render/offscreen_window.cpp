@@ -11,6 +11,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -44,11 +45,23 @@ bool osmesa_context_can_be_made() {
   return true;
 }
 
+/// osmesa_context_can_be_made, asked in a child process (below).
+bool osmesa_probe();
+
 }  // namespace
 
 bool OffscreenWindow::osmesa_available() {
   const char* off = std::getenv("SFS_OSMESA_DISABLE");
   if (off && std::string(off) == "1") return false;
+  // Asked once per process (a command's settings check, then its render stage).
+  static std::optional<bool> answer;
+  if (!answer) answer = osmesa_probe();
+  return *answer;
+}
+
+namespace {
+
+bool osmesa_probe() {
   // Asked in a child process: Mesa crashes on some settings (GALLIUM_DRIVER=bogus dies with
   // SIGSEGV inside OSMesaCreateContextAttribs), and a crash there must become a message here.
   // The child only makes and drops a context, then leaves with _exit (no atexit handler, no
@@ -68,18 +81,20 @@ bool OffscreenWindow::osmesa_available() {
     if (done < 0 && errno != EINTR) throw RuntimeError(std::string("render: the OSMesa probe was lost: ") + std::strerror(errno));
     if (waited_ms > 60000) {
       ::kill(child, SIGKILL), ::waitpid(child, &status, 0);
-      throw RuntimeError("render: Mesa made no OpenGL context in 60 s" + mesa_settings_note());
+      throw RuntimeError("render: Mesa made no OpenGL context in 60 s" + OffscreenWindow::mesa_settings_note());
     }
     ::usleep(10000);
   }
   if (WIFSIGNALED(status)) {
     const std::string what = "render: Mesa crashed (" + signal_name(WTERMSIG(status)) + ") while making an OpenGL context";
     // Mesa's own settings are then the likely cause, and the user's to change.
-    if (!mesa_environment().empty()) throw ConfigError(what + mesa_settings_note());
+    if (!mesa_environment().empty()) throw ConfigError(what + OffscreenWindow::mesa_settings_note());
     throw RuntimeError(what + " (the Mesa of libosmesa6 may be broken here)");
   }
   return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
+
+}  // namespace
 
 std::string OffscreenWindow::mesa_settings_note() {
   const std::string set = mesa_environment();

@@ -81,6 +81,11 @@ TEST_F(Reliability, AMesaThatCrashesOnItsSettingsIsNamedNotACrash) {
   EXPECT_EQ(w.exit_code, 0) << w.output;
   EXPECT_EQ(w.output, "");
   EXPECT_NE(sfs::read_text(run / "run.log").find("warning: Mesa: Warning: extension 'GL_ARB_vertex_array_object'"), std::string::npos);
+  // A driver this Mesa has, or none named, is taken: no setting of Mesa's is refused as such.
+  for (const std::string value : {"llvmpipe", ""}) {
+    const auto ok = run_binary({"--quiet", "render", run.string(), "--force"}, -1, {"GALLIUM_DRIVER=" + value});
+    EXPECT_EQ(ok.exit_code, 0) << value << ": " << ok.output;
+  }
   // A build refuses before it simulates.
   const fs::path fresh = run.parent_path() / "mesa-fresh";
   const auto b = run_binary(with_small_ci("build", {"-o", fresh.string()}), -1, {"GALLIUM_DRIVER=bogus"});
