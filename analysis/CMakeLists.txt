@@ -1,6 +1,7 @@
 # sfs::analysis — strain rate, SFS basis, ratios, fits, errors and time axis (design document, "Analysis").
 add_library(sfs_analysis
   analyze.cpp
+  block_memory.cpp
   checks.cpp
   erf_fit.cpp
   estimate.cpp

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "analysis/block_memory.hpp"
 #include "analysis/checks.hpp"
 #include "analysis/resampling.hpp"
 #include "analysis/systematics.hpp"
@@ -132,6 +133,13 @@ PassInputs fit_inputs(const Fields& f, const std::vector<Fields>& loo, const Pre
   return pass_inputs(first, map_errors(reps), p);
 }
 
+/// The numbers of the flow's profile, by JSON pointer in the summary: W(z) and the zone's
+/// centre at every height, the zone at mid-height, alpha_W and its prefactor.
+bool flow_profile_number(const std::string& k) {
+  return k.starts_with("/width_profile/") || k.starts_with("/shear_zone/") || k == "/width_exponent/alpha_W" ||
+         k == "/width_exponent/alpha_W_prefactor";
+}
+
 }  // namespace
 
 PassInputs fit_inputs(const Fields& window, const Preset& p) {
@@ -159,12 +167,46 @@ AnalysisResult analyze_fields(const Fields& whole, const Preset& p) {
   json values = R.nominal.values;
   std::map<std::string, double> stat;
   json blocking = nullptr, spatial_info = nullptr;
+  BlockMemory memory;
+  double widen = 1.0;
   if (blocks) {
     std::vector<Estimate> reps;
     std::vector<json> rv;
     for (const auto& g : loo) reps.push_back(estimate(g, p, in)), rv.push_back(reps.back().values);
     stat = jackknife_errors(rv);
+    // The spatial jackknife: tiles of cells left out of the whole window's pass in turn; its
+    // error stands where it exceeds the time blocks' (frozen heterogeneity, resampling.hpp).
+    // Counts are left to the blocks: leaving cells out changes them by construction.
+    // Only tiles that hold analysed cells are resamples: an empty one would repeat the
+    // nominal pass and shrink the error. The tiles barely move the velocity fits (the sheets
+    // and W(z) use every bin of a height), so alpha_W and the zone's shape keep the blocks'.
+    constexpr int patch = 4, tiles = 16;
+    const auto tile = spatial_tiles(f.grid.nz(), f.grid.nx(), patch, tiles);
+    std::vector<char> holds(tiles, 0);
+    for (std::size_t k = 0; k < tile.size(); ++k)
+      if (R.nominal.cells.valid[k] > 0) holds[static_cast<std::size_t>(tile[k])] = 1;
+    std::vector<json> sv;
+    for (int g = 0; g < tiles; ++g) {
+      if (!holds[static_cast<std::size_t>(g)]) continue;
+      PassInputs out = in;
+      out.excluded.assign(tile.size(), 0);
+      for (std::size_t k = 0; k < tile.size(); ++k) out.excluded[k] = tile[k] == g;
+      sv.push_back(estimate(f, p, out).values);
+    }
+    const auto spatial = jackknife_errors(sv);
     const auto fine = stat;
+    // The blocks' memory (block_memory.hpp). The flow's profile (W(z), the zone's centre and
+    // span, alpha_W: the erf fits use every bin of a height, so the tiles barely move them)
+    // has the time blocks as its only real error source, so its errors must carry the
+    // blocks' memory: it is pooled over the profile's numbers and widens their block errors.
+    // The other numbers keep the larger of the blocks' and the tiles' errors: on the slow
+    // soft cell that already covers the realisations' scatter, and widening it as well
+    // overstated kappa's error 1.6-fold (docs/validation.md, "The slow soft cell"). The
+    // per-cell errors are not widened: they weight the fits and mark undetermined cells.
+    memory = memory_of_replicates(rv, flow_profile_number);
+    widen = memory_factor(memory);
+    for (auto& [k, e] : stat)
+      if (flow_profile_number(k)) e *= widen;
     R.cell_errors = map_errors(reps);
     // The blocking test: merged pairs of blocks; the larger error stands.
     if (K >= 8) {
@@ -186,26 +228,6 @@ AnalysisResult analyze_fields(const Fields& whole, const Preset& p) {
       blocking = {{"pairs", pairs.blocks.size()}, {"larger_with_pairs", larger}, {"compared", compared},
                   {"kappa_ratio", ratio_at("/width_exponent/kappa")}, {"alpha_W_ratio", ratio_at("/width_exponent/alpha_W")}};
     }
-    // The spatial jackknife: tiles of cells left out of the whole window's pass in turn; its
-    // error stands where it exceeds the time blocks' (frozen heterogeneity, resampling.hpp).
-    // Counts are left to the blocks: leaving cells out changes them by construction.
-    // Only tiles that hold analysed cells are resamples: an empty one would repeat the
-    // nominal pass and shrink the error. The tiles never move the velocity fits (the sheets
-    // and W(z) use every bin of a height), so alpha_W and the zone's shape keep the blocks'.
-    constexpr int patch = 4, tiles = 16;
-    const auto tile = spatial_tiles(f.grid.nz(), f.grid.nx(), patch, tiles);
-    std::vector<char> holds(tiles, 0);
-    for (std::size_t k = 0; k < tile.size(); ++k)
-      if (R.nominal.cells.valid[k] > 0) holds[static_cast<std::size_t>(tile[k])] = 1;
-    std::vector<json> sv;
-    for (int g = 0; g < tiles; ++g) {
-      if (!holds[static_cast<std::size_t>(g)]) continue;
-      PassInputs out = in;
-      out.excluded.assign(tile.size(), 0);
-      for (std::size_t k = 0; k < tile.size(); ++k) out.excluded[k] = tile[k] == g;
-      sv.push_back(estimate(f, p, out).values);
-    }
-    const auto spatial = jackknife_errors(sv);
     int spatial_larger = 0, spatial_compared = 0;
     for (auto& [k, e] : stat) {
       const auto it = spatial.find(k);
@@ -254,9 +276,10 @@ AnalysisResult analyze_fields(const Fields& whole, const Preset& p) {
   s["theta_source"] = R.nominal.theta_source;
   s["errors"] = blocks
                     ? json{{"source", "time blocks"}, {"blocks", K},
-                           {"method", "jackknife over leave-one-block-out windows; the larger of the errors from the blocks, "
-                                      "from merged pairs of blocks (blocking test) and from tiles of cells (spatial jackknife)"},
-                           {"blocking", blocking}, {"spatial", spatial_info}}
+                           {"method", "jackknife over leave-one-block-out windows (the flow's profile's widened by the blocks' "
+                                      "memory); the larger of that, the error from merged pairs of blocks (blocking test) and "
+                                      "the error from tiles of cells (spatial jackknife)"},
+                           {"memory", memory_json(memory, widen)}, {"blocking", blocking}, {"spatial", spatial_info}}
                     : json{{"source", "cells"}, {"blocks", K},
                            {"method", "least-squares errors treating neighbouring cells as independent: understated "
                                       "(no time blocks in fields.h5; re-run simulate or lammps import to get them)"}};

@@ -195,6 +195,31 @@ std::map<std::string, double> jackknife_errors(const std::vector<json>& replicat
   return out;
 }
 
+BlockMemory memory_of_replicates(const std::vector<json>& replicates, const std::function<bool(const std::string&)>& pooled) {
+  std::map<std::string, std::vector<double>> series;
+  for (const auto& r : replicates)
+    for (const auto& [k, v] : numeric_leaves(r))
+      if (!not_an_estimate(k.substr(k.rfind('/') + 1)) && pooled(k)) series[k].push_back(v);
+  std::vector<std::vector<double>> pseudo;
+  for (const auto& [k, v] : series)
+    if (v.size() == replicates.size()) pseudo.push_back(pseudo_values(v));
+  return block_memory(pseudo);
+}
+
+json memory_json(const BlockMemory& m, double factor) {
+  return {{"tau", m.tau},
+          {"phi", m.phi},
+          {"lags_fitted", m.lags},
+          {"rho", m.rho},
+          {"numbers_pooled", m.series},
+          {"blocks", m.blocks},
+          {"factor", factor},
+          {"rule", "the autocorrelation across blocks of the jackknife's pseudo-values, pooled over the flow's "
+                   "profile (W(z) and the zone's centre at every height, the zone at mid-height, alpha_W; each standardised), fitted at lags 1..K/4 as an AR(1) series of lag-1 correlation phi shows it "
+                   "once its mean is subtracted; tau, that series' variance of the mean over the naive jackknife's; "
+                   "those numbers' time-block errors are multiplied by sqrt(tau)"}};
+}
+
 std::vector<double> jackknife_map(const std::vector<const std::vector<double>*>& reps) {
   if (reps.empty()) return {};
   const std::size_t n = reps.front()->size();

@@ -9,17 +9,20 @@
 // the spread understates the error. So the analysis also resamples the K/2 blocks of merged
 // pairs and keeps the larger of the two errors (a blocking test, Flyvbjerg and Petersen
 // 1989); the lag-1 autocorrelation of the block means says how correlated the blocks are
-// (time_axis.hpp).
+// (time_axis.hpp). The flow's profile, whose only error source is the time blocks, has its
+// block errors widened by the blocks' measured memory first (block_memory.hpp).
 // Time blocks cannot see what does not change in time: a packing's frozen stress
 // heterogeneity differs from one realisation to the next but not from block to block, and it
 // scatters the cells about the fits. A spatial jackknife sees it: the whole window's pass is
 // repeated with one tile of cells left out at a time (spatial_tiles), and where its error of
 // a number exceeds the time blocks' error, it stands.
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "analysis/block_memory.hpp"
 #include "core/fields.hpp"
 
 namespace sfs::analysis {
@@ -56,6 +59,15 @@ namespace sfs::analysis {
 /// Jackknife standard error of every numeric leaf of the replicates' trees (a leaf missing
 /// or null in some replicates uses those that have it; with fewer than two, none).
 [[nodiscard]] std::map<std::string, double> jackknife_errors(const std::vector<nlohmann::json>& replicates);
+
+/// The blocks' memory pooled over the estimates of leave-one-block-out replicates that
+/// `pooled` selects by JSON pointer (their pseudo-values, block_memory.hpp): settings, grid
+/// heights, errors and numbers missing from any replicate are left out.
+[[nodiscard]] BlockMemory memory_of_replicates(const std::vector<nlohmann::json>& replicates,
+                                               const std::function<bool(const std::string&)>& pooled);
+
+/// The memory as analysis.json's errors.memory records it, with the factor applied.
+[[nodiscard]] nlohmann::json memory_json(const BlockMemory& m, double factor);
 
 /// Jackknife standard error per cell of replicate maps (NaN cells skipped).
 [[nodiscard]] std::vector<double> jackknife_map(const std::vector<const std::vector<double>*>& replicates);

@@ -246,7 +246,8 @@ json time_axis(const std::vector<Estimate>& blocks, const std::vector<FieldBlock
                                   {"mu_eff (median over the zone)", rm}})
       if (std::isfinite(r) && r > correlated_blocks)
         warnings.push_back(std::string("time blocks may be too short to be independent: the lag-1 autocorrelation of ") + name +
-                           " is " + prose::format_number(r) + " (about -1/K for independent blocks); errors may be understated");
+                           " is " + prose::format_number(r) + " (about -1/K for independent blocks); errors may be understated (the flow's "
+                           "profile's are widened by the blocks' memory, errors.memory; the others are not)");
   }
   out["warnings"] = warnings;
   return out;

@@ -168,7 +168,13 @@ std::string render_report_html(const json& r) {
       {"notes", notes},
       {"comparison", comparison_view(r.at("paper_comparison"))},
       {"checks_summary", std::to_string(passed) + " of " + std::to_string(applicable) + " applicable checks pass"},
-      {"errors_text", "Errors: " + errs.at("method").get<std::string>() + " (" + errs.at("blocks").dump() + " time blocks). "
+      {"errors_text", "Errors: " + errs.at("method").get<std::string>() + " (" + errs.at("blocks").dump() + " time blocks" +
+                          (errs.contains("memory") ? "; the flow's profile's block errors widened ×" +
+                                                         format_json_value(errs.at("memory").at("factor"), 2) +
+                                                         " for the blocks' memory (variance factor tau = " +
+                                                         format_json_value(errs.at("memory").at("tau"), 2) + ")"
+                                                   : std::string()) +
+                          "). "
                       "Values read value ± statistical ± systematic (sys); the systematic error is the quadrature sum of "
                       "the half-ranges below."},
       {"budget", budget_view(r.at("systematics"))},

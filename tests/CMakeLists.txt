@@ -31,7 +31,7 @@ endfunction()
 # Pure functions and file formats: seconds.
 sfs_test_executable(sfs_unit_tests unit
   SOURCES test_preset.cpp test_fields.cpp test_atomic.cpp test_hertz.cpp test_pair_kernels.cpp test_fits_and_basis.cpp
-          test_analyze.cpp test_prose_numbers.cpp test_preset_notes.cpp
+          test_analyze.cpp test_block_memory.cpp test_prose_numbers.cpp test_preset_notes.cpp
   LIBS sfs::core sfs::sim sfs::exact_fp sfs::analysis)
 target_include_directories(sfs_unit_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 

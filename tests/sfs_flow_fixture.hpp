@@ -8,8 +8,10 @@
 // the SFS form in the exact sheet basis: sigma22 = sigma33 = P(z), sigma11 = 0.9 P,
 // sigma12 = sigma13 = 0, sigma23 = mu(theta) P with mu = mu0 (1 - kappa theta^2 / 2), so
 // alpha_W = alpha and kappa are known exactly, and so is theta in every cell.
-// With blocks > 0 the window is K time blocks, each with independent Gaussian noise of the
-// given standard deviations on mu_eff and on the flow (in units of the driving).
+// With blocks > 0 the window is K time blocks, each with Gaussian noise of the given standard
+// deviations on mu_eff and on the flow (in units of the driving): independent from block to
+// block, or with `memory` > 0 each cell's noise an AR(1) series over the blocks, whose lag-k
+// correlation is memory^k (a flow that remembers its last blocks).
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -31,6 +33,7 @@ struct SfsFlow {
   double mu_noise = 0.0;  ///< standard deviation of mu_eff per cell and block
   double v_noise = 0.0;   ///< standard deviation of the flow per cell and block / driving
   int blocks = 0;         ///< time blocks (0: a schema-1 window without blocks)
+  double memory = 0.0;    ///< lag-1 correlation of each cell's noise from block to block
   unsigned seed = 1;
 };
 
@@ -80,7 +83,17 @@ inline Fields sfs_flow_fields(const SfsFlow& s, const Preset& p) {
   std::mt19937_64 rng(s.seed);
   std::normal_distribution<double> eps(0.0, 1.0);
   std::vector<FieldBlock> blocks(static_cast<std::size_t>(K));
+  // Each cell's noise in the block before (AR(1) state): the flow's, then mu_eff's. The first
+  // block draws it whole, so that every block's noise has the same variance.
+  std::vector<double> flow_noise(f.grid.nz() * f.grid.nx(), 0.0), mu_noise(flow_noise.size(), 0.0);
+  int block = 0;
+  const auto remembered = [&](double& previous) {
+    const double fresh = eps(rng);
+    previous = block == 0 ? fresh : s.memory * previous + std::sqrt(1.0 - s.memory * s.memory) * fresh;
+    return previous;
+  };
   for (int b = 0; b < K; ++b) {
+    block = b;
     auto& fb = blocks[static_cast<std::size_t>(b)];
     fb.samples = f.samples / K;
     fb.t_start = f.t_start + (f.t_end - f.t_start) * b / K;
@@ -106,7 +119,8 @@ inline Fields sfs_flow_fields(const SfsFlow& s, const Preset& p) {
           g = std::fabs(A) * 2.0 / std::sqrt(std::numbers::pi) * std::exp(-e * e) / W / std::cos(theta);
           sign = A < 0 ? -1.0 : 1.0;
         }
-        flow += s.v_noise * std::fabs(V) * eps(rng);
+        const std::size_t cell = k * f.grid.nx() + i;
+        flow += s.v_noise * std::fabs(V) * remembered(flow_noise[cell]);
         if (linear) {
           fb.arrays.at("velocity")(k, i, 1) = flow;
         } else {
@@ -114,7 +128,7 @@ inline Fields sfs_flow_fields(const SfsFlow& s, const Preset& p) {
           fb.arrays.at("velocity")(k, i, 1) = flow * u;
         }
         const auto basis = analysis::sfs_basis_at(theta, sign, (linear ? 1.0 : u) * g);
-        const double mu = s.mu0 * (1.0 - 0.5 * s.kappa * theta * theta) + s.mu_noise * eps(rng);
+        const double mu = s.mu0 * (1.0 - 0.5 * s.kappa * theta * theta) + s.mu_noise * remembered(mu_noise[cell]);
         const auto sigma = analysis::from_sfs(basis, {0.9 * P, P, P, 0.0, 0.0, mu * P});
         for (int q = 0; q < 6; ++q) fb.arrays.at("stress_contact")(k, i, q) = sigma[q];
       }

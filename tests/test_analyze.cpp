@@ -166,6 +166,38 @@ TEST(Analyze, BlockErrorsRecoverTheNoiseAndCoverTheTruth) {
   EXPECT_GE(a2, 34) << "alpha_W within 2 errors in " << a2 << " of " << runs;
 }
 
+TEST(Analyze, FlowErrorsCoverTheTruthWhenBlocksRemember) {
+  // Noise with memory: each cell's noise an AR(1) series over the 20 blocks, lag-1
+  // correlation 0.6 (the variance of a mean 3.7 times the independent blocks' estimate). The
+  // flow's profile errors carry the blocks' memory (analysis/block_memory.hpp): alpha_W and W
+  // at mid-height within one reported error of the truth about 68 % of the time, within two
+  // about 95 %. Without the memory (the factor held at 1) alpha_W fell within one error in 17
+  // and within two in 35 of the 40 runs, W in 19 and 32: the test fails.
+  const Preset p = test::sfs_flow_preset();
+  const int runs = 40, K = 20;
+  int a1 = 0, a2 = 0, w1 = 0, w2 = 0;
+  for (int seed = 1; seed <= runs; ++seed) {
+    test::SfsFlow s;
+    s.blocks = K, s.mu_noise = 0.03, s.v_noise = 0.02, s.memory = 0.6, s.seed = static_cast<unsigned>(seed);
+    const auto r = analysis::analyze_fields(test::sfs_flow_fields(s, p), p);
+    const auto& w = r.summary.at("width_exponent");
+    const auto& zone = r.summary.at("shear_zone");
+    const double z = zone.at("z_mid").get<double>();
+    const double W_true = test::synthetic_sheets(s, p).W(z);
+    const double da = std::fabs(w.at("alpha_W").get<double>() - s.alpha) / w.at("alpha_W_err").get<double>();
+    const double dw = std::fabs(zone.at("width_mid").get<double>() - W_true) / zone.at("width_mid_err").get<double>();
+    a1 += da < 1.0, a2 += da < 2.0, w1 += dw < 1.0, w2 += dw < 2.0;
+    EXPECT_GT(r.summary.at("errors").at("memory").at("factor").get<double>(), 1.0);
+  }
+  std::printf("coverage with memory: alpha_W %d %d, W_mid %d %d of %d\n", a1, a2, w1, w2, runs);
+  EXPECT_GE(a1, 20) << "alpha_W within 1 error in " << a1 << " of " << runs;
+  EXPECT_LE(a1, 34) << "alpha_W within 1 error in " << a1 << " of " << runs;
+  EXPECT_GE(a2, 34) << "alpha_W within 2 errors in " << a2 << " of " << runs;
+  EXPECT_GE(w1, 20) << "W_mid within 1 error in " << w1 << " of " << runs;
+  EXPECT_LE(w1, 34) << "W_mid within 1 error in " << w1 << " of " << runs;
+  EXPECT_GE(w2, 34) << "W_mid within 2 errors in " << w2 << " of " << runs;
+}
+
 TEST(Analyze, WithoutBlocksErrorsComeFromCellsAndSaySo) {
   const Preset p = test::sfs_flow_preset();
   test::SfsFlow s;
