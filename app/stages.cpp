@@ -275,7 +275,7 @@ void run_render(const RunFolder& run, const Preset& preset, const StageOptions& 
         if (o.lock) child.env = {o.lock->child_environment()}, child.keep_fds = o.lock->descriptors();
         ok = run_process(argv, child) == 0;
       }
-      if (!ended) ::kill(server.pid, SIGTERM), (void)wait_for(server);
+      if (!ended) (void)stop(server, 5.0);  // an X server that ignores SIGTERM is killed, not waited on
       if (!ok) log::warn("render under Xvfb failed (display " + display_name + (ready ? "" : ", whose server did not start") +
                          ")" + (attempt < 2 ? "; trying another display" : ""));
     }

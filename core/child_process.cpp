@@ -122,6 +122,23 @@ int wait_for(Child c) {
   return 127;
 }
 
+int stop(Child c, double grace_seconds) {
+  ::kill(c.pid, SIGTERM);
+  for (double waited = 0; waited < grace_seconds; waited += 0.01) {
+    int status = 0;
+    const pid_t r = ::waitpid(c.pid, &status, WNOHANG);
+    if (r == c.pid) {
+      if (WIFEXITED(status)) return WEXITSTATUS(status);
+      if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+      return 127;
+    }
+    if (r < 0 && errno != EINTR) return 127;
+    ::usleep(10000);
+  }
+  ::kill(c.pid, SIGKILL);
+  return wait_for(c);
+}
+
 int run_process(const std::vector<std::string>& argv, const SpawnOptions& options) { return wait_for(spawn(argv, options)); }
 
 bool on_path(const std::string& program) { return program.find('/') == std::string::npos && program_file(program); }

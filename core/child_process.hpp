@@ -30,6 +30,11 @@ struct SpawnOptions {
 /// Waits for the child; its exit code (128 + signal when killed).
 int wait_for(Child c);
 
+/// Ends the child: SIGTERM, then SIGKILL if it has not ended within `grace_seconds` (a child
+/// that ignores SIGTERM, such as an X server stuck in its own shutdown, is never waited on
+/// for ever). Its exit code as wait_for gives it.
+int stop(Child c, double grace_seconds);
+
 /// spawn then wait_for.
 int run_process(const std::vector<std::string>& argv, const SpawnOptions& options = {});
 

@@ -3,6 +3,7 @@
 // command, and ends by its own signal.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -158,4 +159,19 @@ TEST_F(Reliability, AKilledRenderOnXvfbLeavesNoServerHoldingTheFolder) {
     if (r.exit_code != 0) ::usleep(100000);
   }
   EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+TEST(ChildProcess, AChildThatIgnoresSigtermIsKilledAfterItsGrace) {
+  // The Xvfb fallback ends its X server with stop(): one stuck in its shutdown, deaf to
+  // SIGTERM, must not hold the command for ever. (An ignored signal stays ignored across exec.)
+  const auto c = sfs::spawn({"sh", "-c", "trap '' TERM; exec sleep 60"});
+  ::usleep(200000);  // the trap is set
+  const auto t0 = std::chrono::steady_clock::now();
+  const int code = sfs::stop(c, 0.5);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(code, 128 + SIGKILL);
+  EXPECT_LT(took, 10.0);
+  // One that honours SIGTERM ends by it, within the grace.
+  const auto d = sfs::spawn({"sleep", "60"});
+  EXPECT_EQ(sfs::stop(d, 5.0), 128 + SIGTERM);
 }
