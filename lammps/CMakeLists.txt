@@ -3,6 +3,7 @@
 add_library(sfs_lammps
   deck.cpp
   dump.cpp
+  dump_bytes.cpp
   export.cpp
   import.cpp
   io.cpp)

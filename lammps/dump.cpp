@@ -1,7 +1,5 @@
 #include "lammps/dump.hpp"
 
-#include <zlib.h>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -12,20 +10,16 @@
 namespace sfs::lammps {
 
 DumpReader::DumpReader(std::filesystem::path path, std::string rows_item)
-    : path_(std::move(path)), rows_item_(std::move(rows_item)), buf_(1 << 16) {
+    : path_(std::move(path)), rows_item_(std::move(rows_item)), buf_(1 << 18) {
   // Checked before it is opened: opening a FIFO blocks until a writer comes.
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path_, ec))
     throw RuntimeError("LAMMPS dump " + path_.string() + " is not a regular file (a FIFO or a device could never end); "
                        "give the dump LAMMPS wrote");
-  gz_ = gzopen(path_.c_str(), "rb");
-  if (!gz_) throw RuntimeError("cannot open LAMMPS dump " + path_.string());
-  gzbuffer(static_cast<gzFile>(gz_), 1 << 18);
+  bytes_ = std::make_unique<DumpBytes>(path_);
 }
 
-DumpReader::~DumpReader() {
-  if (gz_) gzclose(static_cast<gzFile>(gz_));
-}
+DumpReader::~DumpReader() = default;
 
 std::string DumpReader::where() const {
   return path_.string() + (step_ >= 0 ? ", step " + std::to_string(step_) : std::string()) + ", line " +
@@ -37,29 +31,35 @@ void DumpReader::fail(const std::string& what) const { throw RuntimeError("LAMMP
 bool DumpReader::getline(std::string& line) {
   line.clear();
   while (true) {
-    if (!gzgets(static_cast<gzFile>(gz_), buf_.data(), static_cast<int>(buf_.size()))) {
-      int err = Z_OK;
-      const char* msg = gzerror(static_cast<gzFile>(gz_), &err);
-      if (err != Z_OK && err != Z_STREAM_END) fail(std::string("read error: ") + msg);
-      if (!line.empty()) break;  // last line without a newline
-      // A gzip stream cut short reads as a clean end; zlib knows it was not.
-      if (!gzeof(static_cast<gzFile>(gz_))) fail("read error");
-      return false;
+    if (pos_ == end_) {
+      try {
+        end_ = bytes_->read(buf_.data(), buf_.size()), pos_ = 0;
+      } catch (const RuntimeError& e) {
+        ++line_;
+        fail(e.what());
+      }
+      if (end_ == 0) {
+        if (line.empty()) return false;
+        break;  // last line without a newline
+      }
     }
-    line += buf_.data();
-    const bool ended = !line.empty() && line.back() == '\n';
-    if (ended) line.pop_back();
+    const char* from = buf_.data() + pos_;
+    const auto* nl = static_cast<const char*>(std::memchr(from, '\n', end_ - pos_));
+    const std::size_t take = nl ? static_cast<std::size_t>(nl - from) : end_ - pos_;
+    line.append(from, take);
+    pos_ += take + (nl ? 1 : 0);
     // Checked for every piece, the last one included: a line that ends in its second buffer
     // was let through up to twice the bound (the seventh review's 6.21).
     if (line.size() > max_line_length) {
       ++line_;
       fail("a line longer than " + std::to_string(max_line_length) + " characters: not a LAMMPS text dump");
     }
-    if (ended) break;
+    if (nl) break;
   }
+  ++line_;
+  if (line.find('\0') != std::string::npos) fail("a NUL byte in the line: not a LAMMPS text dump");
   // A dump copied through another system may end its lines in CR LF: the same line.
   if (!line.empty() && line.back() == '\r') line.pop_back();
-  ++line_;
   return true;
 }
 
@@ -71,12 +71,7 @@ bool DumpReader::next_frame(DumpFrame& f) {
   for (int blank = 0;; ++blank) {
     if (blank > max_blank_lines)
       fail("more than " + std::to_string(max_blank_lines) + " blank lines between frames: not a LAMMPS text dump");
-    if (!getline(line)) {
-      int err = Z_OK;
-      gzerror(static_cast<gzFile>(gz_), &err);
-      if (err == Z_BUF_ERROR) fail("the gzip stream is truncated");
-      return false;
-    }
+    if (!getline(line)) return false;
     if (line.find_first_not_of(" \t\r") != std::string::npos) break;
   }
   // A header line is `head` and nothing else ("ITEM: TIMESTEPX" is not one), or `head`, a

@@ -1,16 +1,18 @@
 #pragma once
 // Streaming reader of LAMMPS text dumps (dump custom / dump local), plain or gzip
-// (zlib reads both), one frame at a time, so memory is bounded by one frame however
+// (dump_bytes.hpp reads both, exactly), one frame at a time, so memory is bounded by one frame however
 // long the dump is. Every error names the file, the step and the line. A dump is trusted
 // for nothing: only a regular file is opened (a FIFO or /dev/zero would never end), a line
 // is at most max_line_length characters, a count or step is a whole integer ("1e18" is not
 // 1), a box bound and every value of a row a finite number, and at most max_blank_lines blank
-// lines lie between frames.
+// lines lie between frames. A NUL byte is no part of a text dump.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "lammps/dump_bytes.hpp"
 
 namespace sfs::lammps {
 
@@ -31,7 +33,7 @@ public:
 
   /// rows_item: "ATOMS" (dump custom) or "ENTRIES" (dump local).
   DumpReader(std::filesystem::path path, std::string rows_item);
-  ~DumpReader();
+  ~DumpReader();  // = default, where DumpBytes is whole
   DumpReader(const DumpReader&) = delete;
   DumpReader& operator=(const DumpReader&) = delete;
 
@@ -56,10 +58,11 @@ private:
 
   std::filesystem::path path_;
   std::string rows_item_;
-  void* gz_ = nullptr;  // gzFile
+  std::unique_ptr<DumpBytes> bytes_;
   std::int64_t line_ = 0, rows_left_ = 0, step_ = -1;
   DumpFrame frame_;
-  std::vector<char> buf_;
+  std::vector<char> buf_;  // decompressed text; [pos_, end_) not yet read
+  std::size_t pos_ = 0, end_ = 0;
 };
 
 }  // namespace sfs::lammps

@@ -238,6 +238,20 @@ TEST_F(LammpsScaleOut, GzipDumpsGiveTheSameFields) {
   (void)sfs::lammps::lammps_import(p, sfs::RunFolder(gz));
   const auto a = sfs::read_fields(plain / "fields.h5"), b = sfs::read_fields(gz / "fields.h5");
   for (const auto& [name, arr] : a.arrays) EXPECT_EQ(arr.values(), b.arrays.at(name).values()) << name;
+  // A dump in two gzip members (what `cat a.gz b.gz` makes, cut inside a row) is one text.
+  const fs::path two = copy("two_members");
+  const auto text = sfs::read_text(two / "dumps" / "atoms.dump");
+  const auto half = text.size() / 2 + 7;
+  sfs::write_text_atomic(two / "first", text.substr(0, half));
+  sfs::write_text_atomic(two / "second", text.substr(half));
+  const std::string d = two.string();
+  ASSERT_EQ(std::system(("gzip '" + d + "/first' '" + d + "/second' && cat '" + d + "/first.gz' '" + d + "/second.gz' > '" + d +
+                         "/dumps/atoms.dump.gz' && rm '" + d + "/dumps/atoms.dump'")
+                            .c_str()),
+            0);
+  (void)sfs::lammps::lammps_import(p, sfs::RunFolder(two));
+  const auto c = sfs::read_fields(two / "fields.h5");
+  for (const auto& [name, arr] : a.arrays) EXPECT_EQ(arr.values(), c.arrays.at(name).values()) << name;
 }
 
 TEST_F(LammpsScaleOut, MalformedDumpsAreRejectedNamingTheFileAndStep) {
@@ -267,6 +281,30 @@ TEST_F(LammpsScaleOut, MalformedDumpsAreRejectedNamingTheFileAndStep) {
     const auto gz = sfs::read_text(d / "dumps" / "atoms.dump.gz");
     sfs::write_text_atomic(d / "dumps" / "atoms.dump.gz", gz.substr(0, gz.size() / 2));
     expect_error(d, {"atoms.dump.gz"});
+  }
+  // Garbage after the end of a gzip dump (zlib's own reader ignores it), zeros too.
+  for (const std::string& tail : {std::string("garbage\n"), std::string(512, '\0')}) {
+    const fs::path d = copy("garbage_gz");
+    ASSERT_EQ(std::system(("gzip '" + (d / "dumps" / "atoms.dump").string() + "'").c_str()), 0);
+    const auto gz = sfs::read_text(d / "dumps" / "atoms.dump.gz");
+    sfs::write_text_atomic(d / "dumps" / "atoms.dump.gz", gz + tail);
+    expect_error(d, {"atoms.dump.gz", "after the end of the gzip stream"});
+    fs::remove_all(d);
+  }
+  // A NUL byte inside a row (a C-string reader cut the line there and read on), plain and gzip.
+  for (const bool zipped : {false, true}) {
+    const fs::path d = copy(zipped ? "nul_gz" : "nul");
+    const auto at = text.find("ITEM: TIMESTEP\n200\n");
+    ASSERT_NE(at, std::string::npos);
+    const auto row = text.find("ITEM: ATOMS", at);
+    const auto in_row = text.find('\n', row) + 3;
+    std::string t = text;
+    t[in_row] = '\0';
+    sfs::write_text_atomic(d / "dumps" / "atoms.dump", t);
+    if (zipped) {
+      ASSERT_EQ(std::system(("gzip '" + (d / "dumps" / "atoms.dump").string() + "'").c_str()), 0);
+    }
+    expect_error(d, {zipped ? "atoms.dump.gz" : "atoms.dump", "step 200", "NUL byte"});
   }
   // The contacts dump lacks a frame the atoms dump has.
   {
