@@ -140,6 +140,43 @@ bool flow_profile_number(const std::string& k) {
          k == "/width_exponent/alpha_W_prefactor";
 }
 
+/// Which error dominates each headline number (the budget's headlines and W at mid-height):
+/// its statistical error and the estimate that gave it, its systematic error and the source
+/// with the largest half-range, and the larger of the two.
+json dominant_errors(const json& values, const std::map<std::string, std::string>& stat_source, const json& sources, bool blocks) {
+  std::vector<std::string> numbers = budget_headlines();
+  numbers.emplace_back("/shear_zone/width_mid");
+  json out = json::array();
+  for (const auto& k : numbers) {
+    const auto ptr = json::json_pointer(k);
+    const auto parent = ptr.parent_pointer();
+    const std::string leaf = k.substr(k.rfind('/') + 1);
+    if (!values.contains(parent)) continue;
+    const json& o = values.at(parent);
+    const auto num = [&](const std::string& key) { return o.contains(key) && o.at(key).is_number() ? o.at(key).get<double>() : NAN; };
+    const double stat = num(leaf + "_err"), sys = num(leaf + "_sys");
+    std::string largest;
+    double largest_half = 0;
+    for (const auto& [name, src] : sources.items())
+      if (src.contains("half_range") && src.at("half_range").contains(leaf) && src.at("half_range").at(leaf).is_number() &&
+          src.at("half_range").at(leaf).get<double>() > largest_half)
+        largest_half = src.at("half_range").at(leaf).get<double>(), largest = name;
+    const auto it = stat_source.find(k);
+    json e = {{"quantity", k},
+              {"statistical", std::isfinite(stat) ? json(stat) : json(nullptr)},
+              {"statistical_source", !blocks ? json("the fits (cells as independent)")
+                                             : it != stat_source.end() ? json(it->second) : json(nullptr)},
+              {"systematic", std::isfinite(sys) ? json(sys) : json(nullptr)},
+              {"systematic_source", largest.empty() ? json(nullptr) : json(largest)},
+              {"systematic_source_half_range", largest.empty() ? json(nullptr) : json(largest_half)}};
+    e["dominant"] = !std::isfinite(stat) && !std::isfinite(sys) ? json(nullptr)
+                    : !std::isfinite(sys) || stat >= sys         ? json("statistical")
+                                                                 : json("systematic");
+    out.push_back(e);
+  }
+  return out;
+}
+
 }  // namespace
 
 PassInputs fit_inputs(const Fields& window, const Preset& p) {
@@ -169,11 +206,13 @@ AnalysisResult analyze_fields(const Fields& whole, const Preset& p) {
   json blocking = nullptr, spatial_info = nullptr;
   BlockMemory memory;
   double widen = 1.0;
+  std::map<std::string, std::string> stat_source;  // by JSON pointer: which estimate gave the statistical error
   if (blocks) {
     std::vector<Estimate> reps;
     std::vector<json> rv;
     for (const auto& g : loo) reps.push_back(estimate(g, p, in)), rv.push_back(reps.back().values);
     stat = jackknife_errors(rv);
+    for (const auto& [k, e] : stat) stat_source[k] = "time blocks";
     // The spatial jackknife: tiles of cells left out of the whole window's pass in turn; its
     // error stands where it exceeds the time blocks' (frozen heterogeneity, resampling.hpp).
     // Counts are left to the blocks: leaving cells out changes them by construction.
@@ -206,7 +245,7 @@ AnalysisResult analyze_fields(const Fields& whole, const Preset& p) {
     memory = memory_of_replicates(rv, flow_profile_number);
     widen = memory_factor(memory);
     for (auto& [k, e] : stat)
-      if (flow_profile_number(k)) e *= widen;
+      if (flow_profile_number(k) && widen > 1.0) e *= widen, stat_source[k] = "time blocks, widened for their memory";
     R.cell_errors = map_errors(reps);
     // The blocking test: merged pairs of blocks; the larger error stands.
     if (K >= 8) {
@@ -219,7 +258,7 @@ AnalysisResult analyze_fields(const Fields& whole, const Preset& p) {
         const auto it = coarse.find(k);
         if (it == coarse.end()) continue;
         ++compared;
-        if (it->second > e) e = it->second, ++larger;
+        if (it->second > e) e = it->second, ++larger, stat_source[k] = "merged pairs of blocks";
       }
       const auto ratio_at = [&](const char* ptr) {
         const auto a = fine.find(ptr), b = coarse.find(ptr);
@@ -236,7 +275,7 @@ AnalysisResult analyze_fields(const Fields& whole, const Preset& p) {
           leaf == "fitted" || leaf == "undetermined")
         continue;
       ++spatial_compared;
-      if (it->second > e) e = it->second, ++spatial_larger;
+      if (it->second > e) e = it->second, ++spatial_larger, stat_source[k] = "tiles of cells";
     }
     const auto spatial_ratio = [&](const char* ptr) {
       const auto a = fine.find(ptr), b = spatial.find(ptr);
@@ -283,6 +322,7 @@ AnalysisResult analyze_fields(const Fields& whole, const Preset& p) {
                     : json{{"source", "cells"}, {"blocks", K},
                            {"method", "least-squares errors treating neighbouring cells as independent: understated "
                                       "(no time blocks in fields.h5; re-run simulate or lammps import to get them)"}};
+  s["errors"]["dominant"] = dominant_errors(values, stat_source, budget.sources, blocks);
   s["systematics"] = {{"sources", budget.sources}, {"headlines", budget_headlines()}};
   s["time_axis"] = time;
   auto& we = s["width_exponent"];

@@ -150,6 +150,29 @@ std::string render_report_html(const json& r) {
           format_json_value(l.at("mu_eff_median"), 2) + " (independent blocks: about " + format_json_value(l.at("white_noise"), 2) + ")";
   }
   const auto& errs = r.at("errors");
+  // Which error dominates each headline number, and where it comes from.
+  json dominant = json::array();
+  if (errs.contains("dominant"))
+    for (const auto& d : errs.at("dominant")) {
+      if (d.at("dominant").is_null()) continue;
+      const std::string stat = format_json_value(d.at("statistical"), 2) + " statistical (" +
+                               (d.at("statistical_source").is_string() ? d.at("statistical_source").get<std::string>() : "—") + ")";
+      const std::string sys = format_json_value(d.at("systematic"), 2) + " systematic" +
+                              (d.at("systematic_source").is_string()
+                                   ? " (largest source " + d.at("systematic_source").get<std::string>() + ", " +
+                                         format_json_value(d.at("systematic_source_half_range"), 2) + ")"
+                                   : std::string());
+      const bool s_dom = d.at("dominant") == "statistical";
+      static const std::map<std::string, std::string> names = {
+          {"/width_exponent/kappa", "κ"},           {"/width_exponent/alpha", "α"},
+          {"/width_exponent/alpha_W", "α_W"},       {"/width_exponent/alpha_minus_alpha_W", "α − α_W"},
+          {"/mu_eff/at_theta_0", "μ_eff(0)"},       {"/deviations/s12", "rms σ12/σ33"},
+          {"/deviations/s13", "rms σ13/σ33"},       {"/deviations/s22", "rms σ22/σ33 − 1"},
+          {"/shear_zone/width_mid", "W at mid-height"}};
+      const std::string q = d.at("quantity");
+      const auto name = names.find(q);
+      dominant.push_back({{"key", name != names.end() ? name->second : q}, {"value", s_dom ? stat + " > " + sys : sys + " > " + stat}});
+    }
   const auto& expl = zone.at("mu_eff_explained_by");
   const auto& mu = r.at("mu_eff");
   const auto& cells = zone.at("cells");
@@ -178,6 +201,7 @@ std::string render_report_html(const json& r) {
                       "Values read value ± statistical ± systematic (sys); the systematic error is the quadrature sum of "
                       "the half-ranges below."},
       {"budget", budget_view(r.at("systematics"))},
+      {"dominant_errors", dominant},
       {"has_time", !t.at("series").empty()},
       {"time_rows", time_view(t)},
       {"time_summary", rows({{"W at mid-height steady", steady}, {"I_cut(t) ∝ t^β at fixed co-linearity", icut_exp},

@@ -17,6 +17,7 @@
 #include "analysis/analyze.hpp"
 #include "analysis/time_axis.hpp"
 #include "analysis/resampling.hpp"
+#include "analysis/systematics.hpp"
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/fields.hpp"
@@ -196,6 +197,41 @@ TEST(Analyze, FlowErrorsCoverTheTruthWhenBlocksRemember) {
   EXPECT_GE(w1, 20) << "W_mid within 1 error in " << w1 << " of " << runs;
   EXPECT_LE(w1, 34) << "W_mid within 1 error in " << w1 << " of " << runs;
   EXPECT_GE(w2, 34) << "W_mid within 2 errors in " << w2 << " of " << runs;
+}
+
+TEST(Analyze, EveryHeadlineNumberSaysWhichErrorDominatesIt) {
+  // errors.dominant: for each headline number its errors as the summary gives them, the
+  // estimate that gave the statistical one and the budget's largest source, and the larger.
+  const Preset p = test::sfs_flow_preset();
+  test::SfsFlow s;
+  s.blocks = 20, s.mu_noise = 0.03, s.v_noise = 0.02, s.memory = 0.6, s.seed = 3;
+  const auto r = analysis::analyze_fields(test::sfs_flow_fields(s, p), p);
+  const auto& d = r.summary.at("errors").at("dominant");
+  ASSERT_EQ(d.size(), analysis::budget_headlines().size() + 1);
+  const std::set<std::string> sources = {"time blocks", "time blocks, widened for their memory", "merged pairs of blocks",
+                                         "tiles of cells"};
+  for (const auto& e : d) {
+    const std::string q = e.at("quantity");
+    const auto ptr = json::json_pointer(q);
+    const std::string leaf = q.substr(q.rfind('/') + 1);
+    const auto& o = r.summary.at(ptr.parent_pointer());
+    EXPECT_EQ(e.at("statistical"), o.at(leaf + "_err")) << q;
+    EXPECT_EQ(e.at("systematic"), o.at(leaf + "_sys")) << q;
+    EXPECT_TRUE(sources.count(e.at("statistical_source").get<std::string>())) << e.dump();
+    const bool stat_larger = e.at("statistical").get<double>() >= e.at("systematic").get<double>();
+    EXPECT_EQ(e.at("dominant"), stat_larger ? "statistical" : "systematic") << e.dump();
+    if (q != "/shear_zone/width_mid") {
+      EXPECT_TRUE(e.at("systematic_source").is_string()) << e.dump();
+      EXPECT_LE(e.at("systematic_source_half_range").get<double>(), e.at("systematic").get<double>() * (1 + 1e-12)) << e.dump();
+    }
+  }
+  // The flow's profile remembers its blocks here, so its error is the widened blocks' or the
+  // merged pairs', never the plain blocks'.
+  for (const auto& e : d) {
+    if (e.at("quantity") == "/width_exponent/alpha_W" || e.at("quantity") == "/shear_zone/width_mid") {
+      EXPECT_NE(e.at("statistical_source"), "time blocks") << e.dump();
+    }
+  }
 }
 
 TEST(Analyze, WithoutBlocksErrorsComeFromCellsAndSaySo) {
