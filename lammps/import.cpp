@@ -22,7 +22,9 @@
 #include "sim/hertz_mindlin.hpp"
 #include "lammps/deck.hpp"
 #include "lammps/dump.hpp"
+#include "lammps/touching_pairs.hpp"
 #include "lammps/io.hpp"
+#include "sim/walls.hpp"
 #include "sim/sampler.hpp"
 #include "sim/system.hpp"
 
@@ -71,6 +73,12 @@ struct ExpectedCell {
   /// cell, whose plates move along y; the radius in the cylinder, whose parts turn about z):
   /// the preset's own cell, seed and all (NaN for free grains).
   std::vector<double> wall_z, wall_kept;
+  /// A wall grain's reference position at driven time 0 and its part, by id - 1, and the
+  /// parts' motions and the domain: where the drive has it at a frame's time (sim/walls.hpp).
+  std::vector<double> wall_x0, wall_y0, wall_z0;
+  std::vector<std::uint8_t> wall_part;
+  std::vector<WallMotion> motions;
+  Domain domain;
   bool radial = false;
   double lo[3] = {}, hi[3] = {};     ///< a centre's bounds, one skin beyond the engine's domain
 };
@@ -89,6 +97,14 @@ ExpectedCell expected_cell(const Preset& p, const System& s) {
     c.radius[id] = q.radius[i], c.mass[id] = q.mass[i], c.type[id] = 1 + static_cast<int>(q.part[i]);
     if (q.is_wall(i)) c.wall_z[id] = q.z[i], c.wall_kept[id] = c.radial ? std::hypot(q.x[i], q.y[i]) : q.x[i];
   }
+  c.wall_x0.assign(q.size(), 0.0), c.wall_y0.assign(q.size(), 0.0), c.wall_z0.assign(q.size(), 0.0), c.wall_part.assign(q.size(), 0);
+  for (std::size_t i = 0; i < q.size(); ++i)
+    if (q.is_wall(i)) {
+      const auto id = static_cast<std::size_t>(q.id[i]);
+      c.wall_x0[id] = q.x0[i], c.wall_y0[id] = q.y0[i], c.wall_z0[id] = q.z0[i], c.wall_part[id] = q.part[i];
+    }
+  c.motions = s.walls();
+  c.domain = s.domain();
   // LAMMPS moves a grain back into a periodic box, and checks a fixed boundary, only when it
   // rebuilds its neighbour lists, i.e. before any grain moved a skin's half: one skin of slack.
   const Domain& d = s.domain();
@@ -188,6 +204,21 @@ void read_atoms(DumpReader& in, const DumpFrame& f, double dt, const ExpectedCel
                 format_number(v[col[6]], 17) + ", where the preset's cell has it at " + format_number(cell.wall_kept[k], 17) + ", " +
                 format_number(cell.wall_z[k], 17) + " (a dump of another seed's or preset's run?)");
     }
+    // And where the drive has it at the frame's time: a deck whose walls stood still, or moved
+    // another way, is not the run of this preset (the eleventh review's D5).
+    if (cell.type[k] != 1) {
+      const WallMotion& w = cell.motions.at(cell.wall_part[k]);
+      const double t = static_cast<double>(f.step) * dt;
+      double ex = 0, ey = 0, ez = 0;
+      wall_position(w, cell.domain, cell.wall_x0[k], cell.wall_y0[k], cell.wall_z0[k], t,
+                    {std::cos(w.omega * t), std::sin(w.omega * t)}, ex, ey, ez);
+      const double off = std::hypot(cell.domain.wrap_dx(v[col[4]] - ex), cell.domain.wrap_dy(v[col[5]] - ey), v[col[6]] - ez);
+      if (!(off <= wall_tolerance))
+        in.fail(atom + ", a wall grain, is at (" + format_number(v[col[4]], 17) + ", " + format_number(v[col[5]], 17) + ", " +
+                format_number(v[col[6]], 17) + "), " + format_number(off) + " d from where the drive has it at t = " +
+                format_number(t) + ", (" + format_number(ex, 17) + ", " + format_number(ey, 17) + ", " + format_number(ez, 17) +
+                "): its wall did not move with the preset's drive (a deck run with other walls or driving?)");
+    }
     const StepBound b = step_bound(r, m, dt);
     check_bound(in, atom, "v", {v[col[7]], v[col[8]], v[col[9]]}, b.speed);
     check_bound(in, atom, "f", {v[col[10]], v[col[11]], v[col[12]]}, b.force);
@@ -282,6 +313,34 @@ nlohmann::json read_lammps_log(const fs::path& path) {
 /// ("pp pp ff" for the periodic linear cell), a periodic axis's bounds its period [0, L], a
 /// fixed axis's inside the cell's walls (the data file's box is the grains' extent, clipped to
 /// them). LAMMPS never changes it (no shrink-wrapped boundary).
+/// Every pair of the frame's atoms that touches is one of the contacts dump's entries (its
+/// pair/local lists every touching pair but those of two wall grains), and none overlaps by more
+/// than the preset's integration.max_overlap, at which the engine stops a run (coincident
+/// grains, or a grain moved into another).
+void check_touching_pairs(const DumpReader& contacts, const Atoms& a, const Domain& dom, const std::unordered_set<std::uint64_t>& listed,
+                          double max_overlap) {
+  std::vector<std::uint64_t> id(a.x.size(), 0);
+  for (std::size_t t = 0; t < a.index.size(); ++t)
+    if (a.index[t] >= 0) id[static_cast<std::size_t>(a.index[t])] = t;
+  // Positions are dumped to the last digit (%.17g): a pair at contact to round-off may be
+  // listed or not, as in the contact loop's own test.
+  // The overlaps first, so that a grain moved onto another is named as such, not by the
+  // contacts its new neighbours miss.
+  const auto pairs = touching_pairs(a.x, a.y, a.z, a.r, a.wall, dom, 1e-9);
+  const auto named = [&](const TouchingPair& t) {
+    return "atoms " + std::to_string(std::min(id[t.i], id[t.j])) + " and " + std::to_string(std::max(id[t.i], id[t.j]));
+  };
+  for (const auto& t : pairs)
+    if (t.overlap > max_overlap)
+      contacts.fail(named(t) + " overlap by " + format_number(t.overlap) + " d, beyond integration.max_overlap = " +
+                    format_number(max_overlap) + " d, at which the engine stops a run of this preset: not a run of it "
+                    "(coincident grains, or a grain moved into another?)");
+  for (const auto& t : pairs)
+    if (!listed.count(std::min(id[t.i], id[t.j]) << 32 | std::max(id[t.i], id[t.j])))
+      contacts.fail(named(t) + " touch (overlap " + format_number(t.overlap) + " d) but the frame lists no contact of theirs: "
+                    "the deck's pair/local lists every touching pair, so a force is missing from this dump");
+}
+
 void check_box(const DumpReader& in, const DumpFrame& f, const Domain& d) {
   const bool periodic[3] = {d.periodic_x, d.periodic_y, false};
   const double period[3] = {d.lx, d.ly, 0.0};
@@ -495,6 +554,7 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
       const double del[3] = {dx, dy, dz}, xi[3] = {a.x[i], a.y[i], a.z[i]};
       segs.push_back(contact_segment(xi, a.r[i], a.r[j], a.wall[i] != 0, a.wall[j] != 0, f, del));
     }
+    check_touching_pairs(contacts_in, a, dom, listed, p.integration.max_overlap);
     add_plane_contacts(atoms_in, fa, planes, a, dt, segs);
     if (!grainer) grainer = std::make_unique<cg::CoarseGrainer>(cg::CoarseGrainer::for_preset(p, top + p.sampling.bin, block_plan(p)));
     grainer->add_sample(grains, segs, static_cast<double>(fa.step) * dt);

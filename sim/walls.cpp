@@ -25,25 +25,21 @@ void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Doma
     const WallMotion& m = motions[p.part[i]];
     switch (m.kind) {
       case WallMotion::Kind::fixed:
-        p.x[i] = p.x0[i], p.y[i] = p.y0[i], p.z[i] = p.z0[i];
+        wall_position(m, d, p.x0[i], p.y0[i], p.z0[i], t, turn[p.part[i]], p.x[i], p.y[i], p.z[i]);
         p.vx[i] = p.vy[i] = p.vz[i] = 0.0;
         p.wx[i] = p.wy[i] = p.wz[i] = 0.0;
         break;
       case WallMotion::Kind::translate:
-        p.x[i] = d.remap_x(p.x0[i] + m.vx * t);
-        p.y[i] = d.remap_y(p.y0[i] + m.vy * t);
-        p.z[i] = p.z0[i] + m.vz * t;
+        wall_position(m, d, p.x0[i], p.y0[i], p.z0[i], t, turn[p.part[i]], p.x[i], p.y[i], p.z[i]);
         p.vx[i] = m.vx, p.vy[i] = m.vy, p.vz[i] = m.vz;
         p.wx[i] = p.wy[i] = p.wz[i] = 0.0;
         break;
       case WallMotion::Kind::rotate: {
         // Rigid rotation about the vertical axis: the grains also spin at omega (as
         // LAMMPS fix move rotate sets omega), so the contact velocity is that of the body.
-        const double c = turn[p.part[i]][0], s = turn[p.part[i]][1];
-        const double rx = p.x0[i] - m.cx, ry = p.y0[i] - m.cy;
-        const double qx = c * rx - s * ry, qy = s * rx + c * ry;
-        p.x[i] = m.cx + qx, p.y[i] = m.cy + qy, p.z[i] = p.z0[i];
-        p.vx[i] = -m.omega * qy, p.vy[i] = m.omega * qx, p.vz[i] = 0.0;
+        const auto q = turned_offset(m, p.x0[i], p.y0[i], turn[p.part[i]]);
+        p.x[i] = m.cx + q[0], p.y[i] = m.cy + q[1], p.z[i] = p.z0[i];
+        p.vx[i] = -m.omega * q[1], p.vy[i] = m.omega * q[0], p.vz[i] = 0.0;
         p.wx[i] = 0.0, p.wy[i] = 0.0, p.wz[i] = m.omega;
         break;
       }

@@ -3,6 +3,7 @@
 // positions are prescribed from each grain's reference position at driven time 0,
 // never integrated, and wall grains feel no gravity. The forces the free grains
 // exert on each part are summed for diagnostics (the wall loads).
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -22,6 +23,34 @@ struct WallMotion {
   double omega = 0;               ///< rotate: angular velocity about the z axis through (cx, cy) [rad/t0]
   double cx = 0, cy = 0;
 };
+
+/// A rotating wall grain's offset from the axis at driven time t: its reference offset turned
+/// by omega t (`turn` = {cos, sin} of it).
+inline std::array<double, 2> turned_offset(const WallMotion& m, double x0, double y0, const std::array<double, 2>& turn) {
+  const double rx = x0 - m.cx, ry = y0 - m.cy;
+  return {turn[0] * rx - turn[1] * ry, turn[1] * rx + turn[0] * ry};
+}
+
+/// Where a wall grain of motion m is at driven time t, from its reference position at time 0:
+/// the one rule of the walls' motion, for the engine (move_walls) and for lammps import,
+/// which checks that a dump's wall grains moved with the drive. `turn` is {cos, sin} of
+/// omega t for a rotation (taken once per part by move_walls), unused otherwise.
+inline void wall_position(const WallMotion& m, const Domain& d, double x0, double y0, double z0, double t,
+                          const std::array<double, 2>& turn, double& x, double& y, double& z) {
+  switch (m.kind) {
+    case WallMotion::Kind::fixed:
+      x = x0, y = y0, z = z0;
+      return;
+    case WallMotion::Kind::translate:
+      x = d.remap_x(x0 + m.vx * t), y = d.remap_y(y0 + m.vy * t), z = z0 + m.vz * t;
+      return;
+    case WallMotion::Kind::rotate: {
+      const auto q = turned_offset(m, x0, y0, turn);
+      x = m.cx + q[0], y = m.cy + q[1], z = z0;
+      return;
+    }
+  }
+}
 
 /// Sets position, velocity and angular velocity of the given wall grains (part != 0) for
 /// driven time t (a thread's part of a step moves its own: walls_in).

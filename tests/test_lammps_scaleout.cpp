@@ -306,6 +306,83 @@ TEST_F(LammpsScaleOut, MalformedDumpsAreRejectedNamingTheFileAndStep) {
     }
     expect_error(d, {zipped ? "atoms.dump.gz" : "atoms.dump", "step 200", "NUL byte"});
   }
+  // Step 200's frame of a dump: its header up to the rows' line, and its rows.
+  struct Frame {
+    std::string before, count_line, rows_head;
+    std::vector<std::string> rows;
+    std::string after;
+    [[nodiscard]] std::string text() const {
+      std::string t = before + std::to_string(rows.size()) + "\n" + rows_head;
+      for (const auto& r : rows) t += r + "\n";
+      return t + after;
+    }
+  };
+  const auto frame_200 = [](const std::string& t, const std::string& count_item, const std::string& rows_item) {
+    Frame f;
+    const auto a = t.find("ITEM: TIMESTEP\n200\n");
+    EXPECT_NE(a, std::string::npos);
+    auto b = t.find("ITEM: TIMESTEP\n", a + 1);
+    if (b == std::string::npos) b = t.size();
+    const auto c = t.find(count_item + "\n", a) + count_item.size() + 1;
+    const auto c_end = t.find('\n', c) + 1;
+    f.before = t.substr(0, c);
+    const auto head_end = t.find('\n', t.find(rows_item, c_end)) + 1;
+    f.rows_head = t.substr(c_end, head_end - c_end);
+    for (auto at_row = head_end; at_row < b;) {
+      const auto e = t.find('\n', at_row);
+      f.rows.push_back(t.substr(at_row, e - at_row));
+      at_row = e + 1;
+    }
+    f.after = t.substr(b);
+    return f;
+  };
+  const auto fields_of = [](const std::string& row) {
+    std::istringstream in(row);
+    std::vector<std::string> v;
+    for (std::string w; in >> w;) v.push_back(w);
+    return v;
+  };
+  const auto contacts_text = sfs::read_text(lmp() / "dumps" / "contacts.dump");
+  // A touching pair missing from the contacts dump: its row taken out, the count mended
+  // (the pair pressing hardest, so it touches beyond round-off).
+  {
+    const fs::path d = copy("missing_contact");
+    Frame c = frame_200(contacts_text, "ITEM: NUMBER OF ENTRIES", "ITEM: ENTRIES");
+    ASSERT_GT(c.rows.size(), 10u);
+    std::size_t hardest = 0;
+    for (std::size_t k = 0; k < c.rows.size(); ++k)
+      if (std::fabs(std::stod(fields_of(c.rows[k])[2])) > std::fabs(std::stod(fields_of(c.rows[hardest])[2]))) hardest = k;
+    const auto ids = fields_of(c.rows[hardest]);
+    c.rows.erase(c.rows.begin() + static_cast<std::ptrdiff_t>(hardest));
+    sfs::write_text_atomic(d / "dumps" / "contacts.dump", c.text());
+    const std::string lo = std::to_string(std::min(std::stol(ids[0]), std::stol(ids[1]))),
+                      hi = std::to_string(std::max(std::stol(ids[0]), std::stol(ids[1])));
+    expect_error(d, {"contacts.dump", "step 200", "atoms " + lo + " and " + hi, "lists no contact"});
+  }
+  // Coincident grains: a free grain moved onto another, its own contacts taken out of the
+  // contacts dump (so that none of them is the first thing wrong).
+  {
+    const fs::path d = copy("coincident");
+    Frame at = frame_200(text, "ITEM: NUMBER OF ATOMS", "ITEM: ATOMS");
+    std::vector<std::size_t> free_rows;
+    for (std::size_t k = 0; k < at.rows.size() && free_rows.size() < 2; ++k)
+      if (fields_of(at.rows[k])[1] == "1") free_rows.push_back(k);
+    ASSERT_EQ(free_rows.size(), 2u);
+    auto moved = fields_of(at.rows[free_rows[0]]);
+    const auto onto = fields_of(at.rows[free_rows[1]]);
+    for (int c = 4; c <= 6; ++c) moved[static_cast<std::size_t>(c)] = onto[static_cast<std::size_t>(c)];
+    std::string row;
+    for (const auto& w : moved) row += (row.empty() ? "" : " ") + w;
+    at.rows[free_rows[0]] = row;
+    sfs::write_text_atomic(d / "dumps" / "atoms.dump", at.text());
+    Frame c = frame_200(contacts_text, "ITEM: NUMBER OF ENTRIES", "ITEM: ENTRIES");
+    std::erase_if(c.rows, [&](const std::string& r) {
+      const auto v = fields_of(r);
+      return v[0] == moved[0] || v[1] == moved[0];
+    });
+    sfs::write_text_atomic(d / "dumps" / "contacts.dump", c.text());
+    expect_error(d, {"contacts.dump", "step 200", "beyond integration.max_overlap", "coincident"});
+  }
   // The contacts dump lacks a frame the atoms dump has.
   {
     const fs::path d = copy("inconsistent");

@@ -36,8 +36,28 @@ struct Deck {
   long atoms = 0;
   std::vector<long> steps;            ///< the sampled steps
   std::string box;                    ///< the three bound lines of packing.data
-  std::vector<std::string> rows;      ///< one atom row each (id ... tqz), at rest
+  std::vector<std::string> rows;      ///< one atom row each (id ... tqz), at rest, at driven time 0
   std::string atom_columns, contact_columns;
+  double dt = 0, half = 0, ly = 0;    ///< the time step, V/2 and the periodic length along y
+
+  /// Row k as frame f has it: free grains at rest, wall grains moved with the drive (the
+  /// linear cell's parts 1 and 3 at -V/2 along y, 2 and 4 at +V/2; written out here, not
+  /// taken from the engine, as the independent reference the import is checked against).
+  [[nodiscard]] std::string row(std::size_t f, long k) const {
+    const std::string& r = rows[static_cast<std::size_t>(k)];
+    std::istringstream in(r);
+    std::vector<std::string> cols;
+    for (std::string w; in >> w;) cols.push_back(w);
+    const int part = std::stoi(cols[1]) - 1;
+    if (part == 0) return r;
+    const double t = static_cast<double>(steps[f]) * dt, v = (part == 1 || part == 3) ? -half : half;
+    double y = std::stod(cols[5]) + v * t;
+    if (!(y >= 0 && y < ly)) y -= ly * std::floor(y / ly);
+    cols[5] = g17(y);
+    std::string out;
+    for (const auto& w : cols) out += (out.empty() ? "" : " ") + w;
+    return out;
+  }
 
   /// The atoms dump: one frame per sampled step.
   [[nodiscard]] std::string atoms_dump() const {
@@ -45,7 +65,7 @@ struct Deck {
     for (const long s : steps) {
       t += "ITEM: TIMESTEP\n" + std::to_string(s) + "\nITEM: NUMBER OF ATOMS\n" + std::to_string(atoms) +
            "\nITEM: BOX BOUNDS ff pp ff\n" + box + "ITEM: ATOMS " + atom_columns + "\n";
-      for (const auto& r : rows) t += r + "\n";
+      for (long k = 0; k < atoms; ++k) t += row(static_cast<std::size_t>(&s - steps.data()), k) + "\n";
     }
     return t;
   }
@@ -97,6 +117,7 @@ Deck make_deck(const fs::path& dir) {
   const long first = static_cast<long>(std::ceil(p.at("sampling").at("t_start").get<double>() / dt - 1e-9));
   const long last = static_cast<long>(std::floor(p.at("sampling").at("t_end").get<double>() / dt + 1e-9));
   for (long s = (std::max(first, 1L) + every - 1) / every * every; s <= last; s += every) d.steps.push_back(s);
+  d.dt = dt, d.half = 0.5 * p.at("driving").at("velocity").get<double>(), d.ly = p.at("geometry").at("linear").at("length_y").get<double>();
   // packing.data: "N atoms", the box, then "Atoms # sphere" rows "id type diameter density x y z".
   std::ifstream in(dir / "packing.data");
   for (std::string line; std::getline(in, line);) {
@@ -134,7 +155,8 @@ std::string replace_nth(std::string t, const std::string& what, const std::strin
 
 /// Row k of frame f of an atoms dump with column c (0-based) set to `value`.
 std::string with_value(const Deck& d, std::string t, std::size_t f, long k, int c, const std::string& value) {
-  std::istringstream row(d.rows[static_cast<std::size_t>(k)]);
+  const std::string original = d.row(f, k);
+  std::istringstream row(original);
   std::vector<std::string> cols;
   for (std::string w; row >> w;) cols.push_back(w);
   cols[static_cast<std::size_t>(c)] = value;
@@ -143,21 +165,22 @@ std::string with_value(const Deck& d, std::string t, std::size_t f, long k, int 
   // The row's text in frame f: find the frame, then the row within it.
   const std::string head = "ITEM: TIMESTEP\n" + std::to_string(d.steps[f]) + "\n";
   const auto frame = t.find(head);
-  const auto at = t.find("\n" + d.rows[static_cast<std::size_t>(k)] + "\n", frame);
-  return t.replace(at + 1, d.rows[static_cast<std::size_t>(k)].size(), edited);
+  const auto at = t.find("\n" + original + "\n", frame);
+  return t.replace(at + 1, original.size(), edited);
 }
 
 /// Row k of frame f of an atoms dump with several columns (0-based) set.
 std::string with_values(const Deck& d, std::string t, std::size_t f, long k, const std::vector<std::pair<int, std::string>>& values) {
-  std::istringstream row(d.rows[static_cast<std::size_t>(k)]);
+  const std::string original = d.row(f, k);
+  std::istringstream row(original);
   std::vector<std::string> cols;
   for (std::string w; row >> w;) cols.push_back(w);
   for (const auto& [c, v] : values) cols[static_cast<std::size_t>(c)] = v;
   std::string edited;
   for (const auto& w : cols) edited += (edited.empty() ? "" : " ") + w;
   const auto frame = t.find("ITEM: TIMESTEP\n" + std::to_string(d.steps[f]) + "\n");
-  const auto at = t.find("\n" + d.rows[static_cast<std::size_t>(k)] + "\n", frame);
-  return t.replace(at + 1, d.rows[static_cast<std::size_t>(k)].size(), edited);
+  const auto at = t.find("\n" + original + "\n", frame);
+  return t.replace(at + 1, original.size(), edited);
 }
 
 /// contacts with `rows` ("i j fn ft1 ft2 ft3" lines) as the first frame's entries.
@@ -201,7 +224,7 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
   std::string free_id, wall_id;
   double free_r = 0, wall_r = 0, wall_y = 0;
   for (std::size_t k = 0; k < d.rows.size(); ++k) {
-    std::istringstream row(d.rows[k]);
+    std::istringstream row(d.row(0, static_cast<long>(k)));  // frame 0: the wall grain where the drive has it
     std::string id, type;
     double radius = 0, mass = 0, x = 0, y = 0;
     row >> id >> type >> radius >> mass >> x >> y;
@@ -209,6 +232,15 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
     if (type == "1" && free_grain < 0) free_grain = static_cast<long>(k), free_id = id, free_r = radius;
   }
   ASSERT_GE(free_grain, 0);
+  // The wall grain's y in the second frame: its part is driven along y, so it moved.
+  double wall_y1 = 0;
+  {
+    std::istringstream row(d.row(1, wall));
+    std::string id, type;
+    double radius = 0, mass = 0, x = 0;
+    row >> id >> type >> radius >> mass >> x >> wall_y1;
+  }
+  ASSERT_NE(wall_y1, wall_y) << "the first wall grain's part is not driven";
   const std::string touching =
       with_values(d, atoms, 0, free_grain, {{4, g17(wall_x)}, {5, g17(wall_y)}, {6, g17(wall_z + 0.999 * (free_r + wall_r))}});
   const std::string touching_pair = free_id + " " + wall_id;
@@ -301,6 +333,12 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
        {"atoms.dump", "step " + s1, "line " + std::to_string(d.atom_line(1, wall)), "a wall grain, is at", "another seed's"}},
       {"a wall grain moved across the split", with_value(d, atoms, 0, wall, 4, g17(wall_x - 0.3)), contacts,
        {"atoms.dump", "step " + s0, "a wall grain, is at x = "}},
+      // The eleventh review's D5: a wall grain that stood still while its part was driven (its
+      // second frame's y that of its first), or one frame's wall moved twice as far.
+      {"a driven wall grain that stood still", with_value(d, atoms, 1, wall, 5, g17(wall_y)), contacts,
+       {"atoms.dump", "step " + s1, "a wall grain, is at", "did not move with the preset's drive"}},
+      {"a driven wall grain moved twice as far", with_value(d, atoms, 1, wall, 5, g17(wall_y + 2 * (wall_y1 - wall_y))), contacts,
+       {"atoms.dump", "step " + s1, "did not move with the preset's drive"}},
       // The seventh review's 6.21: a line of 64-128 KiB passed where its second buffer ended it.
       {"a line of 100000 characters", with_value(d, atoms, 1, 3, 4, "0." + std::string(100000, '0') + "1"), contacts,
        {"atoms.dump", "step " + s1, "line " + std::to_string(d.atom_line(1, 3)), "a line longer than 65536 characters"}},
