@@ -225,6 +225,9 @@ void run_analyze(const RunFolder& run, const Preset& preset, const StageOptions&
   staged(run, in, o, [&](const fs::path& out) { analysis::analyze_stage(preset, run, out); }, o.record_preset ? &preset : nullptr);
 }
 
+/// The longest a render under the Xvfb fallback may take [s].
+constexpr double xvfb_render_limit_s = 1800.0;
+
 void run_render(const RunFolder& run, const Preset& preset, const StageOptions& o) {
   StageInputs in{"render", part(preset.to_json(), {"render", "analysis"}),
                  {run.fields(), run.analysis()}, {run.figures()}};
@@ -242,7 +245,7 @@ void run_render(const RunFolder& run, const Preset& preset, const StageOptions& 
       throw RuntimeError("render: no OSMesa context can be made and Xvfb (package xvfb) is missing");
     log::info("render: OSMesa unavailable; falling back to Xvfb (SFS_GL_BACKEND=glx)");
     const std::string self = self_executable();
-    bool ok = false;
+    bool ok = false, timed_out = false;
     // The X server is started here, not by xvfb-run: it gets none of this command's
     // descriptors (the folder's lock, handed to the render child only) and dies with it
     // (PR_SET_PDEATHSIG). Started by xvfb-run, it inherited the lock and outlived a killed
@@ -273,9 +276,16 @@ void run_render(const RunFolder& run, const Preset& preset, const StageOptions& 
         for (const auto& s : o.overrides) argv.insert(argv.end(), {"--set", s});
         SpawnOptions child;
         if (o.lock) child.env = {o.lock->child_environment()}, child.keep_fds = o.lock->descriptors();
-        ok = run_process(argv, child) == 0;
+        // Bounded, as the OSMesa probe is: a GLX that hangs must not hold the command (and the
+        // folder's lock) for ever. A render takes seconds to a minute; the bound is 30 minutes.
+        const auto code = wait_within(spawn(argv, child), xvfb_render_limit_s);
+        timed_out = !code;
+        ok = code && *code == 0;
       }
       if (!ended) (void)stop(server, 5.0);  // an X server that ignores SIGTERM is killed, not waited on
+      if (timed_out)
+        throw RuntimeError("render: the render under Xvfb (display " + display_name + ") did not finish within " +
+                           std::to_string(static_cast<int>(xvfb_render_limit_s / 60)) + " minutes and was stopped; see run.log");
       if (!ok) log::warn("render under Xvfb failed (display " + display_name + (ready ? "" : ", whose server did not start") +
                          ")" + (attempt < 2 ? "; trying another display" : ""));
     }

@@ -139,6 +139,22 @@ int stop(Child c, double grace_seconds) {
   return wait_for(c);
 }
 
+std::optional<int> wait_within(Child c, double seconds) {
+  for (double waited = 0; waited < seconds; waited += 0.05) {
+    int status = 0;
+    const pid_t r = ::waitpid(c.pid, &status, WNOHANG);
+    if (r == c.pid) {
+      if (WIFEXITED(status)) return WEXITSTATUS(status);
+      if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+      return 127;
+    }
+    if (r < 0 && errno != EINTR) return 127;
+    ::usleep(50000);
+  }
+  (void)stop(c, 5.0);
+  return std::nullopt;
+}
+
 int run_process(const std::vector<std::string>& argv, const SpawnOptions& options) { return wait_for(spawn(argv, options)); }
 
 bool on_path(const std::string& program) { return program.find('/') == std::string::npos && program_file(program); }

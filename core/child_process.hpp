@@ -3,6 +3,7 @@
 // passes through a shell, so a folder named `x'; rm -rf ~; '` is just a name. A child dies
 // with the thread that started it (PR_SET_PDEATHSIG): a build killed with SIGKILL leaves no
 // member or render running on without it (docs/design.md §13).
+#include <optional>
 #include <string>
 #include <sys/types.h>
 #include <vector>
@@ -34,6 +35,10 @@ int wait_for(Child c);
 /// that ignores SIGTERM, such as an X server stuck in its own shutdown, is never waited on
 /// for ever). Its exit code as wait_for gives it.
 int stop(Child c, double grace_seconds);
+
+/// Waits for the child at most `seconds`: its exit code, or nothing when it ran past them, in
+/// which case it has been ended with stop().
+[[nodiscard]] std::optional<int> wait_within(Child c, double seconds);
 
 /// spawn then wait_for.
 int run_process(const std::vector<std::string>& argv, const SpawnOptions& options = {});

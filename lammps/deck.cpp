@@ -48,7 +48,21 @@ std::vector<std::string> lammps_contact_dump_columns() {
 
 namespace {
 constexpr std::string_view keys_line = "# sfsreport simulation keys: ";
+constexpr std::string_view data_line = "# sfsreport data file sha256: ";
 }  // namespace
+
+std::string deck_data_sha256(const std::string& deck_text) {
+  for (std::size_t at = 0; at < deck_text.size() && deck_text[at] == '#';) {
+    const std::size_t end = std::min(deck_text.find('\n', at), deck_text.size());
+    const std::string_view line(deck_text.data() + at, end - at);
+    if (line.starts_with(data_line)) {
+      const auto hex = line.substr(data_line.size());
+      return std::string(hex.substr(0, hex.find(' ')));
+    }
+    at = end + 1;
+  }
+  return {};
+}
 
 nlohmann::json deck_simulation_keys(const std::string& deck_text, const std::string& what) {
   std::size_t at = 0;
@@ -160,19 +174,19 @@ std::string deck_commands_differ(const std::string& deck_text, const std::vector
 namespace {
 
 std::string deck_text(const Preset& p, const System& s, bool settled, const LammpsDeckFiles& files, const std::string& note,
-                      const nlohmann::json& folder_keys);
+                      const nlohmann::json& folder_keys, const std::string& data_sha256);
 
 }  // namespace
 
 std::string lammps_deck(const Preset& p, const System& s, bool settled, const LammpsDeckFiles& files, const std::string& note,
-                        const nlohmann::json& folder_keys) {
-  return deck_text(p, s, settled, files, note, folder_keys);
+                        const nlohmann::json& folder_keys, const std::string& data_sha256) {
+  return deck_text(p, s, settled, files, note, folder_keys, data_sha256);
 }
 
 namespace {
 
 std::string deck_text(const Preset& p, const System& s, bool settled, const LammpsDeckFiles& files, const std::string& note,
-                      const nlohmann::json& folder_keys) {
+                      const nlohmann::json& folder_keys, const std::string& data_sha256) {
   std::ostringstream o;
   o << std::setprecision(17);
   const bool linear = p.geometry.type == GeometryType::linear;
@@ -184,6 +198,7 @@ std::string deck_text(const Preset& p, const System& s, bool settled, const Lamm
     << "# seed " << p.seed << " (the poured packing in " << files.data << " was made with it)\n"
     << (note.empty() ? std::string() : "# NOTE: " + one_line(note) + "\n")
     << (folder_keys.is_null() ? std::string() : std::string(keys_line) + folder_keys.dump() + "\n")
+    << (data_sha256.empty() ? std::string() : std::string(data_line) + data_sha256 + " (" + files.data + ")\n")
     << "#\n"
     << "# Run from this folder:   mpirun -np N lmp -in deck.in\n"
     << "# then:                   sfsreport lammps import <this folder>\n"

@@ -47,8 +47,11 @@ inline constexpr const char* lammps_contact_force_compute = "contact_force";
 /// `folder_keys`, if given, are the simulation keys (simulation_part) of the preset the deck's
 /// folder records, written as one header line (deck_simulation_keys reads it back): import
 /// checks them against preset.json, which could have been edited after the export.
+/// `data_sha256`, if given, is the SHA-256 of the data file written beside the deck, recorded as
+/// one header line (deck_data_sha256 reads it back): import checks the data file against it.
 [[nodiscard]] std::string lammps_deck(const Preset& p, const sim::System& s, bool settled, const LammpsDeckFiles& files = {},
-                                      const std::string& note = "", const nlohmann::json& folder_keys = nullptr);
+                                      const std::string& note = "", const nlohmann::json& folder_keys = nullptr,
+                                      const std::string& data_sha256 = "");
 
 /// deck text's commands as LAMMPS reads them: a line ending in '&' joined with the next, then
 /// everything from a '#' on dropped, words separated by one space, empty lines left out.
@@ -62,6 +65,10 @@ inline constexpr const char* lammps_contact_force_compute = "contact_force";
 /// The simulation keys deck text records (its header line of lammps_deck's folder_keys);
 /// null for a deck without one (an export of an earlier revision).
 [[nodiscard]] nlohmann::json deck_simulation_keys(const std::string& deck_text, const std::string& what);
+
+/// The data file's SHA-256 deck text records (its header line of lammps_deck's data_sha256);
+/// empty for a deck without one.
+[[nodiscard]] std::string deck_data_sha256(const std::string& deck_text);
 
 
 }  // namespace sfs::lammps

@@ -1,5 +1,7 @@
 #include "lammps/export.hpp"
 
+#include "core/sha256.hpp"
+
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/json_text.hpp"
@@ -90,7 +92,10 @@ ExportResult lammps_export(const Preset& p, const RunFolder& out, const std::opt
     log::info("lammps export: " + note);
   }
   write_lammps_data(s, write_to / "packing.data");
-  write_text_atomic(write_to / "deck.in", lammps_deck(full, s, r.settled, {}, note, simulation_part(full.to_json())));
+  // The deck records its data file's hash: import refuses a packing.data edited or replaced
+  // since, whose run the dumps would be (the eleventh review's D13).
+  write_text_atomic(write_to / "deck.in", lammps_deck(full, s, r.settled, {}, note, simulation_part(full.to_json()),
+                                                      sha256_file(write_to / "packing.data")));
   log::info("lammps export: deck.in and packing.data (" +
             (r.settled ? "the settled packing of " + ckpt.string() : std::string("the poured cell; the deck settles it")) +
             ") in " + out.dir().string());

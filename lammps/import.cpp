@@ -20,6 +20,7 @@
 #include "sim/cell_builder.hpp"
 #include "cg/coarse_grainer.hpp"
 #include "sim/hertz_mindlin.hpp"
+#include "core/sha256.hpp"
 #include "lammps/deck.hpp"
 #include "lammps/dump.hpp"
 #include "lammps/touching_pairs.hpp"
@@ -403,6 +404,24 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
     for (const auto& k : diff) keys += (keys.empty() ? "" : ", ") + k;
     throw ConfigError("lammps import: " + run.preset().string() + " is not the preset " + deck.string() + " was exported from (" + keys +
                       " differ): the dumps are that deck's run; export the deck again, or restore preset.json");
+  }
+  // And the data file the deck read is the one exported with it (the eleventh review's D13):
+  // an edited or replaced packing.data would make the dumps the run of another packing.
+  {
+    const fs::path data = run.dir() / LammpsDeckFiles{}.data;
+    const std::string recorded = deck_data_sha256(deck_in);
+    if (recorded.empty())
+      throw ConfigError("lammps import: " + deck.string() + " records no hash of its data file (its '# sfsreport data file sha256:' " +
+                        "line is missing, as in a deck of an earlier sfsreport): the packing it ran from cannot be checked; export " +
+                        "the deck again and run it");
+    std::error_code ec;
+    if (!fs::is_regular_file(data, ec))
+      throw ConfigError("lammps import: " + data.string() + ", the data file deck.in reads (read_data), is missing or not a " +
+                        "regular file: the packing the dumps ran from cannot be checked; export the deck again and run it");
+    if (sha256_file(data) != recorded)
+      throw ConfigError("lammps import: " + data.string() + " is not the data file exported with " + deck.string() +
+                        " (its SHA-256 differs from the deck's record: edited or replaced since): the dumps would be the run of " +
+                        "another packing; export the deck again and run it");
   }
   const fs::path atoms_path = find_dump(run, "atoms.dump"), contacts_path = find_dump(run, "contacts.dump");
   DumpReader atoms_in(atoms_path, "ATOMS"), contacts_in(contacts_path, "ENTRIES");

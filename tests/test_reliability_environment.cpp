@@ -175,3 +175,14 @@ TEST(ChildProcess, AChildThatIgnoresSigtermIsKilledAfterItsGrace) {
   const auto d = sfs::spawn({"sleep", "60"});
   EXPECT_EQ(sfs::stop(d, 5.0), 128 + SIGTERM);
 }
+
+TEST(ChildProcess, AWaitWithinABoundStopsAChildThatRunsPastIt) {
+  // The Xvfb fallback's render is waited on within a bound (wait_within), as the OSMesa probe
+  // is: one that hangs is stopped, one that ends is waited for.
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(sfs::wait_within(sfs::spawn({"sh", "-c", "trap '' TERM; exec sleep 60"}), 0.3).has_value());
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
+  const auto done = sfs::wait_within(sfs::spawn({"sh", "-c", "exit 3"}), 10.0);
+  ASSERT_TRUE(done.has_value());
+  EXPECT_EQ(*done, 3);
+}

@@ -4,6 +4,8 @@
 // defect each case puts in; the valid set imports, so each refusal is the defect's.
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -370,6 +372,12 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
     EXPECT_NE(r.output.find("atoms.dump"), std::string::npos) << kind << ": " << r.output;
     EXPECT_EQ(sfs::sha256_file(d.dir / "fields.h5"), fields) << kind;
   }
+  // NUL bytes after the last frame (the eleventh review's D15): no text dump ends so.
+  d.write(atoms + std::string(512, '\0'), contacts);
+  r = import();
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("NUL byte"), std::string::npos) << r.output;
+  EXPECT_EQ(sfs::sha256_file(d.dir / "fields.h5"), fields);
   // LAMMPS's log beside the deck is trusted for nothing either (the third review's cases): a
   // FIFO there hangs nothing, and a version line of any bytes is text.
   d.write(atoms, contacts);
@@ -506,4 +514,40 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
   sfs::write_text_atomic(d.dir / "deck.in", same);
   r = import();
   EXPECT_EQ(r.exit_code, 0) << r.output;
+  // The data file the deck read (the eleventh review's D13): edited, replaced by another, or
+  // gone, it is refused, and so is a deck whose record of its hash was taken out.
+  {
+    d.write(atoms, contacts);
+    const std::string fields_before = sfs::sha256_file(d.dir / "fields.h5");
+    const std::string data = sfs::read_text(d.dir / "packing.data"), exported_deck = sfs::read_text(d.dir / "deck.in");
+    const auto last = data.rfind(" 0 0 0");  // an image flag of the last row: a one-digit edit
+    ASSERT_NE(last, std::string::npos);
+    std::string edited = data;
+    edited.replace(last, 6, " 0 0 1");
+    const std::vector<std::tuple<std::string, std::string, std::string>> spoiled = {
+        {"an edited packing.data", edited, "is not the data file exported with"},
+        {"a packing.data with a line added", data + "\n", "is not the data file exported with"},
+        {"no packing.data", "", "is missing or not a regular file"}};
+    for (const auto& [why, text, said] : spoiled) {
+      fs::remove(d.dir / "packing.data");
+      if (!text.empty()) sfs::write_text_atomic(d.dir / "packing.data", text);
+      r = import();
+      EXPECT_EQ(r.exit_code, 2) << why << ": " << r.output;
+      EXPECT_NE(r.output.find(said), std::string::npos) << why << ": " << r.output;
+      EXPECT_NE(r.output.find("packing.data"), std::string::npos) << why << ": " << r.output;
+      EXPECT_EQ(sfs::sha256_file(d.dir / "fields.h5"), fields_before) << why;
+    }
+    sfs::write_text_atomic(d.dir / "packing.data", data);
+    const auto record = exported_deck.find("# sfsreport data file sha256: ");
+    ASSERT_NE(record, std::string::npos);
+    std::string no_record = exported_deck;
+    no_record.erase(record, exported_deck.find('\n', record) + 1 - record);
+    sfs::write_text_atomic(d.dir / "deck.in", no_record);
+    r = import();
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("records no hash of its data file"), std::string::npos) << r.output;
+    sfs::write_text_atomic(d.dir / "deck.in", exported_deck);
+    r = import();
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+  }
 }
