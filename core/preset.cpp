@@ -441,19 +441,36 @@ std::vector<std::string> bundled_presets() {
   }
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
+    if (e.path().extension() == ".json" && fs::exists(e.path(), ec)) names.push_back(e.path().stem().string());  // no dangling link
   std::sort(names.begin(), names.end());
   return names;
 }
 
+namespace {
+
+/// Refuses a preset path that is a link to nothing, naming the link and its target (a bare
+/// "neither a file nor a bundled preset" hid where the file went).
+void refuse_dangling_link(const fs::path& path, const std::string& what) {
+  std::error_code ec;
+  if (!fs::is_symlink(fs::symlink_status(path, ec)) || fs::exists(path, ec)) return;
+  const fs::path target = fs::read_symlink(path, ec);
+  throw ConfigError(what + " is a link to " + (ec ? std::string("an unreadable target") : "'" + target.string() + "'") +
+                    ", which does not exist");
+}
+
+}  // namespace
+
 json load_preset_json(const std::string& name_or_path, const std::vector<std::string>& overrides) {
   fs::path path = name_or_path;
+  refuse_dangling_link(path, "preset '" + name_or_path + "'");
   // A file wins over a bundled name; a folder never is a preset (a run folder called
   // "quick" in the working directory must not shadow the bundled preset).
   if (!fs::is_regular_file(path)) {
     if (fs::is_directory(path) && name_or_path.find('/') != std::string::npos)
       throw ConfigError("preset '" + name_or_path + "' is a folder, not a preset file");
     const fs::path bundled = fs::path(presets_dir()) / (name_or_path + ".json");
+    if (name_or_path.find('/') == std::string::npos)
+      refuse_dangling_link(bundled, "the bundled preset '" + name_or_path + "' (" + bundled.string() + ")");
     if (name_or_path.find('/') == std::string::npos && fs::exists(bundled)) {
       path = bundled;
     } else {
@@ -464,7 +481,7 @@ json load_preset_json(const std::string& name_or_path, const std::vector<std::st
         throw ConfigError("preset '" + name_or_path + "' is not a file, and " + e.what());
       }
       throw ConfigError("preset '" + name_or_path + "' is neither a file nor a bundled preset (" +
-                        known + ")");
+                        (known.empty() ? "there are none in " + presets_dir() : known) + ")");
     }
   }
   // A -p file and a bundled one (SFS_PRESETS_DIR) are read alike: a regular file, 1 MiB at most.

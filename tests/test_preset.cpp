@@ -304,3 +304,38 @@ TEST(Preset, AFolderNamedLikeABundledPresetDoesNotShadowIt) {
   EXPECT_THROW((void)sfs::load_preset_json("./quick", {}), sfs::ConfigError);
   std::filesystem::current_path(cwd);
 }
+
+TEST(Preset, ADanglingPresetLinkIsNamedWithItsTarget) {
+  // The eleventh review's Z6: a link to nothing read as "neither a file nor a bundled preset",
+  // and a dangling link among the bundled presets was listed as one.
+  sfs::test::TempDir dir;
+  const auto link = dir / "gone.json";
+  std::filesystem::create_symlink(dir / "moved-away.json", link);
+  try {
+    (void)sfs::load_preset_json(link.string(), {});
+    ADD_FAILURE() << "a dangling link was read";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a link to '" + (dir / "moved-away.json").string() + "', which does not exist"),
+              std::string::npos)
+        << e.what();
+  }
+  // Among the bundled presets (SFS_PRESETS_DIR): named as the bundled preset it would be, and
+  // not listed as one.
+  const auto presets = dir / "presets";
+  std::filesystem::create_directories(presets);
+  std::filesystem::create_symlink(dir / "nowhere.json", presets / "ghost.json");
+  const char* old = std::getenv("SFS_PRESETS_DIR");
+  const std::string saved = old ? old : "";
+  ::setenv("SFS_PRESETS_DIR", presets.c_str(), 1);
+  std::string said;
+  try {
+    (void)sfs::load_preset_json("ghost", {});
+  } catch (const ConfigError& e) {
+    said = e.what();
+  }
+  const auto listed = sfs::bundled_presets();
+  if (old) ::setenv("SFS_PRESETS_DIR", saved.c_str(), 1);
+  else ::unsetenv("SFS_PRESETS_DIR");
+  EXPECT_NE(said.find("the bundled preset 'ghost' (" + (presets / "ghost.json").string() + ") is a link to"), std::string::npos) << said;
+  EXPECT_TRUE(listed.empty());
+}
