@@ -194,6 +194,14 @@ json identity(const Preset& p, bool settled_only) {
 }
 
 void check_identity(const json& meta, const Preset& p, bool settled_only, const fs::path& path) {
+  // A checkpoint of the other phase put in this one's place (a drive checkpoint copied over
+  // settled.ckpt) is named as such, not as a run of other settings (the eleventh review's Q5).
+  const std::string want = settled_only ? "settled" : "drive";
+  if (meta.is_object() && meta.contains("phase") && meta.at("phase").is_string() && meta.at("phase") != want)
+    throw ConfigError("cannot resume from " + path.string() + ": it is a checkpoint of the " +
+                       (meta.at("phase") == "drive" ? std::string("drive") : "'" + meta.at("phase").get<std::string>() + "' phase") +
+                       ", not " + (settled_only ? "the settled packing" : "of the drive") + " this file name holds (copied or renamed " +
+                       "over it?); put back the run's own checkpoint, or start again without --resume");
   check_checkpoint_settings(meta, p, settled_only, path, "cannot resume from", "start again without --resume");
 }
 

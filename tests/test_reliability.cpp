@@ -153,6 +153,33 @@ TEST_F(Reliability, ResumeOfAnotherRunIsRefused) {
   EXPECT_FALSE(fs::exists(run / "checkpoints-unfinished"));
 }
 
+TEST_F(Reliability, ACheckpointOfTheOtherPhaseIsNamedAsSuch) {
+  // The eleventh review's Q5: a drive checkpoint copied over settled.ckpt (and the converse)
+  // was refused as a run of other keys ("driving, run, sampling differ"); it is named for what
+  // it is, exit 2, and nothing of the run changes.
+  for (const bool drive_over_settled : {true, false}) {
+    const auto run = copy(drive_over_settled ? "drive_over_settled" : "settled_over_drive");
+    const auto ck = run / "checkpoints";
+    ASSERT_TRUE(fs::exists(ck / "drive.ckpt"));
+    if (drive_over_settled) {
+      fs::copy_file(ck / "drive.ckpt", ck / "settled.ckpt", fs::copy_options::overwrite_existing);
+      fs::remove(ck / "drive.ckpt");
+    } else {
+      fs::copy_file(ck / "settled.ckpt", ck / "drive.ckpt", fs::copy_options::overwrite_existing);
+    }
+    const std::string stamp = sfs::sha256_file(run / ".stamps" / "simulate.json");
+    const auto r = run_binary({"simulate", "-p", "ci", "--set", "run.duration=3", "--set", "sampling.t_end=3", "--set",
+                               "run.checkpoint_every=4000", "-o", run.string(), "--resume", "--force"});
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(drive_over_settled ? "settled.ckpt: it is a checkpoint of the drive, not the settled packing"
+                                               : "drive.ckpt: it is a checkpoint of the 'settled' phase, not of the drive"),
+              std::string::npos)
+        << r.output;
+    EXPECT_EQ(r.output.find("differ from the preset"), std::string::npos) << r.output;
+    EXPECT_EQ(sfs::sha256_file(run / ".stamps" / "simulate.json"), stamp);
+  }
+}
+
 TEST_F(Reliability, InterruptedBuildResumesWithoutForce) {
   // What a killed simulation leaves: its log, checkpoints and an empty figures folder.
   const auto run = copy("interrupted");
