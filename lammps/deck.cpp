@@ -87,49 +87,74 @@ nlohmann::json deck_simulation_keys(const std::string& deck_text, const std::str
   return nullptr;
 }
 
-std::vector<std::string> deck_commands(const std::string& deck_text) {
+namespace {
+
+/// A command as LAMMPS reads it, with the line (1-based) of the deck it starts on.
+struct DeckCommand {
+  std::string text;
+  std::size_t line;
+};
+
+std::vector<DeckCommand> commands_with_lines(const std::string& deck_text) {
   // As LAMMPS's Input::file reads a deck: a line whose last printable character is '&' goes
   // on with the next from where the '&' was (no space put in), before anything else; then a
   // '#' starts a comment to the line's end
   // (a comment line ending in '&' takes the next line with it); words are separated by any
   // white space. (Quotes, which may hold a '#', appear in no exported command: a deck that
   // has one compares unequal, which is the safe side.)
-  std::vector<std::string> out;
+  std::vector<DeckCommand> out;
+  const auto line_of = [&](std::size_t at) {
+    return static_cast<std::size_t>(std::count(deck_text.begin(), deck_text.begin() + static_cast<std::ptrdiff_t>(at), '\n')) + 1;
+  };
   // What this reading does not model makes the deck another: LAMMPS reads a line up to a NUL
   // byte and then goes on with the next (fgets, strlen), and joins every line up to a closing
   // triple quote into one, comments included. No exported deck holds either, nor any other
   // control character: a deck that does gets a command no export writes.
-  for (const char c : deck_text)
+  for (std::size_t k = 0; k < deck_text.size(); ++k) {
+    const char c = deck_text[k];
     if ((static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t' && c != '\r') || c == 0x7f) {
-      out.push_back("(a control character, byte " + std::to_string(static_cast<unsigned char>(c)) + ")");
+      out.push_back({"(a control character, byte " + std::to_string(static_cast<unsigned char>(c)) + ")", line_of(k)});
       return out;
     }
-  if (deck_text.find("\"\"\"") != std::string::npos) {
-    out.push_back("(a triple quote, which LAMMPS reads across lines)");
+  }
+  if (const auto tq = deck_text.find("\"\"\""); tq != std::string::npos) {
+    out.push_back({"(a triple quote, which LAMMPS reads across lines)", line_of(tq)});
     return out;
   }
-  auto finish = [&](std::string line) {
+  auto finish = [&](std::string line, std::size_t first_line) {
     if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
     std::string words;
     std::istringstream in(line);
     for (std::string w; in >> w;) words += (words.empty() ? "" : " ") + w;
-    if (!words.empty()) out.push_back(words);
+    if (!words.empty()) out.push_back({words, first_line});
   };
   std::string joined;
-  std::size_t at = 0;
+  bool joining = false;  // the line before ended in '&'
+  std::size_t at = 0, line_no = 0, joined_from = 0;
   while (at < deck_text.size()) {
     const std::size_t end = std::min(deck_text.find('\n', at), deck_text.size());
     const std::string line = deck_text.substr(at, end - at);
     at = end + 1;
+    ++line_no;
+    if (!joining) joined_from = line_no;
     const auto last = line.find_last_not_of(" \t\r\f\v");
     if (last != std::string::npos && line[last] == '&') {
       joined += line.substr(0, last);  // LAMMPS goes on with the next line where the '&' was
+      joining = true;
       continue;
     }
-    finish(joined + line);
-    joined.clear();
+    finish(joined + line, joined_from);
+    joined.clear(), joining = false;
   }
-  if (!joined.empty()) finish(joined);
+  if (joining) finish(joined, joined_from);
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> deck_commands(const std::string& deck_text) {
+  std::vector<std::string> out;
+  for (auto& c : commands_with_lines(deck_text)) out.push_back(std::move(c.text));
   return out;
 }
 
@@ -152,7 +177,10 @@ std::string first_difference(const std::string& a, const std::string& b) {
 }  // namespace
 
 std::string deck_commands_differ(const std::string& deck_text, const std::vector<std::string>& exported) {
-  const auto commands = deck_commands(deck_text);
+  const auto with_lines = commands_with_lines(deck_text);
+  std::vector<std::string> commands;
+  for (const auto& c : with_lines) commands.push_back(c.text);
+  const auto at_line = [&](std::size_t i) { return " (line " + std::to_string(with_lines[i].line) + ")"; };
   std::string closest;
   std::size_t closest_at = 0;
   for (const auto& e : exported) {
@@ -163,9 +191,9 @@ std::string deck_commands_differ(const std::string& deck_text, const std::vector
     if (!closest.empty() && i <= closest_at) continue;
     closest_at = i;
     closest = i < commands.size() && i < want.size()
-                  ? "command " + std::to_string(i + 1) + " is '" + commands[i] + "' where the export writes '" + want[i] + "'" +
+                  ? "command " + std::to_string(i + 1) + at_line(i) + " is '" + commands[i] + "' where the export writes '" + want[i] + "'" +
                         first_difference(commands[i], want[i])
-              : i < commands.size() ? "command " + std::to_string(i + 1) + " ('" + commands[i] + "') is one the export does not write"
+              : i < commands.size() ? "command " + std::to_string(i + 1) + at_line(i) + " ('" + commands[i] + "') is one the export does not write"
                                     : "it ends after command " + std::to_string(i) + ", before the export's '" + want[i] + "'";
   }
   return "its commands are not those sfsreport exports for the folder's preset (" + closest + ")";

@@ -28,6 +28,11 @@ std::string DumpReader::where() const {
 
 void DumpReader::fail(const std::string& what) const { throw RuntimeError("LAMMPS dump " + where() + ": " + what); }
 
+void DumpReader::fail_at(std::int64_t line, const std::string& what) const {
+  throw RuntimeError("LAMMPS dump " + path_.string() + (step_ >= 0 ? ", step " + std::to_string(step_) : std::string()) + ", line " +
+                     std::to_string(line) + ": " + what);
+}
+
 bool DumpReader::getline(std::string& line) {
   line.clear();
   while (true) {
@@ -99,14 +104,18 @@ bool DumpReader::next_frame(DumpFrame& f) {
   next("timestep");
   frame_ = DumpFrame{};
   frame_.step = integer(line);
+  frame_.step_line = line_;
   step_ = frame_.step;
   next("count");
   expect("ITEM: NUMBER OF " + rows_item_);
   next("count");
   frame_.rows = integer(line);
+  frame_.rows_line = line_;
   if (frame_.rows < 0) fail("negative row count");
   next("box");
   frame_.box_flags = expect("ITEM: BOX BOUNDS", true);
+  frame_.flags_line = line_;
+  frame_.box_line = line_ + 1;
   for (auto& axis : frame_.box) {
     next("box bounds");
     const char* p = line.c_str();
@@ -120,6 +129,7 @@ bool DumpReader::next_frame(DumpFrame& f) {
     if (*p != '\0' || !(axis[0] < axis[1])) fail("box bounds '" + line.substr(0, 60) + "' are not two increasing numbers");
   }
   next("columns");
+  frame_.columns_line = line_;
   (void)expect("ITEM: " + rows_item_, true);
   std::size_t pos = std::string("ITEM: ").size() + rows_item_.size();
   while (pos < line.size()) {

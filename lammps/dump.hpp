@@ -22,6 +22,10 @@ struct DumpFrame {
   double box[3][2] = {};          ///< lo, hi per axis
   std::string box_flags;          ///< the BOX BOUNDS line's boundary flags ("pp pp ff")
   std::vector<std::string> columns;
+  /// The lines (1-based, in the file) of the header's values, for messages about them: the
+  /// step's, the row count's, the first of the three box bounds', the boundary flags' and the
+  /// columns'.
+  std::int64_t step_line = 0, rows_line = 0, box_line = 0, flags_line = 0, columns_line = 0;
 };
 
 class DumpReader {
@@ -52,6 +56,8 @@ public:
   [[nodiscard]] std::string where() const;
   /// A RuntimeError "LAMMPS dump FILE, step N, line L: what".
   [[noreturn]] void fail(const std::string& what) const;
+  /// The same, naming another line of the frame (one of its header's, DumpFrame's *_line).
+  [[noreturn]] void fail_at(std::int64_t line, const std::string& what) const;
 
 private:
   bool getline(std::string& line);

@@ -348,7 +348,7 @@ void check_box(const DumpReader& in, const DumpFrame& f, const Domain& d) {
   std::string flags;
   for (int a = 0; a < 3; ++a) flags += std::string(a ? " " : "") + (periodic[a] ? "pp" : "ff");
   if (f.box_flags != flags)
-    in.fail("the box's boundaries are '" + f.box_flags + "', the deck's '" + flags + "': a dump of another cell");
+    in.fail_at(f.flags_line, "the box's boundaries are '" + f.box_flags + "', the deck's '" + flags + "': a dump of another cell");
   static constexpr const char* axis[3] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a) {
     const double lo = f.box[a][0], hi = f.box[a][1];
@@ -356,7 +356,7 @@ void check_box(const DumpReader& in, const DumpFrame& f, const Domain& d) {
     const double tol = 1e-9 * (periodic[a] ? std::max(1.0, period[a]) : std::max({1.0, std::fabs(d.lo[a]), std::fabs(d.hi[a])}));
     const bool fits = periodic[a] ? std::fabs(lo) <= tol && std::fabs(hi - period[a]) <= tol : lo >= d.lo[a] - tol && hi <= d.hi[a] + tol;
     if (!fits)
-      in.fail("the box's " + std::string(axis[a]) + " bounds " + format_number(lo) + " " + format_number(hi) + " are not the preset's cell (" +
+      in.fail_at(f.box_line + a, "the box's " + std::string(axis[a]) + " bounds " + format_number(lo) + " " + format_number(hi) + " are not the preset's cell (" +
               (periodic[a] ? "its period 0 " + format_number(period[a]) : "inside its walls " + format_number(d.lo[a]) + " " + format_number(d.hi[a])) +
               "): a dump of another cell");
   }
@@ -369,7 +369,7 @@ void check_columns(const DumpReader& in, const DumpFrame& f, const std::vector<s
   while (k < f.columns.size() && k < want.size() && f.columns[k] == want[k]) ++k;
   const std::string which = k < want.size() ? "no column '" + want[k] + "' (column " + std::to_string(k + 1) + " of the deck's)"
                                             : "an extra column '" + f.columns[k] + "'";
-  in.fail("the frame's columns are not the deck's dump command's: " + which + "; a dump of another deck");
+  in.fail_at(f.columns_line, "the frame's columns are not the deck's dump command's: " + which + "; a dump of another deck");
 }
 
 ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
@@ -450,7 +450,7 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   log::Progress progress("import  ", steps.count());
   while (atoms_in.next_frame(fa)) {
     if (fa.step > steps.last || fa.step < 1)
-      atoms_in.fail("step " + std::to_string(fa.step) + " is outside the preset's sampling window (steps to " +
+      atoms_in.fail_at(fa.step_line, "step " + std::to_string(fa.step) + " is outside the preset's sampling window (steps to " +
                     std::to_string(steps.last) + "): a dump of another preset, or of a deck that runs on?");
     if (fa.step <= last_step)
       throw RuntimeError("lammps import: " + atoms_path.string() + ": step " + std::to_string(fa.step) + " follows step " +
@@ -458,13 +458,13 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
     // The deck dumps exactly the sampled steps, in order: a frame of another step, or one after
     // a gap, is named where it is (not as a truncated run at the end).
     if (!steps.sampled(fa.step))
-      atoms_in.fail("step " + std::to_string(fa.step) + " is not a step the deck dumps (every " + std::to_string(steps.every) +
+      atoms_in.fail_at(fa.step_line, "step " + std::to_string(fa.step) + " is not a step the deck dumps (every " + std::to_string(steps.every) +
                     " steps of the window): a dump of another preset, or edited?");
     if (const std::int64_t expected = last_step < 0 ? steps.next_after(0) : steps.next_after(last_step); fa.step != expected)
-      atoms_in.fail("step " + std::to_string(fa.step) + " comes where the deck dumps step " + std::to_string(expected) +
+      atoms_in.fail_at(fa.step_line, "step " + std::to_string(fa.step) + " comes where the deck dumps step " + std::to_string(expected) +
                     ": the frames between are missing (a spliced or cut dump?)");
     if (fa.rows != cell.atoms)
-      atoms_in.fail("the frame holds " + std::to_string(fa.rows) + " atoms, the preset's cell " + std::to_string(cell.atoms) +
+      atoms_in.fail_at(fa.rows_line, "the frame holds " + std::to_string(fa.rows) + " atoms, the preset's cell " + std::to_string(cell.atoms) +
                     " (a dump of another preset?)");
     if (!contacts_in.next_frame(fc))
       throw RuntimeError("lammps import: " + contacts_path.string() + " ends before step " + std::to_string(fa.step) +
@@ -478,7 +478,7 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
     check_columns(atoms_in, fa, atom_columns);
     check_columns(contacts_in, fc, contact_columns);
     if (fc.rows > max_contacts_per_atom * cell.atoms)
-      contacts_in.fail("the frame lists " + std::to_string(fc.rows) + " contacts, more than " +
+      contacts_in.fail_at(fc.rows_line, "the frame lists " + std::to_string(fc.rows) + " contacts, more than " +
                        std::to_string(max_contacts_per_atom) + " per atom of the preset's cell: not a dump of its deck");
     ++sum.frames_read;
     read_atoms(atoms_in, fa, dt, cell, planes.size(), a);

@@ -4,6 +4,8 @@
 // defect each case puts in; the valid set imports, so each refusal is the defect's.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <tuple>
 
 #include <cmath>
@@ -255,7 +257,7 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
   const std::vector<Case> cases = {
       // The cases.
       {"a header count of 10^8 atoms", replace_nth(atoms, "ATOMS\n" + n + "\n", "ATOMS\n100000000\n"), contacts,
-       {"atoms.dump", "step " + s0, "line 9", "holds 100000000 atoms, the preset's cell " + n}},
+       {"atoms.dump", "step " + s0, "line 4:", "holds 100000000 atoms, the preset's cell " + n}},  // the count's own line
       {"an atom id above the preset's count", with_value(d, atoms, 0, d.atoms - 1, 0, std::to_string(d.atoms + 5)), contacts,
        {"atoms.dump", "step " + s0, "line " + std::to_string(d.atom_line(0, d.atoms - 1)), "atom id " + std::to_string(d.atoms + 5)}},
       {"a position that is not a number", with_value(d, atoms, 1, 3, 4, "nan"), contacts,
@@ -308,23 +310,24 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
        {"contacts.dump", "step " + s0, "joins two wall grains"}},
       // D19, D22: a frame's box of another cell, a header word with more after it.
       {"a box of other boundaries", replace_nth(atoms, "ITEM: BOX BOUNDS ff pp ff\n", "ITEM: BOX BOUNDS pp pp ff\n"), contacts,
-       {"atoms.dump", "step " + s0, "the box's boundaries are 'pp pp ff', the deck's 'ff pp ff'"}},
+       {"atoms.dump", "step " + s0, "line 5:", "the box's boundaries are 'pp pp ff', the deck's 'ff pp ff'"}},
       {"a box 17 times wider", replace_nth(atoms, "ITEM: BOX BOUNDS ff pp ff\n" + d.box.substr(0, d.box.find('\n') + 1),
                                            "ITEM: BOX BOUNDS ff pp ff\n-100 100\n"),
-       contacts, {"atoms.dump", "step " + s0, "the box's x bounds -100 100 are not the preset's cell"}},
+       contacts, {"atoms.dump", "step " + s0, "line 6:", "the box's x bounds -100 100 are not the preset's cell"}},
       {"a box of another period", atoms,
        replace_nth(contacts, d.box, d.box.substr(0, d.box.find('\n') + 1) + "0 1000\n" + d.box.substr(d.box.find('\n', d.box.find('\n') + 1) + 1)),
-       {"contacts.dump", "step " + s0, "the box's y bounds 0 1000"}},
+       {"contacts.dump", "step " + s0, "line 7:", "the box's y bounds 0 1000"}},
       // D37, D38: a frame of a step the deck does not dump, named where it is; and CR LF line
       // ends, a copy's, read as the same lines (below, with the valid dumps).
       {"a frame of a step the deck does not dump", replace_nth(atoms, "TIMESTEP\n" + s0 + "\n", "TIMESTEP\n" + std::to_string(d.steps[0] + 100) + "\n"),
        replace_nth(contacts, "TIMESTEP\n" + s0 + "\n", "TIMESTEP\n" + std::to_string(d.steps[0] + 100) + "\n"),
-       {"atoms.dump", "step " + std::to_string(d.steps[0] + 100), "is not a step the deck dumps"}},
+       {"atoms.dump", "step " + std::to_string(d.steps[0] + 100), "line 2:", "is not a step the deck dumps"}},
       {"a frame left out", replace_nth(atoms, "ITEM: TIMESTEP\n" + s1 + "\n", "ITEM: TIMESTEP\n" + std::to_string(d.steps[2]) + "\n"),
-       contacts, {"atoms.dump", "step " + std::to_string(d.steps[2]), "comes where the deck dumps step " + s1}},
+       contacts, {"atoms.dump", "step " + std::to_string(d.steps[2]), "line " + std::to_string(d.atom_line(1, 0) - 8) + ":",
+                  "comes where the deck dumps step " + s1}},
       // The eleventh review's D7: a column the deck's dump command does not name.
       {"an extra column", replace_nth(atoms, "ITEM: ATOMS " + d.atom_columns + "\n", "ITEM: ATOMS " + d.atom_columns + " bogus\n"),
-       contacts, {"atoms.dump", "step " + s0, "the frame's columns are not the deck's dump command's"}},
+       contacts, {"atoms.dump", "step " + s0, "line 9:", "the frame's columns are not the deck's dump command's"}},
       {"a contact column renamed", atoms,
        replace_nth(contacts, "ITEM: ENTRIES " + d.contact_columns + "\n", "ITEM: ENTRIES " + d.contact_columns + "x\n"),
        {"contacts.dump", "step " + s0, "the frame's columns are not the deck's dump command's"}},
@@ -450,6 +453,11 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
   std::string stiffer = deck_text;
   stiffer.replace(pair, std::string("pair_style gran/hertz/history ").size(), "pair_style gran/hertz/history 2");
   refused(stiffer, "a stiffer pair_style", commands_differ + " (command ");
+  // The eleventh review's L1: named at its own line of deck.in, not by its number alone.
+  const auto line_at = [](const std::string& t, std::size_t at) {
+    return "(line " + std::to_string(std::count(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(at), '\n') + 1) + ")";
+  };
+  refused(stiffer, "a stiffer pair_style, at its line", line_at(stiffer, pair) + " is 'pair_style gran/hertz/history 2");
   const auto keys_line = deck_text.find("# sfsreport simulation keys: ");
   ASSERT_NE(keys_line, std::string::npos);
   const auto keys_end = deck_text.find('\n', keys_line) + 1;
@@ -488,7 +496,7 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
   refused(nul, "a NUL byte that joins the next line", "control character, byte 0");
   std::string glued = deck_text;
   glued.replace(pair, std::string("pair_style gran/hertz/history ").size(), "pair_style gran/hertz/history&\n");
-  refused(glued, "an '&' that glues two words", "is 'pair_style gran/hertz/history");
+  refused(glued, "an '&' that glues two words", line_at(glued, pair) + " is 'pair_style gran/hertz/history");
   // The records made unreadable: named as the deck's, exit 2, not an internal error.
   // (and the tenth review's L22: a key given twice in it, the last one winning)
   std::string twice = sfs::simulation_part(json::parse(preset_text)).dump();
@@ -500,7 +508,7 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
     EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
   }
   std::string extra = deck_text + "pair_coeff * *\n";
-  refused(extra, "a command added at the end", "is one the export does not write");
+  refused(extra, "a command added at the end", line_at(extra, deck_text.size()) + " ('pair_coeff * *') is one the export does not write");
   std::string cut = deck_text.substr(0, deck_text.rfind("run "));
   refused(cut, "the last run cut", "it ends after command");
   // What LAMMPS reads as the same deck is taken: comments, an inline one included, spacing,
