@@ -1,5 +1,5 @@
 # The sfsreport executable: command line only; the stages live in the libraries.
-add_library(sfs_app_stages STATIC ensemble.cpp folder_session.cpp lammps_export_command.cpp members.cpp signal_forwarding.cpp stages.cpp sweep.cpp)
+add_library(sfs_app_stages STATIC ensemble.cpp folder_session.cpp lammps_export_command.cpp members.cpp openmp_environment.cpp signal_forwarding.cpp stages.cpp sweep.cpp)
 target_link_libraries(sfs_app_stages PUBLIC sfs::core sfs::sim sfs::analysis sfs::render sfs::report sfs::lammps PRIVATE sfs::warnings)
 
 # The executable answers VTK's GLX lookups from OSMesa (render/glx_shim.cpp): it must

@@ -12,6 +12,7 @@
 #include "app/ensemble.hpp"
 #include "app/folder_session.hpp"
 #include "app/lammps_export_command.hpp"
+#include "app/openmp_environment.hpp"
 #include "app/stages.hpp"
 #include "app/sweep.hpp"
 #include "core/atomic_file.hpp"
@@ -241,6 +242,7 @@ int run(int argc, char** argv) {
   log::set_quiet(quiet || (ci && std::string(ci) == "true"));
   if (threads > 0) omp_set_num_threads(threads);
   install_crash_report(command_name(app));
+  app::check_openmp_environment();
   // Every OpenMP worker gets its crash stack too, before any work: a worker's stack overflow
   // (OMP_STACKSIZE=16K) ended the process without a word.
 #pragma omp parallel
@@ -398,6 +400,8 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A probe of the OpenMP settings (app/openmp_environment.hpp): libgomp has read them already.
+  if (std::getenv(sfs::app::openmp_probe_variable)) return 0;
   // A file size limit (ulimit -f) reached would end the process by SIGXFSZ without a word;
   // ignored, the write fails with EFBIG, which the writer names as for a full disk.
   std::signal(SIGXFSZ, SIG_IGN);

@@ -93,6 +93,7 @@ Child spawn(const std::vector<std::string>& argv, const SpawnOptions& options) {
     sigemptyset(&none);
     ::sigprocmask(SIG_SETMASK, &none, nullptr);  // a parent forwarding signals blocks them around spawn
     for (const int fd : options.keep_fds) ::fcntl(fd, F_SETFD, 0);
+    if (options.stderr_fd >= 0) ::dup2(options.stderr_fd, 2);
     ::execve(file->c_str(), args.data(), envp.data());
     const int e = errno;
     [[maybe_unused]] const auto n = ::write(report[1], &e, sizeof e);

@@ -22,6 +22,8 @@ struct SpawnOptions {
   std::vector<int> keep_fds;
   /// SIGTERM to the child when the thread that started it ends.
   bool die_with_parent = true;
+  /// A descriptor the child's standard error goes to (-1: this process's).
+  int stderr_fd = -1;
 };
 
 /// Starts argv[0] (searched on PATH when it has no '/') with argv. Throws RuntimeError when

@@ -54,6 +54,27 @@ TEST_F(Reliability, SettingsVtkDoesNotKnowAreRefusedBeforeAnyWork) {
   EXPECT_EQ(ok.output, "");
 }
 
+TEST_F(Reliability, OpenMpSettingsLibgompRejectsAreRefusedByName) {
+  // The eleventh review's E2: libgomp prints its own line on an OpenMP setting it rejects, in
+  // its constructor before main (past --quiet: that line cannot be held back), and then runs
+  // on with its default. The tool asks libgomp in a probe and refuses the setting by name,
+  // exit 2, before any work: no folder is made.
+  const fs::path parent = copy("omp").parent_path();
+  for (const std::string setting : {"OMP_NUM_THREADS=abc", "OMP_PROC_BIND=sideways", "OMP_WAIT_POLICY=sometimes",
+                                    "OMP_STACKSIZE=lots"}) {
+    const fs::path fresh = parent / "omp-fresh";
+    const auto r = run_binary(with_small_ci("build", {"-o", fresh.string()}), -1, {setting});
+    EXPECT_EQ(r.exit_code, 2) << setting << ": " << r.output;
+    EXPECT_NE(r.output.find("the OpenMP setting " + setting + " is not one libgomp reads"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(fresh)) << setting;
+  }
+  // Settings it takes are taken (the tests themselves run with some).
+  const auto ok = run_binary({"--quiet", "analyze", copy("omp-ok").string(), "--force"}, -1,
+                             {"OMP_NUM_THREADS=1", "OMP_WAIT_POLICY=passive", "OMP_PROC_BIND=false"});
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_EQ(ok.output, "");
+}
+
 TEST_F(Reliability, AMesaThatCrashesOnItsSettingsIsNamedNotACrash) {
   // The seventh review's 7.24: GALLIUM_DRIVER=bogus crashed render inside Mesa's
   // OSMesaCreateContextAttribs (exit 139, no word). Mesa is asked in a child process; its crash

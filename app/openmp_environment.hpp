@@ -1,0 +1,18 @@
+#pragma once
+// The OpenMP settings libgomp reads behind the tool's back (OMP_NUM_THREADS, OMP_PROC_BIND, ...).
+// libgomp parses them in its own constructor, before main: a value it does not know is
+// printed to the terminal ("libgomp: Invalid value for environment variable ...") past
+// --quiet and the log, and then ignored, so the run goes on with settings the user did not
+// ask for. That line cannot be held back from inside the process; what the tool does is ask
+// libgomp itself, in a child that ends at once (so no parser of ours can differ from its),
+// and refuse such a setting by name (exit 2) before any work.
+namespace sfs::app {
+
+/// The environment variable that makes a process a probe of it: main returns at once.
+inline constexpr const char* openmp_probe_variable = "SFS_OPENMP_PROBE";
+
+/// Refuses (ConfigError) an OMP_* or GOMP_* setting libgomp rejects, naming it and its value.
+/// Without any such variable set, nothing is started.
+void check_openmp_environment();
+
+}  // namespace sfs::app
