@@ -114,44 +114,45 @@ Child spawn(const std::vector<std::string>& argv, const SpawnOptions& options) {
   return Child{pid};
 }
 
-int wait_for(Child c) {
-  int status = 0;
-  while (::waitpid(c.pid, &status, 0) < 0)
-    if (errno != EINTR) return 127;
+namespace {
+
+/// An exit status as wait_for reports it: the exit code, or 128 + the signal.
+int exit_code(int status) {
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return 127;
 }
 
-int stop(Child c, double grace_seconds) {
-  ::kill(c.pid, SIGTERM);
-  for (double waited = 0; waited < grace_seconds; waited += 0.01) {
+/// The child's exit code if it ends within `seconds` (polled every 10 ms), else nothing.
+std::optional<int> ended_within(Child c, double seconds) {
+  for (double waited = 0;; waited += 0.01) {
     int status = 0;
     const pid_t r = ::waitpid(c.pid, &status, WNOHANG);
-    if (r == c.pid) {
-      if (WIFEXITED(status)) return WEXITSTATUS(status);
-      if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-      return 127;
-    }
+    if (r == c.pid) return exit_code(status);
     if (r < 0 && errno != EINTR) return 127;
+    if (waited >= seconds) return std::nullopt;
     ::usleep(10000);
   }
+}
+
+}  // namespace
+
+int wait_for(Child c) {
+  int status = 0;
+  while (::waitpid(c.pid, &status, 0) < 0)
+    if (errno != EINTR) return 127;
+  return exit_code(status);
+}
+
+int stop(Child c, double grace_seconds) {
+  ::kill(c.pid, SIGTERM);
+  if (const auto code = ended_within(c, grace_seconds)) return *code;
   ::kill(c.pid, SIGKILL);
   return wait_for(c);
 }
 
 std::optional<int> wait_within(Child c, double seconds) {
-  for (double waited = 0; waited < seconds; waited += 0.05) {
-    int status = 0;
-    const pid_t r = ::waitpid(c.pid, &status, WNOHANG);
-    if (r == c.pid) {
-      if (WIFEXITED(status)) return WEXITSTATUS(status);
-      if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-      return 127;
-    }
-    if (r < 0 && errno != EINTR) return 127;
-    ::usleep(50000);
-  }
+  if (const auto code = ended_within(c, seconds)) return code;
   (void)stop(c, 5.0);
   return std::nullopt;
 }
