@@ -161,12 +161,18 @@ void DumpReader::read_row(std::vector<double>& values) {
   values.resize(frame_.columns.size());
   const char* p = line.c_str();
   for (std::size_t k = 0; k < values.size(); ++k) {
+    while (*p == ' ' || *p == '\t') ++p;
+    if (*p == '\0' || *p == '\r')
+      fail("row has " + std::to_string(k) + " of " + std::to_string(values.size()) + " numbers: '" + line.substr(0, 60) + "'");
+    // A value is a whole word: strtod would read "0.1.2" as 0.1 and then .2 as the next column.
+    const char* word_end = p;
+    while (*word_end && *word_end != ' ' && *word_end != '\t' && *word_end != '\r') ++word_end;
+    const std::string word(p, static_cast<std::size_t>(word_end - p));
     char* end = nullptr;
     values[k] = std::strtod(p, &end);
-    if (end == p) fail("row has " + std::to_string(k) + " of " + std::to_string(values.size()) + " numbers: '" +
-                       line.substr(0, 60) + "'");
-    if (!std::isfinite(values[k]))
-      fail("column " + frame_.columns[k] + " is not a finite number ('" + std::string(p, static_cast<std::size_t>(end - p)) + "')");
+    if (end != word_end)
+      fail("column " + frame_.columns[k] + " is not a number ('" + word.substr(0, 40) + "')");
+    if (!std::isfinite(values[k])) fail("column " + frame_.columns[k] + " is not a finite number ('" + word.substr(0, 40) + "')");
     p = end;
   }
   while (*p == ' ' || *p == '\t' || *p == '\r') ++p;

@@ -150,7 +150,7 @@ StepBound step_bound(double r, double m, double dt) {
 }
 
 void check_bound(const DumpReader& in, const std::string& what, const std::string& name, const double (&v)[3], double bound) {
-  const double size = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  const double size = std::hypot(v[0], v[1], v[2]);  // 1e300 is a finite size: the squares are not
   if (!(size <= bound))
     in.fail(what + ": |" + name + "| = " + (std::isfinite(size) ? format_number(size, 6) : std::string("beyond a double's range")) + " would move a grain by more than its radius in one time " +
             "step (at most " + format_number(bound, 6) + "): not a state of a run of this deck");
@@ -453,8 +453,8 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
       atoms_in.fail_at(fa.step_line, "step " + std::to_string(fa.step) + " is outside the preset's sampling window (steps to " +
                     std::to_string(steps.last) + "): a dump of another preset, or of a deck that runs on?");
     if (fa.step <= last_step)
-      throw RuntimeError("lammps import: " + atoms_path.string() + ": step " + std::to_string(fa.step) + " follows step " +
-                         std::to_string(last_step) + " (two runs in one dump?)");
+      atoms_in.fail_at(fa.step_line, "step " + std::to_string(fa.step) + " follows step " + std::to_string(last_step) +
+                                         " (two runs in one dump, or a frame repeated?)");
     // The deck dumps exactly the sampled steps, in order: a frame of another step, or one after
     // a gap, is named where it is (not as a truncated run at the end).
     if (!steps.sampled(fa.step))

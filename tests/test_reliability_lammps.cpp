@@ -344,6 +344,20 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
        {"atoms.dump", "step " + s1, "a wall grain, is at", "did not move with the preset's drive"}},
       {"a driven wall grain moved twice as far", with_value(d, atoms, 1, wall, 5, g17(wall_y + 2 * (wall_y1 - wall_y))), contacts,
        {"atoms.dump", "step " + s1, "did not move with the preset's drive"}},
+      // The twelfth review's V3, V12, V14, V15, S7: a value of 1e300 is a finite size (its square
+      // is not); a value is a whole word ("0.1.2" was read as two columns, "0.48abc" as a short
+      // row); a repeated frame is named at its own line.
+      {"a speed of 1e300", with_value(d, atoms, 1, 3, 7, "1e300"), contacts,
+       {"atoms.dump", "step " + s1, "|v| = 1e+300", "would move a grain by more than its radius"}},
+      {"two numbers run together", with_value(d, atoms, 1, 3, 4, "0.1.2"), contacts,
+       {"atoms.dump", "step " + s1, "line " + std::to_string(d.atom_line(1, 3)), "column x is not a number ('0.1.2')"}},
+      {"a number with letters after it", with_value(d, atoms, 1, 3, 4, "0.48abc"), contacts,
+       {"atoms.dump", "step " + s1, "column x is not a number ('0.48abc')"}},
+      {"a torque written as a difference", with_value(d, atoms, 1, 3, 18, "1-2"), contacts,
+       {"atoms.dump", "step " + s1, "column tqz is not a number ('1-2')"}},
+      {"the last frame repeated", atoms + atoms.substr(atoms.rfind("ITEM: TIMESTEP\n")), contacts + contacts.substr(contacts.rfind("ITEM: TIMESTEP\n")),
+       {"atoms.dump", "line " + std::to_string(static_cast<long>(d.steps.size()) * (9 + d.atoms) + 2) + ":",
+        "follows step " + std::to_string(d.steps.back())}},
       // The seventh review's 6.21: a line of 64-128 KiB passed where its second buffer ended it.
       {"a line of 100000 characters", with_value(d, atoms, 1, 3, 4, "0." + std::string(100000, '0') + "1"), contacts,
        {"atoms.dump", "step " + s1, "line " + std::to_string(d.atom_line(1, 3)), "a line longer than 65536 characters"}},
