@@ -14,6 +14,11 @@ void run_lammps_export(const RunFolder& folder, const Preset& p, const std::opti
   // The folder's preset is the cell LAMMPS runs: a sector's full cell (lammps/export.hpp).
   const Preset exported = lammps::exported_preset(p);
   std::error_code ec;
+  // Dumps are the run of the deck beside them: a new deck.in and packing.data there would make
+  // lammps import take them as the new deck's run (the twelfth review's E9).
+  if (fs::exists(fs::symlink_status(folder.dir() / "dumps", ec)))
+    throw ConfigError("lammps export: " + folder.dir().string() + " holds dumps/, the run of the deck there: a new deck beside " +
+                      "them would not be their deck; export into a new folder, or move dumps/ away first");
   const bool has_results = fs::exists(folder.fields(), ec) || fs::exists(folder.dir() / "dumps", ec);
   const bool keep_preset = has_results && fs::exists(folder.preset(), ec);
   if (keep_preset) {

@@ -452,7 +452,11 @@ namespace {
 /// "neither a file nor a bundled preset" hid where the file went).
 void refuse_dangling_link(const fs::path& path, const std::string& what) {
   std::error_code ec;
-  if (!fs::is_symlink(fs::symlink_status(path, ec)) || fs::exists(path, ec)) return;
+  if (!fs::is_symlink(fs::symlink_status(path, ec))) return;
+  (void)fs::status(path, ec);
+  if (ec == std::errc::too_many_symbolic_link_levels)
+    throw ConfigError(what + " is a link in a loop of links (it never reaches a file)");
+  if (fs::exists(path, ec)) return;
   const fs::path target = fs::read_symlink(path, ec);
   throw ConfigError(what + " is a link to " + (ec ? std::string("an unreadable target") : "'" + target.string() + "'") +
                     ", which does not exist");

@@ -194,14 +194,6 @@ json identity(const Preset& p, bool settled_only) {
 }
 
 void check_identity(const json& meta, const Preset& p, bool settled_only, const fs::path& path) {
-  // A checkpoint of the other phase put in this one's place (a drive checkpoint copied over
-  // settled.ckpt) is named as such, not as a run of other settings (the eleventh review's Q5).
-  const std::string want = settled_only ? "settled" : "drive";
-  if (meta.is_object() && meta.contains("phase") && meta.at("phase").is_string() && meta.at("phase") != want)
-    throw ConfigError("cannot resume from " + path.string() + ": it is a checkpoint of the " +
-                       (meta.at("phase") == "drive" ? std::string("drive") : "'" + meta.at("phase").get<std::string>() + "' phase") +
-                       ", not " + (settled_only ? "the settled packing" : "of the drive") + " this file name holds (copied or renamed " +
-                       "over it?); put back the run's own checkpoint, or start again without --resume");
   check_checkpoint_settings(meta, p, settled_only, path, "cannot resume from", "start again without --resume");
 }
 
@@ -212,6 +204,14 @@ void check_checkpoint_settings(const json& meta, const Preset& p, bool settled_o
   if (!meta.is_object() || !meta.contains("simulation"))
     throw RuntimeError(action + " " + path.string() + ": it does not record the settings it was made with (an older sfsreport); " +
                        otherwise);
+  // A checkpoint of the other phase put in this one's place (a drive checkpoint copied over
+  // settled.ckpt) is named as such, not as a run of other settings (the eleventh review's Q5).
+  const std::string want = settled_only ? "settled" : "drive";
+  if (meta.contains("phase") && meta.at("phase").is_string() && meta.at("phase") != want)
+    throw ConfigError(action + " " + path.string() + ": it is a checkpoint of the " +
+                      (meta.at("phase") == "drive" ? std::string("drive") : "'" + meta.at("phase").get<std::string>() + "' phase") +
+                      ", not " + (settled_only ? "the settled packing" : "of the drive") + " this file name holds (copied or renamed " +
+                      "over it?); put back the run's own checkpoint, or " + otherwise);
   const auto diff = differing_keys(meta.at("simulation"), identity(p, settled_only));
   if (diff.empty()) return;
   std::string keys;
@@ -255,6 +255,13 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
   if (o.resume && fs::exists(drive_path)) {
     const auto meta = parse_tool_json(s.load(drive_path), drive_path.string());
     check_identity(meta, p, false, copied ? o.finished_checkpoint_dir / drive_path.filename() : drive_path);
+    // The settled packing beside it becomes the finished run's too: it is checked as well (the
+    // twelfth review's CK1: a drive checkpoint copied over it was carried on unread).
+    if (fs::exists(settled_path)) {
+      System settled(system_config(p));
+      check_identity(parse_tool_json(settled.load(settled_path), settled_path.string()), p, true,
+                     copied ? o.finished_checkpoint_dir / settled_path.filename() : settled_path);
+    }
     set_driving(s, p);
     if (o.restore_extra) o.restore_extra(meta.value("extra", std::string()));
     summary.settle_steps = meta.value("settle_steps", std::int64_t{0});

@@ -319,6 +319,16 @@ TEST(Preset, ADanglingPresetLinkIsNamedWithItsTarget) {
               std::string::npos)
         << e.what();
   }
+  // A loop of links is named as one (the twelfth review's Y2: "a link to 'b', which does not
+  // exist", though b did).
+  std::filesystem::create_symlink(dir / "b.json", dir / "a.json");
+  std::filesystem::create_symlink(dir / "a.json", dir / "b.json");
+  try {
+    (void)sfs::load_preset_json((dir / "a.json").string(), {});
+    ADD_FAILURE() << "a loop of links was read";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a link in a loop of links"), std::string::npos) << e.what();
+  }
   // Among the bundled presets (SFS_PRESETS_DIR): named as the bundled preset it would be, and
   // not listed as one.
   const auto presets = dir / "presets";

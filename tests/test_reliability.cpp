@@ -178,6 +178,21 @@ TEST_F(Reliability, ACheckpointOfTheOtherPhaseIsNamedAsSuch) {
     EXPECT_EQ(r.output.find("differ from the preset"), std::string::npos) << r.output;
     EXPECT_EQ(sfs::sha256_file(run / ".stamps" / "simulate.json"), stamp);
   }
+  // The twelfth review's CK1: with drive.ckpt there, the resume went on from it and carried a
+  // drive checkpoint in settled.ckpt's place on unread; CK13: lammps export --from blamed it on
+  // other keys.
+  const auto run = copy("drive_beside_drive");
+  const auto ck = run / "checkpoints";
+  fs::copy_file(ck / "drive.ckpt", ck / "settled.ckpt", fs::copy_options::overwrite_existing);
+  auto r = run_binary({"simulate", "-p", "ci", "--set", "run.duration=3", "--set", "sampling.t_end=3", "--set",
+                       "run.checkpoint_every=4000", "-o", run.string(), "--resume", "--force"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("settled.ckpt: it is a checkpoint of the drive, not the settled packing"), std::string::npos) << r.output;
+  r = run_binary({"--quiet", "lammps", "export", "-p", (run / "preset.json").string(), "--from", run.string(), "-o",
+                  (run.parent_path() / "drive_beside_drive-deck").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("settled.ckpt: it is a checkpoint of the drive, not the settled packing"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(run.parent_path() / "drive_beside_drive-deck" / "deck.in"));
 }
 
 TEST_F(Reliability, InterruptedBuildResumesWithoutForce) {

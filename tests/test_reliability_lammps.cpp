@@ -571,5 +571,16 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
     sfs::write_text_atomic(d.dir / "deck.in", exported_deck);
     r = import();
     EXPECT_EQ(r.exit_code, 0) << r.output;
+    // The twelfth review's E9: an export into the folder of these dumps wrote a new deck.in and
+    // packing.data beside them, whose run import then took them for: refused, nothing written.
+    std::vector<std::string> again = {"--quiet", "lammps", "export"};
+    const auto preset = sfs::test::small_ci_preset();
+    again.insert(again.end(), preset.begin(), preset.end());
+    again.insert(again.end(), {"-o", d.dir.string()});
+    const auto x = sfs::test::run_binary(again);
+    EXPECT_EQ(x.exit_code, 2) << x.output;
+    EXPECT_NE(x.output.find("holds dumps/, the run of the deck there"), std::string::npos) << x.output;
+    EXPECT_EQ(sfs::read_text(d.dir / "deck.in"), exported_deck);
+    EXPECT_EQ(sfs::read_text(d.dir / "packing.data"), data);
   }
 }
