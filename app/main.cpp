@@ -401,7 +401,7 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   // A probe of the OpenMP settings (app/openmp_environment.hpp): libgomp has read them already.
-  if (std::getenv(sfs::app::openmp_probe_variable)) return 0;
+  if (sfs::app::is_openmp_probe(argc, argv)) return 0;
   // A file size limit (ulimit -f) reached would end the process by SIGXFSZ without a word;
   // ignored, the write fails with EFBIG, which the writer names as for a full disk.
   std::signal(SIGXFSZ, SIG_IGN);

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,11 @@ extern char** environ;
 
 namespace sfs::app {
 
+bool is_openmp_probe(int argc, char** argv) {
+  const char* token = std::getenv(openmp_probe_variable);
+  return token && *token && argc == 2 && std::string(argv[1]) == std::string(openmp_probe_argument) + token;
+}
+
 void check_openmp_environment() {
   std::vector<std::string> set;
   for (char** e = environ; e && *e; ++e)
@@ -24,9 +30,10 @@ void check_openmp_environment() {
   const int fd = ::memfd_create("sfsreport-openmp-probe", MFD_CLOEXEC);
   if (fd < 0) return;  // nothing to ask with: libgomp's own line above is all there is
   SpawnOptions o;
-  o.env = {std::string(openmp_probe_variable) + "=1"};
+  const std::string token = std::to_string(::getpid()) + "-" + std::to_string(std::random_device{}());
+  o.env = {std::string(openmp_probe_variable) + "=" + token};
   o.stderr_fd = fd;
-  (void)wait_within(spawn({self_executable()}, o), 60.0);
+  (void)wait_within(spawn({self_executable(), openmp_probe_argument + token}, o), 60.0);
   std::string said;
   char buf[4096];
   ::lseek(fd, 0, SEEK_SET);

@@ -8,8 +8,15 @@
 // and refuse such a setting by name (exit 2) before any work.
 namespace sfs::app {
 
-/// The environment variable that makes a process a probe of it: main returns at once.
+/// What makes a process a probe of it, so that main returns at once: this variable set to a
+/// token that is also its one argument ("--openmp-probe=TOKEN"). Both, so that the variable
+/// alone, left in a shell's environment, never turns a command into a probe (the twelfth
+/// review's Z1: every command then exited 0 doing nothing).
 inline constexpr const char* openmp_probe_variable = "SFS_OPENMP_PROBE";
+inline constexpr const char* openmp_probe_argument = "--openmp-probe=";
+
+/// Whether this process is such a probe.
+[[nodiscard]] bool is_openmp_probe(int argc, char** argv);
 
 /// Refuses (ConfigError) an OMP_* or GOMP_* setting libgomp rejects, naming it and its value.
 /// Without any such variable set, nothing is started.

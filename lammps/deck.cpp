@@ -93,6 +93,7 @@ namespace {
 struct DeckCommand {
   std::string text;
   std::size_t line;
+  bool unreadable = false;  ///< not a command: what this reading does not model, at its line
 };
 
 std::vector<DeckCommand> commands_with_lines(const std::string& deck_text) {
@@ -113,12 +114,12 @@ std::vector<DeckCommand> commands_with_lines(const std::string& deck_text) {
   for (std::size_t k = 0; k < deck_text.size(); ++k) {
     const char c = deck_text[k];
     if ((static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t' && c != '\r') || c == 0x7f) {
-      out.push_back({"(a control character, byte " + std::to_string(static_cast<unsigned char>(c)) + ")", line_of(k)});
+      out.push_back({"(a control character, byte " + std::to_string(static_cast<unsigned char>(c)) + ")", line_of(k), true});
       return out;
     }
   }
   if (const auto tq = deck_text.find("\"\"\""); tq != std::string::npos) {
-    out.push_back({"(a triple quote, which LAMMPS reads across lines)", line_of(tq)});
+    out.push_back({"(a triple quote, which LAMMPS reads across lines)", line_of(tq), true});
     return out;
   }
   auto finish = [&](std::string line, std::size_t first_line) {
@@ -178,6 +179,11 @@ std::string first_difference(const std::string& a, const std::string& b) {
 
 std::string deck_commands_differ(const std::string& deck_text, const std::vector<std::string>& exported) {
   const auto with_lines = commands_with_lines(deck_text);
+  // What is no command is named at its line, not compared as command 1 (the twelfth review's DD2).
+  for (const auto& c : with_lines)
+    if (c.unreadable)
+      return "its commands are not those sfsreport exports for the folder's preset (line " + std::to_string(c.line) + " holds " +
+             c.text.substr(1, c.text.size() - 2) + ", which no exported deck has)";
   std::vector<std::string> commands;
   for (const auto& c : with_lines) commands.push_back(c.text);
   const auto at_line = [&](std::size_t i) { return " (line " + std::to_string(with_lines[i].line) + ")"; };

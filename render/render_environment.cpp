@@ -1,6 +1,7 @@
 #include "render/render_environment.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <cctype>
 #include <cstdlib>
 #include <string_view>
@@ -55,6 +56,26 @@ void check_render_environment() {
       for (const auto& b : backends) list += (list.empty() ? "" : ", ") + b;
       throw ConfigError("VTK_SMP_BACKEND_IN_USE='" + std::string(smp) + "' names no SMP backend of this VTK (" + list +
                         "): unset it, or name one of them");
+    }
+  }
+  // SFS_GL_BACKEND=glx (the Xvfb fallback's own setting, which a user may give too) renders
+  // through the X server DISPLAY names: VTK aborts the process (SIGABRT) on one it cannot open
+  // (the twelfth review's XV3), so a display that is not there is refused first. A local one
+  // (":N", ":N.S", "unix:N") is there when its socket is; another host's cannot be checked here.
+  if (OffscreenWindow::glx_backend()) {
+    const char* display = std::getenv("DISPLAY");
+    const std::string d = display ? display : "";
+    const auto colon = d.rfind(':');
+    if (d.empty() || colon == std::string::npos)
+      throw ConfigError("SFS_GL_BACKEND=glx renders through an X server, and DISPLAY='" + d +
+                        "' names none (a display is [host]:N); unset SFS_GL_BACKEND to render with OSMesa");
+    const std::string host = d.substr(0, colon), number = d.substr(colon + 1, d.find('.', colon) - colon - 1);
+    if ((host.empty() || host == "unix") && !number.empty() &&
+        std::all_of(number.begin(), number.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      std::error_code ec;
+      if (!std::filesystem::exists("/tmp/.X11-unix/X" + number, ec))
+        throw ConfigError("SFS_GL_BACKEND=glx renders through the X server of DISPLAY='" + d + "', and none runs there (no /tmp/.X11-unix/X" +
+                          number + "); start one, or unset SFS_GL_BACKEND to render with OSMesa");
     }
   }
   // With Mesa's own settings given, no context is their doing: named before any work (the

@@ -68,11 +68,33 @@ TEST_F(Reliability, OpenMpSettingsLibgompRejectsAreRefusedByName) {
     EXPECT_NE(r.output.find("the OpenMP setting " + setting + " is not one libgomp reads"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(fresh)) << setting;
   }
+  // The probe's variable alone, left in the environment, changes nothing (the twelfth review's
+  // Z1: every command exited 0 doing nothing): a bad preset is still refused, a build builds.
+  for (const std::string probe : {"SFS_OPENMP_PROBE=1", "SFS_OPENMP_PROBE="}) {
+    const auto bad = run_binary({"--quiet", "build", "-p", "ci", "--set", "seed=1e999", "-o", (parent / "omp-probe").string()}, -1, {probe});
+    EXPECT_EQ(bad.exit_code, 2) << probe << ": " << bad.output;
+  }
   // Settings it takes are taken (the tests themselves run with some).
   const auto ok = run_binary({"--quiet", "analyze", copy("omp-ok").string(), "--force"}, -1,
                              {"OMP_NUM_THREADS=1", "OMP_WAIT_POLICY=passive", "OMP_PROC_BIND=false"});
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
   EXPECT_EQ(ok.output, "");
+}
+
+TEST_F(Reliability, AGlxRenderWithoutItsXServerIsRefusedNotACrash) {
+  // The twelfth review's XV3: SFS_GL_BACKEND=glx (the Xvfb fallback's setting) with a DISPLAY
+  // that names no server aborted the process in VTK (SIGABRT) and left a staging folder. It is
+  // refused, named, exit 2, before the folder is touched.
+  const fs::path run = copy("glx");
+  const auto before = file_hashes(run);
+  ASSERT_FALSE(fs::exists("/tmp/.X11-unix/X987"));
+  for (const std::string display : {":987", ":987.0", "", "abc"}) {
+    const auto r = run_binary({"--quiet", "render", run.string(), "--force"}, -1, {"SFS_GL_BACKEND=glx", "DISPLAY=" + display});
+    EXPECT_EQ(r.exit_code, 2) << display << ": " << r.output;
+    EXPECT_NE(r.output.find("DISPLAY='" + display + "'"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("crashed"), std::string::npos) << r.output;
+  }
+  EXPECT_EQ(file_hashes(run), before);
 }
 
 TEST_F(Reliability, AMesaThatCrashesOnItsSettingsIsNamedNotACrash) {

@@ -469,9 +469,9 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
   refused(stiffer, "a stiffer pair_style", commands_differ + " (command ");
   // The eleventh review's L1: named at its own line of deck.in, not by its number alone.
   const auto line_at = [](const std::string& t, std::size_t at) {
-    return "(line " + std::to_string(std::count(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(at), '\n') + 1) + ")";
+    return "line " + std::to_string(std::count(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(at), '\n') + 1);
   };
-  refused(stiffer, "a stiffer pair_style, at its line", line_at(stiffer, pair) + " is 'pair_style gran/hertz/history 2");
+  refused(stiffer, "a stiffer pair_style, at its line", "(" + line_at(stiffer, pair) + ") is 'pair_style gran/hertz/history 2");
   const auto keys_line = deck_text.find("# sfsreport simulation keys: ");
   ASSERT_NE(keys_line, std::string::npos);
   const auto keys_end = deck_text.find('\n', keys_line) + 1;
@@ -507,10 +507,10 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
   refused(nbsp, "a no-break space", "byte 0xC2 where the export has byte 0x20");
   std::string nul = deck_text;
   nul.insert(nul.find('\n', integrate), std::string("   #\0", 5));
-  refused(nul, "a NUL byte that joins the next line", "control character, byte 0");
+  refused(nul, "a NUL byte that joins the next line", line_at(nul, nul.find('\0')) + " holds a control character, byte 0");
   std::string glued = deck_text;
   glued.replace(pair, std::string("pair_style gran/hertz/history ").size(), "pair_style gran/hertz/history&\n");
-  refused(glued, "an '&' that glues two words", line_at(glued, pair) + " is 'pair_style gran/hertz/history");
+  refused(glued, "an '&' that glues two words", "(" + line_at(glued, pair) + ") is 'pair_style gran/hertz/history");
   // The records made unreadable: named as the deck's, exit 2, not an internal error.
   // (and the tenth review's L22: a key given twice in it, the last one winning)
   std::string twice = sfs::simulation_part(json::parse(preset_text)).dump();
@@ -522,7 +522,7 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
     EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
   }
   std::string extra = deck_text + "pair_coeff * *\n";
-  refused(extra, "a command added at the end", line_at(extra, deck_text.size()) + " ('pair_coeff * *') is one the export does not write");
+  refused(extra, "a command added at the end", "(" + line_at(extra, deck_text.size()) + ") ('pair_coeff * *') is one the export does not write");
   std::string cut = deck_text.substr(0, deck_text.rfind("run "));
   refused(cut, "the last run cut", "it ends after command");
   // What LAMMPS reads as the same deck is taken: comments, an inline one included, spacing,
