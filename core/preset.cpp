@@ -490,6 +490,9 @@ json load_preset_json(const std::string& name_or_path, const std::vector<std::st
   }
   // A -p file and a bundled one (SFS_PRESETS_DIR) are read alike: a regular file, 1 MiB at most.
   json j = parse_json_text(read_preset_text(path, "preset file"), "preset file '" + path.string() + "'");
+  if (!j.is_object())
+    throw ConfigError("preset file '" + path.string() + "' is not a preset: it holds a JSON " + std::string(j.type_name()) +
+                      ", not an object of keys");
   for (const auto& o : overrides) apply_override(j, o);
   return j;
 }

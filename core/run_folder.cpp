@@ -30,7 +30,11 @@ json RunFolder::read_preset() const {
   // the key named), as `-p FILE` would be.
   if (!fs::exists(preset()))
     throw ConfigError("'" + dir_.string() + "' is not a run folder: it has no preset.json");
-  return parse_json_text(read_preset_text(preset(), "run preset"), "run preset '" + preset().string() + "'");
+  json j = parse_json_text(read_preset_text(preset(), "run preset"), "run preset '" + preset().string() + "'");
+  if (!j.is_object())
+    throw ConfigError("run preset '" + preset().string() + "' is not a preset: it holds a JSON " + std::string(j.type_name()) +
+                      ", not an object of keys");
+  return j;
 }
 
 namespace {

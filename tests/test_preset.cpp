@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <fstream>
 
+#include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/json_text.hpp"
 #include "core/preset.hpp"
@@ -348,4 +349,20 @@ TEST(Preset, ADanglingPresetLinkIsNamedWithItsTarget) {
   else ::unsetenv("SFS_PRESETS_DIR");
   EXPECT_NE(said.find("the bundled preset 'ghost' (" + (presets / "ghost.json").string() + ") is a link to"), std::string::npos) << said;
   EXPECT_TRUE(listed.empty());
+}
+
+TEST(Preset, APresetFileThatIsNoObjectIsNamed) {
+  // The twelfth review's PJ3, A1: a preset file (or a run's preset.json) holding [] was refused
+  // as "preset key '(top level)'", without the file.
+  sfs::test::TempDir dir;
+  for (const std::string text : {"[]", "3", "\"linear\"", "null"}) {
+    const auto file = dir / "odd.json";
+    sfs::write_text_atomic(file, text);
+    try {
+      (void)sfs::load_preset_json(file.string(), {});
+      ADD_FAILURE() << text << " was read as a preset";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("preset file '" + file.string() + "' is not a preset"), std::string::npos) << e.what();
+    }
+  }
 }
