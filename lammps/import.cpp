@@ -205,6 +205,11 @@ void read_atoms(DumpReader& in, const DumpFrame& f, double dt, const ExpectedCel
                 format_number(v[col[6]], 17) + ", where the preset's cell has it at " + format_number(cell.wall_kept[k], 17) + ", " +
                 format_number(cell.wall_z[k], 17) + " (a dump of another seed's or preset's run?)");
     }
+    const StepBound b = step_bound(r, m, dt);
+    check_bound(in, atom, "v", {v[col[7]], v[col[8]], v[col[9]]}, b.speed);
+    check_bound(in, atom, "f", {v[col[10]], v[col[11]], v[col[12]]}, b.force);
+    check_bound(in, atom, "omega", {v[col[13]], v[col[14]], v[col[15]]}, b.spin);
+    check_bound(in, atom, "tq", {v[col[16]], v[col[17]], v[col[18]]}, b.torque);
     // And where the drive has it at the frame's time: a deck whose walls stood still, or moved
     // another way, is not the run of this preset (the eleventh review's D5).
     if (cell.type[k] != 1) {
@@ -214,17 +219,22 @@ void read_atoms(DumpReader& in, const DumpFrame& f, double dt, const ExpectedCel
       wall_position(w, cell.domain, cell.wall_x0[k], cell.wall_y0[k], cell.wall_z0[k], t,
                     {std::cos(w.omega * t), std::sin(w.omega * t)}, ex, ey, ez);
       const double off = std::hypot(cell.domain.wrap_dx(v[col[4]] - ex), cell.domain.wrap_dy(v[col[5]] - ey), v[col[6]] - ez);
+      // And it moves as the drive moves it (the twelfth review's T5): fix move sets its velocity.
+      const double evx = w.kind == WallMotion::Kind::translate ? w.vx : w.kind == WallMotion::Kind::rotate ? -w.omega * (ey - w.cy) : 0.0;
+      const double evy = w.kind == WallMotion::Kind::translate ? w.vy : w.kind == WallMotion::Kind::rotate ? w.omega * (ex - w.cx) : 0.0;
+      const double evz = w.kind == WallMotion::Kind::translate ? w.vz : 0.0;
+      const double dv = std::hypot(v[col[7]] - evx, v[col[8]] - evy, v[col[9]] - evz);
+      if (!(dv <= wall_tolerance))
+        in.fail(atom + ", a wall grain, moves at (" + format_number(v[col[7]], 17) + ", " + format_number(v[col[8]], 17) + ", " +
+                format_number(v[col[9]], 17) + "), where the drive moves it at (" + format_number(evx, 17) + ", " +
+                format_number(evy, 17) + ", " + format_number(evz, 17) + "): its wall did not move with the preset's drive " +
+                "(a deck run with other walls or driving?)");
       if (!(off <= wall_tolerance))
         in.fail(atom + ", a wall grain, is at (" + format_number(v[col[4]], 17) + ", " + format_number(v[col[5]], 17) + ", " +
                 format_number(v[col[6]], 17) + "), " + format_number(off) + " d from where the drive has it at t = " +
                 format_number(t) + ", (" + format_number(ex, 17) + ", " + format_number(ey, 17) + ", " + format_number(ez, 17) +
                 "): its wall did not move with the preset's drive (a deck run with other walls or driving?)");
     }
-    const StepBound b = step_bound(r, m, dt);
-    check_bound(in, atom, "v", {v[col[7]], v[col[8]], v[col[9]]}, b.speed);
-    check_bound(in, atom, "f", {v[col[10]], v[col[11]], v[col[12]]}, b.force);
-    check_bound(in, atom, "omega", {v[col[13]], v[col[14]], v[col[15]]}, b.spin);
-    check_bound(in, atom, "tq", {v[col[16]], v[col[17]], v[col[18]]}, b.torque);
     a.wall[i] = cell.type[k] != 1;
     grains += !a.wall[i];
     a.r[i] = r, a.m[i] = m;

@@ -58,6 +58,7 @@ struct Deck {
     double y = std::stod(cols[5]) + v * t;
     if (!(y >= 0 && y < ly)) y -= ly * std::floor(y / ly);
     cols[5] = g17(y);
+    cols[8] = g17(v);  // fix move sets the velocity too
     std::string out;
     for (const auto& w : cols) out += (out.empty() ? "" : " ") + w;
     return out;
@@ -344,6 +345,9 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
        {"atoms.dump", "step " + s1, "a wall grain, is at", "did not move with the preset's drive"}},
       {"a driven wall grain moved twice as far", with_value(d, atoms, 1, wall, 5, g17(wall_y + 2 * (wall_y1 - wall_y))), contacts,
        {"atoms.dump", "step " + s1, "did not move with the preset's drive"}},
+      // The twelfth review's T5: where the drive has it, but at rest.
+      {"a driven wall grain at rest", with_value(d, atoms, 1, wall, 8, "0"), contacts,
+       {"atoms.dump", "step " + s1, "a wall grain, moves at (0, 0, 0)", "did not move with the preset's drive"}},
       // The twelfth review's V3, V12, V14, V15, S7: a value of 1e300 is a finite size (its square
       // is not); a value is a whole word ("0.1.2" was read as two columns, "0.48abc" as a short
       // row); a repeated frame is named at its own line.
