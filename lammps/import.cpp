@@ -220,9 +220,7 @@ void read_atoms(DumpReader& in, const DumpFrame& f, double dt, const ExpectedCel
                     {std::cos(w.omega * t), std::sin(w.omega * t)}, ex, ey, ez);
       const double off = std::hypot(cell.domain.wrap_dx(v[col[4]] - ex), cell.domain.wrap_dy(v[col[5]] - ey), v[col[6]] - ez);
       // And it moves as the drive moves it (the twelfth review's T5): fix move sets its velocity.
-      const double evx = w.kind == WallMotion::Kind::translate ? w.vx : w.kind == WallMotion::Kind::rotate ? -w.omega * (ey - w.cy) : 0.0;
-      const double evy = w.kind == WallMotion::Kind::translate ? w.vy : w.kind == WallMotion::Kind::rotate ? w.omega * (ex - w.cx) : 0.0;
-      const double evz = w.kind == WallMotion::Kind::translate ? w.vz : 0.0;
+      const auto [evx, evy, evz] = wall_velocity(w, ex - w.cx, ey - w.cy);
       const double dv = std::hypot(v[col[7]] - evx, v[col[8]] - evy, v[col[9]] - evz);
       if (!(dv <= wall_tolerance))
         in.fail(atom + ", a wall grain, moves at (" + format_number(v[col[7]], 17) + ", " + format_number(v[col[8]], 17) + ", " +

@@ -39,7 +39,8 @@ void move_walls(Particles& p, const std::vector<WallMotion>& motions, const Doma
         // LAMMPS fix move rotate sets omega), so the contact velocity is that of the body.
         const auto q = turned_offset(m, p.x0[i], p.y0[i], turn[p.part[i]]);
         p.x[i] = m.cx + q[0], p.y[i] = m.cy + q[1], p.z[i] = p.z0[i];
-        p.vx[i] = -m.omega * q[1], p.vy[i] = m.omega * q[0], p.vz[i] = 0.0;
+        const auto v = wall_velocity(m, q[0], q[1]);
+        p.vx[i] = v[0], p.vy[i] = v[1], p.vz[i] = v[2];
         p.wx[i] = 0.0, p.wy[i] = 0.0, p.wz[i] = m.omega;
         break;
       }

@@ -31,6 +31,17 @@ inline std::array<double, 2> turned_offset(const WallMotion& m, double x0, doubl
   return {turn[0] * rx - turn[1] * ry, turn[1] * rx + turn[0] * ry};
 }
 
+/// A wall grain's velocity under motion m, a rotating one's from its offset (qx, qy) from the
+/// axis: the body's velocity there (as LAMMPS fix move sets it).
+inline std::array<double, 3> wall_velocity(const WallMotion& m, double qx, double qy) {
+  switch (m.kind) {
+    case WallMotion::Kind::translate: return {m.vx, m.vy, m.vz};
+    case WallMotion::Kind::rotate: return {-m.omega * qy, m.omega * qx, 0.0};
+    case WallMotion::Kind::fixed: break;
+  }
+  return {0.0, 0.0, 0.0};
+}
+
 /// Where a wall grain of motion m is at driven time t, from its reference position at time 0:
 /// the one rule of the walls' motion, for the engine (move_walls) and for lammps import,
 /// which checks that a dump's wall grains moved with the drive. `turn` is {cos, sin} of

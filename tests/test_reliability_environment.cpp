@@ -88,7 +88,7 @@ TEST_F(Reliability, AGlxRenderWithoutItsXServerIsRefusedNotACrash) {
   const fs::path run = copy("glx");
   const auto before = file_hashes(run);
   ASSERT_FALSE(fs::exists("/tmp/.X11-unix/X987"));
-  for (const std::string display : {":987", ":987.0", "", "abc"}) {
+  for (const std::string display : {":987", ":987.0", "unix:987", "", "abc"}) {
     const auto r = run_binary({"--quiet", "render", run.string(), "--force"}, -1, {"SFS_GL_BACKEND=glx", "DISPLAY=" + display});
     EXPECT_EQ(r.exit_code, 2) << display << ": " << r.output;
     EXPECT_NE(r.output.find("DISPLAY='" + display + "'"), std::string::npos) << r.output;
