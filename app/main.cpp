@@ -242,7 +242,7 @@ int run(int argc, char** argv) {
   log::set_quiet(quiet || (ci && std::string(ci) == "true"));
   if (threads > 0) omp_set_num_threads(threads);
   install_crash_report(command_name(app));
-  app::check_openmp_environment();
+  app::check_openmp_environment(threads);
   // Every OpenMP worker gets its crash stack too, before any work: a worker's stack overflow
   // (OMP_STACKSIZE=16K) ended the process without a word.
 #pragma omp parallel
@@ -401,7 +401,7 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   // A probe of the OpenMP settings (app/openmp_environment.hpp): libgomp has read them already.
-  if (sfs::app::is_openmp_probe(argc, argv)) return 0;
+  if (sfs::app::is_openmp_probe(argc, argv)) return sfs::app::run_openmp_probe(argc, argv);
   // A file size limit (ulimit -f) reached would end the process by SIGXFSZ without a word;
   // ignored, the write fails with EFBIG, which the writer names as for a full disk.
   std::signal(SIGXFSZ, SIG_IGN);

@@ -81,6 +81,29 @@ TEST_F(Reliability, OpenMpSettingsLibgompRejectsAreRefusedByName) {
   EXPECT_EQ(ok.output, "");
 }
 
+TEST_F(Reliability, OpenMpSettingsNoTeamCanRunWithAreRefusedByName) {
+  // The twelfth review's M2: OMP_NUM_THREADS=99999999999 is a number libgomp takes, and the
+  // command then ended at its first parallel region with libgomp's "Out of memory allocating
+  // ..." alone, exit 1. The probe opens a team at the command's thread count: such a setting is
+  // refused by name, exit 2, before any work; with -j the command's count is what is tried.
+  const fs::path parent = copy("omp-team").parent_path();
+  // (A stack size no thread can have fails only with a second thread to give it to.)
+  for (const std::vector<std::string>& settings :
+       {std::vector<std::string>{"OMP_NUM_THREADS=99999999999"}, {"OMP_NUM_THREADS=2", "OMP_STACKSIZE=100000G"}}) {
+    const fs::path fresh = parent / "omp-team-fresh";
+    const auto r = run_binary(with_small_ci("build", {"-o", fresh.string()}), -1, settings);
+    EXPECT_EQ(r.exit_code, 2) << settings.back() << ": " << r.output;
+    EXPECT_NE(r.output.find("cannot run a team of threads"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(settings.back()), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(fresh)) << settings.back();
+    const auto listed = run_binary({"--quiet", "presets", "list"}, -1, settings);
+    EXPECT_EQ(listed.exit_code, 2) << settings.back() << ": " << listed.output;
+  }
+  // -j 1 overrides the thread count the variable asks for, so the command runs.
+  const auto ok = run_binary({"--quiet", "-j", "1", "presets", "list"}, -1, {"OMP_NUM_THREADS=99999999999"});
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+}
+
 TEST_F(Reliability, AGlxRenderWithoutItsXServerIsRefusedNotACrash) {
   // The twelfth review's XV3: SFS_GL_BACKEND=glx (the Xvfb fallback's setting) with a DISPLAY
   // that names no server aborted the process in VTK (SIGABRT) and left a staging folder. It is
