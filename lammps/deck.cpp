@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <algorithm>
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 #include <vector>
@@ -44,6 +45,14 @@ std::vector<std::string> lammps_atom_dump_columns(std::size_t planes) {
 std::vector<std::string> lammps_contact_dump_columns() {
   const std::string ids = std::string("c_") + lammps_contact_ids_compute, force = std::string("c_") + lammps_contact_force_compute;
   return {ids + "[1]", ids + "[2]", force + "[1]", force + "[2]", force + "[3]", force + "[4]"};
+}
+
+LammpsDeckFiles deck_files_for_data(const std::string& data_sha256) {
+  LammpsDeckFiles f;
+  const std::string folder = "dumps/" + data_sha256.substr(0, 16) + "/";
+  f.atoms_dump = folder + "atoms.dump";
+  f.contacts_dump = folder + "contacts.dump";
+  return f;
 }
 
 namespace {
@@ -285,7 +294,11 @@ std::string deck_text(const Preset& p, const System& s, bool settled, const Lamm
   // One run from driven time 0 through the window: a LAMMPS `run` starts by recomputing
   // forces with end-of-step velocities, which would shift a velocity-Verlet trajectory
   // (damping) against the engine's; dump_modify delay skips the frames before the window.
-  o << "shell           mkdir dumps\n"
+  // Every folder above the dumps, outermost first: LAMMPS's mkdir makes one level.
+  std::string folders;
+  for (std::filesystem::path d = std::filesystem::path(files.atoms_dump).parent_path(); !d.empty(); d = d.parent_path())
+    folders = " " + d.string() + folders;
+  o << "shell           mkdir" << folders << "\n"
     << "dump            atoms all custom " << steps.every << " " << files.atoms_dump << joined(lammps_atom_dump_columns(s.planes().size()))
     << "\n"
     << "dump_modify     atoms sort id format float %.17g delay " << first_dump << "\n"

@@ -9,9 +9,12 @@
 // preparation.settle_ke, and writes settled.data) or an already settled packing. It then
 // drives the walls and dumps, at every sampling.every-th step of the averaging window,
 // what `lammps import` needs:
-//   dumps/atoms.dump     id type radius mass x y z vx vy vz fx fy fz omega tq (per atom), and
+// into a folder named for its data file, dumps/<the first 16 hex digits of its SHA-256>/
+// (deck_files_for_data: dumps of another deck, or of the same deck from another packing, are
+// then never found as this deck's run):
+//   atoms.dump           id type radius mass x y z vx vy vz fx fy fz omega tq (per atom), and
 //                        each flat wall's contact output f_planeK[1..7] (lammps/io.hpp)
-//   dumps/contacts.dump  patom1 patom2 |F_n| F_t (compute property/local + pair/local:
+//   contacts.dump        patom1 patom2 |F_n| F_t (compute property/local + pair/local:
 //                        the normal force magnitude and pair gran's tangential force,
 //                        p1..p3 of pair->single(), touching pairs only)
 // Tangential history cannot travel in a data file: a settled packing starts its drive in
@@ -31,6 +34,14 @@ struct LammpsDeckFiles {
   std::string atoms_dump = "dumps/atoms.dump";
   std::string contacts_dump = "dumps/contacts.dump";
 };
+
+/// The files of the deck that reads a data file with this SHA-256 (as hex): its dumps go to
+/// dumps/<its first 16 hex digits>/. LAMMPS writes them there, so a dump's place says which
+/// data file its run started from: the dumps of a deck exported from another packing, or of
+/// another deck of the same preset, copied into a folder are not its deck's (the twelfth
+/// review's X3), and a data file replaced with its hash record edited to match (P5) names
+/// another folder than the deck's commands.
+[[nodiscard]] LammpsDeckFiles deck_files_for_data(const std::string& data_sha256);
 
 /// The compute IDs whose columns the contacts dump holds (import reads them by name).
 inline constexpr const char* lammps_contact_ids_compute = "contact_ids";

@@ -94,8 +94,11 @@ ExportResult lammps_export(const Preset& p, const RunFolder& out, const std::opt
   write_lammps_data(s, write_to / "packing.data");
   // The deck records its data file's hash: import refuses a packing.data edited or replaced
   // since, whose run the dumps would be (the eleventh review's D13).
-  write_text_atomic(write_to / "deck.in", lammps_deck(full, s, r.settled, {}, note, simulation_part(full.to_json()),
-                                                      sha256_file(write_to / "packing.data")));
+  // Its dumps go to a folder named for that hash (deck_files_for_data): dumps of another deck's
+  // run are never found as this one's (the twelfth review's X3).
+  const std::string data_sha256 = sha256_file(write_to / "packing.data");
+  write_text_atomic(write_to / "deck.in", lammps_deck(full, s, r.settled, deck_files_for_data(data_sha256), note,
+                                                      simulation_part(full.to_json()), data_sha256));
   log::info("lammps export: deck.in and packing.data (" +
             (r.settled ? "the settled packing of " + ckpt.string() : std::string("the poured cell; the deck settles it")) +
             ") in " + out.dir().string());

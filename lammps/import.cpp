@@ -1,10 +1,12 @@
 #include "lammps/import.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <filesystem>
 #include <memory>
+#include <sstream>
 #include <unordered_set>
 
 #include <nlohmann/json.hpp>
@@ -37,13 +39,26 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path find_dump(const RunFolder& run, const std::string& name) {
+/// The dump the deck writes at `relative` (plain or gzipped). When it is missing, what dumps/
+/// holds instead is named: the folders of other data files' decks (deck_files_for_data).
+fs::path find_dump(const RunFolder& run, const std::string& relative) {
   for (const auto* ext : {"", ".gz"}) {
-    const fs::path p = run.dir() / "dumps" / (name + ext);
+    const fs::path p = run.dir() / (relative + ext);
     if (fs::exists(p)) return p;
   }
-  throw RuntimeError("lammps import: no " + (run.dir() / "dumps" / name).string() + "[.gz]; run the deck first (" +
-                     "cd " + run.dir().string() + " && mpirun -np N lmp -in deck.in)");
+  std::vector<std::string> found;
+  std::error_code ec;
+  const fs::path own = fs::path(relative).parent_path().filename();
+  for (fs::directory_iterator it(run.dir() / "dumps", ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().filename() != own) found.push_back("dumps/" + it->path().filename().string());
+  std::sort(found.begin(), found.end());
+  std::string others;
+  for (const auto& f : found) others += (others.empty() ? "" : ", ") + f;
+  throw RuntimeError("lammps import: no " + (run.dir() / relative).string() + "[.gz]" +
+                     (others.empty() ? std::string()
+                                     : " (dumps/ holds " + others + ": not this deck's run, whose dumps go to a folder named for " +
+                                           "its data file's SHA-256; the dumps of another deck or packing)") +
+                     "; run the deck first (cd " + run.dir().string() + " && mpirun -np N lmp -in deck.in)");
 }
 
 /// A dumped tangential force within this relative distance of mu |F_n| was capped by
@@ -386,6 +401,43 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   // recorded in fields.h5 as the run's settings).
   const fs::path deck = run.dir() / "deck.in";
   const std::string deck_in = read_text(deck, 16u << 20);
+  // The data file the deck read is the one exported with it (the eleventh review's D13): an
+  // edited or replaced packing.data would make the dumps the run of another packing.
+  std::string data_sha256;
+  {
+    const fs::path data = run.dir() / LammpsDeckFiles{}.data;
+    const std::string recorded = deck_data_sha256(deck_in);
+    if (recorded.empty())
+      throw ConfigError("lammps import: " + deck.string() + " records no hash of its data file (its '# sfsreport data file sha256:' " +
+                        "line is missing, as in a deck of an earlier sfsreport): the packing it ran from cannot be checked; export " +
+                        "the deck again and run it");
+    std::error_code ec;
+    if (!fs::is_regular_file(data, ec))
+      throw ConfigError("lammps import: " + data.string() + ", the data file deck.in reads (read_data), is missing or not a " +
+                        "regular file: the packing the dumps ran from cannot be checked; export the deck again and run it");
+    data_sha256 = sha256_file(data);
+    if (data_sha256 != recorded)
+      throw ConfigError("lammps import: " + data.string() + " is not the data file exported with " + deck.string() +
+                        " (its SHA-256 differs from the deck's record: edited or replaced since): the dumps would be the run of " +
+                        "another packing; export the deck again and run it");
+  }
+  // The deck's dumps go to the folder named for that data file (deck_files_for_data); a deck that
+  // names another was exported with another data file, its record edited to match this one
+  // (the twelfth review's P5).
+  const LammpsDeckFiles files = deck_files_for_data(data_sha256);
+  for (const std::string& c : deck_commands(deck_in)) {
+    const std::string dump_atoms = "dump atoms all custom ";
+    if (!c.starts_with(dump_atoms)) continue;
+    std::istringstream words(c.substr(dump_atoms.size()));
+    std::string every, path;
+    words >> every >> path;
+    if (path != files.atoms_dump)
+      throw ConfigError("lammps import: " + deck.string() + " writes its dumps to " + fs::path(path).parent_path().string() +
+                        "/, the folder named for the data file it was exported with, and " + (run.dir() / files.data).string() +
+                        " is another (its SHA-256 names " + fs::path(files.atoms_dump).parent_path().string() +
+                        "/): replaced since the export, with the deck's hash record edited to match; the dumps would be the " +
+                        "run of another packing; export the deck again and run it");
+  }
   // And the deck ran what was exported: an edited command (a stiffer pair_style) would be
   // recorded as the preset's physics (the eighth review's 6.44). The deck is compared with the
   // decks the export writes for this preset (from a settled packing or from the poured cell),
@@ -395,7 +447,7 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   // flat walls as the deck ran them: sim/cell_builder.hpp makes them with the driving.)
   System exported_cell = build_cell(p);
   set_driving(exported_cell, p);
-  if (const std::string why = deck_commands_differ(deck_in, {lammps_deck(p, exported_cell, true), lammps_deck(p, exported_cell, false)});
+  if (const std::string why = deck_commands_differ(deck_in, {lammps_deck(p, exported_cell, true, files), lammps_deck(p, exported_cell, false, files)});
       !why.empty())
     throw ConfigError("lammps import: " + deck.string() + ": " + why + "; the dumps are not a run of the folder's preset: export " +
                       "the deck again and run it");
@@ -413,25 +465,7 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
     throw ConfigError("lammps import: " + run.preset().string() + " is not the preset " + deck.string() + " was exported from (" + keys +
                       " differ): the dumps are that deck's run; export the deck again, or restore preset.json");
   }
-  // And the data file the deck read is the one exported with it (the eleventh review's D13):
-  // an edited or replaced packing.data would make the dumps the run of another packing.
-  {
-    const fs::path data = run.dir() / LammpsDeckFiles{}.data;
-    const std::string recorded = deck_data_sha256(deck_in);
-    if (recorded.empty())
-      throw ConfigError("lammps import: " + deck.string() + " records no hash of its data file (its '# sfsreport data file sha256:' " +
-                        "line is missing, as in a deck of an earlier sfsreport): the packing it ran from cannot be checked; export " +
-                        "the deck again and run it");
-    std::error_code ec;
-    if (!fs::is_regular_file(data, ec))
-      throw ConfigError("lammps import: " + data.string() + ", the data file deck.in reads (read_data), is missing or not a " +
-                        "regular file: the packing the dumps ran from cannot be checked; export the deck again and run it");
-    if (sha256_file(data) != recorded)
-      throw ConfigError("lammps import: " + data.string() + " is not the data file exported with " + deck.string() +
-                        " (its SHA-256 differs from the deck's record: edited or replaced since): the dumps would be the run of " +
-                        "another packing; export the deck again and run it");
-  }
-  const fs::path atoms_path = find_dump(run, "atoms.dump"), contacts_path = find_dump(run, "contacts.dump");
+  const fs::path atoms_path = find_dump(run, files.atoms_dump), contacts_path = find_dump(run, files.contacts_dump);
   DumpReader atoms_in(atoms_path, "ATOMS"), contacts_in(contacts_path, "ENTRIES");
   const auto steps = sampling_steps(p);
   const double dt = p.integration.dt;

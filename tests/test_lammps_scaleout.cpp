@@ -21,6 +21,7 @@
 #include "core/fields.hpp"
 #include "core/preset.hpp"
 #include "core/run_folder.hpp"
+#include "lammps_dumps.hpp"
 #include "lammps_runner.hpp"
 #include "sim/cell_builder.hpp"
 #include "cg/coarse_grainer.hpp"
@@ -184,7 +185,7 @@ TEST(LammpsScaleOutFlatWalls, ImportedFieldsMatchTheEngineToRoundOff) {
   const auto r = sfs::test::run_sfsreport("lammps import -q " + (dir / "lmp").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // The walls must be touched, or the test would not cover their contacts.
-  const auto dump = sfs::read_text(dir / "lmp" / "dumps" / "atoms.dump");
+  const auto dump = sfs::read_text(sfs::test::lammps_dumps(dir / "lmp") / "atoms.dump");
   EXPECT_NE(dump.find("f_plane1[7]"), std::string::npos);
   const sfs::Fields ours = engine_fields(short_preset(flat), dir / "eng" / "checkpoints" / "settled.ckpt");
   const sfs::Fields theirs = sfs::read_fields(dir / "lmp" / "fields.h5");
@@ -231,8 +232,8 @@ TEST(LammpsExport, EveryBundledPresetExports) {
 
 TEST_F(LammpsScaleOut, GzipDumpsGiveTheSameFields) {
   const fs::path plain = copy("plain"), gz = copy("gz");
-  ASSERT_EQ(std::system(("gzip '" + (gz / "dumps" / "atoms.dump").string() + "' '" + (gz / "dumps" / "contacts.dump").string() + "'").c_str()), 0);
-  ASSERT_TRUE(fs::exists(gz / "dumps" / "atoms.dump.gz"));
+  ASSERT_EQ(std::system(("gzip '" + (sfs::test::lammps_dumps(gz) / "atoms.dump").string() + "' '" + (sfs::test::lammps_dumps(gz) / "contacts.dump").string() + "'").c_str()), 0);
+  ASSERT_TRUE(fs::exists(sfs::test::lammps_dumps(gz) / "atoms.dump.gz"));
   const sfs::Preset p = short_preset();
   (void)sfs::lammps::lammps_import(p, sfs::RunFolder(plain));
   (void)sfs::lammps::lammps_import(p, sfs::RunFolder(gz));
@@ -240,13 +241,13 @@ TEST_F(LammpsScaleOut, GzipDumpsGiveTheSameFields) {
   for (const auto& [name, arr] : a.arrays) EXPECT_EQ(arr.values(), b.arrays.at(name).values()) << name;
   // A dump in two gzip members (what `cat a.gz b.gz` makes, cut inside a row) is one text.
   const fs::path two = copy("two_members");
-  const auto text = sfs::read_text(two / "dumps" / "atoms.dump");
+  const auto text = sfs::read_text(sfs::test::lammps_dumps(two) / "atoms.dump");
   const auto half = text.size() / 2 + 7;
   sfs::write_text_atomic(two / "first", text.substr(0, half));
   sfs::write_text_atomic(two / "second", text.substr(half));
-  const std::string d = two.string();
-  ASSERT_EQ(std::system(("gzip '" + d + "/first' '" + d + "/second' && cat '" + d + "/first.gz' '" + d + "/second.gz' > '" + d +
-                         "/dumps/atoms.dump.gz' && rm '" + d + "/dumps/atoms.dump'")
+  const std::string d = two.string(), dumps = sfs::test::lammps_dumps(two).string();
+  ASSERT_EQ(std::system(("gzip '" + d + "/first' '" + d + "/second' && cat '" + d + "/first.gz' '" + d + "/second.gz' > '" + dumps +
+                         "/atoms.dump.gz' && rm '" + dumps + "/atoms.dump'")
                             .c_str()),
             0);
   (void)sfs::lammps::lammps_import(p, sfs::RunFolder(two));
@@ -265,29 +266,29 @@ TEST_F(LammpsScaleOut, MalformedDumpsAreRejectedNamingTheFileAndStep) {
     }
     EXPECT_FALSE(fs::exists(folder / "fields.h5"));
   };
-  const auto text = sfs::read_text(lmp() / "dumps" / "atoms.dump");
+  const auto text = sfs::read_text(sfs::test::lammps_dumps(lmp()) / "atoms.dump");
   // Truncated in the middle of the frame of step 200.
   {
     const fs::path d = copy("truncated");
     const auto at = text.find("ITEM: TIMESTEP\n200\n");
     ASSERT_NE(at, std::string::npos);
-    sfs::write_text_atomic(d / "dumps" / "atoms.dump", text.substr(0, at + 2000));
+    sfs::write_text_atomic(sfs::test::lammps_dumps(d) / "atoms.dump", text.substr(0, at + 2000));
     expect_error(d, {"atoms.dump", "step 200", "truncated"});
   }
   // A gzip stream cut short.
   {
     const fs::path d = copy("truncated_gz");
-    ASSERT_EQ(std::system(("gzip '" + (d / "dumps" / "atoms.dump").string() + "'").c_str()), 0);
-    const auto gz = sfs::read_text(d / "dumps" / "atoms.dump.gz");
-    sfs::write_text_atomic(d / "dumps" / "atoms.dump.gz", gz.substr(0, gz.size() / 2));
+    ASSERT_EQ(std::system(("gzip '" + (sfs::test::lammps_dumps(d) / "atoms.dump").string() + "'").c_str()), 0);
+    const auto gz = sfs::read_text(sfs::test::lammps_dumps(d) / "atoms.dump.gz");
+    sfs::write_text_atomic(sfs::test::lammps_dumps(d) / "atoms.dump.gz", gz.substr(0, gz.size() / 2));
     expect_error(d, {"atoms.dump.gz"});
   }
   // Garbage after the end of a gzip dump (zlib's own reader ignores it), zeros too.
   for (const std::string& tail : {std::string("garbage\n"), std::string(512, '\0')}) {
     const fs::path d = copy("garbage_gz");
-    ASSERT_EQ(std::system(("gzip '" + (d / "dumps" / "atoms.dump").string() + "'").c_str()), 0);
-    const auto gz = sfs::read_text(d / "dumps" / "atoms.dump.gz");
-    sfs::write_text_atomic(d / "dumps" / "atoms.dump.gz", gz + tail);
+    ASSERT_EQ(std::system(("gzip '" + (sfs::test::lammps_dumps(d) / "atoms.dump").string() + "'").c_str()), 0);
+    const auto gz = sfs::read_text(sfs::test::lammps_dumps(d) / "atoms.dump.gz");
+    sfs::write_text_atomic(sfs::test::lammps_dumps(d) / "atoms.dump.gz", gz + tail);
     expect_error(d, {"atoms.dump.gz", "after the end of the gzip stream"});
     fs::remove_all(d);
   }
@@ -300,9 +301,9 @@ TEST_F(LammpsScaleOut, MalformedDumpsAreRejectedNamingTheFileAndStep) {
     const auto in_row = text.find('\n', row) + 3;
     std::string t = text;
     t[in_row] = '\0';
-    sfs::write_text_atomic(d / "dumps" / "atoms.dump", t);
+    sfs::write_text_atomic(sfs::test::lammps_dumps(d) / "atoms.dump", t);
     if (zipped) {
-      ASSERT_EQ(std::system(("gzip '" + (d / "dumps" / "atoms.dump").string() + "'").c_str()), 0);
+      ASSERT_EQ(std::system(("gzip '" + (sfs::test::lammps_dumps(d) / "atoms.dump").string() + "'").c_str()), 0);
     }
     expect_error(d, {zipped ? "atoms.dump.gz" : "atoms.dump", "step 200", "NUL byte"});
   }
@@ -342,7 +343,7 @@ TEST_F(LammpsScaleOut, MalformedDumpsAreRejectedNamingTheFileAndStep) {
     for (std::string w; in >> w;) v.push_back(w);
     return v;
   };
-  const auto contacts_text = sfs::read_text(lmp() / "dumps" / "contacts.dump");
+  const auto contacts_text = sfs::read_text(sfs::test::lammps_dumps(lmp()) / "contacts.dump");
   // A touching pair missing from the contacts dump: its row taken out, the count mended
   // (the pair pressing hardest, so it touches beyond round-off).
   {
@@ -354,7 +355,7 @@ TEST_F(LammpsScaleOut, MalformedDumpsAreRejectedNamingTheFileAndStep) {
       if (std::fabs(std::stod(fields_of(c.rows[k])[2])) > std::fabs(std::stod(fields_of(c.rows[hardest])[2]))) hardest = k;
     const auto ids = fields_of(c.rows[hardest]);
     c.rows.erase(c.rows.begin() + static_cast<std::ptrdiff_t>(hardest));
-    sfs::write_text_atomic(d / "dumps" / "contacts.dump", c.text());
+    sfs::write_text_atomic(sfs::test::lammps_dumps(d) / "contacts.dump", c.text());
     const std::string lo = std::to_string(std::min(std::stol(ids[0]), std::stol(ids[1]))),
                       hi = std::to_string(std::max(std::stol(ids[0]), std::stol(ids[1])));
     expect_error(d, {"contacts.dump", "step 200", "atoms " + lo + " and " + hi, "lists no contact"});
@@ -374,22 +375,22 @@ TEST_F(LammpsScaleOut, MalformedDumpsAreRejectedNamingTheFileAndStep) {
     std::string row;
     for (const auto& w : moved) row += (row.empty() ? "" : " ") + w;
     at.rows[free_rows[0]] = row;
-    sfs::write_text_atomic(d / "dumps" / "atoms.dump", at.text());
+    sfs::write_text_atomic(sfs::test::lammps_dumps(d) / "atoms.dump", at.text());
     Frame c = frame_200(contacts_text, "ITEM: NUMBER OF ENTRIES", "ITEM: ENTRIES");
     std::erase_if(c.rows, [&](const std::string& r) {
       const auto v = fields_of(r);
       return v[0] == moved[0] || v[1] == moved[0];
     });
-    sfs::write_text_atomic(d / "dumps" / "contacts.dump", c.text());
+    sfs::write_text_atomic(sfs::test::lammps_dumps(d) / "contacts.dump", c.text());
     expect_error(d, {"contacts.dump", "step 200", "beyond integration.max_overlap", "coincident"});
   }
   // The contacts dump lacks a frame the atoms dump has.
   {
     const fs::path d = copy("inconsistent");
-    const auto c = sfs::read_text(lmp() / "dumps" / "contacts.dump");
+    const auto c = sfs::read_text(sfs::test::lammps_dumps(lmp()) / "contacts.dump");
     const auto a = c.find("ITEM: TIMESTEP\n120\n"), b = c.find("ITEM: TIMESTEP\n160\n");
     ASSERT_NE(b, std::string::npos);
-    sfs::write_text_atomic(d / "dumps" / "contacts.dump", c.substr(0, a) + c.substr(b));
+    sfs::write_text_atomic(sfs::test::lammps_dumps(d) / "contacts.dump", c.substr(0, a) + c.substr(b));
     expect_error(d, {"inconsistent dumps", "step 120", "step 160"});
   }
   // A dump of something else: a column missing.
@@ -397,7 +398,7 @@ TEST_F(LammpsScaleOut, MalformedDumpsAreRejectedNamingTheFileAndStep) {
     const fs::path d = copy("foreign");
     std::string t = text;
     for (std::size_t pos = 0; (pos = t.find(" tqx tqy tqz", pos)) != std::string::npos;) t.replace(pos, 12, "");
-    sfs::write_text_atomic(d / "dumps" / "atoms.dump", t);
+    sfs::write_text_atomic(sfs::test::lammps_dumps(d) / "atoms.dump", t);
     expect_error(d, {"atoms.dump", "step 40", "no column 'tqx'"});
   }
   // No dumps at all: the message says how to make them.
@@ -434,9 +435,14 @@ TEST(LammpsExport, DeckOfAnUnsettledPresetSettlesAndNamesEveryDump) {
   const auto r = sfs::test::run_sfsreport("lammps export -q -p linear-paper -o " + dir.path().string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto deck = sfs::read_text(dir / "deck.in");
+  // Its dumps go to the folder named for its data file (lammps/deck.hpp), which the deck makes.
+  const std::string dumps = "dumps/" + sfs::sha256_file(dir / "packing.data").substr(0, 16);
+  for (const std::string& s : {"shell           mkdir dumps " + dumps, "dump            atoms all custom 1000 " + dumps + "/atoms.dump",
+                              "dump            contacts all local 1000 " + dumps + "/contacts.dump"})
+    EXPECT_NE(deck.find(s), std::string::npos) << s;
   for (const char* s : {"fix             settled free halt", "write_data      settled.data", "reset_timestep  0",
                         "pair_style gran/hertz/history 400000 114285.71428571428 100 0 0.5 0", "boundary        f p f",
-                        "dump            atoms all custom 1000 dumps/atoms.dump", "property/local patom1 patom2",
+                        "property/local patom1 patom2",
                         "timestep        0.0001", "processors      * 1 1"})
     EXPECT_NE(deck.find(s), std::string::npos) << s;
   EXPECT_TRUE(fs::exists(dir / "packing.data"));

@@ -20,6 +20,7 @@
 #include "core/atomic_file.hpp"
 #include "core/preset.hpp"
 #include "core/sha256.hpp"
+#include "lammps_dumps.hpp"
 #include "reliability_fixture.hpp"
 #include "test_util.hpp"
 
@@ -85,10 +86,10 @@ struct Deck {
   /// The line (1-based) of row k (0-based) of the atoms dump's frame f.
   [[nodiscard]] long atom_line(std::size_t f, long k) const { return static_cast<long>(f) * (9 + atoms) + 10 + k; }
   void write(const std::string& atoms_text, const std::string& contacts_text) const {
-    fs::create_directories(dir / "dumps");
-    fs::remove(dir / "dumps" / "atoms.dump");
-    sfs::write_text_atomic(dir / "dumps" / "atoms.dump", atoms_text);
-    sfs::write_text_atomic(dir / "dumps" / "contacts.dump", contacts_text);
+    fs::create_directories(sfs::test::lammps_dumps(dir));
+    fs::remove(sfs::test::lammps_dumps(dir) / "atoms.dump");
+    sfs::write_text_atomic(sfs::test::lammps_dumps(dir) / "atoms.dump", atoms_text);
+    sfs::write_text_atomic(sfs::test::lammps_dumps(dir) / "contacts.dump", contacts_text);
   }
 };
 
@@ -381,7 +382,7 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
   // writer, a file of one endless line.
   for (const std::string kind : {"zero", "fifo", "endless"}) {
     d.write(atoms, contacts);
-    const fs::path dump = d.dir / "dumps" / "atoms.dump";
+    const fs::path dump = sfs::test::lammps_dumps(d.dir) / "atoms.dump";
     fs::remove(dump);
     if (kind == "zero") fs::create_symlink("/dev/zero", dump);
     if (kind == "fifo") {
@@ -572,9 +573,47 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
     r = import();
     EXPECT_EQ(r.exit_code, 2) << r.output;
     EXPECT_NE(r.output.find("records no hash of its data file"), std::string::npos) << r.output;
+    // The twelfth review's P5: packing.data replaced and the deck's record edited to match. The
+    // deck's dumps go to a folder named for the data file it was exported with, so its commands
+    // name another folder than this data file's: refused, nothing written.
+    {
+      const std::string recorded = sfs::sha256_hex(data);
+      std::string forged = exported_deck;
+      forged.replace(forged.find(recorded), recorded.size(), sfs::sha256_hex(edited));
+      sfs::write_text_atomic(d.dir / "packing.data", edited);
+      sfs::write_text_atomic(d.dir / "deck.in", forged);
+      r = import();
+      EXPECT_EQ(r.exit_code, 2) << r.output;
+      EXPECT_NE(r.output.find("writes its dumps to dumps/" + recorded.substr(0, 16) + "/"), std::string::npos) << r.output;
+      EXPECT_NE(r.output.find("replaced since the export"), std::string::npos) << r.output;
+      EXPECT_EQ(sfs::sha256_file(d.dir / "fields.h5"), fields_before);
+      sfs::write_text_atomic(d.dir / "packing.data", data);
+    }
     sfs::write_text_atomic(d.dir / "deck.in", exported_deck);
     r = import();
     EXPECT_EQ(r.exit_code, 0) << r.output;
+    // The twelfth review's X3: dumps of another deck of the same preset (exported from another
+    // packing: its dumps folder is named for that data file), or dumps left where no deck of
+    // this revision writes them, are not this deck's run: refused, each named.
+    {
+      const fs::path own = sfs::test::lammps_dumps(d.dir), other = d.dir / "dumps" / "0123456789abcdef";
+      for (const fs::path& elsewhere : {other, d.dir / "dumps"}) {
+        fs::create_directories(elsewhere);
+        for (const char* f : {"atoms.dump", "contacts.dump"}) fs::rename(own / f, elsewhere / f);
+        if (elsewhere != other) fs::remove(own);
+        r = import();
+        EXPECT_EQ(r.exit_code, 1) << r.output;
+        EXPECT_NE(r.output.find("no " + (own / "atoms.dump").string()), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find(elsewhere == other ? "dumps/ holds dumps/0123456789abcdef" : "dumps/ holds dumps/atoms.dump"), std::string::npos)
+            << r.output;
+        EXPECT_NE(r.output.find("not this deck's run"), std::string::npos) << r.output;
+        fs::create_directories(own);
+        for (const char* f : {"atoms.dump", "contacts.dump"}) fs::rename(elsewhere / f, own / f);
+        if (elsewhere == other) fs::remove(other);
+      }
+      r = import();
+      EXPECT_EQ(r.exit_code, 0) << r.output;
+    }
     // The twelfth review's E9: an export into the folder of these dumps wrote a new deck.in and
     // packing.data beside them, whose run import then took them for: refused, nothing written.
     std::vector<std::string> again = {"--quiet", "lammps", "export"};
