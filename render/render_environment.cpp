@@ -62,6 +62,11 @@ void check_render_environment() {
   // through the X server DISPLAY names: VTK aborts the process (SIGABRT) on one it cannot open
   // (the twelfth review's XV3), so a display that is not there is refused first. A local one
   // (":N", ":N.S", "unix:N") is there when its socket is; another host's cannot be checked here.
+  // Any other value is no backend: it was ignored, and OSMesa drew what the user may have
+  // asked GLX for (the twelfth review's XV4).
+  if (const char* b = std::getenv("SFS_GL_BACKEND"); b && *b && std::string(b) != "glx")
+    throw ConfigError("SFS_GL_BACKEND='" + std::string(b) + "' names no backend: it takes 'glx' (VTK's X window, on DISPLAY); " +
+                      "unset it to render with OSMesa");
   if (OffscreenWindow::glx_backend()) {
     const char* display = std::getenv("DISPLAY");
     const std::string d = display ? display : "";

@@ -117,6 +117,12 @@ TEST_F(Reliability, AGlxRenderWithoutItsXServerIsRefusedNotACrash) {
     EXPECT_NE(r.output.find("DISPLAY='" + display + "'"), std::string::npos) << r.output;
     EXPECT_EQ(r.output.find("crashed"), std::string::npos) << r.output;
   }
+  // The twelfth review's XV4: a value that names no backend was ignored (OSMesa drew): refused.
+  for (const std::string backend : {"bogus", "GLX", "osmesa", "glx "}) {
+    const auto r = run_binary({"--quiet", "render", run.string(), "--force"}, -1, {"SFS_GL_BACKEND=" + backend});
+    EXPECT_EQ(r.exit_code, 2) << backend << ": " << r.output;
+    EXPECT_NE(r.output.find("SFS_GL_BACKEND='" + backend + "' names no backend"), std::string::npos) << r.output;
+  }
   EXPECT_EQ(file_hashes(run), before);
 }
 
