@@ -9,8 +9,8 @@
 
 namespace sfs::lammps {
 
-DumpReader::DumpReader(std::filesystem::path path, std::string rows_item)
-    : path_(std::move(path)), rows_item_(std::move(rows_item)), buf_(1 << 18) {
+DumpReader::DumpReader(std::filesystem::path path, std::string rows_item, std::vector<std::string> integer_columns)
+    : path_(std::move(path)), rows_item_(std::move(rows_item)), integer_columns_(std::move(integer_columns)), buf_(1 << 18) {
   // Checked before it is opened: opening a FIFO blocks until a writer comes.
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path_, ec))
@@ -140,6 +140,9 @@ bool DumpReader::next_frame(DumpFrame& f) {
     pos = e == std::string::npos ? line.size() : e;
   }
   if (frame_.columns.empty()) fail("no columns named");
+  integer_.assign(frame_.columns.size(), 0);
+  for (std::size_t k = 0; k < frame_.columns.size(); ++k)
+    for (const auto& name : integer_columns_) integer_[k] = integer_[k] || frame_.columns[k] == name;
   rows_left_ = frame_.rows;
   f = frame_;
   return true;
@@ -173,6 +176,8 @@ void DumpReader::read_row(std::vector<double>& values) {
     if (end != word_end)
       fail("column " + frame_.columns[k] + " is not a number ('" + word.substr(0, 40) + "')");
     if (!std::isfinite(values[k])) fail("column " + frame_.columns[k] + " is not a finite number ('" + word.substr(0, 40) + "')");
+    if (integer_[k] && word.find_first_not_of("0123456789", word[0] == '-' ? 1 : 0) != std::string::npos)
+      fail("column " + frame_.columns[k] + " is not integer text ('" + word.substr(0, 40) + "'), as LAMMPS writes it");
     p = end;
   }
   while (*p == ' ' || *p == '\t' || *p == '\r') ++p;

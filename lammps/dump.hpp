@@ -4,7 +4,8 @@
 // long the dump is. Every error names the file, the step and the line. A dump is trusted
 // for nothing: only a regular file is opened (a FIFO or /dev/zero would never end), a line
 // is at most max_line_length characters, a count or step is a whole integer ("1e18" is not
-// 1), a box bound and every value of a row a finite number, and at most max_blank_lines blank
+// 1), a box bound and every value of a row a finite number (an integer column's, such as an
+// id, integer text: LAMMPS never writes "400.0" there), and at most max_blank_lines blank
 // lines lie between frames. A NUL byte is no part of a text dump.
 #include <cstdint>
 #include <filesystem>
@@ -35,8 +36,9 @@ public:
   /// LAMMPS writes no blank line between frames; more than this many is no dump of it.
   static constexpr int max_blank_lines = 1000;
 
-  /// rows_item: "ATOMS" (dump custom) or "ENTRIES" (dump local).
-  DumpReader(std::filesystem::path path, std::string rows_item);
+  /// rows_item: "ATOMS" (dump custom) or "ENTRIES" (dump local). integer_columns: the
+  /// columns whose values are integer text (ids, types), as LAMMPS writes them.
+  DumpReader(std::filesystem::path path, std::string rows_item, std::vector<std::string> integer_columns = {});
   ~DumpReader();  // = default, where DumpBytes is whole
   DumpReader(const DumpReader&) = delete;
   DumpReader& operator=(const DumpReader&) = delete;
@@ -64,6 +66,8 @@ private:
 
   std::filesystem::path path_;
   std::string rows_item_;
+  std::vector<std::string> integer_columns_;
+  std::vector<char> integer_;  // per column of the frame: an integer column
   std::unique_ptr<DumpBytes> bytes_;
   std::int64_t line_ = 0, rows_left_ = 0, step_ = -1;
   DumpFrame frame_;

@@ -39,15 +39,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// The dump the deck writes at `relative` (plain or gzipped). When it is missing, what dumps/
+/// The dump the deck writes at `relative` (plain or gzipped, not both). When it is missing, what dumps/
 /// holds instead is named: the folders of other data files' decks (deck_files_for_data).
 fs::path find_dump(const RunFolder& run, const std::string& relative) {
-  for (const auto* ext : {"", ".gz"}) {
-    const fs::path p = run.dir() / (relative + ext);
-    if (fs::exists(p)) return p;
-  }
-  std::vector<std::string> found;
+  const fs::path plain = run.dir() / relative, gzipped = run.dir() / (relative + ".gz");
   std::error_code ec;
+  const bool has_plain = fs::exists(fs::symlink_status(plain, ec)), has_gzipped = fs::exists(fs::symlink_status(gzipped, ec));
+  // Both: which one is the run's cannot be told (the twelfth review's G4b: the plain one was
+  // read, a .gz beside it silently left).
+  if (has_plain && has_gzipped)
+    throw RuntimeError("lammps import: " + plain.string() + " and " + gzipped.string() + " are both there: which is the deck's run " +
+                       "cannot be told; keep the one LAMMPS wrote (or gzipped) and remove the other");
+  if (has_plain) return plain;
+  if (has_gzipped) return gzipped;
+  std::vector<std::string> found;
   const fs::path own = fs::path(relative).parent_path().filename();
   for (fs::directory_iterator it(run.dir() / "dumps", ec), end; !ec && it != end; it.increment(ec))
     if (it->path().filename() != own) found.push_back("dumps/" + it->path().filename().string());
@@ -466,7 +471,10 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
                       " differ): the dumps are that deck's run; export the deck again, or restore preset.json");
   }
   const fs::path atoms_path = find_dump(run, files.atoms_dump), contacts_path = find_dump(run, files.contacts_dump);
-  DumpReader atoms_in(atoms_path, "ATOMS"), contacts_in(contacts_path, "ENTRIES");
+  // Ids and types are integer text in a dump LAMMPS wrote (the twelfth review's V16: "400.0").
+  const std::vector<std::string> contact_columns_all = lammps_contact_dump_columns();
+  DumpReader atoms_in(atoms_path, "ATOMS", {"id", "type"}),
+      contacts_in(contacts_path, "ENTRIES", {contact_columns_all[0], contact_columns_all[1]});
   const auto steps = sampling_steps(p);
   const double dt = p.integration.dt;
   const SystemConfig cfg = system_config(p);

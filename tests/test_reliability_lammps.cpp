@@ -275,7 +275,13 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
        {"atoms.dump", "line " + std::to_string(d.atom_line(0, 2)), "column vy"}},
       {"an atom of another type", with_value(d, atoms, 0, 0, 1, "99"), contacts, {"atoms.dump", "has type 99"}},
       {"a grain of another size", with_value(d, atoms, 1, 5, 2, "3.5"), contacts, {"atoms.dump", "step " + s1, "radius 3.5"}},
-      {"an atom id that is not whole", with_value(d, atoms, 0, 4, 0, "4.5"), contacts, {"atoms.dump", "atom id 4.5"}},
+      {"an atom id that is not whole", with_value(d, atoms, 0, 4, 0, "4.5"), contacts, {"atoms.dump", "column id is not integer text ('4.5')"}},
+      // The twelfth review's V16: ids and types are integer text as LAMMPS writes them, even
+      // where the value is the row's own.
+      {"an atom id written as a real", with_value(d, atoms, 0, 4, 0, "5.0"), contacts,
+       {"atoms.dump", "step " + s0, "line " + std::to_string(d.atom_line(0, 4)), "column id is not integer text ('5.0')"}},
+      {"an atom id in exponent form", with_value(d, atoms, 1, 4, 0, "5e0"), contacts, {"atoms.dump", "step " + s1, "column id is not integer text"}},
+      {"a type written as a real", with_value(d, atoms, 0, 6, 1, "1.0"), contacts, {"atoms.dump", "column type is not integer text ('1.0')"}},
       {"a step beyond the window", atoms + replace_nth(atoms.substr(0, atoms.find("ITEM: TIMESTEP", 1)), s0, "99999999"),
        contacts, {"atoms.dump", "step 99999999", "outside the preset's sampling window"}},
       {"a box bound that is not a number", replace_nth(atoms, "ITEM: BOX BOUNDS ff pp ff\n", "ITEM: BOX BOUNDS ff pp ff\nnan "), contacts,
@@ -610,6 +616,15 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
         fs::create_directories(own);
         for (const char* f : {"atoms.dump", "contacts.dump"}) fs::rename(elsewhere / f, own / f);
         if (elsewhere == other) fs::remove(other);
+      }
+      // The twelfth review's G4b: a dump and a gzipped one beside it: which is the run cannot be
+      // told, and the plain one was read without a word: refused, both named.
+      for (const char* f : {"atoms.dump", "contacts.dump"}) {
+        sfs::write_text_atomic(own / (std::string(f) + ".gz"), "not gzip");
+        r = import();
+        EXPECT_EQ(r.exit_code, 1) << f << ": " << r.output;
+        EXPECT_NE(r.output.find((own / f).string() + " and " + (own / f).string() + ".gz are both there"), std::string::npos) << r.output;
+        fs::remove(own / (std::string(f) + ".gz"));
       }
       r = import();
       EXPECT_EQ(r.exit_code, 0) << r.output;
