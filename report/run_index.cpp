@@ -241,6 +241,8 @@ bool walk(Walk& w, const fs::path& dir) {
         row["state"] = "unreadable";
         row["reason"] = utf8_text(e.what());  // it may quote the folder's name, of any bytes
       }
+      // Said on the terminal too (the twelfth review's RJ: only index.json said it).
+      if (row.value("state", "") == "unreadable") log::warn("index: " + path + ": unreadable: " + row.at("reason").get<std::string>());
       std::error_code e2;
       if (fs::is_regular_file(sub / "index.html", e2)) row["link"] = href(raw_relative_path(sub, w.root) + "/index.html");
       w.rows.push_back(row);
@@ -395,8 +397,11 @@ void index_stage(const fs::path& dir, bool force) {
   write_text_atomic(set.staging() / "index.html", html);
   set.commit();
   const auto& c = index.at("counts");
+  int unreadable = 0;
+  for (const auto& r : index.at("rows")) unreadable += r.value("state", "") == "unreadable" ? 1 : 0;
   log::info("index: " + c.at("run").dump() + " runs, " + c.at("sweep").dump() + " sweeps, " + c.at("ensemble").dump() +
-            " ensembles, " + index.at("skipped").at("count").dump() + " folders skipped -> " + (dir / "index.html").string());
+            " ensembles (" + std::to_string(unreadable) + " unreadable), " + index.at("skipped").at("count").dump() +
+            " folders skipped -> " + (dir / "index.html").string());
 }
 
 }  // namespace sfs::report

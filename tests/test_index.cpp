@@ -151,6 +151,11 @@ void UnfinishedAndMalformedRunsAreRowsThatSaySo() {
   EXPECT_EQ(r.at("malformed").at("state"), "unreadable");
   EXPECT_NE(r.at("malformed").at("reason").get<std::string>().find("report.json"), std::string::npos);
   EXPECT_TRUE(r.at("malformed").at("kappa").at("value").is_null());
+  // And on the terminal, not only in index.json (the twelfth review's RJ).
+  const auto again = run_sfsreport("index " + root().string(), "env -u CI");
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("warning: index: malformed: unreadable: "), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find(" unreadable), "), std::string::npos) << again.output;
 }
 
 void EveryValueIsEscapedAndEveryLinkResolves() {
