@@ -84,9 +84,12 @@ std::int64_t StrictReader::integer(std::string_view key, std::int64_t fallback, 
   if (!v) return fallback;
   if (!v->is_number_integer()) {
     // 1e5 is written by physicists for integers; accept a float only when it is integral.
-    if (!v->is_number_float() || std::floor(v->get<double>()) != v->get<double>() ||
-        std::abs(v->get<double>()) > 9.0e15)
+    if (!v->is_number_float() || std::floor(v->get<double>()) != v->get<double>())
       fail(key, *v, "must be an integer, got " + type_name(*v));
+    // A whole number past what a double holds exactly (2^64 is read as one) is out of range,
+    // not "no integer" (the twelfth review's N4).
+    if (std::abs(v->get<double>()) > 9.0e15)
+      fail(key, *v, "out of range for an integer: one written as a real number, or past 64 bits, must be at most 9e15 in magnitude");
   }
   // An integer past the signed 64-bit range would wrap on conversion: refused, whatever the rule.
   if (v->is_number_unsigned() && v->get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))

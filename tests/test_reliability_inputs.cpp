@@ -68,6 +68,14 @@ TEST_F(Reliability, NoLibraryExceptionReachesTheUser) {
     EXPECT_NE(r.output.find("key '" + key + "'"), std::string::npos) << text << ": " << r.output;
     expect_own_words(r, text);
   }
+  // The twelfth review's N4: an integer past 64 bits (read as a real number) is out of range,
+  // not "no integer"; one written as a real past what a double holds exactly is too.
+  for (const std::string& text : {"{\"seed\": 18446744073709551616}", "{\"seed\": 1e300}", "{\"run\": {\"thermo_every\": 1e16}}"}) {
+    const auto r = validate_text(tmp, "range", text);
+    EXPECT_EQ(r.exit_code, 2) << text << ": " << r.output;
+    EXPECT_NE(r.output.find("out of range for an integer"), std::string::npos) << text << ": " << r.output;
+    EXPECT_EQ(r.output.find("must be an integer, got number"), std::string::npos) << text << ": " << r.output;
+  }
   // A key or value with a NUL ended the message there (the fourth review's case), and an escape
   // sequence reached the terminal: both are written out, and the message goes on to its end.
   for (const auto& [text, shown] : std::vector<std::pair<std::string, std::string>>{
