@@ -70,7 +70,7 @@ TEST_F(Reliability, NoLibraryExceptionReachesTheUser) {
   }
   // The twelfth review's N4: an integer past 64 bits (read as a real number) is out of range,
   // not "no integer"; one written as a real past what a double holds exactly is too.
-  for (const std::string& text : {"{\"seed\": 18446744073709551616}", "{\"seed\": 1e300}", "{\"run\": {\"thermo_every\": 1e16}}"}) {
+  for (const char* text : {"{\"seed\": 18446744073709551616}", "{\"seed\": 1e300}", "{\"run\": {\"thermo_every\": 1e16}}"}) {
     const auto r = validate_text(tmp, "range", text);
     EXPECT_EQ(r.exit_code, 2) << text << ": " << r.output;
     EXPECT_NE(r.output.find("out of range for an integer"), std::string::npos) << text << ": " << r.output;
