@@ -250,6 +250,25 @@ void check_output_folder(const fs::path& dir, FolderKind kind, bool force) {
       if (is_temporary_name(p))
         throw ConfigError("output folder '" + dir.string() + "': '" + p.filename().string() + "' has the form of sfsreport's " +
                           "temporaries (.NAME.tmp.DIGITS), which a command in the folder above removes: choose another name");
+  // Nothing nests in a tool's folder but its own members (the twelfth review's F17: a build
+  // into RUN/nested, a sweep into RUN/sw, a comparison into SWEEP/cmp were made, and no index
+  // ever listed them, as it lists no folder inside a run): a run and a comparison hold only
+  // their outputs, a sweep its member-K, an ensemble its realisation-K. As named or through links.
+  for (const fs::path& named : {abs, resolved})
+    for (fs::path child = named, p = named.parent_path(); p.has_relative_path() && p != child; child = p, p = p.parent_path()) {
+      const FolderKind outer = read_folder_kind(p);
+      if (outer != FolderKind::run && outer != FolderKind::sweep && outer != FolderKind::ensemble && outer != FolderKind::comparison)
+        continue;
+      const std::string prefix = outer == FolderKind::sweep ? "member-" : "realisation-";
+      if (child == named && (outer == FolderKind::sweep || outer == FolderKind::ensemble) && kind == FolderKind::run &&
+          is_member_name(child.filename().string(), prefix))
+        break;  // a member of its sweep or ensemble
+      throw ConfigError("output folder '" + dir.string() + "' lies inside " + made_by(outer) + " ('" + p.string() + "'), which holds " +
+                        (outer == FolderKind::sweep       ? "only its members (member-K)"
+                         : outer == FolderKind::ensemble  ? "only its realisations (realisation-K)"
+                                                          : "only its own outputs") +
+                        ": choose a folder outside it");
+    }
   if (!fs::exists(dir, ec)) return;
   if (!fs::is_directory(dir, ec)) throw ConfigError("output folder '" + dir.string() + "' exists and is not a folder");
   const FolderKind k = read_folder_kind(dir);

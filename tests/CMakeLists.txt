@@ -99,7 +99,12 @@ if(TARGET sfs_man_page)
 endif()
 
 # Slow validation runs (label slow; CI runs them, `ctest -LE slow` leaves them out).
-sfs_test_executable(sfs_slow_tests slow SOURCES test_error_model.cpp LIBS sfs::core)
+sfs_test_executable(sfs_slow_tests slow SOURCES test_error_model.cpp test_engine_vs_lammps.cpp LIBS sfs::core)
+# The engine against LAMMPS over realisations compares the pairs with validation/engine_pair.
+if(TARGET engine_pair)
+  target_compile_definitions(sfs_slow_tests PRIVATE SFS_ENGINE_PAIR="$<TARGET_FILE:engine_pair>")
+  add_dependencies(sfs_slow_tests engine_pair)
+endif()
 
 # Labels, environment and serial runs of the discovered tests (see the top of this file).
 set(_props "")

@@ -758,3 +758,42 @@ TEST_F(FolderKinds, NothingIsWrittenThroughALinkInsideAFolder) {
   fs::create_directory_symlink(real, dir_->path() / "linked-run");
   EXPECT_EQ(run_binary({"--quiet", "report", (dir_->path() / "linked-run").string()}).exit_code, 0);
 }
+
+TEST_F(FolderKinds, NoOutputFolderNestsInsideAnotherToolFolder) {
+  // The twelfth review's F17: a build into RUN/nested, a sweep into RUN/sw, a comparison into
+  // SWEEP/cmp were made, and no index listed them (an index lists no folder inside a run). A
+  // run and a comparison hold only their outputs, a sweep its member-K, an ensemble its
+  // realisation-K: anything else inside one is refused, exit 2, naming the outer folder, and
+  // nothing is made.
+  const fs::path run = copy("outer"), other = copy("other");
+  const fs::path sweep = legacy_parent("sw", "sweep", "member-", "sweep.json");
+  const fs::path ensemble = legacy_parent("ens", "build --realisations 2", "realisation-", "ensemble.json");
+  ASSERT_EQ(sfs::read_folder_kind(sweep), FolderKind::sweep);
+  ASSERT_EQ(sfs::read_folder_kind(ensemble), FolderKind::ensemble);
+  const auto refused = [&](const std::vector<std::string>& args, const fs::path& out, const fs::path& outer) {
+    const auto r = run_binary(args);
+    EXPECT_EQ(r.exit_code, 2) << out << ": " << r.output;
+    EXPECT_NE(r.output.find("lies inside"), std::string::npos) << out << ": " << r.output;
+    EXPECT_NE(r.output.find("('" + outer.string() + "')"), std::string::npos) << out << ": " << r.output;
+    EXPECT_FALSE(fs::exists(out)) << out;
+  };
+  for (const auto& [out, outer] : std::vector<std::pair<fs::path, fs::path>>{{run / "nested", run},
+                                                                            {run / "deeper" / "still", run},
+                                                                            {sweep / "other", sweep},
+                                                                            {sweep / "member-1" / "nested", sweep / "member-1"},
+                                                                            {sweep / "member-x", sweep},
+                                                                            {ensemble / "member-1", ensemble},
+                                                                            {sweep / "realisation-1", sweep}})
+    refused(sfs::test::with_small_ci("build", {"-o", out.string()}), out, outer);
+  refused(sfs::test::with_small_ci("sweep", {"--vary", "driving.velocity=0.5,0.25", "-o", (run / "sw").string()}), run / "sw", run);
+  refused({"--quiet", "report", "--compare", run.string(), other.string(), "-o", (sweep / "cmp").string()}, sweep / "cmp", sweep);
+  refused({"--quiet", "lammps", "export", "-p", "ci", "-o", (run / "deck").string()}, run / "deck", run);
+  // Through a link to a folder inside the run, too.
+  fs::create_directory_symlink(run / "figures", dir_->path() / "into-run");
+  const auto linked = run_binary(sfs::test::with_small_ci("build", {"-o", (dir_->path() / "into-run" / "x").string()}));
+  EXPECT_EQ(linked.exit_code, 2) << linked.output;
+  EXPECT_FALSE(fs::exists(run / "figures" / "x"));
+  // A member of its sweep is one still: a member built again in place, by its own name.
+  const auto member = run_binary(sfs::test::with_small_ci("build", {"-o", (sweep / "member-1").string()}));
+  EXPECT_EQ(member.exit_code, 0) << member.output;
+}
