@@ -48,12 +48,12 @@ json recorded_preset(const RunFolder& run, const Preset& effective, const std::v
   const json made = effective.to_json();
   json recorded;
   try {
-    recorded = parse_preset(read_text(run.preset())).to_json();
+    recorded = parse_preset(run.read_preset()).to_json();
   } catch (const std::exception&) {
     return made;
   }
   for (const auto& k : owned) recorded[k] = made.at(k);
-  return parse_preset(recorded.dump()).to_json();
+  return parse_preset(recorded).to_json();
 }
 
 /// The preset keys whose values describe each stage's outputs.
@@ -197,6 +197,34 @@ bool imported_fields(const RunFolder& run, const json& simulation_keys) {
   return true;
 }
 
+/// preset.json describes fields.h5 (docs/design.md §13): its simulation keys are those the
+/// fields were made with. One edited by hand since (the thirteenth review's F1: seed 7's fields
+/// under "seed": 123) would have render, report and a build that keeps fields.h5 describe
+/// another run than the folder holds: refused before such a stage (exit 2, the keys named).
+void check_preset_describes_fields(const RunFolder& run, const std::string& stage) {
+  std::error_code ec;
+  if (!fs::exists(run.fields(), ec) || !fs::exists(run.preset(), ec)) return;
+  json recorded, made_with;
+  try {
+    recorded = simulation_part(parse_preset(run.read_preset()).to_json());
+  } catch (const std::exception&) {
+    return;  // an unreadable preset.json is refused, named, where the stage reads it
+  }
+  try {
+    made_with = simulation_part(parse_preset(read_fields_preset(run.fields())).to_json());
+  } catch (const std::exception& e) {
+    throw RuntimeError(stage + ": the preset " + run.fields().string() + " records cannot be read (" + e.what() +
+                       "); simulate again (--force)");
+  }
+  const auto diff = differing_keys(made_with, recorded);
+  if (diff.empty()) return;
+  std::string keys;
+  for (const auto& k : diff) keys += (keys.empty() ? "" : ", ") + k;
+  throw ConfigError(stage + ": " + run.preset().string() + " is not the preset " + run.fields().string() + " was made with (" + keys +
+                    (diff.size() == 1 ? " differs" : " differ") + "): edited since? Its simulation keys must describe the fields; restore them, or simulate again " +
+                    "(build --force) for the new ones");
+}
+
 }  // namespace
 
 void run_simulate(const RunFolder& run, const Preset& preset, const StageOptions& o) {
@@ -220,6 +248,7 @@ void run_simulate(const RunFolder& run, const Preset& preset, const StageOptions
 }
 
 void run_analyze(const RunFolder& run, const Preset& preset, const StageOptions& o) {
+  check_preset_describes_fields(run, "analyze");
   StageInputs in{"analyze", part(preset.to_json(), {"analysis", "driving", "geometry", "material"}),
                  {run.fields()}, {run.analysis(), run.dir() / "analysis.json"}};
   staged(run, in, o, [&](const fs::path& out) { analysis::analyze_stage(preset, run, out); }, o.record_preset ? &preset : nullptr);
@@ -229,6 +258,7 @@ void run_analyze(const RunFolder& run, const Preset& preset, const StageOptions&
 constexpr double xvfb_render_limit_s = 1800.0;
 
 void run_render(const RunFolder& run, const Preset& preset, const StageOptions& o) {
+  check_preset_describes_fields(run, "render");
   StageInputs in{"render", part(preset.to_json(), {"render", "analysis"}),
                  {run.fields(), run.analysis()}, {run.figures()}};
   staged(run, in, o, [&](const fs::path& out) {
@@ -294,6 +324,7 @@ void run_render(const RunFolder& run, const Preset& preset, const StageOptions& 
 }
 
 void run_report(const RunFolder& run, const Preset& preset, const StageOptions& o) {
+  check_preset_describes_fields(run, "report");
   // The figures it shows are its inputs too, not only the manifest: a stamp of these is
   // never taken for a folder whose figures changed since.
   std::vector<fs::path> inputs = {run.fields(), run.analysis()};

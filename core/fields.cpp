@@ -181,6 +181,27 @@ void write_fields(const std::filesystem::path& path, const Fields& f) {
   out.commit();
 }
 
+nlohmann::json read_fields_preset(const std::filesystem::path& path) {
+  H5::Exception::dontPrint();
+  const std::string name = path.string();
+  if (!std::filesystem::exists(path)) throw RuntimeError("fields file '" + name + "' does not exist");
+  if (H5Fis_hdf5(name.c_str()) <= 0) throw RuntimeError("fields file '" + name + "' is not an HDF5 file (or is truncated)");
+  try {
+    H5::H5File file(name, H5F_ACC_RDONLY);
+    if (!file.attrExists("format") || get_string(file, "format") != format_name)
+      throw RuntimeError("it is not an sfsreport fields file (no format=\"sfsreport-fields\")");
+    nlohmann::json preset = parse_tool_json(get_string(file, "preset"), "its preset attribute");
+    if (!preset.is_object()) throw RuntimeError("its preset attribute is not a JSON object");
+    return preset;
+  } catch (const H5::Exception& e) {
+    throw RuntimeError("fields file '" + name + "' cannot be read: " + e.getDetailMsg());
+  } catch (const nlohmann::json::exception& e) {
+    throw RuntimeError("fields file '" + name + "' has a corrupt preset attribute: " + json_error_text(e));
+  } catch (const RuntimeError& e) {
+    throw RuntimeError("fields file '" + name + "': " + e.what());
+  }
+}
+
 Fields read_fields(const std::filesystem::path& path) {
   H5::Exception::dontPrint();
   const std::string name = path.string();

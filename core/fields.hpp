@@ -122,5 +122,8 @@ void write_fields(const std::filesystem::path& path, const Fields& fields);
 /// Reads and validates: a missing, non-HDF5, truncated or wrong-version file, a
 /// missing required dataset or a shape mismatch gives a RuntimeError naming the file.
 [[nodiscard]] Fields read_fields(const std::filesystem::path& path);
+/// The effective preset a fields file records, read alone (no dataset): what a command checks
+/// the folder's preset.json against. Throws RuntimeError as read_fields does.
+[[nodiscard]] nlohmann::json read_fields_preset(const std::filesystem::path& path);
 
 }  // namespace sfs

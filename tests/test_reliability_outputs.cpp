@@ -516,3 +516,45 @@ TEST_F(Reliability, AnIndexReplacesItsPairAsOne) {
   EXPECT_EQ(json::parse(sfs::read_text(root / "index.json")).at("rows").size(), 2u);
   EXPECT_NE(sfs::read_text(root / "index.html").find("a</a>"), std::string::npos);
 }
+
+TEST_F(Reliability, APresetJsonEditedByHandIsNotTakenForTheFields) {
+  // The thirteenth review's F1: preset.json hand-edited from seed 7 to 123 was never checked by
+  // build, render or report, and report.json recorded seed 123 over seed 7's fields. Every
+  // stage that keeps fields.h5 now refuses a preset.json whose simulation keys are not those
+  // the fields were made with: exit 2, preset.json and the keys named, nothing written.
+  const fs::path run = copy("edited-preset");
+  const std::string exported = sfs::read_text(run / "preset.json");
+  for (const auto& [edit, key] : std::vector<std::pair<std::pair<std::string, std::string>, std::string>>{
+           {{"\"seed\": 7", "\"seed\": 123"}, "seed"}, {{"\"friction\": 0.5", "\"friction\": 0.4"}, "material.friction"}}) {
+    std::string edited = exported;
+    ASSERT_NE(edited.find(edit.first), std::string::npos) << edit.first;
+    edited.replace(edited.find(edit.first), edit.first.size(), edit.second);
+    sfs::write_text_atomic(run / "preset.json", edited);
+    // (run.log records each refusal: the outputs are what must stay.)
+    const auto outputs = [&] {
+      std::map<std::string, std::string> h;
+      for (const char* f : {"preset.json", "fields.h5", "analysis.h5", "analysis.json", "report.json", "index.html", "figures/manifest.json"})
+        h[f] = sfs::sha256_file(run / f);
+      return h;
+    };
+    const auto before = outputs();
+    for (const std::vector<std::string>& command :
+         {std::vector<std::string>{"--quiet", "report", run.string(), "--force"}, {"--quiet", "render", run.string(), "--force"},
+          {"--quiet", "analyze", run.string(), "--force"}, {"--quiet", "report", run.string()},
+          sfs::test::with_small_ci("build", {"-o", run.string()})}) {
+      const auto r = run_binary(command);
+      EXPECT_EQ(r.exit_code, 2) << command[1] << ": " << r.output;
+      EXPECT_NE(r.output.find("preset.json is not the preset"), std::string::npos) << r.output;
+      EXPECT_NE(r.output.find("(" + key + " differs)"), std::string::npos) << r.output;
+      EXPECT_EQ(outputs(), before) << command[1];
+    }
+  }
+  // Restored, the folder is taken again.
+  sfs::write_text_atomic(run / "preset.json", exported);
+  EXPECT_EQ(run_binary({"--quiet", "report", run.string(), "--force"}).exit_code, 0);
+  // And a simulation records only its own keys (design §13): `simulate --force --set
+  // analysis.I_cut=...` leaves the analysis part of preset.json as the analysis that is there.
+  const auto s = run_binary(sfs::test::with_small_ci("simulate", {"-o", run.string(), "--force", "--set", "analysis.I_cut=8e-5"}));
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  EXPECT_EQ(json::parse(sfs::read_text(run / "preset.json")).at("analysis"), json::parse(exported).at("analysis"));
+}
