@@ -56,9 +56,11 @@ void check_openmp_environment(int threads) {
   ::close(fd);
   for (const std::string& kv : set) {
     const std::string name = kv.substr(0, kv.find('='));
-    if (said.find("environment variable " + name + "\n") == std::string::npos &&
-        said.find("environment variable " + name + " ") == std::string::npos)
-      continue;
+    // (libgomp spells it "enviroment" in its GOMP_CPU_AFFINITY line: both are its words.)
+    bool named = false;
+    for (const char* words : {"environment variable ", "enviroment variable "})
+      named = named || said.find(words + name + "\n") != std::string::npos || said.find(words + name + " ") != std::string::npos;
+    if (!named) continue;
     throw ConfigError("the OpenMP setting " + kv + " is not one libgomp reads (it said so above, and would run on with its " +
                       "default instead of what was asked); unset " + name + " or give it a valid value");
   }

@@ -3,10 +3,18 @@
 #include <algorithm>
 #include <filesystem>
 #include <cctype>
+#include <cerrno>
 #include <cstdlib>
 #include <string_view>
 #include <vector>
 #include <vtkSMP.h>
+
+#include <fcntl.h>
+#include <netdb.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
 
 #include "core/errors.hpp"
 #include "render/offscreen_window.hpp"
@@ -14,6 +22,44 @@
 extern char** environ;
 
 namespace sfs::render {
+
+namespace {
+
+/// Whether an X server answers at display number `number` of `host` ("" or "unix": the local
+/// socket; else TCP port 6000 + number), within `seconds`. VTK aborts the process on a display
+/// it cannot open, so this is asked first.
+bool x_server_answers(const std::string& host, int number, double seconds) {
+  const auto connected = [&](int fd, const sockaddr* addr, socklen_t len) {
+    if (fd < 0) return false;
+    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);
+    bool ok = ::connect(fd, addr, len) == 0;
+    if (!ok && errno == EINPROGRESS) {
+      pollfd p{fd, POLLOUT, 0};
+      int err = 0;
+      socklen_t el = sizeof err;
+      ok = ::poll(&p, 1, static_cast<int>(seconds * 1000)) == 1 && ::getsockopt(fd, SOL_SOCKET, SO_ERROR, &err, &el) == 0 && err == 0;
+    }
+    ::close(fd);
+    return ok;
+  };
+  if (host.empty() || host == "unix") {
+    sockaddr_un a{};
+    a.sun_family = AF_UNIX;
+    const std::string path = "/tmp/.X11-unix/X" + std::to_string(number);
+    if (path.size() >= sizeof a.sun_path) return false;
+    std::copy(path.begin(), path.end(), a.sun_path);
+    return connected(::socket(AF_UNIX, SOCK_STREAM, 0), reinterpret_cast<const sockaddr*>(&a), sizeof a);
+  }
+  addrinfo hints{}, *found = nullptr;
+  hints.ai_socktype = SOCK_STREAM;
+  if (::getaddrinfo(host.c_str(), std::to_string(6000 + number).c_str(), &hints, &found) != 0) return false;
+  bool ok = false;
+  for (const addrinfo* a = found; a && !ok; a = a->ai_next) ok = connected(::socket(a->ai_family, a->ai_socktype, a->ai_protocol), a->ai_addr, a->ai_addrlen);
+  ::freeaddrinfo(found);
+  return ok;
+}
+
+}  // namespace
 
 std::string mesa_environment() {
   // Mesa's own prefixes (its loader, gallium and llvmpipe/softpipe drivers, libGL).
@@ -75,13 +121,15 @@ void check_render_environment() {
       throw ConfigError("SFS_GL_BACKEND=glx renders through an X server, and DISPLAY='" + d +
                         "' names none (a display is [host]:N); unset SFS_GL_BACKEND to render with OSMesa");
     const std::string host = d.substr(0, colon), number = d.substr(colon + 1, d.find('.', colon) - colon - 1);
-    if ((host.empty() || host == "unix") && !number.empty() &&
-        std::all_of(number.begin(), number.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-      std::error_code ec;
-      if (!std::filesystem::exists("/tmp/.X11-unix/X" + number, ec))
-        throw ConfigError("SFS_GL_BACKEND=glx renders through the X server of DISPLAY='" + d + "', and none runs there (no /tmp/.X11-unix/X" +
-                          number + "); start one, or unset SFS_GL_BACKEND to render with OSMesa");
-    }
+    if (number.empty() || number.size() > 6 || !std::all_of(number.begin(), number.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      throw ConfigError("SFS_GL_BACKEND=glx renders through an X server, and DISPLAY='" + d +
+                        "' names none (a display is [host]:N); unset SFS_GL_BACKEND to render with OSMesa");
+    // A local display is there when its socket answers, another host's when its port does (the
+    // thirteenth review's F6: DISPLAY=localhost:99 aborted the process in VTK).
+    if (!x_server_answers(host, std::stoi(number), 5.0))
+      throw ConfigError("SFS_GL_BACKEND=glx renders through the X server of DISPLAY='" + d + "', and none answers there (" +
+                        (host.empty() || host == "unix" ? "/tmp/.X11-unix/X" + number : host + " port " + std::to_string(6000 + std::stoi(number))) +
+                        "); start one, or unset SFS_GL_BACKEND to render with OSMesa");
   }
   // With Mesa's own settings given, no context is their doing: named before any work (the
   // Xvfb fallback's GLX would be the same Mesa under them).

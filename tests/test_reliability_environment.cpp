@@ -61,7 +61,9 @@ TEST_F(Reliability, OpenMpSettingsLibgompRejectsAreRefusedByName) {
   // exit 2, before any work: no folder is made.
   const fs::path parent = copy("omp").parent_path();
   for (const std::string setting : {"OMP_NUM_THREADS=abc", "OMP_PROC_BIND=sideways", "OMP_WAIT_POLICY=sometimes",
-                                    "OMP_STACKSIZE=lots"}) {
+                                    "OMP_STACKSIZE=lots",
+                                    // (the thirteenth review's F5: libgomp words this one "enviroment")
+                                    "GOMP_CPU_AFFINITY=zzz", "GOMP_CPU_AFFINITY=0-abc"}) {
     const fs::path fresh = parent / "omp-fresh";
     const auto r = run_binary(with_small_ci("build", {"-o", fresh.string()}), -1, {setting});
     EXPECT_EQ(r.exit_code, 2) << setting << ": " << r.output;
@@ -111,7 +113,8 @@ TEST_F(Reliability, AGlxRenderWithoutItsXServerIsRefusedNotACrash) {
   const fs::path run = copy("glx");
   const auto before = file_hashes(run);
   ASSERT_FALSE(fs::exists("/tmp/.X11-unix/X987"));
-  for (const std::string display : {":987", ":987.0", "unix:987", "", "abc"}) {
+  // (and the thirteenth review's F6: another host's display, whose port no server answers)
+  for (const std::string display : {":987", ":987.0", "unix:987", "", "abc", "localhost:987", "127.0.0.1:987.0", ":x"}) {
     const auto r = run_binary({"--quiet", "render", run.string(), "--force"}, -1, {"SFS_GL_BACKEND=glx", "DISPLAY=" + display});
     EXPECT_EQ(r.exit_code, 2) << display << ": " << r.output;
     EXPECT_NE(r.output.find("DISPLAY='" + display + "'"), std::string::npos) << r.output;
