@@ -127,7 +127,17 @@ private:
 
 }  // namespace
 
+namespace {
+/// nlohmann's reader ends the text at a NUL byte and takes what came before it: '{"seed":7}\0
+/// {"seed":8}' read as seed 7 (the thirteenth review's F7). No JSON text holds one.
+std::string nul_byte_said(const std::string& text) {
+  const auto at = text.find('\0');
+  return at == std::string::npos ? std::string() : "a NUL byte at offset " + std::to_string(at) + ": not JSON text";
+}
+}  // namespace
+
 json parse_strict_json(const std::string& text, const std::string& what) {
+  if (const std::string nul = nul_byte_said(text); !nul.empty()) throw ConfigError(what + ": " + nul);
   StrictDom dom;
   const bool ok = json::sax_parse(text, &dom, json::input_format_t::json, /*strict=*/true);
   if (!ok || !dom.error.empty())
@@ -136,6 +146,10 @@ json parse_strict_json(const std::string& text, const std::string& what) {
 }
 
 json parse_tool_json(const std::string& text, const std::string& what, bool allow_exceptions) {
+  if (const std::string nul = nul_byte_said(text); !nul.empty()) {
+    if (!allow_exceptions) return json(json::value_t::discarded);
+    throw RuntimeError(what + ": " + nul);
+  }
   const json::parser_callback_t bounded = [&what](int depth, json::parse_event_t event, json&) {
     if (depth > max_tool_json_depth && (event == json::parse_event_t::object_start || event == json::parse_event_t::array_start))
       throw RuntimeError(what + " nests arrays or objects more than " + std::to_string(max_tool_json_depth) +

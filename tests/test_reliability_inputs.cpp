@@ -318,6 +318,26 @@ TEST(ReliabilityPresets, AKeyGivenTwiceIsRefused) {
   EXPECT_NE(r.output.find("key 'seed' appears twice"), std::string::npos) << r.output;
 }
 
+TEST(ReliabilityPresets, ANulByteEndsNoPresetText) {
+  // The thirteenth review's F7: the reader ended the text at a NUL byte and took what came
+  // before it, so '{"seed":7}\0{"seed":8}' was seed 7, and junk after a NUL in a run's
+  // preset.json went unseen. Refused, named, exit 2; the tool's own JSON outputs (a stamp) too.
+  sfs::test::TempDir tmp;
+  using namespace std::string_literals;
+  for (const std::string& text : {"{\"seed\":7}\0{\"seed\":8}"s, "{\"seed\":7}\0"s, "{\"seed\":\0 7}"s}) {
+    const auto r = validate_text(tmp.path(), "nul", text);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("a NUL byte at offset"), std::string::npos) << r.output;
+  }
+  const fs::path run = tmp / "run";
+  fs::create_directories(run);
+  sfs::write_text_atomic(run / "preset.json", "{\"name\": \"ci\", \"seed\": 7}\0{\"junk\":"s);
+  sfs::write_text_atomic(run / "fields.h5", "");
+  const auto r = run_binary({"analyze", run.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("preset.json': a NUL byte at offset 25"), std::string::npos) << r.output;
+}
+
 TEST(ReliabilityPresets, NestingTooDeepIsRefusedNamingTheKey) {
   // The sixth review's: the nesting refusal named no key. And a value inside nested arrays is
   // named at its own index (the path counted one past it).
