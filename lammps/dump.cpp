@@ -97,7 +97,9 @@ bool DumpReader::next_frame(DumpFrame& f) {
     errno = 0;
     const long long v = std::strtoll(s.c_str(), &end, 10);
     while (end && (*end == ' ' || *end == '\t' || *end == '\r')) ++end;
-    if (errno || end == s.c_str() || *end != '\0') fail("not an integer: '" + s.substr(0, 40) + "'");
+    if (end == s.c_str() || *end != '\0') fail("not an integer: '" + s.substr(0, 40) + "'");
+    if (errno == ERANGE) fail("the integer '" + s.substr(0, 40) + "' is out of range (past 64 bits)");
+    if (errno) fail("not an integer: '" + s.substr(0, 40) + "'");
     return v;
   };
   expect("ITEM: TIMESTEP");

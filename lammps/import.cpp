@@ -150,7 +150,8 @@ constexpr std::int64_t max_contacts_per_atom = 16;
 /// The LAMMPS id a dumped value names, checked to be a whole number from 1 to the cell's atoms.
 std::int64_t atom_id(const DumpReader& in, double v, const ExpectedCell& cell) {
   if (!(v >= 1.0 && v <= static_cast<double>(cell.atoms) && v == std::floor(v)))
-    in.fail("atom id " + format_number(v, 17) + " is not one of the preset's cell (1 to " + std::to_string(cell.atoms) + ")");
+    in.fail("atom id " + (std::fabs(v) < 1e15 ? format_number(v, 17) : format_number(v, 3) + " (out of range)") +
+            " is not one of the preset's cell (1 to " + std::to_string(cell.atoms) + ")");
   return static_cast<std::int64_t>(v);
 }
 

@@ -270,6 +270,9 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
        {"atoms.dump", "step " + s1, "line " + std::to_string(d.atom_line(1, 7)), "column fx is not a finite number"}},
       {"a count written as 1e18", replace_nth(atoms, "ATOMS\n" + n + "\n", "ATOMS\n1e18\n"), contacts,
        {"atoms.dump", "step " + s0, "line 4", "not an integer: '1e18'"}},
+      // (the thirteenth review's F8: a count past 64 bits is named out of range)
+      {"an atom count past 64 bits", replace_nth(atoms, "ATOMS\n" + n + "\n", "ATOMS\n99999999999999999999\n"),
+       contacts, {"atoms.dump", "step " + s0, "line 4", "the integer '99999999999999999999' is out of range (past 64 bits)"}},
       // Of the same kinds.
       {"a velocity that is not a number", with_value(d, atoms, 0, 2, 8, "-nan"), contacts,
        {"atoms.dump", "line " + std::to_string(d.atom_line(0, 2)), "column vy"}},
