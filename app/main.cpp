@@ -389,8 +389,12 @@ int run(int argc, char** argv) {
     refuse_missing_run_folder(folder.dir(), "lammps import");
     if (read_folder_kind(folder.dir()) != FolderKind::absent) require_folder_kind(folder.dir(), FolderKind::run, "lammps import");
     refuse_links_in(folder.dir());
-    const Preset p = run_folder_preset(folder, {});
+    // As for the stages: a missing preset is named first; then, under the lock, what a killed
+    // export left half committed is finished before the preset is read (the thirteenth
+    // review's F4: the deck was checked against the preset.json of before the commit).
+    if (!std::filesystem::exists(folder.preset())) (void)run_folder_preset(folder, {});
     app::FolderSession session(folder, FolderKind::run, "lammps import");
+    const Preset p = run_folder_preset(folder, {});
     (void)lammps::lammps_import(p, folder);
     return 0;
   }

@@ -558,3 +558,33 @@ TEST_F(Reliability, APresetJsonEditedByHandIsNotTakenForTheFields) {
   ASSERT_EQ(s.exit_code, 0) << s.output;
   EXPECT_EQ(json::parse(sfs::read_text(run / "preset.json")).at("analysis"), json::parse(exported).at("analysis"));
 }
+
+TEST_F(Reliability, AnImportFinishesAKilledExportBeforeItReadsThePreset) {
+  // The thirteenth review's F4: an export (with a new sampling.every) killed after its deck.in
+  // moved in and before its preset.json did; `lammps import` finished the commit under its lock
+  // but had read preset.json before, and refused the deck as not the preset's (exit 2). Now the
+  // commit is finished first: the deck is the new preset's, and what import misses is its dumps.
+  const fs::path deck = dir_->path() / "half-export", fresh = dir_->path() / "half-export-new";
+  for (const auto& [dir, every] : {std::pair{deck, "200"}, std::pair{fresh, "400"}}) {
+    std::vector<std::string> args = {"--quiet", "lammps", "export"};
+    for (const auto& a : sfs::test::small_ci_preset()) args.push_back(a);
+    args.insert(args.end(), {"-o", dir.string(), "--set", std::string("sampling.every=") + every});
+    const auto r = run_binary(args);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  const fs::path staging = deck / ".export.tmp.4343";
+  fs::create_directories(staging);
+  sfs::write_text_atomic(staging / sfs::staging_marker, "sfsreport staging folder of export\n");
+  fs::copy_file(fresh / "preset.json", staging / "preset.json");
+  fs::copy_file(fresh / "packing.data", staging / "packing.data");
+  fs::remove(deck / "deck.in");
+  fs::copy_file(fresh / "deck.in", deck / "deck.in");  // moved in already
+  sfs::write_text_atomic(deck / ".sfsreport-commit.json",
+                         json{{"stage", "export"}, {"staging", ".export.tmp.4343"}, {"names", {"deck.in", "packing.data", "preset.json"}}}.dump());
+  const auto r = run_binary({"--quiet", "lammps", "import", deck.string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(r.output.find("not those sfsreport exports"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no " + (deck / "dumps").string()), std::string::npos) << r.output;
+  EXPECT_EQ(sfs::read_text(deck / "preset.json"), sfs::read_text(fresh / "preset.json"));
+  EXPECT_FALSE(fs::exists(deck / ".sfsreport-commit.json"));
+}
