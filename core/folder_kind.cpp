@@ -195,9 +195,14 @@ void record_folder_kind(const fs::path& dir, FolderKind kind) {
     throw RuntimeError("record_folder_kind: '" + to_string(kind) + "' is not a kind a folder records");
   const FolderKind now = recorded_kind(dir);
   if (now == kind) return;
-  if (now != FolderKind::absent)
-    throw RuntimeError("'" + dir.string() + "' records that it is " + made_by(now) +
-                       (now == FolderKind::foreign ? foreign_record_text(dir) : std::string()) + "; it is not made " + made_by(kind));
+  // A record its files contradict is not taken by any reader (read_folder_kind): a folder whose
+  // files say it is of this kind gets the record that says so, as every other command takes it
+  // (the thirteenth review's F3: a run whose record was edited to "sweep" was a run to
+  // --compare and the index, and refused with exit 1 by its own stages). One that stands is
+  // another kind of folder: bad input, exit 2.
+  if (now != FolderKind::absent && !(now != FolderKind::foreign && !record_contradiction(dir, now).empty() && derived_kind(dir) == kind))
+    throw ConfigError("'" + dir.string() + "' records that it is " + made_by(now) +
+                      (now == FolderKind::foreign ? foreign_record_text(dir) : std::string()) + "; it is not made " + made_by(kind));
   const json record = {{"format", "sfsreport-folder"}, {"schema_version", 1}, {"kind", to_string(kind)},
                        {"provenance", provenance()}};
   write_text_atomic(dir / folder_kind_file, record.dump(2) + "\n");

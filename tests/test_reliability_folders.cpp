@@ -797,3 +797,34 @@ TEST_F(FolderKinds, NoOutputFolderNestsInsideAnotherToolFolder) {
   const auto member = run_binary(sfs::test::with_small_ci("build", {"-o", (sweep / "member-1").string()}));
   EXPECT_EQ(member.exit_code, 0) << member.output;
 }
+
+TEST_F(FolderKinds, ARecordItsFilesContradictIsOneKindToEveryCommand) {
+  // The thirteenth review's F3: a run whose kind record was edited to sweep, ensemble or
+  // comparison was a run to --compare, export --from and the index (the record its files
+  // contradict is not taken), and refused by its own stages with exit 1. Every command now takes
+  // it as the run its files say it is, and the next writer records so.
+  const fs::path other = copy("kind-other");
+  for (const std::string kind : {"sweep", "ensemble", "comparison"}) {
+    const fs::path run = copy("kind-" + kind);
+    std::string record = sfs::read_text(run / sfs::folder_kind_file);
+    record.replace(record.find("\"kind\": \"run\""), std::string("\"kind\": \"run\"").size(), "\"kind\": \"" + kind + "\"");
+    sfs::write_text_atomic(run / sfs::folder_kind_file, record);
+    EXPECT_EQ(sfs::read_folder_kind(run), FolderKind::run) << kind;
+    const auto r = run_binary({"--quiet", "report", run.string(), "--force"});
+    EXPECT_EQ(r.exit_code, 0) << kind << ": " << r.output;
+    EXPECT_NE(sfs::read_text(run / sfs::folder_kind_file).find("\"kind\": \"run\""), std::string::npos) << kind;
+    const auto c = run_binary({"--quiet", "report", "--compare", run.string(), other.string(), "-o", (dir_->path() / ("kind-cmp-" + kind)).string()});
+    EXPECT_EQ(c.exit_code, 0) << kind << ": " << c.output;
+  }
+  // A record no file contradicts stands: a run recorded over an empty sweep's record is refused
+  // as bad input (exit 2), naming the record.
+  const fs::path empty = dir_->path() / "kind-empty-sweep";
+  fs::create_directories(empty);
+  sfs::write_text_atomic(empty / sfs::folder_kind_file, sfs::read_text(other / sfs::folder_kind_file));
+  std::string record = sfs::read_text(empty / sfs::folder_kind_file);
+  record.replace(record.find("\"kind\": \"run\""), std::string("\"kind\": \"run\"").size(), "\"kind\": \"sweep\"");
+  sfs::write_text_atomic(empty / sfs::folder_kind_file, record);
+  const auto b = run_binary(sfs::test::with_small_ci("build", {"-o", empty.string()}));
+  EXPECT_EQ(b.exit_code, 2) << b.output;
+  EXPECT_FALSE(fs::exists(empty / "fields.h5"));
+}
