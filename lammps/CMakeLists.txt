@@ -7,6 +7,7 @@ add_library(sfs_lammps
   export.cpp
   import.cpp
   io.cpp
+  start_frame.cpp
   touching_pairs.cpp)
 add_library(sfs::lammps ALIAS sfs_lammps)
 target_link_libraries(sfs_lammps PUBLIC sfs::core sfs::sim PRIVATE sfs::exact_fp ZLIB::ZLIB sfs::warnings)

@@ -52,6 +52,7 @@ LammpsDeckFiles deck_files_for_data(const std::string& data_sha256) {
   const std::string folder = "dumps/" + data_sha256.substr(0, 16) + "/";
   f.atoms_dump = folder + "atoms.dump";
   f.contacts_dump = folder + "contacts.dump";
+  f.start_dump = folder + "start.dump";
   return f;
 }
 
@@ -299,6 +300,7 @@ std::string deck_text(const Preset& p, const System& s, bool settled, const Lamm
   for (std::filesystem::path d = std::filesystem::path(files.atoms_dump).parent_path(); !d.empty(); d = d.parent_path())
     folders = " " + d.string() + folders;
   o << "shell           mkdir" << folders << "\n"
+    << "write_dump      all custom " << files.start_dump << " id x y z modify sort id format float %.17g\n"
     << "dump            atoms all custom " << steps.every << " " << files.atoms_dump << joined(lammps_atom_dump_columns(s.planes().size()))
     << "\n"
     << "dump_modify     atoms sort id format float %.17g delay " << first_dump << "\n"

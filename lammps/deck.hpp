@@ -14,6 +14,8 @@
 // then never found as this deck's run):
 //   atoms.dump           id type radius mass x y z vx vy vz fx fy fz omega tq (per atom), and
 //                        each flat wall's contact output f_planeK[1..7] (lammps/io.hpp)
+//   start.dump           id x y z of every atom at driven step 0, once (write_dump), which import
+//                        checks against the packing the drive started from
 //   contacts.dump        patom1 patom2 |F_n| F_t (compute property/local + pair/local:
 //                        the normal force magnitude and pair gran's tangential force,
 //                        p1..p3 of pair->single(), touching pairs only)
@@ -33,6 +35,8 @@ struct LammpsDeckFiles {
   std::string data = "packing.data";
   std::string atoms_dump = "dumps/atoms.dump";
   std::string contacts_dump = "dumps/contacts.dump";
+  /// Every atom's position at driven step 0 (write_dump; lammps/start_frame.hpp).
+  std::string start_dump = "dumps/start.dump";
 };
 
 /// The files of the deck that reads a data file with this SHA-256 (as hex): its dumps go to

@@ -25,6 +25,7 @@
 #include "core/sha256.hpp"
 #include "lammps/deck.hpp"
 #include "lammps/dump.hpp"
+#include "lammps/start_frame.hpp"
 #include "lammps/touching_pairs.hpp"
 #include "lammps/io.hpp"
 #include "sim/walls.hpp"
@@ -484,6 +485,14 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   const double mu = cfg.law.mu;
   // Counts and ids are checked against this before anything of a frame is allocated.
   const ExpectedCell cell = expected_cell(p, exported_cell);
+  // The drive's first frame is the packing it started from (lammps/start_frame.hpp): the data
+  // file of a deck from a settled packing, the settled.data of one that settles the poured cell.
+  {
+    const bool from_settled = deck_commands_differ(deck_in, {lammps_deck(p, exported_cell, true, files)}).empty();
+    const bool periodic[3] = {dom.periodic_x, dom.periodic_y, false};
+    check_start_frame(find_dump(run, files.start_dump), run.dir() / (from_settled ? files.data : std::string("settled.data")),
+                      cell.atoms, periodic);
+  }
   // The cell's flat walls, as the deck ran them (sim/cell_builder.hpp makes them with the driving).
   const std::vector<PlaneWall> planes = exported_cell.planes();
   // The columns the deck's dump commands name, no more (the eleventh review's D7).

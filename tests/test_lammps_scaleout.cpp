@@ -438,7 +438,8 @@ TEST(LammpsExport, DeckOfAnUnsettledPresetSettlesAndNamesEveryDump) {
   // Its dumps go to the folder named for its data file (lammps/deck.hpp), which the deck makes.
   const std::string dumps = "dumps/" + sfs::sha256_file(dir / "packing.data").substr(0, 16);
   for (const std::string& s : {"shell           mkdir dumps " + dumps, "dump            atoms all custom 1000 " + dumps + "/atoms.dump",
-                              "dump            contacts all local 1000 " + dumps + "/contacts.dump"})
+                              "dump            contacts all local 1000 " + dumps + "/contacts.dump",
+                              "write_dump      all custom " + dumps + "/start.dump id x y z modify sort id format float %.17g"})
     EXPECT_NE(deck.find(s), std::string::npos) << s;
   for (const char* s : {"fix             settled free halt", "write_data      settled.data", "reset_timestep  0",
                         "pair_style gran/hertz/history 400000 114285.71428571428 100 0 0.5 0", "boundary        f p f",
@@ -448,13 +449,14 @@ TEST(LammpsExport, DeckOfAnUnsettledPresetSettlesAndNamesEveryDump) {
   EXPECT_TRUE(fs::exists(dir / "packing.data"));
   EXPECT_TRUE(fs::exists(dir / "preset.json"));
   // --from a folder that is not there is refused as bad input, naming it; one without a
-  // settled packing, naming the packing.
-  auto bad = sfs::test::run_sfsreport("lammps export -q -p ci -o " + (dir / "x").string() + " --from " + (dir / "nowhere").string());
+  // settled packing, naming the packing. (Beside the deck's folder: nothing nests in a run's.)
+  TempDir other;
+  auto bad = sfs::test::run_sfsreport("lammps export -q -p ci -o " + (other / "x").string() + " --from " + (other / "nowhere").string());
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("nowhere' is not a folder"), std::string::npos) << bad.output;
-  fs::create_directories(dir / "unsettled");
-  sfs::write_text_atomic(dir / "unsettled" / "run.log", "sfsreport 0.1.0: simulate in unsettled\n");
-  bad = sfs::test::run_sfsreport("lammps export -q -p ci -o " + (dir / "y").string() + " --from " + (dir / "unsettled").string());
+  fs::create_directories(other / "unsettled");
+  sfs::write_text_atomic(other / "unsettled" / "run.log", "sfsreport 0.1.0: simulate in unsettled\n");
+  bad = sfs::test::run_sfsreport("lammps export -q -p ci -o " + (other / "y").string() + " --from " + (other / "unsettled").string());
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.output.find("unsettled"), std::string::npos) << bad.output;
 }

@@ -111,12 +111,13 @@ TEST_F(Reliability, StagesRefuseInputsOfAnotherRun) {
   const std::string preset_before = sfs::read_text(run / "preset.json");
   EXPECT_EQ(run_binary({"build", "-p", "ci", "--set", "integration.dt=1", "-o", run.string()}).exit_code, 2);
   EXPECT_EQ(sfs::read_text(run / "preset.json"), preset_before);
-  // A preset that does not describe fields.h5: analyze refuses and names the key.
+  // A preset that does not describe fields.h5: analyze refuses and names the key (bad input,
+  // exit 2, as every stage that keeps the fields: the thirteenth review's F1).
   json p = json::parse(preset_before);
   p["driving"]["velocity"] = 0.3;
   sfs::write_text_atomic(run / "preset.json", p.dump());
   auto r = run_binary({"analyze", run.string(), "--force"});
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("driving.velocity"), std::string::npos) << r.output;
   sfs::write_text_atomic(run / "preset.json", preset_before);
   // A fields.h5 newer than the analysis (simulate ran again, analyze did not): render refuses.

@@ -85,11 +85,27 @@ struct Deck {
   }
   /// The line (1-based) of row k (0-based) of the atoms dump's frame f.
   [[nodiscard]] long atom_line(std::size_t f, long k) const { return static_cast<long>(f) * (9 + atoms) + 10 + k; }
+  /// The drive's first frame (write_dump at driven step 0): every atom where the packing has it.
+  [[nodiscard]] std::string start_dump() const {
+    std::string t = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n" + std::to_string(atoms) + "\nITEM: BOX BOUNDS ff pp ff\n" + box +
+                    "ITEM: ATOMS id x y z\n";
+    for (const auto& r : rows) {
+      std::istringstream in(r);
+      std::vector<std::string> cols;
+      for (std::string w; in >> w;) cols.push_back(w);
+      t += cols[0] + " " + cols[4] + " " + cols[5] + " " + cols[6] + "\n";
+    }
+    return t;
+  }
   void write(const std::string& atoms_text, const std::string& contacts_text) const {
     fs::create_directories(sfs::test::lammps_dumps(dir));
     fs::remove(sfs::test::lammps_dumps(dir) / "atoms.dump");
     sfs::write_text_atomic(sfs::test::lammps_dumps(dir) / "atoms.dump", atoms_text);
     sfs::write_text_atomic(sfs::test::lammps_dumps(dir) / "contacts.dump", contacts_text);
+    sfs::write_text_atomic(sfs::test::lammps_dumps(dir) / "start.dump", start_dump());
+    // The deck settles the poured cell and writes settled.data, the packing its drive starts
+    // from: here the poured lattice as it is (its grains at rest, not touching).
+    if (!fs::exists(dir / "settled.data")) fs::copy_file(dir / "packing.data", dir / "settled.data");
   }
 };
 
@@ -608,7 +624,7 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
       const fs::path own = sfs::test::lammps_dumps(d.dir), other = d.dir / "dumps" / "0123456789abcdef";
       for (const fs::path& elsewhere : {other, d.dir / "dumps"}) {
         fs::create_directories(elsewhere);
-        for (const char* f : {"atoms.dump", "contacts.dump"}) fs::rename(own / f, elsewhere / f);
+        for (const char* f : {"atoms.dump", "contacts.dump", "start.dump"}) fs::rename(own / f, elsewhere / f);
         if (elsewhere != other) fs::remove(own);
         r = import();
         EXPECT_EQ(r.exit_code, 1) << r.output;
@@ -617,7 +633,7 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
             << r.output;
         EXPECT_NE(r.output.find("not this deck's run"), std::string::npos) << r.output;
         fs::create_directories(own);
-        for (const char* f : {"atoms.dump", "contacts.dump"}) fs::rename(elsewhere / f, own / f);
+        for (const char* f : {"atoms.dump", "contacts.dump", "start.dump"}) fs::rename(elsewhere / f, own / f);
         if (elsewhere == other) fs::remove(other);
       }
       // The twelfth review's G4b: a dump and a gzipped one beside it: which is the run cannot be
@@ -629,6 +645,39 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
         EXPECT_NE(r.output.find((own / f).string() + " and " + (own / f).string() + ".gz are both there"), std::string::npos) << r.output;
         fs::remove(own / (std::string(f) + ".gz"));
       }
+      r = import();
+      EXPECT_EQ(r.exit_code, 0) << r.output;
+    }
+    // The thirteenth review's F2: another deck's dumps put into this deck's folder under its
+    // name start from another packing: the drive's first frame (start.dump, written by the deck
+    // at driven step 0) must be the packing it started from, here settled.data (a deck that
+    // settles the poured cell). Refused, the atom named; and without the frame or the packing.
+    {
+      const fs::path own = sfs::test::lammps_dumps(d.dir);
+      const std::string start = sfs::read_text(own / "start.dump"), settled = sfs::read_text(d.dir / "settled.data");
+      const std::string fields_now = sfs::sha256_file(d.dir / "fields.h5");
+      // The first row (the 10th line) moved: its id kept, the grain put elsewhere.
+      std::size_t row_at = 0;
+      for (int k = 0; k < 9; ++k) row_at = start.find('\n', row_at) + 1;
+      const std::string first_id = start.substr(row_at, start.find(' ', row_at) - row_at);
+      std::string moved = start;
+      moved.replace(row_at, start.find('\n', row_at) - row_at, first_id + " 0.125 0.375 1.5");
+      for (const auto& [why, start_text, settled_text, said] : std::vector<std::tuple<std::string, std::string, std::string, std::string>>{
+               {"an atom elsewhere", moved, settled, "atom " + first_id + " starts the drive at (0.125, 0.375, 1.5)"},
+               {"the frame at another step", replace_nth(start, "TIMESTEP\n0\n", "TIMESTEP\n8\n"), settled, "at step 8, the deck's at driven step 0"},
+               {"no start frame", "", settled, "start.dump[.gz]"},
+               {"no settled.data", start, "", "settled.data is missing"}}) {
+        fs::remove(own / "start.dump");
+        fs::remove(d.dir / "settled.data");
+        if (!start_text.empty()) sfs::write_text_atomic(own / "start.dump", start_text);
+        if (!settled_text.empty()) sfs::write_text_atomic(d.dir / "settled.data", settled_text);
+        r = import();
+        EXPECT_NE(r.exit_code, 0) << why << ": " << r.output;
+        EXPECT_NE(r.output.find(said), std::string::npos) << why << ": " << r.output;
+        EXPECT_EQ(sfs::sha256_file(d.dir / "fields.h5"), fields_now) << why;
+      }
+      sfs::write_text_atomic(own / "start.dump", start);
+      sfs::write_text_atomic(d.dir / "settled.data", settled);
       r = import();
       EXPECT_EQ(r.exit_code, 0) << r.output;
     }
