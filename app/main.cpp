@@ -106,7 +106,7 @@ void refuse_other_stage_changes(const Preset& folder, const Preset& effective, c
 
 Preset run_folder_preset(const RunFolder& run, const std::vector<std::string>& overrides) {
   auto j = run.read_preset();
-  for (const auto& o : overrides) apply_override(j, o);
+  apply_overrides(j, overrides);
   return sim::validated_preset(j);
 }
 

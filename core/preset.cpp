@@ -388,6 +388,26 @@ void apply_override(json& j, const std::string& assignment) {
   }
 }
 
+void apply_overrides(json& j, const std::vector<std::string>& assignments) {
+  const auto key_of = [](const std::string& a) { return a.substr(0, a.find('=')); };
+  for (std::size_t a = 0; a < assignments.size(); ++a)
+    for (std::size_t b = a + 1; b < assignments.size(); ++b) {
+      const std::string ka = key_of(assignments[a]), kb = key_of(assignments[b]);
+      const auto inside = [](const std::string& inner, const std::string& outer) {
+        return inner.size() > outer.size() && inner.compare(0, outer.size(), outer) == 0 && inner[outer.size()] == '.';
+      };
+      if (ka == kb)
+        throw ConfigError("--set " + assignments[a] + " and --set " + assignments[b] + " both give preset key '" + ka +
+                          "' (the last would win without a word): give it once");
+      if (inside(ka, kb) || inside(kb, ka)) {
+        const std::string& outer = inside(ka, kb) ? kb : ka;
+        throw ConfigError("--set " + assignments[a] + " and --set " + assignments[b] + ": preset key '" + outer +
+                          "' is given whole and a key inside it too (one would be lost without a word): give one of them");
+      }
+    }
+  for (const auto& o : assignments) apply_override(j, o);
+}
+
 namespace {
 constexpr const char* simulation_keys[] = {"seed", "geometry", "material", "integration", "preparation", "driving", "run", "sampling"};
 }  // namespace
@@ -493,7 +513,7 @@ json load_preset_json(const std::string& name_or_path, const std::vector<std::st
   if (!j.is_object())
     throw ConfigError("preset file '" + path.string() + "' is not a preset: it holds a JSON " + std::string(j.type_name()) +
                       ", not an object of keys");
-  for (const auto& o : overrides) apply_override(j, o);
+  apply_overrides(j, overrides);
   return j;
 }
 

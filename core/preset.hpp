@@ -189,6 +189,12 @@ struct Preset {
 /// validated by parse_preset like any file, so a misspelt key is still rejected.
 void apply_override(nlohmann::json& j, const std::string& assignment);
 
+/// Applies every override of one command line, in order, once none of them gives a key another
+/// gives too (`--set seed=1 --set seed=2`), or a key inside an object another replaces whole
+/// (`--set analysis.I_cut=1e-4 --set 'analysis={...}'`): the later would silently win, so the
+/// pair is refused (ConfigError naming both), as a key given twice in a preset is.
+void apply_overrides(nlohmann::json& j, const std::vector<std::string>& assignments);
+
 /// The value of an override or a --vary item: JSON when it parses, else the text itself as a
 /// bare word (cylindrical), which must be UTF-8; text that starts as an object or array must
 /// parse. ConfigError "WHAT ..." otherwise.

@@ -305,6 +305,20 @@ TEST(ReliabilityPresets, AKeyGivenTwiceIsRefused) {
     EXPECT_EQ(r.exit_code, 2) << text << ": " << r.output;
     EXPECT_NE(r.output.find("key '" + key + "' appears twice"), std::string::npos) << text << ": " << r.output;
   }
+  // On the command line (the thirteenth review's case 98): the same key given twice, or a key
+  // and the object holding it given whole, one of which the other would silently undo.
+  for (const auto& [sets, said] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"seed=1", "seed=2"}, "both give preset key 'seed'"},
+           {{"analysis.I_cut=1e-4", "analysis={\"I_cut\": 2e-4}"}, "preset key 'analysis' is given whole and a key inside it too"},
+           {{"run={\"duration\": 4}", "sampling.t_end=3", "run.duration=5"}, "preset key 'run' is given whole"}}) {
+    std::vector<std::string> args = {"presets", "show", "ci"};
+    for (const auto& set : sets) args.insert(args.end(), {"--set", set});
+    const auto twice = run_binary(args);
+    EXPECT_EQ(twice.exit_code, 2) << twice.output;
+    EXPECT_NE(twice.output.find(said), std::string::npos) << twice.output;
+  }
+  // Keys that only share a prefix of their name are apart.
+  EXPECT_EQ(run_binary({"presets", "show", "ci", "--set", "analysis.I_cut=1e-4", "--set", "analysis.I_cut_scan=[1e-4]"}).exit_code, 0);
   // In an override's object, and in a run folder's preset.json.
   auto r = run_binary({"presets", "show", "ci", "--set", "analysis={\"I_cut\": 1e-4, \"I_cut\": 2e-4}"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
