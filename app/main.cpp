@@ -107,7 +107,13 @@ void refuse_other_stage_changes(const Preset& folder, const Preset& effective, c
 Preset run_folder_preset(const RunFolder& run, const std::vector<std::string>& overrides) {
   auto j = run.read_preset();
   apply_overrides(j, overrides);
-  return sim::validated_preset(j);
+  try {
+    return sim::validated_preset(j);
+  } catch (const ConfigError& e) {
+    // Named with the file it is in (the fourteenth review's case 9: "preset has unknown key"
+    // alone), and the overrides, which may hold the key.
+    throw ConfigError(run.preset().string() + (overrides.empty() ? std::string() : " with the --set overrides") + ": " + e.what());
+  }
 }
 
 /// A command on a run folder that is not there is a usage error (exit 2), named.

@@ -82,7 +82,8 @@ void check_start_frame(const fs::path& start_dump, const fs::path& packing, std:
     in.read_row(row);
     const double id = row[0];
     if (!(id >= 1 && id <= static_cast<double>(atoms)))
-      in.fail("atom id " + format_number(id, 17) + " is not one of the preset's cell (1 to " + std::to_string(atoms) + ")");
+      in.fail("atom id " + (std::fabs(id) < 1e15 ? format_number(id, 17) : format_number(id, 3) + " (out of range)") +
+              " is not one of the preset's cell (1 to " + std::to_string(atoms) + ")");
     const auto k = static_cast<std::size_t>(id - 1);
     if (seen[k]) in.fail("atom " + format_number(id, 17) + " is listed twice");
     seen[k] = 1;

@@ -549,6 +549,14 @@ TEST_F(Reliability, APresetJsonEditedByHandIsNotTakenForTheFields) {
       EXPECT_EQ(outputs(), before) << command[1];
     }
   }
+  // A key no preset has, added to it: refused naming the file as well as the key (the
+  // fourteenth review's case 9 named the key only).
+  json unknown = json::parse(exported);
+  unknown["zzz"] = 1;
+  sfs::write_text_atomic(run / "preset.json", unknown.dump());
+  const auto k = run_binary({"--quiet", "report", run.string()});
+  EXPECT_EQ(k.exit_code, 2) << k.output;
+  EXPECT_NE(k.output.find((run / "preset.json").string() + ": preset has unknown key 'zzz'"), std::string::npos) << k.output;
   // Restored, the folder is taken again.
   sfs::write_text_atomic(run / "preset.json", exported);
   EXPECT_EQ(run_binary({"--quiet", "report", run.string(), "--force"}).exit_code, 0);
