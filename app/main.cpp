@@ -259,6 +259,14 @@ int run(int argc, char** argv) {
   if (sweep->parsed()) {
     std::vector<app::Variation> vary;
     for (const auto& v : vary_specs) vary.push_back(app::parse_variation(v));
+    // A key --vary gives that --set or another --vary gives too would be silently dropped (the
+    // fourteenth review's cases 88-91).
+    {
+      std::vector<std::pair<std::string, std::string>> given;
+      for (const auto& o : preset_args.overrides) given.emplace_back(o.substr(0, o.find('=')), "--set " + o);
+      for (std::size_t k = 0; k < vary.size(); ++k) given.emplace_back(vary[k].key, "--vary " + vary_specs[k]);
+      refuse_overlapping_keys(given);
+    }
     const json base = load_preset_json(preset_args.preset, preset_args.overrides);
     (void)sim::validated_preset(base);  // the base itself must be valid
     check_output_folder(sweep_dir, FolderKind::sweep, stage.force);

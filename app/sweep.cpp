@@ -45,6 +45,10 @@ Variation parse_variation(const std::string& spec) {
     item += c;
   }
   flush();
+  // A value given twice would build two identical members (the fourteenth review's case 92).
+  for (std::size_t a = 0; a < v.values.size(); ++a)
+    for (std::size_t b = a + 1; b < v.values.size(); ++b)
+      if (v.values[a] == v.values[b]) throw ConfigError("--vary '" + spec + "' gives the value " + v.values[a].dump() + " twice");
   return v;
 }
 

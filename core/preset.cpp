@@ -388,23 +388,26 @@ void apply_override(json& j, const std::string& assignment) {
   }
 }
 
-void apply_overrides(json& j, const std::vector<std::string>& assignments) {
-  const auto key_of = [](const std::string& a) { return a.substr(0, a.find('=')); };
-  for (std::size_t a = 0; a < assignments.size(); ++a)
-    for (std::size_t b = a + 1; b < assignments.size(); ++b) {
-      const std::string ka = key_of(assignments[a]), kb = key_of(assignments[b]);
-      const auto inside = [](const std::string& inner, const std::string& outer) {
-        return inner.size() > outer.size() && inner.compare(0, outer.size(), outer) == 0 && inner[outer.size()] == '.';
-      };
+void refuse_overlapping_keys(const std::vector<std::pair<std::string, std::string>>& given) {
+  const auto inside = [](const std::string& inner, const std::string& outer) {
+    return inner.size() > outer.size() && inner.compare(0, outer.size(), outer) == 0 && inner[outer.size()] == '.';
+  };
+  for (std::size_t a = 0; a < given.size(); ++a)
+    for (std::size_t b = a + 1; b < given.size(); ++b) {
+      const auto& [ka, sa] = given[a];
+      const auto& [kb, sb] = given[b];
       if (ka == kb)
-        throw ConfigError("--set " + assignments[a] + " and --set " + assignments[b] + " both give preset key '" + ka +
-                          "' (the last would win without a word): give it once");
-      if (inside(ka, kb) || inside(kb, ka)) {
-        const std::string& outer = inside(ka, kb) ? kb : ka;
-        throw ConfigError("--set " + assignments[a] + " and --set " + assignments[b] + ": preset key '" + outer +
+        throw ConfigError(sa + " and " + sb + " both give preset key '" + ka + "' (the last would win without a word): give it once");
+      if (inside(ka, kb) || inside(kb, ka))
+        throw ConfigError(sa + " and " + sb + ": preset key '" + (inside(ka, kb) ? kb : ka) +
                           "' is given whole and a key inside it too (one would be lost without a word): give one of them");
-      }
     }
+}
+
+void apply_overrides(json& j, const std::vector<std::string>& assignments) {
+  std::vector<std::pair<std::string, std::string>> given;
+  for (const auto& a : assignments) given.emplace_back(a.substr(0, a.find('=')), "--set " + a);
+  refuse_overlapping_keys(given);
   for (const auto& o : assignments) apply_override(j, o);
 }
 

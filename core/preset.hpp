@@ -195,6 +195,11 @@ void apply_override(nlohmann::json& j, const std::string& assignment);
 /// pair is refused (ConfigError naming both), as a key given twice in a preset is.
 void apply_overrides(nlohmann::json& j, const std::vector<std::string>& assignments);
 
+/// The same rule for keys given by several options of one command (a sweep's --set and
+/// --vary): each entry is a key path and the option that gave it, as shown ("--vary seed=1,2").
+/// ConfigError naming both of a pair that gives one key, or a key and the object holding it.
+void refuse_overlapping_keys(const std::vector<std::pair<std::string, std::string>>& given);
+
 /// The value of an override or a --vary item: JSON when it parses, else the text itself as a
 /// bare word (cylindrical), which must be UTF-8; text that starts as an object or array must
 /// parse. ConfigError "WHAT ..." otherwise.

@@ -26,10 +26,13 @@ namespace sfs::render {
 namespace {
 
 /// Whether an X server answers at display number `number` of `host` ("" or "unix": the local
-/// socket; else TCP port 6000 + number), within `seconds`. VTK aborts the process on a display
-/// it cannot open, so this is asked first.
+/// socket; else TCP port 6000 + number) within `seconds`: it takes the connection and replies
+/// to the X11 connection setup (the protocol's first exchange). VTK aborts
+/// the process on a display it cannot open, and Xlib waits for ever on a listener that never
+/// answers (the fourteenth review's cases 77-80), so this is asked first.
 bool x_server_answers(const std::string& host, int number, double seconds) {
-  const auto connected = [&](int fd, const sockaddr* addr, socklen_t len) {
+  const int wait_ms = static_cast<int>(seconds * 1000);
+  const auto answers = [&](int fd, const sockaddr* addr, socklen_t len) {
     if (fd < 0) return false;
     ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);
     bool ok = ::connect(fd, addr, len) == 0;
@@ -37,7 +40,18 @@ bool x_server_answers(const std::string& host, int number, double seconds) {
       pollfd p{fd, POLLOUT, 0};
       int err = 0;
       socklen_t el = sizeof err;
-      ok = ::poll(&p, 1, static_cast<int>(seconds * 1000)) == 1 && ::getsockopt(fd, SOL_SOCKET, SO_ERROR, &err, &el) == 0 && err == 0;
+      ok = ::poll(&p, 1, wait_ms) == 1 && ::getsockopt(fd, SOL_SOCKET, SO_ERROR, &err, &el) == 0 && err == 0;
+    }
+    // The setup request: little-endian byte order, protocol 11.0, no authorisation.
+    const unsigned char setup[12] = {'l', 0, 11, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    ok = ok && ::send(fd, setup, sizeof setup, MSG_NOSIGNAL) == static_cast<ssize_t>(sizeof setup);
+    // The reply's first byte: 1 success, 0 failed, 2 authenticate. Any of them is an X server
+    // answering: one that wants the user's cookie (XAUTHORITY, which Xlib sends) said 0 to this
+    // request without one, and is still there.
+    unsigned char reply = 255;
+    if (ok) {
+      pollfd p{fd, POLLIN, 0};
+      ok = ::poll(&p, 1, wait_ms) == 1 && ::recv(fd, &reply, 1, 0) == 1 && reply <= 2;
     }
     ::close(fd);
     return ok;
@@ -48,13 +62,13 @@ bool x_server_answers(const std::string& host, int number, double seconds) {
     const std::string path = "/tmp/.X11-unix/X" + std::to_string(number);
     if (path.size() >= sizeof a.sun_path) return false;
     std::copy(path.begin(), path.end(), a.sun_path);
-    return connected(::socket(AF_UNIX, SOCK_STREAM, 0), reinterpret_cast<const sockaddr*>(&a), sizeof a);
+    return answers(::socket(AF_UNIX, SOCK_STREAM, 0), reinterpret_cast<const sockaddr*>(&a), sizeof a);
   }
   addrinfo hints{}, *found = nullptr;
   hints.ai_socktype = SOCK_STREAM;
   if (::getaddrinfo(host.c_str(), std::to_string(6000 + number).c_str(), &hints, &found) != 0) return false;
   bool ok = false;
-  for (const addrinfo* a = found; a && !ok; a = a->ai_next) ok = connected(::socket(a->ai_family, a->ai_socktype, a->ai_protocol), a->ai_addr, a->ai_addrlen);
+  for (const addrinfo* a = found; a && !ok; a = a->ai_next) ok = answers(::socket(a->ai_family, a->ai_socktype, a->ai_protocol), a->ai_addr, a->ai_addrlen);
   ::freeaddrinfo(found);
   return ok;
 }
@@ -127,7 +141,7 @@ void check_render_environment() {
     // A local display is there when its socket answers, another host's when its port does (the
     // thirteenth review's F6: DISPLAY=localhost:99 aborted the process in VTK).
     if (!x_server_answers(host, std::stoi(number), 5.0))
-      throw ConfigError("SFS_GL_BACKEND=glx renders through the X server of DISPLAY='" + d + "', and none answers there (" +
+      throw ConfigError("SFS_GL_BACKEND=glx renders through the X server of DISPLAY='" + d + "', and none answers there within 5 s (" +
                         (host.empty() || host == "unix" ? "/tmp/.X11-unix/X" + number : host + " port " + std::to_string(6000 + std::stoi(number))) +
                         "); start one, or unset SFS_GL_BACKEND to render with OSMesa");
   }

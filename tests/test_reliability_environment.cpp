@@ -2,6 +2,10 @@
 // behind the tool's back are checked before any work, and a crash anywhere says so, naming the
 // command, and ends by its own signal.
 #include <gtest/gtest.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <csignal>
@@ -119,6 +123,27 @@ TEST_F(Reliability, AGlxRenderWithoutItsXServerIsRefusedNotACrash) {
     EXPECT_EQ(r.exit_code, 2) << display << ": " << r.output;
     EXPECT_NE(r.output.find("DISPLAY='" + display + "'"), std::string::npos) << r.output;
     EXPECT_EQ(r.output.find("crashed"), std::string::npos) << r.output;
+  }
+  // The fourteenth review's cases 77-80: a listener that takes the connection and never
+  // answers (Xlib waited for ever), or closes it (VTK aborted): the X11 setup must be answered.
+  {
+    const int listener = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = 0;
+    ASSERT_EQ(::bind(listener, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    ASSERT_EQ(::listen(listener, 8), 0);
+    socklen_t len = sizeof a;
+    ASSERT_EQ(::getsockname(listener, reinterpret_cast<sockaddr*>(&a), &len), 0);
+    const int port = ntohs(a.sin_port);
+    if (port > 6000 && port < 6000 + 100000) {
+      const std::string display = "127.0.0.1:" + std::to_string(port - 6000);
+      const auto r = run_binary({"--quiet", "render", run.string(), "--force"}, -1, {"SFS_GL_BACKEND=glx", "DISPLAY=" + display});
+      EXPECT_EQ(r.exit_code, 2) << display << ": " << r.output;
+      EXPECT_NE(r.output.find("none answers there"), std::string::npos) << r.output;
+    }
+    ::close(listener);
   }
   // The twelfth review's XV4: a value that names no backend was ignored (OSMesa drew): refused.
   for (const std::string backend : {"bogus", "GLX", "osmesa", "glx "}) {

@@ -317,6 +317,19 @@ TEST(ReliabilityPresets, AKeyGivenTwiceIsRefused) {
     EXPECT_EQ(twice.exit_code, 2) << twice.output;
     EXPECT_NE(twice.output.find(said), std::string::npos) << twice.output;
   }
+  // A sweep's --vary, against --set and another --vary (the fourteenth review's 88-92).
+  for (const auto& [args, said] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--vary", "seed=1,2", "--set", "seed=3"}, "both give preset key 'seed'"},
+           {{"--vary", "seed=1", "--vary", "seed=2"}, "both give preset key 'seed'"},
+           {{"--vary", "material.kn=1000,2000", "--set", "material={\"friction\": 0.4}"}, "preset key 'material' is given whole"},
+           {{"--vary", "seed=1,1"}, "gives the value 1 twice"}}) {
+    std::vector<std::string> a = {"--quiet", "sweep", "-p", "ci", "-o", (tmp / "sweep-twice").string()};
+    a.insert(a.end(), args.begin(), args.end());
+    const auto r = run_binary(a);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(said), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(tmp / "sweep-twice"));
+  }
   // Keys that only share a prefix of their name are apart.
   EXPECT_EQ(run_binary({"presets", "show", "ci", "--set", "analysis.I_cut=1e-4", "--set", "analysis.I_cut_scan=[1e-4]"}).exit_code, 0);
   // In an override's object, and in a run folder's preset.json.
