@@ -181,15 +181,29 @@ void write_fields(const std::filesystem::path& path, const Fields& f) {
   out.commit();
 }
 
-nlohmann::json read_fields_preset(const std::filesystem::path& path) {
+namespace {
+/// A fields file is there and is HDF5 (checked before HDF5 opens it); RuntimeError naming it.
+void require_hdf5_file(const std::filesystem::path& path) {
   H5::Exception::dontPrint();
   const std::string name = path.string();
   if (!std::filesystem::exists(path)) throw RuntimeError("fields file '" + name + "' does not exist");
   if (H5Fis_hdf5(name.c_str()) <= 0) throw RuntimeError("fields file '" + name + "' is not an HDF5 file (or is truncated)");
+}
+
+/// The file opened for reading, of sfsreport's format (RuntimeError, for the caller to name it).
+H5::H5File open_fields_file(const std::string& name) {
+  H5::H5File file(name, H5F_ACC_RDONLY);
+  if (!file.attrExists("format") || get_string(file, "format") != format_name)
+    throw RuntimeError("it is not an sfsreport fields file (no format=\"sfsreport-fields\")");
+  return file;
+}
+}  // namespace
+
+nlohmann::json read_fields_preset(const std::filesystem::path& path) {
+  require_hdf5_file(path);
+  const std::string name = path.string();
   try {
-    H5::H5File file(name, H5F_ACC_RDONLY);
-    if (!file.attrExists("format") || get_string(file, "format") != format_name)
-      throw RuntimeError("it is not an sfsreport fields file (no format=\"sfsreport-fields\")");
+    const H5::H5File file = open_fields_file(name);
     nlohmann::json preset = parse_tool_json(get_string(file, "preset"), "its preset attribute");
     if (!preset.is_object()) throw RuntimeError("its preset attribute is not a JSON object");
     return preset;
@@ -203,16 +217,11 @@ nlohmann::json read_fields_preset(const std::filesystem::path& path) {
 }
 
 Fields read_fields(const std::filesystem::path& path) {
-  H5::Exception::dontPrint();
+  require_hdf5_file(path);
   const std::string name = path.string();
-  if (!std::filesystem::exists(path)) throw RuntimeError("fields file '" + name + "' does not exist");
-  htri_t is = H5Fis_hdf5(name.c_str());
-  if (is <= 0) throw RuntimeError("fields file '" + name + "' is not an HDF5 file (or is truncated)");
   Fields f;
   try {
-    H5::H5File file(name, H5F_ACC_RDONLY);
-    if (!file.attrExists("format") || get_string(file, "format") != format_name)
-      throw RuntimeError("it is not an sfsreport fields file (no format=\"sfsreport-fields\")");
+    const H5::H5File file = open_fields_file(name);
     const auto version = get_int(file, "schema_version");
     if (version < fields_oldest_schema_version || version > fields_schema_version)
       throw RuntimeError("its schema version is " + std::to_string(version) + "; this sfsreport reads versions " +
