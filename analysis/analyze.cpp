@@ -207,9 +207,10 @@ AnalysisResult analyze_fields(const Fields& whole, const Preset& p) {
   BlockMemory memory;
   double widen = 1.0;
   std::map<std::string, std::string> stat_source;  // by JSON pointer: which estimate gave the statistical error
+  std::vector<json> nominal_replicates;            // the nominal pass on each leave-one-block-out window
   if (blocks) {
     std::vector<Estimate> reps;
-    std::vector<json> rv;
+    std::vector<json>& rv = nominal_replicates;
     for (const auto& g : loo) reps.push_back(estimate(g, p, in)), rv.push_back(reps.back().values);
     stat = jackknife_errors(rv);
     for (const auto& [k, e] : stat) stat_source[k] = "time blocks";
@@ -287,11 +288,19 @@ AnalysisResult analyze_fields(const Fields& whole, const Preset& p) {
   } else {
     errors_from_fits(values);
   }
-  // Systematics.
+  // Systematics: each variant on the whole window, and on the same leave-one-block-out
+  // windows as the nominal pass, for its shift's paired noise (systematics.hpp).
   const auto variants = systematic_variants(p);
   std::vector<json> vv;
-  for (const auto& v : variants) vv.push_back(estimate(f, v.preset, in).values);
-  const auto budget = systematic_budget(R.nominal.values, variants, vv);
+  std::vector<std::map<std::string, double>> shift_errors;
+  for (const auto& v : variants) {
+    vv.push_back(estimate(f, v.preset, in).values);
+    if (!blocks) continue;
+    std::vector<json> vr;
+    for (const auto& g : loo) vr.push_back(estimate(g, v.preset, in).values);
+    shift_errors.push_back(paired_shift_errors(nominal_replicates, vr));
+  }
+  const auto budget = systematic_budget(R.nominal.values, variants, vv, shift_errors);
   attach(values, budget.total, "_sys");
   // The time axis.
   json time = {{"blocks", K}, {"series", json::array()}, {"warnings", json::array()}};

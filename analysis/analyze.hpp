@@ -27,7 +27,7 @@
 
 namespace sfs::analysis {
 
-inline constexpr int analysis_schema_version = 2;
+inline constexpr int analysis_schema_version = 3;
 
 /// Names of the per-cell maps, in the order written to analysis.h5 (each also with an error map).
 [[nodiscard]] const std::vector<std::string>& map_names();

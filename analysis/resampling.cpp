@@ -176,11 +176,9 @@ std::map<std::string, double> numeric_leaves(const json& j) {
   return out;
 }
 
-std::map<std::string, double> jackknife_errors(const std::vector<json>& replicates) {
-  std::map<std::string, std::vector<double>> series;
-  for (const auto& r : replicates)
-    for (const auto& [k, v] : numeric_leaves(r))
-      if (std::isfinite(v)) series[k].push_back(v);
+namespace {
+/// The jackknife standard error of each series of replicate values.
+std::map<std::string, double> jackknife_of_series(const std::map<std::string, std::vector<double>>& series) {
   std::map<std::string, double> out;
   for (const auto& [k, v] : series) {
     if (v.size() < 2) continue;
@@ -193,6 +191,28 @@ std::map<std::string, double> jackknife_errors(const std::vector<json>& replicat
     out[k] = std::sqrt((m - 1.0) / m * s2);
   }
   return out;
+}
+}  // namespace
+
+std::map<std::string, double> jackknife_errors(const std::vector<json>& replicates) {
+  std::map<std::string, std::vector<double>> series;
+  for (const auto& r : replicates)
+    for (const auto& [k, v] : numeric_leaves(r))
+      if (std::isfinite(v)) series[k].push_back(v);
+  return jackknife_of_series(series);
+}
+
+std::map<std::string, double> paired_shift_errors(const std::vector<json>& base, const std::vector<json>& other) {
+  if (base.size() != other.size()) throw RuntimeError("paired_shift_errors: the two passes have different resamples");
+  std::map<std::string, std::vector<double>> shifts;
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    const auto b = numeric_leaves(base[i]);
+    for (const auto& [k, v] : numeric_leaves(other[i])) {
+      const auto it = b.find(k);
+      if (it != b.end() && std::isfinite(v) && std::isfinite(it->second)) shifts[k].push_back(v - it->second);
+    }
+  }
+  return jackknife_of_series(shifts);
 }
 
 BlockMemory memory_of_replicates(const std::vector<json>& replicates, const std::function<bool(const std::string&)>& pooled) {

@@ -60,6 +60,14 @@ namespace sfs::analysis {
 /// or null in some replicates uses those that have it; with fewer than two, none).
 [[nodiscard]] std::map<std::string, double> jackknife_errors(const std::vector<nlohmann::json>& replicates);
 
+/// Jackknife standard error of every number's shift between two passes over the same
+/// resamples (replicate i of both leaves out the same block), from the shifts themselves: the
+/// noise the two passes share cancels, and what is left is the noise of what differs between
+/// them (the cells one adds or drops, the same cells' values moved). Numbers finite in fewer
+/// than two pairs get none.
+[[nodiscard]] std::map<std::string, double> paired_shift_errors(const std::vector<nlohmann::json>& base,
+                                                                const std::vector<nlohmann::json>& other);
+
 /// The blocks' memory pooled over the estimates of leave-one-block-out replicates that
 /// `pooled` selects by JSON pointer (their pseudo-values, block_memory.hpp): settings, grid
 /// heights, errors and numbers missing from any replicate are left out.

@@ -67,14 +67,24 @@ json rows(std::initializer_list<std::pair<std::string, std::string>> items) {
   return out;
 }
 
-/// The systematic budget: one row per source, its half-range of each headline number.
+/// The systematic budget: one row per source, its half-range of each headline number beyond
+/// the variants' paired noise, the raw half-range in parentheses where it differs.
 json budget_view(const json& sources) {
   json out = json::array();
   for (const auto& [name, src] : sources.items()) {
     const auto& h = src.at("half_range");
+    const json raw = src.contains("raw_half_range") ? src.at("raw_half_range") : json::object();
     std::string values;
     for (const auto& v : src.at("variants")) values += (values.empty() ? "" : ", ") + v.at("value").get<std::string>();
-    const auto num = [&](const char* k) { return h.contains(k) ? format_json_value(h.at(k), 2) : std::string("n/a"); };
+    const auto num = [&](const char* k) {
+      if (!h.contains(k)) return std::string("n/a");
+      std::string text = format_json_value(h.at(k), 2);
+      if (raw.contains(k)) {
+        const std::string r = format_json_value(raw.at(k), 2);
+        if (r != text) text += " (" + r + ")";
+      }
+      return text;
+    };
     out.push_back({{"source", name}, {"variants", values}, {"kappa", num("kappa")}, {"alpha", num("alpha")},
                    {"alpha_W", num("alpha_W")}, {"difference", num("alpha_minus_alpha_W")}, {"mu0", num("at_theta_0")}});
   }

@@ -257,6 +257,76 @@ TEST(Analyze, SystematicBudgetListsEverySource) {
   EXPECT_TRUE(r.summary.at("width_exponent").at("kappa_sys").is_number());
 }
 
+TEST(Analyze, SystematicShiftsCountBeyondTheirPairedNoise) {
+  // A shift Delta with paired error sigma counts as sign(Delta) sqrt(max(0, Delta^2 - sigma^2)).
+  EXPECT_DOUBLE_EQ(analysis::shift_beyond_noise(-5.0, 3.0), -4.0);
+  EXPECT_DOUBLE_EQ(analysis::shift_beyond_noise(2.0, 3.0), 0.0);
+  EXPECT_DOUBLE_EQ(analysis::shift_beyond_noise(2.0, std::nan("")), 2.0);
+  EXPECT_DOUBLE_EQ(analysis::shift_beyond_noise(2.0, 0.0), 2.0);
+  const Preset p = test::sfs_flow_preset();
+  const json nominal = {{"width_exponent", {{"kappa", 2.0}}}};
+  const std::vector<analysis::Variant> variants = {{"wall_margin", "1", p}, {"wall_margin", "3", p}, {"smoothing", "0", p}};
+  const std::vector<json> values = {{{"width_exponent", {{"kappa", 3.0}}}},
+                                    {{"width_exponent", {{"kappa", 1.5}}}},
+                                    {{"width_exponent", {{"kappa", 2.4}}}}};
+  const std::string k = "/width_exponent/kappa";
+  const auto b = analysis::systematic_budget(nominal, variants, values, {{{k, 0.6}}, {{k, 0.5}}, {}});
+  // wall_margin: +1 beyond 0.6 is +0.8, -0.5 within 0.5 is 0: half-range 0.4 (raw 0.75).
+  EXPECT_DOUBLE_EQ(b.sources.at("wall_margin").at("half_range").at("kappa").get<double>(), 0.4);
+  EXPECT_DOUBLE_EQ(b.sources.at("wall_margin").at("raw_half_range").at("kappa").get<double>(), 0.75);
+  EXPECT_DOUBLE_EQ(b.sources.at("wall_margin").at("variants").at(0).at("kappa_shift_err").get<double>(), 0.6);
+  // smoothing: no paired error known, so its shift counts whole.
+  EXPECT_DOUBLE_EQ(b.sources.at("smoothing").at("half_range").at("kappa").get<double>(), 0.2);
+  EXPECT_TRUE(b.sources.at("smoothing").at("variants").at(0).at("kappa_shift_err").is_null());
+  EXPECT_NEAR(b.total.at(k), std::hypot(0.4, 0.2), 1e-15);
+}
+
+TEST(Analyze, PairedShiftErrorsCancelTheNoiseBothPassesShare) {
+  // Two passes over the same resamples that differ by a constant have no shift noise; one
+  // that adds its own independent noise has that noise's jackknife error.
+  std::vector<json> base, same, noisy;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> shared(0.0, 1.0), own(0.0, 0.1);
+  for (int i = 0; i < 20; ++i) {
+    const double q = shared(rng);
+    base.push_back({{"q", q}});
+    same.push_back({{"q", q + 0.3}});
+    noisy.push_back({{"q", q + own(rng)}});
+  }
+  EXPECT_NEAR(analysis::paired_shift_errors(base, same).at("/q"), 0.0, 1e-12);
+  const double e = analysis::paired_shift_errors(base, noisy).at("/q");
+  EXPECT_GT(e, 0.1 * std::sqrt(19.0) * 0.6);  // the jackknife of 20 values of sd 0.1 is about 0.1 sqrt(19)
+  EXPECT_LT(e, 0.1 * std::sqrt(19.0) * 1.4);
+  EXPECT_LT(e, analysis::jackknife_errors(base).at("/q") / 3.0);
+  EXPECT_THROW((void)analysis::paired_shift_errors(base, std::vector<json>(3)), RuntimeError);
+}
+
+TEST(Analyze, ARealSystematicShiftSurvivesItsNoise) {
+  // The height origin moves alpha_W by a known amount in an exact flow. With noise on the
+  // flow, that shift must still be counted, nearly whole, beyond its paired noise (which must
+  // be smaller than the value's own error); and no source's half-range may exceed its raw one.
+  const Preset p = test::sfs_flow_preset("quick");
+  test::SfsFlow exact;
+  exact.blocks = 10;
+  const auto r0 = analysis::analyze_fields(test::sfs_flow_fields(exact, p), p);
+  const auto& h0 = r0.summary.at("systematics").at("sources").at("height_origin");
+  const double shift = h0.at("half_range").at("alpha_W").get<double>();
+  ASSERT_GT(shift, 0.005);
+  EXPECT_DOUBLE_EQ(shift, h0.at("raw_half_range").at("alpha_W").get<double>());  // identical blocks: no noise
+  test::SfsFlow s = exact;
+  s.blocks = 20, s.v_noise = 0.01, s.mu_noise = 0.02, s.seed = 7;
+  const auto r = analysis::analyze_fields(test::sfs_flow_fields(s, p), p);
+  const auto& sources = r.summary.at("systematics").at("sources");
+  const auto& h = sources.at("height_origin");
+  const double err = h.at("variants").at(0).at("alpha_W_shift_err").get<double>();
+  EXPECT_GT(err, 0.0);
+  EXPECT_LT(err, r.summary.at("width_exponent").at("alpha_W_err").get<double>());  // the noise both passes share cancels
+  EXPECT_NEAR(h.at("half_range").at("alpha_W").get<double>(), shift, 0.3 * shift);
+  for (const auto& [name, src] : sources.items())
+    for (const auto& [q, half] : src.at("half_range").items())
+      EXPECT_LE(half.get<double>(), src.at("raw_half_range").at(q).get<double>() * (1 + 1e-12)) << name << " " << q;
+}
+
 TEST(Analyze, HeightOriginMovesAlphaW) {
   // The origin of z is one convention for W(z) and the sheets alike: measured from the
   // floor grains' centres instead of their top, the same flow gives another alpha_W.

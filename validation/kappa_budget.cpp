@@ -15,6 +15,7 @@
 // itself: the quadratic's residuals by |theta|, kappa of a fit with a theta^4 term, and kappa
 // over central windows of |theta|. Prints Markdown tables (docs/validation.md keeps them).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -325,6 +326,55 @@ void jackknife_table(const Fields& f, const Preset& p, const PassInputs& in, con
   }
 }
 
+/// Where do the stress ratios leave their interior values near the floor? The pass with no
+/// wall margin, and for each row of its fitted cells the mean of sigma11/sigma33,
+/// sigma12/sigma33, sigma13/sigma33, sigma22/sigma33 - 1 and of mu_eff's residual from the
+/// nominal quadratic, each with the leave-one-block-out jackknife error of the row mean (the
+/// whole window's cells kept in every replicate).
+void rows_table(const Fields& f, const Preset& p, const PassInputs& in, const Estimate& nominal) {
+  Preset q = p;
+  q.analysis.wall_margin = 0.0;
+  const Estimate e = estimate(f, q, in);
+  const auto& c = e.cells;
+  const PolyFit& mu_fit = nominal.headline(mu_eff_ratio);
+  std::vector<Estimate> reps;
+  for (std::size_t b = 0; b < f.blocks.size(); ++b) reps.push_back(estimate(leave_one_out(f, b), q, in));
+  // The row means of one pass's maps over the whole window's fitted cells of row j.
+  const auto row_means = [&](const CellMaps& m, std::size_t j) {
+    std::array<double, 5> sum{};
+    int n = 0;
+    for (std::size_t i = 0; i < c.nx; ++i) {
+      const std::size_t k = j * c.nx + i;
+      if (c.fitted[k] != 1.0) continue;
+      sum[0] += m.ratio[0][k], sum[1] += m.ratio[1][k], sum[2] += m.ratio[2][k], sum[3] += m.ratio[3][k] - 1.0;
+      sum[4] += m.ratio[mu_eff_ratio][k] - mu_fit.at(m.theta[k]);
+      ++n;
+    }
+    for (auto& x : sum) x /= std::max(n, 1);
+    return std::pair{sum, n};
+  };
+  std::printf("\n## The rows, with no wall margin: row means over the fitted cells (± the blocks' jackknife)\n\n"
+              "| z [d] | cells | σ11/σ33 | σ12/σ33 | σ13/σ33 | σ22/σ33 − 1 | μ_eff − quadratic |\n|---|---|---|---|---|---|---|\n");
+  for (std::size_t j = 0; j < c.nz; ++j) {
+    const auto [mean, n] = row_means(c, j);
+    if (n == 0) continue;
+    std::array<double, 5> err{};
+    if (reps.size() >= 2) {
+      std::array<double, 5> m{}, s2{};
+      std::vector<std::array<double, 5>> r;
+      for (const auto& rep : reps) r.push_back(row_means(rep.cells, j).first);
+      for (const auto& x : r)
+        for (int k = 0; k < 5; ++k) m[k] += x[k] / static_cast<double>(r.size());
+      for (const auto& x : r)
+        for (int k = 0; k < 5; ++k) s2[k] += (x[k] - m[k]) * (x[k] - m[k]);
+      for (int k = 0; k < 5; ++k) err[k] = std::sqrt(s2[k] * static_cast<double>(r.size() - 1) / static_cast<double>(r.size()));
+    }
+    std::printf("| %.2f | %d", e.grid.z[j], n);
+    for (int k = 0; k < 5; ++k) std::printf(" | %+.4f ± %.4f", mean[k], err[k]);
+    std::printf(" |\n");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -344,6 +394,7 @@ int main(int argc, char** argv) {
     variants_table(f, p, in, nominal, sources, even);
     model_table(fitted_cells(nominal, in), even);
     theta_change_table(f, p, in, nominal, "sheet_width");
+    rows_table(f, p, in, nominal);
     if (f.blocks.size() >= 2)
       jackknife_table(f, p, in, sources.empty() ? std::vector<std::string>{"wall_margin", "sheet_width", "height_origin"} : sources, even);
   } catch (const std::exception& e) {
