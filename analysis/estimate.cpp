@@ -198,6 +198,16 @@ Estimate estimate(const Fields& f, const Preset& p, const PassInputs& in) {
   }
   const PolyFit& mu = E.headline(mu_eff_ratio);
   E.exponent = width_exponent(mu);
+  // The headline fit with a drift of mu_eff with height at fixed theta beside it: the data
+  // say whether the zone's mu_eff depends on height as well as on theta, and kappa at fixed
+  // height is what remains of the curvature (fits.hpp).
+  {
+    std::vector<double> zs;
+    collect(fitted, mu_eff_ratio, x, y, w);
+    for (std::size_t k = 0; k < n; ++k)
+      if (fitted(k)) zs.push_back(f.grid.z[k / nx]);
+    E.mu_height = fit_quadratic_with_height(x, zs, y, linear, w);
+  }
 
   // The I_cut scan: kappa from the cells with I above each value.
   for (double icut : a.I_cut_scan) {
@@ -346,6 +356,7 @@ Estimate estimate(const Fields& f, const Preset& p, const PassInputs& in) {
   }
   const auto& law = E.sheets.width;
   const auto& e = E.exponent;
+  const WidthExponent fixed_height = width_exponent(E.mu_height.quadratic);
   const bool have_mu = mu.ok;
   const bool have_w = law.ok;
   E.values = {
@@ -358,9 +369,17 @@ Estimate estimate(const Fields& f, const Preset& p, const PassInputs& in) {
         {"alpha_literal", have_mu ? number(e.alpha_literal) : json(nullptr)},
         {"alpha_W", have_w ? number(law.exponent) : json(nullptr)}, {"alpha_W_fit_err", number(law.exponent_err)},
         {"alpha_W_prefactor", have_w ? number(law.prefactor) : json(nullptr)},
-        {"alpha_minus_alpha_W", have_mu && have_w ? number(e.alpha - law.exponent) : json(nullptr)}}},
+        {"alpha_minus_alpha_W", have_mu && have_w ? number(e.alpha - law.exponent) : json(nullptr)},
+        {"kappa_fixed_height", E.mu_height.quadratic.ok ? number(fixed_height.kappa) : json(nullptr)},
+        {"kappa_fixed_height_fit_err", number(fixed_height.kappa_err)},
+        {"alpha_fixed_height", E.mu_height.quadratic.ok ? number(fixed_height.alpha) : json(nullptr)},
+        {"alpha_fixed_height_fit_err", number(fixed_height.alpha_err)},
+        {"alpha_fixed_height_minus_alpha_W",
+         E.mu_height.quadratic.ok && have_w ? number(fixed_height.alpha - law.exponent) : json(nullptr)}}},
       {"mu_eff", {{"at_theta_0", have_mu ? number(mu.a) : json(nullptr)}, {"variation", number(variation)},
-                  {"vertex_theta", number(vertex)}}},
+                  {"vertex_theta", number(vertex)},
+                  {"height_slope", E.mu_height.quadratic.ok ? number(E.mu_height.g) : json(nullptr)},
+                  {"height_slope_fit_err", number(E.mu_height.sg)}}},
       {"p_prime_over_p", {{"at_theta_0", p_ratio.ok ? number(p_ratio.a) : json(nullptr)},
                           {"variation", number(variation_of(p_ratio))}}},
       {"shear_zone", zone_mid},

@@ -76,6 +76,7 @@ struct Estimate {
   std::string theta_source;  ///< "sheets" or "gradient"
   PolyFit inside[5], inside_even[5], outside[5];
   WidthExponent exponent;  ///< from the headline mu_eff fit
+  HeightTermFit mu_height;  ///< the headline mu_eff fit with a drift with height beside it
   std::vector<ScanRow> scan;
   nlohmann::json values;  ///< every number computed from the data, in the summary's layout
   [[nodiscard]] const PolyFit& headline(int ratio) const;

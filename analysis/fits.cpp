@@ -40,38 +40,25 @@ Eigen::VectorXd weights_or_ones(const std::vector<double>& w, std::size_t n) {
 }
 }  // namespace
 
-PolyFit fit_quadratic(const std::vector<double>& x, const std::vector<double>& y, bool even,
-                      const std::vector<double>& sigma) {
-  PolyFit f;
-  f.even = even;
-  f.n = static_cast<int>(x.size());
-  const int p = even ? 2 : 3;
-  if (f.n <= p) return f;
-  Eigen::MatrixXd X(f.n, p);
-  Eigen::VectorXd Y(f.n);
-  for (int i = 0; i < f.n; ++i) {
-    X(i, 0) = 1.0;
-    if (even) {
-      X(i, 1) = x[i] * x[i];
-    } else {
-      X(i, 1) = x[i];
-      X(i, 2) = x[i] * x[i];
-    }
-    Y(i) = y[i];
-  }
-  Eigen::VectorXd W = Eigen::VectorXd::Ones(f.n);
-  if (sigma.size() == x.size()) {
-    // The intrinsic scatter: chi^2(s) = sum r_i^2 / (sigma_i^2 + s^2) falls with s; find
-    // chi^2 = n - p by bisection (s = 0 when the errors alone already explain the residuals).
-    Eigen::VectorXd s2(f.n);
-    for (int i = 0; i < f.n; ++i) s2(i) = sigma[static_cast<std::size_t>(i)] * sigma[static_cast<std::size_t>(i)];
+namespace {
+/// Y on the columns of X, weighted by 1/(sigma_i^2 + s_int^2) with the intrinsic scatter s_int
+/// set so that the weighted residuals have chi^2 = n - p (fits.hpp); sigma empty: unweighted.
+Solved fit_with_scatter(const Eigen::MatrixXd& X, const Eigen::VectorXd& Y, const std::vector<double>& sigma, double& scatter) {
+  const auto n = static_cast<int>(X.rows()), p = static_cast<int>(X.cols());
+  scatter = 0.0;
+  Eigen::VectorXd W = Eigen::VectorXd::Ones(n);
+  if (sigma.size() == static_cast<std::size_t>(n)) {
+    // chi^2(s) = sum r_i^2 / (sigma_i^2 + s^2) falls with s; find chi^2 = n - p by bisection
+    // (s = 0 when the errors alone already explain the residuals).
+    Eigen::VectorXd s2(n);
+    for (int i = 0; i < n; ++i) s2(i) = sigma[static_cast<std::size_t>(i)] * sigma[static_cast<std::size_t>(i)];
     const auto chi2_at = [&](double s, Eigen::VectorXd& w) {
       w = (s2.array() + s * s).inverse().matrix();
       const Solved q = solve(X, Y, w);
       return (w.array() * (Y - X * q.beta).array().square()).sum();
     };
-    const double dof = f.n - p;
-    const Solved plain = solve(X, Y, Eigen::VectorXd::Ones(f.n));
+    const double dof = n - p;
+    const Solved plain = solve(X, Y, Eigen::VectorXd::Ones(n));
     const double spread = std::sqrt(plain.rss / dof);  // the scatter with no errors at all
     Eigen::VectorXd w;
     if (s2.maxCoeff() > 0.0 && chi2_at(0.0, w) > dof && spread > 0.0) {
@@ -80,15 +67,35 @@ PolyFit fit_quadratic(const std::vector<double>& x, const std::vector<double>& y
         const double mid = 0.5 * (lo + hi);
         (chi2_at(mid, w) > dof ? lo : hi) = mid;
       }
-      f.scatter = hi;
+      scatter = hi;
       chi2_at(hi, W);
     } else if (s2.maxCoeff() > 0.0 && s2.minCoeff() > 0.0) {
       chi2_at(0.0, W);
     }
   }
-  const Solved s = solve(X, Y, W);
+  return solve(X, Y, W);
+}
+
+/// The design matrix of a + (b theta) + c theta^2, with `extra` columns after it.
+Eigen::MatrixXd quadratic_design(const std::vector<double>& x, bool even, int extra) {
+  const int n = static_cast<int>(x.size()), p = even ? 2 : 3;
+  Eigen::MatrixXd X(n, p + extra);
+  for (int i = 0; i < n; ++i) {
+    const double t = x[static_cast<std::size_t>(i)];
+    X(i, 0) = 1.0;
+    if (even) {
+      X(i, 1) = t * t;
+    } else {
+      X(i, 1) = t, X(i, 2) = t * t;
+    }
+  }
+  return X;
+}
+
+/// The quadratic's coefficients and errors from the first columns of a solved fit.
+void read_quadratic(const Solved& s, PolyFit& f) {
   f.a = s.beta(0), f.sa = std::sqrt(s.cov(0, 0));
-  if (even) {
+  if (f.even) {
     f.c = s.beta(1), f.sc = std::sqrt(s.cov(1, 1));
   } else {
     f.b = s.beta(1), f.sb = std::sqrt(s.cov(1, 1));
@@ -96,7 +103,39 @@ PolyFit fit_quadratic(const std::vector<double>& x, const std::vector<double>& y
   }
   f.r2 = s.tss > 0 ? 1.0 - s.rss / s.tss : 0.0;
   f.ok = std::isfinite(f.a) && std::isfinite(f.c);
+}
+}  // namespace
+
+PolyFit fit_quadratic(const std::vector<double>& x, const std::vector<double>& y, bool even,
+                      const std::vector<double>& sigma) {
+  PolyFit f;
+  f.even = even;
+  f.n = static_cast<int>(x.size());
+  if (f.n <= (even ? 2 : 3)) return f;
+  const Eigen::MatrixXd X = quadratic_design(x, even, 0);
+  const Eigen::VectorXd Y = Eigen::Map<const Eigen::VectorXd>(y.data(), f.n);
+  read_quadratic(fit_with_scatter(X, Y, sigma, f.scatter), f);
   return f;
+}
+
+HeightTermFit fit_quadratic_with_height(const std::vector<double>& x, const std::vector<double>& z, const std::vector<double>& y,
+                                        bool even, const std::vector<double>& sigma) {
+  HeightTermFit h;
+  PolyFit& f = h.quadratic;
+  f.even = even;
+  f.n = static_cast<int>(x.size());
+  const int p = even ? 2 : 3;
+  if (f.n <= p + 1 || z.size() != x.size()) return h;
+  for (double v : z) h.z_ref += v / f.n;
+  Eigen::MatrixXd X = quadratic_design(x, even, 1);
+  for (int i = 0; i < f.n; ++i) X(i, p) = z[static_cast<std::size_t>(i)] - h.z_ref;
+  if (X.col(p).cwiseAbs().maxCoeff() == 0.0) return h;  // one height: no drift to fit
+  const Eigen::VectorXd Y = Eigen::Map<const Eigen::VectorXd>(y.data(), f.n);
+  const Solved s = fit_with_scatter(X, Y, sigma, f.scatter);
+  read_quadratic(s, f);
+  h.g = s.beta(p), h.sg = std::sqrt(s.cov(p, p));
+  f.ok = f.ok && std::isfinite(h.g);
+  return h;
 }
 
 WidthExponent width_exponent(const PolyFit& m) {

@@ -57,12 +57,6 @@ bool holds_a_run(const fs::path& dir, const std::string& logged) {
          (!logged.empty() && (fs::is_directory(dir / "checkpoints-unfinished", ec) || fs::is_directory(dir / "checkpoints", ec)));
 }
 
-/// The index K of a member folder's name "PREFIX-K", or empty.
-bool is_member_name(const std::string& name, std::string_view prefix) {
-  if (!name.starts_with(prefix) || name.size() == prefix.size()) return false;
-  return name.find_first_not_of("0123456789", prefix.size()) == std::string::npos;
-}
-
 /// A member run folder of a sweep or an ensemble (named PREFIX-K, a real folder, not a link, a
 /// run folder whose log sfsreport began): finished runs copied in to be members.
 bool is_member_folder(const fs::directory_entry& e, std::string_view prefix) {
@@ -152,6 +146,16 @@ std::string made_by(FolderKind k) {
 }
 
 }  // namespace
+
+bool is_member_name(const std::string& name, std::string_view prefix) {
+  // Sweeps and ensembles number their members from 1 with std::to_string: no sign, no
+  // leading zero, at most 9 digits (an int).
+  if (!name.starts_with(prefix)) return false;
+  const std::string_view k = std::string_view(name).substr(prefix.size());
+  return !k.empty() && k.size() <= 9 && k.front() != '0' && k.find_first_not_of("0123456789") == std::string_view::npos;
+}
+
+bool is_member_name(const std::string& name) { return is_member_name(name, "member-") || is_member_name(name, "realisation-"); }
 
 std::string to_string(FolderKind k) {
   switch (k) {

@@ -14,6 +14,7 @@
 // any folder, foreign ones included.
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace sfs {
@@ -40,6 +41,12 @@ void record_folder_kind(const std::filesystem::path& dir, FolderKind kind);
 
 /// The name of the record in a folder (for the tools that list a folder's own files).
 inline constexpr const char* folder_kind_file = ".sfsreport-folder.json";
+
+/// Whether a folder name is PREFIX-K for a member index K as sweeps and ensembles write it:
+/// "member-3", "realisation-12"; not "member-", "member-03", "member-0" or "member-3a".
+[[nodiscard]] bool is_member_name(const std::string& name, std::string_view prefix);
+/// The same for either kind of member (member-K or realisation-K).
+[[nodiscard]] bool is_member_name(const std::string& name);
 
 /// An input folder of a command (`analyze DIR`, `report --compare A B`, `--from RUN`) must be
 /// of `kind`; else ConfigError naming the folder, what it is and what `command` needs.

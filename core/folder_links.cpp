@@ -35,14 +35,6 @@ bool listed(std::string_view name, std::initializer_list<std::span<const std::st
 /// folder all the same.
 constexpr std::string_view lammps_folder = "dumps";
 
-bool is_member_name(const std::string& name) {
-  for (const std::string_view prefix : {"member-", "realisation-"})
-    if (name.starts_with(prefix) && name.size() > prefix.size() &&
-        name.find_first_not_of("0123456789", prefix.size()) == std::string::npos)
-      return true;
-  return false;
-}
-
 [[noreturn]] void refuse(const fs::path& link) {
   std::error_code ec;
   const fs::path to = fs::read_symlink(link, ec);

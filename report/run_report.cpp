@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <numbers>
 
@@ -268,6 +269,27 @@ std::string sfs_form_findings(const json& s) {
          varies(s.at("mu_eff")) + ".";
 }
 
+/// Whether mu_eff drifts with height at fixed theta (the fit with a height term, fits.hpp),
+/// and in the linear cell kappa with that drift fitted beside the paper's whole-zone quadratic.
+std::string height_drift_note(const json& s) {
+  const json& mu = s.at("mu_eff");
+  const auto g = number_at(mu, "height_slope");
+  if (!g) return "";
+  const double e = std::hypot(number_at(mu, "height_slope_err").value_or(0.0), number_at(mu, "height_slope_sys").value_or(0.0));
+  const double gap = e > 0.0 ? std::fabs(*g) / e : 0.0;
+  char sigmas[32];
+  std::snprintf(sigmas, sizeof sigmas, "%.1f", gap);
+  std::string note = "At fixed θ, μ_eff drifts with height by " + stat_sys(mu, "height_slope") + " per d, " + sigmas +
+                     " combined errors from none (" + (gap > 2.0 ? "a drift the data resolve" : "no drift the data resolve") + ").";
+  const json& we = s.at("width_exponent");
+  if (s.at("geometry") == "linear" && number_at(we, "kappa_fixed_height"))
+    note += " The paper's quadratic over the whole zone reads such a drift as curvature, because |θ| falls as the zone "
+            "widens upward; with the drift fitted beside it, κ = " + stat_sys(we, "kappa_fixed_height") + " and α = 1/(1 + κ) = " +
+            stat_sys(we, "alpha_fixed_height") + ", against α_W by " + stat_sys(we, "alpha_fixed_height_minus_alpha_W") +
+            " (the comparison with the paper keeps the paper's own estimator).";
+  return note;
+}
+
 /// W(z) at every fitted height, with its errors (heights the erf fit did not take are left out).
 json width_profile(const json& s) {
   json out = json::array();
@@ -326,6 +348,7 @@ json flow_notes(const Preset& p, const json& s) {
                     " against log I: " + what + ". Whether the flow is quasi-static is the paper's own test, rate "
                     "independence: the same cell at another driving rate gives the same W(z) (sfsreport report --compare).");
   }
+  if (const std::string d = height_drift_note(s); !d.empty()) notes.push_back(d);
   if (s.at("geometry") == "cylindrical")
     notes.push_back("In the cylindrical cell the paper expects the SFS form (σ12, σ13 ≈ 0, σ22 ≈ σ33) but no law of "
                     "μ_eff in θ alone and no relation between μ_eff(θ) and the width: the α checks read 'not applicable'.");

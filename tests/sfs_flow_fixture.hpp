@@ -7,7 +7,9 @@
 // split-bottom cells: Fenistein, van de Meent and van Hecke 2004). The stress is exactly of
 // the SFS form in the exact sheet basis: sigma22 = sigma33 = P(z), sigma11 = 0.9 P,
 // sigma12 = sigma13 = 0, sigma23 = mu(theta) P with mu = mu0 (1 - kappa theta^2 / 2), so
-// alpha_W = alpha and kappa are known exactly, and so is theta in every cell.
+// alpha_W = alpha and kappa are known exactly, and so is theta in every cell. With
+// mu_height_slope = g, mu gains g (z' - H/2): a drift with height at fixed theta, so that at
+// height z' the curvature -mu''/mu(0) is mu0 kappa / (mu0 + g (z' - H/2)).
 // With blocks > 0 the window is K time blocks, each with Gaussian noise of the given standard
 // deviations on mu_eff and on the flow (in units of the driving): independent from block to
 // block, or with `memory` > 0 each cell's noise an AR(1) series over the blocks, whose lag-k
@@ -29,6 +31,7 @@ struct SfsFlow {
   double W0 = 8.0;     ///< width at the surface, z' = H [d]
   double alpha = 0.4;  ///< W ~ z'^alpha
   double mu0 = 0.35, kappa = 1.6;
+  double mu_height_slope = 0.0;  ///< d mu_eff / dz' at fixed theta [1/d], about z' = H/2
   double H = 0.0;         ///< filling height above the origin [d]; 0: from the preset's grains
   double mu_noise = 0.0;  ///< standard deviation of mu_eff per cell and block
   double v_noise = 0.0;   ///< standard deviation of the flow per cell and block / driving
@@ -128,7 +131,8 @@ inline Fields sfs_flow_fields(const SfsFlow& s, const Preset& p) {
           fb.arrays.at("velocity")(k, i, 1) = flow * u;
         }
         const auto basis = analysis::sfs_basis_at(theta, sign, (linear ? 1.0 : u) * g);
-        const double mu = s.mu0 * (1.0 - 0.5 * s.kappa * theta * theta) + s.mu_noise * remembered(mu_noise[cell]);
+        const double mu = s.mu0 * (1.0 - 0.5 * s.kappa * theta * theta) + s.mu_height_slope * (sh.zr(z) - 0.5 * sh.H) +
+                          s.mu_noise * remembered(mu_noise[cell]);
         const auto sigma = analysis::from_sfs(basis, {0.9 * P, P, P, 0.0, 0.0, mu * P});
         for (int q = 0; q < 6; ++q) fb.arrays.at("stress_contact")(k, i, q) = sigma[q];
       }

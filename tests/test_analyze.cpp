@@ -103,7 +103,36 @@ TEST(Analyze, RecoversKappaAlphaAndAlphaWAcrossTheMatrix) {
           EXPECT_NEAR(w.at("kappa").get<double>(), kappa, 0.03 * kappa) << where;
           EXPECT_NEAR(w.at("alpha").get<double>(), 1.0 / (1.0 + kappa), 0.03 / (1.0 + kappa)) << where;
           EXPECT_NEAR(w.at("alpha_W").get<double>(), alpha, 0.03 * alpha) << where;
+          // No drift with height: the fit with a height term finds none, and the same kappa.
+          EXPECT_NEAR(w.at("kappa_fixed_height").get<double>(), kappa, 0.03 * kappa) << where;
+          EXPECT_NEAR(r.summary.at("mu_eff").at("height_slope").get<double>(), 0.0, 3e-4) << where;
         }
+}
+
+TEST(Analyze, ADriftOfMuWithHeightIsFoundAndNotTakenForCurvature) {
+  // mu_eff = mu0 (1 - kappa theta^2 / 2) + g (z' - H/2): the whole-zone quadratic takes part of
+  // the drift for curvature (|theta| falls with height); the fit with a height term recovers g
+  // and the curvature at its reference height, mu0 kappa / mu(0, z_ref), within 3 %, on every grid.
+  for (const auto& grid : grids())
+    for (double slope : {-0.004, 0.004}) {
+      const Preset p = test::sfs_flow_preset(grid.preset, grid.overrides);
+      test::SfsFlow s;
+      s.W0 = 5.0, s.alpha = 0.4, s.kappa = 1.5, s.mu_height_slope = slope;
+      const auto r = analysis::analyze_fields(test::sfs_flow_fields(s, p), p);
+      const std::string where = std::string(grid.preset) + " slope " + std::to_string(slope);
+      const auto& h = r.nominal.mu_height;
+      ASSERT_TRUE(h.quadratic.ok) << where;
+      EXPECT_NEAR(r.summary.at("mu_eff").at("height_slope").get<double>(), slope, 0.03 * std::fabs(slope)) << where;
+      const double H = test::filling_height(p), origin = analysis::height_origin(p);
+      const double kappa_at_ref = s.mu0 * s.kappa / (s.mu0 + slope * (h.z_ref - origin - 0.5 * H));
+      const auto& w = r.summary.at("width_exponent");
+      EXPECT_NEAR(w.at("kappa_fixed_height").get<double>(), kappa_at_ref, 0.03 * kappa_at_ref) << where;
+      EXPECT_NEAR(w.at("alpha_fixed_height").get<double>(), 1.0 / (1.0 + w.at("kappa_fixed_height").get<double>()), 1e-12) << where;
+      // Where the zone's |theta| falls with height, the quadratic alone is off by more than 3 %.
+      if (grid.preset != std::string("cylindrical-paper")) {
+        EXPECT_GT(std::fabs(w.at("kappa").get<double>() - s.kappa), 0.03 * s.kappa) << where;
+      }
+    }
 }
 
 TEST(Analyze, ChecksPassOnTheSfsFormAndFailWithoutIt) {

@@ -783,7 +783,10 @@ TEST_F(FolderKinds, NoOutputFolderNestsInsideAnotherToolFolder) {
                                                                             {sweep / "member-1" / "nested", sweep / "member-1"},
                                                                             {sweep / "member-x", sweep},
                                                                             {ensemble / "member-1", ensemble},
-                                                                            {sweep / "realisation-1", sweep}})
+                                                                            {sweep / "realisation-1", sweep},
+                                                                            {sweep / "member-01", sweep},
+                                                                            {sweep / "member-0", sweep},
+                                                                            {ensemble / "realisation-+2", ensemble}})
     refused(sfs::test::with_small_ci("build", {"-o", out.string()}), out, outer);
   refused(sfs::test::with_small_ci("sweep", {"--vary", "driving.velocity=0.5,0.25", "-o", (run / "sw").string()}), run / "sw", run);
   refused({"--quiet", "report", "--compare", run.string(), other.string(), "-o", (sweep / "cmp").string()}, sweep / "cmp", sweep);
@@ -796,6 +799,18 @@ TEST_F(FolderKinds, NoOutputFolderNestsInsideAnotherToolFolder) {
   // A member of its sweep is one still: a member built again in place, by its own name.
   const auto member = run_binary(sfs::test::with_small_ci("build", {"-o", (sweep / "member-1").string()}));
   EXPECT_EQ(member.exit_code, 0) << member.output;
+}
+
+TEST(FolderNames, AMemberIsNamedAsItsSweepOrEnsembleNamesIt) {
+  // The fourteenth review's case 21: member-01 was taken for a member, which no sweep writes.
+  for (const char* name : {"member-1", "member-12", "member-999999999"}) EXPECT_TRUE(sfs::is_member_name(name, "member-")) << name;
+  for (const char* name : {"member-", "member-0", "member-01", "member-1a", "member--1", "member-+1", "member- 1",
+                           "member-1234567890", "Member-1", "realisation-1"})
+    EXPECT_FALSE(sfs::is_member_name(name, "member-")) << name;
+  EXPECT_TRUE(sfs::is_member_name("realisation-3"));
+  EXPECT_TRUE(sfs::is_member_name("member-3"));
+  EXPECT_FALSE(sfs::is_member_name("realisation-03"));
+  EXPECT_FALSE(sfs::is_member_name("run-3"));
 }
 
 TEST_F(FolderKinds, ARecordItsFilesContradictIsOneKindToEveryCommand) {
