@@ -276,11 +276,16 @@ std::string height_drift_note(const json& s) {
   const auto g = number_at(mu, "height_slope");
   if (!g) return "";
   const double e = std::hypot(number_at(mu, "height_slope_err").value_or(0.0), number_at(mu, "height_slope_sys").value_or(0.0));
-  const double gap = e > 0.0 ? std::fabs(*g) / e : 0.0;
-  char sigmas[32];
-  std::snprintf(sigmas, sizeof sigmas, "%.1f", gap);
-  std::string note = "At fixed θ, μ_eff drifts with height by " + stat_sys(mu, "height_slope") + " per d, " + sigmas +
-                     " combined errors from none (" + (gap > 2.0 ? "a drift the data resolve" : "no drift the data resolve") + ").";
+  std::string note = "At fixed θ, μ_eff drifts with height by " + stat_sys(mu, "height_slope") + " per d";
+  if (e > 0.0) {
+    const double gap = std::fabs(*g) / e;
+    char sigmas[32];
+    std::snprintf(sigmas, sizeof sigmas, "%.1f", gap);
+    note += std::string(", ") + sigmas + " combined errors from none (" +
+            (gap > 2.0 ? "a drift the data resolve" : "no drift the data resolve") + ").";
+  } else {
+    note += " (no error to weigh it against).";
+  }
   const json& we = s.at("width_exponent");
   if (s.at("geometry") == "linear" && number_at(we, "kappa_fixed_height"))
     note += " The paper's quadratic over the whole zone reads such a drift as curvature, because |θ| falls as the zone "

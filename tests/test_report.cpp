@@ -277,6 +277,26 @@ TEST(ReportProse, NumbersInItCarryNoUnroundedDigits) {
   EXPECT_GT(numbers, 5u);
 }
 
+TEST(ReportProse, TheNotesSayWhetherTheDataResolveADriftOfMuWithHeight) {
+  // mu_eff drifting by 0.004 per d at fixed theta, in noise, is named as a drift the data
+  // resolve, with kappa at fixed height; the same flow without the drift is not.
+  const auto p = small_preset();
+  const auto note_of = [&](double slope, const std::string& name) {
+    sfs::test::SfsFlow s;
+    s.blocks = 10, s.mu_noise = 0.005, s.seed = 11, s.mu_height_slope = slope;
+    TempDir tmp;
+    make_run(tmp / name, p, s);
+    const json r = json::parse(sfs::read_text(sfs::RunFolder(tmp / name).report_json()));
+    for (const auto& n : r.at("notes"))
+      if (n.get<std::string>().starts_with("At fixed θ, μ_eff drifts with height")) return n.get<std::string>();
+    return std::string();
+  };
+  const std::string drift = note_of(-0.004, "drift"), none = note_of(0.0, "none");
+  EXPECT_NE(drift.find("(a drift the data resolve)"), std::string::npos) << drift;
+  EXPECT_NE(drift.find("with the drift fitted beside it, κ = "), std::string::npos) << drift;
+  EXPECT_NE(none.find("(no drift the data resolve)"), std::string::npos) << none;
+}
+
 TEST_F(Report, AMissingFigureStopsTheReportAndLeavesTheOldOneIntact) {
   TempDir tmp;
   copy_to(tmp / "run");
