@@ -199,8 +199,10 @@ AnalysisResult analyze_fields(const Fields& whole, const Preset& p) {
   std::vector<Fields> loo;
   if (blocks)
     for (std::size_t b = 0; b < K; ++b) loo.push_back(leave_one_out(f, b));
-  const PassInputs in = fit_inputs(f, loo, p);
+  PassInputs in = fit_inputs(f, loo, p);
   R.nominal = estimate(f, p, in);
+  // Every later pass gives kappa at fixed height at the nominal pass's reference height.
+  if (R.nominal.mu_height.quadratic.ok) in.height_reference = R.nominal.mu_height.z_ref;
   json values = R.nominal.values;
   std::map<std::string, double> stat;
   json blocking = nullptr, spatial_info = nullptr;

@@ -202,11 +202,14 @@ Estimate estimate(const Fields& f, const Preset& p, const PassInputs& in) {
   // say whether the zone's mu_eff depends on height as well as on theta, and kappa at fixed
   // height is what remains of the curvature (fits.hpp).
   {
-    std::vector<double> zs;
-    collect(fitted, mu_eff_ratio, x, y, w);
-    for (std::size_t k = 0; k < n; ++k)
-      if (fitted(k)) zs.push_back(f.grid.z[k / nx]);
-    E.mu_height = fit_quadratic_with_height(x, zs, y, linear, w);
+    std::vector<double> th, zs, mu_k, err;
+    const auto& wr = in.errors[static_cast<std::size_t>(mu_eff_ratio)];
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!fitted(k)) continue;
+      th.push_back(C.theta[k]), zs.push_back(f.grid.z[k / nx]), mu_k.push_back(C.ratio[mu_eff_ratio][k]);
+      if (!wr.empty()) err.push_back(wr[k]);
+    }
+    E.mu_height = fit_quadratic_with_height(th, zs, mu_k, linear, err, in.height_reference);
   }
 
   // The I_cut scan: kappa from the cells with I above each value.
@@ -379,7 +382,8 @@ Estimate estimate(const Fields& f, const Preset& p, const PassInputs& in) {
       {"mu_eff", {{"at_theta_0", have_mu ? number(mu.a) : json(nullptr)}, {"variation", number(variation)},
                   {"vertex_theta", number(vertex)},
                   {"height_slope", E.mu_height.quadratic.ok ? number(E.mu_height.g) : json(nullptr)},
-                  {"height_slope_fit_err", number(E.mu_height.sg)}}},
+                  {"height_slope_fit_err", number(E.mu_height.sg)},
+                  {"z_ref", E.mu_height.quadratic.ok ? number(E.mu_height.z_ref) : json(nullptr)}}},
       {"p_prime_over_p", {{"at_theta_0", p_ratio.ok ? number(p_ratio.a) : json(nullptr)},
                           {"variation", number(variation_of(p_ratio))}}},
       {"shear_zone", zone_mid},

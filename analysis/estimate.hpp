@@ -61,6 +61,10 @@ struct PassInputs {
   std::array<std::vector<double>, 5> errors;
   std::vector<char> undetermined;
   std::vector<char> excluded;  ///< cells left out of every map statistic (the spatial jackknife's tiles)
+  /// z_ref of the mu_eff fit with a height term (NaN: the fitted cells' mean height). The
+  /// analysis fixes it at the nominal pass's, so that every resample and variant gives kappa at
+  /// fixed height at the same height.
+  double height_reference = __builtin_nan("");
 };
 
 struct ScanRow {

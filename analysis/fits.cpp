@@ -119,17 +119,22 @@ PolyFit fit_quadratic(const std::vector<double>& x, const std::vector<double>& y
 }
 
 HeightTermFit fit_quadratic_with_height(const std::vector<double>& x, const std::vector<double>& z, const std::vector<double>& y,
-                                        bool even, const std::vector<double>& sigma) {
+                                        bool even, const std::vector<double>& sigma, double z_ref) {
   HeightTermFit h;
   PolyFit& f = h.quadratic;
   f.even = even;
   f.n = static_cast<int>(x.size());
   const int p = even ? 2 : 3;
-  if (f.n <= p + 1 || z.size() != x.size()) return h;
-  for (double v : z) h.z_ref += v / f.n;
+  if (f.n <= p + 1 || z.size() != x.size() || y.size() != x.size()) return h;
+  const auto [lo, hi] = std::minmax_element(z.begin(), z.end());
+  if (!(*hi - *lo > 1e-9 * (1.0 + std::fabs(*hi)))) return h;  // one height: no drift to fit
+  if (std::isfinite(z_ref)) {
+    h.z_ref = z_ref;
+  } else {
+    for (double v : z) h.z_ref += v / f.n;
+  }
   Eigen::MatrixXd X = quadratic_design(x, even, 1);
   for (int i = 0; i < f.n; ++i) X(i, p) = z[static_cast<std::size_t>(i)] - h.z_ref;
-  if (X.col(p).cwiseAbs().maxCoeff() == 0.0) return h;  // one height: no drift to fit
   const Eigen::VectorXd Y = Eigen::Map<const Eigen::VectorXd>(y.data(), f.n);
   const Solved s = fit_with_scatter(X, Y, sigma, f.scatter);
   read_quadratic(s, f);

@@ -27,11 +27,12 @@ struct PolyFit {
 [[nodiscard]] PolyFit fit_quadratic(const std::vector<double>& x, const std::vector<double>& y, bool even,
                                     const std::vector<double>& sigma = {});
 
-/// mu = a + g (z - z_ref) + c theta^2 (+ b theta when not even), z_ref the cells' mean height,
-/// weighted as fit_quadratic weights (the same intrinsic-scatter rule): the quadratic with a
-/// drift of mu_eff with height at fixed theta beside it. |theta| falls with height where the
-/// zone widens upward, so the quadratic alone takes such a drift for curvature; with it, a
-/// and c are those of the mean height.
+/// mu = a + g (z - z_ref) + c theta^2 (+ b theta when not even), z_ref the given height or,
+/// when NaN, the cells' mean height, weighted as fit_quadratic weights (the same
+/// intrinsic-scatter rule): the quadratic with a drift of mu_eff with height at fixed theta
+/// beside it. |theta| falls with height where the zone widens upward, so the quadratic alone
+/// takes such a drift for curvature; with it, a and c are those of height z_ref. Not ok when
+/// the cells span no height (nothing to fit a drift over) or are too few.
 struct HeightTermFit {
   PolyFit quadratic;  ///< a, b, c and their errors (r2 with the height term)
   double g = 0, sg = 0;  ///< the drift d mu / dz at fixed theta [1/d] and its fit error
@@ -39,7 +40,8 @@ struct HeightTermFit {
 };
 [[nodiscard]] HeightTermFit fit_quadratic_with_height(const std::vector<double>& x, const std::vector<double>& z,
                                                       const std::vector<double>& y, bool even,
-                                                      const std::vector<double>& sigma = {});
+                                                      const std::vector<double>& sigma = {},
+                                                      double z_ref = __builtin_nan(""));
 
 /// Width exponent from the curvature of mu(theta) = a + b theta + c theta^2: kappa =
 /// -mu''(0)/mu(0) = -2c/a, alpha = 1/(1 + kappa), and the paper's literal 1/(1 + |2c|)

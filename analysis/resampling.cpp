@@ -99,7 +99,9 @@ void attach_at(json& j, const std::string& path, const std::map<std::string, dou
 }  // namespace
 
 bool not_an_estimate(const std::string& k) {
-  if (k == "I_cut" || k == "z") return true;  // settings and grid heights carried beside the estimates
+  // settings and heights carried beside the estimates (grid rows; the reference height of the
+  // mu_eff fit with a height term, fixed at the nominal pass's)
+  if (k == "I_cut" || k == "z" || k == "z_ref") return true;
   for (const char* s : {"_fit_err", "_err", "_sys"})
     if (k.size() > std::string(s).size() && k.ends_with(s)) return true;
   return false;
@@ -212,6 +214,9 @@ std::map<std::string, double> paired_shift_errors(const std::vector<json>& base,
       if (it != b.end() && std::isfinite(v) && std::isfinite(it->second)) shifts[k].push_back(v - it->second);
     }
   }
+  // Only numbers with a shift in every pair: a jackknife over the resamples that happen to
+  // have one is not the jackknife of the whole window's shift.
+  std::erase_if(shifts, [&](const auto& s) { return s.second.size() != base.size(); });
   return jackknife_of_series(shifts);
 }
 

@@ -63,8 +63,8 @@ namespace sfs::analysis {
 /// Jackknife standard error of every number's shift between two passes over the same
 /// resamples (replicate i of both leaves out the same block), from the shifts themselves: the
 /// noise the two passes share cancels, and what is left is the noise of what differs between
-/// them (the cells one adds or drops, the same cells' values moved). Numbers finite in fewer
-/// than two pairs get none.
+/// them (the cells one adds or drops, the same cells' values moved). Only numbers finite in
+/// both passes of every pair (at least two) get one.
 [[nodiscard]] std::map<std::string, double> paired_shift_errors(const std::vector<nlohmann::json>& base,
                                                                 const std::vector<nlohmann::json>& other);
 

@@ -6,11 +6,12 @@
 // A variant's shift of q, Delta, is partly noise: the cells it adds, drops or moves carry
 // their own. Where the shift's paired error sigma_Delta is known (the same time block left
 // out of the nominal and the variant's passes, resampling.hpp), the shift counts as
-// sign(Delta) sqrt(max(0, Delta^2 - sigma_Delta^2)): Delta^2 - sigma_Delta^2 is the unbiased
-// estimate of the squared shift the choice would make without noise (Barlow 2002,
-// "Systematic errors: facts and fictions"), so a shift within its noise adds nothing that
-// the statistical error does not already hold, and a shift far beyond it counts almost
-// whole. The raw half-range is kept beside (raw_half_range).
+// sign(Delta) sqrt(max(0, Delta^2 - sigma_Delta^2)): Delta^2 - sigma_Delta^2 is unbiased for the
+// square of the shift the choice would make without noise (a shift consistent with its noise
+// is no systematic error: Barlow 2002, "Systematic errors: facts and fictions"), so a shift
+// within its noise adds nothing that the statistical error does not already hold, and one far
+// beyond it counts almost whole. The clipped square is biased high, its root low for shifts of
+// one or two sigma_Delta (design document 9.7). The raw half-range is kept beside.
 //   I_cut:          every value of analysis.I_cut_scan
 //   wall_margin:    nominal -1 d and +1 d
 //   surface_margin: nominal -1 d and +1 d
@@ -19,9 +20,8 @@
 //   sheet_width:    W(z) of the sheets free (log-log polynomial) instead of the power law
 //                   (or the converse)
 //   sheet_centre:   the centre x0(z) a straight line, and a polynomial of up to two degrees more
-// sigma_Delta is the time blocks' alone, not widened for their memory and not the tiles':
-// noise of the packing that the blocks cannot see stays in the systematic error, so the
-// budget still errs on the side of overstating.
+// sigma_Delta is the time blocks' alone, not widened for their memory and not the tiles': noise
+// of the packing that the blocks cannot see is never subtracted.
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>

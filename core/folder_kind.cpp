@@ -149,7 +149,7 @@ std::string made_by(FolderKind k) {
 
 bool is_member_name(const std::string& name, std::string_view prefix) {
   // Sweeps and ensembles number their members from 1 with std::to_string: no sign, no
-  // leading zero, at most 9 digits (an int).
+  // leading zero, and at most 9 digits, so that every K fits an int.
   if (!name.starts_with(prefix)) return false;
   const std::string_view k = std::string_view(name).substr(prefix.size());
   return !k.empty() && k.size() <= 9 && k.front() != '0' && k.find_first_not_of("0123456789") == std::string_view::npos;

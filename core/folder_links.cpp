@@ -54,10 +54,8 @@ bool is_tool_subfolder(std::string_view name) { return listed(name, {committed_f
 bool is_committed_output(std::string_view name) { return listed(name, {committed_files, committed_folders}); }
 
 bool is_member_preset_name(const std::string& name, const std::string& prefix) {
-  const std::string head = prefix + "-", tail = ".json";
-  if (name.size() <= head.size() + tail.size() || !name.starts_with(head) || !name.ends_with(tail)) return false;
-  const std::string k = name.substr(head.size(), name.size() - head.size() - tail.size());
-  return k.front() != '0' && std::all_of(k.begin(), k.end(), [](char c) { return c >= '0' && c <= '9'; });
+  constexpr std::string_view tail = ".json";
+  return name.ends_with(tail) && is_member_name(name.substr(0, name.size() - tail.size()), prefix + "-");
 }
 
 bool is_member_preset_file(const std::string& name) {

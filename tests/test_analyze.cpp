@@ -120,17 +120,30 @@ TEST(Analyze, ADriftOfMuWithHeightIsFoundAndNotTakenForCurvature) {
       s.W0 = 5.0, s.alpha = 0.4, s.kappa = 1.5, s.mu_height_slope = slope;
       const auto r = analysis::analyze_fields(test::sfs_flow_fields(s, p), p);
       const std::string where = std::string(grid.preset) + " slope " + std::to_string(slope);
-      const auto& h = r.nominal.mu_height;
-      ASSERT_TRUE(h.quadratic.ok) << where;
+      ASSERT_TRUE(r.nominal.mu_height.quadratic.ok) << where;
       EXPECT_NEAR(r.summary.at("mu_eff").at("height_slope").get<double>(), slope, 0.03 * std::fabs(slope)) << where;
+      // The reference height is the fitted cells' mean height, as the summary says.
+      const auto& c = r.nominal.cells;
+      double z_ref = 0;
+      int fitted = 0;
+      for (std::size_t k = 0; k < c.fitted.size(); ++k)
+        if (c.fitted[k] == 1.0) z_ref += r.nominal.grid.z[k / c.nx], ++fitted;
+      ASSERT_GT(fitted, 0) << where;
+      z_ref /= fitted;
+      EXPECT_NEAR(r.summary.at("mu_eff").at("z_ref").get<double>(), z_ref, 1e-9) << where;
       const double H = test::filling_height(p), origin = analysis::height_origin(p);
-      const double kappa_at_ref = s.mu0 * s.kappa / (s.mu0 + slope * (h.z_ref - origin - 0.5 * H));
+      const double kappa_at_ref = s.mu0 * s.kappa / (s.mu0 + slope * (z_ref - origin - 0.5 * H));
       const auto& w = r.summary.at("width_exponent");
       EXPECT_NEAR(w.at("kappa_fixed_height").get<double>(), kappa_at_ref, 0.03 * kappa_at_ref) << where;
       EXPECT_NEAR(w.at("alpha_fixed_height").get<double>(), 1.0 / (1.0 + w.at("kappa_fixed_height").get<double>()), 1e-12) << where;
       // Where the zone's |theta| falls with height, the quadratic alone is off by more than 3 %.
       if (grid.preset != std::string("cylindrical-paper")) {
         EXPECT_GT(std::fabs(w.at("kappa").get<double>() - s.kappa), 0.03 * s.kappa) << where;
+      }
+      // On the paper's linear grid the quadratic's kappa is off by more than the value itself
+      // (docs/design.md 9.5 quotes -2.5 and 5.0 for the true 1.5).
+      if (grid.preset == std::string("linear-paper")) {
+        EXPECT_GT(std::fabs(w.at("kappa").get<double>() - s.kappa), s.kappa) << where;
       }
     }
 }
@@ -328,6 +341,10 @@ TEST(Analyze, PairedShiftErrorsCancelTheNoiseBothPassesShare) {
   EXPECT_LT(e, 0.1 * std::sqrt(19.0) * 1.4);
   EXPECT_LT(e, analysis::jackknife_errors(base).at("/q") / 3.0);
   EXPECT_THROW((void)analysis::paired_shift_errors(base, std::vector<json>(3)), RuntimeError);
+  // A number missing from one pair has no paired error (its shift then counts whole).
+  auto gap = same;
+  gap[4] = json{{"other", 1.0}};
+  EXPECT_FALSE(analysis::paired_shift_errors(base, gap).contains("/q"));
 }
 
 TEST(Analyze, ARealSystematicShiftSurvivesItsNoise) {
