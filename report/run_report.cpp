@@ -238,6 +238,11 @@ std::string stat_sys(const json& o, const std::string& k) {
   return format_stat_sys(number_at(o, k), number_at(o, k + "_err"), number_at(o, k + "_sys"));
 }
 
+/// A number's statistical and systematic errors in quadrature (a missing one counts as 0).
+double combined_error(const json& o, const std::string& k) {
+  return std::hypot(number_at(o, k + "_err").value_or(0.0), number_at(o, k + "_sys").value_or(0.0));
+}
+
 /// The paper's findings on the form of the stress (its Fig. 2 in the linear cell, Fig. 4 in the
 /// cylinder), as this run measures them with both errors: sigma12/sigma33 and sigma13/sigma33
 /// about zero, sigma22/sigma33 about one, P'/P and mu_eff varying over the zone.
@@ -256,7 +261,7 @@ std::string sfs_form_findings(const json& s) {
   const auto varies = [&](const json& o) {
     const auto v = number_at(o, "variation");
     if (!v) return std::string("could not be measured");
-    const double e = std::hypot(number_at(o, "variation_err").value_or(0.0), number_at(o, "variation_sys").value_or(0.0));
+    const double e = combined_error(o, "variation");
     return "is " + stat_sys(o, "variation") + " of its largest value, " +
            (e > 0.0 && *v > 2.0 * e ? std::string("more") : std::string("not more")) + " than two combined errors from none";
   };
@@ -275,7 +280,7 @@ std::string height_drift_note(const json& s) {
   const json& mu = s.at("mu_eff");
   const auto g = number_at(mu, "height_slope");
   if (!g) return "";
-  const double e = std::hypot(number_at(mu, "height_slope_err").value_or(0.0), number_at(mu, "height_slope_sys").value_or(0.0));
+  const double e = combined_error(mu, "height_slope");
   std::string note = "At fixed θ, μ_eff drifts with height by " + stat_sys(mu, "height_slope") + " per d";
   if (e > 0.0) {
     const double gap = std::fabs(*g) / e;
@@ -342,8 +347,7 @@ json flow_notes(const Preset& p, const json& s) {
     // The difference of the two R^2 with its own error (it keeps their correlation),
     // statistical and systematic together.
     const double diff = number_at(ex, "interior_theta_minus_inertial").value_or(0.0);
-    const double e = std::hypot(number_at(ex, "interior_theta_minus_inertial_err").value_or(0.0),
-                                number_at(ex, "interior_theta_minus_inertial_sys").value_or(0.0));
+    const double e = combined_error(ex, "interior_theta_minus_inertial");
     const double gap = e > 0 ? diff / e : 0.0;
     std::string what = gap > 2.0    ? "μ_eff follows the sheet angle θ more closely than the inertial number, as in the paper's quasi-static flows"
                        : gap < -2.0 ? "μ_eff follows the inertial number more closely than θ: a rate-dependent, μ(I)-like flow, unlike the paper's"

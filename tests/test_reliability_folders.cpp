@@ -13,6 +13,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/folder_links.hpp"
 #include "core/folder_kind.hpp"
 #include "core/output_set.hpp"
 #include "core/provenance.hpp"
@@ -811,6 +812,11 @@ TEST(FolderNames, AMemberIsNamedAsItsSweepOrEnsembleNamesIt) {
   EXPECT_TRUE(sfs::is_member_name("member-3"));
   EXPECT_FALSE(sfs::is_member_name("realisation-03"));
   EXPECT_FALSE(sfs::is_member_name("run-3"));
+  // The members' presets a sweep or an ensemble keeps (.member-presets/member-K.json) follow the same rule.
+  EXPECT_TRUE(sfs::is_member_preset_file("member-2.json"));
+  EXPECT_TRUE(sfs::is_member_preset_file("realisation-14.json"));
+  for (const char* name : {"member-02.json", "member-0.json", "member-.json", "member-2.json.bak", "member-2", "realisation-1234567890.json"})
+    EXPECT_FALSE(sfs::is_member_preset_file(name)) << name;
 }
 
 TEST_F(FolderKinds, ARecordItsFilesContradictIsOneKindToEveryCommand) {
