@@ -9,6 +9,9 @@
 //      checkpoints kept);
 //   4. the engine alone on the settled packing (System::run, the bench_vs_lammps way);
 //   5. LAMMPS (Debian's lmp) on the settled packing for the same steps (unless --no-lammps);
+//   6. two copies of drive 2 at once on one thread each, one per core (with threads = 2):
+//      the throughput the two cores give a user's drive with no parallel overhead, which
+//      drive 2 on two threads is measured against;
 // in an order that turns each round (2-3-4-5, 3-4-5-2, ...), so that this machine's slow
 // minutes fall on every kind of run alike; a multiple of the kinds (the default: one round
 // per kind) puts each kind in every place equally often.
@@ -29,6 +32,7 @@
 #include <omp.h>
 #include <regex>
 #include <string>
+#include <thread>
 #include <unistd.h>
 #include <vector>
 
@@ -97,12 +101,28 @@ Timed simulate(const sfs::Preset& p, const fs::path& checkpoints, bool resume, b
   return t;
 }
 
+/// Two copies of the sampled drive at once, each on one thread of its own (one per core):
+/// their rates summed, in grain-steps per second.
+double two_sampled_copies(const sfs::Preset& p, const fs::path& dir, double grain_steps);
+
 /// A checkpoint folder holding only the settled packing, so that a resume starts the drive.
 fs::path settled_only(const fs::path& from, const fs::path& dir) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   fs::copy_file(from / "settled.ckpt", dir / "settled.ckpt");
   return dir;
+}
+
+double two_sampled_copies(const sfs::Preset& p, const fs::path& dir, double grain_steps) {
+  double seconds[2] = {0, 0};
+  const auto copy = [&](int c) {
+    omp_set_num_threads(1);  // this thread's team: a thread of its own starts with the default
+    seconds[c] = simulate(p, settled_only(dir / "whole", dir / ("copy" + std::to_string(c))), true, true).seconds;
+  };
+  std::thread other(copy, 1);
+  copy(0);
+  other.join();
+  return grain_steps / seconds[0] + grain_steps / seconds[1];
 }
 
 /// The engine alone, started as run_simulation starts a drive from the settled packing.
@@ -167,7 +187,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const int threads = args.size() > 2 ? positive("threads", args[2]) : 2;
-  const int kinds = with_lammps ? 4 : 3;
+  const bool with_copies = threads == 2;
+  const int kinds = 3 + (with_lammps ? 1 : 0) + (with_copies ? 1 : 0);
   if (rounds == 0) rounds = kinds;
   omp_set_num_threads(threads);
   sfs::log::set_quiet(true);
@@ -194,6 +215,7 @@ int main(int argc, char** argv) {
     Timed sampled, bare;
     double engine = 0;  ///< seconds
     double lammps = 0;  ///< grain-steps/s
+    double copies = 0;  ///< grain-steps/s of the two copies together
   };
   std::vector<Round> r(static_cast<std::size_t>(rounds));
   for (int k = 0; k < rounds; ++k) {
@@ -202,6 +224,13 @@ int main(int argc, char** argv) {
         case 0: x.sampled = simulate(p, settled_only(dir / "whole", dir / "sampled"), true, true); break;
         case 1: x.bare = simulate(p, settled_only(dir / "whole", dir / "bare"), true, false); break;
         case 2: x.engine = engine_seconds(settled, steps); break;
+        case 3:
+          if (with_copies) {
+            x.copies = two_sampled_copies(p, dir, grains * static_cast<double>(steps));
+            omp_set_num_threads(threads);
+            break;
+          }
+          [[fallthrough]];
         default: x.lammps = sfs::bench::lammps_rate(settled, threads, steps, dir, 0); break;
       }
   }
@@ -209,7 +238,7 @@ int main(int argc, char** argv) {
   // The preset's own run: settling, then its duration of driving, sampled in its window.
   const double window = (full.sampling.t_end - full.sampling.t_start) / full.run.duration;
   std::vector<double> sampled_rate, bare_rate, engine_rate, lammps_speed, share, share_inside, share_collect, vs_engine,
-      vs_lammps, settle;
+      vs_lammps, settle, copies_rate, vs_copies;
   for (const Round& x : r) {
     sampled_rate.push_back(rate(x.sampled.seconds) / 1e6);
     bare_rate.push_back(rate(x.bare.seconds) / 1e6);
@@ -218,6 +247,10 @@ int main(int argc, char** argv) {
     share_inside.push_back(100.0 * x.sampled.sampler_seconds / x.sampled.seconds);
     share_collect.push_back(100.0 * x.sampled.collect_seconds / x.sampled.seconds);
     vs_engine.push_back(x.engine / x.sampled.seconds);
+    if (with_copies) {
+      copies_rate.push_back(x.copies / 1e6);
+      vs_copies.push_back(rate(x.sampled.seconds) / x.copies);
+    }
     if (with_lammps) {
       lammps_speed.push_back(x.lammps / 1e6);
       vs_lammps.push_back(rate(x.engine) / x.lammps);
@@ -239,12 +272,17 @@ int main(int argc, char** argv) {
   std::printf("%-58s %s M grain-steps/s\n", "4. the engine alone (System::run)", spread(engine_rate, "%.2f").c_str());
   if (with_lammps)
     std::printf("%-58s %s M grain-steps/s\n", "5. LAMMPS on the settled packing", spread(lammps_speed, "%.2f").c_str());
+  if (with_copies)
+    std::printf("%-58s %s M grain-steps/s\n", "6. two copies of drive 2 at once, one thread each",
+                spread(copies_rate, "%.2f").c_str());
   std::printf("%-58s %s %%\n", "the sampler's share, 1 - t(3)/t(2) per round", spread(share, "%.1f").c_str());
   // Timed inside each sampled drive: free of the speed changes between drives, but blind to
   // what sampling costs the force loop (keeping each contact's force for the sampler).
   std::printf("%-58s %s %%\n", "the sampler's share, timed inside drive 2", spread(share_inside, "%.1f").c_str());
   std::printf("%-58s %s %%\n", "  of which collect_sample (the rest: add_sample)", spread(share_collect, "%.1f").c_str());
   std::printf("%-58s %s\n", "a sampled drive against the engine alone, rate (2)/(4)", spread(vs_engine, "%.3f").c_str());
+  if (with_copies)
+    std::printf("%-58s %s\n", "drive 2 on two threads against two copies, rate (2)/(6)", spread(vs_copies, "%.3f").c_str());
   if (with_lammps)
     std::printf("%-58s %s\n", "the engine alone against LAMMPS, rate (4)/(5)", spread(vs_lammps, "%.2f").c_str());
   std::printf("%-58s %s %%\n", "settling's share of the preset's run, from (1) - (2)", spread(settle, "%.1f").c_str());

@@ -1,13 +1,23 @@
 // Side-by-side speed of this engine and LAMMPS (Debian's lmp, gran/hertz/history) on the
 // same dense, sheared split-bottom packing with the paper's contact parameters and the
-// same skin and time step. Prints grain-steps per second for each and their ratios on
-// 1 thread/process and on 2, best of five rounds, each running both engines on both.
+// same skin and time step. Prints grain-steps per second for each on 1 thread/process and
+// on 2, and their ratios, as the medians of several rounds (this machine shares its cores,
+// and its speed changes from minute to minute: each round runs every case back to back, so
+// that a disturbed stretch hits both sides of a ratio alike).
 // Each round also runs two single-thread copies of each engine at once, one per core: the
 // throughput the two cores give this workload with no parallel overhead at all, the
 // ceiling a 2-thread run is measured against (on a machine whose memory throughput per
 // core drops when both cores work, or whose cores are shared, it sits below 2x one core).
-// Usage: bench_vs_lammps [grains=10000] [steps=3000] [ours [threads] | lammps [processes]]
+// And each round ends with a busy machine: another CPU-bound process (bench/busy_core.hpp)
+// takes a core while this engine runs as `sfsreport --threads 1` and `--threads 2` do
+// (through the team governor, sim/team_governor.hpp), and on two threads without it.
+// Usage: bench_vs_lammps [grains=10000] [steps=3000] [rounds=5]
+//        bench_vs_lammps GRAINS STEPS ours [threads]    this engine alone, with its timers
+//        bench_vs_lammps GRAINS STEPS lammps [procs]    LAMMPS alone (bench/ab_paired.sh)
+//        bench_vs_lammps GRAINS STEPS share [rounds]    2 threads against 2 copies, per round
+//        bench_vs_lammps GRAINS STEPS busy [rounds]     the busy-machine rounds alone
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -20,13 +30,17 @@
 #include <string>
 #include <thread>
 #include <unistd.h>
+#include <vector>
 
 #include "core/preset.hpp"
 #include "core/sha256.hpp"
 #include "sim/cell_builder.hpp"
+#include "bench/bench_args.hpp"
+#include "bench/busy_core.hpp"
 #include "bench/lammps_rate.hpp"
 #include "lammps/io.hpp"
 #include "sim/preset_checks.hpp"
+#include "sim/team_governor.hpp"
 
 namespace fs = std::filesystem;
 using sfs::sim::System;
@@ -94,7 +108,12 @@ System load_or_prepare(std::int64_t grains) {
   return d;
 }
 
-double our_rate(const System& base, int threads, std::int64_t steps, bool show_timers = false) {
+/// How a run of this engine is driven: System::run on a fixed team, or through the team
+/// governor as the tool's drive is (sfsreport --threads N).
+enum class Drive { fixed_team, governed };
+
+double our_rate(const System& base, int threads, std::int64_t steps, bool show_timers = false,
+                Drive drive = Drive::fixed_team) {
   omp_set_num_threads(threads);
   System s(base.config());
   s.particles() = base.particles();
@@ -104,7 +123,12 @@ double our_rate(const System& base, int threads, std::int64_t steps, bool show_t
   s.setup();
   s.run(200);  // warm caches and the thread pool
   const auto t0 = std::chrono::steady_clock::now();
-  s.run(steps);
+  if (drive == Drive::governed) {
+    sfs::sim::TeamGovernor team;  // restores the team of `threads` when it ends
+    team.run(s, steps);
+  } else {
+    s.run(steps);
+  }
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (show_timers) {
     // A digest of the final state: an A/B comparison of two builds shows whether a change
@@ -137,18 +161,67 @@ double two_copies_at_once(const Rate& rate) {
   return r[0] + r[1];
 }
 
+/// Each case's rate over the rounds, and its median.
+struct Rounds {
+  std::vector<double> rate;
+  [[nodiscard]] double median() const {
+    std::vector<double> v = rate;
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  }
+};
+
+/// The median of the rounds' own ratios a[r] / b[r].
+double median_ratio(const Rounds& a, const Rounds& b) {
+  Rounds q;
+  for (std::size_t r = 0; r < a.rate.size() && r < b.rate.size(); ++r) q.rate.push_back(a.rate[r] / b.rate[r]);
+  return q.median();
+}
+
+/// The busy-machine round: a core taken by another process while this engine runs as
+/// `--threads 1`, `--threads 2` and on two threads without the governor, each for
+/// busy_run_factor times the other runs' steps: the governor's first two probes (one of
+/// them on the losing team) are part of every run, as they are of a user's, and a run of a
+/// few seconds would weigh them as no user's run does.
+struct BusyRound {
+  static constexpr std::int64_t busy_run_factor = 4;
+  Rounds one, two_governed, two_fixed;
+  void run(const System& s, std::int64_t steps) {
+    steps *= busy_run_factor;
+    const sfs::bench::BusyCore busy;
+    one.rate.push_back(our_rate(s, 1, steps, false, Drive::governed));
+    two_governed.rate.push_back(our_rate(s, 2, steps, false, Drive::governed));
+    two_fixed.rate.push_back(our_rate(s, 2, steps));
+  }
+  void print() const {
+    std::printf("with another process on one core (runs of %lld x the steps, median of %zu rounds): --threads 1 %.2f, --threads 2 %.2f "
+                "(%.2f of --threads 1, the median of the rounds' ratios), 2 threads without the governor %.2f "
+                "(%.2f) M grain-steps/s\n",
+                static_cast<long long>(busy_run_factor), one.rate.size(), one.median() / 1e6, two_governed.median() / 1e6, median_ratio(two_governed, one),
+                two_fixed.median() / 1e6, median_ratio(two_fixed, one));
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::int64_t grains = argc > 1 ? std::atoll(argv[1]) : 10000;
-  const std::int64_t steps = argc > 2 ? std::atoll(argv[2]) : 3000;
+  const char* program = "bench_vs_lammps";
+  const std::int64_t grains = argc > 1 ? sfs::bench::positive_argument(program, "grains", argv[1]) : 10000;
+  const std::int64_t steps = argc > 2 ? sfs::bench::positive_argument(program, "steps", argv[2]) : 3000;
+  const std::string mode = argc > 3 && !std::isdigit(static_cast<unsigned char>(argv[3][0])) ? argv[3] : "all";
+  if (mode != "all" && mode != "ours" && mode != "lammps" && mode != "share" && mode != "busy") {
+    std::fprintf(stderr, "%s: unknown mode '%s' (ours, lammps, share, busy, or a round count)\n", program, argv[3]);
+    return 2;
+  }
   // "ours": this engine only, on 1 and 2 threads (or only on the thread count given after
   // it), with its timers (for profiling: `perf record -D <ms>` past the preparation).
-  const bool ours_only = argc > 3 && std::string(argv[3]) == "ours";
   // "lammps": LAMMPS only, once, on 1 and 2 processes or on the count given after it (for a
   // paired comparison with "ours" on the other core: bench/ab_paired.sh).
-  const bool lammps_only = argc > 3 && std::string(argv[3]) == "lammps";
-  const int only_threads = argc > 4 ? std::atoi(argv[4]) : 0;
+  const int only_threads = (mode == "ours" || mode == "lammps") && argc > 4 ? sfs::bench::positive_argument(program, "threads", argv[4]) : 0;
+  const char* rounds_text = mode == "all" ? (argc > 3 ? argv[3] : nullptr) : (argc > 4 ? argv[4] : nullptr);
+  const int rounds = mode == "ours" || mode == "lammps" || rounds_text == nullptr
+                         ? 5 : sfs::bench::positive_argument(program, "rounds", rounds_text);
   const fs::path dir = fs::temp_directory_path() / ("sfs_bench_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::cerr << "preparing a sheared packing of " << grains << " grains...\n";
@@ -157,12 +230,7 @@ int main(int argc, char** argv) {
               s.free_grains(), s.particles().size() - s.free_grains(),
               static_cast<long long>(s.last_stats().contacts), s.config().dt, s.config().skin,
               s.config().law.kn);
-  std::printf("%-28s %16s %16s %8s\n", "threads/processes", "sfsreport [M/s]", "LAMMPS [M/s]", "ratio");
-  // Best of five, all four runs of a round back to back (this engine and LAMMPS, on 1 and
-  // on 2): this machine shares its cores, the best run is the least disturbed, and a
-  // disturbed stretch then hits both sides of a ratio alike.
-  constexpr int repeats = 5;
-  if (ours_only) {
+  if (mode == "ours") {
     std::fprintf(stderr, "prepared; running this engine alone\n");
     for (int t = 1; t <= std::min(2, omp_get_num_procs()); ++t)
       if (only_threads == 0 || t == only_threads)
@@ -170,7 +238,7 @@ int main(int argc, char** argv) {
     fs::remove_all(dir);
     return 0;
   }
-  if (lammps_only) {
+  if (mode == "lammps") {
     std::fprintf(stderr, "prepared; running LAMMPS alone\n");
     for (int t = 1; t <= std::min(2, omp_get_num_procs()); ++t)
       if (only_threads == 0 || t == only_threads)
@@ -178,28 +246,62 @@ int main(int argc, char** argv) {
     fs::remove_all(dir);
     return 0;
   }
+  if (mode == "share") {
+    // This engine's 2 threads against its 2 copies, alternating which runs first: the
+    // paired measure of item 1 for an A/B of two builds.
+    Rounds two, copies;
+    for (int r = 0; r < rounds; ++r) {
+      const auto run_two = [&] { two.rate.push_back(our_rate(s, 2, steps)); };
+      const auto run_copies = [&] { copies.rate.push_back(two_copies_at_once([&](int) { return our_rate(s, 1, steps); })); };
+      if (r % 2) run_copies(), run_two(); else run_two(), run_copies();
+      std::printf("round %d: 2 threads %.2f, 2 copies of 1 %.2f M grain-steps/s, share %.3f\n", r + 1,
+                  two.rate.back() / 1e6, copies.rate.back() / 1e6, two.rate.back() / copies.rate.back());
+    }
+    std::printf("2 threads as a share of 2 copies at once: %.3f (median of %d rounds' ratios; medians %.2f and %.2f)\n",
+                median_ratio(two, copies), rounds, two.median() / 1e6, copies.median() / 1e6);
+    fs::remove_all(dir);
+    return 0;
+  }
+  BusyRound busy;
+  if (mode == "busy") {
+    for (int r = 0; r < rounds; ++r) busy.run(s, steps);
+    busy.print();
+    fs::remove_all(dir);
+    return 0;
+  }
   // [1]: 1 thread/process, [2]: 2, [0]: two single-thread copies at once.
-  double ours[3] = {0, 0, 0}, ref[3] = {0, 0, 0};
+  Rounds ours[3], ref[3];
   const fs::path copy_dir[2] = {dir / "copy0", dir / "copy1"};
   for (const auto& d : copy_dir) fs::create_directories(d);
-  for (int r = 0; r < repeats; ++r) {
+  for (int r = 0; r < rounds; ++r) {
     for (int t : {1, 2}) {
-      ours[t] = std::max(ours[t], our_rate(s, t, steps));
-      ref[t] = std::max(ref[t], sfs::bench::lammps_rate(s, t, steps, dir));
+      ours[t].rate.push_back(our_rate(s, t, steps));
+      ref[t].rate.push_back(sfs::bench::lammps_rate(s, t, steps, dir));
     }
-    ours[0] = std::max(ours[0], two_copies_at_once([&](int) { return our_rate(s, 1, steps); }));
-    ref[0] = std::max(ref[0], two_copies_at_once([&](int c) { return sfs::bench::lammps_rate(s, 1, steps, copy_dir[c]); }));
+    ours[0].rate.push_back(two_copies_at_once([&](int) { return our_rate(s, 1, steps); }));
+    ref[0].rate.push_back(two_copies_at_once([&](int c) { return sfs::bench::lammps_rate(s, 1, steps, copy_dir[c]); }));
+    busy.run(s, steps);
+    std::printf("round %d: sfsreport 1 %.2f, 2 %.2f, 2 copies %.2f; LAMMPS 1 %.2f, 2 %.2f, 2 copies %.2f; "
+                "busy: --threads 1 %.2f, --threads 2 %.2f, 2 without the governor %.2f\n",
+                r + 1, ours[1].rate.back() / 1e6, ours[2].rate.back() / 1e6, ours[0].rate.back() / 1e6,
+                ref[1].rate.back() / 1e6, ref[2].rate.back() / 1e6, ref[0].rate.back() / 1e6,
+                busy.one.rate.back() / 1e6, busy.two_governed.rate.back() / 1e6, busy.two_fixed.rate.back() / 1e6);
   }
+  std::printf("medians of %d rounds:\n", rounds);
+  std::printf("%-28s %16s %16s %8s\n", "threads/processes", "sfsreport [M/s]", "LAMMPS [M/s]", "ratio");
   for (int t : {1, 2})
-    std::printf("%-28d %16.2f %16.2f %8.2f\n", t, ours[t] / 1e6, ref[t] / 1e6, ours[t] / ref[t]);
-  std::printf("%-28s %16.2f %16.2f %8.2f\n", "2 copies of 1, at once", ours[0] / 1e6, ref[0] / 1e6,
-              ours[0] / ref[0]);
-  std::printf("speed-up 1 -> 2 threads/processes: sfsreport %.2f, LAMMPS %.2f\n", ours[2] / ours[1],
-              ref[2] / ref[1]);
+    std::printf("%-28d %16.2f %16.2f %8.2f\n", t, ours[t].median() / 1e6, ref[t].median() / 1e6,
+                median_ratio(ours[t], ref[t]));
+  std::printf("%-28s %16.2f %16.2f %8.2f\n", "2 copies of 1, at once", ours[0].median() / 1e6,
+              ref[0].median() / 1e6, median_ratio(ours[0], ref[0]));
+  std::printf("(ratio: the median of the rounds' own ratios)\n");
+  std::printf("speed-up 1 -> 2 threads/processes: sfsreport %.2f, LAMMPS %.2f\n", median_ratio(ours[2], ours[1]),
+              median_ratio(ref[2], ref[1]));
   std::printf("two cores' throughput (2 copies at once) over 1: sfsreport %.2f, LAMMPS %.2f\n",
-              ours[0] / ours[1], ref[0] / ref[1]);
+              median_ratio(ours[0], ours[1]), median_ratio(ref[0], ref[1]));
   std::printf("2 threads/processes as a share of 2 copies at once: sfsreport %.2f, LAMMPS %.2f\n",
-              ours[2] / ours[0], ref[2] / ref[0]);
+              median_ratio(ours[2], ours[0]), median_ratio(ref[2], ref[0]));
+  busy.print();
   fs::remove_all(dir);
   return 0;
 }

@@ -24,8 +24,11 @@ void TeamChoice::measured(double seconds_per_step) {
     case Phase::probe_single: {
       chosen_ = seconds_per_step < full_time_ ? 1 : full_;
       chosen_time_ = std::min(seconds_per_step, full_time_);
-      // A full team far ahead (the machine is ours): probe less and less often.
-      backoff_ = full_time_ * wide_margin < seconds_per_step ? std::min(backoff_ + 1, max_backoff) : 0;
+      // One team far ahead, the same as last time (the machine is ours, or another process
+      // keeps a core busy): probe less and less often, for each probe of the losing team costs.
+      const bool wide = full_time_ * wide_margin < seconds_per_step || seconds_per_step * wide_margin < full_time_;
+      backoff_ = wide && chosen_ == last_wide_ ? std::min(backoff_ + 1, max_backoff) : 0;
+      last_wide_ = wide ? chosen_ : 0;
       phase_ = Phase::run_chosen;
       return;
     }
@@ -60,7 +63,9 @@ void TeamGovernor::run(System& s, std::int64_t steps) {
       stretch_seconds_ = 0.0, stretch_steps_ = 0;
       omp_set_num_threads(threads_);
     }
-    const std::int64_t n = std::min(steps, left_in_stretch_);
+    // At most a probe's length at a time, so that a long call can still see the machine
+    // change under it and end the stretch (the caller's calls may be of any length).
+    const std::int64_t n = std::min({steps, left_in_stretch_, TeamChoice::probe_steps});
     const auto start = std::chrono::steady_clock::now();
     s.run(n);
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -68,8 +73,8 @@ void TeamGovernor::run(System& s, std::int64_t steps) {
     stretch_steps_ += n;
     steps -= n, left_in_stretch_ -= n, steps_ += n;
     if (threads_ == 1) single_steps_ += n;
-    // A run of a few steps says little about the machine: only one of a probe's length or more
-    // may end the stretch early.
+    // A run of a few steps says little about the machine: only one of a quarter probe's length
+    // or more, once a probe's length of the stretch has run, may end the stretch early.
     if (left_in_stretch_ > 0 && stretch_steps_ >= TeamChoice::probe_steps &&
         choice_.machine_changed(took / static_cast<double>(n)) && n * 4 >= TeamChoice::probe_steps) {
       choice_.end_stretch();

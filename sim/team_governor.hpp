@@ -4,8 +4,8 @@
 // team of two waits for its slower thread at every step and can run slower than one thread.
 // Any thread count gives the same bits, so the team may change between any two steps. Every so
 // often the governor times a stretch of steps on the full team and one on a single thread, and
-// runs on with the faster; while the full team keeps winning by a wide margin it probes less
-// and less often, so that an idle machine loses little to the probes.
+// runs on with the faster; while the same team keeps winning by a wide margin it probes less
+// and less often, so that neither an idle machine nor a busy one loses much to the probes.
 #include <chrono>
 #include <cstdint>
 
@@ -37,8 +37,8 @@ public:
   [[nodiscard]] int chosen() const { return chosen_; }
 
   /// Steps of each probe; the stretch run on the chosen team between probes starts at
-  /// exploit_probes probes' worth and doubles (up to max_backoff times) while the full team
-  /// wins by more than wide_margin.
+  /// exploit_probes probes' worth and doubles (up to max_backoff times) while the same team
+  /// wins by more than wide_margin (once to choose it, then again to double).
   static constexpr std::int64_t probe_steps = 200;
   static constexpr std::int64_t exploit_probes = 20;
   static constexpr int max_backoff = 5;
@@ -54,6 +54,9 @@ private:
   Phase phase_ = Phase::probe_full;
   double full_time_ = 0.0, chosen_time_ = 0.0;
   int backoff_ = 0;
+  /// The team that won the last comparison by a wide margin (0: it was close); before the
+  /// first, the full team, as on an idle machine.
+  int last_wide_ = full_;
 };
 
 /// Runs s's steps on the team TeamChoice picks (a full team of omp_get_max_threads() at

@@ -28,7 +28,7 @@ System pile() {
 
 }  // namespace
 
-TEST(TeamGovernor, ChoosesTheFasterTeamAndProbesLessWhileTheFullTeamWinsWide) {
+TEST(TeamGovernor, ChoosesTheFasterTeamAndProbesLessWhileOneTeamWinsWide) {
   using sfs::sim::TeamChoice;
   TeamChoice c(2);
   // Probe the full team, then one thread, then run on the faster.
@@ -63,6 +63,19 @@ TEST(TeamGovernor, ChoosesTheFasterTeamAndProbesLessWhileTheFullTeamWinsWide) {
   EXPECT_FALSE(c.machine_changed(2.9e-3));  // within 1.5 of the single thread's 2e-3
   EXPECT_TRUE(c.machine_changed(3.1e-3));
   c.end_stretch();
+  // The other process stays: one thread keeps winning wide, and the probes come less and
+  // less often again (each probe of two threads on the shared core costs).
+  for (int k = 0; k < 10; ++k) {
+    c.measured(5.0e-3), c.measured(2.0e-3);
+    EXPECT_EQ(c.next().threads, 1);
+    longest = c.next().steps;
+    c.measured(2.0e-3);
+  }
+  EXPECT_EQ(longest, TeamChoice::probe_steps * TeamChoice::exploit_probes << TeamChoice::max_backoff);
+  // A close race: back to frequent probes.
+  c.measured(2.0e-3), c.measured(2.1e-3);
+  EXPECT_EQ(c.next().steps, TeamChoice::probe_steps * TeamChoice::exploit_probes);
+  c.measured(2.0e-3);
   EXPECT_EQ(c.next().threads, 2);
   EXPECT_EQ(c.next().steps, TeamChoice::probe_steps);
   EXPECT_FALSE(c.machine_changed(1.0));  // a probe runs whole
