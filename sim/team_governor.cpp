@@ -71,12 +71,16 @@ void TeamGovernor::run(System& s, std::int64_t steps) {
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     stretch_seconds_ += took;
     stretch_steps_ += n;
+    window_seconds_ += took, window_steps_ += n;
     steps -= n, left_in_stretch_ -= n, steps_ += n;
     if (threads_ == 1) single_steps_ += n;
-    // A run of a few steps says little about the machine: only one of a quarter probe's length
-    // or more, once a probe's length of the stretch has run, may end the stretch early.
-    if (left_in_stretch_ > 0 && stretch_steps_ >= TeamChoice::probe_steps &&
-        choice_.machine_changed(took / static_cast<double>(n)) && n * 4 >= TeamChoice::probe_steps) {
+    // The machine is judged over windows of two probes' length, whatever the calls' lengths: a
+    // shorter stretch of time says little on a shared machine, whose speed swings from one
+    // second to the next, and each false alarm costs a probe of the losing team.
+    const bool judged = window_steps_ >= 2 * TeamChoice::probe_steps;
+    const double window_per_step = window_seconds_ / static_cast<double>(window_steps_);
+    if (judged || left_in_stretch_ == 0) window_seconds_ = 0.0, window_steps_ = 0;
+    if (left_in_stretch_ > 0 && judged && choice_.machine_changed(window_per_step)) {
       choice_.end_stretch();
       left_in_stretch_ = 0;
     } else if (left_in_stretch_ == 0) {

@@ -69,7 +69,7 @@ public:
   TeamGovernor& operator=(const TeamGovernor&) = delete;
 
   /// s.run(steps), in stretches on the teams chosen for them; a stretch on the chosen team is
-  /// cut short when one of the runs that make it up is much slower than the probe was.
+  /// cut short when a window of two probes' length in it runs much slower than the probe did.
   void run(System& s, std::int64_t steps);
   /// One step (System::step) on the current team.
   void step(System& s) { run(s, 1); }
@@ -85,6 +85,8 @@ private:
   int threads_ = 1;                   ///< the current stretch's team
   double stretch_seconds_ = 0.0;      ///< time spent in the current stretch so far
   std::int64_t stretch_steps_ = 0;
+  double window_seconds_ = 0.0;       ///< the current stretch's steps since it was last judged
+  std::int64_t window_steps_ = 0;
   std::int64_t single_steps_ = 0, steps_ = 0;
 };
 
