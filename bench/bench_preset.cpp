@@ -12,7 +12,7 @@
 //   6. two copies of drive 2 at once on one thread each, one per core (with threads = 2):
 //      the throughput the two cores give a user's drive with no parallel overhead, which
 //      drive 2 on two threads is measured against;
-// in an order that turns each round (2-3-4-5, 3-4-5-2, ...), so that this machine's slow
+// in an order that turns each round (2-3-4-6-5, 3-4-6-5-2, ...), so that this machine's slow
 // minutes fall on every kind of run alike; a multiple of the kinds (the default: one round
 // per kind) puts each kind in every place equally often.
 // The ratios are formed within each round (runs a minute apart) and summarised as median,
@@ -24,6 +24,7 @@
 // Usage: bench_preset [preset=linear] [drive_t0=10] [threads=2] [--rounds=N] [--no-lammps]
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <memory>
 #include <cstdio>
 #include <cstdlib>
@@ -115,13 +116,20 @@ fs::path settled_only(const fs::path& from, const fs::path& dir) {
 
 double two_sampled_copies(const sfs::Preset& p, const fs::path& dir, double grain_steps) {
   double seconds[2] = {0, 0};
+  std::exception_ptr failed[2];
   const auto copy = [&](int c) {
-    omp_set_num_threads(1);  // this thread's team: a thread of its own starts with the default
-    seconds[c] = simulate(p, settled_only(dir / "whole", dir / ("copy" + std::to_string(c))), true, true).seconds;
+    try {
+      omp_set_num_threads(1);  // this thread's team: a thread of its own starts with the default
+      seconds[c] = simulate(p, settled_only(dir / "whole", dir / ("copy" + std::to_string(c))), true, true).seconds;
+    } catch (...) {
+      failed[c] = std::current_exception();  // rethrown on the main thread, after the join
+    }
   };
   std::thread other(copy, 1);
   copy(0);
   other.join();
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
   return grain_steps / seconds[0] + grain_steps / seconds[1];
 }
 

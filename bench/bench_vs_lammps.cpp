@@ -11,7 +11,7 @@
 // And each round ends with a busy machine: another CPU-bound process (bench/busy_core.hpp)
 // takes a core while this engine runs as `sfsreport --threads 1` and `--threads 2` do
 // (through the team governor, sim/team_governor.hpp), and on two threads without it.
-// Usage: bench_vs_lammps [grains=10000] [steps=3000] [rounds=5]
+// Usage: bench_vs_lammps [grains=10000] [steps=3000] [rounds=5 | all [rounds=5]]
 //        bench_vs_lammps GRAINS STEPS ours [threads]    this engine alone, with its timers
 //        bench_vs_lammps GRAINS STEPS lammps [procs]    LAMMPS alone (bench/ab_paired.sh)
 //        bench_vs_lammps GRAINS STEPS share [rounds]    2 threads against 2 copies, per round
@@ -209,9 +209,11 @@ int main(int argc, char** argv) {
   const char* program = "bench_vs_lammps";
   const std::int64_t grains = argc > 1 ? sfs::bench::positive_argument(program, "grains", argv[1]) : 10000;
   const std::int64_t steps = argc > 2 ? sfs::bench::positive_argument(program, "steps", argv[2]) : 3000;
-  const std::string mode = argc > 3 && !std::isdigit(static_cast<unsigned char>(argv[3][0])) ? argv[3] : "all";
+  // The third argument is a mode or, for the whole bench, its round count.
+  const bool mode_given = argc > 3 && !std::isdigit(static_cast<unsigned char>(argv[3][0]));
+  const std::string mode = mode_given ? argv[3] : "all";
   if (mode != "all" && mode != "ours" && mode != "lammps" && mode != "share" && mode != "busy") {
-    std::fprintf(stderr, "%s: unknown mode '%s' (ours, lammps, share, busy, or a round count)\n", program, argv[3]);
+    std::fprintf(stderr, "%s: unknown mode '%s' (all, ours, lammps, share, busy, or a round count)\n", program, argv[3]);
     return 2;
   }
   // "ours": this engine only, on 1 and 2 threads (or only on the thread count given after
@@ -219,7 +221,11 @@ int main(int argc, char** argv) {
   // "lammps": LAMMPS only, once, on 1 and 2 processes or on the count given after it (for a
   // paired comparison with "ours" on the other core: bench/ab_paired.sh).
   const int only_threads = (mode == "ours" || mode == "lammps") && argc > 4 ? sfs::bench::positive_argument(program, "threads", argv[4]) : 0;
-  const char* rounds_text = mode == "all" ? (argc > 3 ? argv[3] : nullptr) : (argc > 4 ? argv[4] : nullptr);
+  if (only_threads > 2) {
+    std::fprintf(stderr, "%s: %s runs on 1 or 2 threads/processes, not %d\n", program, mode.c_str(), only_threads);
+    return 2;
+  }
+  const char* rounds_text = mode_given ? (argc > 4 ? argv[4] : nullptr) : (argc > 3 ? argv[3] : nullptr);
   const int rounds = mode == "ours" || mode == "lammps" || rounds_text == nullptr
                          ? 5 : sfs::bench::positive_argument(program, "rounds", rounds_text);
   const fs::path dir = fs::temp_directory_path() / ("sfs_bench_" + std::to_string(::getpid()));

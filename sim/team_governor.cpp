@@ -27,7 +27,7 @@ void TeamChoice::measured(double seconds_per_step) {
       // One team far ahead, the same as last time (the machine is ours, or another process
       // keeps a core busy): probe less and less often, for each probe of the losing team costs.
       const bool wide = full_time_ * wide_margin < seconds_per_step || seconds_per_step * wide_margin < full_time_;
-      backoff_ = wide && chosen_ == last_wide_ ? std::min(backoff_ + 1, max_backoff) : 0;
+      backoff_ = wide && chosen_ == last_wide_ ? std::min(backoff_ + 1, chosen_ == 1 ? max_single_backoff : max_backoff) : 0;
       last_wide_ = wide ? chosen_ : 0;
       phase_ = Phase::run_chosen;
       return;
@@ -71,17 +71,13 @@ void TeamGovernor::run(System& s, std::int64_t steps) {
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     stretch_seconds_ += took;
     stretch_steps_ += n;
-    window_seconds_ += took, window_steps_ += n;
     steps -= n, left_in_stretch_ -= n, steps_ += n;
     if (threads_ == 1) single_steps_ += n;
-    // The machine is judged over windows of two probes' length, whatever the calls' lengths: a
-    // shorter stretch of time says little on a shared machine, whose speed swings from one
-    // second to the next, and each false alarm costs a probe of the losing team.
-    const bool judged = window_steps_ >= 2 * TeamChoice::probe_steps;
-    const double window_per_step = window_seconds_ / static_cast<double>(window_steps_);
-    if (judged || left_in_stretch_ == 0) window_seconds_ = 0.0, window_steps_ = 0;
-    if (left_in_stretch_ > 0 && judged && choice_.machine_changed(window_per_step)) {
+    const double judged = window_.add(took, n);
+    if (left_in_stretch_ == 0) window_.restart();
+    if (left_in_stretch_ > 0 && judged > 0.0 && choice_.machine_changed(judged)) {
       choice_.end_stretch();
+      window_.restart();
       left_in_stretch_ = 0;
     } else if (left_in_stretch_ == 0) {
       choice_.measured(stretch_seconds_ / static_cast<double>(stretch_steps_));

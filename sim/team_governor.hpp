@@ -37,11 +37,16 @@ public:
   [[nodiscard]] int chosen() const { return chosen_; }
 
   /// Steps of each probe; the stretch run on the chosen team between probes starts at
-  /// exploit_probes probes' worth and doubles (up to max_backoff times) while the same team
-  /// wins by more than wide_margin (once to choose it, then again to double).
+  /// exploit_probes probes' worth and doubles while the same team keeps winning by more than
+  /// wide_margin (a first win of the full team counts as such: an idle machine is the usual
+  /// case): up to max_backoff times for the full team, max_single_backoff times for one thread.
+  /// One thread's stretches stay shorter because nothing in them shows the other process
+  /// leaving (one thread does not slow down when a core frees up): a freed machine runs on
+  /// one thread for at most 16000 steps.
   static constexpr std::int64_t probe_steps = 200;
   static constexpr std::int64_t exploit_probes = 20;
   static constexpr int max_backoff = 5;
+  static constexpr int max_single_backoff = 2;
   static constexpr double wide_margin = 1.3;
   /// A stretch on the chosen team ends early when a part of it is this much slower than the
   /// chosen team's probe (another process took a core meanwhile).
@@ -59,6 +64,30 @@ private:
   int last_wide_ = full_;
 };
 
+/// The chosen team's time per step over windows of at least two probes' length, whatever the
+/// lengths of the runs that make them up: a shorter stretch of time says little on a shared
+/// machine, whose speed swings from one second to the next, and each false alarm costs a
+/// probe of the losing team.
+class JudgedWindow {
+public:
+  static constexpr std::int64_t steps = 2 * TeamChoice::probe_steps;
+  /// Adds a run of n steps in the given seconds; returns the window's seconds per step once
+  /// it holds at least `steps` steps (and starts a new window), else a negative number.
+  double add(double seconds, std::int64_t n) {
+    seconds_ += seconds, steps_ += n;
+    if (steps_ < steps) return -1.0;
+    const double per_step = seconds_ / static_cast<double>(steps_);
+    restart();
+    return per_step;
+  }
+  /// A new stretch starts a new window.
+  void restart() { seconds_ = 0.0, steps_ = 0; }
+
+private:
+  double seconds_ = 0.0;
+  std::int64_t steps_ = 0;
+};
+
 /// Runs s's steps on the team TeamChoice picks (a full team of omp_get_max_threads() at
 /// construction; with one thread it only runs). Restores that team when it dies.
 class TeamGovernor {
@@ -69,7 +98,7 @@ public:
   TeamGovernor& operator=(const TeamGovernor&) = delete;
 
   /// s.run(steps), in stretches on the teams chosen for them; a stretch on the chosen team is
-  /// cut short when a window of two probes' length in it runs much slower than the probe did.
+  /// cut short when a window (JudgedWindow) of it runs much slower than the probe did.
   void run(System& s, std::int64_t steps);
   /// One step (System::step) on the current team.
   void step(System& s) { run(s, 1); }
@@ -85,8 +114,7 @@ private:
   int threads_ = 1;                   ///< the current stretch's team
   double stretch_seconds_ = 0.0;      ///< time spent in the current stretch so far
   std::int64_t stretch_steps_ = 0;
-  double window_seconds_ = 0.0;       ///< the current stretch's steps since it was last judged
-  std::int64_t window_steps_ = 0;
+  JudgedWindow window_;               ///< the current stretch's steps since it was last judged
   std::int64_t single_steps_ = 0, steps_ = 0;
 };
 

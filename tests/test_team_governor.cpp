@@ -64,14 +64,21 @@ TEST(TeamGovernor, ChoosesTheFasterTeamAndProbesLessWhileOneTeamWinsWide) {
   EXPECT_TRUE(c.machine_changed(3.1e-3));
   c.end_stretch();
   // The other process stays: one thread keeps winning wide, and the probes come less and
-  // less often again (each probe of two threads on the shared core costs).
+  // less often again (each probe of two threads on the shared core costs), though not as
+  // rarely as the full team's (nothing on one thread shows the other process leaving).
   for (int k = 0; k < 10; ++k) {
     c.measured(5.0e-3), c.measured(2.0e-3);
     EXPECT_EQ(c.next().threads, 1);
     longest = c.next().steps;
     c.measured(2.0e-3);
   }
-  EXPECT_EQ(longest, TeamChoice::probe_steps * TeamChoice::exploit_probes << TeamChoice::max_backoff);
+  EXPECT_EQ(longest, TeamChoice::probe_steps * TeamChoice::exploit_probes << TeamChoice::max_single_backoff);
+  EXPECT_LT(TeamChoice::max_single_backoff, TeamChoice::max_backoff);
+  // The other process leaves: the full team wins wide, and its stretches start short again.
+  c.measured(1.0e-3), c.measured(2.0e-3);
+  EXPECT_EQ(c.next().threads, 2);
+  EXPECT_EQ(c.next().steps, TeamChoice::probe_steps * TeamChoice::exploit_probes);
+  c.measured(1.0e-3);
   // A close race: back to frequent probes.
   c.measured(2.0e-3), c.measured(2.1e-3);
   EXPECT_EQ(c.next().steps, TeamChoice::probe_steps * TeamChoice::exploit_probes);
@@ -82,6 +89,22 @@ TEST(TeamGovernor, ChoosesTheFasterTeamAndProbesLessWhileOneTeamWinsWide) {
   // A full team of one only runs.
   TeamChoice one(1);
   EXPECT_EQ(one.next().threads, 1);
+}
+
+TEST(TeamGovernor, JudgesTheMachineOverWindowsOfTwoProbesHoweverTheRunsFall) {
+  using sfs::sim::JudgedWindow;
+  JudgedWindow w;
+  // Runs shorter than the window add up; the window's time per step comes once it is full.
+  EXPECT_LT(w.add(0.15, 150), 0.0);
+  EXPECT_LT(w.add(0.15, 150), 0.0);
+  EXPECT_DOUBLE_EQ(w.add(0.30, 150), 0.6 / 450.0);
+  // Then a new window: one long run fills it at once.
+  EXPECT_DOUBLE_EQ(w.add(0.8, JudgedWindow::steps), 0.8 / JudgedWindow::steps);
+  // A new stretch starts an empty window: nothing carries over.
+  EXPECT_LT(w.add(5.0, 300), 0.0);
+  w.restart();
+  EXPECT_LT(w.add(0.1, 300), 0.0);
+  EXPECT_DOUBLE_EQ(w.add(0.1, 100), 0.2 / 400.0);
 }
 
 TEST(TeamGovernor, ChangingTheTeamBetweenStepsKeepsTheBits) {
