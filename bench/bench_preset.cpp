@@ -102,10 +102,6 @@ Timed simulate(const sfs::Preset& p, const fs::path& checkpoints, bool resume, b
   return t;
 }
 
-/// Two copies of the sampled drive at once, each on one thread of its own (one per core):
-/// their rates summed, in grain-steps per second.
-double two_sampled_copies(const sfs::Preset& p, const fs::path& dir, double grain_steps);
-
 /// A checkpoint folder holding only the settled packing, so that a resume starts the drive.
 fs::path settled_only(const fs::path& from, const fs::path& dir) {
   fs::remove_all(dir);
@@ -114,6 +110,8 @@ fs::path settled_only(const fs::path& from, const fs::path& dir) {
   return dir;
 }
 
+/// Two copies of the sampled drive at once, each on one thread of its own (one per core):
+/// their rates summed, in grain-steps per second.
 double two_sampled_copies(const sfs::Preset& p, const fs::path& dir, double grain_steps) {
   double seconds[2] = {0, 0};
   std::exception_ptr failed[2];
@@ -146,12 +144,10 @@ double engine_seconds(const System& settled, std::int64_t steps) {
 /// Median, minimum and maximum of a few figures, as "median (min-max)".
 std::string spread(std::vector<double> v, const char* fmt) {
   std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  const double median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
   char buf[128];
-  std::snprintf(buf, sizeof buf, fmt, median);
+  std::snprintf(buf, sizeof buf, fmt, sfs::bench::median(v));
   std::string out = buf;
-  if (n > 1) {
+  if (v.size() > 1) {
     out += " (";
     std::snprintf(buf, sizeof buf, fmt, v.front());
     out += buf;

@@ -164,12 +164,7 @@ double two_copies_at_once(const Rate& rate) {
 /// Each case's rate over the rounds, and its median.
 struct Rounds {
   std::vector<double> rate;
-  [[nodiscard]] double median() const {
-    std::vector<double> v = rate;
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  }
+  [[nodiscard]] double median() const { return sfs::bench::median(rate); }
 };
 
 /// The median of the rounds' own ratios a[r] / b[r].

@@ -12,12 +12,12 @@ namespace sfs::bench {
 
 class BusyCore {
 public:
-  BusyCore() : parent(::getpid()), pid_(::fork()) {
+  BusyCore() : parent_(::getpid()), pid_(::fork()) {
     if (pid_ < 0) throw std::runtime_error("cannot fork the busy-loop process");
     if (pid_ == 0) {
       // Gone with the bench, however it ends (a kill -9 runs no destructor).
       ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-      if (::getppid() != parent) ::_exit(0);
+      if (::getppid() != parent_) ::_exit(0);
       // Only a loop on a volatile: nothing that is unsafe after fork in a threaded parent.
       volatile unsigned long spin = 0;
       for (;;) spin = spin + 1;
@@ -32,7 +32,7 @@ public:
   BusyCore& operator=(const BusyCore&) = delete;
 
 private:
-  pid_t parent;
+  pid_t parent_;
   pid_t pid_;
 };
 

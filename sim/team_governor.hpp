@@ -48,8 +48,8 @@ public:
   static constexpr int max_backoff = 5;
   static constexpr int max_single_backoff = 2;
   static constexpr double wide_margin = 1.3;
-  /// A stretch on the chosen team ends early when a part of it is this much slower than the
-  /// chosen team's probe (another process took a core meanwhile).
+  /// A stretch on the chosen team ends early when a window of it (JudgedWindow) is this much
+  /// slower than the chosen team's probe (another process took a core meanwhile).
   static constexpr double changed_margin = 1.5;
 
 private:
