@@ -306,9 +306,13 @@ void run_render(const RunFolder& run, const Preset& preset, const StageOptions& 
         for (const auto& s : o.overrides) argv.insert(argv.end(), {"--set", s});
         SpawnOptions child;
         if (o.lock) child.env = {o.lock->child_environment()}, child.keep_fds = o.lock->descriptors();
+        // The child takes the writer's token over for its life (a member's render: its build
+        // took the lock over from the sweep).
+        RunLock::Lending lending(o.lock);
         // Bounded, as the OSMesa probe is: a GLX that hangs must not hold the command (and the
         // folder's lock) for ever. A render takes seconds to a minute; the bound is 30 minutes.
         const auto code = wait_within(spawn(argv, child), xvfb_render_limit_s);
+        lending.take_back();
         timed_out = !code;
         ok = code && *code == 0;
       }

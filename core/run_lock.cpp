@@ -52,7 +52,30 @@ bool same_file(int fd, const fs::path& path, bool follow) {
 struct Inherited {
   int fd = -1;      ///< .lock's open file
   int dir_fd = -1;  ///< the folder's, when the parent held it
+  int token_fd = -1;  ///< the writer's token, when the parent held the folder
 };
+
+/// The writer's token: a record lock over the whole of .lock (core/run_lock.hpp).
+bool set_token(int token_fd, short type) {
+  struct flock range{};
+  range.l_type = type, range.l_whence = SEEK_SET, range.l_start = 0, range.l_len = 0;
+  return ::fcntl(token_fd, F_SETLK, &range) == 0;
+}
+
+/// Takes the writer's token on the file of lock_fd (the file, not its name: .lock may have
+/// been removed under the holder): a descriptor of its own, or -1 when another process
+/// holds the token. A file this process may not open for writing takes none (it can write
+/// nothing in the folder either).
+int take_token(int lock_fd, bool& taken_elsewhere) {
+  taken_elsewhere = false;
+  const std::string self = "/proc/self/fd/" + std::to_string(lock_fd);
+  const int token = ::open(self.c_str(), O_RDWR | O_CLOEXEC);
+  if (token < 0) return -1;
+  if (set_token(token, F_WRLCK)) return token;
+  taken_elsewhere = errno == EAGAIN || errno == EACCES;
+  ::close(token);
+  return -1;
+}
 
 /// The lock SFS_LOCK_FD hands down ("LOCKFD" or "LOCKFD:DIRFD"), when it is this folder's and
 /// held: else none. The variable is removed, and the descriptors closed on exec again, so that
@@ -84,8 +107,12 @@ Inherited inherited_lock(const fs::path& dir) {
   if (folder == FolderFlock::held) {
     if (dir_fd < 0 || !same_file(dir_fd, dir, /*follow=*/true) || ::flock(dir_fd, LOCK_EX | LOCK_NB) != 0) return {};
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) return {};
+    // Handed to another process as well, which took it over first: not this one's.
+    bool taken_elsewhere = false;
+    const int token = take_token(fd, taken_elsewhere);
+    if (taken_elsewhere) return {};
     ::fcntl(fd, F_SETFD, FD_CLOEXEC), ::fcntl(dir_fd, F_SETFD, FD_CLOEXEC);
-    return {fd, dir_fd};
+    return {fd, dir_fd, token};
   }
   if (!same_file(fd, lock, /*follow=*/false)) return {};
   const int probe = ::open(lock.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
@@ -135,7 +162,7 @@ RunLock::RunLock(const fs::path& dir, Mode mode) : dir_(dir) {
   if (mode == Mode::exclusive) {
     const Inherited handed = inherited_lock(dir);
     if (handed.fd >= 0) {
-      fd_ = handed.fd, dir_fd_ = handed.dir_fd, inherited_ = true;
+      fd_ = handed.fd, dir_fd_ = handed.dir_fd, token_fd_ = handed.token_fd, inherited_ = true;
       if (dir_fd_ < 0) lock_the_folder_itself(mode);  // nobody held it: this command does now
       register_held();
       return;
@@ -204,16 +231,18 @@ void RunLock::release() {
     held_locks().erase(registration_);
     registration_ = 0;
   }
-  // Closing releases a flock, unless a child still holds the same open file.
+  // Closing releases a flock, unless a child still holds the same open file; and the
+  // token (closing any descriptor of .lock releases this process's record locks on it).
   if (dir_fd_ >= 0) ::close(dir_fd_);
   if (fd_ >= 0) ::close(fd_);
-  dir_fd_ = fd_ = -1;
+  if (token_fd_ >= 0) ::close(token_fd_);
+  dir_fd_ = fd_ = token_fd_ = -1;
 }
 
 RunLock::RunLock(RunLock&& other) noexcept
-    : dir_(std::move(other.dir_)), fd_(other.fd_), dir_fd_(other.dir_fd_), inherited_(other.inherited_),
-      registration_(other.registration_) {
-  other.fd_ = other.dir_fd_ = -1;
+    : dir_(std::move(other.dir_)), fd_(other.fd_), dir_fd_(other.dir_fd_), token_fd_(other.token_fd_),
+      inherited_(other.inherited_), registration_(other.registration_) {
+  other.fd_ = other.dir_fd_ = other.token_fd_ = -1;
   other.registration_ = 0;
 }
 
@@ -229,6 +258,25 @@ std::string RunLock::child_environment() const {
   std::string entry = std::string(lock_fd_variable) + "=" + std::to_string(fd_);
   if (dir_fd_ >= 0) entry += ':', entry += std::to_string(dir_fd_);
   return entry;
+}
+
+RunLock::Lending::Lending(const RunLock* lock) : lock_(lock) {
+  if (lock_ != nullptr && lock_->token_fd_ >= 0) lent_ = set_token(lock_->token_fd_, F_UNLCK);
+}
+
+void RunLock::Lending::take_back() {
+  if (!lent_) return;
+  lent_ = false;
+  if (!set_token(lock_->token_fd_, F_WRLCK))
+    throw RuntimeError("folder '" + lock_->dir_.string() +
+                       "' was taken over by another process given the same lock while a child of this command held it; "
+                       "stop every other sfsreport command in it, then run this one again");
+}
+
+RunLock::Lending::~Lending() {
+  if (!lent_) return;
+  lent_ = false;
+  (void)set_token(lock_->token_fd_, F_WRLCK);  // (take_back() says when this fails)
 }
 
 void RunLock::refuse_if_moved(const fs::path& dir) {

@@ -14,6 +14,17 @@
 // setting the variable, even with a .lock of its own put in place of the real one; elsewhere
 // .lock's descriptor must hold .lock's flock in the same way (inherited_lock in run_lock.cpp).
 //
+// A lock handed down is taken over by one process only. Every child given the same
+// descriptors shares the same open files, so flock alone cannot tell two of them apart (the
+// fifteenth review's 72: a holder that handed its lock to two commands got two writers).
+// The child that takes a lock over therefore also takes the writer's token, a POSIX record
+// lock on .lock, which belongs to a process, not to an open file: the second child finds it
+// taken and is refused. A holder that hands its own token on to a child (a member's render
+// under Xvfb) lends it for the child's life (RunLock::Lending) and takes it back after.
+// Where flock is emulated with record locks (NFS), the token would clash with the holder's
+// own lock, so it is taken only where the folder's directory flock is held (never on NFS):
+// there, two children given one lock are not told apart.
+//
 // The lock is taken on the folder itself as well (a flock on its directory, in the same mode):
 // .lock is a name that a user can delete while a writer holds it, and a second writer would
 // then lock a fresh .lock beside the first. The directory cannot be swapped under a running
@@ -49,6 +60,22 @@ public:
   [[nodiscard]] std::vector<int> descriptors() const;
   [[nodiscard]] std::string child_environment() const;
 
+  /// While it lives, a child started with this lock may take the writer's token over, which
+  /// this process holds where it took the lock over itself; take_back() (at the latest its
+  /// destructor) takes it again, and throws RuntimeError when another process has it then.
+  class Lending {
+  public:
+    explicit Lending(const RunLock* lock);
+    Lending(const Lending&) = delete;
+    Lending& operator=(const Lending&) = delete;
+    ~Lending();
+    void take_back();
+
+  private:
+    const RunLock* lock_;
+    bool lent_ = false;
+  };
+
   /// Throws RuntimeError when this process holds a lock on dir (by the same path) and the
   /// folder now at that path is not the one it locked: it was moved or replaced while the
   /// command ran. Called before a commit moves anything in (core/output_set.hpp).
@@ -65,6 +92,7 @@ private:
   std::filesystem::path dir_;
   int fd_ = -1;
   int dir_fd_ = -1;  ///< the folder's own flock (-1 where the file system has none, or inherited)
+  int token_fd_ = -1;  ///< the writer's token (a record lock on .lock) of a lock taken over, else -1
   bool inherited_ = false;
   std::uint64_t registration_ = 0;  ///< in the process's list of held locks (0: none)
 };

@@ -392,6 +392,19 @@ void check_box(const DumpReader& in, const DumpFrame& f, const Domain& d) {
   }
 }
 
+/// A frame's box is the run's: LAMMPS changes no bound of the deck's box (periodic or fixed,
+/// never shrink-wrapped) during a run, so every frame of both dumps repeats the first one's
+/// to the digit (the fifteenth review's 106: one frame's z bounds edited inside the walls).
+void check_box_of_the_run(const DumpReader& in, const DumpFrame& f, const double (&run_box)[3][2], std::int64_t first_step) {
+  static constexpr const char* axis[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a)
+    if (f.box[a][0] != run_box[a][0] || f.box[a][1] != run_box[a][1])
+      in.fail_at(f.box_line + a, "the box's " + std::string(axis[a]) + " bounds " + format_number(f.box[a][0]) + " " +
+                                     format_number(f.box[a][1]) + " are not those of the run's first frame (step " +
+                                     std::to_string(first_step) + ": " + format_number(run_box[a][0]) + " " + format_number(run_box[a][1]) +
+                                     "): LAMMPS keeps the deck's box for the whole run, so this frame is not of the run (edited?)");
+}
+
 /// A frame's columns are those the deck's dump command names, in its order.
 void check_columns(const DumpReader& in, const DumpFrame& f, const std::vector<std::string>& want) {
   if (f.columns == want) return;
@@ -506,6 +519,8 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   std::unordered_set<std::uint64_t> listed;  // a frame's contacts, each pair of ids once
   std::vector<double> row;
   DumpFrame fa, fc;
+  double run_box[3][2] = {};  // the first frame's (check_box_of_the_run)
+  std::int64_t first_step = 0;
   std::int64_t last_step = -1, grains_seen = 0, walls_seen = 0;
   log::Progress progress("import  ", steps.count());
   while (atoms_in.next_frame(fa)) {
@@ -535,6 +550,9 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
     last_step = fa.step;
     check_box(atoms_in, fa, dom);
     check_box(contacts_in, fc, dom);
+    if (sum.frames_read == 0) std::copy(&fa.box[0][0], &fa.box[0][0] + 6, &run_box[0][0]), first_step = fa.step;
+    check_box_of_the_run(atoms_in, fa, run_box, first_step);
+    check_box_of_the_run(contacts_in, fc, run_box, first_step);
     check_columns(atoms_in, fa, atom_columns);
     check_columns(contacts_in, fc, contact_columns);
     if (fc.rows > max_contacts_per_atom * cell.atoms)

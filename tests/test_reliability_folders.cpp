@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "core/atomic_file.hpp"
@@ -519,6 +520,88 @@ TEST_F(Reliability, AParentsSetNeverRemovesAFolderInsideItsOwnFolders) {
   // Moved out, each runs again.
   EXPECT_EQ(run_binary(sweep_args).exit_code, 0);
   EXPECT_EQ(run_binary({"--quiet", "report", "--compare", b.string(), a.string(), "-o", cmp.string()}).exit_code, 0);
+}
+
+// The fifteenth review's 72: a holder that names its lock to two commands must not get two
+// writers. flock cannot tell apart processes that share the open files; the writer's token (a
+// record lock, which is a process's) can. This process takes the lock the way an outside
+// holder does, hands it to itself as to a first child, then to a second command.
+TEST_F(Reliability, ALockHandedDownIsTakenOverByOneProcessOnly) {
+  const fs::path run = copy("one-taker"), run_b = copy("one-taker-b"), run_c = copy("one-taker-c");
+  // (Record locks go with any descriptor of the file this process closes, so every copy and
+  // open of the folders is made before the lock is taken.)
+  const auto hold_like_an_outsider = [](const fs::path& dir) {
+    const int lock_fd = ::open((dir / ".lock").c_str(), O_RDWR | O_CREAT, 0644);  // (no close-on-exec)
+    const int dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+    EXPECT_EQ(::flock(lock_fd, LOCK_EX | LOCK_NB), 0);
+    EXPECT_EQ(::flock(dir_fd, LOCK_EX | LOCK_NB), 0);
+    return "SFS_LOCK_FD=" + std::to_string(lock_fd) + ":" + std::to_string(dir_fd);
+  };
+  const std::string handed = hold_like_an_outsider(run);
+  // The first taker: this process, as a child would be.
+  ::setenv("SFS_LOCK_FD", handed.substr(handed.find('=') + 1).c_str(), 1);
+  const sfs::RunLock first(run);
+  ASSERT_TRUE(first.inherited());
+  // The second command given the same descriptors (dup: the same open files, inherited):
+  // refused while the first runs. It ran beside the first before, and both exited 0.
+  std::vector<int> same;
+  for (const int fd : first.descriptors()) same.push_back(::dup(fd));
+  ASSERT_EQ(same.size(), 2u);
+  const std::string same_env = "SFS_LOCK_FD=" + std::to_string(same[0]) + ":" + std::to_string(same[1]);
+  const std::string report_before = sfs::read_text(run / "report.json");
+  for (const char* command : {"report", "render"}) {
+    const auto r = run_binary({"--quiet", command, run.string(), "--force"}, -1, {same_env});
+    EXPECT_EQ(r.exit_code, 1) << command << ": " << r.output;
+    EXPECT_NE(r.output.find("in use by another sfsreport process"), std::string::npos) << command << ": " << r.output;
+  }
+  EXPECT_EQ(sfs::read_text(run / "report.json"), report_before);
+  {
+    // A taker that lends its token to a child (a member's render under Xvfb): the child
+    // writes; once the token is taken back, a second command is refused again.
+    sfs::RunLock::Lending lending(&first);
+    const auto child = run_binary({"--quiet", "report", run.string(), "--force"}, -1, {same_env});
+    EXPECT_EQ(child.exit_code, 0) << child.output;
+    EXPECT_NO_THROW(lending.take_back());
+  }
+  const auto after = run_binary({"--quiet", "report", run.string(), "--force"}, -1, {same_env});
+  EXPECT_EQ(after.exit_code, 1) << after.output;
+  // A case of my own: when another process has the token by the time it is taken back (a
+  // process given the same lock took it over during the lending and kept it), that is said,
+  // not ignored. The other process is a fork of this one that takes the lock over as a
+  // command does and holds it.
+  const std::string handed_b = hold_like_an_outsider(run_b);
+  ::setenv("SFS_LOCK_FD", handed_b.substr(handed_b.find('=') + 1).c_str(), 1);
+  const sfs::RunLock taker_b(run_b);
+  std::vector<int> same_b;
+  for (const int fd : taker_b.descriptors()) same_b.push_back(::dup(fd));
+  {
+    sfs::RunLock::Lending lending(&taker_b);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      ::setenv("SFS_LOCK_FD", (std::to_string(same_b[0]) + ":" + std::to_string(same_b[1])).c_str(), 1);
+      try {
+        const sfs::RunLock held(run_b);
+        ::sleep(5);
+      } catch (...) {
+      }
+      ::_exit(0);
+    }
+    ::usleep(500000);  // (the child takes the lock at once)
+    EXPECT_THROW(lending.take_back(), sfs::RuntimeError);
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+  }
+  // A command that took a lock over hands its token on to its own child: a member's render on
+  // the Xvfb fallback, whose render child takes the lock over from the member's build.
+  if (std::system("command -v Xvfb >/dev/null 2>&1") == 0) {
+    const std::string handed_c = hold_like_an_outsider(run_c);
+    const auto r = run_binary({"--quiet", "render", run_c.string(), "--force"}, -1, {handed_c, "SFS_OSMESA_DISABLE=1"});
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(sfs::read_text(run_c / "run.log").find("(GLX on Xvfb)"), std::string::npos);
+  }
+  for (const int fd : same) ::close(fd);
+  for (const int fd : same_b) ::close(fd);
 }
 
 // The seventh review's 10.2, 10.10 and 10.19: where the folder's own lock is held, only its

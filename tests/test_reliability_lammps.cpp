@@ -229,6 +229,25 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string fields = sfs::sha256_file(d.dir / "fields.h5");
   const std::string n = std::to_string(d.atoms), s0 = std::to_string(d.steps[0]), s1 = std::to_string(d.steps[1]);
+  // The box's lines (x, y, z: "lo hi") with one replaced; x's lo moved 0.25 d inward; z's hi
+  // one double lower (within check_box's tolerance, and inside the walls).
+  const auto box_lines = [&] {
+    std::vector<std::string> lines;
+    std::istringstream in(d.box);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    return lines;
+  }();
+  const auto box_with = [&](std::size_t axis, const std::string& line) {
+    std::string t;
+    for (std::size_t a = 0; a < box_lines.size(); ++a) t += (a == axis ? line : box_lines[a]) + "\n";
+    return t;
+  };
+  double x_lo = 0, x_hi = 0;
+  std::istringstream(box_lines.at(0)) >> x_lo >> x_hi;
+  const std::string shifted_x = g17(x_lo + 0.25) + " " + g17(x_hi);
+  double z_lo = 0, z_hi = 0;
+  std::istringstream(box_lines.at(2)) >> z_lo >> z_hi;
+  const std::string last_digit_z = g17(z_lo) + " " + g17(std::nextafter(z_hi, 0.0));
   // A wall grain's row and its x and z (the seventh review's 6.32: another seed's packing has
   // its wall grains elsewhere).
   long wall = -1;
@@ -344,6 +363,16 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
       {"a box of another period", atoms,
        replace_nth(contacts, d.box, d.box.substr(0, d.box.find('\n') + 1) + "0 1000\n" + d.box.substr(d.box.find('\n', d.box.find('\n') + 1) + 1)),
        {"contacts.dump", "step " + s0, "line 7:", "the box's y bounds 0 1000"}},
+      // The fifteenth review's 106: one later frame's box edited inside the walls, which LAMMPS
+      // never changes in a run; and, of my own, the contacts dump's fixed x bounds in its third
+      // frame, and a box edited in the last digit.
+      {"a later frame's z bounds inside the walls", replace_nth(atoms, d.box, box_with(2, "-1.9 22.7"), 1), contacts,
+       {"atoms.dump", "step " + s1, "line " + std::to_string(d.atom_line(1, 0) - 2) + ":",
+        "the box's z bounds -1.9 22.7 are not those of the run's first frame (step " + s0}},
+      {"a later contacts frame's x bounds inside the walls", atoms, replace_nth(contacts, d.box, box_with(0, shifted_x), 2),
+       {"contacts.dump", "step " + std::to_string(d.steps[2]), "line 24:", "the box's x bounds", "are not those of the run's first frame"}},
+      {"a box edited in its last digit", replace_nth(atoms, d.box, box_with(2, last_digit_z), 1), contacts,
+       {"atoms.dump", "step " + s1, "the box's z bounds", "are not those of the run's first frame"}},
       // D37, D38: a frame of a step the deck does not dump, named where it is; and CR LF line
       // ends, a copy's, read as the same lines (below, with the valid dumps).
       {"a frame of a step the deck does not dump", replace_nth(atoms, "TIMESTEP\n" + s0 + "\n", "TIMESTEP\n" + std::to_string(d.steps[0] + 100) + "\n"),
