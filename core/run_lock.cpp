@@ -63,18 +63,33 @@ bool set_token(int token_fd, short type) {
 }
 
 /// Takes the writer's token on the file of lock_fd (the file, not its name: .lock may have
-/// been removed under the holder): a descriptor of its own, or -1 when another process
-/// holds the token. A file this process may not open for writing takes none (it can write
-/// nothing in the folder either).
-int take_token(int lock_fd, bool& taken_elsewhere) {
-  taken_elsewhere = false;
+/// been removed under the holder): a descriptor of its own, or -1 when it cannot, because
+/// another process holds the token or because the file cannot be opened for writing (a
+/// .lock made read-only: the sixteenth review's 11; a handed-down lock is then refused, as a
+/// command's own is, rather than taken without its token).
+int take_token(int lock_fd) {
   const std::string self = "/proc/self/fd/" + std::to_string(lock_fd);
   const int token = ::open(self.c_str(), O_RDWR | O_CLOEXEC);
   if (token < 0) return -1;
   if (set_token(token, F_WRLCK)) return token;
-  taken_elsewhere = errno == EAGAIN || errno == EACCES;
   ::close(token);
   return -1;
+}
+
+/// Whether fd is this folder's .lock: the file at that name, or the one that was there and was
+/// removed under its holder (the seventh review's 10.19), which only descriptors opened before
+/// the removal still name (the kernel keeps its path, marked " (deleted)"). Any other file
+/// named as the lock (the sixteenth review's 12) would take a token of its own.
+bool is_folders_lock(int fd, const fs::path& lock) {
+  if (same_file(fd, lock, /*follow=*/false)) return true;
+  struct stat st{};
+  if (::fstat(fd, &st) != 0 || st.st_nlink != 0) return false;
+  const std::string self = "/proc/self/fd/" + std::to_string(fd);
+  std::error_code ec;
+  const fs::path named = fs::read_symlink(self, ec);
+  if (ec) return false;
+  const fs::path folder = fs::canonical(lock.parent_path(), ec);
+  return !ec && named.string() == (folder / ".lock").string() + " (deleted)";
 }
 
 /// The lock SFS_LOCK_FD hands down ("LOCKFD" or "LOCKFD:DIRFD"), when it is this folder's and
@@ -85,7 +100,9 @@ int take_token(int lock_fd, bool& taken_elsewhere) {
 ///    which it does only for the open file that holds it. A .lock removed and replaced by an
 ///    outsider, then handed down with a forged variable, is no lock then (the seventh review's
 ///    10.2); and a .lock removed under a parent that holds the folder does not stop its child
-///    (10.19): the folder's lock decides.
+///    (10.19): the folder's lock decides. LOCKFD must still be the folder's .lock, the file
+///    there or the one removed under its holder, and the child must take the writer's token
+///    on it (core/run_lock.hpp), else it is refused.
 ///  - Where nobody holds it, or the file system has no flock on directories, .lock decides, as
 ///    before: it must be this folder's .lock, held exclusively already (a fresh open of it
 ///    cannot take even a shared lock: a descriptor opened on a lock nobody holds, or a reader's
@@ -106,11 +123,10 @@ Inherited inherited_lock(const fs::path& dir) {
   const FolderFlock folder = folder_flock(dir);
   if (folder == FolderFlock::held) {
     if (dir_fd < 0 || !same_file(dir_fd, dir, /*follow=*/true) || ::flock(dir_fd, LOCK_EX | LOCK_NB) != 0) return {};
-    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) return {};
+    if (!is_folders_lock(fd, lock) || ::flock(fd, LOCK_EX | LOCK_NB) != 0) return {};
     // Handed to another process as well, which took it over first: not this one's.
-    bool taken_elsewhere = false;
-    const int token = take_token(fd, taken_elsewhere);
-    if (taken_elsewhere) return {};
+    const int token = take_token(fd);
+    if (token < 0) return {};
     ::fcntl(fd, F_SETFD, FD_CLOEXEC), ::fcntl(dir_fd, F_SETFD, FD_CLOEXEC);
     return {fd, dir_fd, token};
   }

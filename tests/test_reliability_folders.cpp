@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sys/stat.h>
+#include <grp.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -602,6 +603,89 @@ TEST_F(Reliability, ALockHandedDownIsTakenOverByOneProcessOnly) {
   }
   for (const int fd : same) ::close(fd);
   for (const int fd : same_b) ::close(fd);
+}
+
+// The sixteenth review's 12: a holder of the folder that names another file as the lock
+// handed down gave each child a token of its own file, and two writers. The lock handed down
+// must be the folder's .lock: the file there, or the one removed under its holder.
+TEST_F(Reliability, ALockHandedDownIsTheFoldersOwnLockFile) {
+  const fs::path run = copy("own-lock"), other = copy("own-lock-other");
+  const int lock_fd = ::open((run / ".lock").c_str(), O_RDWR | O_CREAT, 0644), dir_fd = ::open(run.c_str(), O_RDONLY | O_DIRECTORY);
+  ASSERT_EQ(::flock(lock_fd, LOCK_EX | LOCK_NB), 0);
+  ASSERT_EQ(::flock(dir_fd, LOCK_EX | LOCK_NB), 0);
+  const auto refused = [&](int named_lock, const std::string& why) {
+    const auto r = run_binary({"--quiet", "report", run.string(), "--force"}, -1,
+                              {"SFS_LOCK_FD=" + std::to_string(named_lock) + ":" + std::to_string(dir_fd)});
+    EXPECT_EQ(r.exit_code, 1) << why << ": " << r.output;
+    EXPECT_NE(r.output.find("in use by another sfsreport process"), std::string::npos) << why << ": " << r.output;
+  };
+  // The review's case: an unrelated file, locked by the holder, and one nobody locked.
+  const fs::path unrelated = dir_->path() / "other.lock";
+  const int unrelated_fd = ::open(unrelated.c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_EQ(::flock(unrelated_fd, LOCK_EX | LOCK_NB), 0);
+  refused(unrelated_fd, "a locked file that is not the folder's .lock");
+  const int unlocked_fd = ::open((dir_->path() / "unlocked.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  refused(unlocked_fd, "an unlocked file that is not the folder's .lock");
+  // Of my own: another folder's .lock, removed (a deleted .lock, but not this folder's), and a
+  // file of the folder that is not .lock.
+  const int removed_fd = ::open((other / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_EQ(::flock(removed_fd, LOCK_EX | LOCK_NB), 0);
+  fs::remove(other / ".lock");
+  refused(removed_fd, "another folder's removed .lock");
+  const int log_fd = ::open((run / "run.log").c_str(), O_RDWR);
+  refused(log_fd, "the folder's run.log");
+  // The folder's own .lock, handed down, is the child's lock (the control).
+  const auto r = run_binary({"--quiet", "report", run.string(), "--force"}, -1,
+                            {"SFS_LOCK_FD=" + std::to_string(lock_fd) + ":" + std::to_string(dir_fd)});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  for (const int fd : {lock_fd, dir_fd, unrelated_fd, unlocked_fd, removed_fd, log_fd}) ::close(fd);
+}
+
+// The sixteenth review's 11: a .lock its user may not open for writing takes no writer's
+// token, and a lock handed down with it was taken over without one (two writers). It is
+// refused now, as the command's own lock is there. Run as user nobody where the tests run as
+// root (root opens any file for writing).
+TEST_F(Reliability, ALockHandedDownWithoutItsTokenIsRefused) {
+  const fs::path run = copy("read-only-lock");
+  const bool root = ::geteuid() == 0;
+  const uid_t nobody = 65534;
+  ::close(::open((run / ".lock").c_str(), O_RDWR | O_CREAT, 0644));  // (a copy has none)
+  if (root) {
+    // The child must reach the folder and write it as nobody.
+    for (fs::path up = run.parent_path(); up != up.root_path() && up.string().rfind(dir_->path().string(), 0) == 0; up = up.parent_path())
+      ::chmod(up.c_str(), 0755);
+    for (const auto& e : fs::recursive_directory_iterator(run)) ASSERT_EQ(::lchown(e.path().c_str(), nobody, nobody), 0);
+    ASSERT_EQ(::chown(run.c_str(), nobody, nobody), 0);
+  }
+  const int lock_fd = ::open((run / ".lock").c_str(), O_RDONLY), dir_fd = ::open(run.c_str(), O_RDONLY | O_DIRECTORY);
+  ASSERT_EQ(::flock(lock_fd, LOCK_EX | LOCK_NB), 0);
+  ASSERT_EQ(::flock(dir_fd, LOCK_EX | LOCK_NB), 0);
+  const std::string handed = std::to_string(lock_fd) + ":" + std::to_string(dir_fd);
+  // The handed-down lock's command, as its user (nobody where the tests run as root).
+  const auto take_over = [&] {
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      if (root && (::setgroups(0, nullptr) != 0 || ::setgid(nobody) != 0 || ::setuid(nobody) != 0)) ::_exit(126);
+      const int null = ::open("/dev/null", O_WRONLY);
+      ::dup2(null, 1), ::dup2(null, 2);
+      ::setenv("SFS_PRESETS_DIR", SFS_SOURCE_DIR "/presets", 1);
+      ::setenv("SFS_LOCK_FD", handed.c_str(), 1);
+      const std::string folder = run.string();
+      char* argv[] = {const_cast<char*>(SFS_BINARY), const_cast<char*>("--quiet"), const_cast<char*>("report"),
+                      const_cast<char*>(folder.c_str()), const_cast<char*>("--force"), nullptr};
+      ::execv(SFS_BINARY, argv);
+      ::_exit(127);
+    }
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  };
+  // The control: with .lock writable, the lock handed down is the command's.
+  EXPECT_EQ(take_over(), 0);
+  // .lock read-only for its owner: refused (it was taken over, and exited 0).
+  ASSERT_EQ(::chmod((run / ".lock").c_str(), 0444), 0);
+  EXPECT_EQ(take_over(), 1);
+  ::close(lock_fd), ::close(dir_fd);
 }
 
 // The seventh review's 10.2, 10.10 and 10.19: where the folder's own lock is held, only its
