@@ -654,8 +654,9 @@ TEST_F(Reliability, ALockHandedDownWithoutItsTokenIsRefused) {
     // The child must reach the folder and write it as nobody.
     for (fs::path up = run.parent_path(); up != up.root_path() && up.string().rfind(dir_->path().string(), 0) == 0; up = up.parent_path())
       ::chmod(up.c_str(), 0755);
-    for (const auto& e : fs::recursive_directory_iterator(run)) ASSERT_EQ(::lchown(e.path().c_str(), nobody, nobody), 0);
-    ASSERT_EQ(::chown(run.c_str(), nobody, nobody), 0);
+    bool given = ::chown(run.c_str(), nobody, nobody) == 0;
+    for (const auto& e : fs::recursive_directory_iterator(run)) given = given && ::lchown(e.path().c_str(), nobody, nobody) == 0;
+    if (!given) GTEST_SKIP() << "root here cannot give files to user nobody (a user namespace?)";
   }
   const int lock_fd = ::open((run / ".lock").c_str(), O_RDONLY), dir_fd = ::open(run.c_str(), O_RDONLY | O_DIRECTORY);
   ASSERT_EQ(::flock(lock_fd, LOCK_EX | LOCK_NB), 0);
@@ -681,7 +682,9 @@ TEST_F(Reliability, ALockHandedDownWithoutItsTokenIsRefused) {
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   };
   // The control: with .lock writable, the lock handed down is the command's.
-  EXPECT_EQ(take_over(), 0);
+  const int control = take_over();
+  if (control == 126) GTEST_SKIP() << "root here cannot become user nobody";
+  EXPECT_EQ(control, 0);
   // .lock read-only for its owner: refused (it was taken over, and exited 0).
   ASSERT_EQ(::chmod((run / ".lock").c_str(), 0444), 0);
   EXPECT_EQ(take_over(), 1);
