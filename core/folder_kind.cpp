@@ -243,6 +243,35 @@ void refuse_inside_tool_subfolder(const fs::path& dir) {
   }
 }
 
+namespace {
+
+/// Refuses a foreign folder that holds an sfsreport folder (a run, a sweep, ...) at any depth:
+/// --force writes the tool's outputs among a user's files, but does not make a tool folder
+/// that nests another (the sixteenth review's 47: a sweep, a run and a comparison made over a
+/// folder holding a run, which no index then listed and which could no longer be built). Links
+/// are not followed. A folder too large to look through is refused as well, rather than taken
+/// unread.
+void refuse_nested_tool_folders(const fs::path& dir) {
+  constexpr std::size_t most_entries = 100000;
+  std::size_t seen = 0;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (++seen > most_entries)
+      throw ConfigError("output folder '" + dir.string() + "' is not an sfsreport folder and holds over " + std::to_string(most_entries) +
+                        " files and folders, too many to look through for sfsreport folders of their own: choose another folder");
+    std::error_code kind_ec;
+    if (it->is_symlink(kind_ec) || !it->is_directory(kind_ec)) continue;
+    const FolderKind inner = read_folder_kind(it->path());
+    if (inner == FolderKind::absent || inner == FolderKind::foreign) continue;
+    throw ConfigError("output folder '" + dir.string() + "' is not an sfsreport folder and holds " + made_by(inner) + " ('" +
+                      it->path().string() + "'): an sfsreport folder holds none but its own members, --force or not; "
+                      "move it out, or choose another folder");
+  }
+}
+
+}  // namespace
+
 void check_output_folder(const fs::path& dir, FolderKind kind, bool force) {
   if (dir.empty() || dir.string().find_first_not_of(' ') == std::string::npos)
     throw ConfigError("output folder: an empty name is not a folder (give -o DIR)");
@@ -285,7 +314,7 @@ void check_output_folder(const fs::path& dir, FolderKind kind, bool force) {
   if (k != FolderKind::foreign)
     throw ConfigError("output folder '" + dir.string() + "' is " + made_by(k) + ", and this command makes " + made_by(kind) +
                       ": choose another folder (--force does not change what a folder is)");
-  if (force) return;
+  if (force) return refuse_nested_tool_folders(dir);
   std::string first;
   for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec))
     if (!is_leftover(*it)) {

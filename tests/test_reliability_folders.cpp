@@ -972,6 +972,59 @@ TEST_F(FolderKinds, NoOutputFolderNestsInsideAnotherToolFolder) {
   EXPECT_EQ(member.exit_code, 0) << member.output;
 }
 
+// The sixteenth review's 47: --force into a folder of a user's that holds a run made a sweep,
+// a run or a comparison nesting it; no index listed the run then, and it could not be built
+// again. Refused at any depth, exit 2, naming the folder it holds, and nothing changes.
+TEST_F(FolderKinds, ForceMakesNoToolFolderOfOneHoldingAnother) {
+  const fs::path a = copy("held-a"), b = copy("held-b");
+  const auto foreign_holding = [&](const std::string& name, const fs::path& inner_name, const fs::path& inner_from) {
+    const fs::path dir = dir_->path() / name;
+    fs::create_directories((dir / inner_name).parent_path());
+    fs::copy(inner_from, dir / inner_name, fs::copy_options::recursive);
+    sfs::write_text_atomic(dir / "notes.txt", "mine");
+    return dir;
+  };
+  const fs::path sweep = legacy_parent("held-sweep", "sweep", "member-", "sweep.json");
+  struct Case {
+    fs::path dir, inner;
+    std::vector<std::string> args;
+  };
+  std::vector<Case> cases;
+  // The review's three: a sweep, a run and a comparison over a folder holding a run.
+  const fs::path s1 = foreign_holding("swf", "foo", a);
+  cases.push_back({s1, s1 / "foo", sfs::test::with_small_ci("sweep", {"--vary", "driving.velocity=0.5,0.25", "-o", s1.string(), "--force"})});
+  const fs::path r1 = foreign_holding("bf", "sub", a);
+  cases.push_back({r1, r1 / "sub", sfs::test::with_small_ci("build", {"-o", r1.string(), "--force"})});
+  const fs::path c1 = foreign_holding("cf", "sub", a);
+  cases.push_back({c1, c1 / "sub", {"--quiet", "report", "--compare", a.string(), b.string(), "-o", c1.string(), "--force"}});
+  // Of my own: deeper down, a sweep held, an ensemble made, a simulate.
+  const fs::path r2 = foreign_holding("deep", fs::path("x") / "y" / "run", a);
+  cases.push_back({r2, r2 / "x" / "y" / "run", sfs::test::with_small_ci("build", {"-o", r2.string(), "--force"})});
+  const fs::path r3 = foreign_holding("holds-sweep", "old-sweep", sweep);
+  cases.push_back({r3, r3 / "old-sweep", sfs::test::with_small_ci("build", {"-o", r3.string(), "--force"})});
+  const fs::path e1 = foreign_holding("ensf", "member-1", a);
+  cases.push_back({e1, e1 / "member-1", sfs::test::with_small_ci("build", {"--realisations", "2", "-o", e1.string(), "--force"})});
+  const fs::path r4 = foreign_holding("simf", "inner", a);
+  cases.push_back({r4, r4 / "inner", sfs::test::with_small_ci("simulate", {"-o", r4.string(), "--force"})});
+  for (const auto& c : cases) {
+    const auto before = sfs::test::file_hashes(c.dir);
+    const auto r = run_binary(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.dir << ": " << r.output;
+    EXPECT_NE(r.output.find("('" + c.inner.string() + "')"), std::string::npos) << c.dir << ": " << r.output;
+    EXPECT_EQ(sfs::test::file_hashes(c.dir), before) << c.dir;
+    EXPECT_EQ(sfs::read_folder_kind(c.dir), FolderKind::foreign) << c.dir;
+  }
+  // A link to a run is not followed, and a folder of the user's files alone is still written
+  // with --force (the control).
+  const fs::path linked = dir_->path() / "linked";
+  fs::create_directories(linked);
+  sfs::write_text_atomic(linked / "notes.txt", "mine");
+  fs::create_directory_symlink(a, linked / "a-run");
+  const auto r = run_binary(sfs::test::with_small_ci("build", {"-o", linked.string(), "--force"}));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(sfs::read_text(linked / "notes.txt"), "mine");
+}
+
 TEST(FolderNames, AMemberIsNamedAsItsSweepOrEnsembleNamesIt) {
   // The fourteenth review's case 21: member-01 was taken for a member, which no sweep writes.
   for (const char* name : {"member-1", "member-12", "member-999999999"}) EXPECT_TRUE(sfs::is_member_name(name, "member-")) << name;
