@@ -1,6 +1,7 @@
 #include "lammps/dump.hpp"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -185,6 +186,12 @@ void DumpReader::read_row(std::vector<double>& values) {
   while (*p == ' ' || *p == '\t' || *p == '\r') ++p;
   if (*p != '\0') fail("row has more than " + std::to_string(values.size()) + " columns: '" + line.substr(0, 60) + "'");
   --rows_left_;
+}
+
+std::string exact_bound(double v) {
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, v).ptr;
+  return std::string(text, end);
 }
 
 }  // namespace sfs::lammps

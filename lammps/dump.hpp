@@ -75,4 +75,8 @@ private:
   std::size_t pos_ = 0, end_ = 0;
 };
 
+/// A box bound as the shortest text that reads back as the same double ("-1.9", not
+/// "-1.8999999999999999"): two bounds that differ print differently, however little.
+[[nodiscard]] std::string exact_bound(double v);
+
 }  // namespace sfs::lammps

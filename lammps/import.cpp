@@ -393,16 +393,18 @@ void check_box(const DumpReader& in, const DumpFrame& f, const Domain& d) {
 }
 
 /// A frame's box is the run's: LAMMPS changes no bound of the deck's box (periodic or fixed,
-/// never shrink-wrapped) during a run, so every frame of both dumps repeats the first one's
-/// to the digit (the fifteenth review's 106: one frame's z bounds edited inside the walls).
-void check_box_of_the_run(const DumpReader& in, const DumpFrame& f, const double (&run_box)[3][2], std::int64_t first_step) {
+/// never shrink-wrapped) during a run, so every frame of both dumps repeats the start frame's,
+/// which is the data file's, to the digit (the fifteenth review's 106: one frame's z bounds
+/// edited inside the walls; the sixteenth's 74: every frame's).
+void check_box_of_the_run(const DumpReader& in, const DumpFrame& f, const RunBox& run) {
   static constexpr const char* axis[3] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a)
-    if (f.box[a][0] != run_box[a][0] || f.box[a][1] != run_box[a][1])
-      in.fail_at(f.box_line + a, "the box's " + std::string(axis[a]) + " bounds " + format_number(f.box[a][0]) + " " +
-                                     format_number(f.box[a][1]) + " are not those of the run's first frame (step " +
-                                     std::to_string(first_step) + ": " + format_number(run_box[a][0]) + " " + format_number(run_box[a][1]) +
-                                     "): LAMMPS keeps the deck's box for the whole run, so this frame is not of the run (edited?)");
+    if (f.box[a][0] != run.bounds[a][0] || f.box[a][1] != run.bounds[a][1])
+      in.fail_at(f.box_line + a, "the box's " + std::string(axis[a]) + " bounds " + exact_bound(f.box[a][0]) + " " +
+                                     exact_bound(f.box[a][1]) + " are not the run's (" + exact_bound(run.bounds[a][0]) + " " +
+                                     exact_bound(run.bounds[a][1]) +
+                                     ", its data file's and start frame's): LAMMPS keeps the deck's box for the whole run, so this "
+                                     "frame is not of the run (edited?)");
 }
 
 /// A frame's columns are those the deck's dump command names, in its order.
@@ -500,11 +502,12 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   const ExpectedCell cell = expected_cell(p, exported_cell);
   // The drive's first frame is the packing it started from (lammps/start_frame.hpp): the data
   // file of a deck from a settled packing, the settled.data of one that settles the poured cell.
+  RunBox run_box;
   {
     const bool from_settled = deck_commands_differ(deck_in, {lammps_deck(p, exported_cell, true, files)}).empty();
     const bool periodic[3] = {dom.periodic_x, dom.periodic_y, false};
-    check_start_frame(find_dump(run, files.start_dump), run.dir() / (from_settled ? files.data : std::string("settled.data")),
-                      cell.atoms, periodic);
+    run_box = check_start_frame(find_dump(run, files.start_dump), run.dir() / (from_settled ? files.data : std::string("settled.data")),
+                                cell.atoms, periodic);
   }
   // The cell's flat walls, as the deck ran them (sim/cell_builder.hpp makes them with the driving).
   const std::vector<PlaneWall> planes = exported_cell.planes();
@@ -519,8 +522,6 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
   std::unordered_set<std::uint64_t> listed;  // a frame's contacts, each pair of ids once
   std::vector<double> row;
   DumpFrame fa, fc;
-  double run_box[3][2] = {};  // the first frame's (check_box_of_the_run)
-  std::int64_t first_step = 0;
   std::int64_t last_step = -1, grains_seen = 0, walls_seen = 0;
   log::Progress progress("import  ", steps.count());
   while (atoms_in.next_frame(fa)) {
@@ -550,9 +551,8 @@ ImportSummary lammps_import(const Preset& p, const RunFolder& run) {
     last_step = fa.step;
     check_box(atoms_in, fa, dom);
     check_box(contacts_in, fc, dom);
-    if (sum.frames_read == 0) std::copy(&fa.box[0][0], &fa.box[0][0] + 6, &run_box[0][0]), first_step = fa.step;
-    check_box_of_the_run(atoms_in, fa, run_box, first_step);
-    check_box_of_the_run(contacts_in, fc, run_box, first_step);
+    check_box_of_the_run(atoms_in, fa, run_box);
+    check_box_of_the_run(contacts_in, fc, run_box);
     check_columns(atoms_in, fa, atom_columns);
     check_columns(contacts_in, fc, contact_columns);
     if (fc.rows > max_contacts_per_atom * cell.atoms)

@@ -19,10 +19,12 @@ namespace fs = std::filesystem;
 struct Positions {
   std::vector<double> x, y, z;
   std::vector<char> seen;
+  double box[3][2] = {};  ///< the header's "lo hi xlo xhi", "... ylo yhi", "... zlo zhi"
+  bool box_read[3] = {};
 };
 
-/// The Atoms section of a LAMMPS data file (atom_style sphere: id type diameter density x y z,
-/// image flags after them or not), by id.
+/// The box and the Atoms section of a LAMMPS data file (atom_style sphere: id type diameter
+/// density x y z, image flags after them or not), by id.
 Positions data_positions(const fs::path& path, std::int64_t atoms) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec))
@@ -42,7 +44,17 @@ Positions data_positions(const fs::path& path, std::int64_t atoms) {
     ++number;
     if (line.size() > 1024) fail("a line longer than 1024 characters: not a LAMMPS data file");
     if (!in_atoms) {
+      static constexpr const char* bounds[3] = {" xlo xhi", " ylo yhi", " zlo zhi"};
+      for (int a = 0; a < 3; ++a)
+        if (line.find(bounds[a]) != std::string::npos) {
+          std::istringstream row(line);
+          if (!(row >> p.box[a][0] >> p.box[a][1])) fail("the box line" + std::string(bounds[a]) + " does not start with two numbers");
+          p.box_read[a] = true;
+        }
       in_atoms = line.rfind("Atoms", 0) == 0;
+      if (in_atoms)
+        for (int a = 0; a < 3; ++a)
+          if (!p.box_read[a]) fail("the Atoms section comes before the box's" + std::string(bounds[a]) + " line: not a data file of the deck's");
       continue;
     }
     if (line.find_first_not_of(" \t\r") == std::string::npos) {
@@ -67,12 +79,29 @@ Positions data_positions(const fs::path& path, std::int64_t atoms) {
 
 }  // namespace
 
-void check_start_frame(const fs::path& start_dump, const fs::path& packing, std::int64_t atoms, const bool periodic[3]) {
+RunBox check_start_frame(const fs::path& start_dump, const fs::path& packing, std::int64_t atoms, const bool periodic[3]) {
   const Positions want = data_positions(packing, atoms);
   DumpReader in(start_dump, "ATOMS", {"id"});
   DumpFrame f;
   if (!in.next_frame(f)) in.fail("no frame: the deck writes one, at driven step 0");
   if (f.step != 0) in.fail_at(f.step_line, "the first frame is at step " + std::to_string(f.step) + ", the deck's at driven step 0");
+  // The box: the data file's, as LAMMPS read it (the sixteenth review's 75: start.dump's box
+  // was not looked at), with the deck's boundaries. LAMMPS writes both to 17 digits, so they
+  // agree to the digit.
+  std::string flags;
+  for (int a = 0; a < 3; ++a) flags += std::string(a ? " " : "") + (periodic[a] ? "pp" : "ff");
+  if (f.box_flags != flags)
+    in.fail_at(f.flags_line, "the box's boundaries are '" + f.box_flags + "', the deck's '" + flags + "': a dump of another cell");
+  static constexpr const char* axis[3] = {"x", "y", "z"};
+  RunBox box;
+  for (int a = 0; a < 3; ++a) {
+    if (f.box[a][0] != want.box[a][0] || f.box[a][1] != want.box[a][1])
+      in.fail_at(f.box_line + a, "the box's " + std::string(axis[a]) + " bounds " + exact_bound(f.box[a][0]) + " " +
+                                     exact_bound(f.box[a][1]) + " are not " + packing.string() + "'s (" +
+                                     exact_bound(want.box[a][0]) + " " + exact_bound(want.box[a][1]) +
+                                     "): the dumps are the run of another packing, or edited");
+    box.bounds[a][0] = f.box[a][0], box.bounds[a][1] = f.box[a][1];
+  }
   if (f.rows != atoms)
     in.fail_at(f.rows_line, "the frame holds " + std::to_string(f.rows) + " atoms, the preset's cell " + std::to_string(atoms));
   if (f.columns != std::vector<std::string>{"id", "x", "y", "z"}) in.fail_at(f.columns_line, "the columns are not the deck's 'id x y z'");
@@ -103,6 +132,7 @@ void check_start_frame(const fs::path& start_dump, const fs::path& packing, std:
   }
   DumpFrame more;
   if (in.next_frame(more)) in.fail("a second frame: the deck writes one, at driven step 0");
+  return box;
 }
 
 }  // namespace sfs::lammps

@@ -16,10 +16,17 @@ namespace sfs::lammps {
 /// digits, so they agree to round-off; a periodic axis's image is taken).
 inline constexpr double start_frame_tolerance = 1e-9;
 
+/// The box of the run, lo and hi per axis: LAMMPS keeps it for the whole run.
+struct RunBox {
+  double bounds[3][2] = {};
+};
+
 /// Checks the start frame (one frame at step 0, columns id x y z, `atoms` rows) against the
-/// Atoms section of `packing` (a LAMMPS data file). `periodic` per axis, with the box's
-/// lengths from the frame. Throws RuntimeError naming the files, the atom and both positions.
-void check_start_frame(const std::filesystem::path& start_dump, const std::filesystem::path& packing, std::int64_t atoms,
-                       const bool periodic[3]);
+/// box and the Atoms section of `packing` (a LAMMPS data file): the box to the digit, with the
+/// deck's boundaries (`periodic` per axis), and every position (a periodic axis's image
+/// taken). Throws RuntimeError naming the files, the line, the atom and both values; returns
+/// the box, which every frame of the drive's dumps must repeat.
+RunBox check_start_frame(const std::filesystem::path& start_dump, const std::filesystem::path& packing, std::int64_t atoms,
+                         const bool periodic[3]);
 
 }  // namespace sfs::lammps

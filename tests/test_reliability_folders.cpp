@@ -1014,6 +1014,15 @@ TEST_F(FolderKinds, ForceMakesNoToolFolderOfOneHoldingAnother) {
     EXPECT_EQ(sfs::test::file_hashes(c.dir), before) << c.dir;
     EXPECT_EQ(sfs::read_folder_kind(c.dir), FolderKind::foreign) << c.dir;
   }
+  // A folder too large to look through (over 100 000 entries) is refused, not taken unread.
+  const fs::path big = dir_->path() / "big";
+  fs::create_directories(big / "files");
+  for (int i = 0; i <= 100000; ++i) ::close(::open((big / "files" / std::to_string(i)).c_str(), O_WRONLY | O_CREAT, 0644));
+  const auto too_big = run_binary(sfs::test::with_small_ci("build", {"-o", big.string(), "--force"}));
+  EXPECT_EQ(too_big.exit_code, 2) << too_big.output;
+  EXPECT_NE(too_big.output.find("too many to look through"), std::string::npos) << too_big.output;
+  EXPECT_FALSE(fs::exists(big / "preset.json"));
+  fs::remove_all(big);
   // A link to a run is not followed, and a folder of the user's files alone is still written
   // with --force (the control).
   const fs::path linked = dir_->path() / "linked";

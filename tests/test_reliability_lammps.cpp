@@ -237,6 +237,10 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
     for (std::string l; std::getline(in, l);) lines.push_back(l);
     return lines;
   }();
+  const auto every = [](std::string t, const std::string& what, const std::string& with) {
+    for (std::size_t at = t.find(what); at != std::string::npos; at = t.find(what, at + with.size())) t.replace(at, what.size(), with);
+    return t;
+  };
   const auto box_with = [&](std::size_t axis, const std::string& line) {
     std::string t;
     for (std::size_t a = 0; a < box_lines.size(); ++a) t += (a == axis ? line : box_lines[a]) + "\n";
@@ -368,11 +372,15 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
       // frame, and a box edited in the last digit.
       {"a later frame's z bounds inside the walls", replace_nth(atoms, d.box, box_with(2, "-1.9 22.7"), 1), contacts,
        {"atoms.dump", "step " + s1, "line " + std::to_string(d.atom_line(1, 0) - 2) + ":",
-        "the box's z bounds -1.9 22.7 are not those of the run's first frame (step " + s0}},
+        "the box's z bounds -1.9 22.7 are not the run's ("}},
       {"a later contacts frame's x bounds inside the walls", atoms, replace_nth(contacts, d.box, box_with(0, shifted_x), 2),
-       {"contacts.dump", "step " + std::to_string(d.steps[2]), "line 24:", "the box's x bounds", "are not those of the run's first frame"}},
+       {"contacts.dump", "step " + std::to_string(d.steps[2]), "line 24:", "the box's x bounds", "are not the run's ("}},
       {"a box edited in its last digit", replace_nth(atoms, d.box, box_with(2, last_digit_z), 1), contacts,
-       {"atoms.dump", "step " + s1, "the box's z bounds", "are not those of the run's first frame"}},
+       {"atoms.dump", "step " + s1, "the box's z bounds", "are not the run's ("}},
+      // The sixteenth review's 74: every frame of both dumps with the same edited box, which the
+      // first frame no longer tells apart (the start frame, which is the data file's, does).
+      {"every frame's z bounds edited alike", every(atoms, d.box, box_with(2, "-1.9 22.7")), every(contacts, d.box, box_with(2, "-1.9 22.7")),
+       {"atoms.dump", "step " + s0, "the box's z bounds -1.9 22.7 are not the run's ("}},
       // D37, D38: a frame of a step the deck does not dump, named where it is; and CR LF line
       // ends, a copy's, read as the same lines (below, with the valid dumps).
       {"a frame of a step the deck does not dump", replace_nth(atoms, "TIMESTEP\n" + s0 + "\n", "TIMESTEP\n" + std::to_string(d.steps[0] + 100) + "\n"),
@@ -684,6 +692,10 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
     {
       const fs::path own = sfs::test::lammps_dumps(d.dir);
       const std::string start = sfs::read_text(own / "start.dump"), settled = sfs::read_text(d.dir / "settled.data");
+      const auto with_data_z = [](std::string text, const std::string& line) {
+        const std::size_t at = text.find(" zlo zhi"), begin = text.rfind('\n', at) + 1;
+        return text.replace(begin, text.find('\n', at) - begin, line);
+      };
       const std::string fields_now = sfs::sha256_file(d.dir / "fields.h5");
       // The first row (the 10th line) moved: its id kept, the grain put elsewhere.
       std::size_t row_at = 0;
@@ -695,6 +707,15 @@ TEST(ReliabilityLammps, AnImportTrustsItsDumpsForNothing) {
                {"an atom elsewhere", moved, settled, "atom " + first_id + " starts the drive at (0.125, 0.375, 1.5)"},
                {"the frame at another step", replace_nth(start, "TIMESTEP\n0\n", "TIMESTEP\n8\n"), settled, "at step 8, the deck's at driven step 0"},
                {"no start frame", "", settled, "start.dump[.gz]"},
+               // The sixteenth review's 75 and 74: the start frame's box, alone or with every
+               // frame's, is the data file's.
+               {"the start frame's z bounds edited", replace_nth(start, d.box, box_with(2, "-2 30")), settled,
+                "the box's z bounds -2 30 are not " + (d.dir / "settled.data").string() + "'s"},
+               {"the start frame's x bounds edited", replace_nth(start, d.box, box_with(0, "-9 9")), settled, "the box's x bounds -9 9 are not"},
+               {"the start frame's boundaries", replace_nth(start, "BOX BOUNDS ff pp ff", "BOX BOUNDS pp pp pp"), settled,
+                "the box's boundaries are 'pp pp pp', the deck's 'ff pp ff'"},
+               {"the data file's box edited", start, with_data_z(settled, "-2 30 zlo zhi"),
+                "are not " + (d.dir / "settled.data").string() + "'s (-2 30)"},
                {"no settled.data", start, "", "settled.data is missing"}}) {
         fs::remove(own / "start.dump");
         fs::remove(d.dir / "settled.data");
