@@ -254,11 +254,24 @@ void run_analyze(const RunFolder& run, const Preset& preset, const StageOptions&
   staged(run, in, o, [&](const fs::path& out) { analysis::analyze_stage(preset, run, out); }, o.record_preset ? &preset : nullptr);
 }
 
+/// The analysis render and report read is the set analyze made: analysis.h5 and analysis.json
+/// as its stamp records them. One edited by hand since (the sixteenth review's 26: an
+/// analysis.json with another I_cut, beside which render and report said "up to date") is
+/// refused before such a stage, named. A folder without analyze's stamp (copied from an older
+/// revision) cannot say, and is taken as it is.
+void check_analysis_as_made(const RunFolder& run, const std::string& stage) {
+  const auto edited = changed_outputs(run, "analyze", {run.analysis(), run.dir() / "analysis.json"});
+  if (edited.empty()) return;
+  throw RuntimeError(stage + ": " + (run.dir() / edited.front()).string() + " is not as analyze made it (edited since?); re-run `sfsreport analyze " +
+                     run.dir().string() + " --force`");
+}
+
 /// The longest a render under the Xvfb fallback may take [s].
 constexpr double xvfb_render_limit_s = 1800.0;
 
 void run_render(const RunFolder& run, const Preset& preset, const StageOptions& o) {
   check_preset_describes_fields(run, "render");
+  check_analysis_as_made(run, "render");
   StageInputs in{"render", part(preset.to_json(), {"render", "analysis"}),
                  {run.fields(), run.analysis()}, {run.figures()}};
   staged(run, in, o, [&](const fs::path& out) {
@@ -329,6 +342,7 @@ void run_render(const RunFolder& run, const Preset& preset, const StageOptions& 
 
 void run_report(const RunFolder& run, const Preset& preset, const StageOptions& o) {
   check_preset_describes_fields(run, "report");
+  check_analysis_as_made(run, "report");
   // The figures it shows are its inputs too, not only the manifest: a stamp of these is
   // never taken for a folder whose figures changed since.
   std::vector<fs::path> inputs = {run.fields(), run.analysis()};

@@ -224,3 +224,45 @@ TEST_F(Reliability, ASweepWhoseMembersWereReReportedIsNotIndexedAsCurrent) {
   EXPECT_EQ(row.at("state"), "unreadable") << row.dump();
   EXPECT_NE(row.at("reason").get<std::string>().find("key 'members[0].values' (number)"), std::string::npos) << row.dump();
 }
+
+// The sixteenth review's 26: analysis.json edited by hand (another I_cut), and render and
+// report said "up to date" beside it; a stage that reads the analysis now refuses a set that
+// is not as analyze made it, named, and changes nothing. Of my own: analysis.json removed, and
+// analysis.h5 grown by a byte.
+TEST_F(Reliability, RenderAndReportRefuseAnAnalysisEditedSinceAnalyzeMadeIt) {
+  const fs::path run = copy("edited-analysis");
+  const std::string json_text = sfs::read_text(run / "analysis.json");
+  const auto refused = [&](const std::string& name, const std::string& why) {
+    auto before = sfs::test::file_hashes(run);
+    for (const char* command : {"render", "report"}) {
+      const auto r = run_binary({"--quiet", command, run.string()});
+      EXPECT_EQ(r.exit_code, 1) << why << ", " << command << ": " << r.output;
+      EXPECT_NE(r.output.find((run / name).string()), std::string::npos) << why << ", " << command << ": " << r.output;
+      EXPECT_NE(r.output.find("is not as analyze made it"), std::string::npos) << why << ", " << command << ": " << r.output;
+    }
+    auto after = sfs::test::file_hashes(run);
+    for (const char* made : {"run.log", ".lock"}) after.erase(made), before.erase(made);  // (the refusal logged, the lock taken)
+    for (const auto& [file, hash] : after) EXPECT_TRUE(before.count(file)) << why << ": " << file << " is new";
+    for (const auto& [file, hash] : before) EXPECT_EQ(after[file], hash) << why << ": " << file;
+  };
+  json edited = json::parse(json_text);
+  edited["provenance"]["edited_by_hand"] = true;
+  sfs::write_text_atomic(run / "analysis.json", edited.dump(2));
+  refused("analysis.json", "analysis.json edited");
+  fs::remove(run / "analysis.json");
+  refused("analysis.json", "analysis.json removed");
+  sfs::write_text_atomic(run / "analysis.json", json_text);
+  const std::string h5 = sfs::read_text(run / "analysis.h5");
+  sfs::write_text_atomic(run / "analysis.h5", h5 + std::string(1, '\0'));
+  refused("analysis.h5", "analysis.h5 grown by a byte");
+  sfs::write_text_atomic(run / "analysis.h5", h5);
+  // As analyze made them, report runs (up to date here); after analyze --force, render and report.
+  const auto as_made = run_binary({"--quiet", "report", run.string()});
+  EXPECT_EQ(as_made.exit_code, 0) << as_made.output;
+  sfs::write_text_atomic(run / "analysis.json", edited.dump(2));
+  EXPECT_EQ(run_binary({"--quiet", "analyze", run.string(), "--force"}).exit_code, 0);
+  for (const char* command : {"render", "report"}) {
+    const auto r = run_binary({"--quiet", command, run.string()});
+    EXPECT_EQ(r.exit_code, 0) << command << ": " << r.output;
+  }
+}
