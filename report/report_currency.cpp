@@ -58,6 +58,10 @@ std::string report_out_of_date(const fs::path& dir, const json& report) {
   if (auto why = stamped_outputs_changed(dir, "report", {run.report_json(), run.index_html()}, stamped, "`sfsreport report`");
       !why.empty())
     return why;
+  // The analysis set as analyze made it (first: an edit by hand needs analyze again, not render), analysis.json too, which report.json does not hash
+  // (render and report refuse it so: check_analysis_as_made in app/stages.cpp).
+  if (auto why = stamped_outputs_changed(dir, "analyze", {run.analysis(), dir / "analysis.json"}, false, "`sfsreport analyze`"); !why.empty())
+    return why;
   // The render stage recorded both hashes, and the report refused to be made unless they
   // were the files' (check_inputs_belong in run_report.cpp).
   for (const auto& [name, pointer] : {std::pair{"fields.h5", "/provenance/stages/render/fields_sha256"},

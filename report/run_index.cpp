@@ -125,7 +125,9 @@ void fill_run(json& row, const fs::path& dir) {
     row["preset"] = string_or_null(at(r, "/preset_name"));
     // The remedy the folder takes: report refuses figures changed since render drew them, and
     // figures drawn from other fields or analysis (the tenth review's F13).
-    const std::string remedy = why.starts_with("figures/")      ? "run `sfsreport render DIR --force`, then `sfsreport report DIR`"
+    const std::string remedy = why.find("since `sfsreport analyze` wrote it") != std::string::npos
+                                   ? "run `sfsreport analyze DIR --force`, `sfsreport render DIR`, then `sfsreport report DIR`"
+                               : why.starts_with("figures/")      ? "run `sfsreport render DIR --force`, then `sfsreport report DIR`"
                                : why.starts_with("fields.h5")   ? "run `sfsreport analyze DIR`, `sfsreport render DIR`, then `sfsreport report DIR`"
                                : why.starts_with("analysis.h5") ? "run `sfsreport render DIR`, then `sfsreport report DIR`"
                                                                 : "run `sfsreport report DIR`";

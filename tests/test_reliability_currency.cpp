@@ -230,7 +230,10 @@ TEST_F(Reliability, ASweepWhoseMembersWereReReportedIsNotIndexedAsCurrent) {
 // is not as analyze made it, named, and changes nothing. Of my own: analysis.json removed, and
 // analysis.h5 grown by a byte.
 TEST_F(Reliability, RenderAndReportRefuseAnAnalysisEditedSinceAnalyzeMadeIt) {
-  const fs::path run = copy("edited-analysis");
+  const fs::path root = dir_->path() / "edited-analysis", run = root / "run", partner = root / "partner";
+  fs::create_directories(root);
+  fs::rename(copy("edited-analysis-run"), run);
+  fs::rename(copy("edited-analysis-partner"), partner);
   const std::string json_text = sfs::read_text(run / "analysis.json");
   const auto refused = [&](const std::string& name, const std::string& why) {
     auto before = sfs::test::file_hashes(run);
@@ -249,6 +252,18 @@ TEST_F(Reliability, RenderAndReportRefuseAnAnalysisEditedSinceAnalyzeMadeIt) {
   edited["provenance"]["edited_by_hand"] = true;
   sfs::write_text_atomic(run / "analysis.json", edited.dump(2));
   refused("analysis.json", "analysis.json edited");
+  // Nor is its report read as current by what reads reports: a comparison, and the index,
+  // which names what changed and the remedy.
+  const auto compared = run_binary({"--quiet", "report", "--compare", run.string(), partner.string(), "-o", (root / "cmp").string()});
+  EXPECT_EQ(compared.exit_code, 1) << compared.output;
+  EXPECT_NE(compared.output.find("analysis.json has been changed since `sfsreport analyze` wrote it"), std::string::npos) << compared.output;
+  EXPECT_FALSE(fs::exists(root / "cmp"));
+  ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
+  const json row = index_row(root, "run");
+  ASSERT_TRUE(row.is_object());
+  EXPECT_EQ(row.at("state"), "out of date") << row.dump();
+  EXPECT_NE(row.at("reason").get<std::string>().find("run `sfsreport analyze DIR --force`"), std::string::npos) << row.dump();
+  EXPECT_EQ(index_row(root, "partner").at("state"), "reported");
   fs::remove(run / "analysis.json");
   refused("analysis.json", "analysis.json removed");
   sfs::write_text_atomic(run / "analysis.json", json_text);

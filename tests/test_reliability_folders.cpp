@@ -408,22 +408,23 @@ TEST_F(Reliability, TheLockIsNotForgedFromTheEnvironment) {
   // The second review's case: a descriptor of a .lock that nobody holds is no lock handed down
   // either. Taken for one, the command skipped the folder's recovery, and its own commit went
   // over a killed command's pending one. It takes the lock itself and finishes that commit.
-  // A killed command's pending commit of render's staging folder NAME, moving analysis.json.
+  // A killed command's pending commit of simulate's staging folder NAME, moving simulation.json
+  // (a file no later stage reads: what the command after it does is not this test's).
   const auto plant_pending_commit = [](const fs::path& folder, const std::string& name) {
     fs::create_directories(folder / name);
     sfs::write_text_atomic(folder / name / sfs::staging_marker, "sfsreport staging folder of render\n");
-    sfs::write_text_atomic(folder / name / "analysis.json", "of the killed command's set");
+    sfs::write_text_atomic(folder / name / "simulation.json", "of the killed command's set");
     sfs::write_text_atomic(folder / ".sfsreport-commit.json",
-                           nlohmann::json{{"stage", "render"}, {"staging", name}, {"names", {"analysis.json"}}}.dump());
+                           nlohmann::json{{"stage", "simulate"}, {"staging", name}, {"names", {"simulation.json"}}}.dump());
   };
   const fs::path free_run = copy("forged-free");
-  plant_pending_commit(free_run, ".render.tmp.99998");
+  plant_pending_commit(free_run, ".simulate.tmp.99998");
   const int free_fd = ::open((free_run / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
   ASSERT_GE(free_fd, 0);
   const auto f = run_binary({"--quiet", "report", free_run.string()}, -1, {"SFS_LOCK_FD=" + std::to_string(free_fd)});
   ::close(free_fd);
   EXPECT_EQ(f.exit_code, 0) << f.output;
-  EXPECT_EQ(sfs::read_text(free_run / "analysis.json"), "of the killed command's set");
+  EXPECT_EQ(sfs::read_text(free_run / "simulation.json"), "of the killed command's set");
   EXPECT_FALSE(fs::exists(free_run / ".sfsreport-commit.json"));
 
   // The sixth review's case: a descriptor that holds the lock exclusively, taken by whoever
@@ -431,7 +432,7 @@ TEST_F(Reliability, TheLockIsNotForgedFromTheEnvironment) {
   // skipped the pending commit and its own went over it. A handed-down lock still finishes a
   // pending commit (a parent's is never pending while its child runs).
   const fs::path self_run = copy("forged-self-locked");
-  const fs::path self_staging = self_run / ".render.tmp.99997";
+  const fs::path self_staging = self_run / ".simulate.tmp.99997";
   plant_pending_commit(self_run, self_staging.filename().string());
   const int self_fd = ::open((self_run / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
   ASSERT_GE(self_fd, 0);
@@ -439,7 +440,7 @@ TEST_F(Reliability, TheLockIsNotForgedFromTheEnvironment) {
   const auto g = run_binary({"--quiet", "report", self_run.string()}, -1, {"SFS_LOCK_FD=" + std::to_string(self_fd)});
   ::close(self_fd);
   EXPECT_EQ(g.exit_code, 0) << g.output;
-  EXPECT_EQ(sfs::read_text(self_run / "analysis.json"), "of the killed command's set");
+  EXPECT_EQ(sfs::read_text(self_run / "simulation.json"), "of the killed command's set");
   EXPECT_FALSE(fs::exists(self_run / ".sfsreport-commit.json"));
   EXPECT_FALSE(fs::exists(self_staging));
 }

@@ -27,6 +27,15 @@ using sfs::test::CommandResult;
 using sfs::test::Reliability;
 using sfs::test::run_binary;
 
+/// Puts a file's new hash into its stage's stamp, as a forger would who edits an output and
+/// its stamp alike: what reads the file then meets it unguarded by the stamp.
+void forge_stamp(const fs::path& run, const std::string& stage, const std::string& file) {
+  const fs::path stamp_file = run / ".stamps" / (stage + ".json");
+  json stamp = json::parse(sfs::read_text(stamp_file));
+  stamp["outputs"][file] = sfs::sha256_file(run / file);
+  sfs::write_text_atomic(stamp_file, stamp.dump());
+}
+
 /// No raw library text in a command's output: nlohmann's exception names, a bare bad_alloc.
 void expect_own_words(const CommandResult& r, const std::string& why) {
   for (const char* raw : {"json.exception", "bad_alloc", "basic_string", "std::", "internal error"})
@@ -192,6 +201,7 @@ TEST_F(Reliability, NoLibraryExceptionReachesTheUser) {
     f.close();
     set_attribute(a / "analysis.h5", "summary", s.dump());
   }
+  forge_stamp(a, "analyze", "analysis.h5");  // as a forger would: past render's check of the set
   r = run_binary({"render", a.string(), "--force"});
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("analysis.h5"), std::string::npos) << r.output;
@@ -284,6 +294,7 @@ TEST_F(Reliability, DeeplyNestedJsonInTheToolsFilesIsRefusedNotACrash) {
                                          {"deep-analysis-provenance", "analysis.h5", "provenance", {"report", "--force"}}}) {
     const fs::path run = copy(c.name);
     set_attribute(run / c.file, c.attribute, deep);
+    if (c.file == "analysis.h5") forge_stamp(run, "analyze", c.file);  // past render's and report's check of the set
     std::vector<std::string> argv = {c.command.front(), run.string()};
     argv.insert(argv.end(), c.command.begin() + 1, c.command.end());
     r = run_binary(argv);
