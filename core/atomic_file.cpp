@@ -123,7 +123,7 @@ void remove_stale_temporaries(const fs::path& dir) {
   if (!fs::is_directory(dir, ec)) return;
   std::vector<fs::path> stale;
   // Only where the tool writes: the folder itself and its own sub-folders (is_tool_subfolder),
-  // never a user's sub-folder. Links are not followed (the iterator's default), and a nested
+  // never a user's sub-folder, nor any folder below those. Links are not followed (the iterator's default), and a nested
   // folder of its own (a sweep's member, any folder with a lock or a recorded kind) is another
   // writer's, whatever its name: the cleanup stays in this folder's own files.
   const auto of_its_own = [&](const fs::directory_entry& e) {
@@ -145,7 +145,10 @@ void remove_stale_temporaries(const fs::path& dir) {
       else if (!folder || marked || (is_staging_name(it->path()) && half_made_staging(it->path())))
         stale.push_back(it->path());
       it.disable_recursion_pending();
-    } else if (it.depth() == 0 && !is_tool_subfolder(it->path().filename().string())) {
+    } else if (it.depth() > 0 || !is_tool_subfolder(it->path().filename().string())) {
+      // Its own sub-folders' files only: the tool makes no folder below them but its staging
+      // folders (above), so a folder there is a user's (the seventeenth review's 48: a
+      // figures/mine/ emptied of files of a temporary's name), or another program's (dumps/).
       it.disable_recursion_pending();
     }
   }

@@ -47,13 +47,31 @@ bool holds(const fs::path& p) {
   return fs::exists(p, ec);
 }
 
-/// A folder an earlier revision took for a run folder: preset.json beside run.log, .stamps or
-/// fields.h5 (a run's own files, copied without its log), or sfsreport's own log beside
-/// checkpoints-unfinished/ or (an earlier revision's) checkpoints/: an interrupted simulation,
-/// before preset.json.
+/// Whether file is a preset.json sfsreport wrote: a JSON object (1 MiB at most, strictly read)
+/// with the effective preset's seed and geometry. Another program's preset.json is not.
+bool is_sfsreport_preset_file(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec) || fs::is_symlink(file, ec) || fs::file_size(file, ec) > (1u << 20)) return false;
+  try {
+    const json j = parse_tool_json(read_text(file), file.string());
+    return j.is_object() && j.contains("seed") && j.contains("geometry") && j.at("geometry").is_object() &&
+           j.at("geometry").contains("type") && j.contains("material") && j.at("material").is_object();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+/// A folder an earlier revision took for a run folder: sfsreport's preset.json beside
+/// sfsreport's run.log, or beside .stamps or fields.h5 and no other program's run.log (a run's
+/// own files, copied without its log); or sfsreport's own log beside checkpoints-unfinished/
+/// or (an earlier revision's) checkpoints/: an interrupted simulation, before preset.json.
+/// Another program's preset.json and run.log are not a run (the seventeenth review: a
+/// folder of a user's config and log was built over).
 bool holds_a_run(const fs::path& dir, const std::string& logged) {
   std::error_code ec;
-  return (holds(dir / "preset.json") && (holds(dir / "run.log") || holds(dir / ".stamps") || holds(dir / "fields.h5"))) ||
+  const bool foreign_log = holds(dir / "run.log") && logged.empty();
+  return (!foreign_log && is_sfsreport_preset_file(dir / "preset.json") &&
+          (!logged.empty() || holds(dir / ".stamps") || holds(dir / "fields.h5"))) ||
          (!logged.empty() && (fs::is_directory(dir / "checkpoints-unfinished", ec) || fs::is_directory(dir / "checkpoints", ec)));
 }
 

@@ -1052,6 +1052,66 @@ TEST(FolderNames, AMemberIsNamedAsItsSweepOrEnsembleNamesIt) {
     EXPECT_FALSE(sfs::is_member_preset_file(name)) << name;
 }
 
+// The seventeenth review's class-4 case: a folder without a record was derived a run from a
+// preset.json beside a run.log, .stamps or fields.h5, whatever they held, and a user's config
+// and log were built over. Only sfsreport's preset.json (and no other program's run.log)
+// makes an earlier revision's run folder now.
+TEST_F(FolderKinds, AnotherProgramsPresetAndLogAreNoRunFolder) {
+  const fs::path real = copy("real-preset");
+  const std::string real_preset = sfs::read_text(real / "preset.json");
+  const auto folder = [&](const std::string& name, const std::string& preset, const std::string& log, bool stamps, bool fields) {
+    const fs::path dir = dir_->path() / name;
+    fs::create_directories(dir);
+    sfs::write_text_atomic(dir / "preset.json", preset);
+    if (!log.empty()) sfs::write_text_atomic(dir / "run.log", log);
+    if (stamps) fs::create_directories(dir / ".stamps");
+    if (fields) sfs::write_text_atomic(dir / "fields.h5", "my own data");
+    sfs::write_text_atomic(dir / "results.csv", "data");
+    return dir;
+  };
+  const std::string mine = R"({"my": "own config", "threads": 4})", log = "2026-01-01 my program started\n";
+  for (const fs::path& dir : {folder("u5", real_preset, log, false, false),  // the review's: sfsreport's preset, another log
+                              folder("u6", mine, log, false, false), folder("u7", mine, "", true, false),
+                              // of my own: another's preset beside a fields.h5, or sfsreport's own log
+                              folder("u8", mine, "", false, true),
+                              folder("u9", mine, "2026-12-24T00:00:00Z INFO  sfsreport 0.1.0 (git abc): build in u9\n", false, false),
+                              folder("u10", R"({"seed": 7, "geometry": "linear"})", "", true, false)}) {
+    EXPECT_EQ(sfs::read_folder_kind(dir), FolderKind::foreign) << dir;
+    const auto before = sfs::test::file_hashes(dir);
+    for (const std::string command : {"build", "simulate"}) {
+      const auto r = run_binary(sfs::test::with_small_ci(command, {"-o", dir.string()}));
+      EXPECT_EQ(r.exit_code, 2) << dir << " " << command << ": " << r.output;
+      EXPECT_NE(r.output.find("is not an sfsreport folder"), std::string::npos) << dir << ": " << r.output;
+    }
+    EXPECT_EQ(sfs::test::file_hashes(dir), before) << dir;
+  }
+  // An earlier revision's run (no record) is one still: sfsreport's preset.json and log.
+  fs::remove(real / sfs::folder_kind_file);
+  EXPECT_EQ(sfs::read_folder_kind(real), FolderKind::run);
+  const auto r = run_binary(sfs::test::with_small_ci("build", {"-o", real.string()}));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+// The seventeenth review's 48: the cleanup of a killed writer's temporaries went into a user's
+// folder inside figures/ or checkpoints/ and removed files of a temporary's name there. It
+// stays in the folder's own sub-folders' files now.
+TEST_F(FolderKinds, TheCleanupLeavesAUsersFolderInsideTheToolsSubfolders) {
+  const fs::path run = copy("user-inside");
+  std::vector<fs::path> users;
+  for (const fs::path& f : {run / "figures" / "mine" / ".x.tmp.1", run / "checkpoints" / "mine2" / ".y.tmp.2",
+                            run / "figures" / "mine" / "deeper" / ".z.tmp.3", run / ".stamps" / "notes" / ".s.tmp.4"}) {
+    fs::create_directories(f.parent_path());
+    sfs::write_text_atomic(f, "mine");
+    users.push_back(f);
+  }
+  // A killed writer's own temporary in figures/ goes, as before (the control).
+  sfs::write_text_atomic(run / "figures" / ".map_theta.png.tmp.99999", "half a figure");
+  const auto r = run_binary({"--quiet", "analyze", run.string(), "--force"});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  for (const auto& f : users) EXPECT_TRUE(fs::exists(f)) << f;
+  EXPECT_FALSE(fs::exists(run / "figures" / ".map_theta.png.tmp.99999"));
+}
+
 TEST_F(FolderKinds, ARecordItsFilesContradictIsOneKindToEveryCommand) {
   // The thirteenth review's F3: a run whose kind record was edited to sweep, ensemble or
   // comparison was a run to --compare, export --from and the index (the record its files
