@@ -207,8 +207,11 @@ void check_preset_describes_fields(const RunFolder& run, const std::string& stag
   json recorded, made_with;
   try {
     recorded = simulation_part(parse_preset(run.read_preset()).to_json());
-  } catch (const std::exception&) {
-    return;  // an unreadable preset.json is refused, named, where the stage reads it
+  } catch (const std::exception& e) {
+    // Refused here, not only where a stage reads it: a stage up to date reads nothing, and a
+    // build then called the folder current around it (the seventeenth review's 66).
+    throw ConfigError(stage + ": " + run.preset().string() + " cannot be read as the preset " + run.fields().string() + " was made with (" +
+                      e.what() + "): restore it, or simulate again (build --force)");
   }
   try {
     made_with = simulation_part(parse_preset(read_fields_preset(run.fields())).to_json());

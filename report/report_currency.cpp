@@ -5,6 +5,7 @@
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/json_text.hpp"
+#include "core/preset.hpp"
 #include "core/run_folder.hpp"
 #include "core/sha256.hpp"
 #include "report/run_report.hpp"
@@ -58,6 +59,13 @@ std::string report_out_of_date(const fs::path& dir, const json& report) {
   if (auto why = stamped_outputs_changed(dir, "report", {run.report_json(), run.index_html()}, stamped, "`sfsreport report`");
       !why.empty())
     return why;
+  // preset.json readable as a preset: the folder's settings, which every stage refuses
+  // unreadable (the seventeenth review's 66: a run of an unreadable preset.json compared).
+  try {
+    (void)parse_preset(run.read_preset());
+  } catch (const std::exception& e) {
+    return "preset.json cannot be read as a preset (" + std::string(e.what()) + ")";
+  }
   // The analysis set as analyze made it (first: an edit by hand needs analyze again, not render), analysis.json too, which report.json does not hash
   // (render and report refuse it so: check_analysis_as_made in app/stages.cpp).
   if (auto why = stamped_outputs_changed(dir, "analyze", {run.analysis(), dir / "analysis.json"}, false, "`sfsreport analyze`"); !why.empty())
@@ -103,12 +111,28 @@ void record_summary(const fs::path& dir, const std::string& summary_file) {
   record_stage(RunFolder(dir), summary_inputs(dir, summary_file));
 }
 
+std::string remedy_for_out_of_date(const std::string& why) {
+  // Report refuses figures changed since render drew them, figures drawn from other fields or
+  // analysis (the tenth review's F13), an analysis set edited since analyze made it, and an
+  // unreadable preset.json: each needs the stage before it again.
+  if (why.starts_with("preset.json")) return "restore preset.json, or run `sfsreport build DIR --force`";
+  if (why.find("since `sfsreport analyze` wrote it") != std::string::npos)
+    return "run `sfsreport analyze DIR --force`, `sfsreport render DIR`, then `sfsreport report DIR`";
+  if (why.starts_with("figures/")) return "run `sfsreport render DIR --force`, then `sfsreport report DIR`";
+  if (why.starts_with("fields.h5")) return "run `sfsreport analyze DIR`, `sfsreport render DIR`, then `sfsreport report DIR`";
+  if (why.starts_with("analysis.h5")) return "run `sfsreport render DIR`, then `sfsreport report DIR`";
+  return "run `sfsreport report DIR`";
+}
+
 json read_current_run_report(const fs::path& dir, const std::string& who, const std::string& missing_hint) {
   const fs::path file = dir / "report.json";
   json r = read_run_report(file, who, missing_hint);
-  if (const std::string why = report_out_of_date(dir, r); !why.empty())
-    throw RuntimeError(who + ": " + file.string() + " is out of date: " + why + "; run `sfsreport report " + dir.string() +
-                       "` to make it current");
+  if (const std::string why = report_out_of_date(dir, r); !why.empty()) {
+    std::string remedy = remedy_for_out_of_date(why);
+    for (std::size_t at = remedy.find("DIR"); at != std::string::npos; at = remedy.find("DIR", at + dir.string().size()))
+      remedy.replace(at, 3, dir.string());
+    throw RuntimeError(who + ": " + file.string() + " is out of date: " + why + "; " + remedy + " to make it current");
+  }
   return r;
 }
 

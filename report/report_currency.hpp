@@ -18,6 +18,10 @@ namespace sfs::report {
 /// report.json was made".
 [[nodiscard]] std::string report_out_of_date(const std::filesystem::path& dir, const nlohmann::json& report);
 
+/// The commands that make a run folder's report current again, for what report_out_of_date
+/// said (`why`), with DIR for the folder: the index's and report --compare's remedy alike.
+[[nodiscard]] std::string remedy_for_out_of_date(const std::string& why);
+
 /// read_run_report(dir / "report.json", ...) that also refuses a report that no longer
 /// describes the folder: a RuntimeError names the file, what changed, and the command that
 /// makes it current.

@@ -123,14 +123,7 @@ void fill_run(json& row, const fs::path& dir) {
   // A report that no longer describes the folder's files is not shown as its numbers.
   if (const std::string why = report_out_of_date(dir, r); !why.empty()) {
     row["preset"] = string_or_null(at(r, "/preset_name"));
-    // The remedy the folder takes: report refuses figures changed since render drew them, and
-    // figures drawn from other fields or analysis (the tenth review's F13).
-    const std::string remedy = why.find("since `sfsreport analyze` wrote it") != std::string::npos
-                                   ? "run `sfsreport analyze DIR --force`, `sfsreport render DIR`, then `sfsreport report DIR`"
-                               : why.starts_with("figures/")      ? "run `sfsreport render DIR --force`, then `sfsreport report DIR`"
-                               : why.starts_with("fields.h5")   ? "run `sfsreport analyze DIR`, `sfsreport render DIR`, then `sfsreport report DIR`"
-                               : why.starts_with("analysis.h5") ? "run `sfsreport render DIR`, then `sfsreport report DIR`"
-                                                                : "run `sfsreport report DIR`";
+    const std::string remedy = remedy_for_out_of_date(why);  // the stage the folder needs again
     mark_out_of_date(row, why, remedy + " on the folder to make it current");
     return;
   }

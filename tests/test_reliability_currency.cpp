@@ -257,6 +257,8 @@ TEST_F(Reliability, RenderAndReportRefuseAnAnalysisEditedSinceAnalyzeMadeIt) {
   const auto compared = run_binary({"--quiet", "report", "--compare", run.string(), partner.string(), "-o", (root / "cmp").string()});
   EXPECT_EQ(compared.exit_code, 1) << compared.output;
   EXPECT_NE(compared.output.find("analysis.json has been changed since `sfsreport analyze` wrote it"), std::string::npos) << compared.output;
+  // With the remedy that folder takes (the seventeenth review's 23: it named `report`, which refuses).
+  EXPECT_NE(compared.output.find("run `sfsreport analyze " + run.string() + " --force`"), std::string::npos) << compared.output;
   EXPECT_FALSE(fs::exists(root / "cmp"));
   ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
   const json row = index_row(root, "run");
@@ -280,4 +282,41 @@ TEST_F(Reliability, RenderAndReportRefuseAnAnalysisEditedSinceAnalyzeMadeIt) {
     const auto r = run_binary({"--quiet", command, run.string()});
     EXPECT_EQ(r.exit_code, 0) << command << ": " << r.output;
   }
+}
+
+// The seventeenth review's 66: a run whose preset.json cannot be read (a number past a double,
+// or not JSON) was up to date to build, and its report current to report --compare and index,
+// where analyze, render and report refused it. Every one of them refuses it now, named.
+TEST_F(Reliability, ARunWhosePresetCannotBeReadIsNeitherUpToDateNorCurrent) {
+  const fs::path root = dir_->path() / "unreadable-preset";
+  fs::create_directories(root);
+  const fs::path partner = root / "partner";
+  fs::rename(copy("unreadable-partner"), partner);
+  const std::string good = sfs::read_text(partner / "preset.json");
+  std::vector<std::pair<std::string, std::string>> presets = {{"past-a-double", good}, {"not-json", "{garbage"}};
+  const auto at = presets[0].second.find("\"seed\": ");
+  ASSERT_NE(at, std::string::npos);
+  presets[0].second.replace(at, presets[0].second.find(',', at) - at, "\"seed\": 1e999");
+  presets.push_back({"not-an-object", "[1, 2]"});  // of my own
+  for (const auto& [name, text] : presets) {
+    const fs::path run = root / name;
+    fs::rename(copy("unreadable-" + name), run);
+    sfs::write_text_atomic(run / "preset.json", text);
+    const auto built = run_binary(sfs::test::with_small_ci("build", {"-o", run.string()}));
+    EXPECT_EQ(built.exit_code, 2) << name << ": " << built.output;
+    EXPECT_NE(built.output.find((run / "preset.json").string() + " cannot be read"), std::string::npos) << name << ": " << built.output;
+    EXPECT_EQ(sfs::read_text(run / "preset.json"), text) << name;
+    const auto compared = run_binary({"--quiet", "report", "--compare", run.string(), partner.string(), "-o", (root / "cmp").string()});
+    EXPECT_EQ(compared.exit_code, 1) << name << ": " << compared.output;
+    EXPECT_NE(compared.output.find("preset.json cannot be read as a preset"), std::string::npos) << name << ": " << compared.output;
+    EXPECT_FALSE(fs::exists(root / "cmp"));
+  }
+  ASSERT_EQ(run_binary({"--quiet", "index", root.string()}).exit_code, 0);
+  for (const auto& [name, text] : presets) {
+    const json row = index_row(root, name);
+    ASSERT_TRUE(row.is_object()) << name;
+    EXPECT_EQ(row.at("state"), "out of date") << name << ": " << row.dump();
+    EXPECT_NE(row.at("reason").get<std::string>().find("restore preset.json"), std::string::npos) << name << ": " << row.dump();
+  }
+  EXPECT_EQ(index_row(root, "partner").at("state"), "reported");
 }
