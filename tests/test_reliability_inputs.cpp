@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 
 #include "core/atomic_file.hpp"
+#include "core/folder_kind.hpp"
 #include "core/h5_util.hpp"
 #include "core/json_text.hpp"
 #include "core/run_lock.hpp"
@@ -351,6 +352,7 @@ TEST(ReliabilityPresets, AKeyGivenTwiceIsRefused) {
   fs::create_directories(run);
   sfs::write_text_atomic(run / "preset.json", "{\"name\": \"ci\", \"seed\": 7, \"seed\": 8}");
   sfs::write_text_atomic(run / "fields.h5", "");
+  sfs::record_folder_kind(run, sfs::FolderKind::run);  // (a run's record: such a preset.json alone makes none)
   r = run_binary({"analyze", run.string()});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("key 'seed' appears twice"), std::string::npos) << r.output;
@@ -371,6 +373,7 @@ TEST(ReliabilityPresets, ANulByteEndsNoPresetText) {
   fs::create_directories(run);
   sfs::write_text_atomic(run / "preset.json", "{\"name\": \"ci\", \"seed\": 7}\0{\"junk\":"s);
   sfs::write_text_atomic(run / "fields.h5", "");
+  sfs::record_folder_kind(run, sfs::FolderKind::run);  // (a run's record: such a preset.json alone makes none)
   const auto r = run_binary({"analyze", run.string()});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("preset.json': a NUL byte at offset 25"), std::string::npos) << r.output;
