@@ -385,6 +385,10 @@ void gather_motion(const ForceViews& v, ContactBatch& B, std::size_t nb, ForceSt
   for (std::size_t c = 0; c < nb; ++c) {
     const double* h = v.history + 3 * B.pair[c];
     B.h0[c] = h[0], B.h1[c] = h[1], B.h2[c] = h[2];
+    // The partner's on-the-fly sum is read and written in step 4 (scatter_batch), where
+    // waiting for it cost a third of that step: ask for its lines now, while the law runs.
+    const auto* q = reinterpret_cast<const char*>(v.partner_sum + B.partner[c]);
+    __builtin_prefetch(q, 1), __builtin_prefetch(q + sizeof(PairRecord) - 1, 1);
   }
 }
 
