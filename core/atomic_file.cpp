@@ -123,9 +123,10 @@ void remove_stale_temporaries(const fs::path& dir) {
   if (!fs::is_directory(dir, ec)) return;
   std::vector<fs::path> stale;
   // Only where the tool writes: the folder itself and its own sub-folders (is_tool_subfolder),
-  // never a user's sub-folder, nor any folder below those. Links are not followed (the iterator's default), and a nested
-  // folder of its own (a sweep's member, any folder with a lock or a recorded kind) is another
-  // writer's, whatever its name: the cleanup stays in this folder's own files.
+  // never a user's sub-folder, nor any folder below those. Links are not followed (the
+  // iterator's default), and a nested folder of its own (a sweep's member, any folder with a
+  // lock or a recorded kind) is another writer's, whatever its name: the cleanup stays in this
+  // folder's own files.
   const auto of_its_own = [&](const fs::directory_entry& e) {
     std::error_code e2;
     return e.is_directory(e2) && !e.is_symlink(e2) && is_folder_of_its_own(e.path());

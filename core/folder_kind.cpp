@@ -48,7 +48,8 @@ bool holds(const fs::path& p) {
 }
 
 /// Whether file is a preset.json sfsreport wrote: a JSON object (1 MiB at most, strictly read)
-/// with the effective preset's seed and geometry. Another program's preset.json is not.
+/// with the effective preset's seed, geometry (with its type) and material. Another program's
+/// preset.json is not.
 bool is_sfsreport_preset_file(const fs::path& file) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec) || fs::is_symlink(file, ec) || fs::file_size(file, ec) > (1u << 20)) return false;

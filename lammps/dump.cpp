@@ -188,6 +188,12 @@ void DumpReader::read_row(std::vector<double>& values) {
   --rows_left_;
 }
 
+std::string box_flags_of(const bool periodic[3]) {
+  std::string flags;
+  for (int a = 0; a < 3; ++a) flags += std::string(a ? " " : "") + (periodic[a] ? "pp" : "ff");
+  return flags;
+}
+
 std::string exact_bound(double v) {
   char text[32];
   const auto end = std::to_chars(text, text + sizeof text, v).ptr;

@@ -75,6 +75,10 @@ private:
   std::size_t pos_ = 0, end_ = 0;
 };
 
+/// The BOX BOUNDS line's boundary flags LAMMPS writes for the deck's box: "pp" per periodic
+/// axis, "ff" per fixed one ("ff pp ff").
+[[nodiscard]] std::string box_flags_of(const bool periodic[3]);
+
 /// A box bound as the shortest text that reads back as the same double ("-1.9", not
 /// "-1.8999999999999999"): two bounds that differ print differently, however little.
 [[nodiscard]] std::string exact_bound(double v);

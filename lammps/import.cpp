@@ -375,8 +375,7 @@ void check_touching_pairs(const DumpReader& contacts, const Atoms& a, const Doma
 void check_box(const DumpReader& in, const DumpFrame& f, const Domain& d) {
   const bool periodic[3] = {d.periodic_x, d.periodic_y, false};
   const double period[3] = {d.lx, d.ly, 0.0};
-  std::string flags;
-  for (int a = 0; a < 3; ++a) flags += std::string(a ? " " : "") + (periodic[a] ? "pp" : "ff");
+  const std::string flags = box_flags_of(periodic);
   if (f.box_flags != flags)
     in.fail_at(f.flags_line, "the box's boundaries are '" + f.box_flags + "', the deck's '" + flags + "': a dump of another cell");
   static constexpr const char* axis[3] = {"x", "y", "z"};

@@ -88,8 +88,7 @@ RunBox check_start_frame(const fs::path& start_dump, const fs::path& packing, st
   // The box: the data file's, as LAMMPS read it (the sixteenth review's 75: start.dump's box
   // was not looked at), with the deck's boundaries. LAMMPS writes both to 17 digits, so they
   // agree to the digit.
-  std::string flags;
-  for (int a = 0; a < 3; ++a) flags += std::string(a ? " " : "") + (periodic[a] ? "pp" : "ff");
+  const std::string flags = box_flags_of(periodic);
   if (f.box_flags != flags)
     in.fail_at(f.flags_line, "the box's boundaries are '" + f.box_flags + "', the deck's '" + flags + "': a dump of another cell");
   static constexpr const char* axis[3] = {"x", "y", "z"};
