@@ -7,8 +7,8 @@ namespace sfs::sim {
 
 TeamChoice::Stretch TeamChoice::next() const {
   switch (phase_) {
-    case Phase::probe_full: return {full_, probe_steps};
     case Phase::probe_single: return {1, probe_steps};
+    case Phase::probe_full: return {full_, probe_steps};
     case Phase::run_chosen: break;
   }
   return {chosen_, probe_steps * exploit_probes << backoff_};
@@ -17,33 +17,41 @@ TeamChoice::Stretch TeamChoice::next() const {
 void TeamChoice::measured(double seconds_per_step) {
   if (full_ <= 1) return;
   switch (phase_) {
-    case Phase::probe_full:
-      full_time_ = seconds_per_step;
-      phase_ = Phase::probe_single;
+    case Phase::probe_single:
+      single_time_ = seconds_per_step;
+      phase_ = Phase::probe_full;
       return;
-    case Phase::probe_single: {
-      chosen_ = seconds_per_step < full_time_ ? 1 : full_;
-      chosen_time_ = std::min(seconds_per_step, full_time_);
+    case Phase::probe_full: {
+      full_time_ = seconds_per_step;
+      chosen_ = full_time_ < single_time_ ? full_ : 1;
+      chosen_time_ = std::min(single_time_, full_time_);
       // One team far ahead, the same as last time (the machine is ours, or another process
       // keeps a core busy): probe less and less often, for each probe of the losing team costs.
-      const bool wide = full_time_ * wide_margin < seconds_per_step || seconds_per_step * wide_margin < full_time_;
+      const bool wide = full_time_ * wide_margin < single_time_ || single_time_ * wide_margin < full_time_;
       backoff_ = wide && chosen_ == last_wide_ ? std::min(backoff_ + 1, chosen_ == 1 ? max_single_backoff : max_backoff) : 0;
       last_wide_ = wide ? chosen_ : 0;
       phase_ = Phase::run_chosen;
       return;
     }
     case Phase::run_chosen:
-      phase_ = Phase::probe_full;
+      (chosen_ == 1 ? single_time_ : full_time_) = seconds_per_step;
+      phase_ = Phase::probe_single;
       return;
   }
+}
+
+bool TeamChoice::probe_lost(double seconds_per_step, std::int64_t steps) const {
+  if (phase_ == Phase::run_chosen || steps < cut_steps) return false;
+  const double other = phase_ == Phase::probe_full ? single_time_ : full_time_;
+  return other > 0.0 && seconds_per_step > wide_margin * other;
 }
 
 bool TeamChoice::machine_changed(double seconds_per_step) const {
   return phase_ == Phase::run_chosen && seconds_per_step > changed_margin * chosen_time_;
 }
 
-void TeamChoice::end_stretch() {
-  if (phase_ == Phase::run_chosen) phase_ = Phase::probe_full;
+void TeamChoice::end_stretch(double seconds_per_step) {
+  if (phase_ == Phase::run_chosen) measured(seconds_per_step);
 }
 
 TeamGovernor::TeamGovernor() : choice_(omp_get_max_threads()) {}
@@ -64,8 +72,10 @@ void TeamGovernor::run(System& s, std::int64_t steps) {
       omp_set_num_threads(threads_);
     }
     // At most a probe's length at a time, so that a long call can still see the machine
-    // change under it and end the stretch (the caller's calls may be of any length).
-    const std::int64_t n = std::min({steps, left_in_stretch_, TeamChoice::probe_steps});
+    // change under it and end the stretch (the caller's calls may be of any length); a probe
+    // in pieces of cut_steps, so that a losing one ends soon.
+    const std::int64_t piece = choice_.probing() ? TeamChoice::cut_steps : TeamChoice::probe_steps;
+    const std::int64_t n = std::min({steps, left_in_stretch_, piece});
     const auto start = std::chrono::steady_clock::now();
     s.run(n);
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -73,10 +83,12 @@ void TeamGovernor::run(System& s, std::int64_t steps) {
     stretch_steps_ += n;
     steps -= n, left_in_stretch_ -= n, steps_ += n;
     if (threads_ == 1) single_steps_ += n;
+    if (left_in_stretch_ > 0 && choice_.probe_lost(stretch_seconds_ / static_cast<double>(stretch_steps_), stretch_steps_))
+      left_in_stretch_ = 0;  // measured below, as a whole probe would be
     const double judged = window_.add(took, n);
     if (left_in_stretch_ == 0) window_.restart();
     if (left_in_stretch_ > 0 && judged > 0.0 && choice_.machine_changed(judged)) {
-      choice_.end_stretch();
+      choice_.end_stretch(judged);
       window_.restart();
       left_in_stretch_ = 0;
     } else if (left_in_stretch_ == 0) {

@@ -3,9 +3,10 @@
 // (docs/design.md §6): a workstation is rarely idle, and when another process takes a core, a
 // team of two waits for its slower thread at every step and can run slower than one thread.
 // Any thread count gives the same bits, so the team may change between any two steps. Every so
-// often the governor times a stretch of steps on the full team and one on a single thread, and
-// runs on with the faster; while the same team keeps winning by a wide margin it probes less
-// and less often, so that neither an idle machine nor a busy one loses much to the probes.
+// often the governor times a stretch of steps on one thread and then one on the full team, and
+// runs on with the faster; a probe that already loses wide to the other team's latest time is
+// cut short, and while the same team keeps winning by a wide margin it probes less and less
+// often, so that neither an idle machine nor a busy one loses much to the probes.
 #include <chrono>
 #include <cstdint>
 
@@ -26,17 +27,30 @@ public:
   [[nodiscard]] Stretch next() const;
   /// The seconds the stretch given by next() took per step.
   void measured(double seconds_per_step);
+  /// Whether the probe under way, at this many seconds per step over its first `steps` steps,
+  /// already loses wide (wide_margin) to the other team's latest time: then it ends there, and
+  /// that time is measured() as its result. Only once it has run cut_steps steps, and never on
+  /// the first comparison's first probe (there is no other time yet).
+  [[nodiscard]] bool probe_lost(double seconds_per_step, std::int64_t steps) const;
   /// Whether a part of the stretch given by next(), at this many seconds per step, ran so much
   /// slower than the chosen team did in its probe that the machine has changed: then the
   /// stretch ends there (end_stretch) and the teams are probed again.
   [[nodiscard]] bool machine_changed(double seconds_per_step) const;
-  void end_stretch();
+  /// Ends the stretch early; the window that showed the change, at this many seconds per step,
+  /// becomes the chosen team's latest time.
+  void end_stretch(double seconds_per_step);
 
   [[nodiscard]] int full_team() const { return full_; }
   /// The team the last comparison chose.
   [[nodiscard]] int chosen() const { return chosen_; }
 
-  /// Steps of each probe; the stretch run on the chosen team between probes starts at
+  /// Whether the stretch given by next() is a probe (the governor then checks probe_lost after
+  /// every cut_steps steps).
+  [[nodiscard]] bool probing() const { return phase_ != Phase::run_chosen; }
+
+  /// Steps of each probe (one thread first, then the full team, so that the full team's probe,
+  /// the one that costs on a busy machine, can be cut against a fresh time of one thread); the
+  /// stretch run on the chosen team between probes starts at
   /// exploit_probes probes' worth and doubles while the same team keeps winning by more than
   /// wide_margin (a first win of the full team counts as such: an idle machine is the usual
   /// case): up to max_backoff times for the full team, max_single_backoff times for one thread.
@@ -51,13 +65,19 @@ public:
   /// A stretch on the chosen team ends early when a window of it (JudgedWindow) is this much
   /// slower than the chosen team's probe (another process took a core meanwhile).
   static constexpr double changed_margin = 1.5;
+  /// A probe runs at least this many steps before probe_lost may cut it: on a busy machine the
+  /// full team runs at about half of one thread's speed, and a whole probe of it cost about
+  /// 290 steps' time where a cut one costs about 60.
+  static constexpr std::int64_t cut_steps = 50;
 
 private:
-  enum class Phase { probe_full, probe_single, run_chosen };
+  enum class Phase { probe_single, probe_full, run_chosen };
   int full_;
   int chosen_ = full_;
-  Phase phase_ = Phase::probe_full;
-  double full_time_ = 0.0, chosen_time_ = 0.0;
+  Phase phase_ = Phase::probe_single;
+  /// Each team's latest seconds per step (its probe, or its last whole stretch; 0: none yet).
+  double single_time_ = 0.0, full_time_ = 0.0;
+  double chosen_time_ = 0.0;  ///< the chosen team's time in the comparison that chose it
   int backoff_ = 0;
   /// The team that won the last comparison by a wide margin (0: it was close); before the
   /// first, the full team, as on an idle machine.

@@ -31,30 +31,31 @@ System pile() {
 TEST(TeamGovernor, ChoosesTheFasterTeamAndProbesLessWhileOneTeamWinsWide) {
   using sfs::sim::TeamChoice;
   TeamChoice c(2);
-  // Probe the full team, then one thread, then run on the faster.
+  // Probe one thread, then the full team, then run on the faster.
   auto s = c.next();
+  EXPECT_EQ(s.threads, 1);
+  EXPECT_EQ(s.steps, TeamChoice::probe_steps);
+  c.measured(1.5e-3);
+  s = c.next();
   EXPECT_EQ(s.threads, 2);
   EXPECT_EQ(s.steps, TeamChoice::probe_steps);
-  c.measured(1.0e-3);
-  s = c.next();
-  EXPECT_EQ(s.threads, 1);
-  c.measured(1.5e-3);  // two threads 1.5x as fast: a wide margin
+  c.measured(1.0e-3);  // two threads 1.5x as fast: a wide margin
   s = c.next();
   EXPECT_EQ(s.threads, 2);
   EXPECT_EQ(s.steps, 2 * TeamChoice::probe_steps * TeamChoice::exploit_probes);
   // Winning wide every time: the stretches between probes double, up to the limit.
   std::int64_t longest = 0;
   for (int k = 0; k < 10; ++k) {
-    c.measured(1.0e-3), c.measured(1.0e-3), c.measured(2.0e-3);
+    c.measured(1.0e-3), c.measured(2.0e-3), c.measured(1.0e-3);
     longest = c.next().steps;
   }
   EXPECT_EQ(longest, TeamChoice::probe_steps * TeamChoice::exploit_probes << TeamChoice::max_backoff);
   // Another process takes a core: one thread now wins, and the probes come often again.
   c.measured(1.0e-3);  // the long stretch ends
-  EXPECT_EQ(c.next().threads, 2);
-  c.measured(5.0e-3);
   EXPECT_EQ(c.next().threads, 1);
   c.measured(2.0e-3);
+  EXPECT_EQ(c.next().threads, 2);
+  c.measured(5.0e-3);
   s = c.next();
   EXPECT_EQ(s.threads, 1);
   EXPECT_EQ(c.chosen(), 1);
@@ -62,12 +63,14 @@ TEST(TeamGovernor, ChoosesTheFasterTeamAndProbesLessWhileOneTeamWinsWide) {
   // On the chosen team, a run much slower than its probe ends the stretch: probe again.
   EXPECT_FALSE(c.machine_changed(2.9e-3));  // within 1.5 of the single thread's 2e-3
   EXPECT_TRUE(c.machine_changed(3.1e-3));
-  c.end_stretch();
+  c.end_stretch(3.1e-3);
+  EXPECT_TRUE(c.probing());
+  EXPECT_EQ(c.next().threads, 1);
   // The other process stays: one thread keeps winning wide, and the probes come less and
   // less often again (each probe of two threads on the shared core costs), though not as
   // rarely as the full team's (nothing on one thread shows the other process leaving).
   for (int k = 0; k < 10; ++k) {
-    c.measured(5.0e-3), c.measured(2.0e-3);
+    c.measured(2.0e-3), c.measured(5.0e-3);
     EXPECT_EQ(c.next().threads, 1);
     longest = c.next().steps;
     c.measured(2.0e-3);
@@ -75,20 +78,52 @@ TEST(TeamGovernor, ChoosesTheFasterTeamAndProbesLessWhileOneTeamWinsWide) {
   EXPECT_EQ(longest, TeamChoice::probe_steps * TeamChoice::exploit_probes << TeamChoice::max_single_backoff);
   EXPECT_LT(TeamChoice::max_single_backoff, TeamChoice::max_backoff);
   // The other process leaves: the full team wins wide, and its stretches start short again.
-  c.measured(1.0e-3), c.measured(2.0e-3);
+  c.measured(2.0e-3), c.measured(1.0e-3);
   EXPECT_EQ(c.next().threads, 2);
   EXPECT_EQ(c.next().steps, TeamChoice::probe_steps * TeamChoice::exploit_probes);
   c.measured(1.0e-3);
   // A close race: back to frequent probes.
-  c.measured(2.0e-3), c.measured(2.1e-3);
+  c.measured(2.1e-3), c.measured(2.0e-3);
+  EXPECT_EQ(c.next().threads, 2);
   EXPECT_EQ(c.next().steps, TeamChoice::probe_steps * TeamChoice::exploit_probes);
   c.measured(2.0e-3);
-  EXPECT_EQ(c.next().threads, 2);
+  EXPECT_EQ(c.next().threads, 1);
   EXPECT_EQ(c.next().steps, TeamChoice::probe_steps);
-  EXPECT_FALSE(c.machine_changed(1.0));  // a probe runs whole
+  EXPECT_FALSE(c.machine_changed(1.0));  // a probe runs whole unless it loses wide
   // A full team of one only runs.
   TeamChoice one(1);
   EXPECT_EQ(one.next().threads, 1);
+  EXPECT_FALSE(one.probe_lost(1.0, 1000));
+}
+
+TEST(TeamGovernor, AProbeThatLosesWideToTheOtherTeamIsCutShort) {
+  using sfs::sim::TeamChoice;
+  TeamChoice c(2);
+  // The first probe, of one thread, has no other time to lose against.
+  EXPECT_TRUE(c.probing());
+  EXPECT_FALSE(c.probe_lost(1.0, 1000));
+  c.measured(2.0e-3);
+  // The full team's probe: cut once it has run cut_steps and is more than 1.3x slower than
+  // the thread's 2e-3 (on a busy machine, where each step of it costs).
+  EXPECT_FALSE(c.probe_lost(5.0e-3, TeamChoice::cut_steps - 1));
+  EXPECT_FALSE(c.probe_lost(2.5e-3, TeamChoice::cut_steps));
+  EXPECT_TRUE(c.probe_lost(2.7e-3, TeamChoice::cut_steps));
+  EXPECT_TRUE(c.probe_lost(5.0e-3, 10 * TeamChoice::cut_steps));
+  c.measured(5.0e-3);  // the cut probe's time stands for the probe
+  EXPECT_EQ(c.chosen(), 1);
+  // A stretch on the chosen team is no probe: nothing cuts it.
+  EXPECT_FALSE(c.probing());
+  EXPECT_FALSE(c.probe_lost(1.0, 1000));
+  c.measured(2.0e-3);
+  // One thread's next probe is cut against the full team's latest time, 5e-3.
+  EXPECT_FALSE(c.probe_lost(6.0e-3, TeamChoice::cut_steps));
+  EXPECT_TRUE(c.probe_lost(7.0e-3, TeamChoice::cut_steps));
+  // A whole stretch's time is the chosen team's latest: after an idle stretch of the full
+  // team at 1e-3, one thread's probe at 2e-3 loses wide and is cut.
+  c.measured(2.0e-3), c.measured(1.0e-3);
+  EXPECT_EQ(c.chosen(), 2);
+  c.measured(0.8e-3);
+  EXPECT_TRUE(c.probe_lost(1.1e-3, TeamChoice::cut_steps));
 }
 
 TEST(TeamGovernor, JudgesTheMachineOverWindowsOfTwoProbesHoweverTheRunsFall) {
@@ -108,8 +143,8 @@ TEST(TeamGovernor, JudgesTheMachineOverWindowsOfTwoProbesHoweverTheRunsFall) {
 }
 
 TEST(TeamGovernor, ChangingTheTeamBetweenStepsKeepsTheBits) {
-  // The governor's first probes run 200 steps on the full team and 200 on one thread, then
-  // whichever was faster: the trajectory must be the one thread's, bit for bit.
+  // The governor's first probes run 200 steps on one thread and then up to 200 on the full
+  // team, then whichever was faster: the trajectory must be the one thread's, bit for bit.
   const auto plain = [] {
     const Threads scope(1);
     System s = pile();
@@ -120,7 +155,9 @@ TEST(TeamGovernor, ChangingTheTeamBetweenStepsKeepsTheBits) {
   System s = pile();
   sfs::sim::TeamGovernor team;
   team.run(s, 250), team.step(s), team.run(s, 449);
+  // One thread's probe first, then at least cut_steps on the full team.
+  EXPECT_EQ(team.steps(), 700);
   EXPECT_GE(team.single_thread_steps(), 200);
-  EXPECT_LE(team.single_thread_steps(), 500);
+  EXPECT_LE(team.single_thread_steps(), 700 - sfs::sim::TeamChoice::cut_steps);
   EXPECT_TRUE(identical(plain, s));
 }
