@@ -182,12 +182,20 @@ double median_ratio(const Rounds& a, const Rounds& b) {
 struct BusyRound {
   static constexpr std::int64_t busy_run_factor = 4;
   Rounds one, two_governed, two_fixed;
+  /// One round; `--threads 1` and `--threads 2` take turns to go first (the first round one thread),
+  /// so that a machine slowing or speeding up over a round favours neither.
   void run(const System& s, std::int64_t steps) {
     steps *= busy_run_factor;
     const sfs::bench::BusyCore busy;
-    one.rate.push_back(our_rate(s, 1, steps, false, Drive::governed));
-    two_governed.rate.push_back(our_rate(s, 2, steps, false, Drive::governed));
+    const auto run_one = [&] { one.rate.push_back(our_rate(s, 1, steps, false, Drive::governed)); };
+    const auto run_two = [&] { two_governed.rate.push_back(our_rate(s, 2, steps, false, Drive::governed)); };
+    if (one.rate.size() % 2) run_two(), run_one(); else run_one(), run_two();
     two_fixed.rate.push_back(our_rate(s, 2, steps));
+  }
+  void print_round() const {
+    std::printf("busy round %zu: --threads 1 %.2f, --threads 2 %.2f (%.3f), 2 threads without the governor %.2f M grain-steps/s\n",
+                one.rate.size(), one.rate.back() / 1e6, two_governed.rate.back() / 1e6,
+                two_governed.rate.back() / one.rate.back(), two_fixed.rate.back() / 1e6);
   }
   void print() const {
     std::printf("with another process on one core (runs of %lld x the steps, median of %zu rounds): --threads 1 %.2f, --threads 2 %.2f "
@@ -265,7 +273,7 @@ int main(int argc, char** argv) {
   }
   BusyRound busy;
   if (mode == "busy") {
-    for (int r = 0; r < rounds; ++r) busy.run(s, steps);
+    for (int r = 0; r < rounds; ++r) busy.run(s, steps), busy.print_round();
     busy.print();
     fs::remove_all(dir);
     return 0;
