@@ -198,6 +198,15 @@ int main(int argc, char** argv) {
   sfs::log::set_quiet(true);
 
   const sfs::Preset full = sfs::sim::validated_preset(sfs::load_preset_json(name, {}));
+  // The bench gives LAMMPS the engine's own cell; LAMMPS has no angular periodic boundary,
+  // so a sector's settled packing cannot go to it as it is (lmp refused it after the whole
+  // pour and settle). `lammps export` writes a sector as its full cell instead.
+  if (with_lammps && full.geometry.type == sfs::GeometryType::cylindrical && full.geometry.cylindrical.sector < 360.0) {
+    std::fprintf(stderr, "bench_preset: preset '%s' is a %g-degree sector (geometry.cylindrical.sector), which LAMMPS "
+                         "cannot run as it is (it has no angular periodic boundary): run it with --no-lammps\n",
+                 name.c_str(), full.geometry.cylindrical.sector);
+    return 2;
+  }
   // The whole short drive in the sampling window: the sampler's cost per sampled step.
   const std::string d = std::to_string(drive);
   const sfs::Preset p = sfs::sim::validated_preset(sfs::load_preset_json(

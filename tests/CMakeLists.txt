@@ -78,6 +78,13 @@ add_test(NAME render_tests_on_xvfb
   COMMAND sh -c "command -v xvfb-run >/dev/null || { echo 'xvfb-run missing: skipped'; exit 77; }; xvfb-run -a -n 950 -s '-screen 0 1280x1024x24 -noreset' env SFS_GL_BACKEND=glx $<TARGET_FILE:sfs_render_tests> --gtest_filter=Render.Offscreen*:Render.Map*:Render.Ratio*")
 set_tests_properties(render_tests_on_xvfb PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" RUN_SERIAL ON SKIP_RETURN_CODE 77 LABELS render)
 
+# bench_preset refuses, before any work, to hand a sector's packing to LAMMPS (which has no
+# angular periodic boundary), naming the key and the option that runs it without LAMMPS.
+add_test(NAME BenchPreset.RefusesLammpsOnASectorNamingTheKey
+  COMMAND sh -c "out=$($<TARGET_FILE:bench_preset> cylindrical 1 2 2>&1); rc=$?; echo \"$out\"; [ $rc = 2 ] && echo \"$out\" | grep -q 'geometry.cylindrical.sector' && echo \"$out\" | grep -q -- '--no-lammps'")
+set_tests_properties(BenchPreset.RefusesLammpsOnASectorNamingTheKey PROPERTIES
+  ENVIRONMENT "SFS_PRESETS_DIR=${PROJECT_SOURCE_DIR}/presets" TIMEOUT 60 LABELS unit)
+
 # Report tests: they render small run folders, so they link VTK and export the GLX shim
 # like the rendering tests; they also drive headless Chromium and python3-jsonschema.
 add_executable(sfs_report_tests test_report.cpp test_sweep.cpp $<TARGET_OBJECTS:sfs_glx_shim>)
