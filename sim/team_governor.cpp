@@ -1,6 +1,8 @@
 #include "sim/team_governor.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <utility>
 #include <omp.h>
 
 namespace sfs::sim {
@@ -23,7 +25,7 @@ void TeamChoice::measured(double seconds_per_step) {
       return;
     case Phase::probe_full: {
       full_time_ = seconds_per_step;
-      chosen_ = full_time_ < single_time_ ? full_ : 1;
+      chosen_ = single_time_ < full_time_ ? 1 : full_;  // a tie to the full team, as on an idle machine
       chosen_time_ = std::min(single_time_, full_time_);
       // One team far ahead, the same as last time (the machine is ours, or another process
       // keeps a core busy): probe less and less often, for each probe of the losing team costs.
@@ -34,8 +36,10 @@ void TeamChoice::measured(double seconds_per_step) {
       return;
     }
     case Phase::run_chosen:
+      // The stretch's time is the chosen team's latest. After one thread's stretch it is as
+      // fresh as a probe of it would be, so the full team is probed at once.
       (chosen_ == 1 ? single_time_ : full_time_) = seconds_per_step;
-      phase_ = Phase::probe_single;
+      phase_ = chosen_ == 1 ? Phase::probe_full : Phase::probe_single;
       return;
   }
 }
@@ -54,7 +58,11 @@ void TeamChoice::end_stretch(double seconds_per_step) {
   if (phase_ == Phase::run_chosen) measured(seconds_per_step);
 }
 
-TeamGovernor::TeamGovernor() : choice_(omp_get_max_threads()) {}
+double steady_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+TeamGovernor::TeamGovernor(std::function<double()> clock) : choice_(omp_get_max_threads()), clock_(std::move(clock)) {}
 
 TeamGovernor::~TeamGovernor() { omp_set_num_threads(choice_.full_team()); }
 
@@ -76,9 +84,9 @@ void TeamGovernor::run(System& s, std::int64_t steps) {
     // in pieces of cut_steps, so that a losing one ends soon.
     const std::int64_t piece = choice_.probing() ? TeamChoice::cut_steps : TeamChoice::probe_steps;
     const std::int64_t n = std::min({steps, left_in_stretch_, piece});
-    const auto start = std::chrono::steady_clock::now();
+    const double start = clock_();
     s.run(n);
-    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double took = clock_() - start;
     stretch_seconds_ += took;
     stretch_steps_ += n;
     steps -= n, left_in_stretch_ -= n, steps_ += n;

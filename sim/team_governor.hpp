@@ -7,8 +7,8 @@
 // runs on with the faster; a probe that already loses wide to the other team's latest time is
 // cut short, and while the same team keeps winning by a wide margin it probes less and less
 // often, so that neither an idle machine nor a busy one loses much to the probes.
-#include <chrono>
 #include <cstdint>
+#include <functional>
 
 #include "sim/system.hpp"
 
@@ -44,12 +44,13 @@ public:
   /// The team the last comparison chose.
   [[nodiscard]] int chosen() const { return chosen_; }
 
-  /// Whether the stretch given by next() is a probe (the governor then checks probe_lost after
-  /// every cut_steps steps).
+  /// Whether the stretch given by next() is a probe (the governor then runs it in pieces of at
+  /// most cut_steps steps and checks probe_lost after each).
   [[nodiscard]] bool probing() const { return phase_ != Phase::run_chosen; }
 
   /// Steps of each probe (one thread first, then the full team, so that the full team's probe,
-  /// the one that costs on a busy machine, can be cut against a fresh time of one thread); the
+  /// the one that costs on a busy machine, can be cut against a fresh time of one thread; after
+  /// a stretch on one thread, whose time is as fresh, the full team's alone); the
   /// stretch run on the chosen team between probes starts at
   /// exploit_probes probes' worth and doubles while the same team keeps winning by more than
   /// wide_margin (a first win of the full team counts as such: an idle machine is the usual
@@ -66,8 +67,10 @@ public:
   /// slower than the chosen team's probe (another process took a core meanwhile).
   static constexpr double changed_margin = 1.5;
   /// A probe runs at least this many steps before probe_lost may cut it: on a busy machine the
-  /// full team runs at about half of one thread's speed, and a whole probe of it cost about
-  /// 290 steps' time where a cut one costs about 60.
+  /// full team runs at 0.41-0.65 of one thread's speed, and a whole probe of it cost up to
+  /// about 290 extra steps' time where a cut one costs about 60. Shorter pieces are noisier: a
+  /// false cut on an idle machine (the full team 2.5x slower than usual over its first 50
+  /// steps) costs one thread's stretch of 4000 steps; none was seen in a whole `linear` build.
   static constexpr std::int64_t cut_steps = 50;
 
 private:
@@ -108,17 +111,22 @@ private:
   std::int64_t steps_ = 0;
 };
 
+/// Seconds on the steady clock: the governor's clock.
+[[nodiscard]] double steady_seconds();
+
 /// Runs s's steps on the team TeamChoice picks (a full team of omp_get_max_threads() at
 /// construction; with one thread it only runs). Restores that team when it dies.
 class TeamGovernor {
 public:
-  TeamGovernor();
+  /// clock: seconds, read before and after each piece of steps (a test gives its own).
+  explicit TeamGovernor(std::function<double()> clock = steady_seconds);
   ~TeamGovernor();
   TeamGovernor(const TeamGovernor&) = delete;
   TeamGovernor& operator=(const TeamGovernor&) = delete;
 
-  /// s.run(steps), in stretches on the teams chosen for them; a stretch on the chosen team is
-  /// cut short when a window (JudgedWindow) of it runs much slower than the probe did.
+  /// s.run(steps), in stretches on the teams chosen for them; a probe is cut short once it
+  /// loses wide (TeamChoice::probe_lost), and a stretch on the chosen team when a window
+  /// (JudgedWindow) of it runs much slower than the probe did.
   void run(System& s, std::int64_t steps);
   /// One step (System::step) on the current team.
   void step(System& s) { run(s, 1); }
@@ -130,6 +138,7 @@ public:
 
 private:
   TeamChoice choice_;
+  std::function<double()> clock_;
   std::int64_t left_in_stretch_ = 0;  ///< steps of the current stretch still to run
   int threads_ = 1;                   ///< the current stretch's team
   double stretch_seconds_ = 0.0;      ///< time spent in the current stretch so far

@@ -80,10 +80,12 @@ set_tests_properties(render_tests_on_xvfb PROPERTIES ENVIRONMENT "OMP_NUM_THREAD
 
 # bench_preset refuses, before any work, to hand a sector's packing to LAMMPS (which has no
 # angular periodic boundary), naming the key and the option that runs it without LAMMPS.
-add_test(NAME BenchPreset.RefusesLammpsOnASectorNamingTheKey
-  COMMAND sh -c "out=$($<TARGET_FILE:bench_preset> cylindrical 1 2 2>&1); rc=$?; echo \"$out\"; [ $rc = 2 ] && echo \"$out\" | grep -q 'geometry.cylindrical.sector' && echo \"$out\" | grep -q -- '--no-lammps'")
-set_tests_properties(BenchPreset.RefusesLammpsOnASectorNamingTheKey PROPERTIES
-  ENVIRONMENT "SFS_PRESETS_DIR=${PROJECT_SOURCE_DIR}/presets" TIMEOUT 60 LABELS unit)
+if(TARGET bench_preset)  # the benchmarks are built (SFS_BUILD_BENCH)
+  add_test(NAME BenchPreset.RefusesLammpsOnASectorNamingTheKey
+    COMMAND sh -c "out=$($<TARGET_FILE:bench_preset> cylindrical 1 2 2>&1); rc=$?; echo \"$out\"; [ $rc = 2 ] && echo \"$out\" | grep -q 'geometry.cylindrical.sector' && echo \"$out\" | grep -q -- '--no-lammps'")
+  set_tests_properties(BenchPreset.RefusesLammpsOnASectorNamingTheKey PROPERTIES
+    ENVIRONMENT "SFS_PRESETS_DIR=${PROJECT_SOURCE_DIR}/presets" TIMEOUT 60 LABELS unit)
+endif()
 
 # Report tests: they render small run folders, so they link VTK and export the GLX shim
 # like the rendering tests; they also drive headless Chromium and python3-jsonschema.

@@ -64,21 +64,24 @@ TEST(TeamGovernor, ChoosesTheFasterTeamAndProbesLessWhileOneTeamWinsWide) {
   EXPECT_FALSE(c.machine_changed(2.9e-3));  // within 1.5 of the single thread's 2e-3
   EXPECT_TRUE(c.machine_changed(3.1e-3));
   c.end_stretch(3.1e-3);
+  // That window is one thread's latest time, as fresh as a probe of it: the full team next.
   EXPECT_TRUE(c.probing());
-  EXPECT_EQ(c.next().threads, 1);
+  EXPECT_EQ(c.next().threads, 2);
   // The other process stays: one thread keeps winning wide, and the probes come less and
   // less often again (each probe of two threads on the shared core costs), though not as
-  // rarely as the full team's (nothing on one thread shows the other process leaving).
+  // rarely as the full team's (nothing on one thread shows the other process leaving). After
+  // each of one thread's stretches only the full team is probed.
   for (int k = 0; k < 10; ++k) {
-    c.measured(2.0e-3), c.measured(5.0e-3);
+    c.measured(5.0e-3);
     EXPECT_EQ(c.next().threads, 1);
     longest = c.next().steps;
     c.measured(2.0e-3);
+    EXPECT_EQ(c.next().threads, 2);
   }
   EXPECT_EQ(longest, TeamChoice::probe_steps * TeamChoice::exploit_probes << TeamChoice::max_single_backoff);
   EXPECT_LT(TeamChoice::max_single_backoff, TeamChoice::max_backoff);
   // The other process leaves: the full team wins wide, and its stretches start short again.
-  c.measured(2.0e-3), c.measured(1.0e-3);
+  c.measured(1.0e-3);
   EXPECT_EQ(c.next().threads, 2);
   EXPECT_EQ(c.next().steps, TeamChoice::probe_steps * TeamChoice::exploit_probes);
   c.measured(1.0e-3);
@@ -90,6 +93,10 @@ TEST(TeamGovernor, ChoosesTheFasterTeamAndProbesLessWhileOneTeamWinsWide) {
   EXPECT_EQ(c.next().threads, 1);
   EXPECT_EQ(c.next().steps, TeamChoice::probe_steps);
   EXPECT_FALSE(c.machine_changed(1.0));  // a probe runs whole unless it loses wide
+  // A tie goes to the full team.
+  TeamChoice tie(2);
+  tie.measured(1.0e-3), tie.measured(1.0e-3);
+  EXPECT_EQ(tie.chosen(), 2);
   // A full team of one only runs.
   TeamChoice one(1);
   EXPECT_EQ(one.next().threads, 1);
@@ -109,21 +116,67 @@ TEST(TeamGovernor, AProbeThatLosesWideToTheOtherTeamIsCutShort) {
   EXPECT_FALSE(c.probe_lost(2.5e-3, TeamChoice::cut_steps));
   EXPECT_TRUE(c.probe_lost(2.7e-3, TeamChoice::cut_steps));
   EXPECT_TRUE(c.probe_lost(5.0e-3, 10 * TeamChoice::cut_steps));
-  c.measured(5.0e-3);  // the cut probe's time stands for the probe
+  c.measured(5.0e-3);
   EXPECT_EQ(c.chosen(), 1);
   // A stretch on the chosen team is no probe: nothing cuts it.
   EXPECT_FALSE(c.probing());
   EXPECT_FALSE(c.probe_lost(1.0, 1000));
+  // After one thread's stretch (2e-3), the full team's probe is cut against that stretch.
   c.measured(2.0e-3);
-  // One thread's next probe is cut against the full team's latest time, 5e-3.
-  EXPECT_FALSE(c.probe_lost(6.0e-3, TeamChoice::cut_steps));
-  EXPECT_TRUE(c.probe_lost(7.0e-3, TeamChoice::cut_steps));
-  // A whole stretch's time is the chosen team's latest: after an idle stretch of the full
-  // team at 1e-3, one thread's probe at 2e-3 loses wide and is cut.
-  c.measured(2.0e-3), c.measured(1.0e-3);
+  EXPECT_EQ(c.next().threads, 2);
+  EXPECT_FALSE(c.probe_lost(2.5e-3, TeamChoice::cut_steps));
+  EXPECT_TRUE(c.probe_lost(2.7e-3, TeamChoice::cut_steps));
+  // The other process leaves; after the full team's stretch at 0.8e-3 (faster than its probe),
+  // one thread's probe is cut against the stretch: 1.1e-3 loses wide to it, not to 1e-3.
+  c.measured(1.0e-3);
   EXPECT_EQ(c.chosen(), 2);
   c.measured(0.8e-3);
+  EXPECT_EQ(c.next().threads, 1);
+  EXPECT_FALSE(c.probe_lost(1.0e-3, TeamChoice::cut_steps));
   EXPECT_TRUE(c.probe_lost(1.1e-3, TeamChoice::cut_steps));
+  // A stretch ended early: the window that ended it is the chosen team's latest time.
+  c.measured(2.0e-3), c.measured(1.0e-3);
+  EXPECT_EQ(c.chosen(), 2);
+  c.end_stretch(2.5e-3);
+  EXPECT_EQ(c.next().threads, 1);
+  EXPECT_FALSE(c.probe_lost(3.0e-3, TeamChoice::cut_steps));
+  EXPECT_TRUE(c.probe_lost(3.5e-3, TeamChoice::cut_steps));
+}
+
+TEST(TeamGovernor, RunsOneThreadFirstAndCutsTheLosingProbeInARun) {
+  // TeamGovernor::run on a clock that charges each step by the team it ran on, so that the
+  // steps on each team are known exactly: a busy machine (the full team five times slower
+  // than one thread) and an idle one (twice as fast).
+  const Threads scope(2);
+  for (const bool busy : {true, false}) {
+    System s = pile();
+    std::int64_t counted = s.steps();
+    double now = 0.0;
+    const double per_step[3] = {0.0, busy ? 1.0e-3 : 2.0e-3, busy ? 5.0e-3 : 1.0e-3};
+    sfs::sim::TeamGovernor team([&] {
+      now += static_cast<double>(s.steps() - counted) * per_step[omp_get_max_threads()];
+      counted = s.steps();
+      return now;
+    });
+    // One thread's probe first, whole (there is nothing to lose against yet).
+    team.run(s, 200);
+    EXPECT_EQ(team.single_thread_steps(), 200);
+    if (busy) {
+      // The full team's probe is cut after 50 steps; one thread runs its stretch of 4000, and
+      // then only the full team is probed, and cut again.
+      team.run(s, 500);
+      EXPECT_EQ(team.single_thread_steps(), 650);
+      team.run(s, 3700);
+      EXPECT_EQ(team.single_thread_steps(), 4300);
+      EXPECT_EQ(team.choice().chosen(), 1);
+    } else {
+      // The full team's probe runs whole and wins; after its stretch of 8000 steps, one
+      // thread's probe is cut after 50 steps.
+      team.run(s, 8550);
+      EXPECT_EQ(team.single_thread_steps(), 250);
+      EXPECT_EQ(team.choice().chosen(), 2);
+    }
+  }
 }
 
 TEST(TeamGovernor, JudgesTheMachineOverWindowsOfTwoProbesHoweverTheRunsFall) {
