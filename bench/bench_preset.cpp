@@ -201,7 +201,7 @@ int main(int argc, char** argv) {
   // The bench gives LAMMPS the engine's own cell; LAMMPS has no angular periodic boundary,
   // so a sector's settled packing cannot go to it as it is (lmp refused it after the whole
   // pour and settle). `lammps export` writes a sector as its full cell instead.
-  if (with_lammps && full.geometry.type == sfs::GeometryType::cylindrical && full.geometry.cylindrical.sector < 360.0) {
+  if (with_lammps && full.geometry.is_sector()) {
     std::fprintf(stderr, "bench_preset: preset '%s' is a %g-degree sector (geometry.cylindrical.sector), which LAMMPS "
                          "cannot run as it is (it has no angular periodic boundary): run it with --no-lammps\n",
                  name.c_str(), full.geometry.cylindrical.sector);

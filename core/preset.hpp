@@ -79,6 +79,9 @@ struct GeometryParams {
                                       ///< fix wall/gran hertz/history ... shear)
   LinearGeometry linear;
   CylindricalGeometry cylindrical;
+  /// Whether the cell is a sector of a cylinder with angular periodic faces (what LAMMPS cannot
+  /// run as it is: `lammps export` writes its full cell).
+  [[nodiscard]] bool is_sector() const { return type == GeometryType::cylindrical && cylindrical.sector < 360.0; }
 };
 
 struct PreparationParams {

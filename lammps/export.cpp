@@ -20,10 +20,6 @@ using namespace sfs::sim;  // the bridge speaks the engine's types throughout
 namespace fs = std::filesystem;
 
 namespace {
-bool is_sector(const Preset& p) {
-  return p.geometry.type == GeometryType::cylindrical && p.geometry.cylindrical.sector < 360.0;
-}
-
 /// s's cell whole, for LAMMPS: the sector's grains and their turned copies, in the full cell's
 /// configuration, with the same wall motions.
 System full_cell_system(const System& s, const Preset& full) {
@@ -36,7 +32,7 @@ System full_cell_system(const System& s, const Preset& full) {
 }  // namespace
 
 Preset exported_preset(const Preset& p) {
-  if (!is_sector(p)) return p;
+  if (!p.geometry.is_sector()) return p;
   Preset full = p;
   const auto copies = static_cast<std::int64_t>(std::llround(360.0 / p.geometry.cylindrical.sector));
   full.geometry.cylindrical.sector = 360.0;
@@ -49,7 +45,7 @@ Preset exported_preset(const Preset& p) {
 }
 
 std::string full_cell_note(const Preset& p) {
-  if (!is_sector(p)) return "";
+  if (!p.geometry.is_sector()) return "";
   const Preset full = exported_preset(p);
   return "preset '" + p.name + "' is a " + format_number(p.geometry.cylindrical.sector) +
          "-degree sector with angular periodic faces, which LAMMPS does not have: the deck runs the full 360-degree cell, "

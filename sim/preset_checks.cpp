@@ -116,7 +116,7 @@ void check_preset(const Preset& p) {
   // A sector narrows toward the axis: grains there would meet their own images. The inner
   // wall keeps them out (docs/design.md §17); its grains, jittered radially, must lie where
   // a grain's two images are more than two cutoffs apart.
-  if (p.geometry.type == GeometryType::cylindrical && p.geometry.cylindrical.sector < 360.0) {
+  if (p.geometry.is_sector()) {
     const auto& c = p.geometry.cylindrical;
     const double smallest = Sector::smallest_interaction_radius(c.sector, cutoff) +
                             p.geometry.wall_jitter * p.geometry.wall_grain_diameter;
