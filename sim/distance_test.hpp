@@ -1,12 +1,14 @@
 #pragma once
-// Step 1 of the force loop: which listed pairs touch. Most of a step's listed pairs are
-// tested here and about a third are rejected; with AVX-512 it runs eight pairs at a time
-// (the two grains' position records loaded and transposed into columns, compress for the
-// branch-free compaction of touching pairs).
+// Step 1 of the force loop: which listed pairs touch, and their springs. Most of a step's
+// listed pairs are tested here and about a third are rejected; with AVX-512 it runs eight
+// pairs at a time (the two grains' position records loaded and transposed into columns, the
+// eight springs loaded as three vectors and de-interleaved, compress for the branch-free
+// compaction of touching pairs).
 //
 // Both paths perform the same IEEE operations in the same order (the library is built
 // without FMA contraction), so they give the same bits: a binary built without AVX-512
 // runs the same physics.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 
@@ -50,6 +52,10 @@ struct DistanceTestIo {
   // Each array needs room for distance_test_vector_tail entries past the pairs tested.
   double *dx, *dy, *dz, *rsq, *ri, *rj;
   std::uint32_t *pair, *own, *mate;  ///< mate: the pair's partner
+  /// The touching pairs' springs (history), compacted likewise: read here, where the pairs
+  /// are walked in order eight at a time, they cost three contiguous loads per eight pairs
+  /// instead of three scattered ones per touching pair (1 % faster, bench/README.md).
+  double *h0, *h1, *h2;
 };
 
 namespace detail {
@@ -126,6 +132,19 @@ inline std::size_t test_distances(DistanceTestIo& io, const Domain& dom, std::ui
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(io.pair + nb), _mm256_maskz_compress_epi32(t, vk));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(io.own + nb), _mm256_maskz_compress_epi32(t, vi));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(io.mate + nb), _mm256_maskz_compress_epi32(t, vj));
+    // The springs: a separated pair's is never kept, so whether it was cleared first does
+    // not matter.
+    const std::uint32_t live_doubles = 3 * std::min<std::uint32_t>(left, 8);
+    const auto live3 = [live_doubles](std::uint32_t q) {
+      return simd::first_lanes(live_doubles > 8 * q ? live_doubles - 8 * q : 0);
+    };
+    const double* h = io.history + 3 * std::size_t{k};
+    __m512d sx, sy, sz;
+    simd::deinterleave3(_mm512_maskz_loadu_pd(live3(0), h), _mm512_maskz_loadu_pd(live3(1), h + 8),
+                        _mm512_maskz_loadu_pd(live3(2), h + 16), sx, sy, sz);
+    _mm512_storeu_pd(io.h0 + nb, _mm512_maskz_compress_pd(t, sx));
+    _mm512_storeu_pd(io.h1 + nb, _mm512_maskz_compress_pd(t, sy));
+    _mm512_storeu_pd(io.h2 + nb, _mm512_maskz_compress_pd(t, sz));
     nb += static_cast<std::size_t>(__builtin_popcount(t));
   }
 #else
@@ -146,6 +165,8 @@ inline std::size_t test_distances(DistanceTestIo& io, const Domain& dom, std::ui
     io.dx[nb] = dx, io.dy[nb] = dy, io.dz[nb] = dz, io.rsq[nb] = rsq;
     io.ri[nb] = gi.r, io.rj[nb] = gj.r;
     io.pair[nb] = k, io.own[nb] = io.owner[k], io.mate[nb] = io.partner[k];
+    const double* h = io.history + 3 * std::size_t{k};
+    io.h0[nb] = h[0], io.h1[nb] = h[1], io.h2[nb] = h[2];
     nb += t;
   }
 #endif

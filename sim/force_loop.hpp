@@ -129,6 +129,13 @@ private:
   std::size_t n_ = 0;
 };
 
+/// A grain's partner side summed on the fly: a PairRecord on a cache line of its own. The
+/// scatter reads and writes one per touching pair, and a bare 48-byte record straddles two
+/// lines every other grain (one line each: about 1 % faster, bench/README.md).
+struct alignas(64) PartnerSum {
+  PairRecord r;
+};
+
 struct ForceScratch {
   std::vector<PackedPosition> pos;
   std::vector<PackedMotion> mot;
@@ -140,7 +147,7 @@ struct ForceScratch {
   std::vector<PairRecord> rec;
   /// The partners' side of a grain that no earlier range reaches, summed as its owners
   /// go (all in the same range, in order) and cleared when read.
-  std::vector<PairRecord> partner_sum;
+  std::vector<PartnerSum> partner_sum;
   std::vector<PairRecord> pair_result;  ///< each touching pair's result in active order (for_each_contact)
   bool keep_pair_results = true;       ///< write pair_result (only the sampler reads it)
   bool pair_results_valid = false;     ///< the last evaluation wrote it
@@ -244,7 +251,7 @@ struct ForceViews {
   const std::uint32_t* reach;
   std::uint8_t* touch;
   PairRecord* rec;
-  PairRecord* partner_sum;
+  PartnerSum* partner_sum;
   PairRecord* pair_result;  ///< null unless the pair results are kept
   // The result.
   double* fx;
@@ -340,10 +347,11 @@ inline void refresh_list_cache(const Particles& p, const NeighborList& nl, Force
   s.list_build = act.filters;
 }
 
-/// Step 2: the rest of each touching pair's inputs (relative motion, m_eff, the spring),
-/// in three passes: the two grains' motion records into columns (eight pairs at a time with
-/// AVX-512: a 64-byte load per grain and one transpose, the tail one pair at a time;
-/// bench/README.md has the gain), m_eff from the signed masses (vectorised), the springs.
+/// Step 2: the rest of each touching pair's inputs (relative motion and m_eff; the spring
+/// came with the distance test), in two passes: the two grains' motion records into columns
+/// (eight pairs at a time with AVX-512: a 64-byte load per grain and one transpose, the tail
+/// one pair at a time; bench/README.md has the gain), m_eff from the signed masses
+/// (vectorised); then the prefetch of the partners' sums for step 4.
 template <ContactLaw Law>
 void gather_motion(const ForceViews& v, ContactBatch& B, std::size_t nb, ForceStats& st) {
   std::size_t b = 0;
@@ -383,12 +391,10 @@ void gather_motion(const ForceViews& v, ContactBatch& B, std::size_t nb, ForceSt
   }
   st.free_contacts += free_pairs;
   for (std::size_t c = 0; c < nb; ++c) {
-    const double* h = v.history + 3 * B.pair[c];
-    B.h0[c] = h[0], B.h1[c] = h[1], B.h2[c] = h[2];
     // The partner's on-the-fly sum is read and written in step 4 (scatter_batch), where
-    // waiting for it cost a third of that step: ask for its lines now, while the law runs.
-    const auto* q = reinterpret_cast<const char*>(v.partner_sum + B.partner[c]);
-    __builtin_prefetch(q, 1), __builtin_prefetch(q + sizeof(PairRecord) - 1, 1);
+    // waiting for it cost a third of that step: ask for its line now, while the law runs
+    // (without it the linear cell ran 16 % slower, bench/README.md).
+    __builtin_prefetch(v.partner_sum + B.partner[c], 1);
   }
 }
 
@@ -470,7 +476,7 @@ inline void flush_owners(const ForceViews& v, std::int64_t i0, std::int64_t i1, 
     tx[o] = -r[o] * sums.f[3][o], ty[o] = -r[o] * sums.f[4][o], tz[o] = -r[o] * sums.f[5][o];
   }
   for (std::int64_t i = std::max<std::int64_t>(i0, fly.begin); i < i1; ++i) {
-    PairRecord& q = v.partner_sum[i];
+    PairRecord& q = v.partner_sum[i].r;
     v.add_partner_side(i, q);
     q = PairRecord{};
   }
@@ -499,7 +505,7 @@ inline void scatter_batch(const ForceViews& v, const ContactBatch& B, std::size_
     if (v.pair_result != nullptr) v.pair_result[k] = res;
     const auto j = B.partner[b];
     if (fly.holds(j)) {
-      PairRecord& q = v.partner_sum[j];
+      PairRecord& q = v.partner_sum[j].r;
       q.f[0] += res.f[0], q.f[1] += res.f[1], q.f[2] += res.f[2];
       q.tor[0] += res.tor[0], q.tor[1] += res.tor[1], q.tor[2] += res.tor[2];
     } else {
@@ -542,11 +548,22 @@ ForceStats run_range(const Law& law, const ForceViews& v, const Domain& dom, dou
         __builtin_prefetch(v.mot + j);
       }
     }
+    // The grains that first become partners in the next block, [reach[i1], reach[i2]): their
+    // records, read by its distance test and gather, and their on-the-fly sums, from L3 while
+    // this block works (2.3 % faster on the linear cell; two blocks ahead they were evicted
+    // again before use, 1.4 % slower than one, bench/README.md).
+    const std::int64_t i2 = std::min(own.end, i1 + owners_per_block);
+    for (auto j = v.reach[i1]; j < v.reach[i2]; ++j) {
+      __builtin_prefetch(v.pos + j);
+      __builtin_prefetch(v.mot + j);
+      __builtin_prefetch(v.partner_sum + j, 1);
+    }
     B.reserve(v.offset[i1] - v.offset[i0] + distance_test_vector_tail);
     // 1. Distance test (sim/distance_test.hpp).
     DistanceTestIo io{v.pos, v.owner, v.partner, v.rev_pos, v.touch, v.history, v.rec,
                       B.dx.data(), B.dy.data(), B.dz.data(), B.rsq.data(), B.ri.data(),
-                      B.rj.data(), B.pair.data(), B.owner.data(), B.partner.data()};
+                      B.rj.data(), B.pair.data(), B.owner.data(), B.partner.data(),
+                      B.h0.data(), B.h1.data(), B.h2.data()};
     const std::size_t nb = test_distances(io, dom, v.offset[i0], v.offset[i1]);
     gather_motion<Law>(v, B, nb, st);  // 2.
     run_law<Update>(law, B, nb, dt, st);  // 3.

@@ -57,5 +57,16 @@ inline void transpose8x8(__m512d r[8]) {
   for (int c = 0; c < 8; ++c) r[c] = out[c];
 }
 
+/// Eight records of three (x0 y0 z0 x1 ... z7, in a, b, c) as three columns x, y, z.
+inline void deinterleave3(__m512d a, __m512d b, __m512d c, __m512d& x, __m512d& y, __m512d& z) {
+  // The first five or six of each column from a and b, the rest from c.
+  x = _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0), b),
+                             _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13), c);
+  y = _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, _mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0), b),
+                             _mm512_setr_epi64(0, 1, 2, 3, 4, 8, 11, 14), c);
+  z = _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, _mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0), b),
+                             _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15), c);
+}
+
 }  // namespace sfs::sim::simd
 #endif

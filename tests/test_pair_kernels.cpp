@@ -58,7 +58,7 @@ struct PairSet {
     history.assign(3 * np, 0.0);
     record.assign(np, PairRecord{{7.0, 0, 0}, {0, 0, -7.0}});  // what the last evaluation left
     for (std::uint32_t k = 0; k < np; ++k)
-      if (touch[k]) history[3 * k + 0] = 1.0 + k, history[3 * k + 2] = -1.0;
+      if (touch[k]) history[3 * k + 0] = 1.0 + k, history[3 * k + 1] = 0.5 - k, history[3 * k + 2] = -1.0 - 2 * k;
   }
 };
 
@@ -97,10 +97,11 @@ TEST(DistanceTest, MatchesAPlainLoopOnEveryRangeLength) {
         PairSet s = ref;
         std::vector<double> dx(len + 8), dy(len + 8), dz(len + 8), rsq(len + 8), ri(len + 8), rj(len + 8);
         std::vector<std::uint32_t> pair(len + 8), own(len + 8), mate(len + 8);
+        std::vector<double> h0(len + 8), h1(len + 8), h2(len + 8);
         DistanceTestIo io{s.pos.data(), s.owner.data(), s.partner.data(), s.rev_pos.data(),
                           s.touch.data(), s.history.data(), s.record.data(),
                           dx.data(), dy.data(), dz.data(), rsq.data(), ri.data(), rj.data(),
-                          pair.data(), own.data(), mate.data()};
+                          pair.data(), own.data(), mate.data(), h0.data(), h1.data(), h2.data()};
         const std::size_t nb = sfs::sim::test_distances(io, s.dom, k0, k0 + len);
 
         std::size_t expect = 0;
@@ -132,6 +133,10 @@ TEST(DistanceTest, MatchesAPlainLoopOnEveryRangeLength) {
           EXPECT_EQ(dz[expect], a.z - b.z);
           EXPECT_EQ(ri[expect], a.r);
           EXPECT_EQ(rj[expect], b.r);
+          // The spring it carried (zero for a pair that has just begun to touch).
+          EXPECT_EQ(h0[expect], ref.history[3 * k + 0]) << "pair " << k;
+          EXPECT_EQ(h1[expect], ref.history[3 * k + 1]) << "pair " << k;
+          EXPECT_EQ(h2[expect], ref.history[3 * k + 2]) << "pair " << k;
           ++expect;
         }
         EXPECT_EQ(nb, expect) << "k0 " << k0 << " len " << len;
@@ -156,7 +161,7 @@ TEST(DistanceTest, OpenAxesNeverWrap) {
   DistanceTestIo io{s.pos.data(), s.owner.data(), s.partner.data(), s.rev_pos.data(),
                     s.touch.data(), s.history.data(), s.record.data(),
                     buf.data(), buf.data(), buf.data(), buf.data(), buf.data(), buf.data(),
-                    ibuf.data(), ibuf.data(), ibuf.data()};
+                    ibuf.data(), ibuf.data(), ibuf.data(), buf.data(), buf.data(), buf.data()};
   EXPECT_EQ(sfs::sim::test_distances(io, s.dom, 0, 1), 0u);  // pair 0 is (0, 1)
   s.dom.periodic_x = true;
   EXPECT_EQ(sfs::sim::test_distances(io, s.dom, 0, 1), 1u);
@@ -267,10 +272,6 @@ TEST(GatherMotion, MatchesThePairsDefinitionOnEveryBatchLength) {
         EXPECT_EQ(bits(B.wsy[b]), bits(p.radius[i] * p.wy[i] + p.radius[j] * p.wy[j])) << "pair " << k;
         EXPECT_EQ(bits(B.wsz[b]), bits(p.radius[i] * p.wz[i] + p.radius[j] * p.wz[j])) << "pair " << k;
         EXPECT_EQ(B.meff[b], sfs::sim::HertzMindlin::effective_mass(p.mass[i], p.mass[j], wi, wj)) << "pair " << k;
-        const double* h = &history[3 * k];
-        EXPECT_EQ(B.h0[b], h[0]);
-        EXPECT_EQ(B.h1[b], h[1]);
-        EXPECT_EQ(B.h2[b], h[2]);
       }
       EXPECT_EQ(st.free_contacts, free_pairs) << "k0 " << k0 << " len " << len;
     }
