@@ -5,6 +5,9 @@
 # drive's grain-steps/s from simulation.json. The order turns each round (A B, B A, ...), so
 # that this machine's slow minutes fall on both alike; the ratio B/A is formed within each
 # round and printed per round, with the geometric mean. Run it with the machine to itself.
+# In an hour when the machine's speed swings from minute to minute, consecutive runs can
+# mislead: for one thread, bench/ab_slice.py (the builds taking turns on one core) is good to
+# about 1 % (bench/README.md).
 #
 #   bench/ab_drive.sh BIN_A BIN_B RUN [ROUNDS=4, even] [DRIVE=15] [THREADS=2]
 set -euo pipefail
