@@ -91,8 +91,9 @@ TEST(DistanceTest, MatchesAPlainLoopOnEveryRangeLength) {
   for (unsigned seed = 1; seed <= 3; ++seed) {
     const PairSet ref(seed);
     const auto np = static_cast<std::uint32_t>(ref.owner.size());
-    // Ranges of every length from 0 to 17 (vector bodies and tails), at several starts.
-    for (std::uint32_t k0 : {0u, 3u, 40u})
+    // Ranges of every length from 0 to 17 (vector bodies and tails), at several starts, the
+    // last ending at the arrays' end (where the springs' masked loads meet the end of history).
+    for (std::uint32_t k0 : {0u, 3u, 40u, 49u})  // 49: ranges up to the last pair (66)
       for (std::uint32_t len = 0; len <= 17 && k0 + len <= np; ++len) {
         PairSet s = ref;
         std::vector<double> dx(len + 8), dy(len + 8), dz(len + 8), rsq(len + 8), ri(len + 8), rj(len + 8);
@@ -225,8 +226,6 @@ TEST(GatherMotion, MatchesThePairsDefinitionOnEveryBatchLength) {
   // they would show the two grains' masses swapped.
   const int n = 12;
   sfs::sim::Particles p = random_grains(n, 11);
-  std::mt19937_64 rng(12);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   // NaNs of both signs, owners' and partners': v_i - v_j must carry the NaN a scalar
   // subtraction gives (v_i + (-v_j), the negation a sign flip, would flip a partner's NaN's
   // sign: checked by breaking it), and so must ws.
@@ -240,11 +239,8 @@ TEST(GatherMotion, MatchesThePairsDefinitionOnEveryBatchLength) {
   for (std::uint32_t i = 0; i < n; ++i)
     for (std::uint32_t j = i + 1; j < n; ++j) owner.push_back(i), partner.push_back(j);
   const auto np = static_cast<std::uint32_t>(owner.size());
-  std::vector<double> history(3 * np);  // 3 per pair, in pair order
-  for (double& h : history) h = u(rng);
-  sfs::sim::detail::ForceViews v{};
+  sfs::sim::detail::ForceViews v{};  // the springs come with the distance test (DistanceTest above)
   v.n = n, v.mot = scratch.mot.data();
-  v.history = history.data();
 
   for (std::uint32_t k0 : {0u, 5u, 40u})
     for (std::uint32_t len = 0; len <= 20 && k0 + len <= np; ++len) {
