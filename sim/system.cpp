@@ -251,13 +251,20 @@ void System::plane_forces() {
   }
   // Serial and in grain order: few grains touch a plane, and the reaction sums stay
   // the same bits for any thread count. Only the grains near a plane are looked at (the
-  // others cannot touch one before the next build, and their springs are zero).
-  for (const std::uint32_t i : plane_candidates()) {
+  // others cannot touch one before the next build, and their springs are zero). Three
+  // passes: which candidates touch which plane (the springs of those that do not are
+  // forgotten), the law over those contacts as one vectorised loop (sim/wall_contact_batch.hpp),
+  // then their results in the same order.
+  const std::vector<std::uint32_t>& candidates = plane_candidates();
+  WallContactBatch& B = wall_batch_;
+  B.clear(candidates.size() * nplane);
+  for (const std::uint32_t i : candidates) {
     const double pos[3] = {p_.x[i], p_.y[i], p_.z[i]};
     for (std::size_t k = 0; k < nplane; ++k) {
       const PlaneWall& w = planes_[k];
       const double h = pos[w.axis] - w.position;  // signed distance, grain centre minus foot
-      double* xi = &plane_hist_[3 * (static_cast<std::size_t>(p_.id[i]) * nplane + k)];
+      const std::size_t at = 3 * (static_cast<std::size_t>(p_.id[i]) * nplane + k);
+      double* xi = &plane_hist_[at];
       if (!(w.side * h < p_.radius[i])) {
         xi[0] = xi[1] = xi[2] = 0.0;
         continue;
@@ -269,20 +276,25 @@ void System::plane_forces() {
       const PairMotion m{.dvx = p_.vx[i] - w.velocity[0], .dvy = p_.vy[i] - w.velocity[1],
                          .dvz = p_.vz[i] - w.velocity[2], .wsx = r * p_.wx[i], .wsy = r * p_.wy[i],
                          .wsz = r * p_.wz[i], .meff = p_.mass[i]};
-      Spring spring{xi[0], xi[1], xi[2]};
-      PairForce out{};
-      law_.wall_kernel<Update>(g, m, c_.dt, spring, out);
-      if constexpr (Update) xi[0] = spring.x, xi[1] = spring.y, xi[2] = spring.z;
-      const double f[3] = {out.fx, out.fy, out.fz}, t[3] = {out.tx, out.ty, out.tz};
-      const double capped = out.capped;
-      const double lever[3] = {r * t[0], r * t[1], r * t[2]};
-      extras_.add(i, f, lever);
-      plane_reaction_[k].x -= f[0], plane_reaction_[k].y -= f[1], plane_reaction_[k].z -= f[2];
-      if (keep) plane_contacts_.push_back({i, k, {f[0], f[1], f[2]}});
-      extra_stats_.max_overlap = std::max(extra_stats_.max_overlap, r - w.side * h);
-      ++extra_stats_.contacts;
-      extra_stats_.sliding += capped != 0.0;
+      B.add(i, static_cast<std::uint32_t>(k), at, g, m, Spring{xi[0], xi[1], xi[2]}, r - w.side * h);
     }
+  }
+  run_wall_law<Update>(law_, B, c_.dt);
+  for (std::size_t c = 0; c < B.size; ++c) {
+    if constexpr (Update) {
+      double* xi = &plane_hist_[B.spring_at[c]];
+      xi[0] = B.h0[c], xi[1] = B.h1[c], xi[2] = B.h2[c];
+    }
+    const std::uint32_t i = B.grain[c], k = B.plane[c];
+    const double f[3] = {B.fx[c], B.fy[c], B.fz[c]};
+    const double r = p_.radius[i];
+    const double lever[3] = {r * B.tx[c], r * B.ty[c], r * B.tz[c]};
+    extras_.add(i, f, lever);
+    plane_reaction_[k].x -= f[0], plane_reaction_[k].y -= f[1], plane_reaction_[k].z -= f[2];
+    if (keep) plane_contacts_.push_back({i, k, {f[0], f[1], f[2]}});
+    extra_stats_.max_overlap = std::max(extra_stats_.max_overlap, B.overlap[c]);
+    ++extra_stats_.contacts;
+    extra_stats_.sliding += B.capped[c] != 0.0;
   }
 }
 

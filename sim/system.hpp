@@ -19,6 +19,7 @@
 #include "sim/plane_wall.hpp"
 #include "sim/seam_forces.hpp"
 #include "sim/vec3.hpp"
+#include "sim/wall_contact_batch.hpp"
 #include "sim/walls.hpp"
 
 namespace sfs::sim {
@@ -214,6 +215,7 @@ private:
     std::vector<PlaneWall> planes;
   } plane_candidates_;
   const std::vector<std::uint32_t>& plane_candidates();
+  WallContactBatch wall_batch_;       ///< the step's flat-wall contacts (plane_forces)
   std::vector<Vec3> plane_reaction_;  ///< force of the grains on each plane, last step
   std::vector<PlaneContact> plane_contacts_;  ///< the last evaluation's, when kept
   std::vector<SeamContact> seam_contacts_;    ///< likewise

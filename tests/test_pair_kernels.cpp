@@ -1,7 +1,7 @@
 // The force loop's building blocks against plain references written here: the distance
 // test and the gather of the touching pairs' motion (both vectorised where AVX-512 is
-// available), the split of grains into thread ranges and its adaptation to the threads'
-// speeds.
+// available), the flat walls' law over a batch (vectorised by the compiler), the split of
+// grains into thread ranges and its adaptation to the threads' speeds.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,6 +17,7 @@
 #include "sim/force_loop.hpp"
 #include "sim/hertz_mindlin.hpp"
 #include "sim/thread_ranges.hpp"
+#include "sim/wall_contact_batch.hpp"
 
 namespace {
 
@@ -28,7 +29,9 @@ using sfs::sim::PackedPosition;
 using sfs::sim::PairRecord;
 
 // Grains close together in a box periodic along x and y (so that wraps happen and about
-// half of the pairs touch), every pair of a small set listed.
+// half of the pairs touch), every pair of a small set listed. A packed set has every grain
+// within 0.42 of the others (radii 0.4 to 0.6) and every pair touching and carrying a spring, so that each lane
+// of every vector body and tail is kept: a mask one lane short loses a spring for certain.
 struct PairSet {
   Domain dom;
   std::vector<PackedPosition> pos;
@@ -37,14 +40,16 @@ struct PairSet {
   std::vector<double> history;  ///< 3 per pair, in pair order (as NeighborList::Active::history)
   std::vector<PairRecord> record;  ///< by reverse slot
 
-  explicit PairSet(unsigned seed) {
+  explicit PairSet(unsigned seed, bool packed = false) {
     dom.periodic_x = dom.periodic_y = true;
     dom.lx = 3.0;
     dom.ly = 2.5;
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
+    const double spread = packed ? 0.1 : 1.0;
     for (int i = 0; i < 12; ++i)
-      pos.push_back({dom.lx * u(rng), dom.ly * u(rng), 1.5 * u(rng), 0.4 + 0.2 * u(rng)});
+      pos.push_back({spread * dom.lx * u(rng), spread * dom.ly * u(rng), spread * 1.5 * u(rng),
+                     0.4 + 0.2 * u(rng)});
     for (std::uint32_t i = 0; i < pos.size(); ++i)
       for (std::uint32_t j = i + 1; j < pos.size(); ++j) {
         owner.push_back(i);
@@ -53,7 +58,7 @@ struct PairSet {
     const auto np = owner.size();
     for (std::uint32_t k = 0; k < np; ++k) {
       rev_pos.push_back(static_cast<std::uint32_t>((k * 7) % np));  // a bijection (np = 66, gcd 1)
-      touch.push_back(static_cast<std::uint8_t>(u(rng) < 0.5));
+      touch.push_back(static_cast<std::uint8_t>(packed || u(rng) < 0.5));
     }
     history.assign(3 * np, 0.0);
     record.assign(np, PairRecord{{7.0, 0, 0}, {0, 0, -7.0}});  // what the last evaluation left
@@ -88,8 +93,9 @@ double wrapped_rsq(const PairSet& s, std::uint32_t k) {
 }
 
 TEST(DistanceTest, MatchesAPlainLoopOnEveryRangeLength) {
-  for (unsigned seed = 1; seed <= 3; ++seed) {
-    const PairSet ref(seed);
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const bool packed = seed == 4;  // every pair touching, with a spring (PairSet)
+    const PairSet ref(seed, packed);
     const auto np = static_cast<std::uint32_t>(ref.owner.size());
     // Ranges of every length from 0 to 17 (vector bodies and tails), at several starts, the
     // last ending at the arrays' end (where the springs' masked loads meet the end of history).
@@ -141,6 +147,9 @@ TEST(DistanceTest, MatchesAPlainLoopOnEveryRangeLength) {
           ++expect;
         }
         EXPECT_EQ(nb, expect) << "k0 " << k0 << " len " << len;
+        if (packed) {
+          EXPECT_EQ(nb, len) << "the packed set has a pair that does not touch";
+        }
         // Pairs outside the range are left alone.
         for (std::uint32_t k = 0; k < np; ++k)
           if (k < k0 || k >= k0 + len) {
@@ -240,13 +249,15 @@ TEST(GatherMotion, MatchesThePairsDefinitionOnEveryBatchLength) {
     for (std::uint32_t j = i + 1; j < n; ++j) owner.push_back(i), partner.push_back(j);
   const auto np = static_cast<std::uint32_t>(owner.size());
   sfs::sim::detail::ForceViews v{};  // the springs come with the distance test (DistanceTest above)
-  v.n = n, v.mot = scratch.mot.data();
+  scratch.partner_sum.resize(n);     // gather_motion prefetches the partners' sums
+  v.n = n, v.mot = scratch.mot.data(), v.partner_sum = scratch.partner_sum.data();
 
   for (std::uint32_t k0 : {0u, 5u, 40u})
     for (std::uint32_t len = 0; len <= 20 && k0 + len <= np; ++len) {
       sfs::sim::ContactBatch B;
       B.reserve(len + sfs::sim::distance_test_vector_tail);
-      // Each batch in reverse pair order: the springs must follow the pair, not the slot.
+      // Each batch in reverse pair order: the motion must follow the batch's owner and
+      // partner, not the slot.
       for (std::uint32_t b = 0; b < len; ++b) {
         const std::uint32_t k = k0 + len - 1 - b;
         B.pair[b] = k, B.owner[b] = owner[k], B.partner[b] = partner[k];
@@ -271,6 +282,79 @@ TEST(GatherMotion, MatchesThePairsDefinitionOnEveryBatchLength) {
       }
       EXPECT_EQ(st.free_contacts, free_pairs) << "k0 " << k0 << " len " << len;
     }
+}
+
+/// One wall contact through the law, alone: not inlined, so that this reference stays a
+/// scalar evaluation however the caller's loop is compiled.
+template <bool Update>
+[[gnu::noinline]] sfs::sim::PairForce one_wall_contact(const sfs::sim::HertzMindlin& law,
+                                                       const sfs::sim::WallGeometry& g,
+                                                       const sfs::sim::PairMotion& m, double dt,
+                                                       sfs::sim::Spring& s) {
+  sfs::sim::PairForce out{};
+  law.wall_kernel<Update>(g, m, dt, s, out);
+  return out;
+}
+
+template <bool Update>
+void check_wall_batch(const sfs::sim::HertzMindlin& law) {
+  // Random contacts of every batch length from 0 to 19 (vector bodies and tails): overlaps
+  // from 1e-6 to 5 % of R along any axis, both signs, sliding and sticking (springs from zero
+  // to far past the Coulomb cap, tangential speeds up to 2 d/t0), the wall's side either way.
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double dt = 2.5e-4;
+  const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+  std::int64_t capped = 0, free_springs = 0;
+  for (std::size_t len = 0; len < 20; ++len) {
+    sfs::sim::WallContactBatch B;
+    B.clear(len);
+    std::vector<sfs::sim::WallGeometry> g(len);
+    std::vector<sfs::sim::PairMotion> m(len);
+    std::vector<sfs::sim::Spring> s(len);
+    for (std::size_t c = 0; c < len; ++c) {
+      const double r = 0.45 + 0.05 * (u(rng) + 1.0);
+      const double overlap = r * std::pow(10.0, -6.0 + 2.35 * (u(rng) + 1.0));  // 1e-6 R to 0.05 R
+      double d[3] = {0.0, 0.0, 0.0};
+      d[c % 3] = (u(rng) < 0 ? -1.0 : 1.0) * (r - overlap);
+      g[c] = {.dx = d[0], .dy = d[1], .dz = d[2], .ri = r};
+      m[c] = {.dvx = 2 * u(rng), .dvy = 2 * u(rng), .dvz = 2 * u(rng), .wsx = u(rng), .wsy = u(rng),
+              .wsz = u(rng), .meff = 0.8 + 0.2 * u(rng)};
+      const double scale = c % 4 == 0 ? 0.0 : std::pow(10.0, -4.0 + 2.0 * (u(rng) + 1.0));
+      s[c] = {scale * u(rng), scale * u(rng), scale * u(rng)};
+      B.add(static_cast<std::uint32_t>(c), 0, 3 * c, g[c], m[c], s[c], overlap);
+    }
+    sfs::sim::run_wall_law<Update>(law, B, dt);
+    ASSERT_EQ(B.size, len);
+    for (std::size_t c = 0; c < len; ++c) {
+      sfs::sim::Spring spring = s[c];
+      const sfs::sim::PairForce want = one_wall_contact<Update>(law, g[c], m[c], dt, spring);
+      EXPECT_EQ(bits(B.fx[c]), bits(want.fx)) << "len " << len << " contact " << c;
+      EXPECT_EQ(bits(B.fy[c]), bits(want.fy)) << "len " << len << " contact " << c;
+      EXPECT_EQ(bits(B.fz[c]), bits(want.fz)) << "len " << len << " contact " << c;
+      EXPECT_EQ(bits(B.tx[c]), bits(want.tx)) << "len " << len << " contact " << c;
+      EXPECT_EQ(bits(B.ty[c]), bits(want.ty)) << "len " << len << " contact " << c;
+      EXPECT_EQ(bits(B.tz[c]), bits(want.tz)) << "len " << len << " contact " << c;
+      EXPECT_EQ(B.capped[c], want.capped) << "len " << len << " contact " << c;
+      EXPECT_EQ(bits(B.h0[c]), bits(spring.x)) << "len " << len << " contact " << c;
+      EXPECT_EQ(bits(B.h1[c]), bits(spring.y)) << "len " << len << " contact " << c;
+      EXPECT_EQ(bits(B.h2[c]), bits(spring.z)) << "len " << len << " contact " << c;
+      capped += want.capped != 0.0;
+      free_springs += want.capped == 0.0;
+    }
+  }
+  // Both branches of the Coulomb cap were taken (the batch is not all of one kind).
+  EXPECT_GT(capped, 20);
+  EXPECT_GT(free_springs, 20);
+}
+
+TEST(WallLaw, ABatchGivesTheBitsOfOneContactAtATime) {
+  sfs::sim::HertzMindlinParams p;
+  p.kn = 2.0e4, p.kt = 2.0e4 * 2 / 7., p.gamma_n = 12.56;  // the linear preset's
+  check_wall_batch<true>(sfs::sim::HertzMindlin(p));
+  check_wall_batch<false>(sfs::sim::HertzMindlin(p));
+  p.gamma_t = 3.0;  // tangential damping, zero in the paper's law
+  check_wall_batch<true>(sfs::sim::HertzMindlin(p));
 }
 
 TEST(GrainSplit, RangesTileTheGrainsInWholeBatchesAndBalanceWork) {
