@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Time-sliced paired A/B of two sfsreport builds on a preset's own drive.
 
-    bench/ab_slice.py BIN_A BIN_B RUN [ROUNDS=4] [DRIVE=4] [--slice=0.2] [--cpu=1] [--threads=1]
+    bench/ab_slice.py BIN_A BIN_B RUN [ROUNDS=4, even] [DRIVE=4] [--slice=0.2] [--cpu=1] [--threads=1]
 
 In each round A and B resume the same settled packing (RUN/checkpoints/settled.ckpt, from a
 finished `sfsreport build`) for DRIVE t0 of driving with the sampler, on one thread each and
@@ -62,8 +62,8 @@ def parse():
     for need in ("checkpoints/settled.ckpt", "preset.json", "run.log"):
         if not os.path.isfile(os.path.join(run, need)):
             usage(f"{run} has no {need} (a finished build)")
-    if rounds < 1 or options["slice"] <= 0 or options["threads"] < 1:
-        usage("ROUNDS and --threads must be at least 1, and --slice positive")
+    if rounds < 2 or rounds % 2 or options["slice"] <= 0 or options["threads"] < 1:
+        usage("ROUNDS must be even (each build goes first as often), --threads at least 1, --slice positive")
     if options["cpu"] is None:
         options["cpu"] = "1" if options["threads"] == 1 else f"0-{options['threads'] - 1}"
     return a, b, run, rounds, drive, options
