@@ -37,16 +37,24 @@ def usage(message):
     sys.exit(2)
 
 
+def number(kind, text, what):
+    """text as kind (int or float), or a usage error naming what it was for."""
+    try:
+        return kind(text)
+    except ValueError:
+        usage(f"{what} must be a number, not {text!r}")
+
+
 def parse():
     options = {"slice": 0.2, "cpu": None, "threads": 1}
     positional = []
     for arg in sys.argv[1:]:
         if arg.startswith("--slice="):
-            options["slice"] = float(arg.split("=", 1)[1])
+            options["slice"] = number(float, arg.split("=", 1)[1], "--slice")
         elif arg.startswith("--cpu="):
             options["cpu"] = arg.split("=", 1)[1]
         elif arg.startswith("--threads="):
-            options["threads"] = int(arg.split("=", 1)[1])
+            options["threads"] = number(int, arg.split("=", 1)[1], "--threads")
         elif arg.startswith("--"):
             usage(f"unknown option {arg}")
         else:
@@ -54,8 +62,10 @@ def parse():
     if not 3 <= len(positional) <= 5:
         usage("expected BIN_A BIN_B RUN [ROUNDS] [DRIVE]")
     a, b, run = positional[:3]
-    rounds = int(positional[3]) if len(positional) > 3 else 4
+    rounds = number(int, positional[3], "ROUNDS") if len(positional) > 3 else 4
     drive = positional[4] if len(positional) > 4 else "4"
+    if not number(float, drive, "DRIVE") > 0:
+        usage(f"DRIVE must be positive, not {drive}")
     for binary in (a, b):
         if not (os.path.isfile(binary) and os.access(binary, os.X_OK)):
             usage(f"not an executable: {binary}")
