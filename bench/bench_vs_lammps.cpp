@@ -112,8 +112,10 @@ System load_or_prepare(std::int64_t grains) {
 /// governor as the tool's drive is (sfsreport --threads N).
 enum class Drive { fixed_team, governed };
 
+/// The rate of this engine on `threads` threads; a governed run adds the steps it ran on more
+/// than one thread to *team_steps when that is given.
 double our_rate(const System& base, int threads, std::int64_t steps, bool show_timers = false,
-                Drive drive = Drive::fixed_team) {
+                Drive drive = Drive::fixed_team, std::int64_t* team_steps = nullptr) {
   omp_set_num_threads(threads);
   System s(base.config());
   s.particles() = base.particles();
@@ -126,6 +128,7 @@ double our_rate(const System& base, int threads, std::int64_t steps, bool show_t
   if (drive == Drive::governed) {
     sfs::sim::TeamGovernor team;  // restores the team of `threads` when it ends
     team.run(s, steps);
+    if (team_steps != nullptr && threads > 1) *team_steps += team.steps() - team.single_thread_steps();
   } else {
     s.run(steps);
   }
@@ -176,20 +179,34 @@ double median_ratio(const Rounds& a, const Rounds& b) {
 
 /// The busy-machine round: a core taken by another process while this engine runs as
 /// `--threads 1`, `--threads 2` and on two threads without the governor, each for
-/// busy_run_factor times the other runs' steps: the governor's first two probes (one of
-/// them on the losing team) are part of every run, as they are of a user's, and a run of a
-/// few seconds would weigh them as no user's run does.
+/// busy_run_factor times the other runs' steps: the governor's first probes are part of
+/// every run, as they are of a user's, and a run of a few seconds would weigh them as no
+/// user's run does.
 struct BusyRound {
   static constexpr std::int64_t busy_run_factor = 4;
   Rounds one, two_governed, two_fixed;
-  /// One round; `--threads 1` and `--threads 2` take turns to go first (the first round one thread),
-  /// so that a machine slowing or speeding up over a round favours neither.
+  /// The steps `--threads 2` ran on two threads, and all its steps, over the rounds.
+  std::int64_t team_steps = 0, governed_steps = 0;
+  /// One round: `--threads 1` and `--threads 2` run twice each, the one pair between the other
+  /// (1 2 2 1, and 2 1 1 2 in the next round), so that a machine slowing or speeding up
+  /// steadily over the round favours neither; each one's rate is over the time of its two runs.
+  /// (The machine's speed swings by several per cent from one run of seconds to the next, and
+  /// a round of one run each put those swings into the ratio whole.)
   void run(const System& s, std::int64_t steps) {
     steps *= busy_run_factor;
     const sfs::bench::BusyCore busy;
-    const auto run_one = [&] { one.rate.push_back(our_rate(s, 1, steps, false, Drive::governed)); };
-    const auto run_two = [&] { two_governed.rate.push_back(our_rate(s, 2, steps, false, Drive::governed)); };
-    if (one.rate.size() % 2) run_two(), run_one(); else run_one(), run_two();
+    const auto seconds = [&](int threads) {
+      if (threads > 1) governed_steps += steps;
+      return 1.0 / our_rate(s, threads, steps, false, Drive::governed, &team_steps);
+    };
+    const int outer = one.rate.size() % 2 ? 2 : 1, inner = 3 - outer;
+    double t[3] = {0, 0, 0};  // by thread count: seconds per grain-step, summed over the two runs
+    t[outer] += seconds(outer);
+    t[inner] += seconds(inner);
+    t[inner] += seconds(inner);
+    t[outer] += seconds(outer);
+    one.rate.push_back(2.0 / t[1]);
+    two_governed.rate.push_back(2.0 / t[2]);
     two_fixed.rate.push_back(our_rate(s, 2, steps));
   }
   void print_round() const {
@@ -203,6 +220,8 @@ struct BusyRound {
                 "(%.2f) M grain-steps/s\n",
                 static_cast<long long>(busy_run_factor), one.rate.size(), one.median() / 1e6, two_governed.median() / 1e6, median_ratio(two_governed, one),
                 two_fixed.median() / 1e6, median_ratio(two_fixed, one));
+    std::printf("--threads 2 ran %lld of its %lld steps on two threads (the governor, sim/team_governor.hpp)\n",
+                static_cast<long long>(team_steps), static_cast<long long>(governed_steps));
   }
 };
 

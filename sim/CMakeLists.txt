@@ -12,6 +12,7 @@ add_library(sfs_sim
   sector.cpp
   simulate_stage.cpp
   simulation.cpp
+  spare_cores.cpp
   system.cpp
   team_governor.cpp
   walls.cpp)

@@ -359,8 +359,9 @@ SimulationSummary run_simulation(const Preset& p, const SimulationOptions& o) {
             rate_text(summary.grain_steps_per_second, s.time()));
   if (team.single_thread_steps() > 0)
     log::info(std::to_string(team.single_thread_steps()) + " of the " + std::to_string(team.steps()) +
-              " driven steps ran on one thread, which was faster here than the full team of " +
-              std::to_string(team.choice().full_team()) + " (a small cell, or another process on the cores)");
+              " driven steps ran on one thread: the team governor's probes (design §6), and the stretches where "
+              "one thread was faster here than the full team of " +
+              std::to_string(team.choice().full_team()) + " or no core was spare (a small cell, or other processes on the cores)");
   s.save(o.checkpoint_dir / RunFolder::final_checkpoint, drive_metadata());
   summary.completed = true;
   return summary;

@@ -21,6 +21,7 @@ void TeamChoice::measured(double seconds_per_step) {
   switch (phase_) {
     case Phase::probe_single:
       single_time_ = seconds_per_step;
+      if (cores_busy()) return run_single_unprobed();
       phase_ = Phase::probe_full;
       return;
     case Phase::probe_full: {
@@ -32,6 +33,7 @@ void TeamChoice::measured(double seconds_per_step) {
       const bool wide = full_time_ * wide_margin < single_time_ || single_time_ * wide_margin < full_time_;
       backoff_ = wide && chosen_ == last_wide_ ? std::min(backoff_ + 1, chosen_ == 1 ? max_single_backoff : max_backoff) : 0;
       last_wide_ = wide ? chosen_ : 0;
+      baseline_ = spare_;  // one thread's latest reading (its probe's, or its stretch's)
       phase_ = Phase::run_chosen;
       return;
     }
@@ -39,9 +41,28 @@ void TeamChoice::measured(double seconds_per_step) {
       // The stretch's time is the chosen team's latest. After one thread's stretch it is as
       // fresh as a probe of it would be, so the full team is probed at once.
       (chosen_ == 1 ? single_time_ : full_time_) = seconds_per_step;
+      if (chosen_ == 1 && cores_busy()) return run_single_unprobed();
       phase_ = chosen_ == 1 ? Phase::probe_full : Phase::probe_single;
       return;
   }
+}
+
+void TeamChoice::run_single_unprobed() {
+  chosen_ = 1;
+  chosen_time_ = single_time_;
+  backoff_ = 0;  // stretches as after a close race: each one's end reads the cores again, at no cost
+  baseline_ = spare_;
+  phase_ = Phase::run_chosen;
+}
+
+void TeamChoice::spare_seen(double cores) {
+  spare_ = cores;
+  if (phase_ == Phase::run_chosen && chosen_ == 1 && baseline_ < 0.0) baseline_ = cores;
+}
+
+bool TeamChoice::core_freed() const {
+  return full_ > 1 && phase_ == Phase::run_chosen && chosen_ == 1 && baseline_ >= 0.0 &&
+         spare_ >= baseline_ + freed_spare;
 }
 
 bool TeamChoice::probe_lost(double seconds_per_step, std::int64_t steps) const {
@@ -62,7 +83,20 @@ double steady_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-TeamGovernor::TeamGovernor(std::function<double()> clock) : choice_(omp_get_max_threads()), clock_(std::move(clock)) {}
+TeamGovernor::TeamGovernor(std::function<double()> clock, std::function<double()> spare)
+    : choice_(omp_get_max_threads()), clock_(std::move(clock)), spare_clock_(std::move(spare)) {}
+
+void TeamGovernor::read_spare(double now) {
+  if (spare_mark_ < 0.0 || now - spare_mark_time_ < TeamChoice::spare_span) return;
+  const double spare = spare_clock_();
+  if (spare < spare_mark_) {  // not readable now, or not a count since boot: no reading
+    spare_mark_ = -1.0;
+    return;
+  }
+  choice_.spare_seen((spare - spare_mark_) / (now - spare_mark_time_));
+  spare_in_stretch_ = true;
+  spare_mark_ = spare, spare_mark_time_ = now;
+}
 
 TeamGovernor::~TeamGovernor() { omp_set_num_threads(choice_.full_team()); }
 
@@ -78,6 +112,11 @@ void TeamGovernor::run(System& s, std::int64_t steps) {
       threads_ = next.threads, left_in_stretch_ = next.steps;
       stretch_seconds_ = 0.0, stretch_steps_ = 0;
       omp_set_num_threads(threads_);
+      // Spare cores are read only on one thread: a team's waiting threads sleep, which the
+      // kernel counts as idle time.
+      spare_in_stretch_ = false;
+      spare_mark_ = threads_ == 1 ? spare_clock_() : -1.0;
+      spare_mark_time_ = clock_();
     }
     // At most a probe's length at a time, so that a long call can still see the machine
     // change under it and end the stretch (the caller's calls may be of any length); a probe
@@ -86,17 +125,29 @@ void TeamGovernor::run(System& s, std::int64_t steps) {
     const std::int64_t n = std::min({steps, left_in_stretch_, piece});
     const double start = clock_();
     s.run(n);
-    const double took = clock_() - start;
+    const double end = clock_(), took = end - start;
     stretch_seconds_ += took;
     stretch_steps_ += n;
     steps -= n, left_in_stretch_ -= n, steps_ += n;
-    if (threads_ == 1) single_steps_ += n;
+    if (threads_ == 1) {
+      single_steps_ += n;
+      read_spare(end);
+      // The first probe runs on for its reading, in pieces of cut_steps.
+      if (left_in_stretch_ == 0 && choice_.wants_spare() && spare_mark_ >= 0.0 && !spare_in_stretch_ &&
+          stretch_steps_ < TeamChoice::max_first_probe_steps)
+        left_in_stretch_ = TeamChoice::cut_steps;
+      if (left_in_stretch_ == 0 && !spare_in_stretch_) choice_.spare_seen(-1.0);
+    }
     if (left_in_stretch_ > 0 && choice_.probe_lost(stretch_seconds_ / static_cast<double>(stretch_steps_), stretch_steps_))
       left_in_stretch_ = 0;  // measured below, as a whole probe would be
     const double judged = window_.add(took, n);
     if (left_in_stretch_ == 0) window_.restart();
     if (left_in_stretch_ > 0 && judged > 0.0 && choice_.machine_changed(judged)) {
       choice_.end_stretch(judged);
+      window_.restart();
+      left_in_stretch_ = 0;
+    } else if (left_in_stretch_ > 0 && choice_.core_freed()) {
+      choice_.end_stretch(stretch_seconds_ / static_cast<double>(stretch_steps_));
       window_.restart();
       left_in_stretch_ = 0;
     } else if (left_in_stretch_ == 0) {

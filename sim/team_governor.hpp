@@ -6,10 +6,13 @@
 // often the governor times a stretch of steps on one thread and then one on the full team, and
 // runs on with the faster; a probe that already loses wide to the other team's latest time is
 // cut short, and while the same team keeps winning by a wide margin it probes less and less
-// often, so that neither an idle machine nor a busy one loses much to the probes.
+// often, so that neither an idle machine nor a busy one loses much to the probes. While it runs
+// on one thread it also reads the machine's spare CPU time (sim/spare_cores.hpp): with no core
+// to spare it does not probe the full team at all, and when a core frees up it probes at once.
 #include <cstdint>
 #include <functional>
 
+#include "sim/spare_cores.hpp"
 #include "sim/system.hpp"
 
 namespace sfs::sim {
@@ -39,6 +42,19 @@ public:
   /// Ends the stretch early; the window that showed the change, at this many seconds per step,
   /// becomes the chosen team's latest time.
   void end_stretch(double seconds_per_step);
+
+  /// The spare cores (spare_core_seconds() per second) over the latest span of at least
+  /// spare_span seconds run on one thread, or a negative number when the stretch of one thread
+  /// about to be measured() had no such span (or the machine does not say).
+  void spare_seen(double cores);
+  /// Whether a one-thread stretch chosen by the last comparison now sees freed_spare more spare
+  /// cores than when it was chosen (or than in its first span, when that was not known):
+  /// another process has left, so the stretch ends (end_stretch) and the full team is probed.
+  [[nodiscard]] bool core_freed() const;
+  /// Whether the one-thread probe under way should run on until it has a spare-core reading:
+  /// only before the first comparison, where that reading spares a busy machine the first probe
+  /// of the full team.
+  [[nodiscard]] bool wants_spare() const { return full_ > 1 && phase_ == Phase::probe_single && full_time_ == 0.0; }
 
   [[nodiscard]] int full_team() const { return full_; }
   /// The team the last comparison chose.
@@ -72,6 +88,20 @@ public:
   /// false cut on an idle machine (the full team 2.5x slower than usual over its first 50
   /// steps) costs one thread's stretch of 4000 steps; none was seen in a whole `linear` build.
   static constexpr std::int64_t cut_steps = 50;
+  /// With fewer spare cores than this after one thread's probe or stretch, the full team is
+  /// not probed and one thread runs on (a stretch as after a close comparison): every other
+  /// core is taken by other processes, and a team with fixed ranges that joins at every step
+  /// runs at the pace of its thread that shares a core (0.41-0.65 of one thread's speed on
+  /// this project's machine). Niced processes count as spare (spare_core_seconds), so a
+  /// background job at a low priority does not keep a run on one thread.
+  static constexpr double busy_spare = 0.25;
+  /// A one-thread stretch ends when this many more cores are spare than when it was chosen.
+  static constexpr double freed_spare = 0.5;
+  /// The shortest span over which spare cores are read: the kernel counts CPU time in ticks of
+  /// 10 ms on each core, so that 0.25 s reads to within about 0.1 core.
+  static constexpr double spare_span = 0.25;
+  /// The first probe of one thread runs on for at most this many steps to get its reading.
+  static constexpr std::int64_t max_first_probe_steps = probe_steps * exploit_probes;
 
 private:
   enum class Phase { probe_single, probe_full, run_chosen };
@@ -85,6 +115,12 @@ private:
   /// The team that won the last comparison by a wide margin (0: it was close); before the
   /// first, the full team, as on an idle machine.
   int last_wide_ = full_;
+  double spare_ = -1.0;     ///< spare cores in the latest span of one thread (negative: not known)
+  double baseline_ = -1.0;  ///< spare cores when one thread was chosen, or in its stretch's first span
+
+  /// One thread runs on without a probe of the full team: no core is spare.
+  void run_single_unprobed();
+  [[nodiscard]] bool cores_busy() const { return spare_ >= 0.0 && spare_ < busy_spare; }
 };
 
 /// The chosen team's time per step over windows of at least two probes' length, whatever the
@@ -118,8 +154,10 @@ private:
 /// construction; with one thread it only runs). Restores that team when it dies.
 class TeamGovernor {
 public:
-  /// clock: seconds, read before and after each piece of steps (a test gives its own).
-  explicit TeamGovernor(std::function<double()> clock = steady_seconds);
+  /// clock: seconds, read before and after each piece of steps; spare: the machine's spare
+  /// CPU-seconds so far, negative when not known (a test gives its own of each).
+  explicit TeamGovernor(std::function<double()> clock = steady_seconds,
+                        std::function<double()> spare = spare_core_seconds);
   ~TeamGovernor();
   TeamGovernor(const TeamGovernor&) = delete;
   TeamGovernor& operator=(const TeamGovernor&) = delete;
@@ -137,8 +175,17 @@ public:
   [[nodiscard]] const TeamChoice& choice() const { return choice_; }
 
 private:
+  /// A reading of the spare cores, once the current span of one thread's steps, ending at the
+  /// clock's `now`, is spare_span long; the next span starts there.
+  void read_spare(double now);
+
   TeamChoice choice_;
   std::function<double()> clock_;
+  std::function<double()> spare_clock_;
+  /// The spare CPU-seconds and the clock at the start of the current span of one thread's
+  /// steps (spare_mark_ negative: no reading in this stretch).
+  double spare_mark_ = -1.0, spare_mark_time_ = 0.0;
+  bool spare_in_stretch_ = false;  ///< whether the current stretch has given a reading
   std::int64_t left_in_stretch_ = 0;  ///< steps of the current stretch still to run
   int threads_ = 1;                   ///< the current stretch's team
   double stretch_seconds_ = 0.0;      ///< time spent in the current stretch so far

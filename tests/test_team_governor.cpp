@@ -26,6 +26,9 @@ System pile() {
   return s;
 }
 
+/// A machine that does not say how much of its CPU time is spare.
+double no_spare_reading() { return -1.0; }
+
 }  // namespace
 
 TEST(TeamGovernor, ChoosesTheFasterTeamAndProbesLessWhileOneTeamWinsWide) {
@@ -153,11 +156,13 @@ TEST(TeamGovernor, RunsOneThreadFirstAndCutsTheLosingProbeInARun) {
     std::int64_t counted = s.steps();
     double now = 0.0;
     const double per_step[3] = {0.0, busy ? 1.0e-3 : 2.0e-3, busy ? 5.0e-3 : 1.0e-3};
-    sfs::sim::TeamGovernor team([&] {
-      now += static_cast<double>(s.steps() - counted) * per_step[omp_get_max_threads()];
-      counted = s.steps();
-      return now;
-    });
+    sfs::sim::TeamGovernor team(
+        [&] {
+          now += static_cast<double>(s.steps() - counted) * per_step[omp_get_max_threads()];
+          counted = s.steps();
+          return now;
+        },
+        no_spare_reading);
     // One thread's probe first, whole (there is nothing to lose against yet).
     team.run(s, 200);
     EXPECT_EQ(team.single_thread_steps(), 200);
@@ -206,11 +211,135 @@ TEST(TeamGovernor, ChangingTheTeamBetweenStepsKeepsTheBits) {
   }();
   const Threads scope(2);
   System s = pile();
-  sfs::sim::TeamGovernor team;
+  // Without spare-core readings, so that the full team is probed whatever else runs.
+  sfs::sim::TeamGovernor team(sfs::sim::steady_seconds, no_spare_reading);
   team.run(s, 250), team.step(s), team.run(s, 449);
   // One thread's probe first, then at least cut_steps on the full team.
   EXPECT_EQ(team.steps(), 700);
   EXPECT_GE(team.single_thread_steps(), 200);
   EXPECT_LE(team.single_thread_steps(), 700 - sfs::sim::TeamChoice::cut_steps);
   EXPECT_TRUE(identical(plain, s));
+}
+
+TEST(TeamGovernor, ReadsTheSpareCoresFromTheKernelsCount) {
+  using sfs::sim::spare_core_seconds_in;
+  // nice + idle + iowait over the first line, which sums every core, in ticks.
+  EXPECT_DOUBLE_EQ(spare_core_seconds_in("cpu  100 20 30 400 5 0 1 2 0 0\ncpu0 50 10 15 200 2 0 0 1 0 0\n", 100), 4.25);
+  EXPECT_DOUBLE_EQ(spare_core_seconds_in("cpu 7 0 3 1000 0", 250), 4.0);
+  for (const char* text : {"", "cpu0 1 2 3 4 5\n", "cpu  1 2 3 4\n", "cpu  1 2 x 4 5\n", "intr 1 2 3 4 5\n", "cpu  \n1 2 3 4 5"})
+    EXPECT_LT(spare_core_seconds_in(text, 100), 0.0) << text;
+  EXPECT_LT(spare_core_seconds_in("cpu  1 2 3 4 5\n", 0), 0.0);
+  // This machine's (Linux: it counts from boot, and never back).
+  const double first = sfs::sim::spare_core_seconds();
+  ASSERT_GE(first, 0.0);
+  EXPECT_GE(sfs::sim::spare_core_seconds(), first);
+}
+
+TEST(TeamGovernor, WithNoCoreSpareRunsOneThreadWithoutProbingTheFullTeam) {
+  using sfs::sim::TeamChoice;
+  const std::int64_t stretch = TeamChoice::probe_steps * TeamChoice::exploit_probes;
+  // Only the first probe of one thread waits for a reading.
+  TeamChoice c(2);
+  EXPECT_TRUE(c.wants_spare());
+  c.spare_seen(0.02);  // every other core taken
+  c.measured(1.0e-3);
+  EXPECT_FALSE(c.probing());
+  EXPECT_EQ(c.chosen(), 1);
+  EXPECT_EQ(c.next().threads, 1);
+  EXPECT_EQ(c.next().steps, stretch);
+  EXPECT_FALSE(c.wants_spare());
+  // Stretch after stretch, while no core is spare: never a probe of the full team.
+  for (int k = 0; k < 5; ++k) {
+    c.spare_seen(0.1);
+    EXPECT_FALSE(c.core_freed());
+    c.measured(1.1e-3);
+    EXPECT_FALSE(c.probing());
+    EXPECT_EQ(c.next().threads, 1);
+    EXPECT_EQ(c.next().steps, stretch);
+  }
+  // The stretch's own time is now one thread's: a window 1.5x slower than it is a change.
+  EXPECT_FALSE(c.machine_changed(1.6e-3));
+  EXPECT_TRUE(c.machine_changed(1.7e-3));
+  // The other process leaves: half a core more than at the choice ends the stretch, and the
+  // full team is probed next (one thread's time is the stretch's, as fresh as a probe).
+  c.spare_seen(0.55);
+  EXPECT_FALSE(c.core_freed());  // 0.45 more than the 0.1 it was chosen at
+  c.spare_seen(0.65);
+  EXPECT_TRUE(c.core_freed());
+  c.end_stretch(1.0e-3);
+  EXPECT_TRUE(c.probing());
+  EXPECT_EQ(c.next().threads, 2);
+  c.measured(0.6e-3);
+  EXPECT_EQ(c.chosen(), 2);
+  // On the full team nothing reads spare cores: core_freed never ends its stretch.
+  c.spare_seen(2.0);
+  EXPECT_FALSE(c.core_freed());
+}
+
+TEST(TeamGovernor, WithSomeCoreSpareProbesAsWithoutAReading) {
+  using sfs::sim::TeamChoice;
+  for (const double spare : {-1.0, TeamChoice::busy_spare, 0.4, 1.0}) {
+    TeamChoice c(2);
+    c.spare_seen(spare);
+    c.measured(1.0e-3);
+    EXPECT_TRUE(c.probing()) << spare;
+    EXPECT_EQ(c.next().threads, 2) << spare;
+    // The full team loses wide (half a core is not enough): one thread, chosen at that reading.
+    c.measured(2.0e-3);
+    EXPECT_EQ(c.chosen(), 1);
+    // Only half a core more than at the choice (or than the stretch's first reading, when
+    // there was none) frees the machine.
+    const double base = spare < 0.0 ? 0.3 : spare;
+    c.spare_seen(base);
+    c.spare_seen(base + 0.45);
+    EXPECT_FALSE(c.core_freed()) << spare;
+    c.spare_seen(base + 0.55);
+    EXPECT_TRUE(c.core_freed()) << spare;
+    // A stretch that ends with a reading above busy_spare probes the full team again.
+    c.measured(1.0e-3);
+    EXPECT_EQ(c.next().threads, 2) << spare;
+  }
+  // A stretch of one thread with no reading of its own does not keep an old one.
+  TeamChoice c(2);
+  c.spare_seen(0.9), c.measured(1.0e-3), c.measured(2.0e-3);
+  EXPECT_EQ(c.chosen(), 1);
+  c.spare_seen(-1.0), c.measured(1.0e-3);
+  EXPECT_EQ(c.next().threads, 2);
+  // A full team of one reads nothing.
+  TeamChoice one(1);
+  EXPECT_FALSE(one.wants_spare());
+  one.spare_seen(0.0);
+  EXPECT_FALSE(one.core_freed());
+}
+
+TEST(TeamGovernor, OnABusyMachineRunsOnlyOneThreadUntilACoreFrees) {
+  // TeamGovernor::run on clocks of its own: each step costs by the team it ran on, and the
+  // machine's spare CPU time grows at `spare` cores, 0 while another process takes the other
+  // core, 1 once it has left.
+  const Threads scope(2);
+  System s = pile();
+  std::int64_t counted = s.steps();
+  double now = 0.0, spare_seconds = 0.0, spare = 0.0;
+  const double per_step[3] = {0.0, 1.0e-3, 0.6e-3};
+  const auto clock = [&] {
+    const double dt = static_cast<double>(s.steps() - counted) * per_step[omp_get_max_threads()];
+    now += dt, spare_seconds += dt * spare;
+    counted = s.steps();
+    return now;
+  };
+  sfs::sim::TeamGovernor team(clock, [&] { return spare_seconds; });
+  // The first probe runs on to 250 steps, a quarter of a second, for its reading: no core
+  // spare, so the full team is never run, however long.
+  team.run(s, 200);
+  EXPECT_EQ(team.single_thread_steps(), 200);
+  team.run(s, 9000);
+  EXPECT_EQ(team.single_thread_steps(), 9200);
+  EXPECT_EQ(team.choice().chosen(), 1);
+  // The other process leaves: within two readings' spans (250 steps each; the first may
+  // straddle the change) the stretch ends, the full team's probe wins, and the run goes on
+  // two threads.
+  spare = 1.0;
+  team.run(s, 1000);
+  EXPECT_EQ(team.choice().chosen(), 2);
+  EXPECT_LE(team.single_thread_steps(), 9200 + 2 * 250);
 }
