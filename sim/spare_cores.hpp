@@ -7,14 +7,33 @@
 
 namespace sfs::sim {
 
-/// CPU-seconds, summed over the machine's cores since boot, that the cores spent idle, waiting
-/// on I/O, or running niced processes (which a run at the default priority takes the core
-/// from); negative when /proc/stat cannot be read or parsed. Every core counts, not only the
-/// ones this process may run on: counting more cores can only show more spare time, and more
-/// spare time only makes the governor probe as it would without this signal.
-[[nodiscard]] double spare_core_seconds();
+/// CPU-seconds since boot, summed over the machine's cores, and this process's own; negative
+/// where not known.
+struct CpuReading {
+  /// Idle, waiting on I/O, or running niced processes (which a run at the default priority
+  /// mostly takes the core from; not one in another session's autogroup or cgroup, whose
+  /// niced time then only makes the governor probe). Every core counts, not only the ones this
+  /// process may run on.
+  double spare = -1.0;
+  double total = -1.0;  ///< all the kernel's time classes (user to steal)
+  double own = -1.0;    ///< this process's threads together
+};
 
-/// The same, from the text of /proc/stat and the kernel's clock ticks per second.
-[[nodiscard]] double spare_core_seconds_in(std::string_view proc_stat, long ticks_per_second);
+/// The machine's count now (/proc/stat and this process's CPU clock).
+[[nodiscard]] CpuReading read_cpu();
+
+/// The first line of /proc/stat ("cpu  user nice system idle iowait irq softirq steal ..."),
+/// in seconds at the kernel's clock ticks per second; own is left unknown.
+[[nodiscard]] CpuReading parse_proc_stat(std::string_view proc_stat, long ticks_per_second);
+
+/// The spare cores between two readings `span` wall seconds apart on one thread of this
+/// process, or a negative number when the readings do not tell:
+/// - either is unknown, or a count went back;
+/// - the machine's total grew by less than half the span, when this run's own thread alone adds
+///   a whole core (a sandbox whose /proc/stat is all zeros, or does not move);
+/// - this process's time beyond the one running thread counts as spare: those are its own idle
+///   workers, which spin (OMP_WAIT_POLICY=active, or another runtime's block time) and would be
+///   the team's other threads.
+[[nodiscard]] double spare_cores_between(const CpuReading& before, const CpuReading& after, double span);
 
 }  // namespace sfs::sim

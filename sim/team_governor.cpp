@@ -26,6 +26,8 @@ void TeamChoice::measured(double seconds_per_step) {
       return;
     case Phase::probe_full: {
       full_time_ = seconds_per_step;
+      if (full_time_ <= single_time_ && read_busy()) trust_spare_ = false;  // the reading was wrong here
+      unprobed_steps_ = 0;
       chosen_ = single_time_ < full_time_ ? 1 : full_;  // a tie to the full team, as on an idle machine
       chosen_time_ = std::min(single_time_, full_time_);
       // One team far ahead, the same as last time (the machine is ours, or another process
@@ -52,6 +54,7 @@ void TeamChoice::run_single_unprobed() {
   chosen_time_ = single_time_;
   backoff_ = 0;  // stretches as after a close race: each one's end reads the cores again, at no cost
   baseline_ = spare_;
+  unprobed_steps_ += probe_steps * exploit_probes;
   phase_ = Phase::run_chosen;
 }
 
@@ -83,19 +86,31 @@ double steady_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-TeamGovernor::TeamGovernor(std::function<double()> clock, std::function<double()> spare)
-    : choice_(omp_get_max_threads()), clock_(std::move(clock)), spare_clock_(std::move(spare)) {}
+TeamGovernor::TeamGovernor(std::function<double()> clock, std::function<CpuReading()> cpu)
+    : choice_(omp_get_max_threads()), clock_(std::move(clock)), cpu_(std::move(cpu)) {}
 
 void TeamGovernor::read_spare(double now) {
-  if (spare_mark_ < 0.0 || now - spare_mark_time_ < TeamChoice::spare_span) return;
-  const double spare = spare_clock_();
-  if (spare < spare_mark_) {  // not readable now, or not a count since boot: no reading
-    spare_mark_ = -1.0;
+  if (!spare_marked_ || now - spare_mark_time_ < TeamChoice::spare_span) return;
+  const CpuReading reading = cpu_();
+  const double cores = spare_cores_between(spare_mark_, reading, now - spare_mark_time_);
+  if (cores < 0.0) {  // the counts do not tell: no reading for the rest of the stretch
+    spare_marked_ = false;
     return;
   }
-  choice_.spare_seen((spare - spare_mark_) / (now - spare_mark_time_));
+  choice_.spare_seen(cores);
   spare_in_stretch_ = true;
-  spare_mark_ = spare, spare_mark_time_ = now;
+  spare_mark_ = reading, spare_mark_time_ = now;
+}
+
+void TeamGovernor::end_stretch(double judged) {
+  // A stretch of one thread without a reading of its own keeps no older one.
+  if (threads_ == 1 && !spare_in_stretch_) choice_.spare_seen(-1.0);
+  if (judged > 0.0)
+    choice_.end_stretch(judged);
+  else
+    choice_.measured(stretch_seconds_ / static_cast<double>(stretch_steps_));
+  window_.restart();
+  left_in_stretch_ = 0;
 }
 
 TeamGovernor::~TeamGovernor() { omp_set_num_threads(choice_.full_team()); }
@@ -112,11 +127,11 @@ void TeamGovernor::run(System& s, std::int64_t steps) {
       threads_ = next.threads, left_in_stretch_ = next.steps;
       stretch_seconds_ = 0.0, stretch_steps_ = 0;
       omp_set_num_threads(threads_);
-      // Spare cores are read only on one thread: a team's waiting threads sleep, which the
-      // kernel counts as idle time.
+      // Spare cores are read only on one thread: on the full team the run's own threads hold
+      // the cores.
       spare_in_stretch_ = false;
-      spare_mark_ = threads_ == 1 ? spare_clock_() : -1.0;
-      spare_mark_time_ = clock_();
+      if (threads_ == 1) spare_mark_ = cpu_(), spare_mark_time_ = clock_();
+      spare_marked_ = threads_ == 1 && spare_mark_.spare >= 0.0 && spare_mark_.total >= 0.0 && spare_mark_.own >= 0.0;
     }
     // At most a probe's length at a time, so that a long call can still see the machine
     // change under it and end the stretch (the caller's calls may be of any length); a probe
@@ -133,26 +148,19 @@ void TeamGovernor::run(System& s, std::int64_t steps) {
       single_steps_ += n;
       read_spare(end);
       // The first probe runs on for its reading, in pieces of cut_steps.
-      if (left_in_stretch_ == 0 && choice_.wants_spare() && spare_mark_ >= 0.0 && !spare_in_stretch_ &&
+      if (left_in_stretch_ == 0 && choice_.wants_spare() && spare_marked_ && !spare_in_stretch_ &&
           stretch_steps_ < TeamChoice::max_first_probe_steps)
         left_in_stretch_ = TeamChoice::cut_steps;
-      if (left_in_stretch_ == 0 && !spare_in_stretch_) choice_.spare_seen(-1.0);
     }
-    if (left_in_stretch_ > 0 && choice_.probe_lost(stretch_seconds_ / static_cast<double>(stretch_steps_), stretch_steps_))
-      left_in_stretch_ = 0;  // measured below, as a whole probe would be
     const double judged = window_.add(took, n);
-    if (left_in_stretch_ == 0) window_.restart();
-    if (left_in_stretch_ > 0 && judged > 0.0 && choice_.machine_changed(judged)) {
-      choice_.end_stretch(judged);
-      window_.restart();
-      left_in_stretch_ = 0;
-    } else if (left_in_stretch_ > 0 && choice_.core_freed()) {
-      choice_.end_stretch(stretch_seconds_ / static_cast<double>(stretch_steps_));
-      window_.restart();
-      left_in_stretch_ = 0;
-    } else if (left_in_stretch_ == 0) {
-      choice_.measured(stretch_seconds_ / static_cast<double>(stretch_steps_));
-    }
+    if (left_in_stretch_ == 0)
+      end_stretch(0.0);  // the whole stretch, measured
+    else if (choice_.probe_lost(stretch_seconds_ / static_cast<double>(stretch_steps_), stretch_steps_))
+      end_stretch(0.0);  // measured as a whole probe would be
+    else if (judged > 0.0 && choice_.machine_changed(judged))
+      end_stretch(judged);
+    else if (choice_.core_freed())
+      end_stretch(0.0);  // the stretch so far is one thread's latest time
   }
 }
 

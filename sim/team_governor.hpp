@@ -102,6 +102,12 @@ public:
   static constexpr double spare_span = 0.25;
   /// The first probe of one thread runs on for at most this many steps to get its reading.
   static constexpr std::int64_t max_first_probe_steps = probe_steps * exploit_probes;
+  /// However busy the cores read, the full team is probed after about this many steps on one
+  /// thread without a probe (the full team's longest stretch): a reading can be low where a
+  /// second thread would still get a core (a job at SCHED_IDLE, or in a cgroup of low weight,
+  /// yields its core but counts as busy). A probe that the full team wins while the reading
+  /// said busy ends the trust in readings for the rest of the run: it probes as without them.
+  static constexpr std::int64_t backstop_steps = probe_steps * exploit_probes << max_backoff;
 
 private:
   enum class Phase { probe_single, probe_full, run_chosen };
@@ -117,10 +123,13 @@ private:
   int last_wide_ = full_;
   double spare_ = -1.0;     ///< spare cores in the latest span of one thread (negative: not known)
   double baseline_ = -1.0;  ///< spare cores when one thread was chosen, or in its stretch's first span
+  std::int64_t unprobed_steps_ = 0;  ///< one thread's steps since the full team's last probe, about
+  bool trust_spare_ = true;          ///< false once the full team won where the reading said busy
 
   /// One thread runs on without a probe of the full team: no core is spare.
   void run_single_unprobed();
-  [[nodiscard]] bool cores_busy() const { return spare_ >= 0.0 && spare_ < busy_spare; }
+  [[nodiscard]] bool read_busy() const { return spare_ >= 0.0 && spare_ < busy_spare; }
+  [[nodiscard]] bool cores_busy() const { return trust_spare_ && read_busy() && unprobed_steps_ < backstop_steps; }
 };
 
 /// The chosen team's time per step over windows of at least two probes' length, whatever the
@@ -154,10 +163,10 @@ private:
 /// construction; with one thread it only runs). Restores that team when it dies.
 class TeamGovernor {
 public:
-  /// clock: seconds, read before and after each piece of steps; spare: the machine's spare
-  /// CPU-seconds so far, negative when not known (a test gives its own of each).
+  /// clock: seconds, read before and after each piece of steps; cpu: the machine's CPU-time
+  /// counts (a test gives its own of each).
   explicit TeamGovernor(std::function<double()> clock = steady_seconds,
-                        std::function<double()> spare = spare_core_seconds);
+                        std::function<CpuReading()> cpu = read_cpu);
   ~TeamGovernor();
   TeamGovernor(const TeamGovernor&) = delete;
   TeamGovernor& operator=(const TeamGovernor&) = delete;
@@ -178,13 +187,17 @@ private:
   /// A reading of the spare cores, once the current span of one thread's steps, ending at the
   /// clock's `now`, is spare_span long; the next span starts there.
   void read_spare(double now);
+  /// Ends the current stretch: the window that showed a change (judged > 0), or the stretch's
+  /// own time per step, is measured.
+  void end_stretch(double judged);
 
   TeamChoice choice_;
   std::function<double()> clock_;
-  std::function<double()> spare_clock_;
-  /// The spare CPU-seconds and the clock at the start of the current span of one thread's
-  /// steps (spare_mark_ negative: no reading in this stretch).
-  double spare_mark_ = -1.0, spare_mark_time_ = 0.0;
+  std::function<CpuReading()> cpu_;
+  /// The CPU-time counts and the clock at the start of the current span of one thread's steps.
+  CpuReading spare_mark_;
+  double spare_mark_time_ = 0.0;
+  bool spare_marked_ = false;      ///< whether the current stretch reads spare cores at all
   bool spare_in_stretch_ = false;  ///< whether the current stretch has given a reading
   std::int64_t left_in_stretch_ = 0;  ///< steps of the current stretch still to run
   int threads_ = 1;                   ///< the current stretch's team

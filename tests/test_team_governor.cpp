@@ -27,7 +27,7 @@ System pile() {
 }
 
 /// A machine that does not say how much of its CPU time is spare.
-double no_spare_reading() { return -1.0; }
+sfs::sim::CpuReading no_spare_reading() { return {}; }
 
 }  // namespace
 
@@ -222,17 +222,47 @@ TEST(TeamGovernor, ChangingTheTeamBetweenStepsKeepsTheBits) {
 }
 
 TEST(TeamGovernor, ReadsTheSpareCoresFromTheKernelsCount) {
-  using sfs::sim::spare_core_seconds_in;
-  // nice + idle + iowait over the first line, which sums every core, in ticks.
-  EXPECT_DOUBLE_EQ(spare_core_seconds_in("cpu  100 20 30 400 5 0 1 2 0 0\ncpu0 50 10 15 200 2 0 0 1 0 0\n", 100), 4.25);
-  EXPECT_DOUBLE_EQ(spare_core_seconds_in("cpu 7 0 3 1000 0", 250), 4.0);
+  using sfs::sim::parse_proc_stat;
+  // nice + idle + iowait over the first line, which sums every core, in ticks; the total is
+  // user to steal (guest and guest_nice are inside user and nice).
+  const auto r = parse_proc_stat("cpu  100 20 30 400 5 0 1 2 7 9\ncpu0 50 10 15 200 2 0 0 1 0 0\n", 100);
+  EXPECT_DOUBLE_EQ(r.spare, 4.25);
+  EXPECT_DOUBLE_EQ(r.total, 5.58);
+  EXPECT_LT(r.own, 0.0);
+  EXPECT_DOUBLE_EQ(parse_proc_stat("cpu 7 0 3 1000 0", 250).spare, 4.0);
+  EXPECT_DOUBLE_EQ(parse_proc_stat("cpu 7 0 3 1000 0", 250).total, 4.04);
   for (const char* text : {"", "cpu0 1 2 3 4 5\n", "cpu  1 2 3 4\n", "cpu  1 2 x 4 5\n", "intr 1 2 3 4 5\n", "cpu  \n1 2 3 4 5"})
-    EXPECT_LT(spare_core_seconds_in(text, 100), 0.0) << text;
-  EXPECT_LT(spare_core_seconds_in("cpu  1 2 3 4 5\n", 0), 0.0);
-  // This machine's (Linux: it counts from boot, and never back).
-  const double first = sfs::sim::spare_core_seconds();
-  ASSERT_GE(first, 0.0);
-  EXPECT_GE(sfs::sim::spare_core_seconds(), first);
+    EXPECT_LT(parse_proc_stat(text, 100).spare, 0.0) << text;
+  EXPECT_LT(parse_proc_stat("cpu  1 2 3 4 5\n", 0).spare, 0.0);
+  // This machine's, where it has a /proc/stat: Linux counts from boot, and never back.
+  const auto first = sfs::sim::read_cpu();
+  ASSERT_GE(first.own, 0.0);
+  if (first.spare < 0.0) GTEST_SKIP() << "no /proc/stat here";
+  const auto then = sfs::sim::read_cpu();
+  EXPECT_GE(then.spare, first.spare);
+  EXPECT_GE(then.total, first.total);
+  EXPECT_GE(then.own, first.own);
+}
+
+TEST(TeamGovernor, TellsSpareCoresOnlyFromCountsThatShowTheRunItself) {
+  using sfs::sim::CpuReading;
+  using sfs::sim::spare_cores_between;
+  const CpuReading before{10.0, 100.0, 5.0};
+  // A quarter second on one thread: 0.2 s spare is 0.8 cores.
+  EXPECT_NEAR(spare_cores_between(before, {10.2, 100.5, 5.25}, 0.25), 0.8, 1e-12);
+  // The run's own idle workers spinning (its CPU time beyond its one thread's) are spare.
+  EXPECT_NEAR(spare_cores_between(before, {10.0, 100.5, 5.5}, 0.25), 1.0, 1e-12);
+  // One thread that did not get its whole core adds nothing, and takes nothing off.
+  EXPECT_NEAR(spare_cores_between(before, {10.0, 100.5, 5.1}, 0.25), 0.0, 1e-12);
+  // A total that does not grow by this run's own thread is no count (a sandbox's zeros).
+  EXPECT_LT(spare_cores_between({0.0, 0.0, 5.0}, {0.0, 0.0, 5.25}, 0.25), 0.0);
+  EXPECT_LT(spare_cores_between(before, {10.1, 100.1, 5.25}, 0.25), 0.0);
+  // Unknown, going back, or no span: no reading.
+  for (const CpuReading after : {CpuReading{}, CpuReading{9.0, 100.5, 5.25}, CpuReading{10.2, 99.0, 5.25},
+                                 CpuReading{10.2, 100.5, 4.0}})
+    EXPECT_LT(spare_cores_between(before, after, 0.25), 0.0);
+  EXPECT_LT(spare_cores_between(CpuReading{}, {10.2, 100.5, 5.25}, 0.25), 0.0);
+  EXPECT_LT(spare_cores_between(before, {10.2, 100.5, 5.25}, 0.0), 0.0);
 }
 
 TEST(TeamGovernor, WithNoCoreSpareRunsOneThreadWithoutProbingTheFullTeam) {
@@ -299,12 +329,21 @@ TEST(TeamGovernor, WithSomeCoreSpareProbesAsWithoutAReading) {
     c.measured(1.0e-3);
     EXPECT_EQ(c.next().threads, 2) << spare;
   }
-  // A stretch of one thread with no reading of its own does not keep an old one.
+  // A stretch of one thread with no reading of its own does not keep an old one: after a busy
+  // reading, an unknown one probes the full team.
   TeamChoice c(2);
-  c.spare_seen(0.9), c.measured(1.0e-3), c.measured(2.0e-3);
+  c.spare_seen(0.1), c.measured(1.0e-3);
   EXPECT_EQ(c.chosen(), 1);
+  EXPECT_FALSE(c.probing());
   c.spare_seen(-1.0), c.measured(1.0e-3);
   EXPECT_EQ(c.next().threads, 2);
+  // Only the first probe of one thread waits for a reading, not one after a full team's stretch.
+  c.measured(0.5e-3);
+  EXPECT_EQ(c.chosen(), 2);
+  c.measured(0.5e-3);
+  EXPECT_EQ(c.next().threads, 1);
+  EXPECT_TRUE(c.probing());
+  EXPECT_FALSE(c.wants_spare());
   // A full team of one reads nothing.
   TeamChoice one(1);
   EXPECT_FALSE(one.wants_spare());
@@ -320,6 +359,8 @@ TEST(TeamGovernor, OnABusyMachineRunsOnlyOneThreadUntilACoreFrees) {
   System s = pile();
   std::int64_t counted = s.steps();
   double now = 0.0, spare_seconds = 0.0, spare = 0.0;
+  // The machine's count: its total grows by two cores, this process's by the one thread.
+  const auto cpu = [&] { return sfs::sim::CpuReading{spare_seconds, 2.0 * now, now}; };
   const double per_step[3] = {0.0, 1.0e-3, 0.6e-3};
   const auto clock = [&] {
     const double dt = static_cast<double>(s.steps() - counted) * per_step[omp_get_max_threads()];
@@ -327,7 +368,7 @@ TEST(TeamGovernor, OnABusyMachineRunsOnlyOneThreadUntilACoreFrees) {
     counted = s.steps();
     return now;
   };
-  sfs::sim::TeamGovernor team(clock, [&] { return spare_seconds; });
+  sfs::sim::TeamGovernor team(clock, cpu);
   // The first probe runs on to 250 steps, a quarter of a second, for its reading: no core
   // spare, so the full team is never run, however long.
   team.run(s, 200);
@@ -335,11 +376,50 @@ TEST(TeamGovernor, OnABusyMachineRunsOnlyOneThreadUntilACoreFrees) {
   team.run(s, 9000);
   EXPECT_EQ(team.single_thread_steps(), 9200);
   EXPECT_EQ(team.choice().chosen(), 1);
-  // The other process leaves: within two readings' spans (250 steps each; the first may
-  // straddle the change) the stretch ends, the full team's probe wins, and the run goes on
-  // two threads.
+  // The other process leaves: within two readings' spans (each at least 250 steps, ending
+  // at a piece's end, so 400 here; the first may straddle the change) the stretch ends, the
+  // full team's probe wins, and the run goes on two threads.
   spare = 1.0;
   team.run(s, 1000);
   EXPECT_EQ(team.choice().chosen(), 2);
-  EXPECT_LE(team.single_thread_steps(), 9200 + 2 * 250);
+  EXPECT_LE(team.single_thread_steps(), 9200 + 2 * 400);
+}
+
+TEST(TeamGovernor, ProbesTheFullTeamNowAndThenHoweverBusyTheCoresRead) {
+  using sfs::sim::TeamChoice;
+  const std::int64_t stretch = TeamChoice::probe_steps * TeamChoice::exploit_probes;
+  for (const bool full_wins : {false, true}) {
+    TeamChoice c(2);
+    c.spare_seen(0.0);
+    c.measured(1.0e-3);
+    // Unprobed stretches of one thread, up to the backstop; then a probe of the full team.
+    std::int64_t unprobed = 0;
+    while (!c.probing()) {
+      ASSERT_EQ(c.next().threads, 1);
+      unprobed += c.next().steps;
+      ASSERT_LE(unprobed, TeamChoice::backstop_steps + stretch);
+      c.spare_seen(0.0);
+      c.measured(1.0e-3);
+    }
+    EXPECT_GE(unprobed, TeamChoice::backstop_steps);
+    EXPECT_EQ(c.next().threads, 2);
+    if (!full_wins) {
+      // It loses: one thread, and unprobed stretches again, the count started afresh.
+      c.measured(2.0e-3);
+      EXPECT_EQ(c.chosen(), 1);
+      c.spare_seen(0.0), c.measured(1.0e-3);
+      EXPECT_FALSE(c.probing());
+      EXPECT_EQ(c.next().threads, 1);
+    } else {
+      // It wins where the reading said busy: the readings are not trusted any more, and one
+      // thread's next stretch, read as busy as ever, is followed by a probe of the full team.
+      c.measured(0.6e-3);
+      EXPECT_EQ(c.chosen(), 2);
+      c.measured(0.6e-3);
+      EXPECT_EQ(c.next().threads, 1);
+      c.spare_seen(0.0), c.measured(1.0e-3);
+      EXPECT_TRUE(c.probing());
+      EXPECT_EQ(c.next().threads, 2);
+    }
+  }
 }
