@@ -26,7 +26,8 @@ void TeamChoice::measured(double seconds_per_step) {
       return;
     case Phase::probe_full: {
       full_time_ = seconds_per_step;
-      if (full_time_ <= single_time_ && read_busy()) trust_spare_ = false;  // the reading was wrong here
+      // A wide win where the reading said busy: the reading is wrong here (a tie is no proof).
+      if (full_time_ * wide_margin < single_time_ && read_busy()) trust_spare_ = false;
       unprobed_steps_ = 0;
       chosen_ = single_time_ < full_time_ ? 1 : full_;  // a tie to the full team, as on an idle machine
       chosen_time_ = std::min(single_time_, full_time_);
@@ -64,8 +65,11 @@ void TeamChoice::spare_seen(double cores) {
 }
 
 bool TeamChoice::core_freed() const {
+  // Only where the full team lacked cores at the choice: on a machine with cores to spare
+  // beyond the team's (one thread chosen because the cell is small), the readings drift by
+  // more than freed_spare and would only bring probes that lose.
   return full_ > 1 && phase_ == Phase::run_chosen && chosen_ == 1 && baseline_ >= 0.0 &&
-         spare_ >= baseline_ + freed_spare;
+         baseline_ < static_cast<double>(full_ - 1) - busy_spare && spare_ >= baseline_ + freed_spare;
 }
 
 bool TeamChoice::probe_lost(double seconds_per_step, std::int64_t steps) const {
@@ -102,9 +106,11 @@ void TeamGovernor::read_spare(double now) {
   spare_mark_ = reading, spare_mark_time_ = now;
 }
 
-void TeamGovernor::end_stretch(double judged) {
-  // A stretch of one thread without a reading of its own keeps no older one.
-  if (threads_ == 1 && !spare_in_stretch_) choice_.spare_seen(-1.0);
+void TeamGovernor::end_stretch(double judged, bool whole) {
+  // A stretch of one thread that ran whole without a reading of its own keeps no older one. One
+  // cut short (a window much slower than its choice) keeps the reading of the one-thread run
+  // before it: a slower machine frees no core, and a busy reading must not be dropped for it.
+  if (threads_ == 1 && whole && !spare_in_stretch_) choice_.spare_seen(-1.0);
   if (judged > 0.0)
     choice_.end_stretch(judged);
   else
@@ -154,13 +160,13 @@ void TeamGovernor::run(System& s, std::int64_t steps) {
     }
     const double judged = window_.add(took, n);
     if (left_in_stretch_ == 0)
-      end_stretch(0.0);  // the whole stretch, measured
+      end_stretch(0.0, true);  // the whole stretch, measured
     else if (choice_.probe_lost(stretch_seconds_ / static_cast<double>(stretch_steps_), stretch_steps_))
-      end_stretch(0.0);  // measured as a whole probe would be
+      end_stretch(0.0, true);  // measured as a whole probe would be
     else if (judged > 0.0 && choice_.machine_changed(judged))
-      end_stretch(judged);
+      end_stretch(judged, false);
     else if (choice_.core_freed())
-      end_stretch(0.0);  // the stretch so far is one thread's latest time
+      end_stretch(0.0, false);  // the stretch so far is one thread's latest time (with its reading)
   }
 }
 

@@ -8,7 +8,8 @@
 // cut short, and while the same team keeps winning by a wide margin it probes less and less
 // often, so that neither an idle machine nor a busy one loses much to the probes. While it runs
 // on one thread it also reads the machine's spare CPU time (sim/spare_cores.hpp): with no core
-// to spare it does not probe the full team at all, and when a core frees up it probes at once.
+// to spare it does not probe the full team (but for a rare backstop), and when a core frees up
+// it probes at once.
 #include <cstdint>
 #include <functional>
 
@@ -47,9 +48,10 @@ public:
   /// spare_span seconds run on one thread, or a negative number when the stretch of one thread
   /// about to be measured() had no such span (or the machine does not say).
   void spare_seen(double cores);
-  /// Whether a one-thread stretch chosen by the last comparison now sees freed_spare more spare
-  /// cores than when it was chosen (or than in its first span, when that was not known):
-  /// another process has left, so the stretch ends (end_stretch) and the full team is probed.
+  /// Whether a one-thread stretch (chosen by a comparison, or run unprobed for want of spare
+  /// cores) now sees freed_spare more spare cores than when it was chosen (or than in its first
+  /// span, when that was not known), where the full team then lacked cores: another process
+  /// has left, so the stretch ends (end_stretch) and the full team is probed.
   [[nodiscard]] bool core_freed() const;
   /// Whether the one-thread probe under way should run on until it has a spare-core reading:
   /// only before the first comparison, where that reading spares a busy machine the first probe
@@ -89,24 +91,28 @@ public:
   /// steps) costs one thread's stretch of 4000 steps; none was seen in a whole `linear` build.
   static constexpr std::int64_t cut_steps = 50;
   /// With fewer spare cores than this after one thread's probe or stretch, the full team is
-  /// not probed and one thread runs on (a stretch as after a close comparison): every other
-  /// core is taken by other processes, and a team with fixed ranges that joins at every step
-  /// runs at the pace of its thread that shares a core (0.41-0.65 of one thread's speed on
-  /// this project's machine). Niced processes count as spare (spare_core_seconds), so a
+  /// not probed (until backstop_steps) and one thread runs on (a stretch as after a close
+  /// comparison): every other core is taken by other processes, and a team with fixed ranges
+  /// that joins at every step runs at the pace of its thread that shares a core (a team of two
+  /// at 0.41-0.65 of one thread's speed on this project's machine; a large team might still
+  /// win at half speed, which only the backstop finds). Niced processes count as spare (spare_core_seconds), so a
   /// background job at a low priority does not keep a run on one thread.
   static constexpr double busy_spare = 0.25;
   /// A one-thread stretch ends when this many more cores are spare than when it was chosen.
   static constexpr double freed_spare = 0.5;
   /// The shortest span over which spare cores are read: the kernel counts CPU time in ticks of
-  /// 10 ms on each core, so that 0.25 s reads to within about 0.1 core.
+  /// 10 ms on each core, so that 0.25 s reads to within about 0.1 core on two cores (the error
+  /// grows with the count of cores).
   static constexpr double spare_span = 0.25;
   /// The first probe of one thread runs on for at most this many steps to get its reading.
   static constexpr std::int64_t max_first_probe_steps = probe_steps * exploit_probes;
   /// However busy the cores read, the full team is probed after about this many steps on one
   /// thread without a probe (the full team's longest stretch): a reading can be low where a
   /// second thread would still get a core (a job at SCHED_IDLE, or in a cgroup of low weight,
-  /// yields its core but counts as busy). A probe that the full team wins while the reading
-  /// said busy ends the trust in readings for the rest of the run: it probes as without them.
+  /// yields its core but counts as busy). A probe that the full team wins wide while the
+  /// reading said busy ends the trust in readings for the rest of the run: it probes as
+  /// without them. The steps are counted as the stretches were planned, so a stretch cut short
+  /// brings the backstop sooner.
   static constexpr std::int64_t backstop_steps = probe_steps * exploit_probes << max_backoff;
 
 private:
@@ -188,8 +194,8 @@ private:
   /// clock's `now`, is spare_span long; the next span starts there.
   void read_spare(double now);
   /// Ends the current stretch: the window that showed a change (judged > 0), or the stretch's
-  /// own time per step, is measured.
-  void end_stretch(double judged);
+  /// own time per step, is measured; whole: it ran to its end (or was a probe cut short).
+  void end_stretch(double judged, bool whole);
 
   TeamChoice choice_;
   std::function<double()> clock_;

@@ -257,6 +257,9 @@ TEST(TeamGovernor, TellsSpareCoresOnlyFromCountsThatShowTheRunItself) {
   // A total that does not grow by this run's own thread is no count (a sandbox's zeros).
   EXPECT_LT(spare_cores_between({0.0, 0.0, 5.0}, {0.0, 0.0, 5.25}, 0.25), 0.0);
   EXPECT_LT(spare_cores_between(before, {10.1, 100.1, 5.25}, 0.25), 0.0);
+  // The limit is half a core over the span: 0.125 s in a quarter second.
+  EXPECT_LT(spare_cores_between(before, {10.1, 100.124, 5.25}, 0.25), 0.0);
+  EXPECT_NEAR(spare_cores_between(before, {10.1, 100.126, 5.25}, 0.25), 0.4, 1e-12);
   // Unknown, going back, or no span: no reading.
   for (const CpuReading after : {CpuReading{}, CpuReading{9.0, 100.5, 5.25}, CpuReading{10.2, 99.0, 5.25},
                                  CpuReading{10.2, 100.5, 4.0}})
@@ -308,7 +311,7 @@ TEST(TeamGovernor, WithNoCoreSpareRunsOneThreadWithoutProbingTheFullTeam) {
 
 TEST(TeamGovernor, WithSomeCoreSpareProbesAsWithoutAReading) {
   using sfs::sim::TeamChoice;
-  for (const double spare : {-1.0, TeamChoice::busy_spare, 0.4, 1.0}) {
+  for (const double spare : {-1.0, TeamChoice::busy_spare, 0.4, 0.7}) {
     TeamChoice c(2);
     c.spare_seen(spare);
     c.measured(1.0e-3);
@@ -388,7 +391,8 @@ TEST(TeamGovernor, OnABusyMachineRunsOnlyOneThreadUntilACoreFrees) {
 TEST(TeamGovernor, ProbesTheFullTeamNowAndThenHoweverBusyTheCoresRead) {
   using sfs::sim::TeamChoice;
   const std::int64_t stretch = TeamChoice::probe_steps * TeamChoice::exploit_probes;
-  for (const bool full_wins : {false, true}) {
+  // The backstop's probe of the full team loses, wins narrowly, or wins wide (1.3x).
+  for (const double full : {2.0e-3, 0.9e-3, 0.6e-3}) {
     TeamChoice c(2);
     c.spare_seen(0.0);
     c.measured(1.0e-3);
@@ -403,23 +407,51 @@ TEST(TeamGovernor, ProbesTheFullTeamNowAndThenHoweverBusyTheCoresRead) {
     }
     EXPECT_GE(unprobed, TeamChoice::backstop_steps);
     EXPECT_EQ(c.next().threads, 2);
-    if (!full_wins) {
+    c.measured(full);
+    if (full > 1.0e-3) {
       // It loses: one thread, and unprobed stretches again, the count started afresh.
-      c.measured(2.0e-3);
       EXPECT_EQ(c.chosen(), 1);
       c.spare_seen(0.0), c.measured(1.0e-3);
       EXPECT_FALSE(c.probing());
       EXPECT_EQ(c.next().threads, 1);
-    } else {
-      // It wins where the reading said busy: the readings are not trusted any more, and one
-      // thread's next stretch, read as busy as ever, is followed by a probe of the full team.
-      c.measured(0.6e-3);
-      EXPECT_EQ(c.chosen(), 2);
-      c.measured(0.6e-3);
-      EXPECT_EQ(c.next().threads, 1);
-      c.spare_seen(0.0), c.measured(1.0e-3);
+      continue;
+    }
+    // It wins: after the full team's stretch, one thread's probe reads as busy as ever.
+    EXPECT_EQ(c.chosen(), 2);
+    c.measured(full);
+    EXPECT_EQ(c.next().threads, 1);
+    c.spare_seen(0.0), c.measured(1.0e-3);
+    if (full * TeamChoice::wide_margin < 1.0e-3) {
+      // A wide win where the reading said busy: readings are not trusted any more, and the
+      // full team is probed.
       EXPECT_TRUE(c.probing());
       EXPECT_EQ(c.next().threads, 2);
+    } else {
+      // A narrow one is no proof: the reading still keeps one thread unprobed.
+      EXPECT_FALSE(c.probing());
+      EXPECT_EQ(c.next().threads, 1);
     }
   }
+}
+
+TEST(TeamGovernor, ACoreFreesOnlyWhereTheFullTeamLackedCores) {
+  using sfs::sim::TeamChoice;
+  // One thread chosen with every core spare (a small cell on an idle machine): readings that
+  // drift by more than half a core end nothing, on two cores or on sixteen.
+  for (const int cores : {2, 16}) {
+    TeamChoice c(cores);
+    const double idle = cores - 1.0;
+    c.spare_seen(idle), c.measured(1.0e-3), c.measured(2.0e-3);
+    ASSERT_EQ(c.chosen(), 1);
+    c.spare_seen(idle + 0.9);
+    EXPECT_FALSE(c.core_freed()) << cores;
+  }
+  // Sixteen threads with three cores spare at the choice: four more free the machine.
+  TeamChoice c(16);
+  c.spare_seen(3.0), c.measured(1.0e-3), c.measured(2.0e-3);
+  ASSERT_EQ(c.chosen(), 1);
+  c.spare_seen(3.4);
+  EXPECT_FALSE(c.core_freed());
+  c.spare_seen(3.6);
+  EXPECT_TRUE(c.core_freed());
 }
