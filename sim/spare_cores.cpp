@@ -50,8 +50,8 @@ CpuReading read_cpu() {
 }
 
 double spare_cores_between(const CpuReading& before, const CpuReading& after, double span) {
-  if (!(span > 0.0) || before.spare < 0.0 || before.total < 0.0 || before.own < 0.0 || after.spare < before.spare ||
-      after.total < before.total || after.own < before.own)
+  if (!(span > 0.0) || !before.known() || after.spare < before.spare || after.total < before.total ||
+      after.own < before.own)
     return -1.0;
   if (after.total - before.total < 0.5 * span) return -1.0;
   const double own_idle_workers = std::max(0.0, (after.own - before.own) - span);

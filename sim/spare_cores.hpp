@@ -17,6 +17,9 @@ struct CpuReading {
   double spare = -1.0;
   double total = -1.0;  ///< all the kernel's time classes (user to steal)
   double own = -1.0;    ///< this process's threads together
+
+  /// Whether every count is known.
+  [[nodiscard]] bool known() const { return spare >= 0.0 && total >= 0.0 && own >= 0.0; }
 };
 
 /// The machine's count now (/proc/stat and this process's CPU clock).

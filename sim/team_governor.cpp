@@ -137,7 +137,7 @@ void TeamGovernor::run(System& s, std::int64_t steps) {
       // the cores.
       spare_in_stretch_ = false;
       if (threads_ == 1) spare_mark_ = cpu_(), spare_mark_time_ = clock_();
-      spare_marked_ = threads_ == 1 && spare_mark_.spare >= 0.0 && spare_mark_.total >= 0.0 && spare_mark_.own >= 0.0;
+      spare_marked_ = threads_ == 1 && spare_mark_.known();
     }
     // At most a probe's length at a time, so that a long call can still see the machine
     // change under it and end the stretch (the caller's calls may be of any length); a probe
