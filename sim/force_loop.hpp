@@ -34,6 +34,7 @@
 #include <thread>
 #include <vector>
 
+#include "sim/cache_aligned.hpp"
 #include "sim/distance_test.hpp"
 #include "sim/domain.hpp"
 #include "sim/contact.hpp"
@@ -65,9 +66,10 @@ struct alignas(64) PackedMotion {
 /// over them as one vectorised loop.
 struct ContactBatch {
   /// mi, mj: the two grains' signed masses (signed_mass), read by gather_motion's m_eff pass.
-  std::vector<double> dx, dy, dz, rsq, dvx, dvy, dvz, wsx, wsy, wsz, ri, rj, mi, mj, meff, h0, h1, h2;
-  std::vector<double> fx, fy, fz, tx, ty, tz;
-  std::vector<std::uint32_t> pair, owner, partner;
+  /// Cache-line aligned, so that the vectorised passes' loads and stores do not split lines.
+  CacheAlignedVector<double> dx, dy, dz, rsq, dvx, dvy, dvz, wsx, wsy, wsz, ri, rj, mi, mj, meff, h0, h1, h2;
+  CacheAlignedVector<double> fx, fy, fz, tx, ty, tz;
+  CacheAlignedVector<std::uint32_t> pair, owner, partner;
   void reserve(std::size_t n) {
     if (pair.size() >= n) return;
     for (auto* v : {&dx, &dy, &dz, &rsq, &dvx, &dvy, &dvz, &wsx, &wsy, &wsz, &ri, &rj, &mi, &mj, &meff,

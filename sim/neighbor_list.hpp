@@ -74,7 +74,7 @@ public:
   std::vector<std::uint32_t> rev_offset;
   std::vector<std::uint32_t> rev_pair;
   // Positions at the last build, for the displacement check.
-  std::vector<double> xb, yb, zb;
+  GrainColumn xb, yb, zb;
 
   /// Weights in Active::work, in units of one listed pair's distance test: a touching
   /// pair's gather, law and sums cost about three, a grain's own share of a step (packing,
@@ -100,7 +100,7 @@ public:
     /// omp_get_max_threads() at the filter). Thread ranges (sim/thread_ranges.hpp) start
     /// from an even split of it; results do not depend on it, only the speed does.
     std::vector<std::uint32_t> work;
-    std::vector<double> xf, yf, zf;                  ///< positions at the last filter
+    GrainColumn xf, yf, zf;                          ///< positions at the last filter
     double skin = 0.0;                               ///< s_a of the last filter
     std::int64_t filters = 0;
   } active;
@@ -111,7 +111,8 @@ public:
   /// Raw state for checkpoints.
   struct State {
     std::vector<std::uint32_t> offset, partner, rev_offset, rev_pair;
-    std::vector<double> history, xb, yb, zb;
+    std::vector<double> history;
+    GrainColumn xb, yb, zb;
     double skin;
     std::int64_t builds;
     Active active;

@@ -3,8 +3,9 @@
 namespace sfs::sim {
 
 namespace {
-template <class T>
-void apply(std::vector<T>& v, const std::vector<std::size_t>& perm, std::vector<T>& scratch) {
+/// v in the order perm gives; scratch (of v's own type, so that the two swap) is left holding v's old order.
+template <class Column>
+void apply(Column& v, const std::vector<std::size_t>& perm, Column& scratch) {
   scratch.resize(v.size());
   for (std::size_t k = 0; k < perm.size(); ++k) scratch[k] = v[perm[k]];
   v.swap(scratch);
@@ -24,13 +25,13 @@ std::size_t Particles::add(double px, double py, double pz, double r, double m, 
 }
 
 void Particles::permute(const std::vector<std::size_t>& perm) {
-  std::vector<double> sd;
+  CacheAlignedVector<double> sd;
   for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
                   &mass, &x0, &y0, &z0})
     apply(*v, perm, sd);
-  std::vector<std::int64_t> si;
+  CacheAlignedVector<std::int64_t> si;
   apply(id, perm, si);
-  std::vector<std::uint8_t> su;
+  CacheAlignedVector<std::uint8_t> su;
   apply(part, perm, su);
 }
 

@@ -6,19 +6,25 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/cache_aligned.hpp"
+
 namespace sfs::sim {
 
+/// One value per grain, cache-line aligned (sim/cache_aligned.hpp): the integrator's and the
+/// packing's vectorised passes stream through these.
+using GrainColumn = CacheAlignedVector<double>;
+
 struct Particles {
-  std::vector<double> x, y, z;        ///< position [d]
-  std::vector<double> vx, vy, vz;     ///< velocity [d/t0]
-  std::vector<double> wx, wy, wz;     ///< angular velocity [rad/t0]
-  std::vector<double> fx, fy, fz;     ///< force [m g]
-  std::vector<double> tx, ty, tz;     ///< torque [m g d]
-  std::vector<double> radius;         ///< [d]
-  std::vector<double> mass;           ///< [m]
-  std::vector<double> x0, y0, z0;     ///< wall grains: position at driven time 0
-  std::vector<std::int64_t> id;       ///< stable identity across sorts and restarts
-  std::vector<std::uint8_t> part;     ///< 0 free grain, k > 0 wall part k
+  GrainColumn x, y, z;                       ///< position [d]
+  GrainColumn vx, vy, vz;                    ///< velocity [d/t0]
+  GrainColumn wx, wy, wz;                    ///< angular velocity [rad/t0]
+  GrainColumn fx, fy, fz;                    ///< force [m g]
+  GrainColumn tx, ty, tz;                    ///< torque [m g d]
+  GrainColumn radius;                        ///< [d]
+  GrainColumn mass;                          ///< [m]
+  GrainColumn x0, y0, z0;                    ///< wall grains: position at driven time 0
+  CacheAlignedVector<std::int64_t> id;       ///< stable identity across sorts and restarts
+  CacheAlignedVector<std::uint8_t> part;     ///< 0 free grain, k > 0 wall part k
 
   [[nodiscard]] std::size_t size() const { return x.size(); }
   [[nodiscard]] bool is_wall(std::size_t i) const { return part[i] != 0; }

@@ -459,8 +459,8 @@ public:
   explicit Writer(std::ostream& o) : o_(o) {}
   template <class T>
   void pod(const T& v) { o_.write(reinterpret_cast<const char*>(&v), sizeof(T)); }
-  template <class T>
-  void vec(const std::vector<T>& v) {
+  template <class T, class Allocator>
+  void vec(const std::vector<T, Allocator>& v) {
     pod(static_cast<std::uint64_t>(v.size()));
     o_.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
   }
@@ -481,8 +481,8 @@ public:
     i_.read(reinterpret_cast<char*>(&v), sizeof(T));
     if (!i_) fail();
   }
-  template <class T>
-  void vec(std::vector<T>& v) {
+  template <class T, class Allocator>
+  void vec(std::vector<T, Allocator>& v) {
     std::uint64_t n = 0;
     pod(n);
     if (n > (1ull << 34)) fail();

@@ -23,7 +23,8 @@ private:
   int before_;
 };
 
-inline bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+template <class Column>
+bool same_bits(const Column& a, const Column& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
@@ -34,8 +35,8 @@ inline ::testing::AssertionResult identical(const sim::System& a, const sim::Sys
   const auto& q = b.particles();
   if (p.id != q.id) return ::testing::AssertionFailure() << "grain order differs";
   using P = sim::Particles;
-  constexpr std::vector<double> P::*arrays[] = {&P::x,  &P::y,  &P::z,  &P::vx, &P::vy, &P::vz, &P::wx, &P::wy, &P::wz,
-                                                &P::fx, &P::fy, &P::fz, &P::tx, &P::ty, &P::tz, &P::x0, &P::y0, &P::z0};
+  constexpr sim::GrainColumn P::*arrays[] = {&P::x,  &P::y,  &P::z,  &P::vx, &P::vy, &P::vz, &P::wx, &P::wy, &P::wz,
+                                              &P::fx, &P::fy, &P::fz, &P::tx, &P::ty, &P::tz, &P::x0, &P::y0, &P::z0};
   for (std::size_t k = 0; k < std::size(arrays); ++k)
     if (!same_bits(p.*arrays[k], q.*arrays[k])) return ::testing::AssertionFailure() << "array " << k << " differs";
   if (!same_bits(a.neighbors().current_history(), b.neighbors().current_history()))

@@ -207,7 +207,7 @@ TEST(PackGrains, EightAtATimeGivesTheRecordsOfOneAtATime) {
   sfs::sim::size_packing(p, eight);
   for (int i = 0; i < n; ++i) sfs::sim::pack_grain(p, i, one.pos.data(), one.mot.data());
   for (int i = 0; i < n; i += 8) {
-    const auto col = [&](const std::vector<double>& a) { return _mm512_loadu_pd(&a[static_cast<std::size_t>(i)]); };
+    const auto col = [&](const sfs::sim::GrainColumn& a) { return _mm512_loadu_pd(&a[static_cast<std::size_t>(i)]); };
     sfs::sim::pack_eight(p, i, col(p.x), col(p.y), col(p.z), col(p.vx), col(p.vy), col(p.vz), col(p.wx), col(p.wy),
                          col(p.wz), eight.pos.data(), eight.mot.data());
   }
