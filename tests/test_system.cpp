@@ -7,6 +7,7 @@
 #include <array>
 #include <map>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -60,6 +61,42 @@ SavedAndLoaded saved_and_loaded(const sfs::Preset& p, int steps, const std::stri
 }
 
 }  // namespace
+
+namespace {
+
+/// Every column of p starts on a cache line (sim/cache_aligned.hpp).
+::testing::AssertionResult columns_on_cache_lines(const sfs::sim::Particles& p) {
+  const auto on_line = [](const void* data) { return std::bit_cast<std::uintptr_t>(data) % sfs::sim::cache_line_bytes == 0; };
+  const sfs::sim::GrainColumn* columns[] = {&p.x,  &p.y,  &p.z,  &p.vx,     &p.vy,   &p.vz, &p.wx, &p.wy,
+                                            &p.wz, &p.fx, &p.fy, &p.fz,     &p.tx,   &p.ty, &p.tz, &p.radius,
+                                            &p.mass, &p.x0, &p.y0, &p.z0};
+  for (std::size_t k = 0; k < std::size(columns); ++k)
+    if (!on_line(columns[k]->data())) return ::testing::AssertionFailure() << "column " << k << " is not on a cache line";
+  if (!on_line(p.id.data()) || !on_line(p.part.data())) return ::testing::AssertionFailure() << "id or part is not on a cache line";
+  return ::testing::AssertionSuccess();
+}
+
+}  // namespace
+
+TEST(Particles, ColumnsStartOnCacheLinesHoweverTheyAreMade) {
+  // Grown one grain at a time (each reallocation), permuted (the sort swaps in new columns),
+  // copied, and loaded from a checkpoint: each way of making the columns keeps them aligned.
+  sfs::sim::Particles p;
+  for (int i = 0; i < 37; ++i) {
+    p.add(i, 0.5 * i, 0.25 * i, 0.5, 1.0, 0);
+    ASSERT_TRUE(columns_on_cache_lines(p)) << "after grain " << i;
+  }
+  std::vector<std::size_t> reversed(p.size());
+  for (std::size_t k = 0; k < reversed.size(); ++k) reversed[k] = reversed.size() - 1 - k;
+  p.permute(reversed);
+  EXPECT_TRUE(columns_on_cache_lines(p));
+  EXPECT_EQ(p.x.front(), 36.0);
+  const sfs::sim::Particles copy = p;
+  EXPECT_TRUE(columns_on_cache_lines(copy));
+  const auto [a, b] = saved_and_loaded(ci(), 10, "aligned");
+  EXPECT_TRUE(columns_on_cache_lines(b.particles()));
+  EXPECT_TRUE(identical(a, b));
+}
 
 TEST(System, TwoThreadsGiveTheSameBitsEveryRun) {
   const System a = run_with_threads(2, 3000);
