@@ -10,7 +10,8 @@
 // core drops when both cores work, or whose cores are shared, it sits below 2x one core).
 // And each round ends with a busy machine: another CPU-bound process (bench/busy_core.hpp)
 // takes a core while this engine runs as `sfsreport --threads 1` and `--threads 2` do
-// (through the team governor, sim/team_governor.hpp), and on two threads without it.
+// (through the team governor, sim/team_governor.hpp), the two in turns of a fraction of a
+// second so that they see the same machine, and on two threads without the governor.
 // Usage: bench_vs_lammps [grains=10000] [steps=3000] [rounds=5 | all [rounds=5]]
 //        bench_vs_lammps GRAINS STEPS ours [threads]    this engine alone, with its timers
 //        bench_vs_lammps GRAINS STEPS lammps [procs]    LAMMPS alone (bench/ab_paired.sh)
@@ -24,6 +25,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <omp.h>
 #include <regex>
 #include <sstream>
@@ -112,18 +115,25 @@ System load_or_prepare(std::int64_t grains) {
 /// governor as the tool's drive is (sfsreport --threads N).
 enum class Drive { fixed_team, governed };
 
-/// The rate of this engine on `threads` threads; a governed run adds the steps it ran on more
-/// than one thread to *team_steps when that is given.
-double our_rate(const System& base, int threads, std::int64_t steps, bool show_timers = false,
-                Drive drive = Drive::fixed_team, std::int64_t* team_steps = nullptr) {
+/// A fresh copy of the prepared packing, driven as between samples (sim/simulation.cpp), on
+/// `threads` threads, its caches and the thread pool warmed by a first few steps.
+System warm_copy(const System& base, int threads) {
   omp_set_num_threads(threads);
   System s(base.config());
   s.particles() = base.particles();
   s.walls() = base.walls();
   s.reset_time();
-  s.keep_contact_forces(false);  // as a drive between samples (sim/simulation.cpp)
+  s.keep_contact_forces(false);
   s.setup();
-  s.run(200);  // warm caches and the thread pool
+  s.run(200);
+  return s;
+}
+
+/// The rate of this engine on `threads` threads; a governed run adds the steps it ran on more
+/// than one thread to *team_steps when that is given.
+double our_rate(const System& base, int threads, std::int64_t steps, bool show_timers = false,
+                Drive drive = Drive::fixed_team, std::int64_t* team_steps = nullptr) {
+  System s = warm_copy(base, threads);
   const auto t0 = std::chrono::steady_clock::now();
   if (drive == Drive::governed) {
     sfs::sim::TeamGovernor team;  // restores the team of `threads` when it ends
@@ -177,6 +187,30 @@ double median_ratio(const Rounds& a, const Rounds& b) {
   return q.median();
 }
 
+/// A governed run (as `sfsreport --threads N` drives) that goes on in turns with another:
+/// its own copy of the packing and its own governor, kept from one turn to the next, and the
+/// team the governor last set, restored at the start of each of its turns (the other run sets
+/// its own in between).
+struct GovernedTurns {
+  System s;
+  std::unique_ptr<sfs::sim::TeamGovernor> team;
+  int omp_team;
+  double seconds = 0.0;  ///< wall time of its turns
+  std::int64_t steps = 0;
+  GovernedTurns(const System& base, int threads) : s(warm_copy(base, threads)), omp_team(threads) {
+    team = std::make_unique<sfs::sim::TeamGovernor>();  // its full team: `threads`
+  }
+  void turn(std::int64_t n) {
+    omp_set_num_threads(omp_team);
+    const auto t0 = std::chrono::steady_clock::now();
+    team->run(s, n);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    steps += n;
+    omp_team = omp_get_max_threads();
+  }
+  [[nodiscard]] double rate() const { return static_cast<double>(s.free_grains()) * static_cast<double>(steps) / seconds; }
+};
+
 /// The busy-machine round: a core taken by another process while this engine runs as
 /// `--threads 1`, `--threads 2` and on two threads without the governor, each for
 /// busy_run_factor times the other runs' steps: the governor's first probes are part of
@@ -184,30 +218,47 @@ double median_ratio(const Rounds& a, const Rounds& b) {
 /// user's run does.
 struct BusyRound {
   static constexpr std::int64_t busy_run_factor = 4;
+  /// `--threads 1` and `--threads 2` take turns of this many steps (a quarter to half a second
+  /// here), so that both run in the same machine state: this machine's speed swings by tens of
+  /// per cent from one run of seconds to the next, more than anything that tells the two
+  /// thread counts apart, and consecutive runs put those swings into the ratio whole.
+  static constexpr std::int64_t turn_steps = 500;
   Rounds one, two_governed, two_fixed;
   /// The steps `--threads 2` ran on two threads, and all its steps, over the rounds.
   std::int64_t team_steps = 0, governed_steps = 0;
-  /// One round: `--threads 1` and `--threads 2` run twice each, the one pair between the other
-  /// (1 2 2 1, and 2 1 1 2 in the next round), so that a machine slowing or speeding up
-  /// steadily over the round favours neither; each one's rate is over the time of its two runs.
-  /// (The machine's speed swings by several per cent from one run of seconds to the next, and
-  /// a round of one run each put those swings into the ratio whole.)
+  /// One round: the two governed runs in turns, in the order 1 2 2 1 1 2 2 1 ... (2 1 1 2 ...
+  /// in the next round), so that neither always follows the other; then (before them, in the
+  /// next round) the two threads without the governor, alone. That run stays out of the turns:
+  /// the governor of `--threads 2` reads the machine's spare cores over spans that also cover
+  /// the other run's turns, and two threads of its own would read as a core spare.
   void run(const System& s, std::int64_t steps) {
     steps *= busy_run_factor;
     const sfs::bench::BusyCore busy;
-    const auto seconds = [&](int threads) {
-      if (threads > 1) governed_steps += steps;
-      return 1.0 / our_rate(s, threads, steps, false, Drive::governed, &team_steps);
-    };
-    const int outer = one.rate.size() % 2 ? 2 : 1, inner = 3 - outer;
-    double t[3] = {0, 0, 0};  // by thread count: seconds per grain-step, summed over the two runs
-    t[outer] += seconds(outer);
-    t[inner] += seconds(inner);
-    t[inner] += seconds(inner);
-    t[outer] += seconds(outer);
-    one.rate.push_back(2.0 / t[1]);
-    two_governed.rate.push_back(2.0 / t[2]);
-    two_fixed.rate.push_back(our_rate(s, 2, steps));
+    const bool two_first = one.rate.size() % 2 != 0;
+    const auto fixed = [&] { two_fixed.rate.push_back(our_rate(s, 2, steps)); };
+    if (two_first) fixed();
+    {
+      // Built in the order they start in: two copies of one run in one process differ by about
+      // 2 % in speed, with the first built faster in a check of `--threads 1` against itself
+      // (where each allocator puts their arrays), so that order also takes turns by round.
+      std::optional<GovernedTurns> single, pair;
+      if (two_first) pair.emplace(s, 1), single.emplace(s, 1);
+      else single.emplace(s, 1), pair.emplace(s, 1);
+      GovernedTurns* order[2] = {two_first ? &*pair : &*single, two_first ? &*single : &*pair};
+      for (std::int64_t done = 0, k = 0; done < steps; done += turn_steps, ++k) {
+        const std::int64_t n = std::min(turn_steps, steps - done);
+        // 1 2 2 1: the first of the turn pair alternates every second pair.
+        const int first = static_cast<int>(k % 2);
+        order[first]->turn(n);
+        order[1 - first]->turn(n);
+      }
+      one.rate.push_back(single->rate());
+      two_governed.rate.push_back(pair->rate());
+      governed_steps += pair->steps;
+      team_steps += pair->team->steps() - pair->team->single_thread_steps();
+    }  // the governors restore their teams
+    omp_set_num_threads(2);
+    if (!two_first) fixed();
   }
   void print_round() const {
     std::printf("busy round %zu: --threads 1 %.2f, --threads 2 %.2f (%.3f), 2 threads without the governor %.2f M grain-steps/s\n",
@@ -215,10 +266,11 @@ struct BusyRound {
                 two_governed.rate.back() / one.rate.back(), two_fixed.rate.back() / 1e6);
   }
   void print() const {
-    std::printf("with another process on one core (runs of %lld x the steps, median of %zu rounds): --threads 1 %.2f, --threads 2 %.2f "
+    std::printf("with another process on one core (runs of %lld x the steps, --threads 1 and 2 in turns of %lld steps, median of %zu "
+                "rounds): --threads 1 %.2f, --threads 2 %.2f "
                 "(%.2f of --threads 1, the median of the rounds' ratios), 2 threads without the governor %.2f "
                 "(%.2f) M grain-steps/s\n",
-                static_cast<long long>(busy_run_factor), one.rate.size(), one.median() / 1e6, two_governed.median() / 1e6, median_ratio(two_governed, one),
+                static_cast<long long>(busy_run_factor), static_cast<long long>(turn_steps), one.rate.size(), one.median() / 1e6, two_governed.median() / 1e6, median_ratio(two_governed, one),
                 two_fixed.median() / 1e6, median_ratio(two_fixed, one));
     std::printf("--threads 2 ran %lld of its %lld steps on two threads (the governor, sim/team_governor.hpp)\n",
                 static_cast<long long>(team_steps), static_cast<long long>(governed_steps));
