@@ -238,12 +238,12 @@ struct BusyRound {
     const auto fixed = [&] { two_fixed.rate.push_back(our_rate(s, 2, steps)); };
     if (two_first) fixed();
     {
-      // Built in the order they start in: two copies of one run in one process differ by about
-      // 2 % in speed, with the first built faster in a check of `--threads 1` against itself
-      // (where each allocator puts their arrays), so that order also takes turns by round.
+      // Built in the order they start in, which takes turns by round: in a check of
+      // `--threads 1` against itself, the copy built first ran about 2 % faster while the
+      // grains' columns had the allocator's alignment (before sim/cache_aligned.hpp).
       std::optional<GovernedTurns> single, pair;
-      if (two_first) pair.emplace(s, 1), single.emplace(s, 1);
-      else single.emplace(s, 1), pair.emplace(s, 1);
+      if (two_first) pair.emplace(s, 2), single.emplace(s, 1);
+      else single.emplace(s, 1), pair.emplace(s, 2);
       GovernedTurns* order[2] = {two_first ? &*pair : &*single, two_first ? &*single : &*pair};
       for (std::int64_t done = 0, k = 0; done < steps; done += turn_steps, ++k) {
         const std::int64_t n = std::min(turn_steps, steps - done);
