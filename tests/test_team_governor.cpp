@@ -455,3 +455,40 @@ TEST(TeamGovernor, ACoreFreesOnlyWhereTheFullTeamLackedCores) {
   c.spare_seen(3.6);
   EXPECT_TRUE(c.core_freed());
 }
+
+TEST(TeamGovernor, AStretchCutShortBeforeItsFirstReadingKeepsTheBusyReadingBeforeIt) {
+  // TeamGovernor::run on clocks of its own (as in OnABusyMachineRunsOnlyOneThreadUntilACoreFrees)
+  // on a busy machine. A one-thread stretch that the machine cuts short (a window 2x slower
+  // than its choice) before it has a reading of its own keeps the busy reading before it: the
+  // next stretch is one thread's again, not a probe of the full team, which on a busy machine
+  // costs (the `whole` flag of TeamGovernor::end_stretch).
+  const Threads scope(2);
+  System s = pile();
+  std::int64_t counted = s.steps();
+  double now = 0.0, spare_seconds = 0.0;
+  bool counts_stall = false;  // the kernel's counts stop moving: no span gives a reading
+  sfs::sim::CpuReading last{};
+  const auto cpu = [&] {
+    if (!counts_stall) last = sfs::sim::CpuReading{spare_seconds, 2.0 * now, now};
+    return last;
+  };
+  double per_step[3] = {0.0, 0.2e-3, 0.12e-3};
+  const auto clock = [&] {
+    now += static_cast<double>(s.steps() - counted) * per_step[omp_get_max_threads()];
+    counted = s.steps();
+    return now;
+  };
+  sfs::sim::TeamGovernor team(clock, cpu);
+  // The first probe reads no core spare after a quarter of a second (1250 steps here); one
+  // thread's stretch follows, which by step 2000 has run under 0.25 s: no reading of its own.
+  team.run(s, 2000);
+  ASSERT_EQ(team.single_thread_steps(), 2000);
+  ASSERT_EQ(team.choice().chosen(), 1);
+  // Now its steps take twice as long, and no span gives a reading: within two windows
+  // (JudgedWindow, 400 steps) the stretch is cut, and the next one is one thread's again.
+  counts_stall = true;
+  per_step[1] = 0.4e-3;
+  team.run(s, 1200);
+  EXPECT_EQ(team.single_thread_steps(), team.steps());
+  EXPECT_EQ(team.choice().chosen(), 1);
+}
