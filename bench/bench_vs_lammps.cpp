@@ -7,7 +7,8 @@
 // Each round also runs two single-thread copies of each engine at once, one per core: the
 // throughput the two cores give this workload with no parallel overhead at all, the
 // ceiling a 2-thread run is measured against (on a machine whose memory throughput per
-// core drops when both cores work, or whose cores are shared, it sits below 2x one core).
+// core drops when both cores work, or whose cores are shared, it sits below 2x one core),
+// and, for the ratio of the two, the same two in turns of a fraction of a second.
 // And each round ends with a busy machine: another CPU-bound process (bench/busy_core.hpp)
 // takes a core while this engine runs as `sfsreport --threads 1` and `--threads 2` do
 // (through the team governor, sim/team_governor.hpp), the two in turns of a fraction of a
@@ -15,7 +16,7 @@
 // Usage: bench_vs_lammps [grains=10000] [steps=3000] [rounds=5 | all [rounds=5]]
 //        bench_vs_lammps GRAINS STEPS ours [threads]    this engine alone, with its timers
 //        bench_vs_lammps GRAINS STEPS lammps [procs]    LAMMPS alone (bench/ab_paired.sh)
-//        bench_vs_lammps GRAINS STEPS share [rounds]    2 threads against 2 copies, per round
+//        bench_vs_lammps GRAINS STEPS share [rounds]    2 threads against 2 copies in turns, per round
 //        bench_vs_lammps GRAINS STEPS busy [rounds]     the busy-machine rounds alone
 #include <algorithm>
 #include <cctype>
@@ -187,6 +188,51 @@ double median_ratio(const Rounds& a, const Rounds& b) {
   return q.median();
 }
 
+/// Two threads against two single-thread copies at once (item 1 of the speed issue), in turns:
+/// one copy of the packing on a team of two and two more copies, one thread each on its own
+/// std::thread, take turns of turn_steps steps in the order 2 C C 2 2 C ... (C 2 2 C ... in the
+/// next round), so that both see the same machine. Run one after the other, the two sides of
+/// this ratio swung by tens of per cent from round to round (0.50 to 1.43 at 44b3222).
+struct ShareTurns {
+  static constexpr std::int64_t turn_steps = 500;
+  /// Runs of this many times the other runs' steps: with the bench's 3000 steps (6 turns each)
+  /// the rounds still gave 0.97 to 1.19, with 12000 steps 1.002 to 1.011.
+  static constexpr std::int64_t run_factor = 4;
+  Rounds two, copies;
+  void run(const System& base, std::int64_t steps) {
+    steps *= run_factor;
+    System team = warm_copy(base, 2);
+    System copy[2] = {warm_copy(base, 1), warm_copy(base, 1)};
+    double seconds[2] = {0.0, 0.0};  // the team's turns, the copies' turns
+    const auto team_turn = [&](std::int64_t n) {
+      omp_set_num_threads(2);
+      const auto t0 = std::chrono::steady_clock::now();
+      team.run(n);
+      seconds[0] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    const auto copies_turn = [&](std::int64_t n) {
+      // A new thread starts with the default team size, so each copy asks for one thread.
+      const auto one = [n](System& c) { omp_set_num_threads(1), c.run(n); };
+      const auto t0 = std::chrono::steady_clock::now();
+      std::thread other(one, std::ref(copy[1]));
+      one(copy[0]);
+      other.join();
+      seconds[1] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    const bool copies_first = two.rate.size() % 2 != 0;
+    for (std::int64_t done = 0, k = 0; done < steps; done += turn_steps, ++k) {
+      const std::int64_t n = std::min(turn_steps, steps - done);
+      if ((k % 2 != 0) != copies_first) copies_turn(n), team_turn(n);
+      else team_turn(n), copies_turn(n);
+    }
+    omp_set_num_threads(2);
+    const double grain_steps = static_cast<double>(base.free_grains()) * static_cast<double>(steps);
+    two.rate.push_back(grain_steps / seconds[0]);
+    copies.rate.push_back(2.0 * grain_steps / seconds[1]);
+  }
+  [[nodiscard]] double share() const { return two.rate.back() / copies.rate.back(); }
+};
+
 /// A governed run (as `sfsreport --threads N` drives) that goes on in turns with another:
 /// its own copy of the packing and its own governor, kept from one turn to the next, and the
 /// team the governor last set, restored at the start of each of its turns (the other run sets
@@ -327,18 +373,18 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (mode == "share") {
-    // This engine's 2 threads against its 2 copies, alternating which runs first: the
-    // paired measure of item 1 for an A/B of two builds.
-    Rounds two, copies;
+    // This engine's 2 threads against its 2 copies, in turns: the paired measure of item 1 for
+    // an A/B of two builds.
+    ShareTurns share;
     for (int r = 0; r < rounds; ++r) {
-      const auto run_two = [&] { two.rate.push_back(our_rate(s, 2, steps)); };
-      const auto run_copies = [&] { copies.rate.push_back(two_copies_at_once([&](int) { return our_rate(s, 1, steps); })); };
-      if (r % 2) run_copies(), run_two(); else run_two(), run_copies();
-      std::printf("round %d: 2 threads %.2f, 2 copies of 1 %.2f M grain-steps/s, share %.3f\n", r + 1,
-                  two.rate.back() / 1e6, copies.rate.back() / 1e6, two.rate.back() / copies.rate.back());
+      share.run(s, steps);
+      std::printf("round %d: 2 threads %.2f, 2 copies of 1 %.2f M grain-steps/s, share %.3f (in turns of %lld steps, "
+                  "runs of %lld x the steps)\n", r + 1, share.two.rate.back() / 1e6, share.copies.rate.back() / 1e6,
+                  share.share(), static_cast<long long>(ShareTurns::turn_steps),
+                  static_cast<long long>(ShareTurns::run_factor));
     }
-    std::printf("2 threads as a share of 2 copies at once: %.3f (median of %d rounds' ratios; medians %.2f and %.2f)\n",
-                median_ratio(two, copies), rounds, two.median() / 1e6, copies.median() / 1e6);
+    std::printf("2 threads as a share of 2 copies at once, in turns: %.3f (median of %d rounds' ratios; medians %.2f and %.2f)\n",
+                median_ratio(share.two, share.copies), rounds, share.two.median() / 1e6, share.copies.median() / 1e6);
     fs::remove_all(dir);
     return 0;
   }
@@ -351,6 +397,7 @@ int main(int argc, char** argv) {
   }
   // [1]: 1 thread/process, [2]: 2, [0]: two single-thread copies at once.
   Rounds ours[3], ref[3];
+  ShareTurns share;
   const fs::path copy_dir[2] = {dir / "copy0", dir / "copy1"};
   for (const auto& d : copy_dir) fs::create_directories(d);
   for (int r = 0; r < rounds; ++r) {
@@ -360,12 +407,16 @@ int main(int argc, char** argv) {
     }
     ours[0].rate.push_back(two_copies_at_once([&](int) { return our_rate(s, 1, steps); }));
     ref[0].rate.push_back(two_copies_at_once([&](int c) { return sfs::bench::lammps_rate(s, 1, steps, copy_dir[c]); }));
+    share.run(s, steps);
     busy.run(s, steps);
     std::printf("round %d: sfsreport 1 %.2f, 2 %.2f, 2 copies %.2f; LAMMPS 1 %.2f, 2 %.2f, 2 copies %.2f; "
-                "busy: --threads 1 %.2f, --threads 2 %.2f, 2 without the governor %.2f\n",
+                "in turns: 2 threads %.2f, 2 copies %.2f (%.3f); "
+                "busy: --threads 1 %.2f, --threads 2 %.2f (%.3f), 2 without the governor %.2f\n",
                 r + 1, ours[1].rate.back() / 1e6, ours[2].rate.back() / 1e6, ours[0].rate.back() / 1e6,
                 ref[1].rate.back() / 1e6, ref[2].rate.back() / 1e6, ref[0].rate.back() / 1e6,
-                busy.one.rate.back() / 1e6, busy.two_governed.rate.back() / 1e6, busy.two_fixed.rate.back() / 1e6);
+                share.two.rate.back() / 1e6, share.copies.rate.back() / 1e6, share.share(),
+                busy.one.rate.back() / 1e6, busy.two_governed.rate.back() / 1e6,
+                busy.two_governed.rate.back() / busy.one.rate.back(), busy.two_fixed.rate.back() / 1e6);
   }
   std::printf("medians of %d rounds:\n", rounds);
   std::printf("%-28s %16s %16s %8s\n", "threads/processes", "sfsreport [M/s]", "LAMMPS [M/s]", "ratio");
@@ -381,6 +432,11 @@ int main(int argc, char** argv) {
               median_ratio(ours[0], ours[1]), median_ratio(ref[0], ref[1]));
   std::printf("2 threads/processes as a share of 2 copies at once: sfsreport %.2f, LAMMPS %.2f\n",
               median_ratio(ours[2], ours[0]), median_ratio(ref[2], ref[0]));
+  std::printf("the same in turns of %lld steps, runs of %lld x the steps (both on the same machine; item 1 of the speed "
+              "issue): sfsreport %.3f (2 threads %.2f, 2 copies %.2f M grain-steps/s)\n",
+              static_cast<long long>(ShareTurns::turn_steps), static_cast<long long>(ShareTurns::run_factor),
+              median_ratio(share.two, share.copies),
+              share.two.median() / 1e6, share.copies.median() / 1e6);
   busy.print();
   fs::remove_all(dir);
   return 0;
