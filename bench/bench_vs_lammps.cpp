@@ -189,35 +189,41 @@ double median_ratio(const Rounds& a, const Rounds& b) {
 }
 
 /// Two threads against two single-thread copies at once (item 1 of the speed issue), in turns:
-/// one copy of the packing on a team of two and two more copies, one thread each on its own
-/// std::thread, take turns of turn_steps steps in the order 2 C C 2 2 C ... (C 2 2 C ... in the
-/// next round), so that both see the same machine. Run one after the other, the two sides of
-/// this ratio swung by tens of per cent from round to round (0.50 to 1.43 at 44b3222).
+/// one copy of the packing on a team of two, and two more copies, one thread each (the first on
+/// the calling thread, the second on a std::thread of its own), take turns of turn_steps steps
+/// in the order 2 C C 2 2 C ... (C 2 2 C ... in the next round), so that both see the same
+/// machine. The copies' throughput is as two_copies_at_once's: each copy's rate over its own
+/// time, summed (a copy that ends its turn first does not wait on the other's clock). Run one
+/// after the other, the two sides of this ratio swung by tens of per cent from round to round
+/// (0.50 to 1.43 at 44b3222).
 struct ShareTurns {
   static constexpr std::int64_t turn_steps = 500;
   /// Runs of this many times the other runs' steps: with the bench's 3000 steps (6 turns each)
-  /// the rounds still gave 0.97 to 1.19, with 12000 steps 1.002 to 1.011.
+  /// the rounds gave 0.97 to 1.19.
   static constexpr std::int64_t run_factor = 4;
   Rounds two, copies;
   void run(const System& base, std::int64_t steps) {
     steps *= run_factor;
     System team = warm_copy(base, 2);
     System copy[2] = {warm_copy(base, 1), warm_copy(base, 1)};
-    double seconds[2] = {0.0, 0.0};  // the team's turns, the copies' turns
+    double team_seconds = 0.0, copy_seconds[2] = {0.0, 0.0};
     const auto team_turn = [&](std::int64_t n) {
       omp_set_num_threads(2);
       const auto t0 = std::chrono::steady_clock::now();
       team.run(n);
-      seconds[0] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      team_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };
     const auto copies_turn = [&](std::int64_t n) {
       // A new thread starts with the default team size, so each copy asks for one thread.
-      const auto one = [n](System& c) { omp_set_num_threads(1), c.run(n); };
-      const auto t0 = std::chrono::steady_clock::now();
-      std::thread other(one, std::ref(copy[1]));
-      one(copy[0]);
+      const auto one = [&, n](int c) {
+        omp_set_num_threads(1);
+        const auto t0 = std::chrono::steady_clock::now();
+        copy[c].run(n);
+        copy_seconds[c] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      };
+      std::thread other(one, 1);
+      one(0);
       other.join();
-      seconds[1] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };
     const bool copies_first = two.rate.size() % 2 != 0;
     for (std::int64_t done = 0, k = 0; done < steps; done += turn_steps, ++k) {
@@ -227,8 +233,8 @@ struct ShareTurns {
     }
     omp_set_num_threads(2);
     const double grain_steps = static_cast<double>(base.free_grains()) * static_cast<double>(steps);
-    two.rate.push_back(grain_steps / seconds[0]);
-    copies.rate.push_back(2.0 * grain_steps / seconds[1]);
+    two.rate.push_back(grain_steps / team_seconds);
+    copies.rate.push_back(grain_steps / copy_seconds[0] + grain_steps / copy_seconds[1]);
   }
   [[nodiscard]] double share() const { return two.rate.back() / copies.rate.back(); }
 };
@@ -293,7 +299,7 @@ struct BusyRound {
       GovernedTurns* order[2] = {two_first ? &*pair : &*single, two_first ? &*single : &*pair};
       for (std::int64_t done = 0, k = 0; done < steps; done += turn_steps, ++k) {
         const std::int64_t n = std::min(turn_steps, steps - done);
-        // 1 2 2 1: the first of the turn pair alternates every second pair.
+        // 1 2 2 1 1 2: the first of each pair of turns alternates.
         const int first = static_cast<int>(k % 2);
         order[first]->turn(n);
         order[1 - first]->turn(n);
@@ -302,7 +308,7 @@ struct BusyRound {
       two_governed.rate.push_back(pair->rate());
       governed_steps += pair->steps;
       team_steps += pair->team->steps() - pair->team->single_thread_steps();
-    }  // the governors restore their teams
+    }  // the last governor to go (one thread's) leaves a team of one
     omp_set_num_threads(2);
     if (!two_first) fixed();
   }
