@@ -198,8 +198,9 @@ double median_ratio(const Rounds& a, const Rounds& b) {
 /// (0.50 to 1.43 at 44b3222).
 struct ShareTurns {
   static constexpr std::int64_t turn_steps = 500;
-  /// Runs of this many times the other runs' steps: with the bench's 3000 steps (6 turns each)
-  /// the rounds gave 0.97 to 1.19.
+  /// Runs of this many times the other runs' steps: with the bench's 3000 steps, six turns
+  /// each, the rounds spread far wider than with 12000 (measured with 4ba36af's timing of the
+  /// copies, bench/README.md).
   static constexpr std::int64_t run_factor = 4;
   Rounds two, copies;
   void run(const System& base, std::int64_t steps) {

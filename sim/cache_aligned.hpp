@@ -1,10 +1,10 @@
 #pragma once
-// Columns that start on a cache line. std::vector's storage is only 16-byte aligned, so a
-// 64-byte vector load of a column splits across two cache lines at every other address, and
-// how often depends on what the allocator happened to hand out: two copies of one run in one
-// process differed by about 2 % in speed. The grains' columns (sim/particles.hpp) in these ran
-// the `linear` drive 2.7 % faster on one thread and 3.0 % on two, in paired runs with the same
-// bits (bench/README.md); the force loop's batch columns are held in them too.
+// Columns that start on a cache line. std::vector's storage is only 16-byte aligned: a column
+// that starts 16, 32 or 48 bytes into a line has every 64-byte vector load split across two
+// lines, and which columns do depends on what the allocator happened to hand out (two copies of
+// one run in one process differed by about 2 % in speed). The grains' columns (sim/particles.hpp)
+// in these ran the `linear` drive 2.7 % faster on one thread and 3.0 % on two, in paired runs
+// with the same bits (bench/README.md); the force loop's batch columns are held in them too.
 #include <cstddef>
 #include <new>
 #include <vector>
