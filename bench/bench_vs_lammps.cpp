@@ -116,6 +116,11 @@ System load_or_prepare(std::int64_t grains) {
 /// governor as the tool's drive is (sfsreport --threads N).
 enum class Drive { fixed_team, governed };
 
+/// Seconds on the steady clock since t0.
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 /// A fresh copy of the prepared packing, driven as between samples (sim/simulation.cpp), on
 /// `threads` threads, its caches and the thread pool warmed by a first few steps.
 System warm_copy(const System& base, int threads) {
@@ -143,7 +148,7 @@ double our_rate(const System& base, int threads, std::int64_t steps, bool show_t
   } else {
     s.run(steps);
   }
-  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double el = seconds_since(t0);
   if (show_timers) {
     // A digest of the final state: an A/B comparison of two builds shows whether a change
     // kept the bits (the same for every thread count).
@@ -188,6 +193,18 @@ double median_ratio(const Rounds& a, const Rounds& b) {
   return q.median();
 }
 
+/// `steps` steps for each of two sides, in turns of at most turn_steps: a(n) and b(n) each run n
+/// steps of their side, in the order a b b a a b b a ... (b a a b ... when b_first), so that
+/// neither side always follows the other.
+template <class SideA, class SideB>
+void take_turns(std::int64_t steps, std::int64_t turn_steps, bool b_first, const SideA& a, const SideB& b) {
+  for (std::int64_t done = 0, k = 0; done < steps; done += turn_steps, ++k) {
+    const std::int64_t n = std::min(turn_steps, steps - done);
+    if ((k % 2 != 0) != b_first) b(n), a(n);
+    else a(n), b(n);
+  }
+}
+
 /// Two threads against two single-thread copies at once (item 1 of the speed issue), in turns:
 /// one copy of the packing on a team of two, and two more copies, one thread each (the first on
 /// the calling thread, the second on a std::thread of its own), take turns of turn_steps steps
@@ -212,7 +229,7 @@ struct ShareTurns {
       omp_set_num_threads(2);
       const auto t0 = std::chrono::steady_clock::now();
       team.run(n);
-      team_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      team_seconds += seconds_since(t0);
     };
     const auto copies_turn = [&](std::int64_t n) {
       // A new thread starts with the default team size, so each copy asks for one thread.
@@ -220,18 +237,13 @@ struct ShareTurns {
         omp_set_num_threads(1);
         const auto t0 = std::chrono::steady_clock::now();
         copy[c].run(n);
-        copy_seconds[c] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        copy_seconds[c] += seconds_since(t0);
       };
       std::thread other(one, 1);
       one(0);
       other.join();
     };
-    const bool copies_first = two.rate.size() % 2 != 0;
-    for (std::int64_t done = 0, k = 0; done < steps; done += turn_steps, ++k) {
-      const std::int64_t n = std::min(turn_steps, steps - done);
-      if ((k % 2 != 0) != copies_first) copies_turn(n), team_turn(n);
-      else team_turn(n), copies_turn(n);
-    }
+    take_turns(steps, turn_steps, two.rate.size() % 2 != 0, team_turn, copies_turn);
     omp_set_num_threads(2);
     const double grain_steps = static_cast<double>(base.free_grains()) * static_cast<double>(steps);
     two.rate.push_back(grain_steps / team_seconds);
@@ -257,7 +269,7 @@ struct GovernedTurns {
     omp_set_num_threads(omp_team);
     const auto t0 = std::chrono::steady_clock::now();
     team->run(s, n);
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    seconds += seconds_since(t0);
     steps += n;
     omp_team = omp_get_max_threads();
   }
@@ -297,14 +309,8 @@ struct BusyRound {
       std::optional<GovernedTurns> single, pair;
       if (two_first) pair.emplace(s, 2), single.emplace(s, 1);
       else single.emplace(s, 1), pair.emplace(s, 2);
-      GovernedTurns* order[2] = {two_first ? &*pair : &*single, two_first ? &*single : &*pair};
-      for (std::int64_t done = 0, k = 0; done < steps; done += turn_steps, ++k) {
-        const std::int64_t n = std::min(turn_steps, steps - done);
-        // 1 2 2 1 1 2: the first of each pair of turns alternates.
-        const int first = static_cast<int>(k % 2);
-        order[first]->turn(n);
-        order[1 - first]->turn(n);
-      }
+      take_turns(steps, turn_steps, two_first, [&](std::int64_t n) { single->turn(n); },
+                 [&](std::int64_t n) { pair->turn(n); });
       one.rate.push_back(single->rate());
       two_governed.rate.push_back(pair->rate());
       governed_steps += pair->steps;

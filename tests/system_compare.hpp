@@ -25,7 +25,7 @@ private:
 
 template <class Column>
 bool same_bits(const Column& a, const Column& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(*a.data())) == 0;
 }
 
 /// Every grain's state (and a wall grain's reference position), the list's springs and the

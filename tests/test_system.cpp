@@ -60,10 +60,6 @@ SavedAndLoaded saved_and_loaded(const sfs::Preset& p, int steps, const std::stri
   return {std::move(a), std::move(b)};
 }
 
-}  // namespace
-
-namespace {
-
 /// Every column of p starts on a cache line (sim/cache_aligned.hpp).
 ::testing::AssertionResult columns_on_cache_lines(const sfs::sim::Particles& p) {
   const auto on_line = [](const void* data) { return std::bit_cast<std::uintptr_t>(data) % sfs::sim::cache_line_bytes == 0; };
